@@ -1,0 +1,177 @@
+//! The QR (Benettin) executor for continuous flows.
+
+use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
+use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
+use crate::error::{NumericalError, StateDump};
+use crate::integrate::{Augmented, IntegratorConfig, StateOnly, Stepper, WithTangent};
+use crate::linalg::Householder;
+use crate::system::Flow;
+
+/// Re-orthonormalises the tangent part of `y` and writes `ln R_jj`.
+pub(crate) fn reorthonormalise(
+    qr: &mut Householder,
+    t: f64,
+    n: usize,
+    y: &mut [f64],
+    r: &mut [f64],
+    ln_r: &mut [f64],
+) -> Result<(), NumericalError> {
+    let (x, q) = y.split_at_mut(n);
+    qr.factor(q, r);
+    for (j, (&rj, l)) in r.iter().zip(ln_r.iter_mut()).enumerate() {
+        if !(rj > 0.0 && rj.is_finite()) {
+            return Err(NumericalError::TangentDegenerate {
+                t,
+                index: j,
+                length: rj,
+                state: StateDump(x.to_vec()),
+            });
+        }
+        *l = rj.ln();
+    }
+    Ok(())
+}
+
+/// The first `k` Lyapunov exponents of a flow from `(t0, x0)` by the discrete QR method.
+///
+/// The state and `k` tangent vectors are integrated together (the Jacobian, exact by
+/// automatic differentiation, is evaluated at every stage); every `tau` the frame is
+/// re-orthonormalised by Householder QR with a positive diagonal and `ln R_jj` is
+/// accumulated. `trace J` is integrated by the same quadrature, so `sum - mean_trace`
+/// measures the integration error of the variational equation.
+pub fn flow_spectrum<S: Flow + ?Sized>(
+    sys: &S,
+    t0: f64,
+    x0: &[f64],
+    cfg: &SpectrumConfig,
+    integrator: &IntegratorConfig,
+    obs: &mut dyn Observer,
+) -> Result<Spectrum, Failure> {
+    let n = sys.dim();
+    let k = cfg.validate(n, x0)?;
+    integrator.validate()?;
+    let total = cfg.transient + cfg.time;
+    let mut throttle = Throttle::new(total);
+    let mut qr = Householder::new(n, k);
+    let mut r = vec![0.0; k];
+    let mut ln_r = vec![0.0; k];
+    let mut y = vec![0.0; n * (1 + k)];
+    y[..n].copy_from_slice(x0);
+    y[n..].copy_from_slice(&cfg.frame(n, k));
+    let mut t = t0;
+    let mut tangent = WithTangent::new(sys, k);
+    let mut stepper = integrator.build();
+    let mut discard = 0.0;
+    let mut transient_steps = 0;
+
+    // Transient: align the frame (or just move the state).
+    if cfg.transient > 0.0 {
+        let m = (cfg.transient / cfg.tau).ceil().max(1.0);
+        let dtau = cfg.transient / m;
+        if cfg.align_during_transient {
+            for i in 1..=(m as u64) {
+                let t_end = t0 + i as f64 * dtau;
+                transient_steps +=
+                    stepper.advance(&mut tangent, &mut t, &mut y, t_end, &mut discard, cfg.escape_radius)?;
+                reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r)?;
+                stepper.invalidate();
+                throttle.tick(t - t0, obs);
+            }
+        } else {
+            let mut state = StateOnly::new(sys);
+            let mut s2 = integrator.build();
+            let t_end = t0 + cfg.transient;
+            transient_steps += s2.advance(
+                &mut state,
+                &mut t,
+                &mut y[..n],
+                t_end,
+                &mut discard,
+                cfg.escape_radius,
+            )?;
+            let _ = state.len();
+        }
+    }
+
+    // Accumulation.
+    let intervals = (cfg.time / cfg.tau).round().max(1.0) as u64;
+    let dtau = cfg.time / intervals as f64;
+    let start = t;
+    let mut acc = Accumulator::new(k, intervals, cfg.batches, cfg.history_points);
+    let mut trace_integral = 0.0;
+    let mut steps = 0;
+    let fail = |error: NumericalError, acc: Accumulator, trace: f64, steps, t, y: &[f64]| Failure {
+        error,
+        partial: (acc.intervals_done() > 0)
+            .then(|| Box::new(finish(acc, n, k, trace, steps, transient_steps, t, &y[..n]))),
+    };
+    for i in 1..=intervals {
+        let t_end = start + i as f64 * dtau;
+        let mut trace_here = 0.0;
+        match stepper.advance(
+            &mut tangent,
+            &mut t,
+            &mut y,
+            t_end,
+            &mut trace_here,
+            cfg.escape_radius,
+        ) {
+            Ok(s) => steps += s,
+            Err(e) => return Err(fail(e, acc, trace_integral, steps, t, &y)),
+        }
+        if let Err(e) = reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r) {
+            return Err(fail(e, acc, trace_integral, steps, t, &y));
+        }
+        stepper.invalidate();
+        trace_integral += trace_here;
+        acc.add(dtau, &ln_r);
+        throttle.tick(cfg.transient + (t - start), obs);
+    }
+    obs.progress(total, total);
+    Ok(finish(
+        acc,
+        n,
+        k,
+        trace_integral,
+        steps,
+        transient_steps,
+        t,
+        &y[..n],
+    ))
+}
+
+/// Turns an accumulator into a [`Spectrum`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn finish(
+    acc: Accumulator,
+    n: usize,
+    k: usize,
+    trace_integral: f64,
+    steps: u64,
+    transient_steps: u64,
+    t: f64,
+    x: &[f64],
+) -> Spectrum {
+    let (unsorted, se) = acc.estimates();
+    let (exponents, stderr) = sort_desc(&unsorted, &se);
+    let sum: f64 = exponents.iter().sum();
+    let time = acc.elapsed();
+    let mean_trace = trace_integral / time;
+    let intervals = acc.intervals_done();
+    Spectrum {
+        kaplan_yorke: kaplan_yorke(&exponents, k == n),
+        residual: (k == n).then_some(sum - mean_trace),
+        exponents,
+        unsorted,
+        stderr,
+        sum,
+        mean_trace,
+        time,
+        steps,
+        transient_steps,
+        intervals,
+        history: acc.into_history(),
+        final_time: t,
+        final_state: x.to_vec(),
+    }
+}

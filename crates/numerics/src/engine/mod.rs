@@ -1,0 +1,250 @@
+//! The Lyapunov engine: one executor per kind of system that owns the loop (transient,
+//! integration, re-orthonormalisation, accumulation, diagnostics, progress).
+//!
+//! - [`flow_spectrum`] / [`map_spectrum`]: the first `k` exponents by the discrete QR
+//!   method of Benettin et al. (1980).
+//! - [`flow_max_exponent`] / [`map_max_exponent`]: the maximal exponent by the
+//!   two-trajectory method, an independent check that uses no Jacobian.
+
+mod accumulate;
+mod flow;
+mod map;
+mod two_trajectory;
+
+pub use accumulate::{History, kaplan_yorke};
+pub use flow::flow_spectrum;
+pub use map::map_spectrum;
+pub use two_trajectory::{flow_max_exponent, map_max_exponent};
+
+use crate::error::NumericalError;
+
+/// Settings of a spectrum run. Times are in the system's time units; for a map every time
+/// counts iterations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectrumConfig {
+    /// Time integrated before exponents are accumulated (default 100).
+    pub transient: f64,
+    /// Length of the accumulation window (default 1e4).
+    pub time: f64,
+    /// Re-orthonormalisation interval (default 0.1; 1 for maps). Rounded so that the
+    /// window holds a whole number of intervals.
+    pub tau: f64,
+    /// Number of exponents `k` (`None`: all `n`).
+    pub exponents: Option<usize>,
+    /// Batches for the batch-means standard error (default 20).
+    pub batches: usize,
+    /// Most rows kept in the convergence history (default 1000).
+    pub history_points: usize,
+    /// A state component larger than this in magnitude counts as escape (default 1e12).
+    pub escape_radius: f64,
+    /// Evolve and re-orthonormalise the tangent frame during the transient too, so it is
+    /// aligned with the Lyapunov vectors when accumulation starts (default `true`). With
+    /// `false` the frame is the initial frame (identity) at the start of the window.
+    pub align_during_transient: bool,
+    /// Initial tangent frame, column-major `n × k`; `None`: the first `k` unit vectors.
+    pub initial_frame: Option<Vec<f64>>,
+    /// Initial separation of the two-trajectory method, relative to `max(1, |x|)`
+    /// (default 1e-8).
+    pub separation: f64,
+}
+
+impl Default for SpectrumConfig {
+    fn default() -> Self {
+        Self {
+            transient: 100.0,
+            time: 1e4,
+            tau: 0.1,
+            exponents: None,
+            batches: 20,
+            history_points: 1000,
+            escape_radius: 1e12,
+            align_during_transient: true,
+            initial_frame: None,
+            separation: 1e-8,
+        }
+    }
+}
+
+impl SpectrumConfig {
+    /// Checks the settings against a system of dimension `n` with initial state `x0`;
+    /// returns `k`.
+    pub(crate) fn validate(&self, n: usize, x0: &[f64]) -> Result<usize, NumericalError> {
+        let bad = |m: String| Err(NumericalError::Config(m));
+        if x0.len() != n {
+            return bad(format!(
+                "initial state has {} values, the system has {n} variables",
+                x0.len()
+            ));
+        }
+        if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
+            return bad(format!("initial state component {i} is not finite"));
+        }
+        let k = self.exponents.unwrap_or(n);
+        if k == 0 || k > n {
+            return bad(format!(
+                "number of exponents must be between 1 and {n}, got {k}"
+            ));
+        }
+        if !(self.tau > 0.0 && self.tau.is_finite()) {
+            return bad(format!("tau must be positive, got {}", self.tau));
+        }
+        if !(self.time >= self.tau && self.time.is_finite()) {
+            return bad(format!(
+                "time ({}) must be finite and at least one interval tau ({})",
+                self.time, self.tau
+            ));
+        }
+        if !(self.transient >= 0.0 && self.transient.is_finite()) {
+            return bad(format!(
+                "transient must be non-negative, got {}",
+                self.transient
+            ));
+        }
+        if let Some(f) = &self.initial_frame
+            && f.len() != n * k
+        {
+            return bad(format!(
+                "initial frame has {} values, expected n*k = {}",
+                f.len(),
+                n * k
+            ));
+        }
+        if !(self.separation > 0.0 && self.separation < 1e-2) {
+            return bad(format!(
+                "separation must lie in (0, 1e-2), got {}",
+                self.separation
+            ));
+        }
+        Ok(k)
+    }
+
+    pub(crate) fn frame(&self, n: usize, k: usize) -> Vec<f64> {
+        match &self.initial_frame {
+            Some(f) => f.clone(),
+            None => {
+                let mut q = vec![0.0; n * k];
+                for j in 0..k {
+                    q[j * n + j] = 1.0;
+                }
+                q
+            }
+        }
+    }
+}
+
+/// Receives progress reports from a long run (about a thousand per run).
+pub trait Observer {
+    /// `done` of `total` units of work (time or iterations, transient included) are finished.
+    fn progress(&mut self, _done: f64, _total: f64) {}
+}
+
+impl Observer for () {}
+
+/// The result of a spectrum run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Exponents, sorted descending (1/time unit, or per iteration for a map).
+    pub exponents: Vec<f64>,
+    /// The same exponents in Gram–Schmidt order: entry `i` belongs to column `i` of the
+    /// frame. With the identity as initial frame and no aligning transient these are the
+    /// basis-dependent "channel exponents".
+    pub unsorted: Vec<f64>,
+    /// Batch-means standard error of each sorted exponent (NaN with fewer than 2 batches).
+    pub stderr: Vec<f64>,
+    /// Sum of the computed exponents.
+    pub sum: f64,
+    /// Time average of `trace J` along the same trajectory (for a map: the mean of
+    /// `ln |det Dg|`). Equals `sum` for a full spectrum.
+    pub mean_trace: f64,
+    /// `sum - mean_trace`, for a full spectrum (`k = n`) only.
+    pub residual: Option<f64>,
+    /// Kaplan–Yorke (Lyapunov) dimension, when the computed exponents determine it.
+    pub kaplan_yorke: Option<f64>,
+    /// Length of the accumulation window actually covered.
+    pub time: f64,
+    /// Integration steps (or iterations) in the accumulation window.
+    pub steps: u64,
+    /// Integration steps (or iterations) of the transient.
+    pub transient_steps: u64,
+    /// Re-orthonormalisations in the accumulation window.
+    pub intervals: u64,
+    /// Running estimates against time (Gram–Schmidt order).
+    pub history: History,
+    /// Time (or iteration) at the end.
+    pub final_time: f64,
+    /// State at the end.
+    pub final_state: Vec<f64>,
+}
+
+/// A run that stopped early: the error, and what was finished before it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Why it stopped.
+    pub error: NumericalError,
+    /// The estimates over the intervals completed before the failure, if any.
+    pub partial: Option<Box<Spectrum>>,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.error)?;
+        if let Some(p) = &self.partial {
+            write!(
+                f,
+                " (partial result over {} of the accumulation window kept)",
+                p.time
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Failure {}
+
+impl From<NumericalError> for Failure {
+    fn from(error: NumericalError) -> Self {
+        Failure {
+            error,
+            partial: None,
+        }
+    }
+}
+
+/// The result of a two-trajectory run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaxExponent {
+    /// Maximal exponent (1/time unit, or per iteration).
+    pub value: f64,
+    /// Batch-means standard error.
+    pub stderr: f64,
+    /// Length of the accumulation window.
+    pub time: f64,
+    /// Integration steps (or iterations) in the window.
+    pub steps: u64,
+    /// Running estimate against time.
+    pub history: History,
+}
+
+/// Calls the observer about a thousand times over a run.
+pub(crate) struct Throttle {
+    next: f64,
+    step: f64,
+    total: f64,
+}
+
+impl Throttle {
+    pub(crate) fn new(total: f64) -> Self {
+        Self {
+            next: 0.0,
+            step: total / 1000.0,
+            total,
+        }
+    }
+    #[inline]
+    pub(crate) fn tick(&mut self, done: f64, obs: &mut dyn Observer) {
+        if done >= self.next {
+            obs.progress(done.min(self.total), self.total);
+            self.next = done + self.step;
+        }
+    }
+}

@@ -1,0 +1,106 @@
+//! Errors of the numerical layer: every failure names the time (or iteration) and the state.
+
+use std::fmt;
+
+/// A state vector attached to an error, printed compactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateDump(pub Vec<f64>);
+
+impl fmt::Display for StateDump {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "[")?;
+        for (i, v) in self.0.iter().enumerate() {
+            if i > 0 {
+                write!(f, ", ")?;
+            }
+            write!(f, "{v:.6e}")?;
+        }
+        write!(f, "]")
+    }
+}
+
+/// Why a numerical run stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NumericalError {
+    /// A state component became NaN or infinite.
+    #[error("state is not finite at t = {t}: component {component} is {value}; state = {state}")]
+    NonFinite {
+        /// Time (or iteration index for a map) of the failure.
+        t: f64,
+        /// Index of the first offending component.
+        component: usize,
+        /// Its value.
+        value: f64,
+        /// The whole state at that time.
+        state: StateDump,
+    },
+    /// The trajectory left the ball of radius `radius` (it escapes to infinity).
+    #[error(
+        "trajectory escaped at t = {t}: |x[{component}]| = {value:e} exceeds the escape radius {radius:e}; state = {state}"
+    )]
+    Escaped {
+        /// Time (or iteration index for a map) of the failure.
+        t: f64,
+        /// Index of the first offending component.
+        component: usize,
+        /// Its value.
+        value: f64,
+        /// The escape radius in force.
+        radius: f64,
+        /// The whole state at that time.
+        state: StateDump,
+    },
+    /// A tangent vector became NaN, infinite, or collapsed to zero length.
+    #[error(
+        "tangent vector {index} degenerated at t = {t} (length {length:e}): the Jacobian is singular or the re-orthonormalisation interval is too long; state = {state}"
+    )]
+    TangentDegenerate {
+        /// Time (or iteration index for a map) of the failure.
+        t: f64,
+        /// Which tangent vector.
+        index: usize,
+        /// Its length before normalisation.
+        length: f64,
+        /// The state at that time.
+        state: StateDump,
+    },
+    /// The adaptive integrator could not meet its tolerance.
+    #[error(
+        "step size underflow at t = {t}: h = {h:e} cannot meet the tolerances; state = {state}"
+    )]
+    StepSizeUnderflow {
+        /// Time of the failure.
+        t: f64,
+        /// The rejected step size.
+        h: f64,
+        /// The state at that time.
+        state: StateDump,
+    },
+    /// The run configuration is inconsistent.
+    #[error("invalid configuration: {0}")]
+    Config(String),
+}
+
+/// Checks that a state is finite and inside the escape radius.
+pub(crate) fn check_state(t: f64, x: &[f64], radius: f64) -> Result<(), NumericalError> {
+    for (i, &v) in x.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(NumericalError::NonFinite {
+                t,
+                component: i,
+                value: v,
+                state: StateDump(x.to_vec()),
+            });
+        }
+        if v.abs() > radius {
+            return Err(NumericalError::Escaped {
+                t,
+                component: i,
+                value: v,
+                radius,
+                state: StateDump(x.to_vec()),
+            });
+        }
+    }
+    Ok(())
+}

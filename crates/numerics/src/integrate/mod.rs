@@ -1,0 +1,155 @@
+//! Integrators for a state together with its tangent vectors.
+//!
+//! Every stepper integrates a flat first-order system ([`Augmented`]): the state alone, the
+//! state with `k` tangent vectors (the variational equation `dQ/dt = J(x, t) Q`, with the
+//! Jacobian evaluated at every stage), or two copies of the state (the two-trajectory
+//! method). Steppers implement one small trait, [`Stepper`]; the engine owns the loop.
+
+mod augmented;
+mod dopri5;
+mod rk4;
+
+pub use augmented::{Augmented, Pair, StateOnly, WithTangent};
+pub use dopri5::Dopri5;
+pub use rk4::Rk4;
+
+use crate::error::NumericalError;
+
+/// Which integrator to use, with its settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegratorConfig {
+    /// Classical fixed-step fourth-order Runge–Kutta with step `dt` (time units).
+    Rk4 {
+        /// Step size (time units); the last step before a stop time is shortened to land on it.
+        dt: f64,
+    },
+    /// Adaptive Dormand–Prince 5(4); the error control covers the tangent vectors too.
+    Dopri5 {
+        /// Relative tolerance per component.
+        rtol: f64,
+        /// Absolute tolerance per component.
+        atol: f64,
+        /// Largest step allowed (time units); `f64::INFINITY` for none.
+        h_max: f64,
+    },
+}
+
+impl IntegratorConfig {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), NumericalError> {
+        match *self {
+            IntegratorConfig::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(
+                NumericalError::Config(format!("dt must be positive and finite, got {dt}")),
+            ),
+            IntegratorConfig::Dopri5 { rtol, atol, h_max } => {
+                if !(rtol > 0.0 && rtol < 1.0) {
+                    return Err(NumericalError::Config(format!(
+                        "rtol must lie in (0, 1), got {rtol}"
+                    )));
+                }
+                if !(atol > 0.0 && atol.is_finite()) {
+                    return Err(NumericalError::Config(format!(
+                        "atol must be positive, got {atol}"
+                    )));
+                }
+                if !(h_max > 0.0) {
+                    return Err(NumericalError::Config(format!(
+                        "h_max must be positive, got {h_max}"
+                    )));
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// A fresh stepper with these settings.
+    pub fn build(&self) -> AnyStepper {
+        match *self {
+            IntegratorConfig::Rk4 { dt } => AnyStepper::Rk4(Rk4::new(dt)),
+            IntegratorConfig::Dopri5 { rtol, atol, h_max } => {
+                AnyStepper::Dopri5(Dopri5::new(rtol, atol, h_max))
+            }
+        }
+    }
+}
+
+/// A one-step method that advances an [`Augmented`] system to a given time.
+pub trait Stepper {
+    /// Advances `(t, y)` to exactly `t_end`, adding `∫ trace J dt` over the interval to
+    /// `trace_integral`. Stops with an error if the state (the first
+    /// [`Augmented::state_len`] components) leaves `|x_i| ≤ escape` or anything becomes
+    /// non-finite. Returns the number of accepted steps.
+    fn advance<A: Augmented>(
+        &mut self,
+        sys: &mut A,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        trace_integral: &mut f64,
+        escape: f64,
+    ) -> Result<u64, NumericalError>;
+
+    /// Tells the stepper that `y` was changed between calls (re-orthonormalisation), so
+    /// derivatives it cached at the current point are stale.
+    fn invalidate(&mut self);
+}
+
+/// Either built-in stepper, chosen at run time.
+#[derive(Debug, Clone)]
+pub enum AnyStepper {
+    /// Fixed-step RK4.
+    Rk4(Rk4),
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5(Dopri5),
+}
+
+impl Stepper for AnyStepper {
+    fn advance<A: Augmented>(
+        &mut self,
+        sys: &mut A,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+        trace_integral: &mut f64,
+        escape: f64,
+    ) -> Result<u64, NumericalError> {
+        match self {
+            AnyStepper::Rk4(s) => s.advance(sys, t, y, t_end, trace_integral, escape),
+            AnyStepper::Dopri5(s) => s.advance(sys, t, y, t_end, trace_integral, escape),
+        }
+    }
+    fn invalidate(&mut self) {
+        match self {
+            AnyStepper::Rk4(s) => s.invalidate(),
+            AnyStepper::Dopri5(s) => s.invalidate(),
+        }
+    }
+}
+
+/// Checks an augmented vector after a step: state finite and bounded, tangents finite.
+pub(crate) fn check_augmented(
+    t: f64,
+    y: &[f64],
+    state_len: usize,
+    escape: f64,
+) -> Result<(), NumericalError> {
+    let (x, rest) = y.split_at(state_len);
+    crate::error::check_state(t, x, escape)?;
+    if let Some(i) = rest.iter().position(|v| !v.is_finite()) {
+        return Err(NumericalError::TangentDegenerate {
+            t,
+            index: i / state_len.max(1),
+            length: f64::NAN,
+            state: crate::error::StateDump(x.to_vec()),
+        });
+    }
+    Ok(())
+}
+
+/// Resizes a scratch buffer only when the length changes (never in steady state).
+pub(crate) fn ensure_len(buf: &mut Vec<f64>, len: usize) {
+    if buf.len() != len {
+        buf.resize(len, 0.0);
+    }
+}

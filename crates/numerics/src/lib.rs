@@ -1,0 +1,38 @@
+//! # tetherlyap-numerics
+//!
+//! Lyapunov exponents of flows and maps, exact and fast, knowing nothing about drones.
+//!
+//! A guided tour:
+//! - A system implements [`Flow`] (`dx/dt = f(x, t)`) or [`Map`] (`x_{n+1} = g(x_n, n)`),
+//!   its right-hand side written once, generic over [`Scalar`]. The engine evaluates it in
+//!   `f64` and in dual numbers, so Jacobians are exact ([`jacobian`]).
+//! - [`integrate`] has the steppers for a state with its tangent vectors: fixed-step RK4 and
+//!   adaptive Dormand–Prince 5(4), whose error control covers the tangent vectors.
+//! - [`engine`] owns the loop: [`flow_spectrum`] and [`map_spectrum`] (discrete QR method),
+//!   [`flow_max_exponent`] and [`map_max_exponent`] (two trajectories), with convergence
+//!   history, batch-means standard errors, the `trace J` check and the Kaplan–Yorke
+//!   dimension on every run.
+//! - [`expr`] compiles user-written equations (`"sigma * (y - x)"`) into a compact program
+//!   that is itself a system.
+//! - [`reference_systems`] holds problems with published spectra; every method is tested
+//!   on them.
+#![warn(missing_docs)]
+
+pub mod engine;
+pub mod error;
+pub mod expr;
+pub mod integrate;
+pub mod jacobian;
+pub mod linalg;
+pub mod reference_systems;
+pub mod scalar;
+pub mod system;
+
+pub use engine::{
+    Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum,
+    map_max_exponent, map_spectrum,
+};
+pub use error::NumericalError;
+pub use integrate::IntegratorConfig;
+pub use scalar::{Dual64, Scalar};
+pub use system::{Flow, Map};

@@ -1,0 +1,240 @@
+//! Small dense kernels on column-major buffers, allocation-free: the tangent product
+//! `J·Q`, Householder QR with a positive diagonal, and `ln |det A|`.
+
+/// `out = a · b` with `a` `n × n`, `b` and `out` `n × k`, all column-major.
+#[inline]
+pub fn matmul_square(n: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+    let k = b.len() / n.max(1);
+    for j in 0..k {
+        let oc = &mut out[j * n..(j + 1) * n];
+        oc.fill(0.0);
+        for l in 0..n {
+            let s = b[j * n + l];
+            if s != 0.0 {
+                let ac = &a[l * n..(l + 1) * n];
+                for (o, &av) in oc.iter_mut().zip(ac) {
+                    *o += av * s;
+                }
+            }
+        }
+    }
+}
+
+/// Householder QR of an `n × k` matrix (`k ≤ n`), in place: scratch sized once.
+#[derive(Debug, Clone)]
+pub struct Householder {
+    n: usize,
+    k: usize,
+    q: Vec<f64>,
+}
+
+impl Householder {
+    /// Scratch for `n × k` matrices.
+    pub fn new(n: usize, k: usize) -> Self {
+        assert!(k <= n, "QR needs k <= n");
+        Self {
+            n,
+            k,
+            q: vec![0.0; n * k],
+        }
+    }
+
+    /// Factors `a = Q R` and overwrites `a` with the thin, orthonormal `Q` (`n × k`);
+    /// writes the diagonal of `R` into `r_diag`, made non-negative by flipping the sign of
+    /// the matching column of `Q` (so `Q` equals what Gram–Schmidt gives).
+    pub fn factor(&mut self, a: &mut [f64], r_diag: &mut [f64]) {
+        let (n, k) = (self.n, self.k);
+        debug_assert_eq!(a.len(), n * k);
+        // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n].
+        for j in 0..k {
+            let (left, right) = a.split_at_mut((j + 1) * n);
+            let col = &mut left[j * n + j..];
+            let alpha = col[0];
+            let tail: f64 = col[1..].iter().map(|v| v * v).sum();
+            let norm = (alpha * alpha + tail).sqrt();
+            if norm == 0.0 || !norm.is_finite() {
+                r_diag[j] = norm;
+                col.fill(0.0);
+                continue;
+            }
+            let sign = if alpha >= 0.0 { 1.0 } else { -1.0 };
+            col[0] = alpha + sign * norm;
+            let vtv = col[0] * col[0] + tail;
+            let beta = 2.0 / vtv;
+            r_diag[j] = -sign * norm;
+            for c in 0..(k - j - 1) {
+                let other = &mut right[c * n + j..(c + 1) * n];
+                let w: f64 = col.iter().zip(other.iter()).map(|(v, o)| v * o).sum();
+                let f = beta * w;
+                for (o, v) in other.iter_mut().zip(col.iter()) {
+                    *o -= f * v;
+                }
+            }
+        }
+        // Thin Q = H_0 ... H_{k-1} [I; 0], accumulated backwards.
+        self.q.fill(0.0);
+        for j in 0..k {
+            self.q[j * n + j] = 1.0;
+        }
+        for j in (0..k).rev() {
+            let v = &a[j * n + j..(j + 1) * n];
+            let vtv: f64 = v.iter().map(|x| x * x).sum();
+            if vtv == 0.0 {
+                continue;
+            }
+            let beta = 2.0 / vtv;
+            for c in j..k {
+                let qc = &mut self.q[c * n + j..(c + 1) * n];
+                let w: f64 = v.iter().zip(qc.iter()).map(|(a, b)| a * b).sum();
+                let f = beta * w;
+                for (q, vv) in qc.iter_mut().zip(v) {
+                    *q -= f * vv;
+                }
+            }
+        }
+        for j in 0..k {
+            let qc = &self.q[j * n..(j + 1) * n];
+            let out = &mut a[j * n..(j + 1) * n];
+            if r_diag[j] < 0.0 {
+                r_diag[j] = -r_diag[j];
+                for (o, q) in out.iter_mut().zip(qc) {
+                    *o = -q;
+                }
+            } else {
+                out.copy_from_slice(qc);
+            }
+        }
+    }
+}
+
+/// `ln |det A|` of a column-major `n × n` matrix by LU with partial pivoting; `a` is
+/// destroyed. Returns `-inf` for a singular matrix.
+pub fn ln_abs_det(n: usize, a: &mut [f64]) -> f64 {
+    let mut acc = 0.0;
+    for j in 0..n {
+        let mut p = j;
+        let mut best = a[j * n + j].abs();
+        for i in (j + 1)..n {
+            let v = a[j * n + i].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        if p != j {
+            for c in j..n {
+                a.swap(c * n + j, c * n + p);
+            }
+        }
+        let piv = a[j * n + j];
+        acc += piv.abs().ln();
+        for i in (j + 1)..n {
+            let l = a[j * n + i] / piv;
+            if l != 0.0 {
+                for c in (j + 1)..n {
+                    a[c * n + i] -= l * a[c * n + j];
+                }
+            }
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn qr_reconstructs_and_is_orthonormal() {
+        for &(n, k) in &[(1, 1), (3, 3), (5, 2), (12, 12), (20, 7)] {
+            let a0 = pseudo_random(n * k, (n * 31 + k) as u64);
+            let mut a = a0.clone();
+            let mut r = vec![0.0; k];
+            Householder::new(n, k).factor(&mut a, &mut r);
+            let q = DMatrix::from_column_slice(n, k, &a);
+            let qtq = q.transpose() * &q;
+            assert!((qtq - DMatrix::identity(k, k)).amax() < 1e-13);
+            assert!(r.iter().all(|&d| d > 0.0));
+            // Oracle: nalgebra's QR, its diagonal made positive.
+            let nq = DMatrix::from_column_slice(n, k, &a0).qr();
+            let rr = nq.r();
+            for j in 0..k {
+                assert!((rr[(j, j)].abs() - r[j]).abs() < 1e-12 * r[j].max(1.0));
+            }
+            // Q^T A is upper triangular with our diagonal.
+            let rt = q.transpose() * DMatrix::from_column_slice(n, k, &a0);
+            for j in 0..k {
+                assert!((rt[(j, j)] - r[j]).abs() < 1e-12);
+                for i in (j + 1)..k {
+                    assert!(rt[(i, j)].abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn qr_matches_gram_schmidt_frame() {
+        // With a positive diagonal, Q is exactly the Gram–Schmidt basis.
+        let n = 4;
+        let a0 = pseudo_random(n * n, 7);
+        let mut a = a0.clone();
+        let mut r = vec![0.0; n];
+        Householder::new(n, n).factor(&mut a, &mut r);
+        let mut gs: Vec<Vec<f64>> = Vec::new();
+        for j in 0..n {
+            let mut v = a0[j * n..(j + 1) * n].to_vec();
+            for u in &gs {
+                let d: f64 = u.iter().zip(&v).map(|(a, b)| a * b).sum();
+                for (vi, ui) in v.iter_mut().zip(u) {
+                    *vi -= d * ui;
+                }
+            }
+            let nv = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((nv - r[j]).abs() < 1e-12);
+            v.iter_mut().for_each(|x| *x /= nv);
+            for i in 0..n {
+                assert!((v[i] - a[j * n + i]).abs() < 1e-12);
+            }
+            gs.push(v);
+        }
+    }
+
+    #[test]
+    fn ln_det_matches_nalgebra() {
+        for n in [1, 2, 3, 6, 12] {
+            let a0 = pseudo_random(n * n, n as u64);
+            let expect = DMatrix::from_column_slice(n, n, &a0).determinant().abs().ln();
+            let mut a = a0.clone();
+            assert!((ln_abs_det(n, &mut a) - expect).abs() < 1e-11);
+        }
+        let mut sing = vec![1.0, 2.0, 2.0, 4.0];
+        assert_eq!(ln_abs_det(2, &mut sing), f64::NEG_INFINITY);
+    }
+
+    #[test]
+    fn matmul_matches_nalgebra() {
+        let n = 5;
+        let a = pseudo_random(n * n, 1);
+        let b = pseudo_random(n * 3, 2);
+        let mut out = vec![0.0; n * 3];
+        matmul_square(n, &a, &b, &mut out);
+        let e = DMatrix::from_column_slice(n, n, &a) * DMatrix::from_column_slice(n, 3, &b);
+        for (x, y) in out.iter().zip(e.iter()) {
+            assert!((x - y).abs() < 1e-14);
+        }
+    }
+}

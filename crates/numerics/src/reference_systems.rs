@@ -1,0 +1,154 @@
+//! Reference problems with published Lyapunov spectra, which every integrator and
+//! estimator is run against (the diffsol way).
+//!
+//! | system | parameters | spectrum |
+//! |---|---|---|
+//! | [`Lorenz`] | σ = 10, ρ = 28, β = 8/3 | 0.9056, 0, −14.5723 (Viswanath 1998, sum −(σ+1+β)) |
+//! | [`Rossler`] | a = b = 0.2, c = 5.7 | 0.0714, 0, −5.3943 (Sprott 2003) |
+//! | [`Henon`] | a = 1.4, b = 0.3 | 0.41922, −1.62319 (Sprott 2003, sum ln b) |
+//! | [`Logistic`] | r = 4 | ln 2 (exact) |
+//! | [`Linear`] | matrix A | real parts of the eigenvalues of A (exact) |
+
+use crate::scalar::Scalar;
+use crate::system::{Flow, Map};
+
+/// The Lorenz (1963) flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lorenz {
+    /// Prandtl number σ.
+    pub sigma: f64,
+    /// Rayleigh number ρ.
+    pub rho: f64,
+    /// Geometric factor β.
+    pub beta: f64,
+}
+
+impl Default for Lorenz {
+    fn default() -> Self {
+        Self {
+            sigma: 10.0,
+            rho: 28.0,
+            beta: 8.0 / 3.0,
+        }
+    }
+}
+
+impl Flow for Lorenz {
+    fn dim(&self) -> usize {
+        3
+    }
+    #[inline]
+    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) {
+        let (x, y, z) = (s[0], s[1], s[2]);
+        d[0] = (y - x) * self.sigma;
+        d[1] = x * (-z + self.rho) - y;
+        d[2] = x * y - z * self.beta;
+    }
+}
+
+/// The Rössler (1976) flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rossler {
+    /// Parameter a.
+    pub a: f64,
+    /// Parameter b.
+    pub b: f64,
+    /// Parameter c.
+    pub c: f64,
+}
+
+impl Default for Rossler {
+    fn default() -> Self {
+        Self {
+            a: 0.2,
+            b: 0.2,
+            c: 5.7,
+        }
+    }
+}
+
+impl Flow for Rossler {
+    fn dim(&self) -> usize {
+        3
+    }
+    #[inline]
+    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) {
+        let (x, y, z) = (s[0], s[1], s[2]);
+        d[0] = -y - z;
+        d[1] = x + y * self.a;
+        d[2] = z * (x - self.c) + self.b;
+    }
+}
+
+/// The Hénon (1976) map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Henon {
+    /// Parameter a.
+    pub a: f64,
+    /// Parameter b (the Jacobian determinant is −b).
+    pub b: f64,
+}
+
+impl Default for Henon {
+    fn default() -> Self {
+        Self { a: 1.4, b: 0.3 }
+    }
+}
+
+impl Map for Henon {
+    fn dim(&self) -> usize {
+        2
+    }
+    #[inline]
+    fn next<T: Scalar>(&self, _n: u64, s: &[T], out: &mut [T]) {
+        out[0] = -(s[0] * s[0]) * self.a + s[1] + 1.0;
+        out[1] = s[0] * self.b;
+    }
+}
+
+/// The logistic map `x ↦ r x (1 − x)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Logistic {
+    /// Growth rate r.
+    pub r: f64,
+}
+
+impl Default for Logistic {
+    fn default() -> Self {
+        Self { r: 4.0 }
+    }
+}
+
+impl Map for Logistic {
+    fn dim(&self) -> usize {
+        1
+    }
+    #[inline]
+    fn next<T: Scalar>(&self, _n: u64, s: &[T], out: &mut [T]) {
+        out[0] = s[0] * (-s[0] + 1.0) * self.r;
+    }
+}
+
+/// The linear flow `dx/dt = A x`: its exponents are the real parts of the eigenvalues.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linear {
+    /// Dimension.
+    pub n: usize,
+    /// The matrix A, row-major `n × n`.
+    pub a: Vec<f64>,
+}
+
+impl Flow for Linear {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    fn rhs<T: Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) {
+        for i in 0..self.n {
+            let mut s = T::from(0.0);
+            for j in 0..self.n {
+                s += x[j] * self.a[i * self.n + j];
+            }
+            d[i] = s;
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! What a dynamical system implements: a continuous [`Flow`] or a discrete [`Map`].
+//!
+//! The right-hand side is written once, generic over [`Scalar`]; the engine evaluates it
+//! in `f64` for the trajectory and in dual numbers for the exact Jacobian.
+
+use crate::scalar::Scalar;
+
+/// A continuous-time system `dx/dt = f(x, t)` of dimension [`Flow::dim`].
+pub trait Flow {
+    /// Number of state variables.
+    fn dim(&self) -> usize;
+    /// Writes `f(x, t)` into `dx` (`x.len() == dx.len() == dim`). `t` is the time.
+    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]);
+}
+
+/// A discrete-time system `x_{n+1} = g(x_n, n)` of dimension [`Map::dim`].
+pub trait Map {
+    /// Number of state variables.
+    fn dim(&self) -> usize;
+    /// Writes `g(x, n)` into `next` (`x.len() == next.len() == dim`). `n` is the iteration.
+    fn next<T: Scalar>(&self, n: u64, x: &[T], next: &mut [T]);
+}
+
+/// A vector function `F(s, x)` of a real parameter `s` and a state: what the Jacobian code
+/// differentiates. Implemented for every [`Flow`] (`s = t`) and, through [`AsFunction`],
+/// for every [`Map`] (`s = n`).
+pub trait VectorFunction {
+    /// Number of inputs and outputs.
+    fn dim(&self) -> usize;
+    /// Writes `F(s, x)` into `out`.
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]);
+}
+
+impl<F: Flow + ?Sized> VectorFunction for F {
+    fn dim(&self) -> usize {
+        Flow::dim(self)
+    }
+    #[inline]
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) {
+        self.rhs(s, x, out)
+    }
+}
+
+/// Views a [`Map`] as a [`VectorFunction`] of the iteration index.
+pub struct AsFunction<'a, M: ?Sized>(pub &'a M);
+
+impl<M: Map + ?Sized> VectorFunction for AsFunction<'_, M> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) {
+        self.0.next(s as u64, x, out)
+    }
+}
