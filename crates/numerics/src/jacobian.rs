@@ -1,29 +1,56 @@
-//! Exact Jacobians by forward-mode automatic differentiation (dual numbers).
+//! Exact Jacobians by forward-mode automatic differentiation in vector (chunk) mode.
 //!
-//! One pass of the right-hand side in [`Dual64`] per input direction gives one column of
-//! the Jacobian; the real parts give the value itself, so no separate `f64` pass is needed.
+//! The right-hand side is evaluated in dual numbers carrying [`LANES`] directional
+//! derivatives at once ([`Lane`]); `ceil(n / LANES)` passes give the whole Jacobian, and
+//! the real parts of the first pass give the value itself. One pass per chunk rather
+//! than per column amortises the primal arithmetic (and, for compiled expressions, the
+//! instruction dispatch) over several columns.
 
-use crate::scalar::Dual64;
+use crate::scalar::Jet;
 use crate::system::VectorFunction;
+
+/// Directional derivatives carried per pass.
+pub const LANES: usize = 4;
+
+/// The dual number of one pass: a value and [`LANES`] derivatives.
+pub type Lane = Jet<LANES>;
 
 /// Reusable scratch for Jacobians of an `n`-dimensional function (allocated once).
 #[derive(Debug, Clone)]
 pub struct JacobianWorkspace {
-    xd: Vec<Dual64>,
-    fd: Vec<Dual64>,
+    /// Inputs of each pass: the seeds (unit derivatives of that chunk's columns) are set
+    /// once here; each evaluation only writes the real parts.
+    passes: Vec<Vec<Lane>>,
+    fd: Vec<Lane>,
 }
 
 impl JacobianWorkspace {
     /// Scratch for dimension `n`.
     pub fn new(n: usize) -> Self {
+        let passes = (0..n.div_ceil(LANES))
+            .map(|c| {
+                (0..n)
+                    .map(|j| {
+                        let lane = j.wrapping_sub(c * LANES);
+                        if lane < LANES {
+                            let mut e = [0.0; LANES];
+                            e[lane] = 1.0;
+                            Lane::new(0.0, e)
+                        } else {
+                            Lane::from(0.0)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         Self {
-            xd: vec![Dual64::from(0.0); n],
-            fd: vec![Dual64::from(0.0); n],
+            passes,
+            fd: vec![Lane::from(0.0); n],
         }
     }
 
-    /// Evaluates `value = F(s, x)` and the Jacobian `jac = dF/dx` (column-major `n × n`,
-    /// `jac[j * n + i] = dF_i/dx_j`). Returns the trace of the Jacobian.
+    /// Evaluates `value = F(s, x)` and the Jacobian `jac = dF/dx`, row-major `n × n`
+    /// (`jac[i * n + j] = dF_i/dx_j`). Returns the trace of the Jacobian.
     pub fn eval<F: VectorFunction + ?Sized>(
         &mut self,
         func: &F,
@@ -33,35 +60,46 @@ impl JacobianWorkspace {
         jac: &mut [f64],
     ) -> f64 {
         let n = x.len();
-        debug_assert_eq!(self.xd.len(), n);
+        debug_assert_eq!(self.fd.len(), n);
         debug_assert_eq!(jac.len(), n * n);
-        for (xd, &xi) in self.xd.iter_mut().zip(x) {
-            *xd = Dual64::new(xi, 0.0);
+        if n == 0 {
+            return 0.0;
         }
-        let mut trace = 0.0;
-        for j in 0..n {
-            self.xd[j].eps = 1.0;
-            func.eval(s, &self.xd, &mut self.fd);
-            self.xd[j].eps = 0.0;
-            let col = &mut jac[j * n..(j + 1) * n];
-            for (c, fd) in col.iter_mut().zip(&self.fd) {
-                *c = fd.eps;
+        for (c, xd) in self.passes.iter_mut().enumerate() {
+            let c0 = c * LANES;
+            let width = LANES.min(n - c0);
+            for (l, &xj) in xd.iter_mut().zip(x) {
+                l.re = xj;
             }
-            trace += col[j];
-            if j == 0 {
+            func.eval(s, xd, &mut self.fd);
+            for (i, fd) in self.fd.iter().enumerate() {
+                let row = &mut jac[i * n + c0..i * n + c0 + width];
+                copy_small(row, &fd.du);
+            }
+            if c == 0 {
                 for (v, fd) in value.iter_mut().zip(&self.fd) {
                     *v = fd.re;
                 }
             }
         }
-        if n == 0 {
-            func.eval(s, &self.xd, &mut self.fd);
-        }
-        trace
+        (0..n).map(|i| jac[i * n + i]).sum()
     }
 }
 
-/// Convenience: the Jacobian of `func` at `(s, x)` as a fresh column-major vector.
+/// Copies `src[..dst.len()]` (at most [`LANES`] values) with constant-length moves: a
+/// runtime-length copy of a few values would otherwise become a call to `memcpy`.
+#[inline(always)]
+fn copy_small(dst: &mut [f64], src: &[f64; LANES]) {
+    match dst.len() {
+        4 => dst.copy_from_slice(&src[..4]),
+        3 => dst.copy_from_slice(&src[..3]),
+        2 => dst.copy_from_slice(&src[..2]),
+        1 => dst[0] = src[0],
+        _ => {}
+    }
+}
+
+/// Convenience: the Jacobian of `func` at `(s, x)`, row-major, freshly allocated.
 pub fn jacobian<F: VectorFunction + ?Sized>(func: &F, s: f64, x: &[f64]) -> Vec<f64> {
     let n = x.len();
     let mut ws = JacobianWorkspace::new(n);

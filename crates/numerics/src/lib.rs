@@ -34,5 +34,5 @@ pub use engine::{
 };
 pub use error::NumericalError;
 pub use integrate::IntegratorConfig;
-pub use scalar::{Dual64, Scalar};
+pub use scalar::{Jet, Scalar};
 pub use system::{Flow, Map};

@@ -1,21 +1,47 @@
 //! Small dense kernels on column-major buffers, allocation-free: the tangent product
 //! `J·Q`, Householder QR with a positive diagonal, and `ln |det A|`.
 
-/// `out = a · b` with `a` `n × n`, `b` and `out` `n × k`, all column-major.
+/// The tangent product `out = J · Q`: `J` row-major `n × n` (as
+/// [`JacobianWorkspace`](crate::jacobian::JacobianWorkspace) writes it), `Q` and `out`
+/// column-major `n × k`. Dimensions up to 12 use unrolled kernels.
 #[inline]
-pub fn matmul_square(n: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
-    let k = b.len() / n.max(1);
-    for j in 0..k {
-        let oc = &mut out[j * n..(j + 1) * n];
-        oc.fill(0.0);
-        for l in 0..n {
-            let s = b[j * n + l];
-            if s != 0.0 {
-                let ac = &a[l * n..(l + 1) * n];
-                for (o, &av) in oc.iter_mut().zip(ac) {
-                    *o += av * s;
-                }
+pub fn tangent_product(n: usize, jac: &[f64], q: &[f64], out: &mut [f64]) {
+    match n {
+        1 => fixed::<1>(jac, q, out),
+        2 => fixed::<2>(jac, q, out),
+        3 => fixed::<3>(jac, q, out),
+        4 => fixed::<4>(jac, q, out),
+        5 => fixed::<5>(jac, q, out),
+        6 => fixed::<6>(jac, q, out),
+        7 => fixed::<7>(jac, q, out),
+        8 => fixed::<8>(jac, q, out),
+        9 => fixed::<9>(jac, q, out),
+        10 => fixed::<10>(jac, q, out),
+        11 => fixed::<11>(jac, q, out),
+        12 => fixed::<12>(jac, q, out),
+        _ => dynamic(n, jac, q, out),
+    }
+}
+
+#[inline(always)]
+fn fixed<const N: usize>(jac: &[f64], q: &[f64], out: &mut [f64]) {
+    let rows: &[[f64; N]] = jac[..N * N].as_chunks::<N>().0;
+    for (qc, oc) in q.chunks_exact(N).zip(out.chunks_exact_mut(N)) {
+        let qc: &[f64; N] = qc.try_into().unwrap();
+        for (row, o) in rows.iter().zip(oc.iter_mut()) {
+            let mut s = 0.0;
+            for l in 0..N {
+                s += row[l] * qc[l];
             }
+            *o = s;
+        }
+    }
+}
+
+fn dynamic(n: usize, jac: &[f64], q: &[f64], out: &mut [f64]) {
+    for (qc, oc) in q.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
+        for (row, o) in jac.chunks_exact(n).zip(oc.iter_mut()) {
+            *o = row.iter().zip(qc).map(|(a, b)| a * b).sum();
         }
     }
 }
@@ -101,7 +127,9 @@ impl Householder {
                     *o = -q;
                 }
             } else {
-                out.copy_from_slice(qc);
+                for (o, q) in out.iter_mut().zip(qc) {
+                    *o = *q;
+                }
             }
         }
     }
@@ -152,7 +180,9 @@ mod tests {
         let mut s = seed;
         (0..n)
             .map(|_| {
-                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
             })
             .collect()
@@ -217,7 +247,10 @@ mod tests {
     fn ln_det_matches_nalgebra() {
         for n in [1, 2, 3, 6, 12] {
             let a0 = pseudo_random(n * n, n as u64);
-            let expect = DMatrix::from_column_slice(n, n, &a0).determinant().abs().ln();
+            let expect = DMatrix::from_column_slice(n, n, &a0)
+                .determinant()
+                .abs()
+                .ln();
             let mut a = a0.clone();
             assert!((ln_abs_det(n, &mut a) - expect).abs() < 1e-11);
         }
@@ -226,15 +259,16 @@ mod tests {
     }
 
     #[test]
-    fn matmul_matches_nalgebra() {
-        let n = 5;
-        let a = pseudo_random(n * n, 1);
-        let b = pseudo_random(n * 3, 2);
-        let mut out = vec![0.0; n * 3];
-        matmul_square(n, &a, &b, &mut out);
-        let e = DMatrix::from_column_slice(n, n, &a) * DMatrix::from_column_slice(n, 3, &b);
-        for (x, y) in out.iter().zip(e.iter()) {
-            assert!((x - y).abs() < 1e-14);
+    fn tangent_product_matches_nalgebra() {
+        for n in [1, 3, 5, 12, 13, 20] {
+            let a = pseudo_random(n * n, 1);
+            let b = pseudo_random(n * 3, 2);
+            let mut out = vec![0.0; n * 3];
+            tangent_product(n, &a, &b, &mut out);
+            let e = DMatrix::from_row_slice(n, n, &a) * DMatrix::from_column_slice(n, 3, &b);
+            for (x, y) in out.iter().zip(e.iter()) {
+                assert!((x - y).abs() < 1e-13);
+            }
         }
     }
 }

@@ -60,14 +60,20 @@ fn values_and_precedence() {
         ("exp(ln(x))", x),
         ("log(x) + log10(100)", x.ln() + 2.0),
         ("sqrt(x) * abs(y)", x.sqrt() * 0.7),
-        ("sinh(x) - cosh(y) + tanh(x)", x.sinh() - y.cosh() + x.tanh()),
+        (
+            "sinh(x) - cosh(y) + tanh(x)",
+            x.sinh() - y.cosh() + x.tanh(),
+        ),
         ("atan(x) + atan2(y, x)", x.atan() + y.atan2(x)),
         ("min(x, y) + max(x, y)", x + y),
         ("pow(x, 2.5)", x.powf(2.5)),
         ("pow(x, y)", x.powf(y)),
         ("y^3", y.powi(3)),
         ("x^y", x.powf(y)),
-        ("tan(x) + asin(0.5) + acos(0.5) + cbrt(-8)", x.tan() + std::f64::consts::FRAC_PI_2 - 2.0),
+        (
+            "tan(x) + asin(0.5) + acos(0.5) + cbrt(-8)",
+            x.tan() + std::f64::consts::FRAC_PI_2 - 2.0,
+        ),
     ];
     for (src, want) in cases {
         let got = one(src, x, y);
@@ -82,10 +88,22 @@ fn syntax_errors_name_the_column() {
         kind_col("x * (y + 1"),
         (ExprErrorKind::UnexpectedEnd("`)`"), 11)
     );
-    assert_eq!(kind_col(""), (ExprErrorKind::UnexpectedEnd("an expression"), 1));
-    assert!(matches!(kind_col("x y"), (ExprErrorKind::Expected { .. }, 3)));
-    assert!(matches!(kind_col("x + * y"), (ExprErrorKind::Expected { .. }, 5)));
-    assert!(matches!(kind_col("1.2.3"), (ExprErrorKind::BadNumber(_), 1)));
+    assert_eq!(
+        kind_col(""),
+        (ExprErrorKind::UnexpectedEnd("an expression"), 1)
+    );
+    assert!(matches!(
+        kind_col("x y"),
+        (ExprErrorKind::Expected { .. }, 3)
+    ));
+    assert!(matches!(
+        kind_col("x + * y"),
+        (ExprErrorKind::Expected { .. }, 5)
+    ));
+    assert!(matches!(
+        kind_col("1.2.3"),
+        (ExprErrorKind::BadNumber(_), 1)
+    ));
 }
 
 #[test]
@@ -103,7 +121,14 @@ fn unknown_names_and_functions() {
     );
     assert!(matches!(
         kind_col("atan2(x)"),
-        (ExprErrorKind::Arity { expected: 2, got: 1, .. }, 1)
+        (
+            ExprErrorKind::Arity {
+                expected: 2,
+                got: 1,
+                ..
+            },
+            1
+        )
     ));
     assert_eq!(
         kind_col("x + sin"),
@@ -116,8 +141,13 @@ fn system_level_errors() {
     let vars = || vec!["x".to_string(), "y".to_string()];
     let e = ExprSystem::new(SystemKind::Flow, vars(), vec![], &[("x", "y")]).unwrap_err();
     assert_eq!(e, SystemError::MissingEquation("y".into()));
-    let e = ExprSystem::new(SystemKind::Flow, vars(), vec![], &[("x", "y"), ("y", "x"), ("z", "1")])
-        .unwrap_err();
+    let e = ExprSystem::new(
+        SystemKind::Flow,
+        vars(),
+        vec![],
+        &[("x", "y"), ("y", "x"), ("z", "1")],
+    )
+    .unwrap_err();
     assert!(matches!(e, SystemError::ExtraEquation { ref name, .. } if name == "z"));
     let e = ExprSystem::new(SystemKind::Flow, vars(), vec![("x".into(), 1.0)], &[]).unwrap_err();
     assert_eq!(e, SystemError::Duplicate("x".into()));

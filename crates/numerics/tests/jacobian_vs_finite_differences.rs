@@ -9,7 +9,10 @@ use tetherlyap_numerics::system::{AsFunction, VectorFunction};
 struct Lcg(u64);
 impl Lcg {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
@@ -31,7 +34,7 @@ fn check<F: VectorFunction>(f: &F, s: f64, x: &[f64]) {
         f.eval(s, &xm, &mut fm);
         for i in 0..n {
             let fd = (fp[i] - fm[i]) / (2.0 * h);
-            let ad = jac[j * n + i];
+            let ad = jac[i * n + j];
             let scale = 1.0 + ad.abs() + fp[i].abs();
             assert!(
                 (fd - ad).abs() <= 1e-6 * scale,
@@ -50,7 +53,11 @@ fn reference_systems() {
         check(&Rossler::default(), 0.0, &x);
         let y: Vec<f64> = (0..2).map(|_| r.uniform(-1.5, 1.5)).collect();
         check(&AsFunction(&Henon::default()), 0.0, &y);
-        check(&AsFunction(&Logistic::default()), 0.0, &[r.uniform(0.0, 1.0)]);
+        check(
+            &AsFunction(&Logistic::default()),
+            0.0,
+            &[r.uniform(0.0, 1.0)],
+        );
     }
 }
 

@@ -30,7 +30,10 @@ fn lorenz_rk4() {
         &mut (),
     )
     .unwrap();
-    eprintln!("{:?} se {:?} sum {} tr {}", s.exponents, s.stderr, s.sum, s.mean_trace);
+    eprintln!(
+        "{:?} se {:?} sum {} tr {}",
+        s.exponents, s.stderr, s.sum, s.mean_trace
+    );
     close("λ1", s.exponents[0], 0.9056, 0.005);
     close("λ2", s.exponents[1], 0.0, 0.002);
     close("λ3", s.exponents[2], -14.5723, 0.01);
@@ -63,7 +66,10 @@ fn lorenz_dopri5() {
         &mut (),
     )
     .unwrap();
-    eprintln!("{:?} se {:?} sum {} steps {}", s.exponents, s.stderr, s.sum, s.steps);
+    eprintln!(
+        "{:?} se {:?} sum {} steps {}",
+        s.exponents, s.stderr, s.sum, s.steps
+    );
     close("λ1", s.exponents[0], 0.9056, 0.005);
     close("λ2", s.exponents[1], 0.0, 0.002);
     close("λ3", s.exponents[2], -14.5723, 0.01);
@@ -91,7 +97,10 @@ fn rossler() {
         &mut (),
     )
     .unwrap();
-    eprintln!("{:?} se {:?} sum {} tr {} steps {}", s.exponents, s.stderr, s.sum, s.mean_trace, s.steps);
+    eprintln!(
+        "{:?} se {:?} sum {} tr {} steps {}",
+        s.exponents, s.stderr, s.sum, s.mean_trace, s.steps
+    );
     close("λ1", s.exponents[0], 0.0714, 0.002);
     close("λ2", s.exponents[1], 0.0, 0.002);
     close("λ3", s.exponents[2], -5.3943, 0.01);
@@ -107,7 +116,10 @@ fn henon() {
         ..Default::default()
     };
     let s = map_spectrum(&Henon::default(), 0, &[0.1, 0.1], &cfg, &mut ()).unwrap();
-    eprintln!("{:?} se {:?} sum {} tr {}", s.exponents, s.stderr, s.sum, s.mean_trace);
+    eprintln!(
+        "{:?} se {:?} sum {} tr {}",
+        s.exponents, s.stderr, s.sum, s.mean_trace
+    );
     close("λ1", s.exponents[0], 0.41922, 1e-3);
     close("λ2", s.exponents[1], -1.62319, 1e-3);
     close("sum", s.sum, 0.3f64.ln(), 1e-9);
@@ -185,7 +197,12 @@ fn partial_spectrum_matches_the_leading_exponents() {
     )
     .unwrap();
     // Same trajectory, same first Gram–Schmidt vector: identical up to rounding.
-    close("λ1 partial vs full", one.exponents[0], all.unsorted[0], 1e-9);
+    close(
+        "λ1 partial vs full",
+        one.exponents[0],
+        all.unsorted[0],
+        1e-9,
+    );
     assert_eq!(one.residual, None);
     assert_eq!(one.kaplan_yorke, None);
 }

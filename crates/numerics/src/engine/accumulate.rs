@@ -154,14 +154,21 @@ mod tests {
         let mut s = 12345u64;
         for _ in 0..n {
             // Uniform(-1, 1): variance 1/3.
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let u = ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
             acc.add(1.0, &[u]);
         }
         let (v, se) = acc.estimates();
         let expect = (1.0f64 / 3.0 / n as f64).sqrt();
         assert!(v[0].abs() < 5.0 * expect);
-        assert!((se[0] / expect - 1.0).abs() < 0.5, "{} vs {}", se[0], expect);
+        assert!(
+            (se[0] / expect - 1.0).abs() < 0.5,
+            "{} vs {}",
+            se[0],
+            expect
+        );
         let h = acc.into_history();
         assert_eq!(h.t.len(), 100);
         assert_eq!(*h.t.last().unwrap(), n as f64);

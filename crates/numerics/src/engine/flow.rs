@@ -71,8 +71,14 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
         if cfg.align_during_transient {
             for i in 1..=(m as u64) {
                 let t_end = t0 + i as f64 * dtau;
-                transient_steps +=
-                    stepper.advance(&mut tangent, &mut t, &mut y, t_end, &mut discard, cfg.escape_radius)?;
+                transient_steps += stepper.advance(
+                    &mut tangent,
+                    &mut t,
+                    &mut y,
+                    t_end,
+                    &mut discard,
+                    cfg.escape_radius,
+                )?;
                 reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r)?;
                 stepper.invalidate();
                 throttle.tick(t - t0, obs);

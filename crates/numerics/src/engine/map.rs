@@ -5,7 +5,7 @@ use super::flow::finish;
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, check_state};
 use crate::jacobian::JacobianWorkspace;
-use crate::linalg::{Householder, ln_abs_det, matmul_square};
+use crate::linalg::{Householder, ln_abs_det, tangent_product};
 use crate::system::{AsFunction, Map};
 
 struct MapState<'a, M: Map + ?Sized> {
@@ -32,7 +32,7 @@ impl<M: Map + ?Sized> MapState<'_, M> {
         let (x, q) = y.split_at_mut(n);
         self.ws
             .eval(&self.func, it as f64, x, &mut self.next, &mut self.jac);
-        matmul_square(n, &self.jac, q, &mut self.q_next);
+        tangent_product(n, &self.jac, q, &mut self.q_next);
         q.copy_from_slice(&self.q_next);
         x.copy_from_slice(&self.next);
         check_state((it + 1) as f64, x, escape)?;
@@ -114,7 +114,16 @@ pub fn map_spectrum<M: Map + ?Sized>(
         };
         if let Err(error) = step_result {
             let partial = (acc.intervals_done() > 0).then(|| {
-                Box::new(finish(acc, n, k, det_sum, done, transient, it as f64, &y[..n]))
+                Box::new(finish(
+                    acc,
+                    n,
+                    k,
+                    det_sum,
+                    done,
+                    transient,
+                    it as f64,
+                    &y[..n],
+                ))
             });
             return Err(Failure { error, partial });
         }
@@ -124,5 +133,14 @@ pub fn map_spectrum<M: Map + ?Sized>(
         throttle.tick((transient + done) as f64, obs);
     }
     obs.progress(total, total);
-    Ok(finish(acc, n, k, det_sum, done, transient, it as f64, &y[..n]))
+    Ok(finish(
+        acc,
+        n,
+        k,
+        det_sum,
+        done,
+        transient,
+        it as f64,
+        &y[..n],
+    ))
 }

@@ -54,7 +54,9 @@ pub enum ExprErrorKind {
         hint: String,
     },
     /// A call of a function that does not exist.
-    #[error("unknown function `{0}` (known: sin cos tan asin acos atan sinh cosh tanh exp ln log log10 sqrt cbrt abs atan2 min max pow)")]
+    #[error(
+        "unknown function `{0}` (known: sin cos tan asin acos atan sinh cosh tanh exp ln log log10 sqrt cbrt abs atan2 min max pow)"
+    )]
     UnknownFunction(String),
     /// A function called with the wrong number of arguments.
     #[error("`{name}` takes {expected} argument(s), got {got}")]

@@ -64,7 +64,9 @@ impl Emitter {
 
     fn node(&mut self, n: &Node) {
         match n {
-            Node::Const(_) | Node::Var(_) | Node::Time => self.push(Op::Push(leaf_of(n).unwrap()), 1),
+            Node::Const(_) | Node::Var(_) | Node::Time => {
+                self.push(Op::Push(leaf_of(n).unwrap()), 1)
+            }
             Node::Neg(a) => {
                 self.node(a);
                 self.push(Op::Neg, 0);

@@ -25,7 +25,9 @@ pub enum SystemError {
     #[error("`{0}` is not a valid name (letters, digits and `_`, starting with a letter)")]
     InvalidName(String),
     /// A name that is reserved (`t`, `pi`, a function).
-    #[error("`{0}` is reserved (the time, a constant or a function) and cannot be a variable or parameter")]
+    #[error(
+        "`{0}` is reserved (the time, a constant or a function) and cannot be a variable or parameter"
+    )]
     Reserved(String),
     /// The same name twice.
     #[error("`{0}` is defined twice (variables and parameters share one namespace)")]
@@ -65,7 +67,8 @@ pub struct ExprSystem {
 
 fn valid_name(s: &str) -> bool {
     let mut c = s.chars();
-    c.next().is_some_and(|f| f.is_alphabetic()) && s.chars().all(|ch| ch.is_alphanumeric() || ch == '_')
+    c.next().is_some_and(|f| f.is_alphabetic())
+        && s.chars().all(|ch| ch.is_alphanumeric() || ch == '_')
 }
 
 fn reserved(s: &str) -> bool {

@@ -2,7 +2,7 @@
 //! pair of trajectories.
 
 use crate::jacobian::JacobianWorkspace;
-use crate::linalg::matmul_square;
+use crate::linalg::tangent_product;
 use crate::system::Flow;
 
 /// A first-order system `dy/dt = F(t, y)` on a flat vector, as the steppers see it.
@@ -77,7 +77,7 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
         let (x, q) = y.split_at(n);
         let (dx, dq) = dy.split_at_mut(n);
         let trace = self.ws.eval(self.sys, t, x, dx, &mut self.jac);
-        matmul_square(n, &self.jac, q, dq);
+        tangent_product(n, &self.jac, q, dq);
         trace
     }
 }

@@ -171,8 +171,8 @@ impl Stepper for Dopri5 {
             let tr6 = sys.eval(tt + h, ys, k6);
             let ynew = &mut self.ynew;
             for i in 0..len {
-                ynew[i] = y[i]
-                    + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+                ynew[i] =
+                    y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
             }
             let t_new = if landing { t_end } else { tt + h };
             let tr7 = sys.eval(t_new, ynew, k7);

@@ -62,29 +62,41 @@ impl Stepper for Rk4 {
         let h = span / m;
         let t0 = *t;
         let steps = m as u64;
+        let (hh, h6) = (0.5 * h, h / 6.0);
+        let state_len = sys.state_len();
+        let y = &mut y[..len];
+        let (k1, k2, k3) = (
+            &mut self.k1[..len],
+            &mut self.k2[..len],
+            &mut self.k3[..len],
+        );
+        let (k4, ys) = (&mut self.k4[..len], &mut self.ys[..len]);
         for i in 0..steps {
             let ti = t0 + i as f64 * h;
-            let tr1 = sys.eval(ti, y, &mut self.k1);
-            for ((s, &yv), &k) in self.ys.iter_mut().zip(y.iter()).zip(&self.k1) {
-                *s = yv + 0.5 * h * k;
+            let tr1 = sys.eval(ti, y, k1);
+            for j in 0..len {
+                ys[j] = y[j] + hh * k1[j];
             }
-            let tr2 = sys.eval(ti + 0.5 * h, &self.ys, &mut self.k2);
-            for ((s, &yv), &k) in self.ys.iter_mut().zip(y.iter()).zip(&self.k2) {
-                *s = yv + 0.5 * h * k;
+            let tr2 = sys.eval(ti + hh, ys, k2);
+            for j in 0..len {
+                ys[j] = y[j] + hh * k2[j];
+                k1[j] += 2.0 * k2[j]; // k1 now accumulates the weighted sum
             }
-            let tr3 = sys.eval(ti + 0.5 * h, &self.ys, &mut self.k3);
-            for ((s, &yv), &k) in self.ys.iter_mut().zip(y.iter()).zip(&self.k3) {
-                *s = yv + h * k;
+            let tr3 = sys.eval(ti + hh, ys, k3);
+            for j in 0..len {
+                ys[j] = y[j] + h * k3[j];
+                k1[j] += 2.0 * k3[j];
             }
-            let tr4 = sys.eval(ti + h, &self.ys, &mut self.k4);
-            let h6 = h / 6.0;
-            for (j, yv) in y.iter_mut().enumerate() {
-                *yv += h6 * (self.k1[j] + 2.0 * (self.k2[j] + self.k3[j]) + self.k4[j]);
+            let tr4 = sys.eval(ti + h, ys, k4);
+            for j in 0..len {
+                y[j] += h6 * (k1[j] + k4[j]);
             }
             *trace_integral += h6 * (tr1 + 2.0 * (tr2 + tr3) + tr4);
+            // The state is checked every step; tangents at re-orthonormalisation.
             let tn = if i + 1 == steps { t_end } else { ti + h };
-            check_augmented(tn, y, sys.state_len(), escape)?;
+            crate::error::check_state(tn, &y[..state_len], escape)?;
         }
+        check_augmented(t_end, y, state_len, escape)?;
         *t = t_end;
         Ok(steps)
     }
