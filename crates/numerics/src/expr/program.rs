@@ -206,8 +206,19 @@ impl Program {
     /// Evaluates every output at time (or iteration) `t` and state `x` into `out`.
     #[inline]
     pub fn eval<T: Scalar>(&self, t: f64, x: &[T], out: &mut [T]) {
+        // A stack sized to the program: initialising a large one costs more than a small
+        // expression.
+        if self.depth <= 8 {
+            self.run::<T, 8>(t, x, out)
+        } else {
+            self.run::<T, MAX_STACK>(t, x, out)
+        }
+    }
+
+    #[inline]
+    fn run<T: Scalar, const S: usize>(&self, t: f64, x: &[T], out: &mut [T]) {
         let zero = T::from(0.0);
-        let mut stack = [zero; MAX_STACK];
+        let mut stack = [zero; S];
         let mut sp = 0usize; // number of values on the stack
         for op in &self.ops {
             match *op {
