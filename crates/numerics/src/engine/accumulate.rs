@@ -22,6 +22,7 @@ pub(crate) struct Accumulator {
     batch_sums: Vec<f64>,
     batch_time: Vec<f64>,
     stride: u64,
+    next_log: u64,
     history: History,
 }
 
@@ -39,6 +40,7 @@ impl Accumulator {
             batch_sums: vec![0.0; k * batches],
             batch_time: vec![0.0; batches],
             stride,
+            next_log: 1,
             history: History::default(),
         }
     }
@@ -55,7 +57,12 @@ impl Accumulator {
         self.batch_time[b] += dt;
         self.elapsed += dt;
         self.done += 1;
-        if self.done % self.stride == 0 || self.done == self.intervals {
+        // Rows at geometrically spaced counts (for log-time plots) and evenly spaced ones.
+        let log_row = self.done >= self.next_log;
+        if log_row {
+            self.next_log = (self.next_log as f64 * 1.1).ceil() as u64;
+        }
+        if log_row || self.done % self.stride == 0 || self.done == self.intervals {
             self.history.t.push(self.elapsed);
             self.history
                 .values
@@ -170,7 +177,8 @@ mod tests {
             expect
         );
         let h = acc.into_history();
-        assert_eq!(h.t.len(), 100);
+        assert!(h.t.len() >= 100 && h.t.len() < 200, "{}", h.t.len());
+        assert!(h.t.windows(2).all(|w| w[1] > w[0]));
         assert_eq!(*h.t.last().unwrap(), n as f64);
     }
 }

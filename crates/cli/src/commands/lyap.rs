@@ -1,0 +1,345 @@
+//! `tetherlyap lyap`: the Lyapunov spectrum of a built-in or user-defined system.
+
+use crate::plot::{Figure, Panel, Series, write_figure};
+use crate::progress::Progress;
+use crate::systems::{self, Dynamics, LoadedSystem, parse_set};
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tetherlyap_numerics::expr::SystemKind;
+use tetherlyap_numerics::{
+    Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
+    flow_spectrum, map_max_exponent, map_spectrum,
+};
+
+/// Integrators offered on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorKind {
+    /// Fixed-step classical Runge–Kutta (step --dt).
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) (tolerances --rtol, --atol).
+    Dopri5,
+}
+
+/// Arguments of `lyap`.
+#[derive(Debug, Args)]
+pub struct LyapArgs {
+    /// Built-in system (lorenz, rossler, henon, logistic) or a TOML file of equations.
+    pub system: String,
+    /// Override a parameter, e.g. --set rho=30 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_set)]
+    pub set: Vec<(String, f64)>,
+    /// Initial state, comma-separated (default: the system's).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_name = "A,B,...")]
+    pub x0: Option<Vec<f64>>,
+    /// Transient before accumulation (time units; iterations for a map).
+    #[arg(long, value_name = "T")]
+    pub transient: Option<f64>,
+    /// Length of the accumulation window (time units; iterations for a map).
+    #[arg(long, value_name = "T")]
+    pub time: Option<f64>,
+    /// RK4 step (time units; flows only).
+    #[arg(long, value_name = "H")]
+    pub dt: Option<f64>,
+    /// Re-orthonormalisation interval (time units; iterations for a map).
+    #[arg(long, value_name = "T")]
+    pub tau: Option<f64>,
+    /// Number of exponents to compute (default: all).
+    #[arg(long, value_name = "K")]
+    pub exponents: Option<usize>,
+    /// Integrator for flows.
+    #[arg(long, value_enum, default_value = "rk4")]
+    pub integrator: IntegratorKind,
+    /// Relative tolerance of dopri5.
+    #[arg(long, default_value_t = 1e-8, value_name = "R")]
+    pub rtol: f64,
+    /// Absolute tolerance of dopri5.
+    #[arg(long, default_value_t = 1e-10, value_name = "A")]
+    pub atol: f64,
+    /// Batches for the batch-means standard errors.
+    #[arg(long, default_value_t = 20)]
+    pub batches: usize,
+    /// Also compute the maximal exponent by the two-trajectory method (independent check).
+    #[arg(long)]
+    pub check: bool,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the running estimates (convergence history) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub history: Option<PathBuf>,
+    /// Plot the running estimates (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|.png")]
+    pub plot: Option<PathBuf>,
+}
+
+struct Plan {
+    cfg: SpectrumConfig,
+    integ: IntegratorConfig,
+    x0: Vec<f64>,
+}
+
+fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
+    let d = sys.defaults;
+    let is_map = sys.kind == SystemKind::Map;
+    if is_map && a.dt.is_some() {
+        bail!("--dt does not apply to a map (`{}` is a map): --time counts iterations", sys.name);
+    }
+    if is_map && a.integrator != IntegratorKind::Rk4 {
+        bail!("--integrator does not apply to a map (`{}` is a map)", sys.name);
+    }
+    let x0 = match &a.x0 {
+        Some(v) if v.len() != sys.vars.len() => bail!(
+            "--x0: expected {} values ({}), got {}",
+            sys.vars.len(),
+            sys.vars.join(", "),
+            v.len()
+        ),
+        Some(v) => v.clone(),
+        None => sys.x0.clone(),
+    };
+    let cfg = SpectrumConfig {
+        transient: a.transient.unwrap_or(d.transient),
+        time: a.time.unwrap_or(d.time),
+        tau: a.tau.unwrap_or(d.tau),
+        exponents: a.exponents,
+        batches: a.batches,
+        ..Default::default()
+    };
+    let integ = match a.integrator {
+        IntegratorKind::Rk4 => IntegratorConfig::Rk4 {
+            dt: a.dt.unwrap_or(d.dt),
+        },
+        IntegratorKind::Dopri5 => IntegratorConfig::Dopri5 {
+            rtol: a.rtol,
+            atol: a.atol,
+            h_max: cfg.tau,
+        },
+    };
+    Ok(Plan { cfg, integ, x0 })
+}
+
+fn spectrum(sys: &LoadedSystem, p: &Plan, obs: &mut dyn Observer) -> Result<Spectrum, Failure> {
+    let (c, i, x) = (&p.cfg, &p.integ, p.x0.as_slice());
+    match &sys.dynamics {
+        Dynamics::Lorenz(s) => flow_spectrum(s, 0.0, x, c, i, obs),
+        Dynamics::Rossler(s) => flow_spectrum(s, 0.0, x, c, i, obs),
+        Dynamics::Henon(s) => map_spectrum(s, 0, x, c, obs),
+        Dynamics::Logistic(s) => map_spectrum(s, 0, x, c, obs),
+        Dynamics::User(s) if sys.kind == SystemKind::Flow => flow_spectrum(s, 0.0, x, c, i, obs),
+        Dynamics::User(s) => map_spectrum(s, 0, x, c, obs),
+    }
+}
+
+fn two_trajectory(sys: &LoadedSystem, p: &Plan) -> Result<MaxExponent, Failure> {
+    let (c, i, x) = (&p.cfg, &p.integ, p.x0.as_slice());
+    let obs = &mut ();
+    match &sys.dynamics {
+        Dynamics::Lorenz(s) => flow_max_exponent(s, 0.0, x, c, i, obs),
+        Dynamics::Rossler(s) => flow_max_exponent(s, 0.0, x, c, i, obs),
+        Dynamics::Henon(s) => map_max_exponent(s, 0, x, c, obs),
+        Dynamics::Logistic(s) => map_max_exponent(s, 0, x, c, obs),
+        Dynamics::User(s) if sys.kind == SystemKind::Flow => {
+            flow_max_exponent(s, 0.0, x, c, i, obs)
+        }
+        Dynamics::User(s) => map_max_exponent(s, 0, x, c, obs),
+    }
+}
+
+fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
+    let integ = match (sys.kind, p.integ) {
+        (SystemKind::Map, _) => "iterated".to_string(),
+        (_, IntegratorConfig::Rk4 { dt }) => format!("RK4 dt = {dt}"),
+        (_, IntegratorConfig::Dopri5 { rtol, atol, .. }) => {
+            format!("Dopri5 rtol = {rtol:e}, atol = {atol:e}")
+        }
+    };
+    format!(
+        "QR (Benettin), {integ}, tau = {}, transient {}, window {}",
+        p.cfg.tau, p.cfg.transient, p.cfg.time
+    )
+}
+
+/// Runs `lyap`.
+pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
+    let sys = systems::load(&a.system, &a.set)?;
+    let p = plan(a, &sys)?;
+    let mut progress = Progress::new(&format!("lyap {}", sys.name), quiet || a.json);
+    let start = Instant::now();
+    let outcome = spectrum(&sys, &p, &mut progress);
+    progress.finish();
+    let (spec, failure) = match outcome {
+        Ok(s) => (s, None),
+        Err(Failure {
+            error,
+            partial: Some(s),
+        }) => (*s, Some(error)),
+        Err(Failure { error, .. }) => {
+            return Err(error).with_context(|| format!("lyap {} failed", sys.name));
+        }
+    };
+    let check = if a.check && failure.is_none() {
+        Some(two_trajectory(&sys, &p).map_err(|f| anyhow::anyhow!("two-trajectory check: {f}"))?)
+    } else {
+        None
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+    if let Some(path) = &a.history {
+        write_history(path, &spec)?;
+    }
+    if let Some(path) = &a.plot {
+        plot_history(path, &sys, &spec)?;
+    }
+    if a.json {
+        let mut v = json!({
+            "system": sys.name,
+            "kind": if sys.kind == SystemKind::Flow { "flow" } else { "map" },
+            "vars": sys.vars,
+            "method": method_text(&sys, &p),
+            "exponents": spec.exponents,
+            "stderr": spec.stderr,
+            "unsorted": spec.unsorted,
+            "sum": spec.sum,
+            "mean_trace": spec.mean_trace,
+            "residual": spec.residual,
+            "kaplan_yorke": spec.kaplan_yorke,
+            "time": spec.time,
+            "transient": p.cfg.transient,
+            "tau": p.cfg.tau,
+            "steps": spec.steps,
+            "transient_steps": spec.transient_steps,
+            "intervals": spec.intervals,
+            "final_state": spec.final_state,
+            "complete": failure.is_none(),
+            "wall_s": wall_s,
+        });
+        if let Some(m) = &check {
+            v["two_trajectory"] = json!({"value": m.value, "stderr": m.stderr});
+        }
+        if let Some(e) = &failure {
+            v["error"] = json!(e.to_string());
+        }
+        println!("{v}");
+    } else {
+        print_table(&sys, &p, &spec, check.as_ref(), wall_s);
+    }
+    match failure {
+        None => Ok(()),
+        Some(e) => Err(anyhow::Error::new(e).context(format!(
+            "lyap {} stopped after {} of the window; the estimates above cover what finished",
+            sys.name, spec.time
+        ))),
+    }
+}
+
+fn print_table(sys: &LoadedSystem, p: &Plan, s: &Spectrum, check: Option<&MaxExponent>, wall_s: f64) {
+    let unit = if sys.kind == SystemKind::Map { "per iteration" } else { "per time unit" };
+    println!(
+        "system        {} ({}, {} variables)",
+        sys.name,
+        if sys.kind == SystemKind::Flow { "flow" } else { "map" },
+        sys.vars.len()
+    );
+    println!("method        {}", method_text(sys, p));
+    println!("   i        exponent        stderr   ({unit})");
+    for (i, (l, e)) in s.exponents.iter().zip(&s.stderr).enumerate() {
+        println!("{:>4}  {:>14.6}  {:>12.2e}", i + 1, l, e);
+    }
+    println!("sum           {:.6}", s.sum);
+    let label = if sys.kind == SystemKind::Map { "mean ln|det J|" } else { "mean trace J " };
+    match s.residual {
+        Some(r) => println!("{label} {:.6}   (sum - mean = {r:.2e})", s.mean_trace),
+        None => println!("{label} {:.6}   (partial spectrum: no residual)", s.mean_trace),
+    }
+    match s.kaplan_yorke {
+        Some(d) => println!("Kaplan–Yorke  {d:.4}"),
+        None => println!("Kaplan–Yorke  undetermined by a partial spectrum"),
+    }
+    if let Some(m) = check {
+        println!(
+            "two-traject.  {:.6} ± {:.1e}   (λ1 from QR: {:.6}, difference {:.1e})",
+            m.value,
+            m.stderr,
+            s.exponents[0],
+            m.value - s.exponents[0]
+        );
+    }
+    println!(
+        "steps         {} (+{} transient), {} re-orthonormalisations, {:.3} s",
+        s.steps, s.transient_steps, s.intervals, wall_s
+    );
+}
+
+fn write_history(path: &Path, s: &Spectrum) -> Result<()> {
+    let mut w = csv::Writer::from_path(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    let k = s.unsorted.len();
+    let mut header = vec!["t".to_string()];
+    header.extend((1..=k).map(|i| format!("lambda{i}")));
+    w.write_record(&header)?;
+    for (t, row) in s.history.t.iter().zip(&s.history.values) {
+        let mut rec = vec![t.to_string()];
+        rec.extend(row.iter().map(|v| v.to_string()));
+        w.write_record(&rec)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
+    // One panel per exponent (up to 8), each with its final value ± 2 standard errors, so
+    // that a user sees whether the run was long enough.
+    let k = s.unsorted.len();
+    let stderr_of = |v: f64| {
+        let i = s.exponents.iter().position(|e| *e == v).unwrap_or(0);
+        s.stderr[i]
+    };
+    let series_of = |j: usize| Series {
+        label: format!("λ{} → {:.5}", j + 1, s.unsorted[j]),
+        points: s
+            .history
+            .t
+            .iter()
+            .zip(&s.history.values)
+            .map(|(t, row)| (*t, row[j]))
+            .collect(),
+    };
+    let panels = if k <= 8 {
+        (0..k)
+            .map(|j| {
+                let se = stderr_of(s.unsorted[j]);
+                Panel {
+                    y_label: format!("λ{}", j + 1),
+                    series: vec![series_of(j)],
+                    band: Some((s.unsorted[j], if se.is_finite() { 2.0 * se } else { 0.0 })),
+                }
+            })
+            .collect()
+    } else {
+        vec![Panel {
+            y_label: "running estimate".into(),
+            series: (0..k).map(series_of).collect(),
+            band: None,
+        }]
+    };
+    let x_label = if sys.kind == SystemKind::Map {
+        "iterations after the transient"
+    } else {
+        "time after the transient"
+    };
+    write_figure(
+        path,
+        &Figure {
+            title: &format!(
+                "Convergence of the Lyapunov exponents: {} (band: final ± 2 s.e.)",
+                sys.name
+            ),
+            x_label,
+            log_x: true,
+            panels,
+        },
+    )
+}

@@ -1,0 +1,155 @@
+//! User-defined systems in TOML: the schema and the loader, with errors that name the file,
+//! the key, the line and the column.
+
+use super::{Defaults, Dynamics, LoadedSystem};
+use anyhow::{Context, Result, anyhow, bail};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+use tetherlyap_numerics::expr::{ExprSystem, SystemError, SystemKind};
+use toml::Spanned;
+
+/// The file format (see README "User-defined systems").
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SystemFile {
+    /// Name shown in output (default: the file stem).
+    name: Option<String>,
+    /// `"flow"` or `"map"`.
+    kind: Kind,
+    /// Variable names, in state order.
+    vars: Vec<String>,
+    /// Initial state, one value per variable.
+    x0: Spanned<Vec<f64>>,
+    /// Parameters: name = number.
+    #[serde(default)]
+    params: BTreeMap<String, Spanned<toml::Value>>,
+    /// One equation per variable: name = "expression".
+    rhs: Spanned<BTreeMap<String, Spanned<String>>>,
+    /// Default run settings (each optional).
+    #[serde(default)]
+    defaults: FileDefaults,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Kind {
+    Flow,
+    Map,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileDefaults {
+    transient: Option<f64>,
+    time: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Loads and compiles a system file; `sets` override parameters.
+pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let file: SystemFile = toml::from_str(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
+    let at = |offset: usize| {
+        let (l, c) = line_col(&text, offset);
+        format!("{shown}:{l}:{c}")
+    };
+
+    let mut params: Vec<(String, f64)> = Vec::new();
+    for (name, v) in &file.params {
+        let value = match v.get_ref() {
+            toml::Value::Float(f) => *f,
+            toml::Value::Integer(i) => *i as f64,
+            other => bail!(
+                "{}: params.{name}: expected a number, got {}",
+                at(v.span().start),
+                other.type_str()
+            ),
+        };
+        params.push((name.clone(), value));
+    }
+    for (name, value) in sets {
+        match params.iter_mut().find(|(p, _)| p == name) {
+            Some((_, v)) => *v = *value,
+            None => bail!(
+                "--set {name}: {shown} has no parameter `{name}` (parameters: {})",
+                if params.is_empty() {
+                    "none".to_string()
+                } else {
+                    params.iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>().join(", ")
+                }
+            ),
+        }
+    }
+
+    let x0 = file.x0.get_ref().clone();
+    if x0.len() != file.vars.len() {
+        bail!(
+            "{}: x0: expected {} values (one per variable: {}), got {}",
+            at(file.x0.span().start),
+            file.vars.len(),
+            file.vars.join(", "),
+            x0.len()
+        );
+    }
+    let kind = match file.kind {
+        Kind::Flow => SystemKind::Flow,
+        Kind::Map => SystemKind::Map,
+    };
+    let rhs = file.rhs.get_ref();
+    let equations: Vec<(&str, &str)> = rhs
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.get_ref().as_str()))
+        .collect();
+    let system = ExprSystem::new(kind, file.vars.clone(), params, &equations).map_err(|e| {
+        match &e {
+            SystemError::Expression { variable, error } => {
+                let v = &rhs[variable];
+                // The expression starts one character after the opening quote.
+                let (l, c) = line_col(&text, v.span().start);
+                anyhow!(
+                    "{shown}:{l}:{}: rhs.{variable}: {error}",
+                    c + error.column
+                )
+            }
+            SystemError::ExtraEquation { name, .. } => {
+                anyhow!("{}: rhs.{name}: {e}", at(rhs[name].span().start))
+            }
+            SystemError::MissingEquation(_) => anyhow!("{}: rhs: {e}", at(file.rhs.span().start)),
+            _ => anyhow!("{shown}: vars/params: {e}"),
+        }
+    })?;
+    let base = match kind {
+        SystemKind::Flow => Defaults::FLOW,
+        SystemKind::Map => Defaults::MAP,
+    };
+    let d = &file.defaults;
+    let defaults = Defaults {
+        transient: d.transient.unwrap_or(base.transient),
+        time: d.time.unwrap_or(base.time),
+        dt: d.dt.unwrap_or(base.dt),
+        tau: d.tau.unwrap_or(base.tau),
+    };
+    let name = file.name.clone().unwrap_or_else(|| {
+        path.file_stem()
+            .map_or("system".into(), |s| s.to_string_lossy().into_owned())
+    });
+    Ok(LoadedSystem {
+        name,
+        kind,
+        vars: file.vars,
+        x0,
+        defaults,
+        dynamics: Dynamics::User(system),
+    })
+}
