@@ -81,7 +81,12 @@ fn keep(log_x: bool) -> impl Fn(&(f64, f64)) -> bool {
 
 fn x_range(fig: &Figure<'_>) -> (f64, f64) {
     let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in fig.panels.iter().flat_map(|p| p.series.iter()).flat_map(|s| s.points.iter()) {
+    for p in fig
+        .panels
+        .iter()
+        .flat_map(|p| p.series.iter())
+        .flat_map(|s| s.points.iter())
+    {
         if keep(fig.log_x)(p) {
             x0 = x0.min(p.0);
             x1 = x1.max(p.0);
@@ -194,9 +199,11 @@ where
             }};
         }
         if fig.log_x {
-            body!(builder
-                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-                .map_err(err)?);
+            body!(
+                builder
+                    .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                    .map_err(err)?
+            );
         } else {
             body!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
         }

@@ -17,6 +17,8 @@
 //! - [`reference_systems`] holds problems with published spectra; every method is tested
 //!   on them.
 #![warn(missing_docs)]
+// Numerical kernels index several arrays in step; index loops read like the formulas.
+#![allow(clippy::needless_range_loop)]
 
 pub mod engine;
 pub mod error;

@@ -32,7 +32,12 @@ pub struct LyapArgs {
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_set)]
     pub set: Vec<(String, f64)>,
     /// Initial state, comma-separated (default: the system's).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_name = "A,B,...")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_name = "A,B,..."
+    )]
     pub x0: Option<Vec<f64>>,
     /// Transient before accumulation (time units; iterations for a map).
     #[arg(long, value_name = "T")]
@@ -85,10 +90,16 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
     let d = sys.defaults;
     let is_map = sys.kind == SystemKind::Map;
     if is_map && a.dt.is_some() {
-        bail!("--dt does not apply to a map (`{}` is a map): --time counts iterations", sys.name);
+        bail!(
+            "--dt does not apply to a map (`{}` is a map): --time counts iterations",
+            sys.name
+        );
     }
     if is_map && a.integrator != IntegratorKind::Rk4 {
-        bail!("--integrator does not apply to a map (`{}` is a map)", sys.name);
+        bail!(
+            "--integrator does not apply to a map (`{}` is a map)",
+            sys.name
+        );
     }
     let x0 = match &a.x0 {
         Some(v) if v.len() != sys.vars.len() => bail!(
@@ -228,18 +239,32 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
     match failure {
         None => Ok(()),
         Some(e) => Err(anyhow::Error::new(e).context(format!(
-            "lyap {} stopped after {} of the window; the estimates above cover what finished",
+            "lyap {} stopped after {:.6} of the window; the estimates above cover what finished",
             sys.name, spec.time
         ))),
     }
 }
 
-fn print_table(sys: &LoadedSystem, p: &Plan, s: &Spectrum, check: Option<&MaxExponent>, wall_s: f64) {
-    let unit = if sys.kind == SystemKind::Map { "per iteration" } else { "per time unit" };
+fn print_table(
+    sys: &LoadedSystem,
+    p: &Plan,
+    s: &Spectrum,
+    check: Option<&MaxExponent>,
+    wall_s: f64,
+) {
+    let unit = if sys.kind == SystemKind::Map {
+        "per iteration"
+    } else {
+        "per time unit"
+    };
     println!(
         "system        {} ({}, {} variables)",
         sys.name,
-        if sys.kind == SystemKind::Flow { "flow" } else { "map" },
+        if sys.kind == SystemKind::Flow {
+            "flow"
+        } else {
+            "map"
+        },
         sys.vars.len()
     );
     println!("method        {}", method_text(sys, p));
@@ -248,10 +273,17 @@ fn print_table(sys: &LoadedSystem, p: &Plan, s: &Spectrum, check: Option<&MaxExp
         println!("{:>4}  {:>14.6}  {:>12.2e}", i + 1, l, e);
     }
     println!("sum           {:.6}", s.sum);
-    let label = if sys.kind == SystemKind::Map { "mean ln|det J|" } else { "mean trace J " };
+    let label = if sys.kind == SystemKind::Map {
+        "mean ln|det J|"
+    } else {
+        "mean trace J "
+    };
     match s.residual {
         Some(r) => println!("{label} {:.6}   (sum - mean = {r:.2e})", s.mean_trace),
-        None => println!("{label} {:.6}   (partial spectrum: no residual)", s.mean_trace),
+        None => println!(
+            "{label} {:.6}   (partial spectrum: no residual)",
+            s.mean_trace
+        ),
     }
     match s.kaplan_yorke {
         Some(d) => println!("Kaplan–Yorke  {d:.4}"),
@@ -273,8 +305,8 @@ fn print_table(sys: &LoadedSystem, p: &Plan, s: &Spectrum, check: Option<&MaxExp
 }
 
 fn write_history(path: &Path, s: &Spectrum) -> Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     let k = s.unsorted.len();
     let mut header = vec!["t".to_string()];
     header.extend((1..=k).map(|i| format!("lambda{i}")));

@@ -86,7 +86,11 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
                 if params.is_empty() {
                     "none".to_string()
                 } else {
-                    params.iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>().join(", ")
+                    params
+                        .iter()
+                        .map(|(p, _)| p.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 }
             ),
         }
@@ -117,10 +121,7 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
                 let v = &rhs[variable];
                 // The expression starts one character after the opening quote.
                 let (l, c) = line_col(&text, v.span().start);
-                anyhow!(
-                    "{shown}:{l}:{}: rhs.{variable}: {error}",
-                    c + error.column
-                )
+                anyhow!("{shown}:{l}:{}: rhs.{variable}: {error}", c + error.column)
             }
             SystemError::ExtraEquation { name, .. } => {
                 anyhow!("{}: rhs.{name}: {e}", at(rhs[name].span().start))

@@ -62,7 +62,7 @@ impl Accumulator {
         if log_row {
             self.next_log = (self.next_log as f64 * 1.1).ceil() as u64;
         }
-        if log_row || self.done % self.stride == 0 || self.done == self.intervals {
+        if log_row || self.done.is_multiple_of(self.stride) || self.done == self.intervals {
             self.history.t.push(self.elapsed);
             self.history
                 .values

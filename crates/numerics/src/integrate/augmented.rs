@@ -9,6 +9,10 @@ use crate::system::Flow;
 pub trait Augmented {
     /// Length of `y`.
     fn len(&self) -> usize;
+    /// Whether `y` is empty (never, for a real system).
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     /// Length of the leading physical state inside `y` (checked for escape).
     fn state_len(&self) -> usize;
     /// Writes `F(t, y)` into `dy`; returns `trace J` at the state (0 when not tracked).

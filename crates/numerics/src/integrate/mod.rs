@@ -52,7 +52,7 @@ impl IntegratorConfig {
                         "atol must be positive, got {atol}"
                     )));
                 }
-                if !(h_max > 0.0) {
+                if h_max.is_nan() || h_max <= 0.0 {
                     return Err(NumericalError::Config(format!(
                         "h_max must be positive, got {h_max}"
                     )));
