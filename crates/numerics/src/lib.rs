@@ -16,6 +16,26 @@
 //!   that is itself a system.
 //! - [`reference_systems`] holds problems with published spectra; every method is tested
 //!   on them.
+//!
+//! ```
+//! use tetherlyap_numerics::{Flow, IntegratorConfig, Scalar, SpectrumConfig, flow_spectrum};
+//!
+//! /// A damped oscillator: both exponents are -0.1 (the real part of its eigenvalues).
+//! struct Damped;
+//! impl Flow for Damped {
+//!     fn dim(&self) -> usize { 2 }
+//!     fn rhs<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) {
+//!         dx[0] = x[1];
+//!         dx[1] = -x[0] - x[1] * 0.2;
+//!     }
+//! }
+//!
+//! let cfg = SpectrumConfig { transient: 10.0, time: 2000.0, tau: 1.0, ..Default::default() };
+//! let s = flow_spectrum(&Damped, 0.0, &[1.0, 0.0], &cfg, &IntegratorConfig::Rk4 { dt: 0.01 }, &mut ())
+//!     .unwrap();
+//! assert!((s.exponents[0] + 0.1).abs() < 2e-3 && (s.exponents[1] + 0.1).abs() < 2e-3);
+//! assert!((s.sum - s.mean_trace).abs() < 1e-6); // sum of exponents = mean trace J = -0.2
+//! ```
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]

@@ -13,8 +13,9 @@ fn close(what: &str, got: f64, want: f64, tol: f64) {
     );
 }
 
-#[test]
-fn lorenz_rk4() {
+/// The Lorenz checks every integrator must pass (T = 2e4: the statistical error of λ1 is
+/// then about 1.5e-3, well inside the tolerance).
+fn lorenz_with(integ: IntegratorConfig) -> tetherlyap_numerics::Spectrum {
     let cfg = SpectrumConfig {
         transient: 100.0,
         time: 2e4,
@@ -26,54 +27,38 @@ fn lorenz_rk4() {
         0.0,
         &[1.0, 1.0, 1.0],
         &cfg,
-        &IntegratorConfig::Rk4 { dt: 0.01 },
+        &integ,
         &mut (),
     )
     .unwrap();
     eprintln!(
-        "{:?} se {:?} sum {} tr {}",
-        s.exponents, s.stderr, s.sum, s.mean_trace
+        "{integ:?}: {:?} se {:?} sum {}",
+        s.exponents, s.stderr, s.sum
     );
     close("λ1", s.exponents[0], 0.9056, 0.005);
     close("λ2", s.exponents[1], 0.0, 0.002);
     close("λ3", s.exponents[2], -14.5723, 0.01);
     close("sum", s.sum, -(10.0 + 1.0 + 8.0 / 3.0), 1e-3);
-    // The trace of the Lorenz Jacobian is constant: the quadrature must give it exactly.
-    close("mean trace", s.mean_trace, -(10.0 + 1.0 + 8.0 / 3.0), 1e-9);
     close("residual", s.residual.unwrap(), 0.0, 1e-3);
     close("Kaplan–Yorke", s.kaplan_yorke.unwrap(), 2.0621, 0.002);
     assert!(s.stderr.iter().all(|e| *e > 0.0 && *e < 0.01));
+    s
+}
+
+#[test]
+fn lorenz_rk4() {
+    let s = lorenz_with(IntegratorConfig::Rk4 { dt: 0.01 });
+    // The trace of the Lorenz Jacobian is constant: the quadrature must give it exactly.
+    close("mean trace", s.mean_trace, -(10.0 + 1.0 + 8.0 / 3.0), 1e-9);
 }
 
 #[test]
 fn lorenz_dopri5() {
-    let cfg = SpectrumConfig {
-        transient: 100.0,
-        time: 2e4,
-        tau: 0.1,
-        ..Default::default()
-    };
-    let s = flow_spectrum(
-        &Lorenz::default(),
-        0.0,
-        &[1.0, 1.0, 1.0],
-        &cfg,
-        &IntegratorConfig::Dopri5 {
-            rtol: 1e-8,
-            atol: 1e-10,
-            h_max: f64::INFINITY,
-        },
-        &mut (),
-    )
-    .unwrap();
-    eprintln!(
-        "{:?} se {:?} sum {} steps {}",
-        s.exponents, s.stderr, s.sum, s.steps
-    );
-    close("λ1", s.exponents[0], 0.9056, 0.005);
-    close("λ2", s.exponents[1], 0.0, 0.002);
-    close("λ3", s.exponents[2], -14.5723, 0.01);
-    close("sum", s.sum, -(10.0 + 1.0 + 8.0 / 3.0), 1e-3);
+    lorenz_with(IntegratorConfig::Dopri5 {
+        rtol: 1e-8,
+        atol: 1e-10,
+        h_max: f64::INFINITY,
+    });
 }
 
 #[test]
