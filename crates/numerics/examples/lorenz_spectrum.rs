@@ -1,5 +1,6 @@
 //! The reference workload as a plain program (for profilers):
-//! `cargo run --release -p tetherlyap-numerics --example lorenz_spectrum`.
+//! `cargo run --release -p tetherlyap-numerics --example lorenz_spectrum [TAU]`
+//! (re-orthonormalisation interval, default 0.1).
 use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig, flow_spectrum};
 
@@ -7,7 +8,9 @@ fn main() {
     let cfg = SpectrumConfig {
         transient: 100.0,
         time: 1e4,
-        tau: 0.1,
+        tau: std::env::args()
+            .nth(1)
+            .map_or(0.1, |a| a.parse().expect("tau")),
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
