@@ -3,7 +3,7 @@
 use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, StateDump};
-use crate::integrate::{Augmented, IntegratorConfig, StateOnly, Stepper, WithTangent};
+use crate::integrate::{IntegratorConfig, StateOnly, Stepper, WithTangent};
 use crate::linalg::Householder;
 use crate::system::Flow;
 
@@ -95,7 +95,6 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
                 &mut discard,
                 cfg.escape_radius,
             )?;
-            let _ = state.len();
         }
     }
 

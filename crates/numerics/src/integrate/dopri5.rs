@@ -151,7 +151,8 @@ impl Stepper for Dopri5 {
             for i in 0..len {
                 ys[i] = y[i] + h * A21 * k1[i];
             }
-            let tr2 = sys.eval(tt + C2 * h, ys, k2);
+            // b2 = 0: the second stage's trace does not enter the quadrature.
+            let _ = sys.eval(tt + C2 * h, ys, k2);
             for i in 0..len {
                 ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
@@ -209,7 +210,6 @@ impl Stepper for Dopri5 {
             };
             if err <= 1.0 {
                 *trace_integral += h * (B1 * self.tr1 + B3 * tr3 + B4 * tr4 + B5 * tr5 + B6 * tr6);
-                let _ = tr2;
                 y.copy_from_slice(ynew);
                 std::mem::swap(k1, k7);
                 self.tr1 = tr7;
