@@ -1,7 +1,10 @@
 //! # tetherlyap-model
 //!
-//! The tethered-quadrotor domain — vehicle, rotors and mixer, tether models, wind,
-//! controller, scenarios and presets — built on `tetherlyap-numerics`. It is empty until
-//! the model lands (issue 3); the crate exists so that the workspace shows the
-//! architecture from the start.
+//! The tethered-quadrotor domain, built on `tetherlyap-numerics` (MODEL.md is the
+//! specification): [`frames`] and Euler angles, [`rotors`] and the X mixer, [`tether`]
+//! models, and (in progress) air, ground, scenarios and presets.
 #![warn(missing_docs)]
+
+pub mod frames;
+pub mod rotors;
+pub mod tether;

@@ -1,0 +1,118 @@
+//! Tether models behind one interface (MODEL.md §4): the load the cable puts on the drone,
+//! with its tension, horizontal tension and paid-out length.
+//!
+//! The winch is at the origin of E; the drone at horizontal distance `d = √(x² + y²)` and
+//! height `h = z`. Every model is generic over the scalar type; the catenary solves run
+//! Newton in `f64` (warm-started from the previous call) and then one Newton step in the
+//! dual numbers at the converged point, which carries exact first derivatives (implicit
+//! function theorem) without differentiating through the iterations.
+
+mod catenary;
+mod constant_tension;
+mod paper;
+
+pub use constant_tension::ConstantTension;
+pub use paper::PaperCatenary;
+
+use tetherlyap_numerics::Scalar;
+
+/// What the tether does to the drone at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TetherLoad<T> {
+    /// Force on the drone in E (N).
+    pub force: [T; 3],
+    /// Tension magnitude at the drone (N).
+    pub tension: T,
+    /// Horizontal component of the tension (N).
+    pub horizontal: T,
+    /// Paid-out cable length (m).
+    pub length: T,
+}
+
+impl<T: Scalar> TetherLoad<T> {
+    /// No cable load: `length` (m) is the straight distance to the winch on the ground.
+    pub fn slack(length: f64) -> Self {
+        let z = T::from(0.0);
+        Self {
+            force: [z; 3],
+            tension: z,
+            horizontal: z,
+            length: T::from(length),
+        }
+    }
+}
+
+/// A failed tether solve (reported by the simulator with the time and state).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TetherError {
+    /// Newton did not converge.
+    #[error("tether solve did not converge at d = {d} m, h = {h} m ({model})")]
+    NoConvergence {
+        /// Model name.
+        model: &'static str,
+        /// Horizontal distance (m).
+        d: f64,
+        /// Height (m).
+        h: f64,
+    },
+    /// The requested tension cannot hold the cable up to the drone.
+    #[error(
+        "a tension of {tension} N cannot hold {h} m of cable (weight {weight} N) up to the drone"
+    )]
+    TensionTooLow {
+        /// Requested tension (N).
+        tension: f64,
+        /// Height (m).
+        h: f64,
+        /// Weight of a vertical cable of that height (N).
+        weight: f64,
+    },
+}
+
+/// The tether models.
+#[derive(Debug, Clone)]
+pub enum Tether {
+    /// No tether.
+    None,
+    /// The paper's catenary, vertex at the winch (eq. 17–20).
+    PaperCatenary(PaperCatenary),
+    /// A winch holding a constant tension at the drone.
+    ConstantTension(ConstantTension),
+}
+
+impl Tether {
+    /// The load at drone position `pos` (E, m). On failure the load is NaN and the error
+    /// is kept for [`Tether::take_error`].
+    #[inline]
+    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
+        match self {
+            Tether::None => TetherLoad::slack(0.0),
+            Tether::PaperCatenary(c) => c.load(pos),
+            Tether::ConstantTension(c) => c.load(pos),
+        }
+    }
+
+    /// The last solve failure, if any, cleared by the call.
+    pub fn take_error(&self) -> Option<TetherError> {
+        match self {
+            Tether::None => None,
+            Tether::PaperCatenary(_) => None,
+            Tether::ConstantTension(c) => c.take_error(),
+        }
+    }
+
+    /// Short name (as in scenario files).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Tether::None => "none",
+            Tether::PaperCatenary(_) => "paper-catenary",
+            Tether::ConstantTension(_) => "constant-tension",
+        }
+    }
+}
+
+/// `(d, h, e_x, e_y)` helpers: the horizontal distance in the scalar type.
+#[inline]
+pub(crate) fn horizontal<T: Scalar>(pos: [T; 3]) -> T {
+    (pos[0] * pos[0] + pos[1] * pos[1]).sqrt()
+}
