@@ -5,6 +5,7 @@
 //! models, and (in progress) air, ground, scenarios and presets.
 #![warn(missing_docs)]
 
+pub mod air;
 pub mod frames;
 pub mod rotors;
 pub mod tether;
