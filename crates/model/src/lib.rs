@@ -7,5 +7,11 @@
 
 pub mod air;
 pub mod frames;
+pub mod quadrotor;
 pub mod rotors;
+pub mod scenario;
+pub mod schedule;
+pub mod simulate;
 pub mod tether;
+pub mod trim;
+pub mod vehicle;

@@ -60,14 +60,21 @@ mod tests {
 
     #[test]
     fn mixer_matches_the_layout() {
-        let r = RotorSet { k_f: 2.0, k_m: 0.1, arm: 0.3 };
+        let r = RotorSet {
+            k_f: 2.0,
+            k_m: 0.1,
+            arm: 0.3,
+        };
         let a = 0.3 / 2f64.sqrt();
         // Only rotor 4 at (+a, +a): positive roll moment (y > 0 pushes up → +x rotation)
         // and negative pitch moment (x > 0 pushes up → −y rotation); it spins so that its
         // reaction moment is +z.
         let u = r.mix([0.0, 0.0, 0.0, 1.0]);
         let want = [2.0, 2.0 * a, -2.0 * a, 0.1];
-        assert!(u.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-15), "{u:?}");
+        assert!(
+            u.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-15),
+            "{u:?}"
+        );
         // The moment r × F with r = (−a, +a, 0), F = (0, 0, F1) for rotor 1.
         let u = r.mix([1.0, 0.0, 0.0, 0.0]);
         assert!((u[1] - a * 2.0).abs() < 1e-15 && (u[2] - a * 2.0).abs() < 1e-15);

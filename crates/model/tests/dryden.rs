@@ -35,7 +35,11 @@ fn variance_and_correlation_match_the_specification_at_two_steps() {
             let (var, rho) = stats(&s, lag);
             let want_var = sc.sigma[k].powi(2);
             // At one correlation length: e^{-1} (u) or (1 − 1/2) e^{-1} (v, w).
-            let want_rho = if k == 0 { (-1f64).exp() } else { 0.5 * (-1f64).exp() };
+            let want_rho = if k == 0 {
+                (-1f64).exp()
+            } else {
+                0.5 * (-1f64).exp()
+            };
             assert!(
                 (var / want_var - 1.0).abs() < 0.1,
                 "dt {dt}, component {k}: variance {var} vs {want_var}"
@@ -50,7 +54,13 @@ fn variance_and_correlation_match_the_specification_at_two_steps() {
 
 #[test]
 fn scales_follow_the_low_altitude_formulas() {
-    let sc = DrydenSpec { w20: 15.4, altitude: 100.0, airspeed: 10.0, seed: 0 }.scales();
+    let sc = DrydenSpec {
+        w20: 15.4,
+        altitude: 100.0,
+        airspeed: 10.0,
+        seed: 0,
+    }
+    .scales();
     let h_ft = 100.0 / 0.3048;
     let f: f64 = 0.177 + 0.000823 * h_ft;
     assert!((sc.length[2] - 100.0).abs() < 1e-9);
@@ -61,7 +71,12 @@ fn scales_follow_the_low_altitude_formulas() {
 
 #[test]
 fn same_seed_same_turbulence() {
-    let spec = DrydenSpec { w20: 7.7, altitude: 50.0, airspeed: 5.0, seed: 3 };
+    let spec = DrydenSpec {
+        w20: 7.7,
+        altitude: 50.0,
+        airspeed: 5.0,
+        seed: 3,
+    };
     let (a, b) = (Dryden::generate(spec, 100.0), Dryden::generate(spec, 100.0));
     assert_eq!(a.velocity(37.3), b.velocity(37.3));
     let c = Dryden::generate(DrydenSpec { seed: 4, ..spec }, 100.0);

@@ -117,7 +117,10 @@ fn second_order(
     // e^{At} = e^{−at} (I + t (A + aI)), since (A + aI)² = 0.
     let expm = |t: f64| {
         let e = (-a * t).exp();
-        [[e * (1.0 + a * t), e * t], [-e * a * a * t, e * (1.0 - a * t)]]
+        [
+            [e * (1.0 + a * t), e * t],
+            [-e * a * a * t, e * (1.0 - a * t)],
+        ]
     };
     let phi = expm(dt);
     // Q = ∫_0^dt e^{As} B Bᵀ e^{Aᵀs} ds by composite Simpson (smooth integrand).
@@ -125,7 +128,13 @@ fn second_order(
     let mut q = [0.0; 3]; // q11, q12, q22
     for i in 0..=m {
         let s = dt * i as f64 / m as f64;
-        let w = if i == 0 || i == m { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let w = if i == 0 || i == m {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         let e = expm(s);
         let (b0, b1) = (e[0][1], e[1][1]); // e^{As} B
         q[0] += w * b0 * b0;
@@ -137,7 +146,10 @@ fn second_order(
     let l21 = q[1] / l11;
     let l22 = (q[2] - l21 * l21).max(0.0).sqrt();
     // Stationary covariance: P = diag(1/(4a³), 1/(4a)).
-    let mut x = [normal() / (4.0 * a.powi(3)).sqrt(), normal() / (4.0 * a).sqrt()];
+    let mut x = [
+        normal() / (4.0 * a.powi(3)).sqrt(),
+        normal() / (4.0 * a).sqrt(),
+    ];
     let scale = sigma / a.sqrt();
     let c = [a * a, 3f64.sqrt() * a];
     (0..n)

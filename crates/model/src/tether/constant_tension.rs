@@ -62,7 +62,11 @@ impl ConstantTension {
         let chord = (d * d + h * h).sqrt();
         let straight = s * d / chord; // the tension's horizontal share along the chord
         let w = self.warm.get();
-        let mut a = if w.is_finite() && w > 0.0 { w } else { straight };
+        let mut a = if w.is_finite() && w > 0.0 {
+            w
+        } else {
+            straight
+        };
         for _ in 0..100 {
             let (f, df) = Self::residual(a, d, h, s);
             if !f.is_finite() || !df.is_finite() || df == 0.0 {
@@ -173,7 +177,10 @@ mod tests {
             let td = lam * a * ((d - r0) / a).cosh();
             let c = ConstantTension::new(lam, td);
             let l = c.load([0.0, d, h]);
-            assert!((l.horizontal - lam * a).abs() < 1e-7 * lam * a, "{a} {r0}: {l:?}");
+            assert!(
+                (l.horizontal - lam * a).abs() < 1e-7 * lam * a,
+                "{a} {r0}: {l:?}"
+            );
             let v = lam * a * ((d - r0) / a).sinh();
             assert!((l.force[2] + v).abs() < 1e-7 * td);
             assert!((l.tension - td).abs() < 1e-9 * td);
@@ -190,7 +197,10 @@ mod tests {
         for d in [1e-4, 1e-3, 1e-2] {
             let l = c.load([d, 0.0, h]);
             let expect = 0.2 * d / k;
-            assert!((l.horizontal - expect).abs() < 1e-3 * expect, "d = {d}: {l:?}");
+            assert!(
+                (l.horizontal - expect).abs() < 1e-3 * expect,
+                "d = {d}: {l:?}"
+            );
         }
         let l = c.load([1e-8, 0.0, h]);
         assert!((l.horizontal - 0.2e-8 / k).abs() < 1e-12);

@@ -1,0 +1,176 @@
+//! The tethered quadrotor as a flow (MODEL.md §1–5): Newton–Euler in the body frame,
+//! written once, generic over the scalar type.
+//!
+//! State `[x y z φ θ ψ u v w p q r]` (+ `[Ω1 Ω2 Ω3 Ω4]` in rad/s with motor lag):
+//! ```text
+//! d[x,y,z]/dt = R1 [u,v,w]                    d[φ,θ,ψ]/dt = R2 [p,q,r]
+//! m dv/dt = −m ω×v + [0,0,U1] + R1ᵀ(F_g + F_tether) + F_aero
+//! I dω/dt = −ω×(Iω) + [U2,U3,U4] − D_rot ω
+//! ```
+//! with `F_aero = −D_lin v_rel − D_quad |v_rel| v_rel` per body axis, `v_rel = v − R1ᵀ W(t)`.
+
+use crate::air::Wind;
+use crate::frames::{body_to_earth, cross, euler_rates, mul, mul_transpose};
+use crate::rotors::{RPM_TO_RAD_S, RotorSet};
+use crate::schedule::RotorSchedule;
+use crate::tether::{Tether, TetherLoad};
+use crate::vehicle::{Environment, Vehicle};
+use tetherlyap_numerics::{Flow, Scalar};
+
+/// Names of the 12 rigid-body states, in order.
+pub const STATE_NAMES: [&str; 12] = [
+    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+];
+
+/// The whole model: vehicle, environment, tether, wind and rotor commands.
+#[derive(Debug, Clone)]
+pub struct Quadrotor {
+    /// Vehicle parameters.
+    pub vehicle: Vehicle,
+    /// Environment.
+    pub env: Environment,
+    /// Rotor constants derived from the vehicle and the air.
+    pub rotors: RotorSet,
+    /// Tether model.
+    pub tether: Tether,
+    /// Wind.
+    pub wind: Wind,
+    /// Rotor commands.
+    pub schedule: RotorSchedule,
+}
+
+/// Quantities reported along a trajectory besides the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs {
+    /// Actual rotor speeds (rpm).
+    pub rpm: [f64; 4],
+    /// Tether load at the drone.
+    pub tether: TetherLoad<f64>,
+    /// Wind in E (m/s).
+    pub wind: [f64; 3],
+}
+
+impl Quadrotor {
+    /// Assembles a model; the rotor constants follow from the vehicle and the air.
+    pub fn new(
+        vehicle: Vehicle,
+        env: Environment,
+        tether: Tether,
+        wind: Wind,
+        schedule: RotorSchedule,
+    ) -> Self {
+        let rotors = RotorSet::from_coefficients(
+            vehicle.rotor_radius,
+            env.air_density,
+            vehicle.thrust_coefficient,
+            vehicle.moment_coefficient,
+            vehicle.arm_length,
+        );
+        Self {
+            vehicle,
+            env,
+            rotors,
+            tether,
+            wind,
+            schedule,
+        }
+    }
+
+    /// Whether the rotor speeds are states (first-order motor lag).
+    pub fn has_motor_lag(&self) -> bool {
+        self.vehicle.motor_time_constant > 0.0
+    }
+
+    /// Commanded rotor speeds at `t` after the speed limits (rad/s).
+    pub fn command(&self, t: f64) -> [f64; 4] {
+        let (lo, hi) = (self.vehicle.rpm_min, self.vehicle.rpm_max);
+        self.schedule.at(t).map(|r| r.clamp(lo, hi) * RPM_TO_RAD_S)
+    }
+
+    /// Rotor speeds in the state, or the command (rad/s).
+    fn speeds<T: Scalar>(&self, t: f64, x: &[T]) -> [T; 4] {
+        if self.has_motor_lag() {
+            [x[12], x[13], x[14], x[15]]
+        } else {
+            self.command(t).map(T::from)
+        }
+    }
+
+    /// Reported quantities at `(t, x)`.
+    pub fn outputs(&self, t: f64, x: &[f64]) -> Outputs {
+        Outputs {
+            rpm: self.speeds(t, x).map(|w| w / RPM_TO_RAD_S),
+            tether: self.tether.load([x[0], x[1], x[2]]),
+            wind: self.wind.velocity(t),
+        }
+    }
+
+    /// Net vertical force in E (N) on the vehicle at rest at `(t, x)`: positive means the
+    /// thrust lifts it off the ground.
+    pub fn lift_margin(&self, t: f64, x: &[f64]) -> f64 {
+        let r1 = body_to_earth(x[3], x[4], x[5]);
+        let u = self.rotors.mix(self.speeds(t, x));
+        let load = self.tether.load([x[0], x[1], x[2]]);
+        r1[2][2] * u[0] - self.vehicle.mass * self.env.gravity + load.force[2]
+    }
+}
+
+impl Flow for Quadrotor {
+    fn dim(&self) -> usize {
+        if self.has_motor_lag() { 16 } else { 12 }
+    }
+
+    #[inline]
+    fn rhs<T: Scalar>(&self, t: f64, s: &[T], ds: &mut [T]) {
+        let veh = &self.vehicle;
+        let (phi, theta, psi) = (s[3], s[4], s[5]);
+        let v = [s[6], s[7], s[8]];
+        let w = [s[9], s[10], s[11]];
+        let r1 = body_to_earth(phi, theta, psi);
+        let dpos = mul(&r1, v);
+        let deul = euler_rates(phi, theta, w);
+        let omega = self.speeds(t, s);
+        let u = self.rotors.mix(omega);
+
+        // Forces in E, brought into B.
+        let load = self.tether.load([s[0], s[1], s[2]]);
+        let m = veh.mass;
+        let fe = [
+            load.force[0],
+            load.force[1],
+            load.force[2] - m * self.env.gravity,
+        ];
+        let fb = mul_transpose(&r1, fe);
+        let wind = self.wind.velocity(t);
+        let wb = mul_transpose(&r1, wind.map(T::from));
+        let mut acc = [T::from(0.0); 3];
+        let cv = cross(w, v);
+        for k in 0..3 {
+            let rel = v[k] - wb[k];
+            let drag = rel * veh.drag_linear[k] + rel.abs() * rel * veh.drag_quadratic[k];
+            acc[k] = (fb[k] - drag) / m - cv[k];
+        }
+        acc[2] += u[0] / m;
+
+        // Euler's equations with rotational drag.
+        let i = veh.inertia;
+        let iw = [w[0] * i[0], w[1] * i[1], w[2] * i[2]];
+        let gyro = cross(w, iw);
+        let mut dw = [T::from(0.0); 3];
+        for k in 0..3 {
+            dw[k] = (u[k + 1] - gyro[k] - w[k] * veh.drag_rotational[k]) / i[k];
+        }
+
+        ds[..3].copy_from_slice(&dpos);
+        ds[3..6].copy_from_slice(&deul);
+        ds[6..9].copy_from_slice(&acc);
+        ds[9..12].copy_from_slice(&dw);
+        if self.has_motor_lag() {
+            let cmd = self.command(t);
+            let tau = veh.motor_time_constant;
+            for k in 0..4 {
+                ds[12 + k] = (-omega[k] + cmd[k]) / tau;
+            }
+        }
+    }
+}

@@ -1,0 +1,385 @@
+//! Scenarios: a TOML file (or the built-in preset) with `--set` overrides, checked key by
+//! key and turned into a model, an initial state, simulation settings and phases.
+
+pub mod preset;
+mod schema;
+
+pub use schema::ScenarioFile;
+
+use crate::air::{Dryden, DrydenSpec, Gust, Wind};
+use crate::quadrotor::Quadrotor;
+use crate::schedule::RotorSchedule;
+use crate::simulate::SimSettings;
+use crate::tether::{ConstantTension, PaperCatenary, Tether};
+use crate::vehicle::{Environment, Vehicle};
+use tetherlyap_numerics::Flow;
+
+/// A bad scenario: where (the source and the key) and what was expected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{source_name}: {key}: {message}")]
+pub struct ScenarioError {
+    /// File path, or `preset NAME`.
+    pub source_name: String,
+    /// Dotted key (or `toml` for a syntax error).
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// A named time window of the flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Phase {
+    /// Name.
+    pub name: String,
+    /// Start (s).
+    pub start: f64,
+    /// End (s).
+    pub end: f64,
+}
+
+/// A checked scenario, ready to simulate.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Where it came from.
+    pub source_name: String,
+    /// The model.
+    pub model: Quadrotor,
+    /// Initial state (12 values, or 16 with motor lag).
+    pub x0: Vec<f64>,
+    /// Simulation settings.
+    pub sim: SimSettings,
+    /// Named phases.
+    pub phases: Vec<Phase>,
+}
+
+/// Applies `KEY=VALUE` overrides (dotted keys, values parsed as TOML) to a parsed file.
+pub fn apply_overrides(
+    table: &mut toml::Table,
+    sets: &[(String, String)],
+    source_name: &str,
+) -> Result<(), ScenarioError> {
+    for (key, value) in sets {
+        let err = |message: String| ScenarioError {
+            source_name: format!("{source_name} (--set)"),
+            key: key.clone(),
+            message,
+        };
+        let parsed: toml::Table = toml::from_str(&format!("v = {value}")).map_err(|e| {
+            err(format!(
+                "`{value}` is not a TOML value ({}); quote strings: --set {key}='\"text\"'",
+                e.message()
+            ))
+        })?;
+        let value = parsed["v"].clone();
+        let parts: Vec<&str> = key.split('.').collect();
+        let mut node = &mut *table;
+        for (i, part) in parts.iter().enumerate() {
+            if i + 1 == parts.len() {
+                node.insert(part.to_string(), value.clone());
+                break;
+            }
+            let entry = node
+                .entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            node = match entry {
+                toml::Value::Table(t) => t,
+                _ => return Err(err(format!("`{}` is not a table", parts[..=i].join(".")))),
+            };
+        }
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// The built-in `paper` preset (Case 1), with overrides.
+    pub fn paper(sets: &[(String, String)]) -> Result<Self, ScenarioError> {
+        Self::from_toml(&preset::paper(), "preset paper", sets)
+    }
+
+    /// Parses, overrides, checks and builds a scenario from TOML text.
+    pub fn from_toml(
+        text: &str,
+        source_name: &str,
+        sets: &[(String, String)],
+    ) -> Result<Self, ScenarioError> {
+        let toml_err = |e: toml::de::Error| ScenarioError {
+            source_name: source_name.to_string(),
+            key: "toml".into(),
+            message: e.to_string().trim_end().to_string(),
+        };
+        let file: ScenarioFile = if sets.is_empty() {
+            toml::from_str(text).map_err(toml_err)?
+        } else {
+            let mut table: toml::Table = toml::from_str(text).map_err(toml_err)?;
+            apply_overrides(&mut table, sets, source_name)?;
+            toml::Value::Table(table).try_into().map_err(toml_err)?
+        };
+        build(&file, source_name)
+    }
+}
+
+struct Check<'a> {
+    source_name: &'a str,
+}
+
+impl Check<'_> {
+    fn fail(&self, key: &str, message: impl Into<String>) -> ScenarioError {
+        ScenarioError {
+            source_name: self.source_name.to_string(),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+    fn positive(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(key, format!("expected a positive number, got {v}")))
+        }
+    }
+    fn non_negative(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
+        if v >= 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(key, format!("expected a number ≥ 0, got {v}")))
+        }
+    }
+    fn finite(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(key, format!("expected a finite number, got {v}")))
+        }
+    }
+    fn each<const N: usize>(
+        &self,
+        key: &str,
+        v: [f64; N],
+        f: fn(&Self, &str, f64) -> Result<f64, ScenarioError>,
+    ) -> Result<[f64; N], ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            f(self, &format!("{key}[{i}]"), *x)?;
+        }
+        Ok(v)
+    }
+}
+
+fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError> {
+    let c = Check { source_name };
+    let e = &f.environment;
+    let env = Environment {
+        gravity: c.non_negative("environment.gravity", e.gravity)?,
+        air_density: c.positive("environment.air_density", e.air_density)?,
+        ground: e.ground,
+    };
+    let v = &f.vehicle;
+    let vehicle = Vehicle {
+        mass: c.positive("vehicle.mass", v.mass)?,
+        inertia: c.each("vehicle.inertia", v.inertia, Check::positive)?,
+        arm_length: c.positive("vehicle.arm_length", v.arm_length)?,
+        rotor_radius: c.positive("vehicle.rotor_radius", v.rotor_radius)?,
+        thrust_coefficient: c.positive("vehicle.thrust_coefficient", v.thrust_coefficient)?,
+        moment_coefficient: c.non_negative("vehicle.moment_coefficient", v.moment_coefficient)?,
+        drag_linear: c.each("vehicle.drag_linear", v.drag_linear, Check::non_negative)?,
+        drag_quadratic: c.each(
+            "vehicle.drag_quadratic",
+            v.drag_quadratic,
+            Check::non_negative,
+        )?,
+        drag_rotational: c.each(
+            "vehicle.drag_rotational",
+            v.drag_rotational,
+            Check::non_negative,
+        )?,
+        motor_time_constant: c
+            .non_negative("vehicle.motor_time_constant", v.motor_time_constant)?,
+        rpm_min: c.non_negative("vehicle.rpm_min", v.rpm_min)?,
+        rpm_max: c.positive("vehicle.rpm_max", v.rpm_max)?,
+    };
+    if vehicle.rpm_max <= vehicle.rpm_min {
+        return Err(c.fail("vehicle.rpm_max", "must exceed vehicle.rpm_min"));
+    }
+    let tether = build_tether(f, &c, env.gravity)?;
+    let wind = build_wind(f, &c)?;
+
+    let mut rows = Vec::new();
+    if f.rotors.schedule.is_empty() {
+        return Err(c.fail(
+            "rotors.schedule",
+            "needs at least one row [t, rpm1, rpm2, rpm3, rpm4]",
+        ));
+    }
+    for (i, row) in f.rotors.schedule.iter().enumerate() {
+        let key = format!("rotors.schedule[{i}]");
+        if row.len() != 5 {
+            return Err(c.fail(
+                &key,
+                format!(
+                    "expected 5 numbers [t, rpm1, rpm2, rpm3, rpm4], got {}",
+                    row.len()
+                ),
+            ));
+        }
+        let t = c.finite(&key, row[0])?;
+        if let Some((tp, _)) = rows.last()
+            && t <= *tp
+        {
+            return Err(c.fail(&key, format!("times must increase: {t} s after {tp} s")));
+        }
+        let mut rpm = [0.0; 4];
+        for k in 0..4 {
+            rpm[k] = c.non_negative(&format!("{key}[{}]", k + 1), row[k + 1])?;
+        }
+        rows.push((t, rpm));
+    }
+    let schedule = RotorSchedule::new(rows);
+
+    let s = &f.sim;
+    let sim = SimSettings {
+        duration: c.positive("sim.duration", s.duration)?,
+        dt: c.positive("sim.dt", s.dt)?,
+        output_dt: c.positive("sim.output_dt", s.output_dt)?,
+    };
+    let ratio = sim.output_dt / sim.dt;
+    if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+        return Err(c.fail(
+            "sim.output_dt",
+            format!(
+                "must be a whole multiple of sim.dt ({}), got {}",
+                sim.dt, sim.output_dt
+            ),
+        ));
+    }
+
+    let model = Quadrotor::new(vehicle, env, tether, wind, schedule);
+    if f.initial.state.len() != 12 {
+        return Err(c.fail(
+            "initial.state",
+            format!(
+                "expected 12 values [x y z φ θ ψ u v w p q r], got {}",
+                f.initial.state.len()
+            ),
+        ));
+    }
+    for (i, x) in f.initial.state.iter().enumerate() {
+        c.finite(&format!("initial.state[{i}]"), *x)?;
+    }
+    if f.initial.state[4].abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(c.fail(
+            "initial.state[4]",
+            "θ must lie strictly between −π/2 and π/2 (Euler angles are singular there)",
+        ));
+    }
+    let mut x0 = f.initial.state.clone();
+    if model.dim() == 16 {
+        x0.extend(model.command(0.0));
+    }
+    debug_assert_eq!(model.dim(), x0.len());
+
+    let mut phases: Vec<Phase> = Vec::new();
+    for (i, p) in f.phase.iter().enumerate() {
+        let key = format!("phase[{i}]");
+        if !(p.start >= 0.0 && p.end > p.start && p.end <= sim.duration + 1e-9) {
+            return Err(c.fail(
+                &key,
+                format!(
+                    "`{}`: need 0 ≤ start < end ≤ sim.duration ({}), got {}..{}",
+                    p.name, sim.duration, p.start, p.end
+                ),
+            ));
+        }
+        if phases.iter().any(|q| q.name == p.name) {
+            return Err(c.fail(&key, format!("phase name `{}` used twice", p.name)));
+        }
+        phases.push(Phase {
+            name: p.name.clone(),
+            start: p.start,
+            end: p.end,
+        });
+    }
+    Ok(Scenario {
+        source_name: source_name.to_string(),
+        model,
+        x0,
+        sim,
+        phases,
+    })
+}
+
+fn build_tether(f: &ScenarioFile, c: &Check<'_>, g: f64) -> Result<Tether, ScenarioError> {
+    let t = &f.tether;
+    let known = "none, paper-catenary, constant-tension, fixed-length, lumped-mass";
+    let lambda = || -> Result<f64, ScenarioError> {
+        Ok(c.positive("tether.density", t.density)?
+            * c.positive("tether.section_area", t.section_area)?
+            * g)
+    };
+    let unused = |key: &str, present: bool| -> Result<(), ScenarioError> {
+        if present {
+            Err(c.fail(
+                &format!("tether.{key}"),
+                format!("does not apply to tether.model = \"{}\"", t.model),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    match t.model.as_str() {
+        "none" => Ok(Tether::None),
+        "paper-catenary" => {
+            unused("tension", t.tension.is_some())?;
+            unused("length", t.length.is_some())?;
+            unused("stiffness", t.stiffness.is_some())?;
+            unused("nodes", t.nodes.is_some())?;
+            Ok(Tether::PaperCatenary(PaperCatenary::new(lambda()?)))
+        }
+        "constant-tension" => {
+            let tension = t.tension.ok_or_else(|| c.fail("tether.tension", "required by constant-tension (N)"))?;
+            unused("length", t.length.is_some())?;
+            unused("stiffness", t.stiffness.is_some())?;
+            unused("nodes", t.nodes.is_some())?;
+            Ok(Tether::ConstantTension(ConstantTension::new(lambda()?, c.positive("tether.tension", tension)?)))
+        }
+        "fixed-length" | "lumped-mass" => Err(c.fail(
+            "tether.model",
+            format!("`{}` is not available yet in this version (available: none, paper-catenary, constant-tension)", t.model),
+        )),
+        other => Err(c.fail("tether.model", format!("unknown model `{other}` (expected one of: {known})"))),
+    }
+}
+
+fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {
+    let w = &f.wind;
+    let steady = c.each("wind.steady", w.steady, Check::finite)?;
+    let k = c.each("wind.k", w.k, Check::finite)?;
+    let gust = match &w.gust {
+        None => None,
+        Some(g) => Some(Gust {
+            start: c.finite("wind.gust.start", g.start)?,
+            duration: c.positive("wind.gust.duration", g.duration)?,
+            amplitude: c.each("wind.gust.amplitude", g.amplitude, Check::finite)?,
+        }),
+    };
+    let turbulence = match &w.dryden {
+        None => None,
+        Some(d) => {
+            let speed = (steady[0].powi(2) + steady[1].powi(2) + steady[2].powi(2)).sqrt();
+            let spec = DrydenSpec {
+                w20: c.non_negative("wind.dryden.w20", d.w20)?,
+                altitude: c.positive("wind.dryden.altitude", d.altitude)?,
+                airspeed: match d.airspeed {
+                    Some(a) => c.positive("wind.dryden.airspeed", a)?,
+                    None => speed.max(1.0),
+                },
+                seed: w.seed,
+            };
+            Some(Dryden::generate(spec, f.sim.duration.max(0.0) + 1.0))
+        }
+    };
+    Ok(Wind {
+        steady,
+        k,
+        gust,
+        turbulence,
+    })
+}

@@ -1,0 +1,171 @@
+//! Time simulation of a scenario: fixed-step RK4 on the model, ground contact, and
+//! explicit errors (with time and state) for every numerical blow-up.
+
+use crate::quadrotor::{Outputs, Quadrotor};
+use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
+use tetherlyap_numerics::{Flow, NumericalError, Observer};
+
+/// Step and output settings (the scenario's `[sim]` table).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimSettings {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// RK4 step (s).
+    pub dt: f64,
+    /// Interval between output rows (s), a whole multiple of `dt`.
+    pub output_dt: f64,
+}
+
+/// A contact event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event {
+    /// The thrust lifted the vehicle off the ground at this time (s).
+    LiftOff(f64),
+    /// The vehicle came down on the ground at this time (s).
+    Touchdown(f64),
+}
+
+/// Output rows of a simulation.
+#[derive(Debug, Clone, Default)]
+pub struct Trajectory {
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// States at those times.
+    pub states: Vec<Vec<f64>>,
+    /// Reported quantities at those times.
+    pub outputs: Vec<Outputs>,
+    /// Lift-off and touchdown events, in order.
+    pub events: Vec<Event>,
+    /// Whether the vehicle was on the ground at each output time.
+    pub on_ground: Vec<bool>,
+}
+
+/// Why a simulation stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The integrator found a non-finite or escaping state.
+    #[error(transparent)]
+    Numerical(#[from] NumericalError),
+    /// The pitch reached ±90°, where Euler angles are singular.
+    #[error("Euler angles singular at t = {t} s: θ = {theta} rad (|θ| → π/2); state = {state:?}")]
+    SingularEuler {
+        /// Time (s).
+        t: f64,
+        /// Pitch (rad).
+        theta: f64,
+        /// State.
+        state: Vec<f64>,
+    },
+    /// The tether solve failed.
+    #[error("at t = {t} s: {error}; state = {state:?}")]
+    Tether {
+        /// Time (s).
+        t: f64,
+        /// The failure.
+        error: crate::tether::TetherError,
+        /// State.
+        state: Vec<f64>,
+    },
+}
+
+/// A simulation that stopped early, with the rows written before the failure.
+#[derive(Debug, Clone)]
+pub struct SimFailure {
+    /// Why.
+    pub error: SimError,
+    /// What was finished.
+    pub partial: Trajectory,
+}
+
+/// Largest `|θ|` accepted (rad): closer to π/2 the kinematics are singular.
+const THETA_LIMIT: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
+
+fn rest_on_ground(x: &mut [f64]) {
+    x[2] = 0.0;
+    x[3] = 0.0;
+    x[4] = 0.0;
+    for v in &mut x[6..12] {
+        *v = 0.0;
+    }
+}
+
+/// Simulates `model` from `x0` over `settings`, reporting progress to `obs`.
+pub fn simulate(
+    model: &Quadrotor,
+    x0: &[f64],
+    settings: &SimSettings,
+    obs: &mut dyn Observer,
+) -> Result<Trajectory, SimFailure> {
+    let n = model.dim();
+    assert_eq!(x0.len(), n, "the scenario checks the initial state length");
+    let steps = (settings.duration / settings.dt).round() as u64;
+    let every = ((settings.output_dt / settings.dt).round() as u64).max(1);
+    let mut x = x0.to_vec();
+    let mut traj = Trajectory::default();
+    let ground = model.env.ground;
+    let mut on_ground = ground && x[2] <= 0.0;
+    if on_ground {
+        rest_on_ground(&mut x);
+    }
+    let record = |traj: &mut Trajectory, t: f64, x: &[f64], on_ground: bool| {
+        traj.t.push(t);
+        traj.states.push(x.to_vec());
+        traj.outputs.push(model.outputs(t, x));
+        traj.on_ground.push(on_ground);
+    };
+    record(&mut traj, 0.0, &x, on_ground);
+    let mut stepper = Rk4::new(settings.dt);
+    let mut sys = StateOnly::new(model);
+    let mut discard = 0.0;
+    for i in 0..steps {
+        let t0 = i as f64 * settings.dt;
+        let t1 = (i + 1) as f64 * settings.dt;
+        if on_ground && model.lift_margin(t0, &x) > 0.0 {
+            on_ground = false;
+            traj.events.push(crate::simulate::Event::LiftOff(t0));
+        }
+        let mut t = t0;
+        if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9) {
+            return Err(SimFailure {
+                error: e.into(),
+                partial: traj,
+            });
+        }
+        if let Some(error) = model.tether.take_error() {
+            return Err(SimFailure {
+                error: SimError::Tether {
+                    t: t1,
+                    error,
+                    state: x.clone(),
+                },
+                partial: traj,
+            });
+        }
+        if x[4].abs() > THETA_LIMIT {
+            return Err(SimFailure {
+                error: SimError::SingularEuler {
+                    t: t1,
+                    theta: x[4],
+                    state: x.clone(),
+                },
+                partial: traj,
+            });
+        }
+        if ground {
+            if on_ground {
+                rest_on_ground(&mut x);
+            } else if x[2] < 0.0 {
+                rest_on_ground(&mut x);
+                on_ground = true;
+                traj.events.push(Event::Touchdown(t1));
+            }
+        }
+        if (i + 1) % every == 0 {
+            record(&mut traj, t1, &x, on_ground);
+        }
+        if i % 256 == 0 {
+            obs.progress(t1, settings.duration);
+        }
+    }
+    Ok(traj)
+}

@@ -1,0 +1,84 @@
+//! Flights of the paper preset: the derived hover holds, Case 1 takes off, climbs to the
+//! equilibrium and lands, and the ground is never passed.
+
+use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::simulate::{Event, SimSettings, simulate};
+use tetherlyap_model::trim::{equilibrium_altitude, hover_rpm};
+
+fn set(k: &str, v: &str) -> (String, String) {
+    (k.to_string(), v.to_string())
+}
+
+#[test]
+fn derived_thrust_coefficient_gives_the_papers_hover() {
+    let s = Scenario::paper(&[]).unwrap();
+    let t = hover_rpm(&s.model, 100.0).unwrap();
+    assert!((t.rpm - 10_800.0).abs() < 1e-8, "{t:?}");
+    let a = equilibrium_altitude(&s.model, 10_800.0).unwrap();
+    assert!((a.altitude - 100.0).abs() < 1e-8, "{a:?}");
+    // The pull of a hanging cable is its weight λh.
+    let lambda = 2000.0 * std::f64::consts::PI * 1.5e-3f64.powi(2) * 9.81;
+    assert!((t.tether_pull - lambda * 100.0).abs() < 1e-9);
+}
+
+#[test]
+fn trimmed_hover_holds_within_a_millimetre_for_60_s() {
+    for tether in ["\"paper-catenary\"", "\"none\""] {
+        let base = Scenario::paper(&[set("tether.model", tether)]).unwrap();
+        let rpm = hover_rpm(&base.model, 100.0).unwrap().rpm;
+        let s = Scenario::paper(&[
+            set("tether.model", tether),
+            set(
+                "rotors.schedule",
+                &format!("[[0.0, {rpm}, {rpm}, {rpm}, {rpm}]]"),
+            ),
+            set(
+                "initial.state",
+                "[0.0, 0.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0]",
+            ),
+            set("sim.duration", "60.0"),
+            set("phase", "[]"),
+        ])
+        .unwrap();
+        let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
+        for x in &traj.states {
+            let drift = (x[0].powi(2) + x[1].powi(2) + (x[2] - 100.0).powi(2)).sqrt();
+            assert!(drift < 1e-3, "{tether}: drift {drift} m");
+        }
+        assert_eq!(*traj.t.last().unwrap(), 60.0);
+    }
+}
+
+#[test]
+fn case_1_takes_off_hovers_and_lands() {
+    let s = Scenario::paper(&[]).unwrap();
+    let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
+    let lift = traj.events.iter().find_map(|e| match e {
+        Event::LiftOff(t) => Some(*t),
+        _ => None,
+    });
+    let down = traj.events.iter().find_map(|e| match e {
+        Event::Touchdown(t) => Some(*t),
+        _ => None,
+    });
+    let lift = lift.expect("lifts off");
+    let down = down.expect("touches down");
+    // Lift-off when the thrust exceeds the weight: 10,800 √(mg / (mg + λh)) rpm on the ramp.
+    assert!(lift > 10.0 && lift < 20.0, "lift-off at {lift} s");
+    assert!(down > 100.0, "touchdown at {down} s");
+    let top = traj.states.iter().map(|x| x[2]).fold(f64::MIN, f64::max);
+    assert!(top > 95.0 && top < 140.0, "highest point {top} m");
+    // Hover phase: near the 100 m equilibrium.
+    let i = traj.t.iter().position(|&t| t >= 85.0).unwrap();
+    assert!(
+        (traj.states[i][2] - 100.0).abs() < 2.0,
+        "z at 85 s: {}",
+        traj.states[i][2]
+    );
+    assert!(traj.states.iter().all(|x| x[2] >= 0.0));
+    let _ = SimSettings {
+        duration: 1.0,
+        dt: 0.1,
+        output_dt: 0.1,
+    };
+}
