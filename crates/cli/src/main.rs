@@ -3,6 +3,7 @@
 mod commands;
 mod plot;
 mod progress;
+mod scenario_arg;
 mod systems;
 
 use clap::{Parser, Subcommand};
@@ -22,12 +23,21 @@ struct Cli {
 enum Command {
     /// Lyapunov spectrum of a built-in system or of equations in a TOML file.
     Lyap(commands::lyap::LyapArgs),
+    /// Print a built-in scenario (`paper`), every key commented with unit and source.
+    Preset(commands::preset::PresetArgs),
+    /// Simulate a scenario (default: the paper preset) and write its trajectory.
+    Simulate(commands::simulate::SimulateArgs),
+    /// Hover rotor speed for an altitude, or equilibrium altitude for a rotor speed.
+    Trim(commands::trim::TrimArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Lyap(a) => commands::lyap::run(a, cli.quiet),
+        Command::Preset(a) => commands::preset::run(a),
+        Command::Simulate(a) => commands::simulate::run(a, cli.quiet),
+        Command::Trim(a) => commands::trim::run(a),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

@@ -124,6 +124,10 @@ fn y_range(p: &Panel, log_x: bool, x_from: f64) -> (f64, f64) {
     if !y0.is_finite() {
         return (-1.0, 1.0);
     }
+    if y1 - y0 <= 1e-12 * y0.abs().max(1.0) {
+        // A constant series: centre it in a unit-wide window.
+        return (y0 - 1.0, y1 + 1.0);
+    }
     let pad = ((y1 - y0) * 0.08).max(1e-6 * y0.abs().max(y1.abs()).max(1e-9));
     (y0 - pad, y1 + pad)
 }

@@ -95,7 +95,7 @@ pub fn simulate(
     x0: &[f64],
     settings: &SimSettings,
     obs: &mut dyn Observer,
-) -> Result<Trajectory, SimFailure> {
+) -> Result<Trajectory, Box<SimFailure>> {
     let n = model.dim();
     assert_eq!(x0.len(), n, "the scenario checks the initial state length");
     let steps = (settings.duration / settings.dt).round() as u64;
@@ -126,30 +126,30 @@ pub fn simulate(
         }
         let mut t = t0;
         if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9) {
-            return Err(SimFailure {
+            return Err(Box::new(SimFailure {
                 error: e.into(),
                 partial: traj,
-            });
+            }));
         }
         if let Some(error) = model.tether.take_error() {
-            return Err(SimFailure {
+            return Err(Box::new(SimFailure {
                 error: SimError::Tether {
                     t: t1,
                     error,
                     state: x.clone(),
                 },
                 partial: traj,
-            });
+            }));
         }
         if x[4].abs() > THETA_LIMIT {
-            return Err(SimFailure {
+            return Err(Box::new(SimFailure {
                 error: SimError::SingularEuler {
                     t: t1,
                     theta: x[4],
                     state: x.clone(),
                 },
                 partial: traj,
-            });
+            }));
         }
         if ground {
             if on_ground {

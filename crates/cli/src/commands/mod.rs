@@ -1,3 +1,6 @@
 //! One module per subcommand.
 
 pub mod lyap;
+pub mod preset;
+pub mod simulate;
+pub mod trim;

@@ -111,7 +111,7 @@ mod tests {
         let lam = 0.15;
         let c = PaperCatenary::new(lam);
         for &(dd, d) in &[(5.0, 3.0), (20.0, 40.0), (2.0, 0.1), (50.0, 1.0)] {
-            let h = dd * ((d / dd as f64).cosh() - 1.0);
+            let h = dd * ((d / dd).cosh() - 1.0);
             let l = c.load([d * 0.6, d * 0.8, h]);
             let t0 = lam * dd;
             assert!((l.horizontal - t0).abs() < 1e-9 * t0, "{dd} {d}: {l:?}");

@@ -1,0 +1,209 @@
+//! `tetherlyap simulate`: a scenario in time; trajectory CSV, figure and summary.
+
+use crate::plot::{Figure, Panel, Series, write_figure};
+use crate::progress::Progress;
+use crate::scenario_arg::ScenarioArgs;
+use anyhow::{Context, Result};
+use clap::Args;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tetherlyap_model::quadrotor::STATE_NAMES;
+use tetherlyap_model::simulate::{Event, SimFailure, Trajectory, simulate};
+
+/// Arguments of `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Write the trajectory as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Plot position, attitude, rotor speeds and tension (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|.png")]
+    plot: Option<PathBuf>,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The CSV header (the first 23 columns are fixed; more may follow).
+pub const HEADER: &str = "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rpm1,rpm2,rpm3,rpm4,tension,tension_horizontal,cable_length,wind_x,wind_y,wind_z,on_ground";
+
+/// Writes a trajectory as CSV.
+pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
+    use std::io::Write;
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    writeln!(w, "{HEADER}")?;
+    for i in 0..traj.t.len() {
+        let x = &traj.states[i];
+        let o = &traj.outputs[i];
+        let mut row: Vec<String> = vec![traj.t[i].to_string()];
+        row.extend(x[..12].iter().map(|v| v.to_string()));
+        row.extend(o.rpm.iter().map(|v| v.to_string()));
+        row.extend(
+            [o.tether.tension, o.tether.horizontal, o.tether.length]
+                .iter()
+                .map(|v| v.to_string()),
+        );
+        row.extend(o.wind.iter().map(|v| v.to_string()));
+        row.push(u8::from(traj.on_ground[i]).to_string());
+        writeln!(w, "{}", row.join(","))?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
+    let col = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+        (0..traj.t.len()).map(|i| (traj.t[i], f(i))).collect()
+    };
+    let state = |k: usize, label: &str| Series {
+        label: label.to_string(),
+        points: col(&|i| traj.states[i][k]),
+    };
+    let panels = vec![
+        Panel {
+            y_label: "position (m)".into(),
+            series: vec![state(0, "x"), state(1, "y"), state(2, "z")],
+            band: None,
+        },
+        Panel {
+            y_label: "attitude (rad)".into(),
+            series: vec![state(3, "φ"), state(4, "θ"), state(5, "ψ")],
+            band: None,
+        },
+        Panel {
+            y_label: "rotor speed (rpm)".into(),
+            series: (0..4)
+                .map(|k| Series {
+                    label: format!("Ω{}", k + 1),
+                    points: col(&|i| traj.outputs[i].rpm[k]),
+                })
+                .collect(),
+            band: None,
+        },
+        Panel {
+            y_label: "tether (N)".into(),
+            series: vec![
+                Series {
+                    label: "tension".into(),
+                    points: col(&|i| traj.outputs[i].tether.tension),
+                },
+                Series {
+                    label: "horizontal".into(),
+                    points: col(&|i| traj.outputs[i].tether.horizontal),
+                },
+            ],
+            band: None,
+        },
+    ];
+    write_figure(
+        path,
+        &Figure {
+            title,
+            x_label: "time (s)",
+            log_x: false,
+            panels,
+        },
+    )
+}
+
+/// Runs `simulate`.
+pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
+    let s = a.scenario.load()?;
+    let mut progress = Progress::new("simulate", quiet || a.json);
+    let start = Instant::now();
+    let outcome = simulate(&s.model, &s.x0, &s.sim, &mut progress);
+    progress.finish();
+    let wall_s = start.elapsed().as_secs_f64();
+    let (traj, failure) = match outcome {
+        Ok(t) => (t, None),
+        Err(f) => {
+            let SimFailure { error, partial } = *f;
+            (partial, Some(error))
+        }
+    };
+    if let Some(p) = &a.out {
+        write_csv(p, &traj)?;
+    }
+    if let Some(p) = &a.plot {
+        plot(p, &format!("Simulation: {}", s.source_name), &traj)?;
+    }
+    let last = traj.states.last().cloned().unwrap_or_default();
+    let simulated = traj.t.last().copied().unwrap_or(0.0);
+    let max_tension = traj
+        .outputs
+        .iter()
+        .map(|o| o.tether.tension)
+        .fold(0.0, f64::max);
+    let events: Vec<serde_json::Value> = traj
+        .events
+        .iter()
+        .map(|e| match e {
+            Event::LiftOff(t) => json!({"event": "lift-off", "t": t}),
+            Event::Touchdown(t) => json!({"event": "touchdown", "t": t}),
+        })
+        .collect();
+    if a.json {
+        let final_state: serde_json::Map<String, serde_json::Value> = STATE_NAMES
+            .iter()
+            .zip(&last)
+            .map(|(k, v)| (k.to_string(), json!(v)))
+            .collect();
+        let mut v = json!({
+            "scenario": s.source_name,
+            "tether": s.model.tether.name(),
+            "simulated_s": simulated,
+            "steps": (simulated / s.sim.dt).round(),
+            "rows": traj.t.len(),
+            "final_state": final_state,
+            "max_tension": max_tension,
+            "events": events,
+            "complete": failure.is_none(),
+            "wall_s": wall_s,
+            "sim_s_per_wall_s": simulated / wall_s,
+        });
+        if let Some(e) = &failure {
+            v["error"] = json!(e.to_string());
+        }
+        println!("{v}");
+    } else {
+        println!(
+            "scenario      {} (tether {})",
+            s.source_name,
+            s.model.tether.name()
+        );
+        println!(
+            "simulated     {simulated} s at dt = {} s, {} output rows",
+            s.sim.dt,
+            traj.t.len()
+        );
+        for e in &traj.events {
+            match e {
+                Event::LiftOff(t) => println!("lift-off      t = {t:.3} s"),
+                Event::Touchdown(t) => println!("touchdown     t = {t:.3} s"),
+            }
+        }
+        if !last.is_empty() {
+            println!(
+                "final         x = {:.4} m, y = {:.4} m, z = {:.4} m; φ = {:.4}, θ = {:.4}, ψ = {:.4} rad",
+                last[0], last[1], last[2], last[3], last[4], last[5]
+            );
+        }
+        println!("max tension   {max_tension:.4} N");
+        println!(
+            "wall time     {wall_s:.3} s ({:.0} simulated s per s)",
+            simulated / wall_s
+        );
+    }
+    match failure {
+        None => Ok(()),
+        Some(e) => Err(anyhow::Error::new(e).context(format!(
+            "simulation stopped at {simulated} s; the rows before it were kept"
+        ))),
+    }
+}

@@ -1,0 +1,64 @@
+//! `tetherlyap trim`: hover rotor speed for an altitude, or the equilibrium altitude for a
+//! rotor speed, with the tether load there.
+
+use crate::scenario_arg::ScenarioArgs;
+use anyhow::Result;
+use clap::Args;
+use serde_json::json;
+use tetherlyap_model::trim::{equilibrium_altitude, hover_rpm};
+
+/// Arguments of `trim`.
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("target").required(true).args(["altitude", "rpm"]))]
+pub struct TrimArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Altitude above the winch (m): find the hover rotor speed.
+    #[arg(long, value_name = "H")]
+    altitude: Option<f64>,
+    /// Rotor speed (rpm, all four): find the equilibrium altitude.
+    #[arg(long, value_name = "N")]
+    rpm: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `trim`.
+pub fn run(a: &TrimArgs) -> Result<()> {
+    let s = a.scenario.load()?;
+    let p = match (a.altitude, a.rpm) {
+        (Some(h), _) => hover_rpm(&s.model, h)?,
+        (None, Some(n)) => equilibrium_altitude(&s.model, n)?,
+        (None, None) => unreachable!("clap requires one"),
+    };
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "tether": s.model.tether.name(),
+                "altitude": p.altitude,
+                "rpm": p.rpm,
+                "thrust": p.thrust,
+                "tether_pull": p.tether_pull,
+                "tension": p.tension,
+                "cable_length": p.cable_length,
+            })
+        );
+    } else {
+        println!(
+            "scenario      {} (tether {})",
+            s.source_name,
+            s.model.tether.name()
+        );
+        println!("altitude      {:.6} m", p.altitude);
+        println!("rotor speed   {:.4} rpm (all four)", p.rpm);
+        println!("thrust        {:.6} N", p.thrust);
+        println!("tether pull   {:.6} N downward at the drone", p.tether_pull);
+        println!(
+            "tension       {:.6} N, paid-out length {:.4} m",
+            p.tension, p.cable_length
+        );
+    }
+    Ok(())
+}

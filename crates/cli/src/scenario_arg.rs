@@ -1,0 +1,38 @@
+//! The `[SCENARIO.toml] [--set KEY=VALUE]...` arguments shared by the model commands.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::PathBuf;
+use tetherlyap_model::scenario::Scenario;
+
+/// Where the scenario comes from.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML); default: the `paper` preset (Case 1).
+    pub scenario: Option<PathBuf>,
+    /// Override a key by its dotted path; the value is TOML (repeatable), e.g.
+    /// --set wind.steady=[6,6,0] --set tether.model='"none"'.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
+    pub set: Vec<(String, String)>,
+}
+
+fn parse_set(s: &str) -> Result<(String, String), String> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected KEY=VALUE"))?;
+    Ok((k.trim().to_string(), v.trim().to_string()))
+}
+
+impl ScenarioArgs {
+    /// Loads and checks the scenario.
+    pub fn load(&self) -> Result<Scenario> {
+        Ok(match &self.scenario {
+            None => Scenario::paper(&self.set)?,
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .with_context(|| format!("cannot read scenario {}", p.display()))?;
+                Scenario::from_toml(&text, &p.display().to_string(), &self.set)?
+            }
+        })
+    }
+}

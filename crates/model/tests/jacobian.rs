@@ -1,0 +1,86 @@
+//! The exact (AD) Jacobian of the full model against central finite differences, for each
+//! tether model, with wind, drag and motor lag.
+
+use tetherlyap_model::scenario::Scenario;
+use tetherlyap_numerics::jacobian::jacobian;
+use tetherlyap_numerics::system::VectorFunction;
+
+struct Lcg(u64);
+impl Lcg {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
+    let n = x.len();
+    let jac = jacobian(f, t, x);
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    for j in 0..n {
+        let h = 1e-6 * x[j].abs().max(1.0);
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[j] += h;
+        xm[j] -= h;
+        f.eval(t, &xp, &mut fp);
+        f.eval(t, &xm, &mut fm);
+        for i in 0..n {
+            let fd = (fp[i] - fm[i]) / (2.0 * h);
+            let ad = jac[i * n + j];
+            let tol = 1e-5 * (1.0 + ad.abs());
+            assert!(
+                (fd - ad).abs() <= tol,
+                "{label}: d f{i}/d x{j}: AD {ad}, FD {fd} at {x:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn ad_jacobian_matches_finite_differences_for_every_tether() {
+    let set = |k: &str, v: &str| (k.to_string(), v.to_string());
+    let variants: Vec<(&str, Vec<(String, String)>)> = vec![
+        ("none", vec![set("tether.model", "\"none\"")]),
+        ("paper-catenary", vec![]),
+        (
+            "constant-tension",
+            vec![
+                set("tether.model", "\"constant-tension\""),
+                set("tether.tension", "60.0"),
+            ],
+        ),
+        (
+            "motor lag + wind",
+            vec![
+                set("vehicle.motor_time_constant", "0.05"),
+                set("wind.steady", "[3.0, -2.0, 0.5]"),
+                set(
+                    "wind.gust",
+                    "{ start = 0.0, duration = 10.0, amplitude = [2.0, 1.0, -1.0] }",
+                ),
+            ],
+        ),
+    ];
+    let mut r = Lcg(11);
+    for (label, sets) in variants {
+        let s = Scenario::paper(&sets).unwrap();
+        for _ in 0..50 {
+            let mut x: Vec<f64> = vec![
+                r.uniform(-20.0, 20.0),
+                r.uniform(-20.0, 20.0),
+                r.uniform(30.0, 100.0),
+                r.uniform(-0.4, 0.4),
+                r.uniform(-0.4, 0.4),
+                r.uniform(-3.0, 3.0),
+            ];
+            x.extend((0..6).map(|_| r.uniform(-2.0, 2.0)));
+            if s.x0.len() == 16 {
+                x.extend((0..4).map(|_| r.uniform(900.0, 1200.0)));
+            }
+            check(&s.model, r.uniform(0.0, 8.0), &x, label);
+        }
+    }
+}
