@@ -125,19 +125,23 @@ pub fn simulate(
             traj.events.push(crate::simulate::Event::LiftOff(t0));
         }
         let mut t = t0;
-        if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9) {
-            return Err(Box::new(SimFailure {
-                error: e.into(),
-                partial: traj,
-            }));
-        }
+        let before = x.clone();
+        let stepped = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9);
+        // A failed tether solve poisons the step with NaN: report the cause, with the
+        // last good state, rather than the NaN it produced.
         if let Some(error) = model.tether.take_error() {
             return Err(Box::new(SimFailure {
                 error: SimError::Tether {
-                    t: t1,
+                    t: t0,
                     error,
-                    state: x.clone(),
+                    state: before,
                 },
+                partial: traj,
+            }));
+        }
+        if let Err(e) = stepped {
+            return Err(Box::new(SimFailure {
+                error: e.into(),
                 partial: traj,
             }));
         }

@@ -38,9 +38,16 @@ impl ConstantTension {
         }
     }
 
-    /// The last failure, cleared.
+    /// The first failure since the last call, cleared.
     pub fn take_error(&self) -> Option<TetherError> {
         self.error.take()
+    }
+
+    /// Keeps the first failure: later ones are its consequences (NaN inputs).
+    fn fail(&self, e: TetherError) {
+        if self.error.get().is_none() {
+            self.error.set(Some(e));
+        }
     }
 
     /// `s(a) − s_target` and its derivative in `a`, for the taut-branch solve.
@@ -100,11 +107,11 @@ impl ConstantTension {
         }
         let s = self.tension / lam;
         if s <= h.re() {
-            self.error.set(Some(TetherError::TensionTooLow {
+            self.fail(TetherError::TensionTooLow {
                 tension: self.tension,
                 h: h.re(),
                 weight: lam * h.re(),
-            }));
+            });
             return nan_load();
         }
         let dre = horizontal(pos).re();
@@ -122,11 +129,11 @@ impl ConstantTension {
             };
         }
         let Some(a_star) = self.solve_a(dre, h.re(), s) else {
-            self.error.set(Some(TetherError::NoConvergence {
+            self.fail(TetherError::NoConvergence {
                 model: "constant-tension",
                 d: dre,
                 h: h.re(),
-            }));
+            });
             return nan_load();
         };
         let d = horizontal(pos);

@@ -1,0 +1,146 @@
+//! `preset`, `simulate` and `trim` end to end.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn ok_json(args: &[&str]) -> Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tetherlyap-model-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn preset_round_trips_through_simulate() {
+    let out = run(&["preset", "paper"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("thrust_coefficient") && text.contains("derived"));
+    let file = tmp("paper.toml");
+    std::fs::write(&file, &text).unwrap();
+    let a = ok_json(&["simulate", file.to_str().unwrap(), "--json"]);
+    let b = ok_json(&["simulate", "--json"]);
+    assert_eq!(a["final_state"], b["final_state"]);
+    assert_eq!(a["max_tension"], b["max_tension"]);
+    let events = b["events"].as_array().unwrap();
+    assert_eq!(events[0]["event"], "lift-off");
+    assert_eq!(events[1]["event"], "touchdown");
+}
+
+#[test]
+fn simulate_writes_the_promised_csv_and_plots() {
+    let csv = tmp("traj.csv");
+    for ext in ["svg", "png"] {
+        let plot = tmp(&format!("traj.{ext}"));
+        let out = run(&[
+            "simulate",
+            "--set",
+            "sim.duration=30",
+            "--set",
+            "phase=[]",
+            "--out",
+            csv.to_str().unwrap(),
+            "--plot",
+            plot.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with(
+        "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rpm1,rpm2,rpm3,rpm4,tension,tension_horizontal,cable_length,wind_x,wind_y,wind_z"
+    ));
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(first[0], 0.0);
+    // 30 s at output_dt 0.05: 601 rows with the initial state.
+    assert_eq!(text.lines().count(), 1 + 601);
+}
+
+#[test]
+fn trim_both_ways() {
+    let v = ok_json(&["trim", "--altitude", "100", "--json"]);
+    assert!((v["rpm"].as_f64().unwrap() - 10_800.0).abs() < 1e-6);
+    let v = ok_json(&["trim", "--rpm", "10800", "--json"]);
+    assert!((v["altitude"].as_f64().unwrap() - 100.0).abs() < 1e-6);
+    let out = run(&["trim", "--rpm", "10800", "--set", "tether.model=\"none\""]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no equilibrium altitude"));
+}
+
+#[test]
+fn bad_scenarios_fail_cleanly() {
+    let out = run(&["simulate", "--set", "vehicle.mass=-2"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains("vehicle.mass") && !err.contains("panicked"),
+        "{err}"
+    );
+    let out = run(&["simulate", "missing.toml"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read scenario missing.toml"));
+    let bad = tmp("bad.toml");
+    std::fs::write(&bad, "[vehicle]\nmass = 1.0\n").unwrap();
+    let out = run(&["simulate", bad.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml") && err.contains("missing field"),
+        "{err}"
+    );
+    let out = run(&["preset", "nope"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown preset"));
+}
+
+#[test]
+fn a_tether_failure_is_an_error_with_time_and_state_and_keeps_the_rows() {
+    // 20 N cannot hold more than 20/λ ≈ 144 m of cable: the climb past it must fail.
+    let csv = tmp("fail.csv");
+    let out = run(&[
+        "simulate",
+        "--set",
+        "tether.model=\"constant-tension\"",
+        "--set",
+        "tether.tension=14.0",
+        "--set",
+        "rotors.schedule=[[0.0, 11000, 11000, 11000, 11000]]",
+        "--set",
+        "initial.state=[0,0,99,0,0,0,0,0,0,0,0,0]",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot hold") && err.contains("t = ") && err.contains("state"),
+        "{err}"
+    );
+    assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 2);
+}

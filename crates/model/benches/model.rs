@@ -1,0 +1,62 @@
+//! Cost of the model: one RHS evaluation, one RHS + 12×12 Jacobian by AD per tether model,
+//! and the default scenario (140 s of the paper's Case 1) simulated end to end.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::simulate::simulate;
+use tetherlyap_numerics::Flow;
+use tetherlyap_numerics::jacobian::JacobianWorkspace;
+
+fn scenario(tether: &[(&str, &str)]) -> Scenario {
+    let sets: Vec<(String, String)> = tether
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Scenario::paper(&sets).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    // A generic flight state: off the vertical, tilted, moving.
+    let x = [
+        3.0, -2.0, 80.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05,
+    ];
+    let variants = [
+        ("none", vec![("tether.model", "\"none\"")]),
+        ("paper-catenary", vec![]),
+        (
+            "constant-tension",
+            vec![
+                ("tether.model", "\"constant-tension\""),
+                ("tether.tension", "60.0"),
+            ],
+        ),
+    ];
+    let mut g = c.benchmark_group("model");
+    for (name, sets) in &variants {
+        let s = scenario(sets);
+        let mut dx = [0.0; 12];
+        g.bench_function(format!("rhs/{name}"), |b| {
+            b.iter(|| {
+                s.model.rhs(black_box(10.0), black_box(&x), &mut dx);
+                dx[8]
+            })
+        });
+        let mut ws = JacobianWorkspace::new(12);
+        let mut jac = [0.0; 144];
+        g.bench_function(format!("rhs_and_jacobian/{name}"), |b| {
+            b.iter(|| ws.eval(&s.model, black_box(10.0), black_box(&x), &mut dx, &mut jac))
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(20);
+    let s = scenario(&[]);
+    g.bench_function("paper_case1_140s_dt2ms", |b| {
+        b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
