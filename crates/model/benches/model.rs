@@ -31,6 +31,14 @@ fn bench(c: &mut Criterion) {
                 ("tether.tension", "60.0"),
             ],
         ),
+        (
+            "fixed-length",
+            vec![
+                ("tether.model", "\"fixed-length\""),
+                ("tether.length", "110.0"),
+                ("tether.stiffness", "2e5"),
+            ],
+        ),
     ];
     let mut g = c.benchmark_group("model");
     for (name, sets) in &variants {

@@ -53,6 +53,14 @@ fn ad_jacobian_matches_finite_differences_for_every_tether() {
             ],
         ),
         (
+            "fixed-length",
+            vec![
+                set("tether.model", "\"fixed-length\""),
+                set("tether.length", "110.0"),
+                set("tether.stiffness", "2e5"),
+            ],
+        ),
+        (
             "motor lag + wind",
             vec![
                 set("vehicle.motor_time_constant", "0.05"),

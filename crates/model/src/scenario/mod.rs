@@ -10,7 +10,7 @@ use crate::air::{Dryden, DrydenSpec, Gust, Wind};
 use crate::quadrotor::Quadrotor;
 use crate::schedule::RotorSchedule;
 use crate::simulate::SimSettings;
-use crate::tether::{ConstantTension, PaperCatenary, Tether};
+use crate::tether::{ConstantTension, FixedLength, PaperCatenary, Tether};
 use crate::vehicle::{Environment, Vehicle};
 use tetherlyap_numerics::Flow;
 
@@ -340,9 +340,20 @@ fn build_tether(f: &ScenarioFile, c: &Check<'_>, g: f64) -> Result<Tether, Scena
             unused("nodes", t.nodes.is_some())?;
             Ok(Tether::ConstantTension(ConstantTension::new(lambda()?, c.positive("tether.tension", tension)?)))
         }
-        "fixed-length" | "lumped-mass" => Err(c.fail(
+        "fixed-length" => {
+            let length = t.length.ok_or_else(|| c.fail("tether.length", "required by fixed-length (m)"))?;
+            let stiffness = t.stiffness.ok_or_else(|| c.fail("tether.stiffness", "required by fixed-length (axial stiffness EA, N)"))?;
+            unused("tension", t.tension.is_some())?;
+            unused("nodes", t.nodes.is_some())?;
+            Ok(Tether::FixedLength(FixedLength::new(
+                lambda()?,
+                c.positive("tether.length", length)?,
+                c.positive("tether.stiffness", stiffness)?,
+            )))
+        }
+        "lumped-mass" => Err(c.fail(
             "tether.model",
-            format!("`{}` is not available yet in this version (available: none, paper-catenary, constant-tension)", t.model),
+            format!("`{}` is not available yet in this version (available: none, paper-catenary, constant-tension, fixed-length)", t.model),
         )),
         other => Err(c.fail("tether.model", format!("unknown model `{other}` (expected one of: {known})"))),
     }

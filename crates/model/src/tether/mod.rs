@@ -9,9 +9,11 @@
 
 mod catenary;
 mod constant_tension;
+mod fixed_length;
 mod paper;
 
 pub use constant_tension::ConstantTension;
+pub use fixed_length::FixedLength;
 pub use paper::PaperCatenary;
 
 use tetherlyap_numerics::Scalar;
@@ -78,6 +80,8 @@ pub enum Tether {
     PaperCatenary(PaperCatenary),
     /// A winch holding a constant tension at the drone.
     ConstantTension(ConstantTension),
+    /// A fixed paid-out length: the elastic catenary through both ends.
+    FixedLength(FixedLength),
 }
 
 impl Tether {
@@ -89,6 +93,7 @@ impl Tether {
             Tether::None => TetherLoad::slack(0.0),
             Tether::PaperCatenary(c) => c.load(pos),
             Tether::ConstantTension(c) => c.load(pos),
+            Tether::FixedLength(c) => c.load(pos),
         }
     }
 
@@ -98,6 +103,7 @@ impl Tether {
             Tether::None => None,
             Tether::PaperCatenary(_) => None,
             Tether::ConstantTension(c) => c.take_error(),
+            Tether::FixedLength(c) => c.take_error(),
         }
     }
 
@@ -107,6 +113,7 @@ impl Tether {
             Tether::None => "none",
             Tether::PaperCatenary(_) => "paper-catenary",
             Tether::ConstantTension(_) => "constant-tension",
+            Tether::FixedLength(_) => "fixed-length",
         }
     }
 }
