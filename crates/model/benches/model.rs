@@ -56,6 +56,38 @@ fn bench(c: &mut Criterion) {
             b.iter(|| ws.eval(&s.model, black_box(10.0), black_box(&x), &mut dx, &mut jac))
         });
     }
+    // The lumped-mass tether adds 6N states: its Jacobian is (12 + 6N)².
+    let s = scenario(&[
+        ("tether.model", "\"lumped-mass\""),
+        ("tether.length", "100.0"),
+        ("tether.stiffness", "2e5"),
+        ("tether.nodes", "10"),
+        (
+            "initial.state",
+            "[20.0, -10.0, 95.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05]",
+        ),
+    ]);
+    let n = s.x0.len();
+    let mut dx = vec![0.0; n];
+    g.bench_function("rhs/lumped-mass-10", |b| {
+        b.iter(|| {
+            s.model.rhs(black_box(10.0), black_box(&s.x0), &mut dx);
+            dx[8]
+        })
+    });
+    let mut ws = JacobianWorkspace::new(n);
+    let mut jac = vec![0.0; n * n];
+    g.bench_function("rhs_and_jacobian/lumped-mass-10 (72x72)", |b| {
+        b.iter(|| {
+            ws.eval(
+                &s.model,
+                black_box(10.0),
+                black_box(&s.x0),
+                &mut dx,
+                &mut jac,
+            )
+        })
+    });
     g.finish();
     let mut g = c.benchmark_group("simulate");
     g.sample_size(20);

@@ -1,7 +1,8 @@
 //! The tethered quadrotor as a flow (MODEL.md §1–5): Newton–Euler in the body frame,
 //! written once, generic over the scalar type.
 //!
-//! State `[x y z φ θ ψ u v w p q r]` (+ `[Ω1 Ω2 Ω3 Ω4]` in rad/s with motor lag):
+//! State `[x y z φ θ ψ u v w p q r]` (+ `[Ω1 Ω2 Ω3 Ω4]` in rad/s with motor lag, + the
+//! node positions and velocities in E of a lumped-mass tether):
 //! ```text
 //! d[x,y,z]/dt = R1 [u,v,w]                    d[φ,θ,ψ]/dt = R2 [p,q,r]
 //! m dv/dt = −m ω×v + [0,0,U1] + R1ᵀ(F_g + F_tether) + F_aero
@@ -81,6 +82,11 @@ impl Quadrotor {
         self.vehicle.motor_time_constant > 0.0
     }
 
+    /// Index of the first tether state (after the rigid body and the motors).
+    pub fn tether_offset(&self) -> usize {
+        if self.has_motor_lag() { 16 } else { 12 }
+    }
+
     /// Commanded rotor speeds at `t` after the speed limits (rad/s).
     pub fn command(&self, t: f64) -> [f64; 4] {
         let (lo, hi) = (self.vehicle.rpm_min, self.vehicle.rpm_max);
@@ -96,11 +102,31 @@ impl Quadrotor {
         }
     }
 
+    /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it.
+    pub fn tether_load(&self, t: f64, x: &[f64]) -> TetherLoad<f64> {
+        match &self.tether {
+            Tether::LumpedMass(lm) => {
+                let r1 = body_to_earth(x[3], x[4], x[5]);
+                let vel = mul(&r1, [x[6], x[7], x[8]]);
+                let off = self.tether_offset();
+                let mut dn = vec![0.0; lm.states()];
+                lm.dynamics(
+                    [x[0], x[1], x[2]],
+                    vel,
+                    &x[off..],
+                    self.wind.velocity(t),
+                    &mut dn,
+                )
+            }
+            other => other.load([x[0], x[1], x[2]]),
+        }
+    }
+
     /// Reported quantities at `(t, x)`.
     pub fn outputs(&self, t: f64, x: &[f64]) -> Outputs {
         Outputs {
             rpm: self.speeds(t, x).map(|w| w / RPM_TO_RAD_S),
-            tether: self.tether.load([x[0], x[1], x[2]]),
+            tether: self.tether_load(t, x),
             wind: self.wind.velocity(t),
         }
     }
@@ -110,14 +136,14 @@ impl Quadrotor {
     pub fn lift_margin(&self, t: f64, x: &[f64]) -> f64 {
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let u = self.rotors.mix(self.speeds(t, x));
-        let load = self.tether.load([x[0], x[1], x[2]]);
+        let load = self.tether_load(t, x);
         r1[2][2] * u[0] - self.vehicle.mass * self.env.gravity + load.force[2]
     }
 }
 
 impl Flow for Quadrotor {
     fn dim(&self) -> usize {
-        if self.has_motor_lag() { 16 } else { 12 }
+        self.tether_offset() + self.tether.states()
     }
 
     #[inline]
@@ -132,8 +158,16 @@ impl Flow for Quadrotor {
         let omega = self.speeds(t, s);
         let u = self.rotors.mix(omega);
 
-        // Forces in E, brought into B.
-        let load = self.tether.load([s[0], s[1], s[2]]);
+        // Forces in E, brought into B; a lumped-mass tether integrates its nodes too.
+        let wind = self.wind.velocity(t);
+        let pos = [s[0], s[1], s[2]];
+        let load = match &self.tether {
+            Tether::LumpedMass(lm) => {
+                let off = self.tether_offset();
+                lm.dynamics(pos, dpos, &s[off..], wind, &mut ds[off..])
+            }
+            other => other.load(pos),
+        };
         let m = veh.mass;
         let fe = [
             load.force[0],
@@ -141,7 +175,6 @@ impl Flow for Quadrotor {
             load.force[2] - m * self.env.gravity,
         ];
         let fb = mul_transpose(&r1, fe);
-        let wind = self.wind.velocity(t);
         let wb = mul_transpose(&r1, wind.map(T::from));
         let mut acc = [T::from(0.0); 3];
         let cv = cross(w, v);

@@ -61,8 +61,10 @@ pub enum TrimError {
     },
 }
 
+/// The tether's downward pull at `(0, 0, h)`, with a lumped-mass tether represented by its
+/// static limit (the elastic catenary).
 fn pull(model: &Quadrotor, h: f64) -> (f64, crate::tether::TetherLoad<f64>) {
-    let load = model.tether.load([0.0, 0.0, h]);
+    let load = model.tether.static_equivalent().load([0.0, 0.0, h]);
     (-load.force[2], load)
 }
 

@@ -92,3 +92,38 @@ fn ad_jacobian_matches_finite_differences_for_every_tether() {
         }
     }
 }
+
+#[test]
+fn ad_jacobian_matches_finite_differences_for_the_lumped_mass_tether() {
+    let set = |k: &str, v: &str| (k.to_string(), v.to_string());
+    let s = Scenario::paper(&[
+        set("tether.model", "\"lumped-mass\""),
+        set("tether.length", "97.0"),
+        set("tether.stiffness", "2e4"),
+        set("tether.nodes", "6"),
+        set("wind.steady", "[2.0, 1.0, 0.0]"),
+        set(
+            "initial.state",
+            "[20.0, -10.0, 95.0, 0.1, -0.1, 0.3, 0.5, 0.2, -0.1, 0.05, 0.02, -0.03]",
+        ),
+    ])
+    .unwrap();
+    assert_eq!(s.x0.len(), 12 + 36);
+    // A cable shorter than the chord (97 m for 97.6 m): every segment is stretched by
+    // several centimetres, so the load is smooth within the ±1 mm perturbations used here.
+    let mut r = Lcg(5);
+    for _ in 0..20 {
+        let x: Vec<f64> =
+            s.x0.iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    if i >= 12 {
+                        v + r.uniform(-1e-3, 1e-3)
+                    } else {
+                        *v
+                    }
+                })
+                .collect();
+        check(&s.model, 3.0, &x, "lumped-mass");
+    }
+}

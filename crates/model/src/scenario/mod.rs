@@ -10,7 +10,7 @@ use crate::air::{Dryden, DrydenSpec, Gust, Wind};
 use crate::quadrotor::Quadrotor;
 use crate::schedule::RotorSchedule;
 use crate::simulate::SimSettings;
-use crate::tether::{ConstantTension, FixedLength, PaperCatenary, Tether};
+use crate::tether::{ConstantTension, FixedLength, LumpedMass, PaperCatenary, Tether};
 use crate::vehicle::{Environment, Vehicle};
 use tetherlyap_numerics::Flow;
 
@@ -199,7 +199,7 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     if vehicle.rpm_max <= vehicle.rpm_min {
         return Err(c.fail("vehicle.rpm_max", "must exceed vehicle.rpm_min"));
     }
-    let tether = build_tether(f, &c, env.gravity)?;
+    let tether = build_tether(f, &c, &env)?;
     let wind = build_wind(f, &c)?;
 
     let mut rows = Vec::new();
@@ -271,8 +271,13 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         ));
     }
     let mut x0 = f.initial.state.clone();
-    if model.dim() == 16 {
+    if model.has_motor_lag() {
         x0.extend(model.command(0.0));
+    }
+    if let Tether::LumpedMass(lm) = &model.tether {
+        // Nodes start at the static equilibrium for the initial position (slack on the
+        // ground when the drone is on it).
+        x0.extend(lm.initial_nodes([x0[0], x0[1], x0[2]]));
     }
     debug_assert_eq!(model.dim(), x0.len());
 
@@ -306,7 +311,12 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     })
 }
 
-fn build_tether(f: &ScenarioFile, c: &Check<'_>, g: f64) -> Result<Tether, ScenarioError> {
+fn build_tether(
+    f: &ScenarioFile,
+    c: &Check<'_>,
+    env: &Environment,
+) -> Result<Tether, ScenarioError> {
+    let g = env.gravity;
     let t = &f.tether;
     let known = "none, paper-catenary, constant-tension, fixed-length, lumped-mass";
     let lambda = || -> Result<f64, ScenarioError> {
@@ -331,18 +341,31 @@ fn build_tether(f: &ScenarioFile, c: &Check<'_>, g: f64) -> Result<Tether, Scena
             unused("length", t.length.is_some())?;
             unused("stiffness", t.stiffness.is_some())?;
             unused("nodes", t.nodes.is_some())?;
+            unused("damping_ratio", t.damping_ratio.is_some())?;
             Ok(Tether::PaperCatenary(PaperCatenary::new(lambda()?)))
         }
         "constant-tension" => {
-            let tension = t.tension.ok_or_else(|| c.fail("tether.tension", "required by constant-tension (N)"))?;
+            let tension = t
+                .tension
+                .ok_or_else(|| c.fail("tether.tension", "required by constant-tension (N)"))?;
             unused("length", t.length.is_some())?;
             unused("stiffness", t.stiffness.is_some())?;
             unused("nodes", t.nodes.is_some())?;
-            Ok(Tether::ConstantTension(ConstantTension::new(lambda()?, c.positive("tether.tension", tension)?)))
+            Ok(Tether::ConstantTension(ConstantTension::new(
+                lambda()?,
+                c.positive("tether.tension", tension)?,
+            )))
         }
         "fixed-length" => {
-            let length = t.length.ok_or_else(|| c.fail("tether.length", "required by fixed-length (m)"))?;
-            let stiffness = t.stiffness.ok_or_else(|| c.fail("tether.stiffness", "required by fixed-length (axial stiffness EA, N)"))?;
+            let length = t
+                .length
+                .ok_or_else(|| c.fail("tether.length", "required by fixed-length (m)"))?;
+            let stiffness = t.stiffness.ok_or_else(|| {
+                c.fail(
+                    "tether.stiffness",
+                    "required by fixed-length (axial stiffness EA, N)",
+                )
+            })?;
             unused("tension", t.tension.is_some())?;
             unused("nodes", t.nodes.is_some())?;
             Ok(Tether::FixedLength(FixedLength::new(
@@ -351,11 +374,45 @@ fn build_tether(f: &ScenarioFile, c: &Check<'_>, g: f64) -> Result<Tether, Scena
                 c.positive("tether.stiffness", stiffness)?,
             )))
         }
-        "lumped-mass" => Err(c.fail(
+        "lumped-mass" => {
+            let length = t
+                .length
+                .ok_or_else(|| c.fail("tether.length", "required by lumped-mass (m)"))?;
+            let stiffness = t.stiffness.ok_or_else(|| {
+                c.fail(
+                    "tether.stiffness",
+                    "required by lumped-mass (axial stiffness EA, N)",
+                )
+            })?;
+            let nodes = t.nodes.ok_or_else(|| {
+                c.fail(
+                    "tether.nodes",
+                    "required by lumped-mass (number of point masses)",
+                )
+            })?;
+            if nodes == 0 || nodes > 500 {
+                return Err(c.fail(
+                    "tether.nodes",
+                    format!("expected 1 to 500 nodes, got {nodes}"),
+                ));
+            }
+            unused("tension", t.tension.is_some())?;
+            Ok(Tether::LumpedMass(LumpedMass {
+                lambda: lambda()?,
+                length: c.positive("tether.length", length)?,
+                stiffness: c.positive("tether.stiffness", stiffness)?,
+                nodes,
+                damping_ratio: c
+                    .non_negative("tether.damping_ratio", t.damping_ratio.unwrap_or(0.3))?,
+                gravity: g,
+                air_density: env.air_density,
+                diameter: (4.0 * t.section_area / std::f64::consts::PI).sqrt(),
+            }))
+        }
+        other => Err(c.fail(
             "tether.model",
-            format!("`{}` is not available yet in this version (available: none, paper-catenary, constant-tension, fixed-length)", t.model),
+            format!("unknown model `{other}` (expected one of: {known})"),
         )),
-        other => Err(c.fail("tether.model", format!("unknown model `{other}` (expected one of: {known})"))),
     }
 }
 

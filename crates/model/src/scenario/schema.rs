@@ -86,6 +86,8 @@ pub struct TetherFile {
     pub stiffness: Option<f64>,
     /// Number of nodes, `lumped-mass`.
     pub nodes: Option<usize>,
+    /// Damping ratio of a segment's axial mode, `lumped-mass` (default 0.3).
+    pub damping_ratio: Option<f64>,
 }
 
 /// `[wind]`.

@@ -10,10 +10,12 @@
 mod catenary;
 mod constant_tension;
 mod fixed_length;
+mod lumped_mass;
 mod paper;
 
 pub use constant_tension::ConstantTension;
 pub use fixed_length::FixedLength;
+pub use lumped_mass::LumpedMass;
 pub use paper::PaperCatenary;
 
 use tetherlyap_numerics::Scalar;
@@ -82,11 +84,14 @@ pub enum Tether {
     ConstantTension(ConstantTension),
     /// A fixed paid-out length: the elastic catenary through both ends.
     FixedLength(FixedLength),
+    /// A dynamic chain of point masses (adds states).
+    LumpedMass(LumpedMass),
 }
 
 impl Tether {
     /// The load at drone position `pos` (E, m). On failure the load is NaN and the error
-    /// is kept for [`Tether::take_error`].
+    /// is kept for [`Tether::take_error`]. For the lumped-mass tether this is its static
+    /// equilibrium (no derivatives); its dynamics go through [`LumpedMass::dynamics`].
     #[inline]
     pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
         match self {
@@ -94,6 +99,7 @@ impl Tether {
             Tether::PaperCatenary(c) => c.load(pos),
             Tether::ConstantTension(c) => c.load(pos),
             Tether::FixedLength(c) => c.load(pos),
+            Tether::LumpedMass(c) => c.static_load(pos),
         }
     }
 
@@ -104,6 +110,26 @@ impl Tether {
             Tether::PaperCatenary(_) => None,
             Tether::ConstantTension(c) => c.take_error(),
             Tether::FixedLength(c) => c.take_error(),
+            Tether::LumpedMass(_) => None,
+        }
+    }
+
+    /// The quasi-static model that stands for this one in a static computation (trim):
+    /// the lumped-mass tether by the elastic catenary its equilibrium converges to.
+    pub fn static_equivalent(&self) -> Tether {
+        match self {
+            Tether::LumpedMass(c) => {
+                Tether::FixedLength(FixedLength::new(c.lambda, c.length, c.stiffness))
+            }
+            other => other.clone(),
+        }
+    }
+
+    /// States the tether adds to the model.
+    pub fn states(&self) -> usize {
+        match self {
+            Tether::LumpedMass(c) => c.states(),
+            _ => 0,
         }
     }
 
@@ -114,6 +140,7 @@ impl Tether {
             Tether::PaperCatenary(_) => "paper-catenary",
             Tether::ConstantTension(_) => "constant-tension",
             Tether::FixedLength(_) => "fixed-length",
+            Tether::LumpedMass(_) => "lumped-mass",
         }
     }
 }
