@@ -227,6 +227,19 @@ mod tests {
     }
 
     #[test]
+    fn symmetric_span_between_equal_heights() {
+        // Ends at the same height: L0 = 2a sinh(d/2a), H = λa, each end carries λL0/2.
+        let (lam, a, d) = (0.2, 30.0, 40.0);
+        let l0 = 2.0 * a * (d / (2.0 * a)).sinh();
+        let l = FixedLength::new(lam, l0, 1e12).load([0.0, d, 0.0]);
+        assert!((l.horizontal - lam * a).abs() < 1e-6 * lam * a, "{l:?}");
+        assert!(
+            (-l.force[2] - lam * l0 / 2.0).abs() < 1e-6 * lam * l0,
+            "{l:?}"
+        );
+    }
+
+    #[test]
     fn taut_weightless_line_is_a_spring() {
         // λ → 0 (1e-7 N/m: the sag correction is below 1e-9): a spring of stiffness EA/L0.
         let c = FixedLength::new(1e-7, 100.0, 2e4);
