@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod air;
+pub mod analysis;
 pub mod frames;
 pub mod quadrotor;
 pub mod rotors;

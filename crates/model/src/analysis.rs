@@ -1,0 +1,307 @@
+//! Stability of a flight: Lyapunov spectra along a scenario's trajectory, for the whole
+//! airborne flight and per named phase, with the paper's channel exponents and its Δγ.
+//!
+//! Each window is analysed as a finite-time problem: from the simulated state at the
+//! window's start, with the identity as initial tangent frame and no transient, the state
+//! and the full tangent frame are integrated with RK4 at the scenario's step, and
+//! re-orthonormalised every `tau`. The sorted exponents are the finite-time spectrum; the
+//! same numbers in Gram–Schmidt order, labelled by state, are the paper's channel exponents
+//! (MODEL.md §8): basis-dependent, finite-time quantities, not properties of the channels.
+//! Ground contact is non-smooth: every window is clipped to the airborne part of the
+//! flight (after lift-off, before touchdown), and the clipping is reported.
+
+use crate::quadrotor::STATE_NAMES;
+use crate::scenario::Scenario;
+use crate::simulate::{Event, SimError, Trajectory, simulate};
+use tetherlyap_numerics::{
+    Failure, Flow, IntegratorConfig, NumericalError, Observer, Spectrum, SpectrumConfig,
+    flow_spectrum,
+};
+
+/// Settings of an analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalysisSettings {
+    /// Re-orthonormalisation interval (s).
+    pub tau: f64,
+}
+
+impl Default for AnalysisSettings {
+    fn default() -> Self {
+        Self { tau: 0.1 }
+    }
+}
+
+/// One analysed window.
+#[derive(Debug, Clone)]
+pub struct WindowResult {
+    /// Name (`flight` for the whole airborne flight).
+    pub name: String,
+    /// Requested start and end (s).
+    pub requested: (f64, f64),
+    /// Analysed start and end (s), after clipping to the airborne part.
+    pub start: f64,
+    /// See `start`.
+    pub end: f64,
+    /// How the window was handled (clipping, transient, frame).
+    pub note: String,
+    /// The finite-time spectrum, or `None` when nothing of the window is airborne.
+    pub spectrum: Option<Spectrum>,
+}
+
+impl WindowResult {
+    /// Channel exponents: Gram–Schmidt order, labelled by state (1/s).
+    pub fn channels(&self) -> Option<&[f64]> {
+        self.spectrum.as_ref().map(|s| s.unsorted.as_slice())
+    }
+}
+
+/// The analysis of a scenario.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    /// The simulated trajectory it was computed along.
+    pub trajectory: Trajectory,
+    /// Lift-off and touchdown (s) bounding the airborne flight.
+    pub airborne: (f64, f64),
+    /// The whole airborne flight.
+    pub flight: WindowResult,
+    /// The scenario's phases.
+    pub phases: Vec<WindowResult>,
+}
+
+/// Why an analysis failed.
+#[derive(Debug, thiserror::Error)]
+pub enum AnalysisError {
+    /// The simulation failed.
+    #[error("simulation: {0}")]
+    Simulation(SimError),
+    /// The vehicle never left the ground.
+    #[error("the vehicle never leaves the ground: no airborne flight to analyse")]
+    NeverAirborne,
+    /// A Lyapunov run failed.
+    #[error("window `{window}`: {failure}")]
+    Lyapunov {
+        /// Which window.
+        window: String,
+        /// The engine's failure.
+        failure: Failure,
+    },
+    /// Bad settings.
+    #[error("{0}")]
+    Settings(NumericalError),
+}
+
+/// The airborne interval: from the first lift-off (or 0 if the flight starts in the air)
+/// to the first touchdown after it (or the end).
+pub fn airborne_interval(traj: &Trajectory) -> Option<(f64, f64)> {
+    let end = *traj.t.last()?;
+    let start = if traj.on_ground[0] {
+        traj.events.iter().find_map(|e| match e {
+            Event::LiftOff(t) => Some(*t),
+            _ => None,
+        })?
+    } else {
+        0.0
+    };
+    let stop = traj
+        .events
+        .iter()
+        .find_map(|e| match e {
+            Event::Touchdown(t) if *t > start => Some(*t),
+            _ => None,
+        })
+        .unwrap_or(end);
+    (stop > start).then_some((start, stop))
+}
+
+/// Runs the simulation, then the spectrum of the whole airborne flight and of each phase.
+pub fn analyze(
+    scenario: &Scenario,
+    settings: &AnalysisSettings,
+    obs: &mut dyn Observer,
+) -> Result<Analysis, AnalysisError> {
+    let traj = simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ())
+        .map_err(|f| AnalysisError::Simulation(f.error))?;
+    let airborne = airborne_interval(&traj).ok_or(AnalysisError::NeverAirborne)?;
+    let mut windows = vec![("flight".to_string(), airborne.0, airborne.1)];
+    windows.extend(
+        scenario
+            .phases
+            .iter()
+            .map(|p| (p.name.clone(), p.start, p.end)),
+    );
+    let total: f64 = windows
+        .iter()
+        .map(|w| (w.2.min(airborne.1) - w.1.max(airborne.0)).max(0.0))
+        .sum();
+    let mut done = 0.0;
+    let mut results = Vec::new();
+    for (name, start, end) in windows {
+        let r = analyze_window(scenario, settings, &traj, airborne, &name, start, end)?;
+        done += r.end - r.start;
+        obs.progress(done, total);
+        results.push(r);
+    }
+    let flight = results.remove(0);
+    Ok(Analysis {
+        trajectory: traj,
+        airborne,
+        flight,
+        phases: results,
+    })
+}
+
+fn analyze_window(
+    scenario: &Scenario,
+    settings: &AnalysisSettings,
+    traj: &Trajectory,
+    airborne: (f64, f64),
+    name: &str,
+    start: f64,
+    end: f64,
+) -> Result<WindowResult, AnalysisError> {
+    let mut notes = Vec::new();
+    let (mut s, e) = (start.max(airborne.0), end.min(airborne.1));
+    if s > start {
+        notes.push(format!(
+            "starts at lift-off ({:.3} s), not {start} s: ground contact excluded",
+            airborne.0
+        ));
+    }
+    if e < end {
+        notes.push(format!(
+            "ends at touchdown ({:.3} s), not {end} s: ground contact excluded",
+            airborne.1
+        ));
+    }
+    // The state at the window's start: the first output row at or after it.
+    let row = traj.t.iter().position(|&t| t >= s - 1e-9);
+    let usable = row.filter(|&i| traj.t[i] < e - settings.tau);
+    let Some(i) = usable else {
+        notes.push("no airborne time in this window: no exponents".into());
+        return Ok(WindowResult {
+            name: name.to_string(),
+            requested: (start, end),
+            start: s,
+            end: e.max(s),
+            note: notes.join("; "),
+            spectrum: None,
+        });
+    };
+    if traj.t[i] > s + 1e-9 {
+        notes.push(format!(
+            "state taken at the next output row, {:.3} s",
+            traj.t[i]
+        ));
+    }
+    s = traj.t[i];
+    notes.push(
+        "finite-time exponents from the window's start: identity initial frame, no transient"
+            .into(),
+    );
+    let cfg = SpectrumConfig {
+        transient: 0.0,
+        time: e - s,
+        tau: settings.tau,
+        exponents: None,
+        align_during_transient: false,
+        escape_radius: 1e9,
+        ..Default::default()
+    };
+    let integ = IntegratorConfig::Rk4 {
+        dt: scenario.sim.dt,
+    };
+    let n = scenario.model.dim();
+    debug_assert_eq!(traj.states[i].len(), n);
+    let spectrum = flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ())
+        .map_err(|failure| AnalysisError::Lyapunov {
+            window: name.to_string(),
+            failure,
+        })?;
+    Ok(WindowResult {
+        name: name.to_string(),
+        requested: (start, end),
+        start: s,
+        end: e,
+        note: notes.join("; "),
+        spectrum: Some(spectrum),
+    })
+}
+
+/// The paper's eq. 30: `Δγ = (γ_i − γ_j) / |γ_i + γ_j| × 100 %` (NaN when `γ_i = −γ_j`).
+pub fn delta_gamma(gamma_i: f64, gamma_j: f64) -> f64 {
+    (gamma_i - gamma_j) / (gamma_i + gamma_j).abs() * 100.0
+}
+
+/// Names of the channels (the first six states).
+pub fn channel_names() -> &'static [&'static str] {
+    &STATE_NAMES[..6]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn delta_gamma_reproduces_table_3() {
+        // Table 3's printed exponents (takeoff, landing) and percentages; MODEL.md §8 has
+        // the values they give: the paper's inputs were rounded for print.
+        let rows = [
+            ("y", -0.0084, -0.0170, 33.9),
+            ("phi", 0.0362, 0.0239, 20.5),
+            ("theta", 0.0118, -0.0166, 591.7),
+            ("psi", -0.0002, -0.0147, 97.3),
+        ];
+        for (name, takeoff, landing, want) in rows {
+            let got = delta_gamma(takeoff, landing);
+            assert!(
+                (got - want).abs() < 0.05 + 0.001 * want,
+                "{name}: {got} vs {want}"
+            );
+        }
+        // The check value.
+        assert!((delta_gamma(0.0118, -0.0166) - 591.67).abs() < 0.01);
+    }
+
+    /// Range of Δγ over inputs within their printed rounding (half a unit of the last
+    /// printed digit): Δγ is monotone in each input away from γ_i = −γ_j, so the corners
+    /// bound it.
+    fn range(gi: f64, ui: f64, gj: f64, uj: f64) -> (f64, f64) {
+        let mut v = Vec::new();
+        for a in [gi - ui, gi + ui] {
+            for b in [gj - uj, gj + uj] {
+                v.push(delta_gamma(a, b));
+            }
+        }
+        (
+            v.iter().copied().fold(f64::MAX, f64::min),
+            v.iter().copied().fold(f64::MIN, f64::max),
+        )
+    }
+
+    #[test]
+    fn table_3_percentages_against_the_rounding_of_its_exponents() {
+        // y, φ, θ, ψ: the printed percentage lies within what the rounded inputs allow.
+        for (gi, gj, printed) in [
+            (-0.0084, -0.0170, 33.95),
+            (0.0362, 0.0239, 20.54),
+            (0.0118, -0.0166, 597.29),
+            (-0.0002, -0.0147, 97.27),
+        ] {
+            let (lo, hi) = range(gi, 5e-5, gj, 5e-5);
+            assert!(
+                lo <= printed && printed <= hi,
+                "{gi} {gj}: {printed} not in [{lo}, {hi}]"
+            );
+        }
+        // x and z: the printed 100.35 % and 17.38 % (or 47.38 %, the extraction garbles the
+        // arrow) are not reachable from the printed exponents — a discrepancy of the
+        // paper's Table 3, reported as such.
+        let (lo, hi) = range(0.0481, 5e-5, -0.001, 5e-4);
+        assert!(!(lo..=hi).contains(&100.35), "x: [{lo}, {hi}]");
+        let (lo, hi) = range(-0.0164, 5e-5, -0.0447, 5e-5);
+        assert!(
+            !(lo..=hi).contains(&17.38) && !(lo..=hi).contains(&47.38),
+            "z: [{lo}, {hi}]"
+        );
+    }
+}

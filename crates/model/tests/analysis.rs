@@ -1,0 +1,112 @@
+//! Stability analysis checks: at the hover equilibrium the exponents are the real parts of
+//! the linearisation's eigenvalues and their sum is the mean trace; a free rigid body's
+//! exponents go to zero with the horizon; Case 1 is analysed per phase.
+
+use nalgebra::DMatrix;
+use tetherlyap_model::analysis::{AnalysisSettings, analyze};
+use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::trim::hover_rpm;
+use tetherlyap_numerics::jacobian::jacobian;
+
+fn set(k: &str, v: &str) -> (String, String) {
+    (k.to_string(), v.to_string())
+}
+
+fn hover(extra: &[(String, String)], duration: f64) -> Scenario {
+    let base = Scenario::paper(extra).unwrap();
+    let rpm = hover_rpm(&base.model, 100.0).unwrap().rpm;
+    let mut sets = extra.to_vec();
+    sets.extend([
+        set(
+            "rotors.schedule",
+            &format!("[[0.0, {rpm}, {rpm}, {rpm}, {rpm}]]"),
+        ),
+        set(
+            "initial.state",
+            "[0.0, 0.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0]",
+        ),
+        set("environment.ground", "false"),
+        set("sim.duration", &duration.to_string()),
+        set("sim.dt", "0.01"),
+        set("sim.output_dt", "0.1"),
+        set("phase", "[]"),
+    ]);
+    Scenario::paper(&sets).unwrap()
+}
+
+#[test]
+fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
+    let t = 1000.0;
+    let s = hover(&[], t);
+    let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
+    let spec = a.flight.spectrum.as_ref().unwrap();
+    // The linearisation at the equilibrium.
+    let j = jacobian(&s.model, 0.0, &s.x0);
+    let m = DMatrix::from_row_slice(12, 12, &j);
+    let mut re: Vec<f64> = m.complex_eigenvalues().iter().map(|c| c.re).collect();
+    re.sort_by(|x, y| y.total_cmp(x));
+    eprintln!("exponents {:?}\neigen re  {re:?}", spec.exponents);
+    // Zero eigenvalues come in Jordan chains (positions, attitude): polynomial growth
+    // leaves a finite-time bias of order k ln(T)/T ≈ 0.02 at T = 1000 s.
+    for (l, e) in spec.exponents.iter().zip(&re) {
+        assert!((l - e).abs() < 0.02, "{l} vs {e}");
+    }
+    let trace: f64 = (0..12).map(|i| j[i * 12 + i]).sum();
+    assert!(
+        (spec.mean_trace - trace).abs() < 1e-9,
+        "{} vs {trace}",
+        spec.mean_trace
+    );
+    assert!(
+        (spec.sum - spec.mean_trace).abs() < 1e-6,
+        "{} vs {}",
+        spec.sum,
+        spec.mean_trace
+    );
+}
+
+#[test]
+fn free_rigid_body_hover_exponents_vanish_with_the_horizon() {
+    let free = [
+        set("tether.model", "\"none\""),
+        set("vehicle.drag_linear", "[0.0, 0.0, 0.0]"),
+        set("vehicle.drag_quadratic", "[0.0, 0.0, 0.0]"),
+        set("vehicle.drag_rotational", "[0.0, 0.0, 0.0]"),
+    ];
+    let mut largest = Vec::new();
+    for t in [50.0, 500.0] {
+        let s = hover(&free, t);
+        let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
+        let spec = a.flight.spectrum.unwrap();
+        let m = spec.exponents.iter().map(|l| l.abs()).fold(0.0, f64::max);
+        eprintln!("T = {t}: max |λ| = {m}");
+        largest.push(m);
+    }
+    // Polynomial growth: the finite-time exponents fall like ln(T)/T, far faster than a
+    // true exponential rate would allow.
+    assert!(largest[1] < 0.35 * largest[0], "{largest:?}");
+    assert!(largest[1] < 0.03, "{largest:?}");
+}
+
+#[test]
+fn case_1_is_analysed_per_phase_after_lift_off() {
+    let s = Scenario::paper(&[]).unwrap();
+    let a = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
+    assert!(a.airborne.0 > 14.0 && a.airborne.1 > 100.0);
+    let takeoff = &a.phases[0];
+    assert_eq!(takeoff.name, "takeoff");
+    assert!(takeoff.start >= a.airborne.0 && takeoff.note.contains("lift-off"));
+    let landing = a.phases.iter().find(|p| p.name == "landing").unwrap();
+    assert!(landing.end <= a.airborne.1 && landing.note.contains("touchdown"));
+    for w in std::iter::once(&a.flight).chain(&a.phases) {
+        let spec = w.spectrum.as_ref().unwrap();
+        assert_eq!(spec.exponents.len(), 12);
+        assert!(
+            (spec.sum - spec.mean_trace).abs() < 1e-4,
+            "{}: {} vs {}",
+            w.name,
+            spec.sum,
+            spec.mean_trace
+        );
+    }
+}
