@@ -29,6 +29,10 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// Hover rotor speed for an altitude, or equilibrium altitude for a rotor speed.
     Trim(commands::trim::TrimArgs),
+    /// Lyapunov spectra of a flight (default: the paper preset), whole and per phase.
+    Analyze(commands::analyze::AnalyzeArgs),
+    /// The paper's Δγ (eq. 30) of two exponents or two `analyze --json` results.
+    DeltaGamma(commands::delta_gamma::DeltaGammaArgs),
 }
 
 fn main() {
@@ -38,6 +42,8 @@ fn main() {
         Command::Preset(a) => commands::preset::run(a),
         Command::Simulate(a) => commands::simulate::run(a, cli.quiet),
         Command::Trim(a) => commands::trim::run(a),
+        Command::Analyze(a) => commands::analyze::run(a, cli.quiet),
+        Command::DeltaGamma(a) => commands::delta_gamma::run(a),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

@@ -144,7 +144,6 @@ where
     let root = root.titled(fig.title, ("sans-serif", 24)).map_err(err)?;
     let areas = root.split_evenly((fig.panels.len().max(1), 1));
     let (x0, x1) = x_range(fig);
-    let mut color_index = 0;
     for (i, (panel, area)) in fig.panels.iter().zip(areas.iter()).enumerate() {
         let last = i + 1 == fig.panels.len();
         let (y0, y1) = y_range(panel, fig.log_x, x0);
@@ -175,9 +174,9 @@ where
                         .draw_series(LineSeries::new([(x0, v), (x1, v)], BLACK.mix(0.6)))
                         .map_err(err)?;
                 }
-                for s in &panel.series {
-                    let color = COLORS[color_index % COLORS.len()];
-                    color_index += 1;
+                // The k-th line has the same colour in every panel (a window, a phase…).
+                for (k, s) in panel.series.iter().enumerate() {
+                    let color = COLORS[k % COLORS.len()];
                     let pts: Vec<(f64, f64)> = s
                         .points
                         .iter()

@@ -89,6 +89,28 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Issue 4's reference workload: the 12-exponent spectrum along 100 s of hover flight
+    // at 1 ms RK4 steps, single thread.
+    let mut g = c.benchmark_group("spectrum");
+    g.sample_size(10);
+    let s = scenario(&[]);
+    let x0 = [0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let cfg = tetherlyap_numerics::SpectrumConfig {
+        transient: 0.0,
+        time: 100.0,
+        tau: 0.1,
+        align_during_transient: false,
+        ..Default::default()
+    };
+    let integ = tetherlyap_numerics::IntegratorConfig::Rk4 { dt: 1e-3 };
+    g.bench_function("paper_12_exponents_100s_dt1ms", |b| {
+        b.iter(|| {
+            tetherlyap_numerics::flow_spectrum(&s.model, 60.0, &x0, &cfg, &integ, &mut ())
+                .unwrap()
+                .sum
+        })
+    });
+    g.finish();
     let mut g = c.benchmark_group("simulate");
     g.sample_size(20);
     let s = scenario(&[]);

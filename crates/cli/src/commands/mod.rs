@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod analyze;
+pub mod delta_gamma;
 pub mod lyap;
 pub mod preset;
 pub mod simulate;

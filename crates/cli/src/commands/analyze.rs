@@ -1,0 +1,272 @@
+//! `tetherlyap analyze`: Lyapunov spectra of a flight, whole and per phase, with the
+//! paper's channel exponents and Δγ between phases.
+
+use crate::commands::simulate::write_csv;
+use crate::plot::{Figure, Panel, Series, write_figure};
+use crate::progress::Progress;
+use crate::scenario_arg::ScenarioArgs;
+use anyhow::{Context, Result};
+use clap::Args;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tetherlyap_model::analysis::{
+    Analysis, AnalysisSettings, WindowResult, analyze, channel_names, delta_gamma,
+};
+use tetherlyap_model::quadrotor::STATE_NAMES;
+
+/// What the channel exponents are, printed wherever they are.
+pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (MODEL.md §8); basis-dependent finite-time quantities, not properties of the channels";
+
+/// Arguments of `analyze`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Re-orthonormalisation interval (s).
+    #[arg(long, default_value_t = 0.1, value_name = "T")]
+    tau: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Write the trajectory, convergence histories (CSV) and figures (SVG, PNG) here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Write the figures (into --out, default `analysis/`).
+    #[arg(long)]
+    plot: bool,
+}
+
+fn state_name(i: usize) -> String {
+    STATE_NAMES
+        .get(i)
+        .map_or_else(|| format!("s{i}"), |s| s.to_string())
+}
+
+fn window_json(w: &WindowResult) -> Value {
+    let mut v = json!({
+        "name": w.name,
+        "start": w.start,
+        "end": w.end,
+        "requested_start": w.requested.0,
+        "requested_end": w.requested.1,
+        "note": w.note,
+    });
+    if let Some(s) = &w.spectrum {
+        let channels: serde_json::Map<String, Value> = channel_names()
+            .iter()
+            .zip(&s.unsorted)
+            .map(|(k, x)| (k.to_string(), json!(x)))
+            .collect();
+        v["spectrum"] = json!(s.exponents);
+        v["stderr"] = json!(s.stderr);
+        v["channels"] = Value::Object(channels);
+        v["channels_all"] = json!(s.unsorted);
+        v["sum"] = json!(s.sum);
+        v["mean_trace"] = json!(s.mean_trace);
+        v["residual"] = json!(s.residual);
+        v["kaplan_yorke"] = json!(s.kaplan_yorke);
+    }
+    v
+}
+
+/// Δγ between two windows, per channel and per spectrum index.
+pub fn delta_gamma_json(a: &WindowResult, b: &WindowResult) -> Option<Value> {
+    let (sa, sb) = (a.spectrum.as_ref()?, b.spectrum.as_ref()?);
+    let channels: serde_json::Map<String, Value> = channel_names()
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            (
+                k.to_string(),
+                json!(delta_gamma(sa.unsorted[i], sb.unsorted[i])),
+            )
+        })
+        .collect();
+    let spectrum: Vec<f64> = sa
+        .exponents
+        .iter()
+        .zip(&sb.exponents)
+        .map(|(x, y)| delta_gamma(*x, *y))
+        .collect();
+    Some(
+        json!({"i": a.name, "j": b.name, "channels_percent": channels, "spectrum_percent": spectrum}),
+    )
+}
+
+/// The whole analysis as JSON.
+pub fn analysis_json(source: &str, a: &Analysis, wall_s: f64) -> Value {
+    let mut v = window_json(&a.flight);
+    v["scenario"] = json!(source);
+    v["airborne"] = json!({"lift_off": a.airborne.0, "touchdown": a.airborne.1});
+    v["phases"] = json!(a.phases.iter().map(window_json).collect::<Vec<_>>());
+    let mut pairs = Vec::new();
+    for i in 0..a.phases.len() {
+        for j in (i + 1)..a.phases.len() {
+            pairs.extend(delta_gamma_json(&a.phases[i], &a.phases[j]));
+        }
+    }
+    v["delta_gamma"] = json!(pairs);
+    v["channel_note"] = json!(CHANNEL_NOTE);
+    v["wall_s"] = json!(wall_s);
+    v
+}
+
+/// Writes a window's convergence history: `t` (s since the window's start) and the running
+/// channel exponents.
+fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
+    let Some(s) = &w.spectrum else { return Ok(()) };
+    let mut out =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut header = vec!["t".to_string()];
+    header.extend((0..s.unsorted.len()).map(state_name));
+    out.write_record(&header)?;
+    for (t, row) in s.history.t.iter().zip(&s.history.values) {
+        let mut rec = vec![t.to_string()];
+        rec.extend(row.iter().map(|x| x.to_string()));
+        out.write_record(&rec)?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// The paper-style figure: one panel per channel (x … ψ), the running channel exponent of
+/// each window against the time since that window's start.
+pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Result<()> {
+    let names = ["x", "y", "z", "φ", "θ", "ψ"];
+    let panels = (0..6)
+        .map(|k| Panel {
+            y_label: format!("γ_{}", names[k]),
+            series: windows
+                .iter()
+                .filter_map(|w| {
+                    let s = w.spectrum.as_ref()?;
+                    Some(Series {
+                        label: format!("{} → {:.4}", w.name, s.unsorted[k]),
+                        points: s
+                            .history
+                            .t
+                            .iter()
+                            .zip(&s.history.values)
+                            .map(|(t, r)| (*t, r[k]))
+                            .collect(),
+                    })
+                })
+                .collect(),
+            band: None,
+        })
+        .collect();
+    write_figure(
+        path,
+        &Figure {
+            title,
+            x_label: "time since the window's start (s)",
+            log_x: false,
+            panels,
+        },
+    )
+}
+
+/// Runs `analyze`.
+pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
+    let s = a.scenario.load()?;
+    let mut progress = Progress::new("analyze", quiet || a.json);
+    let start = Instant::now();
+    let result = analyze(&s, &AnalysisSettings { tau: a.tau }, &mut progress);
+    progress.finish();
+    let an = result?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let dir = match (&a.out, a.plot) {
+        (Some(d), _) => Some(d.clone()),
+        (None, true) => Some(PathBuf::from("analysis")),
+        (None, false) => None,
+    };
+    if let Some(dir) = &dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        write_csv(&dir.join("trajectory.csv"), &an.trajectory)?;
+        for w in std::iter::once(&an.flight).chain(&an.phases) {
+            write_history(&dir.join(format!("history_{}.csv", w.name)), w)?;
+        }
+        let windows: Vec<&WindowResult> = an.phases.iter().collect();
+        let windows = if windows.is_empty() {
+            vec![&an.flight]
+        } else {
+            windows
+        };
+        for ext in ["svg", "png"] {
+            channel_figure(
+                &dir.join(format!("channels.{ext}")),
+                &format!("Running channel exponents: {}", s.source_name),
+                &windows,
+            )?;
+        }
+    }
+    if a.json {
+        println!("{}", analysis_json(&s.source_name, &an, wall_s));
+        return Ok(());
+    }
+    println!(
+        "scenario      {} (tether {})",
+        s.source_name,
+        s.model.tether.name()
+    );
+    println!(
+        "airborne      {:.3} s (lift-off) to {:.3} s (touchdown)",
+        an.airborne.0, an.airborne.1
+    );
+    for w in std::iter::once(&an.flight).chain(&an.phases) {
+        println!("\n[{}] {:.3}–{:.3} s: {}", w.name, w.start, w.end, w.note);
+        let Some(sp) = &w.spectrum else { continue };
+        let fmt = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:>9.5}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        println!("  spectrum    {}", fmt(&sp.exponents));
+        println!(
+            "  channels    {}",
+            channel_names()
+                .iter()
+                .zip(&sp.unsorted)
+                .map(|(k, x)| format!("{k}={x:.5}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        println!(
+            "  sum {:.6}, mean trace J {:.6}, residual {:.2e}",
+            sp.sum,
+            sp.mean_trace,
+            sp.residual.unwrap_or(f64::NAN)
+        );
+    }
+    if an.phases.len() >= 2 {
+        println!();
+        for i in 0..an.phases.len() {
+            for j in (i + 1)..an.phases.len() {
+                if let Some(v) = delta_gamma_json(&an.phases[i], &an.phases[j]) {
+                    let ch = v["channels_percent"].as_object().unwrap();
+                    let parts: Vec<String> = channel_names()
+                        .iter()
+                        .map(|k| match ch.get(*k).and_then(Value::as_f64) {
+                            Some(x) if x.is_finite() => format!("{k} {x:.1}%"),
+                            _ => format!("{k} — (0/0)"),
+                        })
+                        .collect();
+                    println!(
+                        "Δγ({} vs {})  {}",
+                        an.phases[i].name,
+                        an.phases[j].name,
+                        parts.join(", ")
+                    );
+                }
+            }
+        }
+    }
+    println!("\n{CHANNEL_NOTE}");
+    println!("wall time {wall_s:.3} s");
+    if let Some(d) = dir {
+        println!("wrote {}", d.display());
+    }
+    Ok(())
+}
