@@ -3,6 +3,7 @@
 mod commands;
 mod plot;
 mod progress;
+mod report;
 mod scenario_arg;
 mod systems;
 
@@ -33,6 +34,8 @@ enum Command {
     Analyze(commands::analyze::AnalyzeArgs),
     /// The paper's Δγ (eq. 30) of two exponents or two `analyze --json` results.
     DeltaGamma(commands::delta_gamma::DeltaGammaArgs),
+    /// Run every case of the paper in parallel and write a report with figures.
+    Reproduce(commands::reproduce::ReproduceArgs),
 }
 
 fn main() {
@@ -44,6 +47,7 @@ fn main() {
         Command::Trim(a) => commands::trim::run(a),
         Command::Analyze(a) => commands::analyze::run(a, cli.quiet),
         Command::DeltaGamma(a) => commands::delta_gamma::run(a),
+        Command::Reproduce(a) => commands::reproduce::run(a, cli.quiet),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

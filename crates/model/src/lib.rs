@@ -8,6 +8,7 @@
 pub mod air;
 pub mod analysis;
 pub mod frames;
+pub mod paper_cases;
 pub mod quadrotor;
 pub mod rotors;
 pub mod scenario;

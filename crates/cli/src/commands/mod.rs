@@ -4,5 +4,6 @@ pub mod analyze;
 pub mod delta_gamma;
 pub mod lyap;
 pub mod preset;
+pub mod reproduce;
 pub mod simulate;
 pub mod trim;

@@ -1,0 +1,581 @@
+//! `tetherlyap reproduce`: every simulation case of the paper, in parallel, with a report
+//! that holds each of the paper's conclusions against our model, with numbers.
+
+use crate::commands::analyze::{CHANNEL_NOTE, analysis_json, channel_figure};
+use crate::plot::{Figure as Fig, Panel, Series, write_figure};
+use crate::report::{Block, Report};
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tetherlyap_model::analysis::{AnalysisSettings, WindowResult, delta_gamma};
+use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons, paper_cases, run_cases};
+
+/// Arguments of `reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output folder.
+    #[arg(long, default_value = "reproduce", value_name = "DIR")]
+    out: PathBuf,
+    /// Short horizons: a smoke test in seconds.
+    #[arg(long)]
+    quick: bool,
+    /// Worker threads (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Table 3 of the paper: channel, takeoff, landing, printed Δγ (%).
+const TABLE3: [(&str, f64, f64, &str); 6] = [
+    ("x", 0.0481, -0.001, "100.35"),
+    ("y", -0.0084, -0.0170, "33.95"),
+    ("z", -0.0164, -0.0447, "17.38"),
+    ("phi", 0.0362, 0.0239, "20.54"),
+    ("theta", 0.0118, -0.0166, "597.29"),
+    ("psi", -0.0002, -0.0147, "97.27"),
+];
+
+fn phase<'a>(r: &'a CaseResult, name: &str) -> Option<&'a WindowResult> {
+    r.analysis
+        .as_ref()
+        .ok()?
+        .phases
+        .iter()
+        .find(|p| p.name == name)
+}
+
+/// The window a hover-type case is judged on (its only phase).
+fn main_window(r: &CaseResult) -> Option<&WindowResult> {
+    r.analysis
+        .as_ref()
+        .ok()?
+        .phases
+        .first()
+        .filter(|w| w.spectrum.is_some())
+}
+
+fn lam1(w: &WindowResult) -> f64 {
+    w.spectrum.as_ref().map_or(f64::NAN, |s| s.exponents[0])
+}
+
+fn f4(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.4}")
+    } else {
+        "—".into()
+    }
+}
+
+fn channel_rows(results: &[&CaseResult]) -> Vec<Vec<String>> {
+    results
+        .iter()
+        .map(|r| {
+            let mut row = vec![r.case.label.clone()];
+            match main_window(r) {
+                Some(w) => {
+                    let s = w.spectrum.as_ref().unwrap();
+                    row.extend(s.unsorted[..6].iter().map(|x| f4(*x)));
+                    row.push(f4(s.exponents[0]));
+                    row.push(f4(s.sum));
+                    row.push(format!(
+                        "{:.1e}",
+                        s.stderr.iter().copied().fold(0.0, f64::max)
+                    ));
+                }
+                None => {
+                    let why = match &r.analysis {
+                        Err(e) => e.clone(),
+                        Ok(_) => "no airborne window".into(),
+                    };
+                    row.push(format!("not flown: {why}"));
+                    row.extend(std::iter::repeat_n(String::new(), 8));
+                }
+            }
+            row
+        })
+        .collect()
+}
+
+fn channel_header() -> Vec<String> {
+    let mut h = vec!["case".to_string()];
+    h.extend(
+        [
+            "γ_x", "γ_y", "γ_z", "γ_φ", "γ_θ", "γ_ψ", "λ1", "Σλ", "max s.e.",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    h
+}
+
+fn group(results: &[CaseResult], f: Figure) -> Vec<&CaseResult> {
+    results.iter().filter(|r| r.case.figure == f).collect()
+}
+
+fn figure_of(dir: &Path, stem: &str, title: &str, results: &[&CaseResult]) -> Result<()> {
+    let windows: Vec<WindowResult> = results
+        .iter()
+        .filter_map(|r| {
+            let mut w = main_window(r)?.clone();
+            w.name = r
+                .case
+                .label
+                .split(": ")
+                .last()
+                .unwrap_or(&r.case.label)
+                .to_string();
+            Some(w)
+        })
+        .collect();
+    let refs: Vec<&WindowResult> = windows.iter().collect();
+    for ext in ["svg", "png"] {
+        channel_figure(&dir.join(format!("{stem}.{ext}")), title, &refs)?;
+    }
+    Ok(())
+}
+
+fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
+    let pts = |f: &dyn Fn(&WindowResult) -> f64| -> Vec<(f64, f64)> {
+        results
+            .iter()
+            .filter_map(|r| Some((r.case.value, f(main_window(r)?))))
+            .collect()
+    };
+    let names = ["x", "y", "z", "φ", "θ", "ψ"];
+    let channels = (0..6)
+        .map(|k| Series {
+            label: format!("γ_{}", names[k]),
+            points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
+        })
+        .collect();
+    let panels = vec![
+        Panel {
+            y_label: "channel exponent (1/s)".into(),
+            series: channels,
+            band: None,
+        },
+        Panel {
+            y_label: "spectrum (1/s)".into(),
+            series: vec![
+                Series {
+                    label: "λ1".into(),
+                    points: pts(&lam1),
+                },
+                Series {
+                    label: "λ12".into(),
+                    points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
+                },
+            ],
+            band: None,
+        },
+    ];
+    let fig = Fig {
+        title: "Fig. 12 analogue: hover at 100 m against the cable tension",
+        x_label: "cable tension at the drone (N)",
+        log_x: false,
+        panels,
+    };
+    for ext in ["svg", "png"] {
+        write_figure(&dir.join(format!("fig12.{ext}")), &fig)?;
+    }
+    Ok(())
+}
+
+/// Runs `reproduce`.
+pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
+    let horizons = if a.quick {
+        Horizons::QUICK
+    } else {
+        Horizons::FULL
+    };
+    let settings = AnalysisSettings { tau: 0.1 };
+    let cases = paper_cases(horizons)?;
+    let n = cases.len();
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("thread pool")?;
+    let bar = ProgressBar::new(n as u64);
+    if quiet || a.json || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    } else {
+        bar.set_style(
+            ProgressStyle::with_template("reproduce [{bar:40}] {pos}/{len} cases, eta {eta}")
+                .expect("template")
+                .progress_chars("=> "),
+        );
+    }
+    let start = Instant::now();
+    let results = pool.install(|| run_cases(cases, settings, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    let compute_s = start.elapsed().as_secs_f64();
+    let dir = &a.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+
+    // Figures.
+    let case1 = &results[0];
+    let an1 = case1
+        .analysis
+        .as_ref()
+        .map_err(|e| anyhow::anyhow!("Case 1 failed: {e}"))?;
+    let fig11: Vec<&WindowResult> = an1.phases.iter().filter(|w| w.spectrum.is_some()).collect();
+    for ext in ["svg", "png"] {
+        channel_figure(
+            &dir.join(format!("fig11.{ext}")),
+            "Fig. 11 analogue: running channel exponents, Case 1",
+            &fig11,
+        )?;
+    }
+    tension_figure(dir, &group(&results, Figure::Tension))?;
+    figure_of(
+        dir,
+        "fig13",
+        "Fig. 13 analogue: yawing (Ω2 = Ω4 = 10,800 rpm)",
+        &group(&results, Figure::Yaw),
+    )?;
+    figure_of(
+        dir,
+        "fig14",
+        "Fig. 14 analogue: propeller radius at 10,800 rpm",
+        &group(&results, Figure::Radius),
+    )?;
+    figure_of(
+        dir,
+        "fig15a",
+        "Fig. 15a analogue: horizontal wind",
+        &group(&results, Figure::WindHorizontal),
+    )?;
+    figure_of(
+        dir,
+        "fig15b",
+        "Fig. 15b analogue: vertical wind",
+        &group(&results, Figure::WindVertical),
+    )?;
+
+    // Table 3 analogue.
+    let (takeoff, landing) = (phase(case1, "takeoff"), phase(case1, "landing"));
+    let mut t3 = csv::Writer::from_path(dir.join("table3.csv"))?;
+    t3.write_record([
+        "channel",
+        "takeoff",
+        "landing",
+        "delta_gamma_percent",
+        "paper_takeoff",
+        "paper_landing",
+        "paper_delta_gamma_percent",
+        "paper_inputs_delta_gamma_percent",
+    ])?;
+    let mut t3_rows = Vec::new();
+    for (k, (name, pt, pl, pd)) in TABLE3.iter().enumerate() {
+        let (ot, ol) = match (
+            takeoff.and_then(|w| w.channels()),
+            landing.and_then(|w| w.channels()),
+        ) {
+            (Some(a), Some(b)) => (a[k], b[k]),
+            _ => (f64::NAN, f64::NAN),
+        };
+        let ours = delta_gamma(ot, ol);
+        let from_printed = delta_gamma(*pt, *pl);
+        t3.write_record([
+            name.to_string(),
+            ot.to_string(),
+            ol.to_string(),
+            ours.to_string(),
+            pt.to_string(),
+            pl.to_string(),
+            pd.to_string(),
+            from_printed.to_string(),
+        ])?;
+        t3_rows.push(vec![
+            name.to_string(),
+            f4(ot),
+            f4(ol),
+            if ours.is_finite() {
+                format!("{ours:.1}")
+            } else {
+                "— (0/0)".into()
+            },
+            f4(*pt),
+            f4(*pl),
+            pd.to_string(),
+            format!("{from_printed:.1}"),
+        ]);
+    }
+    t3.flush()?;
+
+    // Machine-readable results.
+    let all: Vec<serde_json::Value> = results
+        .iter()
+        .map(|r| {
+            let mut v = json!({"id": r.case.id, "label": r.case.label, "value": r.case.value, "wall_s": r.wall_s});
+            match &r.analysis {
+                Ok(an) => v["analysis"] = analysis_json(&r.case.label, an, r.wall_s),
+                Err(e) => v["error"] = json!(e),
+            }
+            v
+        })
+        .collect();
+    std::fs::write(
+        dir.join("results.json"),
+        serde_json::to_string_pretty(
+            &json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all}),
+        )?,
+    )?;
+
+    let report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
+    std::fs::write(dir.join("report.md"), report.markdown())?;
+    std::fs::write(
+        dir.join("report.html"),
+        report.html(dir, "tetherlyap: the paper reproduced")?,
+    )?;
+    let wall_s = start.elapsed().as_secs_f64();
+    if a.json {
+        println!(
+            "{}",
+            json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "wall_s": wall_s, "quick": a.quick})
+        );
+    } else {
+        println!(
+            "{n} cases on {threads} thread(s) in {compute_s:.2} s (report and figures {:.2} s)",
+            wall_s - compute_s
+        );
+        println!(
+            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b (.svg, .png)",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// A verdict that takes the statistics into account: a difference smaller than twice its
+/// standard error supports nothing.
+fn verdict(ok: bool, diff: f64, se: f64) -> String {
+    if diff.abs() < 2.0 * se {
+        format!(
+            "**inconclusive** (the difference, {:.4} 1/s, is within 2 batch-means standard errors, {:.4}; the batches of a window started from the identity frame also carry its transient, so this yardstick is conservative)",
+            diff.abs(),
+            2.0 * se
+        )
+    } else if ok {
+        "**supported**".into()
+    } else {
+        "**not supported**".into()
+    }
+}
+
+fn se1(w: &WindowResult) -> f64 {
+    w.spectrum.as_ref().map_or(f64::NAN, |s| s.stderr[0])
+}
+
+fn build_report(
+    results: &[CaseResult],
+    t3: &[Vec<String>],
+    h: Horizons,
+    quick: bool,
+    threads: usize,
+    compute_s: f64,
+) -> Report {
+    let mut r = Report::default();
+    let case1 = &results[0];
+    r.push(Block::Heading(1, "tetherlyap: the paper reproduced".into()));
+    r.push(Block::Para(format!(
+        "Every simulation case of the paper (section 5.2; MODEL.md §9) run on the corrected model of MODEL.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
+        if quick { "quick (smoke-test)" } else { "full" },
+        h.hover,
+        results.len()
+    )));
+    r.push(Block::Para(format!(
+        "How to read the numbers: every exponent here is a finite-time exponent of one window, computed from the identity tangent frame with no transient, so that the paper's per-channel numbers can be formed. {CHANNEL_NOTE}. Convergence: the table columns 'max s.e.' give the largest batch-means standard error of the window; a finite window of length T also carries a bias of order k ln(T)/T wherever the linearisation has Jordan chains (positions and attitude of an open-loop vehicle grow polynomially, not exponentially), which is what most positive numbers below are."
+    )));
+
+    r.push(Block::Heading(
+        2,
+        "Case 1: takeoff, hover, landing (Fig. 11, Table 3)".into(),
+    ));
+    if let Ok(an) = &case1.analysis {
+        r.push(Block::Para(format!("Lift-off at {:.2} s, touchdown at {:.2} s; the phases are clipped to that interval (ground contact is non-smooth).", an.airborne.0, an.airborne.1)));
+        let rows = an
+            .phases
+            .iter()
+            .filter_map(|w| {
+                let s = w.spectrum.as_ref()?;
+                let mut row = vec![format!("{} ({:.1}–{:.1} s)", w.name, w.start, w.end)];
+                row.extend(s.unsorted[..6].iter().map(|x| f4(*x)));
+                row.push(f4(s.exponents[0]));
+                row.push(f4(s.sum));
+                row.push(format!(
+                    "{:.1e}",
+                    s.stderr.iter().copied().fold(0.0, f64::max)
+                ));
+                Some(row)
+            })
+            .collect();
+        r.push(Block::Table(channel_header(), rows));
+    }
+    r.push(Block::Figure(
+        "fig11".into(),
+        "Fig. 11 analogue: running channel exponents of the takeoff, hover and landing windows"
+            .into(),
+    ));
+    r.push(Block::Para("Table 3 analogue (`table3.csv`): our channel exponents for takeoff and landing with Δγ (eq. 30), beside the paper's printed exponents, its printed Δγ and the Δγ its printed exponents give.".into()));
+    r.push(Block::Table(
+        [
+            "channel",
+            "takeoff",
+            "landing",
+            "Δγ %",
+            "paper takeoff",
+            "paper landing",
+            "paper Δγ %",
+            "Δγ % of paper's inputs",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        t3.to_vec(),
+    ));
+    r.push(Block::Para("The paper's y, φ, θ, ψ percentages follow from its printed exponents within their rounding; its x (100.35 %) and z (17.38 %) do not (104 % and 46 %). Our x, y and ψ channels are exactly 0 in this flight: directly above the winch the paper's catenary has no horizontal stiffness (MODEL.md §4) and nothing excites yaw, so those directions are pure integrators, and Δγ is 0/0 there.".into()));
+
+    let tension = group(results, Figure::Tension);
+    r.push(Block::Heading(2, "Cable tension (Fig. 12)".into()));
+    r.push(Block::Para("A constant-tension winch, the hover at 100 m above the winch re-trimmed for each tension (the paper sweeps 'cable tension' without saying how the flight was held; an open-loop hover needs the thrust to carry the tension).".into()));
+    r.push(Block::Table(channel_header(), channel_rows(&tension)));
+    r.push(Block::Figure(
+        "fig12".into(),
+        "Fig. 12 analogue: channel exponents and the extreme exponents against the tension".into(),
+    ));
+
+    let yaw = group(results, Figure::Yaw);
+    r.push(Block::Heading(2, "Yawing (Case 2, Fig. 13)".into()));
+    r.push(Block::Table(channel_header(), channel_rows(&yaw)));
+    r.push(Block::Figure(
+        "fig13".into(),
+        "Fig. 13 analogue: running channel exponents while yawing".into(),
+    ));
+
+    let radius = group(results, Figure::Radius);
+    r.push(Block::Heading(
+        2,
+        "Propeller radius (Case 3, Fig. 14)".into(),
+    ));
+    r.push(Block::Para("At 10,800 rpm with C_T and the rest unchanged, thrust scales with R⁴: each radius hovers at its own open-loop equilibrium altitude, if it has one.".into()));
+    r.push(Block::Table(channel_header(), channel_rows(&radius)));
+    r.push(Block::Figure(
+        "fig14".into(),
+        "Fig. 14 analogue: running channel exponents for the propeller radii".into(),
+    ));
+
+    let wh = group(results, Figure::WindHorizontal);
+    let wv = group(results, Figure::WindVertical);
+    r.push(Block::Heading(2, "Wind (Case 4, Fig. 15)".into()));
+    r.push(Block::Para("Steady wind W = diag(k) V with k = 1 (eq. 31 extended to the vertical), V = 0.2 and 6 m/s on x and y (horizontal) or on z (vertical); 'optimized propeller speed' is our re-trim: the rotor speed that cancels the net vertical force where the untrimmed 6 m/s flight ends.".into()));
+    let mut both = wh.clone();
+    both.extend(wv.iter().copied());
+    r.push(Block::Table(channel_header(), channel_rows(&both)));
+    r.push(Block::Figure(
+        "fig15a".into(),
+        "Fig. 15a analogue: horizontal wind".into(),
+    ));
+    r.push(Block::Figure(
+        "fig15b".into(),
+        "Fig. 15b analogue: vertical wind".into(),
+    ));
+
+    // The conclusions, one by one.
+    r.push(Block::Heading(
+        2,
+        "The paper's conclusions against our model".into(),
+    ));
+    let mut items = Vec::new();
+    match (phase(case1, "takeoff"), phase(case1, "landing")) {
+        (Some(t), Some(l)) if t.spectrum.is_some() && l.spectrum.is_some() => {
+            let (lt, ll) = (lam1(t), lam1(l));
+            items.push(format!(
+                "(1) Landing more stable than takeoff: {}. Largest finite-time exponent λ1 = {} (takeoff, {:.0} s window) vs {} (landing, {:.0} s window). In our model both come from the polynomially growing attitude–position chains of the open-loop vehicle (bias ~ k ln(T)/T, larger for the shorter landing window), not from the cable length; the sum of the spectrum, which is exact (= mean trace of J), is {} vs {}.",
+                verdict(ll < lt, ll - lt, se1(t).hypot(se1(l))), f4(lt), t.end - t.start, f4(ll), l.end - l.start,
+                f4(t.spectrum.as_ref().unwrap().sum), f4(l.spectrum.as_ref().unwrap().sum)
+            ));
+        }
+        _ => items
+            .push("(1) Landing vs takeoff: not evaluated (a phase has no airborne window).".into()),
+    }
+    let yl: Vec<(f64, f64, f64, f64)> = yaw
+        .iter()
+        .filter_map(|r| {
+            let w = main_window(r)?;
+            let psi = r.analysis.as_ref().ok()?.trajectory.states.last()?[5];
+            Some((r.case.value, lam1(w), psi, se1(w)))
+        })
+        .collect();
+    if yl.len() == 3 {
+        // Lower Ω1 = Ω3 means a larger yaw moment and a larger yaw angle.
+        let larger_yaw_more_stable = yl[0].1 < yl[1].1 && yl[1].1 < yl[2].1;
+        items.push(format!(
+            "(2) The larger the yaw angle, the more stable: {}. λ1 = {} / {} / {} for Ω1 = Ω3 = 5,800 / 7,800 / 9,800 rpm, whose final yaw angles are {:.0} / {:.0} / {:.0} rad.",
+            verdict(larger_yaw_more_stable, yl[2].1 - yl[0].1, yl[0].3.hypot(yl[2].3)), f4(yl[0].1), f4(yl[1].1), f4(yl[2].1), yl[0].2, yl[1].2, yl[2].2
+        ));
+    }
+    let rl: Vec<String> = radius
+        .iter()
+        .map(|r| match main_window(r) {
+            Some(w) => format!("R = {} m: λ1 = {}", r.case.value, f4(lam1(w))),
+            None => format!(
+                "R = {} m: cannot fly ({})",
+                r.case.value,
+                r.analysis.as_ref().err().cloned().unwrap_or_default()
+            ),
+        })
+        .collect();
+    let flown: Vec<(f64, f64, f64)> = radius
+        .iter()
+        .filter_map(|r| {
+            let w = main_window(r)?;
+            Some((r.case.value, lam1(w), se1(w)))
+        })
+        .collect();
+    let big_more_stable = flown.windows(2).all(|w| w[0].1 <= w[1].1); // radii listed large to small
+    items.push(format!(
+        "(3) High stability depends on a large propeller radius: {} among the radii our model can fly ({}). With C_T unchanged the thrust falls like R⁴, so the smaller propellers hover much lower or not at all — the paper's comparison at equal rotor speed is not a like-for-like hover.",
+        if flown.len() >= 2 {
+            let (a, b) = (flown[0], flown[flown.len() - 1]);
+            verdict(big_more_stable, a.1 - b.1, a.2.hypot(b.2))
+        } else {
+            "**not testable** (fewer than two radii fly)".into()
+        },
+        rl.join("; ")
+    ));
+    let change = |g: &[&CaseResult]| -> Option<(f64, f64)> {
+        let (calm, strong) = (main_window(g.first()?)?, main_window(g.get(1)?)?);
+        Some((lam1(strong) - lam1(calm), se1(strong).hypot(se1(calm))))
+    };
+    match (change(&wh), change(&wv)) {
+        (Some((dh, sh)), Some((dv, sv))) => items.push(format!(
+            "(4) Horizontal stability more affected by gusts than vertical: {}. Going from 0.2 to 6 m/s changes λ1 by {:+.4} ± {:.4} 1/s for horizontal wind and by {:+.4} ± {:.4} 1/s for vertical wind.",
+            verdict(dh.abs() > dv.abs(), dh.abs() - dv.abs(), sh.hypot(sv)), dh, sh, dv, sv
+        )),
+        _ => items.push("(4) Wind: not evaluated (a wind case failed).".into()),
+    }
+    items.push("(5) Plausibility of the prototype's parameters: **cannot be tested here**. The paper's Table 2 (intrinsic parameters) is empty in the published text, so mass, arm, C_M, cable and drag are assumptions of ours (marked in the preset), and C_T is derived from the very hover it is supposed to confirm; Table 1's inertias imply different masses per row through eq. 29 (about 1.6, 1.8 and 4.4 kg, MODEL.md §9).".into());
+    r.push(Block::List(items));
+
+    r.push(Block::Heading(
+        2,
+        "Where our model differs from the paper, and why".into(),
+    ));
+    r.push(Block::List(vec![
+        "Frames: eq. 24 adds earth-frame thrust components to body-frame accelerations and divides the rotational rows by the wrong inertias; we integrate Newton–Euler in the body frame (MODEL.md §2). Signs and magnitudes of channel exponents therefore need not match the paper's.".into(),
+        "Channel exponents are Gram–Schmidt exponents from the identity frame, labelled by state: basis-dependent finite-time quantities (the paper's Remark 4). The proper, basis-free result is the sorted spectrum, whose sum equals the mean trace of J to rounding in every window here.".into(),
+        "Missing parameters: Table 2 is empty; our assumed values (preset) shift every number, which is why the report compares trends and signs, not digits.".into(),
+        "Open loop: the paper's simulations run fixed rotor schedules; an open-loop quadrotor has no attitude restoring moment, so most positive finite-time exponents here are polynomial growth measured over a finite window, shrinking like ln(T)/T as the window grows.".into(),
+    ]));
+    r
+}

@@ -1,0 +1,72 @@
+//! `reproduce --quick` end to end: every promised file, and the same numbers on one thread
+//! as on two.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn reproduce(dir: &Path, threads: &str) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
+        .args([
+            "reproduce",
+            "--quick",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .expect("binary runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
+    let base = std::env::temp_dir().join(format!("tetherlyap-reproduce-{}", std::process::id()));
+    let (one, two): (PathBuf, PathBuf) = (base.join("t1"), base.join("t2"));
+    let a = reproduce(&one, "1");
+    let b = reproduce(&two, "2");
+    for f in ["report.md", "report.html", "table3.csv", "results.json"] {
+        assert!(one.join(f).exists(), "{f} missing");
+    }
+    for fig in ["fig11", "fig12", "fig13", "fig14", "fig15a", "fig15b"] {
+        for ext in ["svg", "png"] {
+            let p = one.join(format!("{fig}.{ext}"));
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{} missing",
+                p.display()
+            );
+        }
+    }
+    let md = std::fs::read_to_string(one.join("report.md")).unwrap();
+    for c in ["(1)", "(2)", "(3)", "(4)", "(5)"] {
+        assert!(md.contains(c), "conclusion {c} not evaluated");
+    }
+    let html = std::fs::read_to_string(one.join("report.html")).unwrap();
+    assert!(
+        html.contains("data:image/png;base64,"),
+        "figures not embedded"
+    );
+    let t3 = std::fs::read_to_string(one.join("table3.csv")).unwrap();
+    assert_eq!(t3.lines().count(), 7);
+    // Identical numbers whatever the thread count (wall times aside).
+    let strip = |v: &Value| -> Vec<Value> {
+        v["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["analysis"]["spectrum"].clone())
+            .collect()
+    };
+    assert_eq!(strip(&a), strip(&b));
+    assert!(strip(&a).iter().filter(|s| s.is_array()).count() >= 15);
+    std::fs::remove_dir_all(&base).ok();
+}
