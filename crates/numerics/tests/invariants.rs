@@ -91,3 +91,57 @@ fn hamiltonian_spectrum_comes_in_pairs() {
         s.sum
     );
 }
+
+#[test]
+fn channel_exponents_follow_the_state_order_from_the_identity_frame() {
+    // MODEL.md §8: with the identity as initial frame and no aligning transient, the i-th
+    // Gram–Schmidt exponent belongs to the i-th state. For a diagonal linear flow the
+    // frame never mixes, so the channel exponents are the diagonal, in state order, while
+    // the spectrum is the same numbers sorted.
+    use tetherlyap_numerics::reference_systems::Linear;
+    let sys = Linear {
+        n: 3,
+        a: vec![-1.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -0.2],
+    };
+    let cfg = SpectrumConfig {
+        transient: 5.0,
+        time: 50.0,
+        tau: 0.5,
+        align_during_transient: false,
+        escape_radius: f64::INFINITY,
+        ..Default::default()
+    };
+    let s = flow_spectrum(
+        &sys,
+        0.0,
+        &[1.0, 1.0, 1.0],
+        &cfg,
+        &IntegratorConfig::Rk4 { dt: 0.01 },
+        &mut (),
+    )
+    .unwrap();
+    for (got, want) in s.unsorted.iter().zip([-1.0, 0.5, -0.2]) {
+        assert!((got - want).abs() < 1e-9, "{:?}", s.unsorted);
+    }
+    assert!((s.exponents[0] - 0.5).abs() < 1e-9 && (s.exponents[2] + 1.0).abs() < 1e-9);
+    // With an aligning transient the frame turns towards the Oseledets directions: the
+    // Gram–Schmidt order is then the sorted one.
+    let aligned = flow_spectrum(
+        &sys,
+        0.0,
+        &[1.0, 1.0, 1.0],
+        &SpectrumConfig {
+            align_during_transient: true,
+            initial_frame: Some(vec![1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0]),
+            ..cfg
+        },
+        &IntegratorConfig::Rk4 { dt: 0.01 },
+        &mut (),
+    )
+    .unwrap();
+    assert!(
+        (aligned.unsorted[0] - 0.5).abs() < 1e-4,
+        "{:?}",
+        aligned.unsorted
+    );
+}
