@@ -1,8 +1,11 @@
-//! Vehicle and environment parameters, documented with units (the scenario's
-//! `[vehicle]` and `[environment]` tables).
+//! Vehicle and environment parameters, documented with units. These structs are also
+//! the scenario's `[vehicle]` and `[environment]` tables (every key required).
+
+use serde::Deserialize;
 
 /// The airframe, rotors and motors.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Vehicle {
     /// Mass `m` (kg).
     pub mass: f64,
@@ -31,7 +34,8 @@ pub struct Vehicle {
 }
 
 /// Gravity, air and ground.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Gravitational acceleration `g` (m/s²).
     pub gravity: f64,

@@ -11,7 +11,7 @@ use crate::quadrotor::Quadrotor;
 use crate::schedule::RotorSchedule;
 use crate::simulate::SimSettings;
 use crate::tether::{ConstantTension, FixedLength, LumpedMass, PaperCatenary, Tether};
-use crate::vehicle::{Environment, Vehicle};
+use crate::vehicle::Environment;
 use tetherlyap_numerics::Flow;
 
 /// A bad scenario: where (the source and the key) and what was expected.
@@ -166,36 +166,31 @@ impl Check<'_> {
 
 fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError> {
     let c = Check { source_name };
-    let e = &f.environment;
-    let env = Environment {
-        gravity: c.non_negative("environment.gravity", e.gravity)?,
-        air_density: c.positive("environment.air_density", e.air_density)?,
-        ground: e.ground,
-    };
-    let v = &f.vehicle;
-    let vehicle = Vehicle {
-        mass: c.positive("vehicle.mass", v.mass)?,
-        inertia: c.each("vehicle.inertia", v.inertia, Check::positive)?,
-        arm_length: c.positive("vehicle.arm_length", v.arm_length)?,
-        rotor_radius: c.positive("vehicle.rotor_radius", v.rotor_radius)?,
-        thrust_coefficient: c.positive("vehicle.thrust_coefficient", v.thrust_coefficient)?,
-        moment_coefficient: c.non_negative("vehicle.moment_coefficient", v.moment_coefficient)?,
-        drag_linear: c.each("vehicle.drag_linear", v.drag_linear, Check::non_negative)?,
-        drag_quadratic: c.each(
-            "vehicle.drag_quadratic",
-            v.drag_quadratic,
-            Check::non_negative,
-        )?,
-        drag_rotational: c.each(
-            "vehicle.drag_rotational",
-            v.drag_rotational,
-            Check::non_negative,
-        )?,
-        motor_time_constant: c
-            .non_negative("vehicle.motor_time_constant", v.motor_time_constant)?,
-        rpm_min: c.non_negative("vehicle.rpm_min", v.rpm_min)?,
-        rpm_max: c.positive("vehicle.rpm_max", v.rpm_max)?,
-    };
+    let env = f.environment;
+    c.non_negative("environment.gravity", env.gravity)?;
+    c.positive("environment.air_density", env.air_density)?;
+    let vehicle = f.vehicle;
+    let v = &vehicle;
+    c.positive("vehicle.mass", v.mass)?;
+    c.each("vehicle.inertia", v.inertia, Check::positive)?;
+    c.positive("vehicle.arm_length", v.arm_length)?;
+    c.positive("vehicle.rotor_radius", v.rotor_radius)?;
+    c.positive("vehicle.thrust_coefficient", v.thrust_coefficient)?;
+    c.non_negative("vehicle.moment_coefficient", v.moment_coefficient)?;
+    c.each("vehicle.drag_linear", v.drag_linear, Check::non_negative)?;
+    c.each(
+        "vehicle.drag_quadratic",
+        v.drag_quadratic,
+        Check::non_negative,
+    )?;
+    c.each(
+        "vehicle.drag_rotational",
+        v.drag_rotational,
+        Check::non_negative,
+    )?;
+    c.non_negative("vehicle.motor_time_constant", v.motor_time_constant)?;
+    c.non_negative("vehicle.rpm_min", v.rpm_min)?;
+    c.positive("vehicle.rpm_max", v.rpm_max)?;
     if vehicle.rpm_max <= vehicle.rpm_min {
         return Err(c.fail("vehicle.rpm_max", "must exceed vehicle.rpm_min"));
     }

@@ -1,5 +1,6 @@
 //! The scenario file format: every key, its unit and its default (the paper preset).
 
+use crate::vehicle::{Environment, Vehicle};
 use serde::Deserialize;
 
 /// A whole scenario file.
@@ -7,9 +8,9 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// `[environment]`.
-    pub environment: EnvironmentFile,
+    pub environment: Environment,
     /// `[vehicle]`.
-    pub vehicle: VehicleFile,
+    pub vehicle: Vehicle,
     /// `[tether]`.
     pub tether: TetherFile,
     /// `[wind]` (default: calm air).
@@ -24,48 +25,6 @@ pub struct ScenarioFile {
     /// `[[phase]]` tables.
     #[serde(default)]
     pub phase: Vec<PhaseFile>,
-}
-
-/// `[environment]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EnvironmentFile {
-    /// Gravitational acceleration (m/s²).
-    pub gravity: f64,
-    /// Air density (kg/m³).
-    pub air_density: f64,
-    /// Ground contact at z = 0 on or off.
-    pub ground: bool,
-}
-
-/// `[vehicle]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VehicleFile {
-    /// Mass (kg).
-    pub mass: f64,
-    /// `[Ixx, Iyy, Izz]` (kg·m²).
-    pub inertia: [f64; 3],
-    /// Hub to centre of mass (m).
-    pub arm_length: f64,
-    /// Propeller radius (m).
-    pub rotor_radius: f64,
-    /// `C_T` of eq. 9.
-    pub thrust_coefficient: f64,
-    /// `C_M` of eq. 9.
-    pub moment_coefficient: f64,
-    /// Linear drag per body axis (N·s/m).
-    pub drag_linear: [f64; 3],
-    /// Quadratic drag per body axis (N·s²/m²).
-    pub drag_quadratic: [f64; 3],
-    /// Rotational drag per body axis (N·m·s/rad).
-    pub drag_rotational: [f64; 3],
-    /// Motor time constant (s); 0 = none.
-    pub motor_time_constant: f64,
-    /// Lowest rotor speed (rpm).
-    pub rpm_min: f64,
-    /// Highest rotor speed (rpm).
-    pub rpm_max: f64,
 }
 
 /// `[tether]`.
