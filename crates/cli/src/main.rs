@@ -6,6 +6,7 @@ mod progress;
 mod report;
 mod scenario_arg;
 mod systems;
+mod table;
 
 use clap::{Parser, Subcommand};
 
@@ -36,9 +37,18 @@ enum Command {
     DeltaGamma(commands::delta_gamma::DeltaGammaArgs),
     /// Run every case of the paper in parallel and write a report with figures.
     Reproduce(commands::reproduce::ReproduceArgs),
+    /// Parameter identification: bifilar-pendulum inertia, rotor bench coefficients.
+    Identify(commands::identify::IdentifyArgs),
 }
 
 fn main() {
+    // Rust ignores SIGPIPE, which turns a closed pipe (`| head`) into a panic on the next
+    // print; the default action ends the process quietly, as other command-line tools do.
+    #[cfg(unix)]
+    // SAFETY: setting a signal disposition at start-up, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Lyap(a) => commands::lyap::run(a, cli.quiet),
@@ -48,6 +58,7 @@ fn main() {
         Command::Analyze(a) => commands::analyze::run(a, cli.quiet),
         Command::DeltaGamma(a) => commands::delta_gamma::run(a),
         Command::Reproduce(a) => commands::reproduce::run(a, cli.quiet),
+        Command::Identify(a) => commands::identify::run(a),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

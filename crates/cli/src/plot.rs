@@ -17,8 +17,10 @@ fn register_font() {
     });
 }
 
-/// One line of a panel.
+/// One line (or set of markers) of a panel.
 pub struct Series {
+    /// Draw markers at the points instead of a line.
+    pub markers: bool,
     /// Legend label.
     pub label: String,
     /// Points `(x, y)`.
@@ -183,8 +185,12 @@ where
                         .copied()
                         .filter(|p| keep(fig.log_x)(p) && p.0 >= x0)
                         .collect();
-                    chart
-                        .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                    let drawn = if s.markers {
+                        chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))
+                    } else {
+                        chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                    };
+                    drawn
                         .map_err(err)?
                         .label(s.label.clone())
                         .legend(move |(x, y)| {

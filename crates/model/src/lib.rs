@@ -4,10 +4,13 @@
 //! specification): [`frames`] and Euler angles, [`rotors`] and the X mixer, [`tether`]
 //! models, and (in progress) air, ground, scenarios and presets.
 #![warn(missing_docs)]
+// Numerical kernels index several arrays in step; index loops read like the formulas.
+#![allow(clippy::needless_range_loop)]
 
 pub mod air;
 pub mod analysis;
 pub mod frames;
+pub mod identify;
 pub mod paper_cases;
 pub mod quadrotor;
 pub mod rotors;

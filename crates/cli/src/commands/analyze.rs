@@ -142,6 +142,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
                 .filter_map(|w| {
                     let s = w.spectrum.as_ref()?;
                     Some(Series {
+                        markers: false,
                         label: format!("{} → {:.4}", w.name, s.unsorted[k]),
                         points: s
                             .history

@@ -330,6 +330,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
         s.stderr[i]
     };
     let series_of = |j: usize| Series {
+        markers: false,
         label: format!("λ{} → {:.5}", j + 1, s.unsorted[j]),
         points: s
             .history

@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod delta_gamma;
+pub mod identify;
 pub mod lyap;
 pub mod preset;
 pub mod reproduce;

@@ -150,6 +150,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
     let names = ["x", "y", "z", "φ", "θ", "ψ"];
     let channels = (0..6)
         .map(|k| Series {
+            markers: false,
             label: format!("γ_{}", names[k]),
             points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
         })
@@ -164,10 +165,12 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             y_label: "spectrum (1/s)".into(),
             series: vec![
                 Series {
+                    markers: false,
                     label: "λ1".into(),
                     points: pts(&lam1),
                 },
                 Series {
+                    markers: false,
                     label: "λ12".into(),
                     points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
                 },

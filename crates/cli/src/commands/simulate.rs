@@ -62,6 +62,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
         (0..traj.t.len()).map(|i| (traj.t[i], f(i))).collect()
     };
     let state = |k: usize, label: &str| Series {
+        markers: false,
         label: label.to_string(),
         points: col(&|i| traj.states[i][k]),
     };
@@ -80,6 +81,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             y_label: "rotor speed (rpm)".into(),
             series: (0..4)
                 .map(|k| Series {
+                    markers: false,
                     label: format!("Ω{}", k + 1),
                     points: col(&|i| traj.outputs[i].rpm[k]),
                 })
@@ -90,10 +92,12 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             y_label: "tether (N)".into(),
             series: vec![
                 Series {
+                    markers: false,
                     label: "tension".into(),
                     points: col(&|i| traj.outputs[i].tether.tension),
                 },
                 Series {
+                    markers: false,
                     label: "horizontal".into(),
                     points: col(&|i| traj.outputs[i].tether.horizontal),
                 },

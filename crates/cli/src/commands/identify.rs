@@ -1,0 +1,322 @@
+//! `tetherlyap identify`: inertia from a bifilar pendulum, rotor coefficients from a bench.
+
+use crate::plot::{Figure, Panel, Series, write_figure};
+use crate::table::read_columns;
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use serde_json::json;
+use std::path::PathBuf;
+use tetherlyap_model::identify::{
+    Bifilar, Measured, PAPER_TABLE_1, RotorBench, fit_damped_sine, fit_rotor, implied_mass, inertia,
+};
+
+/// Arguments of `identify`.
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    #[command(subcommand)]
+    what: What,
+}
+
+#[derive(Debug, Subcommand)]
+enum What {
+    /// Moment of inertia from a bifilar pendulum (eq. 29).
+    Inertia(InertiaArgs),
+    /// Thrust and moment coefficients from rotor bench data (eq. 9).
+    Rotor(RotorArgs),
+}
+
+#[derive(Debug, Args)]
+struct InertiaArgs {
+    /// Mass of the vehicle (kg).
+    #[arg(long, required_unless_present = "paper_table1")]
+    mass: Option<f64>,
+    /// Distance from the centre of mass to each wire (m).
+    #[arg(long, required_unless_present = "paper_table1")]
+    r: Option<f64>,
+    /// Wire length (m).
+    #[arg(long, required_unless_present = "paper_table1")]
+    a: Option<f64>,
+    /// Angular frequency of the oscillation (rad/s).
+    #[arg(long, conflicts_with_all = ["period", "series"])]
+    omega: Option<f64>,
+    /// Period of the oscillation (s).
+    #[arg(long, conflicts_with = "series")]
+    period: Option<f64>,
+    /// A recorded oscillation (CSV): the period comes from a damped-sinusoid fit.
+    #[arg(long, value_name = "FILE.csv")]
+    series: Option<PathBuf>,
+    /// Column of the angle or rate in --series.
+    #[arg(long, default_value = "angle")]
+    column: String,
+    /// Time column in --series (s).
+    #[arg(long, default_value = "t")]
+    time_column: String,
+    /// Standard uncertainties of mass (kg), r (m), a (m) and ω (rad/s, when given directly).
+    #[arg(long, default_value_t = 0.0)]
+    mass_sigma: f64,
+    #[arg(long, default_value_t = 0.0)]
+    r_sigma: f64,
+    #[arg(long, default_value_t = 0.0)]
+    a_sigma: f64,
+    #[arg(long, default_value_t = 0.0)]
+    omega_sigma: f64,
+    /// Gravity (m/s²).
+    #[arg(long, default_value_t = 9.81)]
+    gravity: f64,
+    /// Check the paper's Table 1: the mass each row implies.
+    #[arg(long)]
+    paper_table1: bool,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct RotorArgs {
+    /// Bench data (CSV with rpm, thrust in N, torque in N·m).
+    bench: PathBuf,
+    /// Propeller radius (m).
+    #[arg(long)]
+    radius: f64,
+    /// Air density (kg/m³).
+    #[arg(long, default_value_t = 1.225)]
+    air_density: f64,
+    /// Column names.
+    #[arg(long, default_value = "rpm")]
+    rpm_column: String,
+    #[arg(long, default_value = "thrust")]
+    thrust_column: String,
+    #[arg(long, default_value = "torque")]
+    torque_column: String,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Residual plot (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Write a scenario with these coefficients and radius (from --from, default the preset).
+    #[arg(long, value_name = "OUT.toml")]
+    write_scenario: Option<PathBuf>,
+    /// Scenario to start from for --write-scenario.
+    #[arg(long, value_name = "SCENARIO.toml")]
+    from: Option<PathBuf>,
+}
+
+/// Runs `identify`.
+pub fn run(a: &IdentifyArgs) -> Result<()> {
+    match &a.what {
+        What::Inertia(i) => run_inertia(i),
+        What::Rotor(r) => run_rotor(r),
+    }
+}
+
+fn run_inertia(a: &InertiaArgs) -> Result<()> {
+    if a.paper_table1 {
+        let rows: Vec<_> = PAPER_TABLE_1
+            .iter()
+            .map(|(axis, r, w, l, i)| {
+                (
+                    axis,
+                    *r,
+                    *w,
+                    *l,
+                    *i,
+                    implied_mass(*i, *r, *l, *w, a.gravity),
+                )
+            })
+            .collect();
+        if a.json {
+            let v: Vec<_> = rows.iter().map(|(ax, r, w, l, i, m)| json!({"axis": ax, "r": r, "omega": w, "a": l, "inertia": i, "implied_mass": m})).collect();
+            println!("{}", json!({"rows": v}));
+        } else {
+            println!("Table 1 of the paper, eq. 29 solved for the mass:");
+            for (ax, r, w, l, i, m) in &rows {
+                println!(
+                    "  {ax}: r = {r} m, ω = {w} rad/s, a = {l} m, I = {i} kg·m²  →  m = {m:.3} kg"
+                );
+            }
+            println!(
+                "The rows imply different masses: the table is not self-consistent for one vehicle."
+            );
+        }
+        return Ok(());
+    }
+    let (mass, r, l) = (
+        a.mass.unwrap_or(f64::NAN),
+        a.r.unwrap_or(f64::NAN),
+        a.a.unwrap_or(f64::NAN),
+    );
+    for (name, v) in [("--mass", mass), ("--r", r), ("--a", l)] {
+        if !(v > 0.0 && v.is_finite()) {
+            bail!("{name} must be a positive number, got {v}");
+        }
+    }
+    let mut fit = None;
+    let omega = match (a.omega, a.period, &a.series) {
+        (Some(w), _, _) => Measured {
+            value: w,
+            sigma: a.omega_sigma,
+        },
+        (None, Some(p), _) if p > 0.0 => Measured {
+            value: 2.0 * std::f64::consts::PI / p,
+            sigma: 0.0,
+        },
+        (None, Some(p), _) => bail!("--period must be positive, got {p}"),
+        (None, None, Some(path)) => {
+            let cols = read_columns(path, &[&a.time_column, &a.column])?;
+            let f = fit_damped_sine(&cols[0], &cols[1])
+                .with_context(|| format!("{}", path.display()))?;
+            fit = Some(f);
+            Measured {
+                value: f.omega,
+                sigma: f.omega_sigma,
+            }
+        }
+        (None, None, None) => {
+            bail!("give the oscillation as --omega, --period or --series FILE.csv")
+        }
+    };
+    let b = Bifilar {
+        mass: Measured {
+            value: mass,
+            sigma: a.mass_sigma,
+        },
+        r: Measured {
+            value: r,
+            sigma: a.r_sigma,
+        },
+        a: Measured {
+            value: l,
+            sigma: a.a_sigma,
+        },
+        omega,
+        gravity: a.gravity,
+    };
+    let i = inertia(&b);
+    if a.json {
+        let mut v = json!({"inertia": i.value, "inertia_sigma": i.sigma, "omega": omega.value, "omega_sigma": omega.sigma});
+        if let Some(f) = fit {
+            v["fit"] = json!({"period": f.period, "decay": f.decay, "amplitude": f.amplitude, "residual_std": f.residual_std, "r2": f.r2});
+        }
+        println!("{v}");
+    } else {
+        if let Some(f) = fit {
+            println!(
+                "fit           ω = {:.6} ± {:.2e} rad/s (period {:.5} s), decay {:.4} 1/s, R² = {:.5}",
+                f.omega, f.omega_sigma, f.period, f.decay, f.r2
+            );
+        }
+        println!(
+            "inertia       I = {:.6} ± {:.2e} kg·m²  (eq. 29: m g r² / (ω² a))",
+            i.value, i.sigma
+        );
+    }
+    Ok(())
+}
+
+fn run_rotor(a: &RotorArgs) -> Result<()> {
+    let cols = read_columns(
+        &a.bench,
+        &[&a.rpm_column, &a.thrust_column, &a.torque_column],
+    )?;
+    let bench = RotorBench {
+        rpm: cols[0].clone(),
+        thrust: cols[1].clone(),
+        torque: cols[2].clone(),
+    };
+    let f = fit_rotor(&bench, a.radius, a.air_density)
+        .with_context(|| format!("{}", a.bench.display()))?;
+    if let Some(p) = &a.plot {
+        let pts = |res: &[f64]| bench.rpm.iter().zip(res).map(|(x, y)| (*x, *y)).collect();
+        write_figure(
+            p,
+            &Figure {
+                title: "Rotor bench: residuals of F = k_F Ω² and M = k_M Ω²",
+                x_label: "rotor speed (rpm)",
+                log_x: false,
+                panels: vec![
+                    Panel {
+                        y_label: "thrust residual (N)".into(),
+                        series: vec![Series {
+                            markers: true,
+                            label: format!("R² = {:.5}", f.k_f.r2),
+                            points: pts(&f.residuals.0),
+                        }],
+                        band: None,
+                    },
+                    Panel {
+                        y_label: "torque residual (N·m)".into(),
+                        series: vec![Series {
+                            markers: true,
+                            label: format!("R² = {:.5}", f.k_m.r2),
+                            points: pts(&f.residuals.1),
+                        }],
+                        band: None,
+                    },
+                ],
+            },
+        )?;
+    }
+    if let Some(out) = &a.write_scenario {
+        let text = match &a.from {
+            Some(p) => std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read {}", p.display()))?,
+            None => tetherlyap_model::scenario::preset::paper(),
+        };
+        let mut table: toml::Table =
+            toml::from_str(&text).context("the base scenario is not valid TOML")?;
+        let sets = vec![
+            ("vehicle.rotor_radius".to_string(), a.radius.to_string()),
+            (
+                "vehicle.thrust_coefficient".to_string(),
+                format!("{:e}", f.ct.k),
+            ),
+            (
+                "vehicle.moment_coefficient".to_string(),
+                format!("{:e}", f.cm.k),
+            ),
+            (
+                "environment.air_density".to_string(),
+                a.air_density.to_string(),
+            ),
+        ];
+        tetherlyap_model::scenario::apply_overrides(&mut table, &sets, "identify")?;
+        let body = toml::to_string(&table)?;
+        tetherlyap_model::scenario::Scenario::from_toml(&body, &out.display().to_string(), &[])?;
+        std::fs::write(out, format!("# Written by `tetherlyap identify rotor {}`: rotor_radius, thrust_coefficient,\n# moment_coefficient and air_density from the bench fit.\n{body}", a.bench.display()))
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if a.json {
+        let fit = |x: &tetherlyap_model::identify::Fit| json!({"value": x.k, "se": x.se, "ci95": [x.ci95.0, x.ci95.1]});
+        println!(
+            "{}",
+            json!({
+                "n": f.n, "radius": a.radius, "air_density": a.air_density,
+                "k_f": f.k_f.k, "k_m": f.k_m.k, "ct": f.ct.k, "cm": f.cm.k,
+                "k_f_fit": fit(&f.k_f), "k_m_fit": fit(&f.k_m), "ct_fit": fit(&f.ct), "cm_fit": fit(&f.cm),
+                "ci95_k_f": [f.k_f.ci95.0, f.k_f.ci95.1], "ci95_k_m": [f.k_m.ci95.0, f.k_m.ci95.1],
+                "ci95_ct": [f.ct.ci95.0, f.ct.ci95.1], "ci95_cm": [f.cm.ci95.0, f.cm.ci95.1],
+                "r2_thrust": f.k_f.r2, "r2_torque": f.k_m.r2,
+            })
+        );
+    } else {
+        println!("samples       {}", f.n);
+        println!(
+            "k_F           {:.6e} N·s²   95 % CI [{:.6e}, {:.6e}], R² = {:.5}",
+            f.k_f.k, f.k_f.ci95.0, f.k_f.ci95.1, f.k_f.r2
+        );
+        println!(
+            "k_M           {:.6e} N·m·s² 95 % CI [{:.6e}, {:.6e}], R² = {:.5}",
+            f.k_m.k, f.k_m.ci95.0, f.k_m.ci95.1, f.k_m.r2
+        );
+        println!(
+            "C_T           {:.6e}        95 % CI [{:.6e}, {:.6e}]  (R = {} m, ρ_a = {} kg/m³)",
+            f.ct.k, f.ct.ci95.0, f.ct.ci95.1, a.radius, a.air_density
+        );
+        println!(
+            "C_M           {:.6e}        95 % CI [{:.6e}, {:.6e}]",
+            f.cm.k, f.cm.ci95.0, f.cm.ci95.1
+        );
+    }
+    Ok(())
+}
