@@ -39,6 +39,8 @@ enum Command {
     Reproduce(commands::reproduce::ReproduceArgs),
     /// Parameter identification: bifilar-pendulum inertia, rotor bench coefficients.
     Identify(commands::identify::IdentifyArgs),
+    /// Maximal Lyapunov exponent of a measured time series (CSV).
+    LyapSeries(commands::lyap_series::LyapSeriesArgs),
 }
 
 fn main() {
@@ -59,6 +61,7 @@ fn main() {
         Command::DeltaGamma(a) => commands::delta_gamma::run(a),
         Command::Reproduce(a) => commands::reproduce::run(a, cli.quiet),
         Command::Identify(a) => commands::identify::run(a),
+        Command::LyapSeries(a) => commands::lyap_series::run(a),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

@@ -48,6 +48,7 @@ pub mod jacobian;
 pub mod linalg;
 pub mod reference_systems;
 pub mod scalar;
+pub mod series;
 pub mod system;
 
 pub use engine::{

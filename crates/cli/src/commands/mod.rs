@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod delta_gamma;
 pub mod identify;
 pub mod lyap;
+pub mod lyap_series;
 pub mod preset;
 pub mod reproduce;
 pub mod simulate;

@@ -1,0 +1,213 @@
+//! `tetherlyap lyap-series`: the maximal Lyapunov exponent of a measured time series.
+
+use crate::plot::{Figure, Panel, Series, write_figure};
+use crate::table::read_columns;
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+use tetherlyap_numerics::series::{auto_settings, rosenstein};
+
+/// Estimators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// Rosenstein et al. (1993): mean log divergence of nearest neighbours.
+    Rosenstein,
+    /// Kantz (1994): divergence averaged over neighbourhoods (not available yet).
+    Kantz,
+    /// Eckmann et al. (1986): spectrum from local Jacobians (not available yet).
+    Eckmann,
+}
+
+/// Arguments of `lyap-series`.
+#[derive(Debug, Args)]
+pub struct LyapSeriesArgs {
+    /// CSV file with a header line.
+    file: PathBuf,
+    /// Column holding the series.
+    #[arg(long)]
+    column: String,
+    /// Column holding the time (s); the sampling interval is taken from it.
+    #[arg(long, conflicts_with = "dt")]
+    time_column: Option<String>,
+    /// Sampling interval (s) when there is no time column.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Estimator.
+    #[arg(long, value_enum, default_value = "rosenstein")]
+    method: Method,
+    /// Embedding dimension (default: false nearest neighbours).
+    #[arg(long)]
+    emb_dim: Option<usize>,
+    /// Lag in samples (default: autocorrelation below 1/e).
+    #[arg(long)]
+    lag: Option<usize>,
+    /// Theiler window in samples (default: the mean period from the power spectrum).
+    #[arg(long)]
+    theiler: Option<usize>,
+    /// Length of the divergence curve in samples (default: max(20, 1.25 × mean period)).
+    #[arg(long)]
+    trajectory_len: Option<usize>,
+    /// Fit range A:B in steps of the divergence curve (default: automatic).
+    #[arg(long, value_name = "A:B")]
+    fit_range: Option<String>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+    /// Plot the divergence curve and its fit (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Write the divergence curve as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    curve: Option<PathBuf>,
+}
+
+fn parse_range(s: &str) -> Result<(usize, usize)> {
+    let (a, b) = s
+        .split_once(':')
+        .with_context(|| format!("--fit-range `{s}`: expected A:B"))?;
+    Ok((
+        a.trim()
+            .parse()
+            .with_context(|| format!("--fit-range `{s}`: `{a}` is not a whole number"))?,
+        b.trim()
+            .parse()
+            .with_context(|| format!("--fit-range `{s}`: `{b}` is not a whole number"))?,
+    ))
+}
+
+/// Runs `lyap-series`.
+pub fn run(a: &LyapSeriesArgs) -> Result<()> {
+    if a.method != Method::Rosenstein {
+        bail!(
+            "--method {:?} is not available in this version: use rosenstein",
+            a.method
+        );
+    }
+    let start = Instant::now();
+    let (x, dt) = match (&a.time_column, a.dt) {
+        (Some(tc), _) => {
+            let cols = read_columns(&a.file, &[tc, &a.column])?;
+            let t = &cols[0];
+            if t.len() < 3 {
+                bail!("{}: too few samples", a.file.display());
+            }
+            let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            steps.sort_by(f64::total_cmp);
+            let dt = steps[steps.len() / 2];
+            if dt.is_nan() || dt <= 0.0 || steps.iter().any(|s| (s - dt).abs() > 0.01 * dt) {
+                bail!(
+                    "{}: column `{tc}` is not evenly sampled (steps from {} to {} s); resample first",
+                    a.file.display(),
+                    steps[0],
+                    steps[steps.len() - 1]
+                );
+            }
+            (cols[1].clone(), dt)
+        }
+        (None, Some(dt)) if dt > 0.0 => (read_columns(&a.file, &[&a.column])?.remove(0), dt),
+        (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
+        (None, None) => bail!("give the sampling as --time-column NAME or --dt H"),
+    };
+    let auto = auto_settings(&x, a.emb_dim, a.lag, a.theiler, a.trajectory_len)
+        .with_context(|| a.file.display().to_string())?;
+    let mut settings = auto.settings;
+    if let Some(r) = &a.fit_range {
+        settings.fit_range = Some(parse_range(r)?);
+    }
+    let d = rosenstein(&x, &settings).with_context(|| a.file.display().to_string())?;
+    let wall_s = start.elapsed().as_secs_f64();
+    if let Some(p) = &a.curve {
+        let mut w =
+            csv::Writer::from_path(p).with_context(|| format!("cannot write {}", p.display()))?;
+        w.write_record(["k", "t", "mean_ln_divergence"])?;
+        for (k, v) in d.curve.iter().enumerate() {
+            w.write_record([k.to_string(), (k as f64 * dt).to_string(), v.to_string()])?;
+        }
+        w.flush()?;
+    }
+    if let Some(p) = &a.plot {
+        let curve = d
+            .curve
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (k as f64, *v))
+            .collect();
+        let fit = (d.fit_range.0..d.fit_range.1)
+            .map(|k| (k as f64, d.intercept + d.per_sample * k as f64))
+            .collect();
+        write_figure(
+            p,
+            &Figure {
+                title: &format!(
+                    "Rosenstein divergence: {} (m = {}, lag = {}, Theiler = {})",
+                    a.column, settings.dim, settings.lag, settings.theiler
+                ),
+                x_label: "steps k (samples)",
+                log_x: false,
+                panels: vec![Panel {
+                    y_label: "⟨ln d(k)⟩".into(),
+                    series: vec![
+                        Series {
+                            markers: false,
+                            label: "divergence".into(),
+                            points: curve,
+                        },
+                        Series {
+                            markers: false,
+                            label: format!(
+                                "fit {}:{}, slope {:.4}/sample, R² {:.4}",
+                                d.fit_range.0, d.fit_range.1, d.per_sample, d.r2
+                            ),
+                            points: fit,
+                        },
+                    ],
+                    band: None,
+                }],
+            },
+        )?;
+    }
+    let lyapunov = d.per_sample / dt;
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "method": "rosenstein", "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
+                "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
+                "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
+                "r2": d.r2, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "wall_s": wall_s,
+            })
+        );
+    } else {
+        println!(
+            "series        {} of {} ({} samples, dt = {dt} s)",
+            a.column,
+            a.file.display(),
+            x.len()
+        );
+        println!(
+            "embedding     m = {} (false neighbours {:?}), lag = {} samples (autocorrelation < 1/e unless given)",
+            settings.dim,
+            auto.fnn
+                .iter()
+                .map(|f| format!("{:.3}", f))
+                .collect::<Vec<_>>(),
+            settings.lag
+        );
+        println!(
+            "Theiler       {} samples (mean period {:.1} samples)",
+            settings.theiler, auto.mean_period
+        );
+        println!(
+            "fit           steps {}:{} of {}, R² = {:.5}, {} reference points",
+            d.fit_range.0, d.fit_range.1, settings.trajectory_len, d.r2, d.n
+        );
+        println!(
+            "λ1            {lyapunov:.6} 1/s ({:.6} per sample)",
+            d.per_sample
+        );
+        println!("wall time     {wall_s:.3} s");
+    }
+    Ok(())
+}

@@ -1,0 +1,109 @@
+//! `lyap-series` end to end on the logistic map (λ = ln 2 per iteration), with the sampling
+//! from a time column and from --dt, and its errors.
+
+use serde_json::Value;
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+#[test]
+fn logistic_series_gives_ln_2_per_sample() {
+    let dir = std::env::temp_dir().join(format!("tetherlyap-series-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("logistic.csv");
+    let mut v = 0.3f64;
+    let mut text = String::from("time,value\n");
+    for i in 0..12_000 {
+        v = 4.0 * v * (1.0 - v);
+        if i >= 1000 {
+            text += &format!("{},{v}\n", (i - 1000) as f64 * 0.5);
+        }
+    }
+    std::fs::write(&file, text).unwrap();
+    let (plot, curve) = (dir.join("div.svg"), dir.join("curve.csv"));
+    let out = run(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "value",
+        "--time-column",
+        "time",
+        "--json",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--curve",
+        curve.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "lyapunov",
+        "per_sample",
+        "emb_dim",
+        "lag",
+        "theiler",
+        "fit_range",
+        "r2",
+        "n",
+        "wall_s",
+    ] {
+        assert!(!j[k].is_null(), "{k} missing");
+    }
+    let per = j["per_sample"].as_f64().unwrap();
+    assert!((per / 2f64.ln() - 1.0).abs() < 0.05, "{per}");
+    // Per unit time: the sampling interval is 0.5.
+    assert!((j["lyapunov"].as_f64().unwrap() - per / 0.5).abs() < 1e-12);
+    assert!(
+        plot.exists()
+            && std::fs::read_to_string(&curve)
+                .unwrap()
+                .starts_with("k,t,mean_ln_divergence")
+    );
+    // A fixed fit range is honoured.
+    let out = run(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "value",
+        "--dt",
+        "1",
+        "--fit-range",
+        "1:6",
+        "--json",
+    ]);
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["fit_range"], serde_json::json!([1, 6]));
+    // Errors.
+    let out = run(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "nope",
+        "--dt",
+        "1",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no column `nope`"));
+    let out = run(&["lyap-series", file.to_str().unwrap(), "--column", "value"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--time-column NAME or --dt H"));
+    let out = run(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "value",
+        "--dt",
+        "1",
+        "--fit-range",
+        "3",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected A:B"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,23 @@
+//! Lyapunov exponents from a measured scalar time series: delay embedding with the lag from
+//! the autocorrelation and the dimension from false nearest neighbours, a Theiler window
+//! from the mean period of the power spectrum, nearest neighbours by k-d tree, and the
+//! maximal exponent by Rosenstein's method (Rosenstein, Collins & De Luca 1993).
+
+mod embedding;
+mod neighbours;
+mod rosenstein;
+
+pub use embedding::{Embedding, false_nearest_fraction, lag_from_autocorrelation, mean_period};
+pub use neighbours::{nearest_brute, nearest_kdtree};
+pub use rosenstein::{AutoChoice, Divergence, RosensteinSettings, auto_settings, rosenstein};
+
+/// Why a time-series estimate failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SeriesError {
+    /// The series is too short for the settings.
+    #[error("{0}")]
+    TooShort(String),
+    /// A setting is out of range.
+    #[error("{0}")]
+    Setting(String),
+}

@@ -1,0 +1,212 @@
+//! Rosenstein's maximal exponent: the mean logarithmic divergence of nearest neighbours
+//! against time, and the slope of its linear part.
+
+use super::SeriesError;
+use super::embedding::Embedding;
+use super::neighbours::nearest_kdtree;
+
+/// Settings; `None` means automatic.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RosensteinSettings {
+    /// Embedding dimension.
+    pub dim: usize,
+    /// Lag (samples).
+    pub lag: usize,
+    /// Theiler window (samples).
+    pub theiler: usize,
+    /// Length of the divergence curve (samples).
+    pub trajectory_len: usize,
+    /// Fit range `[a, b)` in steps of the curve; `None`: automatic.
+    pub fit_range: Option<(usize, usize)>,
+}
+
+/// The divergence curve and its fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Divergence {
+    /// `⟨ln d_i(k)⟩` for `k = 0 … trajectory_len − 1`.
+    pub curve: Vec<f64>,
+    /// Fit range `[a, b)`.
+    pub fit_range: (usize, usize),
+    /// Slope: the exponent per sample.
+    pub per_sample: f64,
+    /// Intercept of the fit.
+    pub intercept: f64,
+    /// R² of the fit.
+    pub r2: f64,
+    /// Number of reference points used.
+    pub n: usize,
+}
+
+fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
+    let xs: Vec<f64> = (a..b).map(|k| k as f64).collect();
+    let ys = &y[a..b];
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let slope = sxy / sxx;
+    let icpt = my - slope * mx;
+    let ss_res: f64 = xs
+        .iter()
+        .zip(ys)
+        .map(|(x, y)| (y - icpt - slope * x).powi(2))
+        .sum();
+    let ss_tot: f64 = ys.iter().map(|y| (y - my).powi(2)).sum();
+    (
+        slope,
+        icpt,
+        if ss_tot > 0.0 {
+            1.0 - ss_res / ss_tot
+        } else {
+            1.0
+        },
+    )
+}
+
+/// The automatic fit range: from where the curve has risen by 10 % of its total rise to
+/// where it first reaches 70 % (the exponential-growth part before saturation), at least
+/// 4 points.
+fn auto_range(curve: &[f64]) -> (usize, usize) {
+    let d0 = curve[0];
+    let top = curve.iter().copied().fold(f64::MIN, f64::max);
+    let rise = top - d0;
+    let a = curve
+        .iter()
+        .position(|v| *v >= d0 + 0.1 * rise)
+        .unwrap_or(0);
+    let b = curve
+        .iter()
+        .position(|v| *v >= d0 + 0.7 * rise)
+        .unwrap_or(curve.len() - 1)
+        + 1;
+    // At least 4 points, inside the curve.
+    let b = b.max(a + 4).min(curve.len());
+    (a.min(b.saturating_sub(4)), b)
+}
+
+/// Rosenstein's method on the series `x`.
+pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, SeriesError> {
+    let e = Embedding::new(x, s.dim, s.lag)?;
+    let k_len = s.trajectory_len.max(2);
+    let count = e.count();
+    if count <= k_len + 2 * s.theiler + 2 {
+        return Err(SeriesError::TooShort(format!(
+            "{count} embedded points are too few for a divergence curve of {k_len} steps with a Theiler window of {}",
+            s.theiler
+        )));
+    }
+    // Neighbours among the points that still have k_len successors.
+    let usable = count - k_len + 1;
+    let nn = nearest_kdtree(&e.points[..usable * s.dim], s.dim, s.theiler);
+    let m = s.dim;
+    let mut sums = vec![0.0; k_len];
+    let mut counts = vec![0usize; k_len];
+    for (i, j) in nn.iter().enumerate() {
+        let Some((j, _)) = j else { continue };
+        for k in 0..k_len {
+            let (a, b) = (
+                &e.points[(i + k) * m..(i + k + 1) * m],
+                &e.points[(j + k) * m..(j + k + 1) * m],
+            );
+            let d2: f64 = a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
+            if d2 > 0.0 {
+                sums[k] += 0.5 * d2.ln();
+                counts[k] += 1;
+            }
+        }
+    }
+    let curve: Vec<f64> = sums
+        .iter()
+        .zip(&counts)
+        .map(|(s, c)| if *c > 0 { s / *c as f64 } else { f64::NAN })
+        .collect();
+    if curve.iter().any(|v| !v.is_finite()) {
+        return Err(SeriesError::TooShort(
+            "the divergence curve has empty steps (identical points?)".into(),
+        ));
+    }
+    let fit_range = match s.fit_range {
+        Some((a, b)) if a + 2 <= b && b <= k_len => (a, b),
+        Some((a, b)) => {
+            return Err(SeriesError::Setting(format!(
+                "fit range {a}:{b} must satisfy a + 2 ≤ b ≤ trajectory length {k_len}"
+            )));
+        }
+        None => auto_range(&curve),
+    };
+    let (slope, icpt, r2) = line_fit(&curve, fit_range.0, fit_range.1);
+    Ok(Divergence {
+        curve,
+        fit_range,
+        per_sample: slope,
+        intercept: icpt,
+        r2,
+        n: nn.iter().flatten().count(),
+    })
+}
+
+/// How the automatic settings were chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutoChoice {
+    /// The settings.
+    pub settings: RosensteinSettings,
+    /// Mean period from the power spectrum (samples).
+    pub mean_period: f64,
+    /// False-nearest-neighbour fraction for m = 1, 2, ….
+    pub fnn: Vec<f64>,
+}
+
+/// Automatic settings for `x`: lag where the autocorrelation falls below 1/e, Theiler
+/// window = the mean period, dimension = one more than the first with under 1 % false
+/// nearest neighbours (else than the one with the fewest, up to 10, stopping on a plateau
+/// under 5 %),
+/// divergence curve over
+/// `max(20, 1.25 × mean period)` steps. Any argument given overrides its choice.
+pub fn auto_settings(
+    x: &[f64],
+    dim: Option<usize>,
+    lag: Option<usize>,
+    theiler: Option<usize>,
+    trajectory_len: Option<usize>,
+) -> Result<AutoChoice, SeriesError> {
+    let lag = lag.unwrap_or_else(|| super::lag_from_autocorrelation(x));
+    let period = super::mean_period(x);
+    let theiler = theiler.unwrap_or(period.round() as usize);
+    let mut fnn = Vec::new();
+    let dim = match dim {
+        Some(m) => m,
+        None => {
+            let mut best = (1, f64::INFINITY);
+            for m in 1..=10 {
+                if (m * lag) + 1 >= x.len() {
+                    break;
+                }
+                let f = super::false_nearest_fraction(x, m, lag, theiler, 10.0)?;
+                fnn.push(f);
+                // Stop below 1 %, or on a plateau (no further gain once under 5 %).
+                let plateau = best.1 < 0.05 && f >= 0.95 * best.1;
+                if f < best.1 {
+                    best = (m, f);
+                }
+                if f < 0.01 || plateau {
+                    break;
+                }
+            }
+            // One dimension beyond the criterion: over-embedding costs little on clean
+            // data, while under-embedding leaves false neighbours that inflate the slope.
+            (best.0 + 1).min(10)
+        }
+    };
+    let trajectory_len = trajectory_len.unwrap_or(((1.25 * period).round() as usize).max(20));
+    Ok(AutoChoice {
+        settings: RosensteinSettings {
+            dim,
+            lag,
+            theiler,
+            trajectory_len,
+            fit_range: None,
+        },
+        mean_period: period,
+        fnn,
+    })
+}

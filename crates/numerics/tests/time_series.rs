@@ -1,0 +1,85 @@
+//! Lyapunov exponents from time series against known values: Lorenz x sampled at 0.01
+//! (λ1 = 0.906) and the logistic map at r = 4 (ln 2), with automatic settings.
+
+use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
+use tetherlyap_numerics::reference_systems::Lorenz;
+use tetherlyap_numerics::series::{
+    Embedding, auto_settings, nearest_brute, nearest_kdtree, rosenstein,
+};
+
+fn lorenz_x(n: usize) -> Vec<f64> {
+    let sys = Lorenz::default();
+    let (mut x, mut t, mut d) = (vec![1.0, 1.0, 1.0], 0.0, 0.0);
+    let mut st = Rk4::new(0.01);
+    st.advance(
+        &mut StateOnly::new(&sys),
+        &mut t,
+        &mut x,
+        100.0,
+        &mut d,
+        1e9,
+    )
+    .unwrap();
+    (0..n)
+        .map(|i| {
+            st.advance(
+                &mut StateOnly::new(&sys),
+                &mut t,
+                &mut x,
+                100.0 + (i + 1) as f64 * 0.01,
+                &mut d,
+                1e9,
+            )
+            .unwrap();
+            x[0]
+        })
+        .collect()
+}
+
+#[test]
+fn rosenstein_on_lorenz_x_is_within_10_percent() {
+    let xs = lorenz_x(20_000);
+    let auto = auto_settings(&xs, None, None, None, None).unwrap();
+    let r = rosenstein(&xs, &auto.settings).unwrap();
+    let lambda = r.per_sample / 0.01;
+    eprintln!(
+        "{:?} mean period {:.1}, fnn {:?}: λ = {lambda}, fit {:?}, R² {}",
+        auto.settings, auto.mean_period, auto.fnn, r.fit_range, r.r2
+    );
+    assert!((lambda / 0.906 - 1.0).abs() < 0.10, "λ = {lambda}");
+}
+
+#[test]
+fn rosenstein_on_the_logistic_map_is_within_5_percent() {
+    let mut v = 0.3f64;
+    for _ in 0..1000 {
+        v = 4.0 * v * (1.0 - v);
+    }
+    let xs: Vec<f64> = (0..20_000)
+        .map(|_| {
+            v = 4.0 * v * (1.0 - v);
+            v
+        })
+        .collect();
+    let auto = auto_settings(&xs, None, None, None, None).unwrap();
+    let r = rosenstein(&xs, &auto.settings).unwrap();
+    assert!(
+        (r.per_sample / 2f64.ln() - 1.0).abs() < 0.05,
+        "{} with {:?}",
+        r.per_sample,
+        auto.settings
+    );
+}
+
+#[test]
+fn kdtree_neighbours_agree_with_brute_force_on_an_embedding() {
+    let xs = lorenz_x(3000);
+    let e = Embedding::new(&xs, 3, 10).unwrap();
+    let (a, b) = (
+        nearest_brute(&e.points, 3, 50),
+        nearest_kdtree(&e.points, 3, 50),
+    );
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x.unwrap().1 - y.unwrap().1).abs() < 1e-9);
+    }
+}
