@@ -20,8 +20,17 @@ fn rosenstein_agrees_with_nolds_lyap_r() {
         .trim_end_matches(')')
         .parse()
         .unwrap();
-    let s = RosensteinSettings { dim: 10, lag: 10, theiler: 160, trajectory_len: 20, fit_range: Some((0, 20)) };
+    let s = RosensteinSettings {
+        dim: 10,
+        lag: 10,
+        theiler: 160,
+        trajectory_len: 20,
+        fit_range: Some((0, 20)),
+    };
     let ours = rosenstein(&x, &s).unwrap().per_sample;
     // The issue asks for 1 %; the same algorithm on the same data agrees to rounding.
-    assert!((ours / nolds - 1.0).abs() < 1e-9, "ours {ours}, nolds {nolds}");
+    assert!(
+        (ours / nolds - 1.0).abs() < 1e-9,
+        "ours {ours}, nolds {nolds}"
+    );
 }

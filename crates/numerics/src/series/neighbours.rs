@@ -26,6 +26,10 @@ pub fn nearest_brute(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<(
         .collect()
 }
 
+fn dist2<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
 fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, f64)>> {
     let pts: Vec<[f64; K]> = points
         .chunks_exact(K)
@@ -35,29 +39,53 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
     let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&pts) else {
         return nearest_brute(points, K, theiler);
     };
-    (0..n)
-        .map(|i| {
-            // Ask for more candidates until one lies outside the Theiler window.
-            let mut k = (2 * theiler + 8).min(n);
-            loop {
-                let found = tree
-                    .query(&pts[i])
-                    .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(k.max(1)).unwrap())
-                    .execute();
-                let best = found
-                    .iter()
-                    .filter(|r| (r.item as usize).abs_diff(i) > theiler)
-                    .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)));
-                if let Some(b) = best {
-                    return Some((b.item as usize, b.distance));
-                }
-                if k >= n {
-                    return None;
-                }
-                k = (2 * k).min(n);
+    let mut out: Vec<Option<(usize, f64)>> = Vec::with_capacity(n);
+    for i in 0..n {
+        // Neighbours travel along trajectories: the successor of the previous point's
+        // neighbour is usually close to the answer, so every point within its distance is
+        // a short list (a few temporal neighbours and the true nearest one).
+        let guess = out
+            .last()
+            .copied()
+            .flatten()
+            .map(|(j, _)| j + 1)
+            .filter(|&c| c < n && c.abs_diff(i) > theiler);
+        if let Some(c) = guess {
+            let r = dist2(&pts[i], &pts[c]);
+            let found = tree
+                .query(&pts[i])
+                .within::<SquaredEuclidean<f64>>(r)
+                .unsorted()
+                .execute();
+            let best = found
+                .iter()
+                .filter(|q| (q.item as usize).abs_diff(i) > theiler)
+                .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)));
+            if let Some(b) = best {
+                out.push(Some((b.item as usize, b.distance)));
+                continue;
             }
-        })
-        .collect()
+        }
+        // Otherwise ask for more candidates until one lies outside the Theiler window.
+        let mut k = (2 * theiler + 8).min(n);
+        let found = loop {
+            let found = tree
+                .query(&pts[i])
+                .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(k.max(1)).unwrap())
+                .execute();
+            let best = found
+                .iter()
+                .filter(|r| (r.item as usize).abs_diff(i) > theiler)
+                .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)))
+                .map(|b| (b.item as usize, b.distance));
+            if best.is_some() || k >= n {
+                break best;
+            }
+            k = (2 * k).min(n);
+        };
+        out.push(found);
+    }
+    out
 }
 
 /// As [`nearest_brute`], with a k-d tree (dimensions 1–16).
