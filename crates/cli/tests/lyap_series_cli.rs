@@ -82,6 +82,24 @@ fn logistic_series_gives_ln_2_per_sample() {
     ]);
     let j: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["fit_range"], serde_json::json!([1, 6]));
+    // Kantz on the same series.
+    let out = run(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "value",
+        "--dt",
+        "1",
+        "--method",
+        "kantz",
+        "--json",
+    ]);
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["method"], "kantz");
+    assert!(
+        (j["per_sample"].as_f64().unwrap() / 2f64.ln() - 1.0).abs() < 0.05,
+        "{j}"
+    );
     // Errors.
     let out = run(&[
         "lyap-series",

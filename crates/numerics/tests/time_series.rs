@@ -4,7 +4,7 @@
 use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
 use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::series::{
-    Embedding, auto_settings, nearest_brute, nearest_kdtree, rosenstein,
+    Embedding, auto_settings, kantz, nearest_brute, nearest_kdtree, rosenstein,
 };
 
 fn lorenz_x(n: usize) -> Vec<f64> {
@@ -82,4 +82,33 @@ fn kdtree_neighbours_agree_with_brute_force_on_an_embedding() {
     for (x, y) in a.iter().zip(&b) {
         assert!((x.unwrap().1 - y.unwrap().1).abs() < 1e-9);
     }
+}
+
+#[test]
+fn kantz_agrees_with_the_known_exponents() {
+    let xs = lorenz_x(20_000);
+    let auto = auto_settings(&xs, None, None, None, None).unwrap();
+    let (d, eps) = kantz(&xs, &auto.settings, None).unwrap();
+    let lambda = d.per_sample / 0.01;
+    eprintln!(
+        "Kantz Lorenz: λ = {lambda}, ε = {eps}, fit {:?}",
+        d.fit_range
+    );
+    // Kantz's average over an ε-neighbourhood still carries the alignment transient in
+    // the fitted range: it reads about 10 % high here (1.00), Rosenstein 1 % (0.91).
+    assert!((lambda / 0.906 - 1.0).abs() < 0.15, "λ = {lambda}");
+    let mut v = 0.3f64;
+    let ls: Vec<f64> = (0..20_000)
+        .map(|_| {
+            v = 4.0 * v * (1.0 - v);
+            v
+        })
+        .collect();
+    let auto = auto_settings(&ls, None, None, None, None).unwrap();
+    let (d, _) = kantz(&ls, &auto.settings, None).unwrap();
+    assert!(
+        (d.per_sample / 2f64.ln() - 1.0).abs() < 0.05,
+        "{}",
+        d.per_sample
+    );
 }

@@ -7,14 +7,14 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
-use tetherlyap_numerics::series::{auto_settings, rosenstein};
+use tetherlyap_numerics::series::{auto_settings, kantz, rosenstein};
 
 /// Estimators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Method {
     /// Rosenstein et al. (1993): mean log divergence of nearest neighbours.
     Rosenstein,
-    /// Kantz (1994): divergence averaged over neighbourhoods (not available yet).
+    /// Kantz (1994): divergence averaged over ε-neighbourhoods.
     Kantz,
     /// Eckmann et al. (1986): spectrum from local Jacobians (not available yet).
     Eckmann,
@@ -49,6 +49,9 @@ pub struct LyapSeriesArgs {
     /// Length of the divergence curve in samples (default: max(20, 1.25 × mean period)).
     #[arg(long)]
     trajectory_len: Option<usize>,
+    /// Kantz's neighbourhood radius (default: the median nearest-neighbour distance).
+    #[arg(long)]
+    eps: Option<f64>,
     /// Fit range A:B in steps of the divergence curve (default: automatic).
     #[arg(long, value_name = "A:B")]
     fit_range: Option<String>,
@@ -79,11 +82,8 @@ fn parse_range(s: &str) -> Result<(usize, usize)> {
 
 /// Runs `lyap-series`.
 pub fn run(a: &LyapSeriesArgs) -> Result<()> {
-    if a.method != Method::Rosenstein {
-        bail!(
-            "--method {:?} is not available in this version: use rosenstein",
-            a.method
-        );
+    if a.method == Method::Eckmann {
+        bail!("--method eckmann is not available in this version: use rosenstein or kantz");
     }
     let start = Instant::now();
     let (x, dt) = match (&a.time_column, a.dt) {
@@ -116,7 +116,18 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     if let Some(r) = &a.fit_range {
         settings.fit_range = Some(parse_range(r)?);
     }
-    let d = rosenstein(&x, &settings).with_context(|| a.file.display().to_string())?;
+    let (d, eps) = match a.method {
+        Method::Kantz => {
+            let (d, e) =
+                kantz(&x, &settings, a.eps).with_context(|| a.file.display().to_string())?;
+            (d, Some(e))
+        }
+        _ => (
+            rosenstein(&x, &settings).with_context(|| a.file.display().to_string())?,
+            None,
+        ),
+    };
+    let method = if eps.is_some() { "kantz" } else { "rosenstein" };
     let wall_s = start.elapsed().as_secs_f64();
     if let Some(p) = &a.curve {
         let mut w =
@@ -141,7 +152,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             p,
             &Figure {
                 title: &format!(
-                    "Rosenstein divergence: {} (m = {}, lag = {}, Theiler = {})",
+                    "{method} divergence: {} (m = {}, lag = {}, Theiler = {})",
                     a.column, settings.dim, settings.lag, settings.theiler
                 ),
                 x_label: "steps k (samples)",
@@ -173,7 +184,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         println!(
             "{}",
             json!({
-                "method": "rosenstein", "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
+                "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
                 "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
                 "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
                 "r2": d.r2, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "wall_s": wall_s,
@@ -203,8 +214,11 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             "fit           steps {}:{} of {}, R² = {:.5}, {} reference points",
             d.fit_range.0, d.fit_range.1, settings.trajectory_len, d.r2, d.n
         );
+        if let Some(e) = eps {
+            println!("Kantz ε       {e:.4e} (neighbourhood radius)");
+        }
         println!(
-            "λ1            {lyapunov:.6} 1/s ({:.6} per sample)",
+            "λ1            {lyapunov:.6} 1/s ({:.6} per sample, {method})",
             d.per_sample
         );
         println!("wall time     {wall_s:.3} s");

@@ -1,13 +1,16 @@
 //! Lyapunov exponents from a measured scalar time series: delay embedding with the lag from
 //! the autocorrelation and the dimension from false nearest neighbours, a Theiler window
 //! from the mean period of the power spectrum, nearest neighbours by k-d tree, and the
-//! maximal exponent by Rosenstein's method (Rosenstein, Collins & De Luca 1993).
+//! maximal exponent by Rosenstein's method (Rosenstein, Collins & De Luca 1993) and by
+//! Kantz's (1994).
 
 mod embedding;
+mod kantz;
 mod neighbours;
 mod rosenstein;
 
 pub use embedding::{Embedding, false_nearest_fraction, lag_from_autocorrelation, mean_period};
+pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
 pub use rosenstein::{AutoChoice, Divergence, RosensteinSettings, auto_settings, rosenstein};
 

@@ -37,7 +37,7 @@ pub struct Divergence {
     pub n: usize,
 }
 
-fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
+pub(crate) fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
     let xs: Vec<f64> = (a..b).map(|k| k as f64).collect();
     let ys = &y[a..b];
     let n = xs.len() as f64;
@@ -66,7 +66,7 @@ fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
 /// The automatic fit range: from where the curve has risen by 10 % of its total rise to
 /// where it first reaches 70 % (the exponential-growth part before saturation), at least
 /// 4 points.
-fn auto_range(curve: &[f64]) -> (usize, usize) {
+pub(crate) fn auto_range(curve: &[f64]) -> (usize, usize) {
     let d0 = curve[0];
     let top = curve.iter().copied().fold(f64::MIN, f64::max);
     let rise = top - d0;
