@@ -4,7 +4,8 @@
 use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
 use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::series::{
-    Embedding, auto_settings, kantz, nearest_brute, nearest_kdtree, rosenstein,
+    Embedding, auto_settings, kantz, lag_from_autocorrelation, lag_from_mutual_information,
+    mutual_information, nearest_brute, nearest_kdtree, rosenstein,
 };
 
 fn lorenz_x(n: usize) -> Vec<f64> {
@@ -111,4 +112,31 @@ fn kantz_agrees_with_the_known_exponents() {
         "{}",
         d.per_sample
     );
+}
+
+#[test]
+fn mutual_information_closed_forms_and_the_lorenz_lag() {
+    // Independent samples carry (almost) no information about each other; a series
+    // carries ln(bins) about itself when every bin is equally filled.
+    let mut s = 9u64;
+    let noise: Vec<f64> = (0..50_000)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect();
+    assert!(mutual_information(&noise, 1, 8) < 0.01);
+    let ramp: Vec<f64> = (0..8000).map(|i| (i % 800) as f64).collect();
+    assert!((mutual_information(&ramp, 800, 8) - 8f64.ln()).abs() < 1e-9);
+    // On Lorenz x at dt = 0.01 the first AMI minimum lies near 0.16 s (Fraser & Swinney's
+    // scale), before the 1/e autocorrelation lag; the tool reports both.
+    let xs = lorenz_x(20_000);
+    let (acf, ami) = (
+        lag_from_autocorrelation(&xs),
+        lag_from_mutual_information(&xs),
+    );
+    eprintln!("Lorenz x: ACF lag {acf}, AMI lag {ami}");
+    assert!((5..60).contains(&ami), "{ami}");
 }

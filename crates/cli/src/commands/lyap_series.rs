@@ -7,7 +7,9 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
-use tetherlyap_numerics::series::{auto_settings, kantz, rosenstein};
+use tetherlyap_numerics::series::{
+    auto_settings, kantz, lag_from_autocorrelation, lag_from_mutual_information, rosenstein,
+};
 
 /// Estimators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -18,6 +20,15 @@ pub enum Method {
     Kantz,
     /// Eckmann et al. (1986): spectrum from local Jacobians (not available yet).
     Eckmann,
+}
+
+/// Lag choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LagMethod {
+    /// Autocorrelation first below 1/e.
+    Acf,
+    /// First minimum of the average mutual information.
+    Ami,
 }
 
 /// Arguments of `lyap-series`.
@@ -40,9 +51,13 @@ pub struct LyapSeriesArgs {
     /// Embedding dimension (default: false nearest neighbours).
     #[arg(long)]
     emb_dim: Option<usize>,
-    /// Lag in samples (default: autocorrelation below 1/e).
+    /// Lag in samples (default: from --lag-method).
     #[arg(long)]
     lag: Option<usize>,
+    /// How the lag is chosen: `acf` (autocorrelation below 1/e) or `ami` (first minimum of
+    /// the average mutual information).
+    #[arg(long, value_enum, default_value = "acf")]
+    lag_method: LagMethod,
     /// Theiler window in samples (default: the mean period from the power spectrum).
     #[arg(long)]
     theiler: Option<usize>,
@@ -110,7 +125,15 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
         (None, None) => bail!("give the sampling as --time-column NAME or --dt H"),
     };
-    let auto = auto_settings(&x, a.emb_dim, a.lag, a.theiler, a.trajectory_len)
+    let (lag_acf, lag_ami) = (
+        lag_from_autocorrelation(&x),
+        lag_from_mutual_information(&x),
+    );
+    let lag = a.lag.unwrap_or(match a.lag_method {
+        LagMethod::Acf => lag_acf,
+        LagMethod::Ami => lag_ami,
+    });
+    let auto = auto_settings(&x, a.emb_dim, Some(lag), a.theiler, a.trajectory_len)
         .with_context(|| a.file.display().to_string())?;
     let mut settings = auto.settings;
     if let Some(r) = &a.fit_range {
@@ -187,7 +210,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                 "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
                 "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
                 "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
-                "r2": d.r2, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "wall_s": wall_s,
+                "r2": d.r2, "lag_acf": lag_acf, "lag_ami": lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "wall_s": wall_s,
             })
         );
     } else {
@@ -198,7 +221,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             x.len()
         );
         println!(
-            "embedding     m = {} (false neighbours {:?}), lag = {} samples (autocorrelation < 1/e unless given)",
+            "embedding     m = {} (false neighbours {:?}), lag = {} samples (autocorrelation < 1/e at {lag_acf}, first mutual-information minimum at {lag_ami})",
             settings.dim,
             auto.fnn
                 .iter()

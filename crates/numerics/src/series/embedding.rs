@@ -67,6 +67,60 @@ pub fn lag_from_autocorrelation(x: &[f64]) -> usize {
     1
 }
 
+/// Average mutual information (nats) between `x_t` and `x_{t+lag}`, from a 2-D histogram
+/// with `bins` equal bins over the range of `x`.
+pub fn mutual_information(x: &[f64], lag: usize, bins: usize) -> f64 {
+    let n = x.len().saturating_sub(lag);
+    if n == 0 || bins < 2 {
+        return 0.0;
+    }
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if hi <= lo {
+        return 0.0;
+    }
+    let bin = |v: f64| (((v - lo) / (hi - lo) * bins as f64) as usize).min(bins - 1);
+    let mut joint = vec![0usize; bins * bins];
+    let (mut pa, mut pb) = (vec![0usize; bins], vec![0usize; bins]);
+    for i in 0..n {
+        let (a, b) = (bin(x[i]), bin(x[i + lag]));
+        joint[a * bins + b] += 1;
+        pa[a] += 1;
+        pb[b] += 1;
+    }
+    let nf = n as f64;
+    let mut mi = 0.0;
+    for a in 0..bins {
+        for b in 0..bins {
+            let c = joint[a * bins + b];
+            if c > 0 {
+                let p = c as f64 / nf;
+                mi += p * (p / (pa[a] as f64 / nf * pb[b] as f64 / nf)).ln();
+            }
+        }
+    }
+    mi
+}
+
+/// The lag (samples) of the first local minimum of the average mutual information
+/// (Fraser & Swinney 1986), with `√(n/5)` bins (at most 64); 1 if there is none before
+/// `n/10`.
+pub fn lag_from_mutual_information(x: &[f64]) -> usize {
+    let bins = ((x.len() as f64 / 5.0).sqrt() as usize).clamp(4, 64);
+    let mut prev = mutual_information(x, 1, bins);
+    for lag in 2..(x.len() / 10).max(3) {
+        let cur = mutual_information(x, lag, bins);
+        if cur > prev {
+            return lag - 1;
+        }
+        prev = cur;
+    }
+    1
+}
+
 /// Mean period (samples) from the power spectrum: `1 / f̄` with `f̄ = Σ f P(f) / Σ P(f)` over
 /// the positive frequencies (cycles per sample).
 pub fn mean_period(x: &[f64]) -> f64 {

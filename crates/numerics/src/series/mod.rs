@@ -9,7 +9,10 @@ mod kantz;
 mod neighbours;
 mod rosenstein;
 
-pub use embedding::{Embedding, false_nearest_fraction, lag_from_autocorrelation, mean_period};
+pub use embedding::{
+    Embedding, false_nearest_fraction, lag_from_autocorrelation, lag_from_mutual_information,
+    mean_period, mutual_information,
+};
 pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
 pub use rosenstein::{AutoChoice, Divergence, RosensteinSettings, auto_settings, rosenstein};
