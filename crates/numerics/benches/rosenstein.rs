@@ -3,37 +3,10 @@
 //! (`python3 benches/peers/nolds_rosenstein.py`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
-use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::series::{RosensteinSettings, rosenstein};
 
 fn lorenz_x(n: usize) -> Vec<f64> {
-    let sys = Lorenz::default();
-    let (mut x, mut t, mut d) = (vec![1.0, 1.0, 1.0], 0.0, 0.0);
-    let mut st = Rk4::new(0.01);
-    st.advance(
-        &mut StateOnly::new(&sys),
-        &mut t,
-        &mut x,
-        100.0,
-        &mut d,
-        1e9,
-    )
-    .unwrap();
-    (0..n)
-        .map(|i| {
-            st.advance(
-                &mut StateOnly::new(&sys),
-                &mut t,
-                &mut x,
-                100.0 + (i + 1) as f64 * 0.01,
-                &mut d,
-                1e9,
-            )
-            .unwrap();
-            x[0]
-        })
-        .collect()
+    tetherlyap_numerics::reference_systems::lorenz_x(n, 0.01)
 }
 
 fn bench(c: &mut Criterion) {

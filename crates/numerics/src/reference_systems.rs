@@ -152,3 +152,32 @@ impl Flow for Linear {
         }
     }
 }
+
+/// The x component of the Lorenz attractor sampled every `dt` (RK4 at that step), `n`
+/// samples after a transient of 100 time units from (1, 1, 1): the standard test series
+/// for time-series estimators (λ1 = 0.906 per time unit).
+pub fn lorenz_x(n: usize, dt: f64) -> Vec<f64> {
+    use crate::integrate::{Rk4, StateOnly, Stepper};
+    let sys = Lorenz::default();
+    let (mut x, mut t, mut discard) = (vec![1.0, 1.0, 1.0], 0.0, 0.0);
+    let mut stepper = Rk4::new(dt);
+    let mut run = |t: &mut f64, x: &mut Vec<f64>, to: f64| {
+        stepper
+            .advance(
+                &mut StateOnly::new(&sys),
+                t,
+                x,
+                to,
+                &mut discard,
+                f64::INFINITY,
+            )
+            .expect("the Lorenz flow is bounded");
+    };
+    run(&mut t, &mut x, 100.0);
+    (0..n)
+        .map(|i| {
+            run(&mut t, &mut x, 100.0 + (i + 1) as f64 * dt);
+            x[0]
+        })
+        .collect()
+}

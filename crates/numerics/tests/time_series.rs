@@ -1,40 +1,13 @@
 //! Lyapunov exponents from time series against known values: Lorenz x sampled at 0.01
 //! (λ1 = 0.906) and the logistic map at r = 4 (ln 2), with automatic settings.
 
-use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
-use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::series::{
     Embedding, auto_settings, kantz, lag_from_autocorrelation, lag_from_mutual_information,
     mutual_information, nearest_brute, nearest_kdtree, rosenstein,
 };
 
 fn lorenz_x(n: usize) -> Vec<f64> {
-    let sys = Lorenz::default();
-    let (mut x, mut t, mut d) = (vec![1.0, 1.0, 1.0], 0.0, 0.0);
-    let mut st = Rk4::new(0.01);
-    st.advance(
-        &mut StateOnly::new(&sys),
-        &mut t,
-        &mut x,
-        100.0,
-        &mut d,
-        1e9,
-    )
-    .unwrap();
-    (0..n)
-        .map(|i| {
-            st.advance(
-                &mut StateOnly::new(&sys),
-                &mut t,
-                &mut x,
-                100.0 + (i + 1) as f64 * 0.01,
-                &mut d,
-                1e9,
-            )
-            .unwrap();
-            x[0]
-        })
-        .collect()
+    tetherlyap_numerics::reference_systems::lorenz_x(n, 0.01)
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use super::SeriesError;
 use super::embedding::Embedding;
 use super::neighbours::nearest_kdtree;
-use super::rosenstein::{Divergence, RosensteinSettings, auto_range, line_fit};
+use super::rosenstein::{Divergence, RosensteinSettings, choose_fit_range, line_fit};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
 fn within<const K: usize>(
@@ -138,15 +138,7 @@ pub fn kantz(
         .zip(&counts)
         .map(|(s, c)| s / (*c).max(1) as f64)
         .collect();
-    let fit_range = match s.fit_range {
-        Some((a, b)) if a + 2 <= b && b <= k_len => (a, b),
-        Some((a, b)) => {
-            return Err(SeriesError::Setting(format!(
-                "fit range {a}:{b} must satisfy a + 2 ≤ b ≤ trajectory length {k_len}"
-            )));
-        }
-        None => auto_range(&curve),
-    };
+    let fit_range = choose_fit_range(s.fit_range, &curve)?;
     let (slope, icpt, r2) = line_fit(&curve, fit_range.0, fit_range.1);
     Ok((
         Divergence {

@@ -66,7 +66,22 @@ pub(crate) fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
 /// The automatic fit range: from where the curve has risen by 10 % of its total rise to
 /// where it first reaches 70 % (the exponential-growth part before saturation), at least
 /// 4 points.
-pub(crate) fn auto_range(curve: &[f64]) -> (usize, usize) {
+/// The requested fit range, checked against the curve, or the automatic one.
+pub(crate) fn choose_fit_range(
+    requested: Option<(usize, usize)>,
+    curve: &[f64],
+) -> Result<(usize, usize), SeriesError> {
+    let k_len = curve.len();
+    match requested {
+        Some((a, b)) if a + 2 <= b && b <= k_len => Ok((a, b)),
+        Some((a, b)) => Err(SeriesError::Setting(format!(
+            "fit range {a}:{b} must satisfy a + 2 ≤ b ≤ trajectory length {k_len}"
+        ))),
+        None => Ok(auto_range(curve)),
+    }
+}
+
+fn auto_range(curve: &[f64]) -> (usize, usize) {
     let d0 = curve[0];
     let top = curve.iter().copied().fold(f64::MIN, f64::max);
     let rise = top - d0;
@@ -125,15 +140,7 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
             "the divergence curve has empty steps (identical points?)".into(),
         ));
     }
-    let fit_range = match s.fit_range {
-        Some((a, b)) if a + 2 <= b && b <= k_len => (a, b),
-        Some((a, b)) => {
-            return Err(SeriesError::Setting(format!(
-                "fit range {a}:{b} must satisfy a + 2 ≤ b ≤ trajectory length {k_len}"
-            )));
-        }
-        None => auto_range(&curve),
-    };
+    let fit_range = choose_fit_range(s.fit_range, &curve)?;
     let (slope, icpt, r2) = line_fit(&curve, fit_range.0, fit_range.1);
     Ok(Divergence {
         curve,
