@@ -41,6 +41,8 @@ enum Command {
     Identify(commands::identify::IdentifyArgs),
     /// Maximal Lyapunov exponent of a measured time series (CSV).
     LyapSeries(commands::lyap_series::LyapSeriesArgs),
+    /// Stability of a logged flight (CSV), per phase and channel.
+    Flightlog(commands::flightlog::FlightlogArgs),
 }
 
 fn main() {
@@ -62,6 +64,7 @@ fn main() {
         Command::Reproduce(a) => commands::reproduce::run(a, cli.quiet),
         Command::Identify(a) => commands::identify::run(a),
         Command::LyapSeries(a) => commands::lyap_series::run(a),
+        Command::Flightlog(a) => commands::flightlog::run(a),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

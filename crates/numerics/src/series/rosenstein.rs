@@ -168,7 +168,8 @@ pub struct AutoChoice {
 /// nearest neighbours (else than the one with the fewest, up to 10, stopping on a plateau
 /// under 5 %),
 /// divergence curve over
-/// `max(20, 1.25 × mean period)` steps. Any argument given overrides its choice.
+/// `max(20, 1.25 × mean period)` steps; on short records the lag is capped at n/20 and the
+/// Theiler window and curve length at n/10. Any argument given overrides its choice.
 pub fn auto_settings(
     x: &[f64],
     dim: Option<usize>,
@@ -176,9 +177,12 @@ pub fn auto_settings(
     theiler: Option<usize>,
     trajectory_len: Option<usize>,
 ) -> Result<AutoChoice, SeriesError> {
-    let lag = lag.unwrap_or_else(|| super::lag_from_autocorrelation(x));
+    // Short records (a flight phase) cap the automatic scales at a tenth of the record,
+    // so that an estimate exists; its R² and fit range say how much to trust it.
+    let cap = (x.len() / 10).max(1);
+    let lag = lag.unwrap_or_else(|| super::lag_from_autocorrelation(x).min((x.len() / 20).max(1)));
     let period = super::mean_period(x);
-    let theiler = theiler.unwrap_or(period.round() as usize);
+    let theiler = theiler.unwrap_or((period.round() as usize).min(cap));
     let mut fnn = Vec::new();
     let dim = match dim {
         Some(m) => m,
@@ -204,7 +208,8 @@ pub fn auto_settings(
             (best.0 + 1).min(10)
         }
     };
-    let trajectory_len = trajectory_len.unwrap_or(((1.25 * period).round() as usize).max(20));
+    let trajectory_len =
+        trajectory_len.unwrap_or(((1.25 * period).round() as usize).max(20).min(cap.max(20)));
     Ok(AutoChoice {
         settings: RosensteinSettings {
             dim,
