@@ -1,16 +1,9 @@
 //! `analyze` and `delta-gamma` end to end.
 
-use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use common::run;
+use serde_json::Value;
 
 #[test]
 fn delta_gamma_prints_the_papers_check_value() {

@@ -1,15 +1,10 @@
 //! `flightlog` on a synthetic log written by `simulate` (Dryden turbulence): per phase and
 //! channel an exponent (or the reason there is none) and the standard deviation.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use common::run;
+use serde_json::Value;
 
 #[test]
 fn phases_and_channels_from_a_simulated_log() {

@@ -1,30 +1,12 @@
 //! `identify inertia` and `identify rotor` end to end, on synthetic bench data whose true
 //! parameters are known.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod common;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use common::{json, run};
 
 fn dir() -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("tetherlyap-identify-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("identify")
 }
 
 #[test]

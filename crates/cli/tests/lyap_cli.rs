@@ -1,34 +1,17 @@
 //! The `lyap` command end to end: TOML systems give the built-ins' numbers, every kind of
 //! bad input gets its specific error (and never a panic), and the files it promises exist.
 
+mod common;
+
+use common::run;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
-fn bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_tetherlyap"));
-    c.current_dir(root());
-    c
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("binary runs")
-}
-
+/// `tetherlyap ARGS --json`, required to succeed.
 fn json(args: &[&str]) -> Value {
     let mut a = args.to_vec();
     a.push("--json");
-    let out = run(&a);
-    assert!(
-        out.status.success(),
-        "{args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    common::json(&a)
 }
 
 fn floats(v: &Value, key: &str) -> Vec<f64> {

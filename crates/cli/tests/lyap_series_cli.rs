@@ -1,15 +1,10 @@
 //! `lyap-series` end to end on the logistic map (λ = ln 2 per iteration), with the sampling
 //! from a time column and from --dt, and its errors.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use common::run;
+use serde_json::Value;
 
 #[test]
 fn logistic_series_gives_ln_2_per_sample() {

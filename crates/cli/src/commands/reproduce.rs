@@ -379,6 +379,25 @@ fn se1(w: &WindowResult) -> f64 {
     w.spectrum.as_ref().map_or(f64::NAN, |s| s.stderr[0])
 }
 
+/// A section of the report for one group of cases: heading, optional text, the table of
+/// channel exponents, and its figures.
+fn case_section(
+    r: &mut Report,
+    title: &str,
+    text: Option<&str>,
+    cases: &[&CaseResult],
+    figures: &[(&str, &str)],
+) {
+    r.push(Block::Heading(2, title.into()));
+    if let Some(t) = text {
+        r.push(Block::Para(t.into()));
+    }
+    r.push(Block::Table(channel_header(), channel_rows(cases)));
+    for (stem, caption) in figures {
+        r.push(Block::Figure(stem.to_string(), caption.to_string()));
+    }
+}
+
 fn build_report(
     results: &[CaseResult],
     t3: &[Vec<String>],
@@ -449,49 +468,58 @@ fn build_report(
     r.push(Block::Para("The paper's y, φ, θ, ψ percentages follow from its printed exponents within their rounding; its x (100.35 %) and z (17.38 %) do not (104 % and 46 %). Our x, y and ψ channels are exactly 0 in this flight: directly above the winch the paper's catenary has no horizontal stiffness (MODEL.md §4) and nothing excites yaw, so those directions are pure integrators, and Δγ is 0/0 there.".into()));
 
     let tension = group(results, Figure::Tension);
-    r.push(Block::Heading(2, "Cable tension (Fig. 12)".into()));
-    r.push(Block::Para("A constant-tension winch, the hover at 100 m above the winch re-trimmed for each tension (the paper sweeps 'cable tension' without saying how the flight was held; an open-loop hover needs the thrust to carry the tension).".into()));
-    r.push(Block::Table(channel_header(), channel_rows(&tension)));
-    r.push(Block::Figure(
-        "fig12".into(),
-        "Fig. 12 analogue: channel exponents and the extreme exponents against the tension".into(),
-    ));
-
+    case_section(
+        &mut r,
+        "Cable tension (Fig. 12)",
+        Some(
+            "A constant-tension winch, the hover at 100 m above the winch re-trimmed for each tension (the paper sweeps 'cable tension' without saying how the flight was held; an open-loop hover needs the thrust to carry the tension).",
+        ),
+        &tension,
+        &[(
+            "fig12",
+            "Fig. 12 analogue: channel exponents and the extreme exponents against the tension",
+        )],
+    );
     let yaw = group(results, Figure::Yaw);
-    r.push(Block::Heading(2, "Yawing (Case 2, Fig. 13)".into()));
-    r.push(Block::Table(channel_header(), channel_rows(&yaw)));
-    r.push(Block::Figure(
-        "fig13".into(),
-        "Fig. 13 analogue: running channel exponents while yawing".into(),
-    ));
-
+    case_section(
+        &mut r,
+        "Yawing (Case 2, Fig. 13)",
+        None,
+        &yaw,
+        &[(
+            "fig13",
+            "Fig. 13 analogue: running channel exponents while yawing",
+        )],
+    );
     let radius = group(results, Figure::Radius);
-    r.push(Block::Heading(
-        2,
-        "Propeller radius (Case 3, Fig. 14)".into(),
-    ));
-    r.push(Block::Para("At 10,800 rpm with C_T and the rest unchanged, thrust scales with R⁴: each radius hovers at its own open-loop equilibrium altitude, if it has one.".into()));
-    r.push(Block::Table(channel_header(), channel_rows(&radius)));
-    r.push(Block::Figure(
-        "fig14".into(),
-        "Fig. 14 analogue: running channel exponents for the propeller radii".into(),
-    ));
-
+    case_section(
+        &mut r,
+        "Propeller radius (Case 3, Fig. 14)",
+        Some(
+            "At 10,800 rpm with C_T and the rest unchanged, thrust scales with R⁴: each radius hovers at its own open-loop equilibrium altitude, if it has one.",
+        ),
+        &radius,
+        &[(
+            "fig14",
+            "Fig. 14 analogue: running channel exponents for the propeller radii",
+        )],
+    );
     let wh = group(results, Figure::WindHorizontal);
     let wv = group(results, Figure::WindVertical);
-    r.push(Block::Heading(2, "Wind (Case 4, Fig. 15)".into()));
-    r.push(Block::Para("Steady wind W = diag(k) V with k = 1 (eq. 31 extended to the vertical), V = 0.2 and 6 m/s on x and y (horizontal) or on z (vertical); 'optimized propeller speed' is our re-trim: the rotor speed that cancels the net vertical force where the untrimmed 6 m/s flight ends.".into()));
     let mut both = wh.clone();
     both.extend(wv.iter().copied());
-    r.push(Block::Table(channel_header(), channel_rows(&both)));
-    r.push(Block::Figure(
-        "fig15a".into(),
-        "Fig. 15a analogue: horizontal wind".into(),
-    ));
-    r.push(Block::Figure(
-        "fig15b".into(),
-        "Fig. 15b analogue: vertical wind".into(),
-    ));
+    case_section(
+        &mut r,
+        "Wind (Case 4, Fig. 15)",
+        Some(
+            "Steady wind W = diag(k) V with k = 1 (eq. 31 extended to the vertical), V = 0.2 and 6 m/s on x and y (horizontal) or on z (vertical); 'optimized propeller speed' is our re-trim: the rotor speed that cancels the net vertical force where the untrimmed 6 m/s flight ends.",
+        ),
+        &both,
+        &[
+            ("fig15a", "Fig. 15a analogue: horizontal wind"),
+            ("fig15b", "Fig. 15b analogue: vertical wind"),
+        ],
+    );
 
     // The conclusions, one by one.
     r.push(Block::Heading(
