@@ -120,3 +120,97 @@ fn logistic_series_gives_ln_2_per_sample() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected A:B"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn eckmann_gives_the_henon_spectrum_and_nolds_numbers() {
+    let dir = common::scratch("eckmann");
+    let file = dir.join("henon.csv");
+    let (mut x, mut y) = (0.1f64, 0.1f64);
+    let mut text = String::from("x\n");
+    for i in 0..101_000 {
+        (x, y) = (1.0 - 1.4 * x * x + y, 0.3 * x);
+        if i >= 1000 {
+            text += &format!("{x}\n");
+        }
+    }
+    std::fs::write(&file, text).unwrap();
+    let plot = dir.join("spectrum.svg");
+    let f = file.to_str().unwrap();
+    let j = common::json(&[
+        "lyap-series",
+        f,
+        "--column",
+        "x",
+        "--dt",
+        "1",
+        "--method",
+        "eckmann",
+        "--emb-dim",
+        "2",
+        "--lag",
+        "1",
+        "--theiler",
+        "0",
+        "--json",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let l: Vec<f64> = serde_json::from_value(j["exponents"].clone()).unwrap();
+    // Published Hénon spectrum 0.41922, −1.62319.
+    assert!(
+        (l[0] - 0.4192).abs() < 0.01 && (l[1] + 1.6232).abs() < 0.04,
+        "{l:?}"
+    );
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    // nolds's conventions on the committed Lorenz fixture reproduce nolds's numbers.
+    let lorenz = dir.join("lorenz.csv");
+    let fixture = common::root().join("crates/numerics/tests/data");
+    let series = std::fs::read_to_string(fixture.join("lorenz_x_4000.csv")).unwrap();
+    std::fs::write(&lorenz, format!("x\n{series}")).unwrap();
+    let j = common::json(&[
+        "lyap-series",
+        lorenz.to_str().unwrap(),
+        "--column",
+        "x",
+        "--dt",
+        "1",
+        "--method",
+        "eckmann",
+        "--nolds",
+        "--emb-dim",
+        "10",
+        "--matrix-dim",
+        "4",
+        "--theiler",
+        "160",
+        "--json",
+    ]);
+    let nolds = std::fs::read_to_string(fixture.join("nolds_lyap_e_4000.txt")).unwrap();
+    for (ours, theirs) in j["exponents"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(nolds.split_whitespace())
+    {
+        let (a, b) = (ours.as_f64().unwrap(), theirs.parse::<f64>().unwrap());
+        assert!((a / b - 1.0).abs() < 0.01, "{a} vs nolds {b}");
+    }
+    // A nolds-incompatible pair is named.
+    let out = run(&[
+        "lyap-series",
+        lorenz.to_str().unwrap(),
+        "--column",
+        "x",
+        "--dt",
+        "1",
+        "--method",
+        "eckmann",
+        "--nolds",
+        "--emb-dim",
+        "9",
+        "--matrix-dim",
+        "4",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("multiple of matrix_dim"));
+}

@@ -113,3 +113,77 @@ fn mutual_information_closed_forms_and_the_lorenz_lag() {
     eprintln!("Lorenz x: ACF lag {acf}, AMI lag {ami}");
     assert!((5..60).contains(&ami), "{ami}");
 }
+
+fn henon_x(n: usize) -> Vec<f64> {
+    let (mut x, mut y) = (0.1f64, 0.1f64);
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n + 1000 {
+        (x, y) = (1.0 - 1.4 * x * x + y, 0.3 * x);
+        if i >= 1000 {
+            out.push(x);
+        }
+    }
+    out
+}
+
+#[test]
+fn eckmann_recovers_the_henon_spectrum_and_ln2() {
+    use tetherlyap_numerics::series::{EckmannSettings, eckmann};
+    // Hénon x is an exact two-dimensional delay map: λ = 0.41922, −1.62319 (sum ln 0.3).
+    // The curvature bias of the local linear fits shrinks with N (λ2 −1.578 at 20k).
+    let r = eckmann(&henon_x(200_000), &EckmannSettings::new(2, 1, 0)).unwrap();
+    eprintln!("Hénon: {r:?}");
+    assert!((r.per_sample[0] - 0.4192).abs() < 0.01, "{r:?}");
+    assert!((r.per_sample[1] + 1.6232).abs() < 0.03, "{r:?}");
+    assert!(((r.per_sample[0] + r.per_sample[1]) - 0.3f64.ln()).abs() < 0.03);
+    // The logistic map at r = 4: one exponent, ln 2.
+    let mut v = 0.3f64;
+    let xs: Vec<f64> = (0..20_000)
+        .map(|_| {
+            v = 4.0 * v * (1.0 - v);
+            v
+        })
+        .collect();
+    let r = eckmann(&xs, &EckmannSettings::new(1, 1, 0)).unwrap();
+    assert!((r.per_sample[0] / 2f64.ln() - 1.0).abs() < 0.05, "{r:?}");
+}
+
+#[test]
+fn eckmann_on_lorenz_x_finds_the_largest_exponent() {
+    use tetherlyap_numerics::series::{EckmannSettings, eckmann};
+    // Three exponents (0.906, 0, −14.57); from x alone, λ1 comes out, the others are rough.
+    let xs = lorenz_x(20_000);
+    let r = eckmann(&xs, &EckmannSettings::new(3, 5, 100)).unwrap();
+    let l: Vec<f64> = r.per_sample.iter().map(|v| v / 0.01).collect();
+    eprintln!(
+        "Lorenz: {l:?} ({} fits, {:.1} neighbours)",
+        r.n, r.mean_neighbours
+    );
+    assert!((l[0] / 0.906 - 1.0).abs() < 0.2, "{l:?}");
+    assert!(l[2] < -1.0, "{l:?}");
+}
+
+#[test]
+fn cao_finds_the_dimension_and_tells_noise_from_chaos() {
+    use tetherlyap_numerics::series::cao;
+    let h = cao(&henon_x(20_000), 8, 1, 0, 0.9).unwrap();
+    let t = std::time::Instant::now();
+    let l = cao(&lorenz_x(20_000), 8, 10, 100, 0.9).unwrap();
+    eprintln!("lorenz {:?}", t.elapsed());
+    let mut s = 7u64;
+    let noise: Vec<f64> = (0..5_000)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect();
+    let r = cao(&noise, 8, 1, 0, 0.9).unwrap();
+    eprintln!("Hénon {h:?}\nLorenz {l:?}\nnoise {r:?}");
+    assert_eq!(h.dim, Some(2), "{h:?}");
+    assert!(matches!(l.dim, Some(2..=4)), "{l:?}");
+    // E2 = 1 on noise at every d; a deterministic map sits well below 1 at d = 1.
+    assert!(r.e2.iter().all(|v| (v - 1.0).abs() < 0.05), "{r:?}");
+    assert!(h.e2[0] < 0.7, "{h:?}");
+}

@@ -8,7 +8,8 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
-    auto_settings, kantz, lag_from_autocorrelation, lag_from_mutual_information, rosenstein,
+    AutoChoice, Cao, EckmannSettings, auto_settings, cao, eckmann, kantz, lag_from_autocorrelation,
+    lag_from_mutual_information, rosenstein,
 };
 
 /// Estimators.
@@ -18,8 +19,17 @@ pub enum Method {
     Rosenstein,
     /// Kantz (1994): divergence averaged over ε-neighbourhoods.
     Kantz,
-    /// Eckmann et al. (1986): spectrum from local Jacobians (not available yet).
+    /// Eckmann et al. (1986): the spectrum from local linear maps fitted to neighbours.
     Eckmann,
+}
+
+/// Embedding-dimension choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DimMethod {
+    /// False nearest neighbours (Kennel et al. 1992), one dimension beyond the criterion.
+    Fnn,
+    /// Cao (1997): the first d with E1(d) ≥ 0.9.
+    Cao,
 }
 
 /// Lag choices.
@@ -48,9 +58,22 @@ pub struct LyapSeriesArgs {
     /// Estimator.
     #[arg(long, value_enum, default_value = "rosenstein")]
     method: Method,
-    /// Embedding dimension (default: false nearest neighbours).
+    /// Embedding dimension (default: from --dim-method); with --nolds, nolds's `emb_dim`.
     #[arg(long)]
     emb_dim: Option<usize>,
+    /// How the embedding dimension is chosen (both are reported).
+    #[arg(long, value_enum, default_value = "fnn")]
+    dim_method: DimMethod,
+    /// Eckmann: number of exponents (default: the embedding dimension).
+    #[arg(long)]
+    matrix_dim: Option<usize>,
+    /// Eckmann: minimum number of neighbours per fit (default: min(2d, d + 4)).
+    #[arg(long)]
+    min_nb: Option<usize>,
+    /// Eckmann as nolds's `lyap_e`: neighbours in the lag-1 window of --emb-dim samples, maps
+    /// chained at every sample, step (emb_dim − 1)/(matrix_dim − 1).
+    #[arg(long)]
+    nolds: bool,
     /// Lag in samples (default: from --lag-method).
     #[arg(long)]
     lag: Option<usize>,
@@ -95,13 +118,9 @@ fn parse_range(s: &str) -> Result<(usize, usize)> {
     ))
 }
 
-/// Runs `lyap-series`.
-pub fn run(a: &LyapSeriesArgs) -> Result<()> {
-    if a.method == Method::Eckmann {
-        bail!("--method eckmann is not available in this version: use rosenstein or kantz");
-    }
-    let start = Instant::now();
-    let (x, dt) = match (&a.time_column, a.dt) {
+/// Reads the series and its sampling interval.
+fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64)> {
+    match (&a.time_column, a.dt) {
         (Some(tc), _) => {
             let cols = read_columns(&a.file, &[tc, &a.column])?;
             let t = &cols[0];
@@ -119,26 +138,95 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                     steps[steps.len() - 1]
                 );
             }
-            (cols[1].clone(), dt)
+            Ok((cols[1].clone(), dt))
         }
-        (None, Some(dt)) if dt > 0.0 => (read_columns(&a.file, &[&a.column])?.remove(0), dt),
+        (None, Some(dt)) if dt > 0.0 => Ok((read_columns(&a.file, &[&a.column])?.remove(0), dt)),
         (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
         (None, None) => bail!("give the sampling as --time-column NAME or --dt H"),
-    };
-    let (lag_acf, lag_ami) = (
-        lag_from_autocorrelation(&x),
-        lag_from_mutual_information(&x),
-    );
+    }
+}
+
+/// The embedding choices, both dimension criteria reported.
+struct Choice {
+    auto: AutoChoice,
+    cao: Option<Cao>,
+    lag_acf: usize,
+    lag_ami: usize,
+}
+
+fn choose(a: &LyapSeriesArgs, x: &[f64]) -> Result<Choice> {
+    let ctx = || a.file.display().to_string();
+    let (lag_acf, lag_ami) = (lag_from_autocorrelation(x), lag_from_mutual_information(x));
     let lag = a.lag.unwrap_or(match a.lag_method {
         LagMethod::Acf => lag_acf,
         LagMethod::Ami => lag_ami,
     });
-    let auto = auto_settings(&x, a.emb_dim, Some(lag), a.theiler, a.trajectory_len)
-        .with_context(|| a.file.display().to_string())?;
-    let mut settings = auto.settings;
-    if let Some(r) = &a.fit_range {
-        settings.fit_range = Some(parse_range(r)?);
+    let mut auto =
+        auto_settings(x, a.emb_dim, Some(lag), a.theiler, a.trajectory_len).with_context(ctx)?;
+    let s = auto.settings;
+    // Cao's statistics where the record allows them (up to d = 10).
+    let d_max = (1..=10)
+        .rev()
+        .find(|d| (d + 1) * s.lag + 2 * s.theiler + 3 < x.len());
+    let cao = d_max.and_then(|d| cao(x, d, s.lag, s.theiler, 0.9).ok());
+    if a.emb_dim.is_none() && a.dim_method == DimMethod::Cao {
+        match cao.as_ref().and_then(|c| c.dim) {
+            Some(d) => auto.settings.dim = d,
+            None => bail!(
+                "{}: Cao's E1 never reaches 0.9 up to d = {} (noise-like data?); give --emb-dim",
+                a.file.display(),
+                d_max.unwrap_or(0)
+            ),
+        }
     }
+    if let Some(r) = &a.fit_range {
+        auto.settings.fit_range = Some(parse_range(r)?);
+    }
+    Ok(Choice {
+        auto,
+        cao,
+        lag_acf,
+        lag_ami,
+    })
+}
+
+fn cao_json(c: &Option<Cao>) -> serde_json::Value {
+    c.as_ref()
+        .map(|c| json!({"e1": c.e1, "e2": c.e2, "dim": c.dim}))
+        .unwrap_or(serde_json::Value::Null)
+}
+
+fn embedding_line(c: &Choice) -> String {
+    let s = &c.auto.settings;
+    let cao = match &c.cao {
+        Some(Cao { dim: Some(d), .. }) => format!("Cao: {d}"),
+        Some(_) => "Cao: E1 < 0.9 throughout".into(),
+        None => "Cao: record too short".into(),
+    };
+    format!(
+        "embedding     m = {} (false neighbours {:?}; {cao}), lag = {} samples (autocorrelation < 1/e at {}, first mutual-information minimum at {})",
+        s.dim,
+        c.auto
+            .fnn
+            .iter()
+            .map(|f| format!("{:.3}", f))
+            .collect::<Vec<_>>(),
+        s.lag,
+        c.lag_acf,
+        c.lag_ami
+    )
+}
+
+/// Runs `lyap-series`.
+pub fn run(a: &LyapSeriesArgs) -> Result<()> {
+    let start = Instant::now();
+    let (x, dt) = read_series(a)?;
+    let choice = choose(a, &x)?;
+    if a.method == Method::Eckmann {
+        return run_eckmann(a, &x, dt, &choice, start);
+    }
+    let settings = choice.auto.settings;
+    let auto = &choice.auto;
     let (d, eps) = match a.method {
         Method::Kantz => {
             let (d, e) =
@@ -210,7 +298,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                 "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
                 "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
                 "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
-                "r2": d.r2, "lag_acf": lag_acf, "lag_ami": lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "wall_s": wall_s,
+                "r2": d.r2, "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao), "wall_s": wall_s,
             })
         );
     } else {
@@ -220,15 +308,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             a.file.display(),
             x.len()
         );
-        println!(
-            "embedding     m = {} (false neighbours {:?}), lag = {} samples (autocorrelation < 1/e at {lag_acf}, first mutual-information minimum at {lag_ami})",
-            settings.dim,
-            auto.fnn
-                .iter()
-                .map(|f| format!("{:.3}", f))
-                .collect::<Vec<_>>(),
-            settings.lag
-        );
+        println!("{}", embedding_line(&choice));
         println!(
             "Theiler       {} samples (mean period {:.1} samples)",
             settings.theiler, auto.mean_period
@@ -244,6 +324,88 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             "λ1            {lyapunov:.6} 1/s ({:.6} per sample, {method})",
             d.per_sample
         );
+        println!("wall time     {wall_s:.3} s");
+    }
+    Ok(())
+}
+
+fn run_eckmann(a: &LyapSeriesArgs, x: &[f64], dt: f64, c: &Choice, start: Instant) -> Result<()> {
+    let s = &c.auto.settings;
+    let d = a.matrix_dim.unwrap_or(s.dim);
+    let mut settings = if a.nolds {
+        let emb = a
+            .emb_dim
+            .context("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim")?;
+        EckmannSettings::nolds(emb, a.matrix_dim.unwrap_or(4), a.min_nb, s.theiler)?
+    } else {
+        EckmannSettings::new(d, s.lag, s.theiler)
+    };
+    if let Some(k) = a.min_nb {
+        settings.min_nb = k;
+    }
+    let r = eckmann(x, &settings).with_context(|| a.file.display().to_string())?;
+    let exponents: Vec<f64> = r.per_sample.iter().map(|v| v / dt).collect();
+    let wall_s = start.elapsed().as_secs_f64();
+    if let Some(p) = &a.plot {
+        let points = exponents
+            .iter()
+            .enumerate()
+            .map(|(i, v)| ((i + 1) as f64, *v))
+            .collect();
+        write_figure(
+            p,
+            &Figure {
+                title: &format!(
+                    "Eckmann spectrum: {} (d = {}, step {}, Theiler {})",
+                    a.column, settings.matrix_dim, settings.step, settings.theiler
+                ),
+                x_label: "exponent index i",
+                log_x: false,
+                panels: vec![Panel {
+                    y_label: "λ_i (1/s)".into(),
+                    series: vec![Series {
+                        markers: true,
+                        label: format!("{} fits, {:.1} neighbours each", r.n, r.mean_neighbours),
+                        points,
+                    }],
+                    band: None,
+                }],
+            },
+        )?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "method": "eckmann", "exponents": exponents, "lyapunov": exponents[0],
+                "per_sample": r.per_sample, "dt": dt, "emb_dim": s.dim, "matrix_dim": settings.matrix_dim,
+                "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
+                "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
+                "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
+                "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.auto.fnn, "cao": cao_json(&c.cao),
+                "mean_period": c.auto.mean_period, "wall_s": wall_s,
+            })
+        );
+    } else {
+        println!(
+            "series        {} of {} ({} samples, dt = {dt} s)",
+            a.column,
+            a.file.display(),
+            x.len()
+        );
+        println!("{}", embedding_line(c));
+        println!(
+            "Eckmann       d = {} exponents, step {} samples, ≥ {} neighbours ({:.1} on average), Theiler {}{}",
+            settings.matrix_dim,
+            settings.step,
+            settings.min_nb,
+            r.mean_neighbours,
+            settings.theiler,
+            if a.nolds { ", as nolds lyap_e" } else { "" }
+        );
+        for (i, (l, p)) in exponents.iter().zip(&r.per_sample).enumerate() {
+            println!("λ{:<13}{l:.6} 1/s ({p:.6} per sample)", i + 1);
+        }
         println!("wall time     {wall_s:.3} s");
     }
     Ok(())

@@ -1,14 +1,18 @@
 //! Lyapunov exponents from a measured scalar time series: delay embedding with the lag from
-//! the autocorrelation and the dimension from false nearest neighbours, a Theiler window
+//! the autocorrelation and the dimension from false nearest neighbours or Cao's method, a Theiler window
 //! from the mean period of the power spectrum, nearest neighbours by k-d tree, and the
 //! maximal exponent by Rosenstein's method (Rosenstein, Collins & De Luca 1993) and by
-//! Kantz's (1994).
+//! Kantz's (1994), and the spectrum by Eckmann's method (Eckmann et al. 1986).
 
+mod cao;
+mod eckmann;
 mod embedding;
 mod kantz;
 mod neighbours;
 mod rosenstein;
 
+pub use cao::{Cao, cao};
+pub use eckmann::{Chain, EckmannResult, EckmannSettings, Search, eckmann};
 pub use embedding::{
     Embedding, false_nearest_fraction, lag_from_autocorrelation, lag_from_mutual_information,
     mean_period, mutual_information,

@@ -1,8 +1,9 @@
 //! Nearest neighbours in an embedding, excluding temporal neighbours `|i − j| ≤ w` (the
 //! Theiler window). A k-d tree for dimensions up to 16 (brute force above), and a
-//! brute-force oracle for tests.
+//! brute-force oracle for tests; k nearest in the Chebyshev distance (Eckmann, Cao).
 
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use super::SeriesError;
+use kiddo::{Chebyshev, ImmutableKdTree, SquaredEuclidean};
 use std::num::NonZero;
 
 /// For each point, its nearest neighbour `j` with `|i − j| > theiler` and the squared
@@ -43,31 +44,35 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
     for i in 0..n {
         // Neighbours travel along trajectories: the successor of the previous point's
         // neighbour is usually close to the answer, so every point within its distance is
-        // a short list (a few temporal neighbours and the true nearest one).
+        // a short list (a few temporal neighbours and the true nearest one). Where it is
+        // not close (maps, projections that do not fix the future) the radius would hold
+        // many points: then a few nearest are asked for instead.
         let guess = out
             .last()
             .copied()
             .flatten()
-            .map(|(j, _)| j + 1)
-            .filter(|&c| c < n && c.abs_diff(i) > theiler);
-        if let Some(c) = guess {
+            .map(|(j, d2)| (j + 1, d2))
+            .filter(|&(c, _)| c < n && c.abs_diff(i) > theiler);
+        if let Some((c, d2_prev)) = guess {
             let r = dist2(&pts[i], &pts[c]);
-            let found = tree
-                .query(&pts[i])
-                .within::<SquaredEuclidean<f64>>(r)
-                .unsorted()
-                .execute();
-            let best = found
-                .iter()
-                .filter(|q| (q.item as usize).abs_diff(i) > theiler)
-                .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)));
-            if let Some(b) = best {
-                out.push(Some((b.item as usize, b.distance)));
-                continue;
+            if r <= 16.0 * d2_prev {
+                let found = tree
+                    .query(&pts[i])
+                    .within::<SquaredEuclidean<f64>>(r)
+                    .unsorted()
+                    .execute();
+                let best = found
+                    .iter()
+                    .filter(|q| (q.item as usize).abs_diff(i) > theiler)
+                    .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)));
+                if let Some(b) = best {
+                    out.push(Some((b.item as usize, b.distance)));
+                    continue;
+                }
             }
         }
         // Otherwise ask for more candidates until one lies outside the Theiler window.
-        let mut k = (2 * theiler + 8).min(n);
+        let mut k = 9.min(n);
         let found = loop {
             let found = tree
                 .query(&pts[i])
@@ -101,6 +106,131 @@ pub fn nearest_kdtree(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<
     dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
+/// Neighbour lists by k-d tree: for each point the `min_nb` nearest outside the Theiler
+/// window, plus any at the same distance as the last.
+fn chebyshev_lists<const K: usize>(
+    pts: &[[f64; K]],
+    min_nb: usize,
+    theiler: usize,
+) -> Result<Vec<Vec<usize>>, SeriesError> {
+    let n = pts.len();
+    let tree = ImmutableKdTree::<f64, K>::new_from_slice(pts)
+        .map_err(|e| SeriesError::Setting(format!("k-d tree: {e:?}")))?;
+    let cheb = |a: &[f64; K], b: &[f64; K]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let mut out: Vec<Vec<usize>> = Vec::with_capacity(n);
+    let mut guess: Vec<(f64, usize)> = Vec::new();
+    let nearest = |p: &[f64; K], i: usize, k: usize| {
+        let mut found: Vec<(f64, usize)> = tree
+            .query(p)
+            .nearest_n::<Chebyshev<f64>>(NonZero::new(k.max(1)).unwrap())
+            .execute()
+            .iter()
+            .map(|q| (q.distance, q.item as usize))
+            .filter(|&(_, j)| j.abs_diff(i) > theiler)
+            .collect();
+        found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        // Enough, with no tie possibly hidden beyond the k asked for.
+        let enough = found.len() >= min_nb
+            && (k >= n || found.last().map(|l| l.0) > Some(found[min_nb - 1].0));
+        enough.then(|| {
+            let r = found[min_nb - 1].0;
+            let h: Vec<usize> = found.iter().filter(|q| q.0 <= r).map(|q| q.1).collect();
+            (h, r)
+        })
+    };
+    let mut prev_r = f64::INFINITY;
+    for (i, p) in pts.iter().enumerate() {
+        // As in `kdtree`: the successors of the previous point's neighbours bound the
+        // radius where they stay close (flows); otherwise a few nearest are asked for.
+        guess.clear();
+        if let Some(prev) = out.last() {
+            guess.extend(
+                prev.iter()
+                    .map(|j| j + 1)
+                    .filter(|&c| c < n && c.abs_diff(i) > theiler)
+                    .map(|c| (cheb(p, &pts[c]), c)),
+            );
+        }
+        if guess.len() >= min_nb {
+            guess.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let r = guess[min_nb - 1].0;
+            if r <= 4.0 * prev_r {
+                let mut found: Vec<(f64, usize)> = tree
+                    .query(p)
+                    .within::<Chebyshev<f64>>(r * (1.0 + 1e-12))
+                    .unsorted()
+                    .execute()
+                    .iter()
+                    .map(|q| (q.distance, q.item as usize))
+                    .filter(|&(_, j)| j.abs_diff(i) > theiler)
+                    .collect();
+                found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                if found.len() >= min_nb {
+                    prev_r = found[min_nb - 1].0;
+                    out.push(
+                        found
+                            .iter()
+                            .filter(|q| q.0 <= prev_r)
+                            .map(|q| q.1)
+                            .collect(),
+                    );
+                    continue;
+                }
+            }
+        }
+        let mut k = (min_nb + 8).min(n);
+        loop {
+            if let Some((h, r)) = nearest(p, i, k) {
+                prev_r = r;
+                out.push(h);
+                break;
+            }
+            if k >= n {
+                return Err(SeriesError::TooShort(format!(
+                    "point {i} has fewer than {min_nb} neighbours outside a Theiler window \
+                     of {theiler}"
+                )));
+            }
+            k = (2 * k).min(n);
+        }
+    }
+    Ok(out)
+}
+
+/// For the `count` delay vectors `(x_i, x_{i+L}, …)` of dimension `dim` (1–16): the
+/// `min_nb` nearest in the Chebyshev distance outside the Theiler window, plus any tied
+/// with the last, nearest first.
+pub(crate) fn chebyshev_neighbours(
+    x: &[f64],
+    count: usize,
+    dim: usize,
+    lag: usize,
+    min_nb: usize,
+    theiler: usize,
+) -> Result<Vec<Vec<usize>>, SeriesError> {
+    macro_rules! dispatch {
+        ($($k:literal)*) => {
+            match dim {
+                $($k => {
+                    let pts: Vec<[f64; $k]> = (0..count)
+                        .map(|i| std::array::from_fn(|c| x[i + c * lag]))
+                        .collect();
+                    chebyshev_lists::<$k>(&pts, min_nb, theiler)
+                })*
+                _ => Err(SeriesError::Setting(format!(
+                    "neighbour search in {dim} dimensions: at most 16 are supported"
+                ))),
+            }
+        };
+    }
+    dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,6 +257,31 @@ mod tests {
                         "dim {dim}, w {w}: {x:?} vs {y:?}"
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn chebyshev_neighbours_match_brute_force() {
+        // A smooth orbit (so the successor guess is exercised) plus a rough one.
+        let x: Vec<f64> = (0..2000)
+            .map(|i| (0.05 * i as f64).sin() + 0.3 * (0.173 * i as f64).cos())
+            .collect();
+        for (dim, lag, k, w) in [(1, 1, 1, 0), (3, 4, 5, 10), (5, 2, 8, 30)] {
+            let count = x.len() - dim * lag;
+            let got = chebyshev_neighbours(&x, count, dim, lag, k, w).unwrap();
+            for (i, hood) in got.iter().enumerate() {
+                let d = |j: usize| {
+                    (0..dim)
+                        .map(|c| (x[i + c * lag] - x[j + c * lag]).abs())
+                        .fold(0.0, f64::max)
+                };
+                let mut all: Vec<f64> = (0..count).filter(|j| j.abs_diff(i) > w).map(d).collect();
+                all.sort_by(f64::total_cmp);
+                let r = all[k - 1];
+                let want = all.iter().filter(|v| **v <= r).count();
+                assert_eq!(hood.len(), want, "dim {dim}, point {i}");
+                assert!(hood.iter().all(|&j| d(j) <= r && j.abs_diff(i) > w));
             }
         }
     }

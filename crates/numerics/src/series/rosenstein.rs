@@ -63,9 +63,6 @@ pub(crate) fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
     )
 }
 
-/// The automatic fit range: from where the curve has risen by 10 % of its total rise to
-/// where it first reaches 70 % (the exponential-growth part before saturation), at least
-/// 4 points.
 /// The requested fit range, checked against the curve, or the automatic one.
 pub(crate) fn choose_fit_range(
     requested: Option<(usize, usize)>,
@@ -81,6 +78,9 @@ pub(crate) fn choose_fit_range(
     }
 }
 
+/// The automatic fit range: from where the curve has risen by 10 % of its total rise to
+/// where it first reaches 70 % (the exponential-growth part before saturation), at least
+/// 4 points.
 fn auto_range(curve: &[f64]) -> (usize, usize) {
     let d0 = curve[0];
     let top = curve.iter().copied().fold(f64::MIN, f64::max);
