@@ -8,8 +8,12 @@ use tetherlyap_model::scenario::Scenario;
 /// Where the scenario comes from.
 #[derive(Debug, Args)]
 pub struct ScenarioArgs {
-    /// Scenario file (TOML); default: the `paper` preset (Case 1).
+    /// Scenario file (TOML); default: the preset given by --preset.
     pub scenario: Option<PathBuf>,
+    /// Built-in preset when no file is given: `paper` (Case 1, open loop) or
+    /// `paper-flight` (the flight tests flown by the cascade PID).
+    #[arg(long, default_value = "paper", conflicts_with = "scenario")]
+    pub preset: String,
     /// Override a key by its dotted path; the value is TOML (repeatable), e.g.
     /// --set wind.steady=[6,6,0] --set tether.model='"none"'.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
@@ -27,7 +31,7 @@ impl ScenarioArgs {
     /// Loads and checks the scenario.
     pub fn load(&self) -> Result<Scenario> {
         Ok(match &self.scenario {
-            None => Scenario::paper(&self.set)?,
+            None => Scenario::preset(&self.preset, &self.set)?,
             Some(p) => {
                 let text = std::fs::read_to_string(p)
                     .with_context(|| format!("cannot read scenario {}", p.display()))?;

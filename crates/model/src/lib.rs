@@ -2,13 +2,14 @@
 //!
 //! The tethered-quadrotor domain, built on `tetherlyap-numerics` (MODEL.md is the
 //! specification): [`frames`] and Euler angles, [`rotors`] and the X mixer, [`tether`]
-//! models, and (in progress) air, ground, scenarios and presets.
+//! models, [`air`], the [`controller`], scenarios and presets, simulation and analysis.
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
 
 pub mod air;
 pub mod analysis;
+pub mod controller;
 pub mod frames;
 pub mod identify;
 pub mod paper_cases;

@@ -9,8 +9,10 @@
 //! I dω/dt = −ω×(Iω) + [U2,U3,U4] − D_rot ω
 //! ```
 //! with `F_aero = −D_lin v_rel − D_quad |v_rel| v_rel` per body axis, `v_rel = v − R1ᵀ W(t)`.
+//! With a flight controller its integrator states come last, after the tether's.
 
 use crate::air::Wind;
+use crate::controller::{CascadePid, Plant, SensorNoise};
 use crate::frames::{body_to_earth, cross, euler_rates, mul, mul_transpose};
 use crate::rotors::{RPM_TO_RAD_S, RotorSet};
 use crate::schedule::RotorSchedule;
@@ -36,8 +38,12 @@ pub struct Quadrotor {
     pub tether: Tether,
     /// Wind.
     pub wind: Wind,
-    /// Rotor commands.
+    /// Open-loop rotor commands (used when there is no controller).
     pub schedule: RotorSchedule,
+    /// The flight controller, if the loop is closed.
+    pub controller: Option<CascadePid>,
+    /// Noise on the measured position and attitude (seen by the controller and logged).
+    pub sensors: Option<SensorNoise>,
 }
 
 /// Quantities reported along a trajectory besides the state.
@@ -74,6 +80,8 @@ impl Quadrotor {
             tether,
             wind,
             schedule,
+            controller: None,
+            sensors: None,
         }
     }
 
@@ -87,10 +95,54 @@ impl Quadrotor {
         if self.has_motor_lag() { 16 } else { 12 }
     }
 
-    /// Commanded rotor speeds at `t` after the speed limits (rad/s).
-    pub fn command(&self, t: f64) -> [f64; 4] {
-        let (lo, hi) = (self.vehicle.rpm_min, self.vehicle.rpm_max);
-        self.schedule.at(t).map(|r| r.clamp(lo, hi) * RPM_TO_RAD_S)
+    /// Index of the first controller state (after the tether's).
+    pub fn controller_offset(&self) -> usize {
+        self.tether_offset() + self.tether.states()
+    }
+
+    /// Number of controller states.
+    pub fn controller_states(&self) -> usize {
+        self.controller.as_ref().map_or(0, CascadePid::states)
+    }
+
+    /// The measured `[x y z φ θ ψ]` (m, rad): the state plus the sensor noise at `t`.
+    pub fn measured<T: Scalar>(&self, t: f64, x: &[T]) -> [T; 6] {
+        let n = self.sensors.map_or([0.0; 6], |s| s.at(t));
+        std::array::from_fn(|k| x[k] + n[k])
+    }
+
+    /// Commanded rotor speeds at `(t, x)` after the speed limits (rad/s), from the
+    /// controller or the open-loop schedule; the controller's state rates go to `dc`.
+    fn drive<T: Scalar>(&self, t: f64, x: &[T], dc: &mut [T]) -> [T; 4] {
+        let veh = &self.vehicle;
+        match &self.controller {
+            None => {
+                let (lo, hi) = (veh.rpm_min, veh.rpm_max);
+                self.schedule
+                    .at(t)
+                    .map(|r| T::from(r.clamp(lo, hi) * RPM_TO_RAD_S))
+            }
+            Some(c) => {
+                let off = self.controller_offset();
+                c.command(
+                    t,
+                    self.measured(t, x),
+                    x,
+                    &x[off..off + c.states()],
+                    dc,
+                    Plant {
+                        vehicle: veh,
+                        rotors: &self.rotors,
+                        gravity: self.env.gravity,
+                    },
+                )
+            }
+        }
+    }
+
+    /// Commanded rotor speeds at `(t, x)` after the speed limits (rad/s).
+    pub fn command(&self, t: f64, x: &[f64]) -> [f64; 4] {
+        self.drive(t, x, &mut [0.0; 6])
     }
 
     /// Rotor speeds in the state, or the command (rad/s).
@@ -98,7 +150,7 @@ impl Quadrotor {
         if self.has_motor_lag() {
             [x[12], x[13], x[14], x[15]]
         } else {
-            self.command(t).map(T::from)
+            self.drive(t, x, &mut [T::from(0.0); 6])
         }
     }
 
@@ -143,7 +195,7 @@ impl Quadrotor {
 
 impl Flow for Quadrotor {
     fn dim(&self) -> usize {
-        self.tether_offset() + self.tether.states()
+        self.controller_offset() + self.controller_states()
     }
 
     #[inline]
@@ -155,7 +207,13 @@ impl Flow for Quadrotor {
         let r1 = body_to_earth(phi, theta, psi);
         let dpos = mul(&r1, v);
         let deul = euler_rates(phi, theta, w);
-        let omega = self.speeds(t, s);
+        let mut dc = [T::from(0.0); 6];
+        let cmd = self.drive(t, s, &mut dc);
+        let omega = if self.has_motor_lag() {
+            [s[12], s[13], s[14], s[15]]
+        } else {
+            cmd
+        };
         let u = self.rotors.mix(omega);
 
         // Forces in E, brought into B; a lumped-mass tether integrates its nodes too.
@@ -199,11 +257,12 @@ impl Flow for Quadrotor {
         ds[6..9].copy_from_slice(&acc);
         ds[9..12].copy_from_slice(&dw);
         if self.has_motor_lag() {
-            let cmd = self.command(t);
             let tau = veh.motor_time_constant;
             for k in 0..4 {
                 ds[12 + k] = (-omega[k] + cmd[k]) / tau;
             }
         }
+        let (off, n) = (self.controller_offset(), self.controller_states());
+        ds[off..off + n].copy_from_slice(&dc[..n]);
     }
 }

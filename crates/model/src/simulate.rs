@@ -80,7 +80,11 @@ pub struct SimFailure {
 /// Largest `|θ|` accepted (rad): closer to π/2 the kinematics are singular.
 const THETA_LIMIT: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
 
-fn rest_on_ground(x: &mut [f64]) {
+/// Holds the vehicle at rest on the ground: level, still, and the controller's integrals
+/// at zero (as autopilots reset them while landed).
+fn rest_on_ground(model: &Quadrotor, x: &mut [f64]) {
+    let off = model.controller_offset();
+    x[off..off + model.controller_states()].fill(0.0);
     x[2] = 0.0;
     x[3] = 0.0;
     x[4] = 0.0;
@@ -105,7 +109,7 @@ pub fn simulate(
     let ground = model.env.ground;
     let mut on_ground = ground && x[2] <= 0.0;
     if on_ground {
-        rest_on_ground(&mut x);
+        rest_on_ground(model, &mut x);
     }
     let record = |traj: &mut Trajectory, t: f64, x: &[f64], on_ground: bool| {
         traj.t.push(t);
@@ -157,9 +161,9 @@ pub fn simulate(
         }
         if ground {
             if on_ground {
-                rest_on_ground(&mut x);
+                rest_on_ground(model, &mut x);
             } else if x[2] < 0.0 {
-                rest_on_ground(&mut x);
+                rest_on_ground(model, &mut x);
                 on_ground = true;
                 traj.events.push(Event::Touchdown(t1));
             }

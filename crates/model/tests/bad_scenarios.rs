@@ -134,3 +134,54 @@ fn file_syntax_errors_give_the_line() {
         .to_string();
     has(&e, &["typo.toml", "unknown field `masss`", "line 16"]);
 }
+
+#[test]
+fn controller_errors_name_the_key() {
+    let flight = |sets: &[(&str, &str)]| {
+        let sets: Vec<(String, String)> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        match Scenario::preset("paper-flight", &sets) {
+            Ok(_) => panic!("{sets:?} was accepted"),
+            Err(e) => e.to_string(),
+        }
+    };
+    has(
+        &flight(&[("controller.setpoints", "[[0.0, 1.0, 2.0]]")]),
+        &[
+            "preset paper-flight",
+            "controller.setpoints[0]",
+            "expected 5 numbers",
+        ],
+    );
+    has(
+        &flight(&[(
+            "controller.setpoints",
+            "[[5.0, 0, 0, 1, 0], [5.0, 0, 0, 2, 0]]",
+        )]),
+        &["controller.setpoints[1]", "times must increase"],
+    );
+    has(
+        &flight(&[("controller.position_kd", "[1.0, -1.0, 1.0]")]),
+        &["controller.position_kd[1]", "≥ 0"],
+    );
+    has(
+        &flight(&[("controller.max_tilt", "2.0")]),
+        &["controller.max_tilt", "π/2"],
+    );
+    has(
+        &flight(&[("sensors.rate", "0.0")]),
+        &["sensors.rate", "positive"],
+    );
+    has(
+        &flight(&[("rotors.schedule", "[[0.0, 1.0, 1.0, 1.0, 1.0]]")]),
+        &["rotors", "not both"],
+    );
+    has(
+        &flight(&[("controller.gain", "1.0")]),
+        &["unknown field `gain`"],
+    );
+    let e = Scenario::preset("nope", &[]).unwrap_err().to_string();
+    has(&e, &["unknown preset", "paper-flight"]);
+}

@@ -6,17 +6,23 @@ use clap::Args;
 /// Arguments of `preset`.
 #[derive(Debug, Args)]
 pub struct PresetArgs {
-    /// Preset name (`paper`).
+    /// Preset name: `paper` (Case 1, open loop) or `paper-flight` (the flight tests,
+    /// cascade PID).
     pub name: String,
 }
 
 /// Runs `preset`.
 pub fn run(a: &PresetArgs) -> Result<()> {
-    match a.name.as_str() {
-        "paper" => {
-            print!("{}", tetherlyap_model::scenario::preset::paper());
+    use tetherlyap_model::scenario::preset;
+    match preset::by_name(&a.name) {
+        Some(text) => {
+            print!("{text}");
             Ok(())
         }
-        other => bail!("unknown preset `{other}` (available: paper)"),
+        None => bail!(
+            "unknown preset `{}` (available: {})",
+            a.name,
+            preset::NAMES.join(", ")
+        ),
     }
 }

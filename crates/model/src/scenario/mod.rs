@@ -4,9 +4,11 @@
 pub mod preset;
 mod schema;
 
+use schema::ControllerFile;
 pub use schema::ScenarioFile;
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
+use crate::controller::{CascadePid, Gains, SensorNoise, Setpoints, Waypoint};
 use crate::quadrotor::Quadrotor;
 use crate::schedule::RotorSchedule;
 use crate::simulate::SimSettings;
@@ -94,6 +96,16 @@ impl Scenario {
     /// The built-in `paper` preset (Case 1), with overrides.
     pub fn paper(sets: &[(String, String)]) -> Result<Self, ScenarioError> {
         Self::from_toml(&preset::paper(), "preset paper", sets)
+    }
+
+    /// A built-in preset by name (`paper`, `paper-flight`), with overrides.
+    pub fn preset(name: &str, sets: &[(String, String)]) -> Result<Self, ScenarioError> {
+        let text = preset::by_name(name).ok_or_else(|| ScenarioError {
+            source_name: format!("preset {name}"),
+            key: "preset".into(),
+            message: format!("unknown preset; known: {}", preset::NAMES.join(", ")),
+        })?;
+        Self::from_toml(&text, &format!("preset {name}"), sets)
     }
 
     /// Parses, overrides, checks and builds a scenario from TOML text.
@@ -197,37 +209,31 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     let tether = build_tether(f, &c, &env)?;
     let wind = build_wind(f, &c)?;
 
-    let mut rows = Vec::new();
-    if f.rotors.schedule.is_empty() {
-        return Err(c.fail(
-            "rotors.schedule",
-            "needs at least one row [t, rpm1, rpm2, rpm3, rpm4]",
-        ));
-    }
-    for (i, row) in f.rotors.schedule.iter().enumerate() {
-        let key = format!("rotors.schedule[{i}]");
-        if row.len() != 5 {
+    let (schedule, controller) = match (&f.rotors, &f.controller) {
+        (Some(_), Some(_)) => {
             return Err(c.fail(
-                &key,
-                format!(
-                    "expected 5 numbers [t, rpm1, rpm2, rpm3, rpm4], got {}",
-                    row.len()
-                ),
+                "rotors",
+                "give either [rotors] (open loop) or [controller] (closed loop), not both",
             ));
         }
-        let t = c.finite(&key, row[0])?;
-        if let Some((tp, _)) = rows.last()
-            && t <= *tp
-        {
-            return Err(c.fail(&key, format!("times must increase: {t} s after {tp} s")));
+        (None, None) => {
+            return Err(c.fail(
+                "rotors",
+                "missing: give [rotors] schedule (open loop) or [controller] (closed loop)",
+            ));
         }
-        let mut rpm = [0.0; 4];
-        for k in 0..4 {
-            rpm[k] = c.non_negative(&format!("{key}[{}]", k + 1), row[k + 1])?;
-        }
-        rows.push((t, rpm));
-    }
-    let schedule = RotorSchedule::new(rows);
+        (Some(r), None) => (build_schedule(&r.schedule, &c)?, None),
+        (None, Some(k)) => (RotorSchedule::constant(0.0), Some(build_controller(k, &c)?)),
+    };
+    let sensors = match &f.sensors {
+        None => None,
+        Some(n) => Some(SensorNoise {
+            position: c.non_negative("sensors.position_noise", n.position_noise)?,
+            attitude: c.non_negative("sensors.attitude_noise", n.attitude_noise)?,
+            rate: c.positive("sensors.rate", n.rate)?,
+            seed: n.seed,
+        }),
+    };
 
     let s = &f.sim;
     let sim = SimSettings {
@@ -246,7 +252,9 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         ));
     }
 
-    let model = Quadrotor::new(vehicle, env, tether, wind, schedule);
+    let mut model = Quadrotor::new(vehicle, env, tether, wind, schedule);
+    model.controller = controller;
+    model.sensors = sensors;
     if f.initial.state.len() != 12 {
         return Err(c.fail(
             "initial.state",
@@ -267,12 +275,18 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     }
     let mut x0 = f.initial.state.clone();
     if model.has_motor_lag() {
-        x0.extend(model.command(0.0));
+        x0.extend([0.0; 4]);
     }
     if let Tether::LumpedMass(lm) = &model.tether {
         // Nodes start at the static equilibrium for the initial position (slack on the
         // ground when the drone is on it).
         x0.extend(lm.initial_nodes([x0[0], x0[1], x0[2]]));
+    }
+    // Controller integrals start at zero; motors at their first command.
+    x0.extend(std::iter::repeat_n(0.0, model.controller_states()));
+    if model.has_motor_lag() {
+        let w = model.command(0.0, &x0);
+        x0[12..16].copy_from_slice(&w);
     }
     debug_assert_eq!(model.dim(), x0.len());
 
@@ -444,5 +458,99 @@ fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {
         k,
         gust,
         turbulence,
+    })
+}
+
+fn build_schedule(rows_in: &[Vec<f64>], c: &Check<'_>) -> Result<RotorSchedule, ScenarioError> {
+    let mut rows: Vec<(f64, [f64; 4])> = Vec::new();
+    if rows_in.is_empty() {
+        return Err(c.fail(
+            "rotors.schedule",
+            "needs at least one row [t, rpm1, rpm2, rpm3, rpm4]",
+        ));
+    }
+    for (i, row) in rows_in.iter().enumerate() {
+        let key = format!("rotors.schedule[{i}]");
+        if row.len() != 5 {
+            return Err(c.fail(
+                &key,
+                format!(
+                    "expected 5 numbers [t, rpm1, rpm2, rpm3, rpm4], got {}",
+                    row.len()
+                ),
+            ));
+        }
+        let t = c.finite(&key, row[0])?;
+        if let Some((tp, _)) = rows.last()
+            && t <= *tp
+        {
+            return Err(c.fail(&key, format!("times must increase: {t} s after {tp} s")));
+        }
+        let mut rpm = [0.0; 4];
+        for k in 0..4 {
+            rpm[k] = c.non_negative(&format!("{key}[{}]", k + 1), row[k + 1])?;
+        }
+        rows.push((t, rpm));
+    }
+    Ok(RotorSchedule::new(rows))
+}
+
+fn build_controller(k: &ControllerFile, c: &Check<'_>) -> Result<CascadePid, ScenarioError> {
+    let d = Gains::default();
+    let gain = |key: &str, v: Option<[f64; 3]>, def: [f64; 3]| {
+        c.each(
+            &format!("controller.{key}"),
+            v.unwrap_or(def),
+            Check::non_negative,
+        )
+    };
+    let gains = Gains {
+        position_kp: gain("position_kp", k.position_kp, d.position_kp)?,
+        position_ki: gain("position_ki", k.position_ki, d.position_ki)?,
+        position_kd: gain("position_kd", k.position_kd, d.position_kd)?,
+        integral_limit: gain("integral_limit", k.integral_limit, d.integral_limit)?,
+        attitude_kp: gain("attitude_kp", k.attitude_kp, d.attitude_kp)?,
+        attitude_ki: gain("attitude_ki", k.attitude_ki, d.attitude_ki)?,
+        attitude_kd: gain("attitude_kd", k.attitude_kd, d.attitude_kd)?,
+        max_tilt: c.positive("controller.max_tilt", k.max_tilt.unwrap_or(d.max_tilt))?,
+    };
+    if gains.max_tilt >= std::f64::consts::FRAC_PI_2 {
+        return Err(c.fail("controller.max_tilt", "must be below π/2"));
+    }
+    if k.setpoints.is_empty() {
+        return Err(c.fail(
+            "controller.setpoints",
+            "needs at least one row [t, x, y, z, ψ]",
+        ));
+    }
+    let mut rows: Vec<Waypoint> = Vec::new();
+    for (i, row) in k.setpoints.iter().enumerate() {
+        let key = format!("controller.setpoints[{i}]");
+        if row.len() != 5 {
+            return Err(c.fail(
+                &key,
+                format!("expected 5 numbers [t, x, y, z, ψ], got {}", row.len()),
+            ));
+        }
+        for (j, v) in row.iter().enumerate() {
+            c.finite(&format!("{key}[{j}]"), *v)?;
+        }
+        if let Some(p) = rows.last()
+            && row[0] <= p.t
+        {
+            return Err(c.fail(
+                &key,
+                format!("times must increase: {} s after {} s", row[0], p.t),
+            ));
+        }
+        rows.push(Waypoint {
+            t: row[0],
+            position: [row[1], row[2], row[3]],
+            yaw: row[4],
+        });
+    }
+    Ok(CascadePid {
+        gains,
+        setpoints: Setpoints::new(rows),
     })
 }

@@ -132,3 +132,87 @@ end = 140.0
 "#
     )
 }
+
+/// The `paper-flight` preset: the paper's flight tests (section 5.3, Tests 1–2) flown by
+/// the cascade PID — takeoff to 100 m in 20 s, hover, a yaw turn at 46–55 s, landing at
+/// 93–113 s — in light Dryden turbulence with sensor noise; vehicle, tether and air as in
+/// `paper`.
+pub fn paper_flight() -> String {
+    let base = paper();
+    let start = base.find("[environment]").expect("preset layout");
+    let end = base.find("[rotors]").expect("preset layout");
+    let body = base[start..end].replace(
+        "# [wind.dryden]            # MIL-F-8785C low-altitude Dryden turbulence\n# w20 = 7.7 ",
+        "[wind.dryden]              # MIL-F-8785C low-altitude Dryden turbulence\nw20 = 7.7   ",
+    );
+    let body = body
+        .replace("# altitude = 100.0 ", "altitude = 100.0   ")
+        .replace("# airspeed = 5.0 ", "airspeed = 5.0   ");
+    format!(
+        r#"# tetherlyap scenario: the `paper-flight` preset — the paper's flight tests (section 5.3)
+# flown by the cascade PID of Fig. 16: takeoff to 100 m in 20 s (Test 1), hover with a yaw
+# turn at 46–55 s (Test 2), landing at 93–113 s; light Dryden turbulence, sensor noise.
+# Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`).
+
+{body}[controller]                 # cascade PID; gains per unit mass and inertia
+# rows [t (s), x, y, z (m), ψ (rad)]: linear between rows, held after the last
+setpoints = [
+  [0.0, 0.0, 0.0, 0.0, 0.0],
+  [20.0, 0.0, 0.0, 100.0, 0.0],
+  [46.0, 0.0, 0.0, 100.0, 0.0],
+  [55.0, 0.0, 0.0, 100.0, 1.0],
+  [93.0, 0.0, 0.0, 100.0, 1.0],
+  [113.0, 0.0, 0.0, -0.5, 1.0],
+]
+position_kp = [1.0, 1.0, 2.0]    # 1/s²     acceleration per m of position error
+position_ki = [0.2, 0.2, 1.0]    # 1/s³     takes up the cable weight during the climb
+position_kd = [2.0, 2.0, 3.0]    # 1/s      acceleration per m/s of velocity error
+integral_limit = [20.0, 20.0, 20.0]  # m·s  anti-windup bound on each position integral
+attitude_kp = [36.0, 36.0, 9.0]  # 1/s²     angular acceleration per rad of attitude error
+attitude_ki = [0.0, 0.0, 0.0]    # 1/s³     0: no attitude integrator states
+attitude_kd = [12.0, 12.0, 6.0]  # 1/s      angular acceleration per rad/s of body rate
+max_tilt = 0.35                  # rad      largest commanded roll or pitch
+
+[sensors]                        # what the controller sees and the flight log records
+position_noise = 0.02            # m        1σ per coordinate (RTK-class GNSS)
+attitude_noise = 0.002           # rad      1σ per Euler angle
+rate = 50.0                      # Hz       a new sample every 20 ms, held in between
+seed = 7
+
+[initial]                  # [x y z φ θ ψ u v w p q r]: on the ground above the winch
+state = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+
+[sim]
+duration = 120.0           # s
+dt = 0.002                 # s        RK4 step
+output_dt = 0.02           # s        output interval: the 50 Hz of the sensors
+
+[[phase]]
+name = "takeoff"
+start = 0.0
+end = 20.0
+
+[[phase]]
+name = "yaw"
+start = 46.0
+end = 55.0
+
+[[phase]]
+name = "landing"
+start = 93.0
+end = 113.0
+"#
+    )
+}
+
+/// Names of the built-in presets.
+pub const NAMES: [&str; 2] = ["paper", "paper-flight"];
+
+/// A preset's scenario text by name.
+pub fn by_name(name: &str) -> Option<String> {
+    match name {
+        "paper" => Some(paper()),
+        "paper-flight" => Some(paper_flight()),
+        _ => None,
+    }
+}

@@ -16,8 +16,12 @@ pub struct ScenarioFile {
     /// `[wind]` (default: calm air).
     #[serde(default)]
     pub wind: WindFile,
-    /// `[rotors]`.
-    pub rotors: RotorsFile,
+    /// `[rotors]` (open loop; not with `[controller]`).
+    pub rotors: Option<RotorsFile>,
+    /// `[controller]`: the cascade PID flight controller closes the loop.
+    pub controller: Option<ControllerFile>,
+    /// `[sensors]`: noise on the measured position and attitude.
+    pub sensors: Option<SensorsFile>,
     /// `[initial]`.
     pub initial: InitialFile,
     /// `[sim]`.
@@ -123,6 +127,53 @@ fn hundred() -> f64 {
 pub struct RotorsFile {
     /// Rows `[t (s), rpm1, rpm2, rpm3, rpm4]`, linear between rows, held after the last.
     pub schedule: Vec<Vec<f64>>,
+}
+
+/// `[controller]`: gains per unit mass and inertia; each defaults to
+/// [`crate::controller::Gains::default`].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerFile {
+    /// Rows `[t (s), x, y, z (m), ψ (rad)]`, linear between rows, held after the last.
+    pub setpoints: Vec<Vec<f64>>,
+    /// Position proportional gain `[x, y, z]` (1/s²).
+    pub position_kp: Option<[f64; 3]>,
+    /// Position integral gain (1/s³).
+    pub position_ki: Option<[f64; 3]>,
+    /// Velocity gain (1/s).
+    pub position_kd: Option<[f64; 3]>,
+    /// Bound on each position integral (m·s).
+    pub integral_limit: Option<[f64; 3]>,
+    /// Attitude proportional gain `[φ, θ, ψ]` (1/s²).
+    pub attitude_kp: Option<[f64; 3]>,
+    /// Attitude integral gain (1/s³).
+    pub attitude_ki: Option<[f64; 3]>,
+    /// Body-rate gain `[p, q, r]` (1/s).
+    pub attitude_kd: Option<[f64; 3]>,
+    /// Largest commanded roll or pitch (rad).
+    pub max_tilt: Option<f64>,
+}
+
+/// `[sensors]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorsFile {
+    /// Standard deviation of each measured position coordinate (m).
+    #[serde(default)]
+    pub position_noise: f64,
+    /// Standard deviation of each measured Euler angle (rad).
+    #[serde(default)]
+    pub attitude_noise: f64,
+    /// Sensor rate (Hz).
+    #[serde(default = "fifty")]
+    pub rate: f64,
+    /// Seed of the noise.
+    #[serde(default = "one_seed")]
+    pub seed: u64,
+}
+
+fn fifty() -> f64 {
+    50.0
 }
 
 /// `[initial]`.
