@@ -7,6 +7,7 @@ mod report;
 mod scenario_arg;
 mod systems;
 mod table;
+mod ulog;
 
 use clap::{Parser, Subcommand};
 

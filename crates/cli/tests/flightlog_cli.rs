@@ -65,6 +65,124 @@ fn phases_and_channels_from_a_simulated_log() {
     let ulg = dir.join("x.ulg");
     std::fs::write(&ulg, b"ULog").unwrap();
     let out = run(&["flightlog", ulg.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not read in this version"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("x.ulg") && err.contains("not a ULog file"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[path = "common/ulog_writer.rs"]
+mod ulog_writer;
+
+/// A 60 s ULog: climb to 30 m over 5–15 s, hover, descend over 40–50 s; north drifts as
+/// 0.5 sin(0.3 t), heading (clockwise from north) 0.2 t.
+fn synthetic_ulog() -> (Vec<u8>, Vec<usize>) {
+    let up = |t: f64| match t {
+        t if t < 5.0 => 0.0,
+        t if t < 15.0 => 3.0 * (t - 5.0),
+        t if t < 40.0 => 30.0,
+        t if t < 50.0 => 30.0 - 3.0 * (t - 40.0),
+        _ => 0.0,
+    };
+    let pos: Vec<(f64, [f64; 3])> = (0..600)
+        .map(|i| {
+            let t = 0.1 * i as f64;
+            (t, [0.5 * (0.3 * t).sin(), 0.0, -up(t)])
+        })
+        .collect();
+    let att: Vec<(f64, [f64; 4])> = (0..1200)
+        .map(|i| {
+            let t = 0.05 * i as f64;
+            let h = 0.1 * t; // half of the heading 0.2 t
+            (t, [h.cos(), 0.0, 0.0, h.sin()])
+        })
+        .collect();
+    ulog_writer::ulog(&pos, &att)
+}
+
+#[test]
+fn ulog_frames_phases_and_truncation() {
+    let dir = common::scratch("ulog");
+    let (bytes, offsets) = synthetic_ulog();
+    let file = dir.join("flight.ulg");
+    std::fs::write(&file, &bytes).unwrap();
+    let out_dir = dir.join("out");
+    let j = common::json(&[
+        "flightlog",
+        file.to_str().unwrap(),
+        "--detect-phases",
+        "--json",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    let names: Vec<&str> = j["phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["takeoff", "hover", "landing"]);
+    let p = &j["phases"];
+    let near = |v: &Value, want: f64| (v.as_f64().unwrap() - want).abs() < 0.6;
+    // 5 % and 95 % of the 30 m rise: 0.5 s and 9.5 s into the ramps.
+    assert!(near(&p[0]["start"], 5.5) && near(&p[0]["end"], 14.5), "{p}");
+    assert!(
+        near(&p[2]["start"], 40.5) && near(&p[2]["end"], 49.5),
+        "{p}"
+    );
+    for key in ["x", "y", "z", "phi", "theta", "psi"] {
+        assert!(p[1]["channels"][key]["std"].is_number(), "{key}");
+    }
+    // Our frames: x = east, y = north, z = up; ψ = π/2 − heading.
+    let csv = std::fs::read_to_string(out_dir.join("log.csv")).unwrap();
+    let row: Vec<f64> = csv
+        .lines()
+        .find(|l| l.starts_with("25,") || l.starts_with("25.0"))
+        .or_else(|| csv.lines().nth(251))
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let t = row[0];
+    assert!((row[2] - 0.5 * (0.3 * t).sin()).abs() < 1e-3, "{row:?}");
+    assert!(
+        row[1].abs() < 1e-9 && (row[3] - 30.0).abs() < 1e-6,
+        "{row:?}"
+    );
+    let psi = std::f64::consts::FRAC_PI_2 - 0.2 * t;
+    assert!((row[6] - psi).abs() < 1e-4, "{row:?} vs ψ {psi}");
+    for f in [
+        "responses.svg",
+        "divergence.svg",
+        "std.svg",
+        "flightlog.json",
+    ] {
+        assert!(out_dir.join(f).exists(), "{f}");
+    }
+    // Cut inside the 1000th data record: an error naming its offset, or the data before it.
+    let at = offsets[1000];
+    let cut = dir.join("cut.ulg");
+    std::fs::write(&cut, &bytes[..at + 5]).unwrap();
+    let out = run(&["flightlog", cut.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains(&format!("starts at byte {at}")) && err.contains("--allow-truncated"),
+        "{err}"
+    );
+    let j = common::json(&[
+        "flightlog",
+        cut.to_str().unwrap(),
+        "--allow-truncated",
+        "--json",
+    ]);
+    assert_eq!(j["damage"]["offset"].as_u64(), Some(at as u64));
+    // 1000 records at 30 per second of log: about 33 s kept.
+    assert!(
+        (j["end"].as_f64().unwrap() - 33.3).abs() < 0.2,
+        "{}",
+        j["end"]
+    );
 }

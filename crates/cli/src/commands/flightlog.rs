@@ -1,35 +1,55 @@
-//! `tetherlyap flightlog`: stability from a logged flight, per phase and channel — the
-//! maximal exponent of each channel's series (Rosenstein, automatic settings) and its
-//! standard deviation (the paper's Fig. 23). CSV logs for now; PX4 ULog is not read yet.
+//! `tetherlyap flightlog`: stability from a logged flight (PX4 ULog or CSV), per phase and
+//! channel — the maximal exponent of each channel's series (Rosenstein, automatic
+//! settings) and its standard deviation (the paper's Fig. 23) — with plots.
 
+use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::read_columns;
+use crate::ulog;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde_json::{Value, json};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tetherlyap_numerics::series::{auto_settings, rosenstein};
+use tetherlyap_model::flight_log::{
+    CHANNELS, ChannelStability, FlightLog, channel_stability, detect_phases,
+};
+use tetherlyap_model::scenario::Phase;
 
 /// Arguments of `flightlog`.
 #[derive(Debug, Args)]
 pub struct FlightlogArgs {
-    /// The log: CSV with a header line (`.ulg` is not read yet).
+    /// The log: PX4 ULog (`.ulg`) or CSV with a header line.
     file: PathBuf,
-    /// A phase as NAME=T0:T1 in seconds (repeatable); default one phase `all`.
+    /// A phase as NAME=T0:T1 in seconds from the log's start (repeatable); default one
+    /// phase `all`.
     #[arg(long = "phase", value_name = "NAME=T0:T1")]
     phases: Vec<String>,
-    /// Time column (s).
+    /// Find takeoff, hover and landing in the altitude profile (besides any --phase).
+    #[arg(long)]
+    detect_phases: bool,
+    /// Read a truncated or corrupt ULog up to the damage instead of failing.
+    #[arg(long)]
+    allow_truncated: bool,
+    /// Resampling step (s); default: the median step of the position (ULog) or the CSV's
+    /// own step (which must then be even).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// CSV: time column (s).
     #[arg(long, default_value = "t")]
     time_column: String,
-    /// Channel columns, in the order x, y, z, phi, theta, psi.
+    /// CSV: channel columns, in the order x, y, z, phi, theta, psi.
     #[arg(long, value_delimiter = ',', default_value = "x,y,z,phi,theta,psi")]
     columns: Vec<String>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Write plots (responses, divergence curves, standard deviations), the resampled log
+    /// and the results here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
-fn parse_phase(s: &str) -> Result<(String, f64, f64)> {
+fn parse_phase(s: &str) -> Result<Phase> {
     let (name, range) = s
         .split_once('=')
         .with_context(|| format!("--phase `{s}`: expected NAME=T0:T1"))?;
@@ -47,19 +67,51 @@ fn parse_phase(s: &str) -> Result<(String, f64, f64)> {
     if b.is_nan() || a.is_nan() || b <= a {
         bail!("--phase `{s}`: the end must come after the start");
     }
-    Ok((name.trim().to_string(), a, b))
+    Ok(Phase {
+        name: name.trim().to_string(),
+        start: a,
+        end: b,
+    })
 }
 
-const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+/// A loaded log: the grid, where its times start, and any damage.
+struct Loaded {
+    log: FlightLog,
+    origin: f64,
+    damage: Option<ulog::Damage>,
+    format: &'static str,
+}
 
-/// Runs `flightlog`.
-pub fn run(a: &FlightlogArgs) -> Result<()> {
-    let start = Instant::now();
+fn load(a: &FlightlogArgs) -> Result<Loaded> {
+    let shown = a.file.display().to_string();
     if a.file.extension().is_some_and(|e| e == "ulg") {
-        bail!(
-            "{}: PX4 ULog logs are not read in this version; export the topics to CSV",
-            a.file.display()
-        );
+        let f = ulog::read(&a.file)?;
+        if let Some(d) = &f.damage {
+            if !a.allow_truncated {
+                bail!(
+                    "{shown}: {} ({} of {} bytes read); --allow-truncated uses the data before it",
+                    d.what,
+                    d.offset,
+                    f.bytes
+                );
+            }
+            eprintln!(
+                "warning: {shown}: {}; using the data before byte {}",
+                d.what, d.offset
+            );
+        }
+        let origin = f.position[0].0.min(f.attitude[0].0);
+        let shift = |s: &[(f64, [f64; 3])]| -> Vec<(f64, [f64; 3])> {
+            s.iter().map(|(t, v)| (t - origin, *v)).collect()
+        };
+        let log = FlightLog::from_samples(&shift(&f.position), &shift(&f.attitude), a.dt)
+            .with_context(|| shown.clone())?;
+        return Ok(Loaded {
+            log,
+            origin,
+            damage: f.damage,
+            format: "ulog",
+        });
     }
     if a.columns.len() != 6 {
         bail!(
@@ -71,89 +123,264 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
     names.extend(a.columns.iter().map(String::as_str));
     let cols = read_columns(&a.file, &names)?;
     let t = &cols[0];
-    let (t0, t1) = (t[0], *t.last().unwrap());
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let dt = steps[steps.len() / 2];
-    if dt.is_nan() || dt <= 0.0 || steps.iter().any(|s| (s - dt).abs() > 0.01 * dt) {
-        bail!(
-            "{}: column `{}` is not evenly sampled; resample the log first",
-            a.file.display(),
+    if t.len() < 3 {
+        bail!("{shown}: {} rows are too few", t.len());
+    }
+    let step = tetherlyap_model::flight_log::median_step(t);
+    let even = step > 0.0
+        && t.windows(2)
+            .all(|w| (w[1] - w[0] - step).abs() <= 0.01 * step);
+    let log = match a.dt {
+        None if !even => bail!(
+            "{shown}: column `{}` is not evenly sampled; give --dt to resample",
             a.time_column
-        );
-    }
-    let phases = if a.phases.is_empty() {
-        vec![("all".to_string(), t0, t1)]
-    } else {
-        a.phases
-            .iter()
-            .map(|p| parse_phase(p))
-            .collect::<Result<Vec<_>>>()?
-    };
-    let mut out = Vec::new();
-    for (name, p0, p1) in &phases {
-        let idx: Vec<usize> = (0..t.len())
-            .filter(|&i| t[i] >= *p0 && t[i] <= *p1)
-            .collect();
-        let mut channels = serde_json::Map::new();
-        for (c, key) in CHANNELS.iter().enumerate() {
-            let x: Vec<f64> = idx.iter().map(|&i| cols[c + 1][i]).collect();
-            let n = x.len() as f64;
-            let mean = x.iter().sum::<f64>() / n.max(1.0);
-            let std =
-                (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
-            let est = auto_settings(&x, None, None, None, None)
-                .and_then(|s| rosenstein(&x, &s.settings).map(|d| (s, d)));
-            channels.insert(key.to_string(), match est {
-                Ok((s, d)) => json!({
-                    "lyapunov": d.per_sample / dt, "per_sample": d.per_sample, "std": std,
-                    "emb_dim": s.settings.dim, "lag": s.settings.lag, "theiler": s.settings.theiler,
-                    "fit_range": [d.fit_range.0, d.fit_range.1], "r2": d.r2, "samples": x.len(),
-                }),
-                Err(e) => json!({"lyapunov": Value::Null, "std": std, "samples": x.len(), "error": e.to_string()}),
-            });
+        ),
+        None => FlightLog {
+            t: t.clone(),
+            channels: std::array::from_fn(|c| cols[c + 1].clone()),
+        },
+        Some(dt) => {
+            let pick = |c0: usize| -> Vec<(f64, [f64; 3])> {
+                (0..t.len())
+                    .map(|i| (t[i], [cols[c0][i], cols[c0 + 1][i], cols[c0 + 2][i]]))
+                    .collect()
+            };
+            FlightLog::from_samples(&pick(1), &pick(4), Some(dt)).with_context(|| shown.clone())?
         }
-        out.push(json!({"name": name, "start": p0, "end": p1, "channels": channels}));
+    };
+    Ok(Loaded {
+        log,
+        origin: 0.0,
+        damage: None,
+        format: "csv",
+    })
+}
+
+fn channel_json(c: &ChannelStability, dt: f64) -> Value {
+    match &c.estimate {
+        Ok((s, d)) => json!({
+            "lyapunov": d.per_sample / dt, "per_sample": d.per_sample, "std": c.std,
+            "emb_dim": s.dim, "lag": s.lag, "theiler": s.theiler, "trajectory_len": s.trajectory_len,
+            "fit_range": [d.fit_range.0, d.fit_range.1], "r2": d.r2, "samples": c.samples,
+        }),
+        Err(e) => {
+            json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e})
+        }
     }
-    if a.json {
-        println!(
-            "{}",
-            json!({
-                "source": a.file.display().to_string(), "start": t0, "end": t1, "samples": t.len(), "dt": dt,
-                "phases": out, "wall_s": start.elapsed().as_secs_f64(),
-            })
-        );
-    } else {
-        println!(
-            "log           {} ({} samples, {t0}–{t1} s, dt = {dt} s)",
-            a.file.display(),
-            t.len()
-        );
-        for p in &out {
-            println!(
-                "\n[{}] {}–{} s",
-                p["name"].as_str().unwrap_or(""),
-                p["start"],
-                p["end"]
-            );
-            for key in CHANNELS {
-                let c = &p["channels"][key];
-                match c["lyapunov"].as_f64() {
-                    Some(l) => println!(
-                        "  {key:>6}  λ = {l:>10.5} 1/s   std = {:.5}   (m = {}, lag = {}, R² = {:.3})",
-                        c["std"].as_f64().unwrap_or(f64::NAN),
-                        c["emb_dim"],
-                        c["lag"],
-                        c["r2"].as_f64().unwrap_or(f64::NAN)
-                    ),
-                    None => println!(
-                        "  {key:>6}  λ = —   std = {:.5}   ({})",
-                        c["std"].as_f64().unwrap_or(f64::NAN),
-                        c["error"].as_str().unwrap_or("")
-                    ),
-                }
+}
+
+/// Runs `flightlog`.
+pub fn run(a: &FlightlogArgs) -> Result<()> {
+    let start = Instant::now();
+    let loaded = load(a)?;
+    let log = &loaded.log;
+    let dt = log.dt();
+    let (t0, t1) = (log.t[0], log.t[log.t.len() - 1]);
+    let mut phases = a
+        .phases
+        .iter()
+        .map(|p| parse_phase(p))
+        .collect::<Result<Vec<_>>>()?;
+    let mut detection = Value::Null;
+    if a.detect_phases {
+        match detect_phases(&log.t, &log.channels[2]) {
+            Ok(found) => phases.extend(found),
+            Err(why) => {
+                eprintln!("warning: {}: no phases detected: {why}", a.file.display());
+                detection = json!(why);
             }
         }
     }
+    if phases.is_empty() {
+        phases.push(Phase {
+            name: "all".into(),
+            start: t0,
+            end: t1,
+        });
+    }
+    let results: Vec<[ChannelStability; 6]> = phases
+        .iter()
+        .map(|p| {
+            let w = log.window(p.start, p.end);
+            std::array::from_fn(|c| channel_stability(&log.channels[c][w.clone()]))
+        })
+        .collect();
+    let phase_json: Vec<Value> = phases
+        .iter()
+        .zip(&results)
+        .map(|(p, r)| {
+            let channels: serde_json::Map<String, Value> = CHANNELS
+                .iter()
+                .zip(r)
+                .map(|(k, c)| (k.to_string(), channel_json(c, dt)))
+                .collect();
+            json!({"name": p.name, "start": p.start, "end": p.end, "channels": channels})
+        })
+        .collect();
+    let summary = json!({
+        "source": a.file.display().to_string(), "format": loaded.format, "start": t0, "end": t1,
+        "samples": log.t.len(), "dt": dt, "time_origin": loaded.origin,
+        "damage": loaded.damage.as_ref().map(|d| json!({"offset": d.offset, "what": d.what})),
+        "phase_detection_failed": detection, "phases": phase_json,
+        "wall_s": start.elapsed().as_secs_f64(),
+    });
+    if let Some(dir) = &a.out {
+        write_outputs(dir, &a.file, log, &phases, &results, &summary)?;
+    }
+    if a.json {
+        println!("{summary}");
+        return Ok(());
+    }
+    println!(
+        "log           {} ({}, {} samples, {t0:.3}–{t1:.3} s, dt = {dt} s)",
+        a.file.display(),
+        loaded.format,
+        log.t.len()
+    );
+    for (p, r) in phases.iter().zip(&results) {
+        println!("\n[{}] {:.3}–{:.3} s", p.name, p.start, p.end);
+        for (key, c) in CHANNELS.iter().zip(r) {
+            match &c.estimate {
+                Ok((s, d)) => println!(
+                    "  {key:>6}  λ = {:>10.5} 1/s   std = {:.5}   (m = {}, lag = {}, R² = {:.3})",
+                    d.per_sample / dt,
+                    c.std,
+                    s.dim,
+                    s.lag,
+                    d.r2
+                ),
+                Err(e) => println!("  {key:>6}  λ = —   std = {:.5}   ({e})", c.std),
+            }
+        }
+    }
+    if let Some(dir) = &a.out {
+        println!("\nwrote {}", dir.display());
+    }
+    Ok(())
+}
+
+const LABELS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
+
+fn write_outputs(
+    dir: &Path,
+    file: &Path,
+    log: &FlightLog,
+    phases: &[Phase],
+    results: &[[ChannelStability; 6]],
+    summary: &Value,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let name = file.display().to_string();
+    // The responses, as logged (Fig. 18–22).
+    let series = |c: usize| Series {
+        markers: false,
+        label: LABELS[c].into(),
+        points: log
+            .t
+            .iter()
+            .zip(&log.channels[c])
+            .map(|(t, v)| (*t, *v))
+            .collect(),
+    };
+    write_figure(
+        &dir.join("responses.svg"),
+        &Figure {
+            title: &format!("Logged responses: {name}"),
+            x_label: "time (s)",
+            log_x: false,
+            panels: vec![
+                Panel {
+                    y_label: "position (m)".into(),
+                    series: (0..3).map(series).collect(),
+                    band: None,
+                },
+                Panel {
+                    y_label: "attitude (rad)".into(),
+                    series: (3..6).map(series).collect(),
+                    band: None,
+                },
+            ],
+        },
+    )?;
+    // Divergence curves: one panel per phase, one line per channel.
+    let panels = phases
+        .iter()
+        .zip(results)
+        .map(|(p, r)| Panel {
+            y_label: format!("{}: ⟨ln d(k)⟩", p.name),
+            series: r
+                .iter()
+                .enumerate()
+                .filter_map(|(c, s)| {
+                    let (_, d) = s.estimate.as_ref().ok()?;
+                    Some(Series {
+                        markers: false,
+                        label: format!("{} (slope {:.4}/sample)", LABELS[c], d.per_sample),
+                        points: d
+                            .curve
+                            .iter()
+                            .enumerate()
+                            .map(|(k, v)| (k as f64, *v))
+                            .collect(),
+                    })
+                })
+                .collect(),
+            band: None,
+        })
+        .collect();
+    write_figure(
+        &dir.join("divergence.svg"),
+        &Figure {
+            title: &format!("Rosenstein divergence per phase: {name}"),
+            x_label: "steps k (samples)",
+            log_x: false,
+            panels,
+        },
+    )?;
+    // Standard deviations per phase (Fig. 23): position and attitude panels.
+    let std_panel = |range: std::ops::Range<usize>, label: &str| Panel {
+        y_label: label.into(),
+        series: range
+            .map(|c| Series {
+                markers: true,
+                label: LABELS[c].into(),
+                points: results
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| ((i + 1) as f64, r[c].std))
+                    .collect(),
+            })
+            .collect(),
+        band: None,
+    };
+    let order: Vec<String> = phases
+        .iter()
+        .enumerate()
+        .map(|(i, p)| format!("{} = {}", i + 1, p.name))
+        .collect();
+    write_figure(
+        &dir.join("std.svg"),
+        &Figure {
+            title: &format!("Standard deviation per phase: {name}"),
+            x_label: &format!("phase ({})", order.join(", ")),
+            log_x: false,
+            panels: vec![
+                std_panel(0..3, "position std (m)"),
+                std_panel(3..6, "attitude std (rad)"),
+            ],
+        },
+    )?;
+    // The log as analysed (resampled, in our frames) and the results.
+    let mut w = csv::Writer::from_path(dir.join("log.csv"))
+        .with_context(|| format!("cannot write {}", dir.join("log.csv").display()))?;
+    w.write_record(["t", "x", "y", "z", "phi", "theta", "psi"])?;
+    for i in 0..log.t.len() {
+        let mut row = vec![log.t[i].to_string()];
+        row.extend(log.channels.iter().map(|c| c[i].to_string()));
+        w.write_record(row)?;
+    }
+    w.flush()?;
+    std::fs::write(dir.join("flightlog.json"), format!("{summary}\n"))
+        .with_context(|| format!("cannot write {}", dir.join("flightlog.json").display()))?;
     Ok(())
 }

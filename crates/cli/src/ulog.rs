@@ -1,0 +1,337 @@
+//! PX4 ULog flight logs (format: PX4 docs, "ULog File Format"), read with `px4-ulog`:
+//! `vehicle_local_position` (x, y, z in NED) and `vehicle_attitude` (q, body FRD → NED),
+//! fields found by name, converted to our frames. Records are framed here, one at a time,
+//! so that a truncated or corrupt record is reported at its byte offset and everything
+//! before it is kept.
+
+use anyhow::{Context, Result, bail};
+use px4_ulog::stream_parser::{DataMessage, LogParser};
+use std::path::Path;
+use tetherlyap_model::frames::{ned_to_enu, px4_quaternion_to_euler};
+
+/// Where a log is damaged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Damage {
+    /// Byte offset of the first bad record.
+    pub offset: u64,
+    /// What is wrong.
+    pub what: String,
+}
+
+/// The samples read from a log, in our frames.
+#[derive(Debug, Default)]
+pub struct UlogFlight {
+    /// `(t (s), [x, y, z] (m))`, x = east, y = north, z = up.
+    pub position: Vec<(f64, [f64; 3])>,
+    /// `(t (s), [φ, θ, ψ] (rad))`.
+    pub attitude: Vec<(f64, [f64; 3])>,
+    /// The damage that ended reading, if any.
+    pub damage: Option<Damage>,
+    /// File length (bytes).
+    pub bytes: u64,
+}
+
+fn floats(msg: &DataMessage, names: &[&str]) -> Option<Vec<f64>> {
+    names
+        .iter()
+        .map(|n| {
+            let f = msg.flattened_format;
+            f.get_field_parser::<f32>(n)
+                .map(|p| f64::from(p.parse(msg.data)))
+                .ok()
+                .or_else(|| f.get_field_parser::<f64>(n).map(|p| p.parse(msg.data)).ok())
+        })
+        .collect()
+}
+
+/// Reads the position and attitude of the first instance of each topic.
+pub fn read(path: &Path) -> Result<UlogFlight> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let name = path.display().to_string();
+    let len = bytes.len() as u64;
+    let mut out = UlogFlight {
+        bytes: len,
+        ..Default::default()
+    };
+    let (mut pos_fields, mut att_fields) = (None::<Vec<String>>, None::<Vec<String>>);
+    let mut damage = None;
+    {
+        let (position, attitude) = (&mut out.position, &mut out.attitude);
+        let mut on_data = |msg: &DataMessage| {
+            if msg.multi_id != px4_ulog::full_parser::MultiId::new(0) {
+                return;
+            }
+            let f = msg.flattened_format;
+            let Some(ts) = &f.timestamp_field else { return };
+            let t = ts.parse_timestamp(msg.data) as f64 * 1e-6;
+            match f.message_name() {
+                "vehicle_local_position" => match floats(msg, &["x", "y", "z"]) {
+                    Some(v) => position.push((t, ned_to_enu([v[0], v[1], v[2]]))),
+                    None => {
+                        pos_fields.get_or_insert_with(|| field_names(msg));
+                    }
+                },
+                "vehicle_attitude" => match floats(msg, &["q[0]", "q[1]", "q[2]", "q[3]"]) {
+                    Some(q) => {
+                        attitude.push((t, px4_quaternion_to_euler([q[0], q[1], q[2], q[3]])))
+                    }
+                    None => {
+                        att_fields.get_or_insert_with(|| field_names(msg));
+                    }
+                },
+                _ => {}
+            }
+        };
+        let mut parser = LogParser::default();
+        parser.set_data_message_callback(&mut on_data);
+        if bytes.len() < 16 {
+            bail!(
+                "{name}: {} bytes: not a ULog file (the header alone is 16 bytes)",
+                len
+            );
+        }
+        parser
+            .consume_bytes(&bytes[..16])
+            .map_err(|e| anyhow::anyhow!("{name}: not a ULog file: {e}"))?;
+        // Sections: the primary one, then any appended ones (their offsets come with the
+        // flag-bits record).
+        let mut at = 16u64;
+        let mut sections: Option<Vec<(u64, u64)>> = None;
+        let mut section = 0usize;
+        loop {
+            if sections.is_none() && parser.header_complete() {
+                let offs: Vec<u64> = parser
+                    .appended_offsets()
+                    .iter()
+                    .copied()
+                    .filter(|o| *o != 0 && *o < len)
+                    .collect();
+                let mut starts = vec![16u64];
+                starts.extend(&offs);
+                let mut s: Vec<(u64, u64)> = starts.windows(2).map(|w| (w[0], w[1])).collect();
+                s.push((*starts.last().unwrap(), len));
+                sections = Some(s);
+            }
+            let end = sections.as_ref().map_or(len, |s| s[section].1);
+            let last = sections.as_ref().is_none_or(|s| section + 1 == s.len());
+            if at >= end {
+                if last {
+                    break;
+                }
+                section += 1;
+                parser.clear_leftover();
+                at = sections.as_ref().unwrap()[section].0;
+                continue;
+            }
+            let fits = at + 3 <= end && {
+                let size = u64::from(u16::from_le_bytes([
+                    bytes[at as usize],
+                    bytes[at as usize + 1],
+                ]));
+                at + 3 + size <= end
+            };
+            if !fits {
+                if !last {
+                    // A section cut short by the next appended one: continue there.
+                    at = end;
+                    continue;
+                }
+                let what = if at + 3 > end {
+                    format!(
+                        "truncated: the file ends at byte {len}, inside a record header at byte {at}"
+                    )
+                } else {
+                    let size = u16::from_le_bytes([bytes[at as usize], bytes[at as usize + 1]]);
+                    format!(
+                        "truncated: a record of {} bytes starts at byte {at}, but the file ends at byte {len}",
+                        size as u64 + 3
+                    )
+                };
+                damage = Some(Damage { offset: at, what });
+                break;
+            }
+            let size = u64::from(u16::from_le_bytes([
+                bytes[at as usize],
+                bytes[at as usize + 1],
+            ]));
+            let rec = &bytes[at as usize..(at + 3 + size) as usize];
+            if let Err(e) = parser.consume_bytes(rec) {
+                if !parser.in_data() {
+                    bail!("{name}: corrupt definitions at byte {at}: {e}");
+                }
+                damage = Some(Damage {
+                    offset: at,
+                    what: format!(
+                        "corrupt record (type {:?}) at byte {at}: {e}",
+                        rec[2] as char
+                    ),
+                });
+                break;
+            }
+            at += 3 + size;
+        }
+    }
+    if out.position.is_empty() {
+        match pos_fields {
+            Some(f) => bail!(
+                "{name}: vehicle_local_position has no float fields x, y, z (fields: {})",
+                f.join(", ")
+            ),
+            None => bail!("{name}: no vehicle_local_position samples"),
+        }
+    }
+    if out.attitude.is_empty() {
+        match att_fields {
+            Some(f) => bail!(
+                "{name}: vehicle_attitude has no quaternion q[0]..q[3] (fields: {})",
+                f.join(", ")
+            ),
+            None => bail!("{name}: no vehicle_attitude samples"),
+        }
+    }
+    out.damage = damage;
+    Ok(out)
+}
+
+fn field_names(msg: &DataMessage) -> Vec<String> {
+    msg.flattened_format
+        .field_iter()
+        .map(|f| f.flattened_field_name.clone())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    //! Against pyulog 1.2 on the public logs in `../shared/data/ulog/` (counts and sample 50
+    //! of each topic, read by `ULog(path).data_list`); skipped where that folder is absent.
+    use super::*;
+
+    fn shared(name: &str) -> Option<std::path::PathBuf> {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/data/ulog")
+            .join(name);
+        if p.exists() {
+            Some(p)
+        } else {
+            eprintln!("skipped: {} is absent", p.display());
+            None
+        }
+    }
+
+    #[test]
+    fn public_logs_read_as_pyulog_reads_them() {
+        // (file, position count, attitude count, t50 pos (µs), NED pos 50, t50 att, q 50)
+        type Case = (&'static str, usize, usize, u64, [f64; 3], u64, [f64; 4]);
+        let cases: [Case; 3] = [
+            (
+                "sample_log_small.ulg",
+                636,
+                1298,
+                20971931,
+                [0.0, 0.0, -1.1739048957824707],
+                20727531,
+                [
+                    0.9942987561225891,
+                    0.009553676471114159,
+                    4.482411895878613e-05,
+                    0.10620235651731491,
+                ],
+            ),
+            (
+                "quadrotor_local.ulg",
+                926,
+                1851,
+                109851805,
+                [
+                    0.6168509125709534,
+                    -2.7019309997558594,
+                    -0.44652917981147766,
+                ],
+                107405677,
+                [
+                    0.9790913462638855,
+                    0.007223473396152258,
+                    0.005416365340352058,
+                    0.20322102308273315,
+                ],
+            ),
+            (
+                "sample_appended_multiple.ulg",
+                95,
+                306,
+                17339229,
+                [0.0, 0.0, -0.47461047768592834],
+                13840054,
+                [
+                    0.7628543376922607,
+                    -0.029597382992506027,
+                    0.010698909871280193,
+                    0.6458040475845337,
+                ],
+            ),
+        ];
+        for (file, np, na, tp, p, ta, q) in cases {
+            let Some(path) = shared(file) else { return };
+            let f = read(&path).unwrap();
+            assert_eq!((f.position.len(), f.attitude.len()), (np, na), "{file}");
+            assert!(f.damage.is_none(), "{file}: {:?}", f.damage);
+            let (t, v) = f.position[50];
+            assert!((t - tp as f64 * 1e-6).abs() < 1e-9, "{file}: {t}");
+            let want = ned_to_enu(p);
+            assert!(
+                (0..3).all(|k| (v[k] - want[k]).abs() < 1e-12),
+                "{file}: {v:?} vs {want:?}"
+            );
+            let (t, a) = f.attitude[50];
+            assert!((t - ta as f64 * 1e-6).abs() < 1e-9, "{file}: {t}");
+            let want = px4_quaternion_to_euler(q);
+            assert!(
+                (0..3).all(|k| (a[k] - want[k]).abs() < 1e-12),
+                "{file}: {a:?} vs {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn truncated_and_corrupt_logs_name_the_byte_offset() {
+        let Some(path) = shared("sample_log_small.ulg") else {
+            return;
+        };
+        let full = std::fs::read(&path).unwrap();
+        let dir = std::env::temp_dir().join(format!("tetherlyap-ulog-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // Walk the record framing independently to find the record holding byte 500,000.
+        let mut at = 16usize;
+        let cut = 500_000;
+        while at + 3 + (u16::from_le_bytes([full[at], full[at + 1]]) as usize) <= cut {
+            at += 3 + u16::from_le_bytes([full[at], full[at + 1]]) as usize;
+        }
+        let p = dir.join("cut.ulg");
+        std::fs::write(&p, &full[..cut]).unwrap();
+        let f = read(&p).unwrap();
+        let d = f.damage.expect("the cut is found");
+        assert_eq!(d.offset, at as u64);
+        assert!(d.what.contains("truncated"), "{}", d.what);
+        let whole = read(&path).unwrap();
+        // Everything before the cut is kept, identical.
+        assert!(f.position.len() > 300 && f.position.len() < whole.position.len());
+        assert_eq!(f.position[..], whole.position[..f.position.len()]);
+        // A data record pointing at an unregistered message id: corrupt, at its offset.
+        let mut bad = full.clone();
+        let mut at = 16usize;
+        while !(at > 400_000 && bad[at + 2] == b'D') {
+            at += 3 + u16::from_le_bytes([bad[at], bad[at + 1]]) as usize;
+        }
+        bad[at + 3] = 0xEE;
+        bad[at + 4] = 0xEE;
+        let p = dir.join("bad.ulg");
+        std::fs::write(&p, &bad).unwrap();
+        let d = read(&p).unwrap().damage.expect("corruption found");
+        assert_eq!(d.offset, at as u64);
+        assert!(d.what.contains("corrupt"), "{}", d.what);
+        // Not a ULog at all.
+        std::fs::write(dir.join("no.ulg"), b"hello, this is not a log").unwrap();
+        let e = read(&dir.join("no.ulg")).unwrap_err().to_string();
+        assert!(e.contains("not a ULog file"), "{e}");
+    }
+}

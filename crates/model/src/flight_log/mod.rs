@@ -1,0 +1,153 @@
+//! Logged flights: position and attitude in our frames on one even time grid, the flight
+//! phases found in the altitude profile, and the stability of each phase and channel from
+//! the data (the paper's section 5.3).
+
+mod phases;
+mod stability;
+
+pub use phases::detect_phases;
+pub use stability::{ChannelStability, channel_stability};
+
+/// The channels, in order: position (m) and Euler angles (rad) in our frames.
+pub const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+
+/// Why a flight log cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FlightLogError {
+    /// Too few samples, or none in common between position and attitude.
+    #[error("{0}")]
+    TooShort(String),
+    /// Times that do not increase, or a non-finite value.
+    #[error("{0}")]
+    Bad(String),
+}
+
+/// A logged flight on an even grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightLog {
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// `x y z φ θ ψ` (m, rad), one vector per channel.
+    pub channels: [Vec<f64>; 6],
+}
+
+/// Timed samples of three quantities: `(t (s), [a, b, c])`.
+pub type Samples = [(f64, [f64; 3])];
+
+fn check(name: &str, s: &Samples) -> Result<(), FlightLogError> {
+    if s.len() < 2 {
+        return Err(FlightLogError::TooShort(format!(
+            "{name}: {} samples",
+            s.len()
+        )));
+    }
+    for (i, w) in s.windows(2).enumerate() {
+        if w[1].0 <= w[0].0 || !w[1].0.is_finite() {
+            return Err(FlightLogError::Bad(format!(
+                "{name}: sample {}: time {} s does not follow {} s",
+                i + 1,
+                w[1].0,
+                w[0].0
+            )));
+        }
+    }
+    if let Some((i, _)) = s
+        .iter()
+        .enumerate()
+        .find(|(_, v)| v.1.iter().any(|x| !x.is_finite()))
+    {
+        return Err(FlightLogError::Bad(format!(
+            "{name}: sample {i} at {} s is not finite",
+            s[i].0
+        )));
+    }
+    Ok(())
+}
+
+/// Linear interpolation of `s` at `t` (inside its time range), from the hint `k`.
+fn interp(s: &Samples, t: f64, k: &mut usize) -> [f64; 3] {
+    while *k + 2 < s.len() && s[*k + 1].0 < t {
+        *k += 1;
+    }
+    let (a, b) = (&s[*k], &s[*k + 1]);
+    let f = ((t - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
+    [0, 1, 2].map(|c| a.1[c] + f * (b.1[c] - a.1[c]))
+}
+
+/// Unwraps an angle series so that it has no jumps of more than π.
+pub fn unwrap(a: &mut [f64]) {
+    let tau = std::f64::consts::TAU;
+    for i in 1..a.len() {
+        let d = a[i] - a[i - 1];
+        a[i] -= tau * (d / tau).round();
+    }
+}
+
+/// Median step of a time series (s).
+pub fn median_step(t: &[f64]) -> f64 {
+    let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    d.sort_by(f64::total_cmp);
+    d.get(d.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+impl FlightLog {
+    /// Puts position and attitude samples on one grid of step `dt` (default: the median
+    /// step of the position) over their common time range, by linear interpolation; the
+    /// angles are unwrapped first (so ψ is continuous through ±π).
+    pub fn from_samples(
+        position: &Samples,
+        attitude: &Samples,
+        dt: Option<f64>,
+    ) -> Result<Self, FlightLogError> {
+        check("position", position)?;
+        check("attitude", attitude)?;
+        let mut att = attitude.to_vec();
+        for c in 0..3 {
+            let mut a: Vec<f64> = att.iter().map(|s| s.1[c]).collect();
+            unwrap(&mut a);
+            att.iter_mut().zip(a).for_each(|(s, v)| s.1[c] = v);
+        }
+        let t0 = position[0].0.max(att[0].0);
+        let t1 = position[position.len() - 1].0.min(att[att.len() - 1].0);
+        let pos_t: Vec<f64> = position.iter().map(|s| s.0).collect();
+        let dt = dt.unwrap_or_else(|| median_step(&pos_t));
+        if dt.is_nan() || dt <= 0.0 || t1 <= t0 {
+            return Err(FlightLogError::TooShort(format!(
+                "position ({}–{} s) and attitude ({}–{} s) share no time range at a step of {dt} s",
+                position[0].0,
+                position[position.len() - 1].0,
+                att[0].0,
+                att[att.len() - 1].0
+            )));
+        }
+        let n = ((t1 - t0) / dt).floor() as usize + 1;
+        let mut log = FlightLog {
+            t: Vec::with_capacity(n),
+            channels: Default::default(),
+        };
+        let (mut kp, mut ka) = (0, 0);
+        for i in 0..n {
+            let t = t0 + i as f64 * dt;
+            let p = interp(position, t, &mut kp);
+            let a = interp(&att, t, &mut ka);
+            log.t.push(t);
+            for c in 0..3 {
+                log.channels[c].push(p[c]);
+                log.channels[3 + c].push(a[c]);
+            }
+        }
+        Ok(log)
+    }
+
+    /// The sampling interval (s).
+    pub fn dt(&self) -> f64 {
+        median_step(&self.t)
+    }
+
+    /// Indices of the samples in `[t0, t1]`.
+    pub fn window(&self, t0: f64, t1: f64) -> std::ops::Range<usize> {
+        let a = self.t.partition_point(|t| *t < t0);
+        let b = self.t.partition_point(|t| *t <= t1);
+        a..b.max(a)
+    }
+}
