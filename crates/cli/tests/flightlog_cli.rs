@@ -186,3 +186,57 @@ fn ulog_frames_phases_and_truncation() {
         j["end"]
     );
 }
+
+#[test]
+fn simulate_writes_a_reproducible_noisy_flight_log() {
+    let dir = common::scratch("flight-log");
+    let (truth, log, again) = (
+        dir.join("truth.csv"),
+        dir.join("log.csv"),
+        dir.join("again.csv"),
+    );
+    for (out, fl) in [(&truth, &log), (&dir.join("t2.csv"), &again)] {
+        let o = run(&[
+            "simulate",
+            "--preset",
+            "paper-flight",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+            "--flight-log",
+            fl.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (a, b) = (
+        std::fs::read_to_string(&log).unwrap(),
+        std::fs::read_to_string(&again).unwrap(),
+    );
+    assert_eq!(a, b, "same seed, same log");
+    let rows = |s: &str| -> Vec<Vec<f64>> {
+        s.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (m, t) = (rows(&a), rows(&std::fs::read_to_string(&truth).unwrap()));
+    assert_eq!(m.len(), t.len());
+    // Measured minus true: the configured noise, 0.02 m and 0.002 rad (1σ), mean zero.
+    for (c, sd) in [
+        (1, 0.02),
+        (2, 0.02),
+        (3, 0.02),
+        (4, 0.002),
+        (5, 0.002),
+        (6, 0.002),
+    ] {
+        let e: Vec<f64> = m.iter().zip(&t).map(|(a, b)| a[c] - b[c]).collect();
+        let n = e.len() as f64;
+        let mean = e.iter().sum::<f64>() / n;
+        let s = (e.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+        assert!(
+            (s / sd - 1.0).abs() < 0.05 && mean.abs() < 0.05 * sd,
+            "column {c}: {mean} ± {s}"
+        );
+    }
+}

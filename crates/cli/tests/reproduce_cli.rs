@@ -34,7 +34,15 @@ fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
     for f in ["report.md", "report.html", "table3.csv", "results.json"] {
         assert!(one.join(f).exists(), "{f} missing");
     }
-    for fig in ["fig11", "fig12", "fig13", "fig14", "fig15a", "fig15b"] {
+    for fig in [
+        "fig11",
+        "fig12",
+        "fig13",
+        "fig14",
+        "fig15a",
+        "fig15b",
+        "flight_test",
+    ] {
         for ext in ["svg", "png"] {
             let p = one.join(format!("{fig}.{ext}"));
             assert!(
@@ -55,6 +63,27 @@ fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
         html.contains("data:image/png;base64,"),
         "figures not embedded"
     );
+    // The flight tests: model and data for the same closed-loop flight, each claim judged.
+    assert!(
+        md.contains("Flight tests (section 5.3)")
+            && md.contains("Test 1, ")
+            && md.contains("Test 2, ")
+    );
+    let ft = &a["flight_test"]["phases"];
+    let names: Vec<&str> = ft
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["takeoff", "hover", "yaw", "landing"]);
+    for p in ft.as_array().unwrap() {
+        // The PID-flown vehicle: every closed-loop channel exponent negative.
+        for c in ["x", "y", "z", "phi", "theta", "psi"] {
+            assert!(p["channels"][c]["model"].as_f64().unwrap() < 0.0, "{p}");
+        }
+    }
+    assert_eq!(a["flight_test"], b["flight_test"]);
     let t3 = std::fs::read_to_string(one.join("table3.csv")).unwrap();
     assert_eq!(t3.lines().count(), 7);
     // Identical numbers whatever the thread count (wall times aside).

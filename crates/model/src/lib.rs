@@ -11,6 +11,7 @@ pub mod air;
 pub mod analysis;
 pub mod controller;
 pub mod flight_log;
+pub mod flight_test;
 pub mod frames;
 pub mod identify;
 pub mod paper_cases;

@@ -162,6 +162,7 @@ fn channel_json(c: &ChannelStability, dt: f64) -> Value {
             "lyapunov": d.per_sample / dt, "per_sample": d.per_sample, "std": c.std,
             "emb_dim": s.dim, "lag": s.lag, "theiler": s.theiler, "trajectory_len": s.trajectory_len,
             "fit_range": [d.fit_range.0, d.fit_range.1], "r2": d.r2, "samples": c.samples,
+            "noise_like": c.noise_like,
         }),
         Err(e) => {
             json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e})
@@ -242,12 +243,17 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         for (key, c) in CHANNELS.iter().zip(r) {
             match &c.estimate {
                 Ok((s, d)) => println!(
-                    "  {key:>6}  λ = {:>10.5} 1/s   std = {:.5}   (m = {}, lag = {}, R² = {:.3})",
+                    "  {key:>6}  λ = {:>10.5} 1/s   std = {:.5}   (m = {}, lag = {}, R² = {:.3}){}",
                     d.per_sample / dt,
                     c.std,
                     s.dim,
                     s.lag,
-                    d.r2
+                    d.r2,
+                    if c.noise_like {
+                        "  noise-like: decorrelates within one sample"
+                    } else {
+                        ""
+                    }
                 ),
                 Err(e) => println!("  {key:>6}  λ = —   std = {:.5}   ({e})", c.std),
             }

@@ -315,6 +315,8 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     }
     t3.flush()?;
 
+    let mut report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
+    let flight = crate::commands::flight_section::flight_section(dir, &mut report, &settings)?;
     // Machine-readable results.
     let all: Vec<serde_json::Value> = results
         .iter()
@@ -330,11 +332,10 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     std::fs::write(
         dir.join("results.json"),
         serde_json::to_string_pretty(
-            &json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all}),
+            &json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight}),
         )?,
     )?;
 
-    let report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
     std::fs::write(dir.join("report.md"), report.markdown())?;
     std::fs::write(
         dir.join("report.html"),
@@ -352,7 +353,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
             wall_s - compute_s
         );
         println!(
-            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b (.svg, .png)",
+            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b and flight_test (.svg, .png)",
             dir.display()
         );
     }

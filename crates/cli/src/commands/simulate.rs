@@ -8,7 +8,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tetherlyap_model::quadrotor::STATE_NAMES;
+use tetherlyap_model::quadrotor::{Quadrotor, STATE_NAMES};
 use tetherlyap_model::simulate::{Event, SimFailure, Trajectory, simulate};
 
 /// Arguments of `simulate`.
@@ -22,9 +22,33 @@ pub struct SimulateArgs {
     /// Plot position, attitude, rotor speeds and tension (.svg or .png).
     #[arg(long, value_name = "FILE.svg|.png")]
     plot: Option<PathBuf>,
+    /// Write a synthetic flight log (CSV `t,x,y,z,phi,theta,psi`): what the sensors
+    /// measured, with the scenario's `[sensors]` noise, for `flightlog` and `lyap-series`.
+    #[arg(long, value_name = "FILE.csv")]
+    flight_log: Option<PathBuf>,
     /// Print a JSON summary.
     #[arg(long)]
     json: bool,
+}
+
+/// Writes the measured position and attitude along `traj` as a flight log.
+pub fn write_flight_log(path: &Path, model: &Quadrotor, traj: &Trajectory) -> Result<()> {
+    use std::io::Write;
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    writeln!(w, "t,x,y,z,phi,theta,psi")?;
+    for (t, x) in traj.t.iter().zip(&traj.states) {
+        let m = model.measured(*t, x);
+        writeln!(
+            w,
+            "{t},{},{},{},{},{},{}",
+            m[0], m[1], m[2], m[3], m[4], m[5]
+        )?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
 }
 
 /// The CSV header (the first 23 columns are fixed; more may follow).
@@ -133,6 +157,9 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     };
     if let Some(p) = &a.out {
         write_csv(p, &traj)?;
+    }
+    if let Some(p) = &a.flight_log {
+        write_flight_log(p, &s.model, &traj)?;
     }
     if let Some(p) = &a.plot {
         plot(p, &format!("Simulation: {}", s.source_name), &traj)?;

@@ -1,7 +1,9 @@
 //! Stability of one channel of a logged phase from the data: Rosenstein's maximal exponent
 //! with automatic settings (capped on short records) and the standard deviation (Fig. 23).
 
-use tetherlyap_numerics::series::{Divergence, RosensteinSettings, auto_settings, rosenstein};
+use tetherlyap_numerics::series::{
+    Divergence, RosensteinSettings, auto_settings, lag_from_autocorrelation, rosenstein,
+};
 
 /// One channel of one phase.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,6 +14,9 @@ pub struct ChannelStability {
     pub std: f64,
     /// The estimate and its settings, or why there is none.
     pub estimate: Result<(RosensteinSettings, Divergence), String>,
+    /// The series decorrelates within one sample (autocorrelation below 1/e at lag 1):
+    /// white-noise-like, so the exponent measures the noise, not the dynamics.
+    pub noise_like: bool,
 }
 
 impl ChannelStability {
@@ -37,5 +42,6 @@ pub fn channel_stability(x: &[f64]) -> ChannelStability {
         samples: x.len(),
         std,
         estimate,
+        noise_like: std > 0.0 && lag_from_autocorrelation(x) == 1,
     }
 }

@@ -193,6 +193,11 @@ start = 0.0
 end = 20.0
 
 [[phase]]
+name = "hover"
+start = 25.0
+end = 45.0
+
+[[phase]]
 name = "yaw"
 start = 46.0
 end = 55.0

@@ -1,0 +1,73 @@
+//! Model against data for one flight (the paper's section 5.3): the closed-loop scenario
+//! is simulated and analysed (finite-time channel exponents by tangent integration), and
+//! the same flight's sensor log (state plus sensor noise at the output rate) is analysed
+//! as measured data would be (Rosenstein per channel, standard deviations).
+
+use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
+use crate::flight_log::{ChannelStability, FlightLog, channel_stability};
+use crate::scenario::Scenario;
+
+/// One phase: the model's channel exponents and the data's estimates.
+#[derive(Debug, Clone)]
+pub struct PhaseComparison {
+    /// Phase name.
+    pub name: String,
+    /// Analysed start and end (s).
+    pub start: f64,
+    /// See `start`.
+    pub end: f64,
+    /// Model channel exponents `x y z φ θ ψ` (1/s), if the phase is airborne.
+    pub model: Option<[f64; 6]>,
+    /// From the logged data, per channel.
+    pub data: [ChannelStability; 6],
+}
+
+/// The comparison over a scenario's phases.
+#[derive(Debug, Clone)]
+pub struct FlightComparison {
+    /// The model-based analysis (trajectory included).
+    pub analysis: Analysis,
+    /// The sensor log of the same flight.
+    pub log: FlightLog,
+    /// Per phase.
+    pub phases: Vec<PhaseComparison>,
+}
+
+/// Simulates and analyses `scenario`, then estimates the same phases from its sensor log.
+pub fn compare_flight(
+    scenario: &Scenario,
+    settings: &AnalysisSettings,
+) -> Result<FlightComparison, AnalysisError> {
+    let analysis = analyze(scenario, settings, &mut ())?;
+    let traj = &analysis.trajectory;
+    let model = &scenario.model;
+    let mut log = FlightLog {
+        t: traj.t.clone(),
+        channels: Default::default(),
+    };
+    for (t, x) in traj.t.iter().zip(&traj.states) {
+        let m = model.measured(*t, x);
+        for c in 0..6 {
+            log.channels[c].push(m[c]);
+        }
+    }
+    let phases = analysis
+        .phases
+        .iter()
+        .map(|w| {
+            let range = log.window(w.start, w.end);
+            PhaseComparison {
+                name: w.name.clone(),
+                start: w.start,
+                end: w.end,
+                model: w.channels().map(|c| std::array::from_fn(|k| c[k])),
+                data: std::array::from_fn(|c| channel_stability(&log.channels[c][range.clone()])),
+            }
+        })
+        .collect();
+    Ok(FlightComparison {
+        analysis,
+        log,
+        phases,
+    })
+}
