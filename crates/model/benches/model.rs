@@ -1,5 +1,6 @@
 //! Cost of the model: one RHS evaluation, one RHS + 12×12 Jacobian by AD per tether model,
-//! and the default scenario (140 s of the paper's Case 1) simulated end to end.
+//! the closed loop (cascade PID, 15 states), and the default scenario (140 s of the paper's
+//! Case 1) and the PID-flown paper-flight (120 s) simulated end to end.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -88,6 +89,22 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    // The closed loop: paper-flight (cable, Dryden, sensor noise, cascade PID): 15 states.
+    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    let mut xc = x.to_vec();
+    xc.extend([0.5, -0.2, 3.0]);
+    let mut dx = vec![0.0; 15];
+    g.bench_function("rhs/closed-loop-pid", |b| {
+        b.iter(|| {
+            s.model.rhs(black_box(30.0), black_box(&xc), &mut dx);
+            dx[8]
+        })
+    });
+    let mut ws = JacobianWorkspace::new(15);
+    let mut jac = vec![0.0; 225];
+    g.bench_function("rhs_and_jacobian/closed-loop-pid (15x15)", |b| {
+        b.iter(|| ws.eval(&s.model, black_box(30.0), black_box(&xc), &mut dx, &mut jac))
+    });
     g.finish();
     // Issue 4's reference workload: the 12-exponent spectrum along 100 s of hover flight
     // at 1 ms RK4 steps, single thread.
@@ -115,6 +132,10 @@ fn bench(c: &mut Criterion) {
     g.sample_size(20);
     let s = scenario(&[]);
     g.bench_function("paper_case1_140s_dt2ms", |b| {
+        b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
+    });
+    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    g.bench_function("paper_flight_pid_120s_dt2ms", |b| {
         b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
     });
     g.finish();

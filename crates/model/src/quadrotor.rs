@@ -107,7 +107,7 @@ impl Quadrotor {
 
     /// The measured `[x y z φ θ ψ]` (m, rad): the state plus the sensor noise at `t`.
     pub fn measured<T: Scalar>(&self, t: f64, x: &[T]) -> [T; 6] {
-        let n = self.sensors.map_or([0.0; 6], |s| s.at(t));
+        let n = self.sensors.as_ref().map_or([0.0; 6], |s| s.at(t));
         std::array::from_fn(|k| x[k] + n[k])
     }
 

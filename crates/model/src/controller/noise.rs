@@ -3,7 +3,7 @@
 //! and the same seed always gives the same numbers.
 
 /// Noise on the measured position and attitude.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SensorNoise {
     /// Standard deviation of each position coordinate (m).
     pub position: f64,
@@ -13,6 +13,8 @@ pub struct SensorNoise {
     pub rate: f64,
     /// Seed.
     pub seed: u64,
+    /// The samples of the first ticks, drawn once (see [`SensorNoise::tabulate`]).
+    table: std::sync::Arc<Vec<[f64; 6]>>,
 }
 
 fn splitmix(mut z: u64) -> u64 {
@@ -33,9 +35,26 @@ fn normal(seed: u64, channel: u64, tick: i64) -> f64 {
 }
 
 impl SensorNoise {
-    /// The noise `[x, y, z, φ, θ, ψ]` (m, rad) at time `t` (s).
-    pub fn at(&self, t: f64) -> [f64; 6] {
-        let tick = (t * self.rate + 1e-9).floor() as i64;
+    /// Noise of standard deviations `position` (m) and `attitude` (rad) at `rate` (Hz).
+    pub fn new(position: f64, attitude: f64, rate: f64, seed: u64) -> Self {
+        Self {
+            position,
+            attitude,
+            rate,
+            seed,
+            table: Default::default(),
+        }
+    }
+
+    /// Draws the samples of `[0, duration]` once, so that [`SensorNoise::at`] looks them
+    /// up (the same numbers, computed ahead).
+    pub fn tabulate(mut self, duration: f64) -> Self {
+        let ticks = (duration * self.rate).ceil() as i64 + 2;
+        self.table = std::sync::Arc::new((0..ticks).map(|k| self.draw(k)).collect());
+        self
+    }
+
+    fn draw(&self, tick: i64) -> [f64; 6] {
         std::array::from_fn(|c| {
             let sd = if c < 3 { self.position } else { self.attitude };
             if sd == 0.0 {
@@ -45,6 +64,15 @@ impl SensorNoise {
             }
         })
     }
+
+    /// The noise `[x, y, z, φ, θ, ψ]` (m, rad) at time `t` (s).
+    pub fn at(&self, t: f64) -> [f64; 6] {
+        let tick = (t * self.rate + 1e-9).floor() as i64;
+        match usize::try_from(tick).ok().and_then(|k| self.table.get(k)) {
+            Some(v) => *v,
+            None => self.draw(tick),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -53,12 +81,7 @@ mod tests {
 
     #[test]
     fn gaussian_white_held_and_reproducible() {
-        let n = SensorNoise {
-            position: 2.0,
-            attitude: 0.0,
-            rate: 50.0,
-            seed: 3,
-        };
+        let n = SensorNoise::new(2.0, 0.0, 50.0, 3);
         let xs: Vec<f64> = (0..200_000).map(|k| n.at(k as f64 / 50.0)[0]).collect();
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / xs.len() as f64;
@@ -82,7 +105,10 @@ mod tests {
         assert_eq!(n.at(1.001), n.at(1.019));
         assert_ne!(n.at(1.001)[0], n.at(1.021)[0]);
         assert_eq!(n.at(7.0)[4], 0.0);
-        let m = SensorNoise { seed: 4, ..n };
+        let m = SensorNoise::new(2.0, 0.0, 50.0, 4);
         assert_ne!(n.at(1.0)[0], m.at(1.0)[0]);
+        // The table holds the same numbers as drawing on demand.
+        let tab = n.clone().tabulate(100.0);
+        assert!((0..7000).all(|k| tab.at(k as f64 * 0.0173) == n.at(k as f64 * 0.0173)));
     }
 }

@@ -227,12 +227,12 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     };
     let sensors = match &f.sensors {
         None => None,
-        Some(n) => Some(SensorNoise {
-            position: c.non_negative("sensors.position_noise", n.position_noise)?,
-            attitude: c.non_negative("sensors.attitude_noise", n.attitude_noise)?,
-            rate: c.positive("sensors.rate", n.rate)?,
-            seed: n.seed,
-        }),
+        Some(n) => Some(SensorNoise::new(
+            c.non_negative("sensors.position_noise", n.position_noise)?,
+            c.non_negative("sensors.attitude_noise", n.attitude_noise)?,
+            c.positive("sensors.rate", n.rate)?,
+            n.seed,
+        )),
     };
 
     let s = &f.sim;
@@ -254,7 +254,7 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
 
     let mut model = Quadrotor::new(vehicle, env, tether, wind, schedule);
     model.controller = controller;
-    model.sensors = sensors;
+    model.sensors = sensors.map(|n| n.tabulate(sim.duration));
     if f.initial.state.len() != 12 {
         return Err(c.fail(
             "initial.state",
