@@ -153,6 +153,20 @@ impl Flow for Linear {
     }
 }
 
+/// `n` independent samples uniform on [0, 1) from a 64-bit LCG with `seed`: the noise
+/// series the time-series tests hold chaos against.
+pub fn white_noise(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect()
+}
+
 /// The x component of the Lorenz attractor sampled every `dt` (RK4 at that step), `n`
 /// samples after a transient of 100 time units from (1, 1, 1): the standard test series
 /// for time-series estimators (λ1 = 0.906 per time unit).

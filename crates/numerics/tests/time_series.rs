@@ -91,15 +91,7 @@ fn kantz_agrees_with_the_known_exponents() {
 fn mutual_information_closed_forms_and_the_lorenz_lag() {
     // Independent samples carry (almost) no information about each other; a series
     // carries ln(bins) about itself when every bin is equally filled.
-    let mut s = 9u64;
-    let noise: Vec<f64> = (0..50_000)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        })
-        .collect();
+    let noise = tetherlyap_numerics::reference_systems::white_noise(50_000, 9);
     assert!(mutual_information(&noise, 1, 8) < 0.01);
     let ramp: Vec<f64> = (0..8000).map(|i| (i % 800) as f64).collect();
     assert!((mutual_information(&ramp, 800, 8) - 8f64.ln()).abs() < 1e-9);
@@ -167,18 +159,8 @@ fn eckmann_on_lorenz_x_finds_the_largest_exponent() {
 fn cao_finds_the_dimension_and_tells_noise_from_chaos() {
     use tetherlyap_numerics::series::cao;
     let h = cao(&henon_x(20_000), 8, 1, 0, 0.9).unwrap();
-    let t = std::time::Instant::now();
     let l = cao(&lorenz_x(20_000), 8, 10, 100, 0.9).unwrap();
-    eprintln!("lorenz {:?}", t.elapsed());
-    let mut s = 7u64;
-    let noise: Vec<f64> = (0..5_000)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        })
-        .collect();
+    let noise = tetherlyap_numerics::reference_systems::white_noise(5_000, 7);
     let r = cao(&noise, 8, 1, 0, 0.9).unwrap();
     eprintln!("Hénon {h:?}\nLorenz {l:?}\nnoise {r:?}");
     assert_eq!(h.dim, Some(2), "{h:?}");

@@ -196,6 +196,16 @@ fn cao_json(c: &Option<Cao>) -> serde_json::Value {
         .unwrap_or(serde_json::Value::Null)
 }
 
+/// The series and embedding lines of the text output.
+fn header_lines(a: &LyapSeriesArgs, n: usize, dt: f64, c: &Choice) -> String {
+    format!(
+        "series        {} of {} ({n} samples, dt = {dt} s)\n{}",
+        a.column,
+        a.file.display(),
+        embedding_line(c)
+    )
+}
+
 fn embedding_line(c: &Choice) -> String {
     let s = &c.auto.settings;
     let cao = match &c.cao {
@@ -302,13 +312,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             })
         );
     } else {
-        println!(
-            "series        {} of {} ({} samples, dt = {dt} s)",
-            a.column,
-            a.file.display(),
-            x.len()
-        );
-        println!("{}", embedding_line(&choice));
+        println!("{}", header_lines(a, x.len(), dt, &choice));
         println!(
             "Theiler       {} samples (mean period {:.1} samples)",
             settings.theiler, auto.mean_period
@@ -387,13 +391,7 @@ fn run_eckmann(a: &LyapSeriesArgs, x: &[f64], dt: f64, c: &Choice, start: Instan
             })
         );
     } else {
-        println!(
-            "series        {} of {} ({} samples, dt = {dt} s)",
-            a.column,
-            a.file.display(),
-            x.len()
-        );
-        println!("{}", embedding_line(c));
+        println!("{}", header_lines(a, x.len(), dt, c));
         println!(
             "Eckmann       d = {} exponents, step {} samples, ≥ {} neighbours ({:.1} on average), Theiler {}{}",
             settings.matrix_dim,

@@ -124,16 +124,22 @@ fn chebyshev_lists<const K: usize>(
     };
     let mut out: Vec<Vec<usize>> = Vec::with_capacity(n);
     let mut guess: Vec<(f64, usize)> = Vec::new();
+    // Query results outside the Theiler window, nearest first.
+    let outside = |i: usize, found: &mut dyn Iterator<Item = (f64, usize)>| {
+        let mut v: Vec<(f64, usize)> = found.filter(|&(_, j)| j.abs_diff(i) > theiler).collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        v
+    };
     let nearest = |p: &[f64; K], i: usize, k: usize| {
-        let mut found: Vec<(f64, usize)> = tree
-            .query(p)
-            .nearest_n::<Chebyshev<f64>>(NonZero::new(k.max(1)).unwrap())
-            .execute()
-            .iter()
-            .map(|q| (q.distance, q.item as usize))
-            .filter(|&(_, j)| j.abs_diff(i) > theiler)
-            .collect();
-        found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let found = outside(
+            i,
+            &mut tree
+                .query(p)
+                .nearest_n::<Chebyshev<f64>>(NonZero::new(k.max(1)).unwrap())
+                .execute()
+                .iter()
+                .map(|q| (q.distance, q.item as usize)),
+        );
         // Enough, with no tie possibly hidden beyond the k asked for.
         let enough = found.len() >= min_nb
             && (k >= n || found.last().map(|l| l.0) > Some(found[min_nb - 1].0));
@@ -160,16 +166,16 @@ fn chebyshev_lists<const K: usize>(
             guess.sort_by(|a, b| a.0.total_cmp(&b.0));
             let r = guess[min_nb - 1].0;
             if r <= 4.0 * prev_r {
-                let mut found: Vec<(f64, usize)> = tree
-                    .query(p)
-                    .within::<Chebyshev<f64>>(r * (1.0 + 1e-12))
-                    .unsorted()
-                    .execute()
-                    .iter()
-                    .map(|q| (q.distance, q.item as usize))
-                    .filter(|&(_, j)| j.abs_diff(i) > theiler)
-                    .collect();
-                found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let found = outside(
+                    i,
+                    &mut tree
+                        .query(p)
+                        .within::<Chebyshev<f64>>(r * (1.0 + 1e-12))
+                        .unsorted()
+                        .execute()
+                        .iter()
+                        .map(|q| (q.distance, q.item as usize)),
+                );
                 if found.len() >= min_nb {
                     prev_r = found[min_nb - 1].0;
                     out.push(
@@ -237,16 +243,8 @@ mod tests {
 
     #[test]
     fn kdtree_matches_brute_force() {
-        let mut s = 3u64;
         for dim in [1, 2, 3, 5, 9] {
-            let pts: Vec<f64> = (0..300 * dim)
-                .map(|_| {
-                    s = s
-                        .wrapping_mul(6364136223846793005)
-                        .wrapping_add(1442695040888963407);
-                    (s >> 11) as f64 / (1u64 << 53) as f64
-                })
-                .collect();
+            let pts = crate::reference_systems::white_noise(300 * dim, 3 + dim as u64);
             for w in [0, 3, 40] {
                 let a = nearest_brute(&pts, dim, w);
                 let b = nearest_kdtree(&pts, dim, w);
