@@ -41,6 +41,33 @@ fn count(
     n
 }
 
+/// Test 3 (hover with three propeller radii): which of them can hold 100 m at all.
+fn test3() -> Result<String> {
+    use tetherlyap_model::rotors::RPM_TO_RAD_S;
+    use tetherlyap_model::trim::hover_rpm;
+    let mut parts = Vec::new();
+    for r in [0.226, 0.200, 0.165] {
+        let s = Scenario::preset(
+            "paper-flight",
+            &[("vehicle.rotor_radius".into(), r.to_string())],
+        )?;
+        let m = &s.model;
+        let w = m.vehicle.rpm_max * RPM_TO_RAD_S;
+        let max_thrust = 4.0 * m.rotors.k_f * w * w;
+        parts.push(match hover_rpm(m, 100.0) {
+            Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
+            Err(_) => {
+                let need = m.vehicle.mass * m.env.gravity + m.tether.load([0.0, 0.0, 100.0]).force[2].abs();
+                format!("R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {need:.1} N of vehicle and cable", m.vehicle.rpm_max)
+            }
+        });
+    }
+    Ok(format!(
+        "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m) cannot be flown with the paper's parameters: with one C_T (derived for R = 0.226 m at 10,800 rpm) and our assumed 12,000 rpm limit, {}. The paper's smaller propellers must have come with other coefficients or motors, which it does not give; its Test 3 conclusion is not testable here.",
+        parts.join("; ")
+    ))
+}
+
 /// Runs the flight, writes its figure and adds the section; returns its JSON.
 pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -> Result<Value> {
     let s = Scenario::preset("paper-flight", &[])?;
@@ -181,6 +208,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
         phase("hover"),
         &[5],
     );
+    verdicts.push(test3()?);
     verdicts.push("The position standard deviations of takeoff and landing are dominated by the commanded climb and descent (z travels 100 m), so Fig. 23-style comparisons of z measure the setpoint, not the stability; x and y remain meaningful.".into());
     verdicts.push("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). The model's closed-loop exponents are all negative: the PID-flown vehicle is stable in every phase.".into());
     r.push(Block::List(verdicts));
