@@ -1,9 +1,10 @@
 //! Rosenstein's method on Lorenz x (dt = 0.01): 100,000 samples at m = 10, and 10,000
 //! samples with the settings used for the nolds comparison
-//! (`python3 benches/peers/nolds_rosenstein.py`).
+//! (`python3 benches/peers/nolds_rosenstein.py`); Eckmann's spectrum on the 4,000-sample
+//! fixture with nolds's `lyap_e` settings (`python3 benches/peers/nolds_eckmann.py`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tetherlyap_numerics::series::{RosensteinSettings, rosenstein};
+use tetherlyap_numerics::series::{EckmannSettings, RosensteinSettings, eckmann, rosenstein};
 
 fn lorenz_x(n: usize) -> Vec<f64> {
     tetherlyap_numerics::reference_systems::lorenz_x(n, 0.01)
@@ -26,6 +27,25 @@ fn bench(c: &mut Criterion) {
     let small = lorenz_x(10_000);
     g.bench_function("lorenz_x_10k_m10", |b| {
         b.iter(|| rosenstein(&small, &settings).unwrap().per_sample)
+    });
+    g.finish();
+    let mut g = c.benchmark_group("eckmann");
+    g.sample_size(10);
+    let fixture: Vec<f64> = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/lorenz_x_4000.csv"
+    ))
+    .unwrap()
+    .lines()
+    .map(|l| l.trim().parse().unwrap())
+    .collect();
+    let nolds = EckmannSettings::nolds(10, 4, Some(8), 160).unwrap();
+    g.bench_function("lorenz_x_4000_nolds_settings", |b| {
+        b.iter(|| eckmann(&fixture, &nolds).unwrap().per_sample[0])
+    });
+    let ours = EckmannSettings::new(3, 5, 100);
+    g.bench_function("lorenz_x_100k_d3", |b| {
+        b.iter(|| eckmann(&big, &ours).unwrap().per_sample[0])
     });
     g.finish();
 }
