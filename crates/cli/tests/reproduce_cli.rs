@@ -84,6 +84,14 @@ fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
         }
     }
     assert_eq!(a["flight_test"], b["flight_test"]);
+    let sweep = a["flight_test"]["yaw_sweep"].as_array().unwrap();
+    assert_eq!(sweep.len(), 4);
+    // Altitude holding does not see the yaw angle: the z exponent is the same for every ψ.
+    let z: Vec<f64> = sweep
+        .iter()
+        .map(|s| s["model"][2].as_f64().unwrap())
+        .collect();
+    assert!(z.iter().all(|v| (v - z[0]).abs() < 1e-3), "{z:?}");
     let t3 = std::fs::read_to_string(one.join("table3.csv")).unwrap();
     assert_eq!(t3.lines().count(), 7);
     // Identical numbers whatever the thread count (wall times aside).

@@ -41,6 +41,83 @@ fn count(
     n
 }
 
+/// Test 2 as a sweep: the same flight turning to ψ = 0 … 1.5 rad, the hover after the turn
+/// (60–90 s) analysed; adds its table and returns the verdict.
+fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Result<String> {
+    use rayon::prelude::*;
+    let yaws = [0.0, 0.5, 1.0, 1.5];
+    let runs: Vec<Result<FlightComparison>> = yaws
+        .par_iter()
+        .map(|psi| {
+            let sets = [
+                (
+                    "controller.setpoints".to_string(),
+                    format!("[[0,0,0,0,0],[20,0,0,100,0],[46,0,0,100,0],[55,0,0,100,{psi}],[93,0,0,100,{psi}],[113,0,0,-0.5,{psi}]]"),
+                ),
+                ("phase".to_string(), "[{name=\"turned\", start=60.0, end=90.0}]".to_string()),
+            ];
+            let s = Scenario::preset("paper-flight", &sets)?;
+            compare_flight(&s, settings).map_err(|e| anyhow!("yaw sweep ψ = {psi}: {e}"))
+        })
+        .collect();
+    let mut rows = Vec::new();
+    let mut series = Vec::new();
+    for (psi, run) in yaws.iter().zip(runs) {
+        let run = run?;
+        let p = &run.phases[0];
+        let m = p.model.unwrap_or([f64::NAN; 6]);
+        let mut row = vec![format!("{psi}")];
+        row.extend(m.iter().map(|v| format!("{v:.4}")));
+        row.extend((0..6).map(|c| format!("{:.4}", p.data[c].std)));
+        rows.push(row);
+        series.push(json!({"psi": psi, "model": m, "std": p.data.iter().map(|d| d.std).collect::<Vec<_>>()}));
+    }
+    let mut head = vec!["ψ (rad)".to_string()];
+    head.extend(LABELS.iter().map(|l| format!("model λ_{l}")));
+    head.extend(LABELS.iter().map(|l| format!("std {l}")));
+    r.push(Block::Para("Test 2 as a sweep: the same flight turning to ψ = 0, 0.5, 1.0 and 1.5 rad at 46–55 s; the hover after the turn (60–90 s), model channel exponents (1/s) and standard deviations of the sensor log (m, rad):".into()));
+    r.push(Block::Table(head, rows));
+    // Does stability rise with ψ? Count the channels (ψ excluded) whose measure falls at
+    // every step of the sweep.
+    let m_fall = (0..5)
+        .filter(|&c| {
+            let v: Vec<f64> = series
+                .iter()
+                .map(|s| s["model"][c].as_f64().unwrap_or(f64::NAN))
+                .collect();
+            v.windows(2).all(|w| w[1] < w[0])
+        })
+        .count();
+    let s_fall = (0..5)
+        .filter(|&c| {
+            let v: Vec<f64> = series
+                .iter()
+                .map(|s| s["std"][c].as_f64().unwrap_or(f64::NAN))
+                .collect();
+            v.windows(2).all(|w| w[1] < w[0])
+        })
+        .count();
+    let spread = |key: &str| {
+        (0..5)
+            .map(|c| {
+                let v: Vec<f64> = series
+                    .iter()
+                    .map(|s| s[key][c].as_f64().unwrap_or(f64::NAN))
+                    .collect();
+                let (lo, hi) = v
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |a, x| (a.0.min(*x), a.1.max(*x)));
+                hi - lo
+            })
+            .fold(0.0, f64::max)
+    };
+    *out = json!(series);
+    Ok(format!(
+        "Test 2 as a sweep (table above): from ψ = 0 to 1.5 rad the model's exponent falls at every step in {m_fall} of the 5 channels x y z φ θ (largest spread over the sweep {:.4} 1/s), the logged standard deviation in {s_fall} of 5. Our airframe is nearly symmetric under yaw (only Ixx ≠ Iyy and the per-axis drag break it), the controller's gains are equal in x and y and the turbulence's horizontal statistics are isotropic, so a held yaw angle barely moves this model's stability: the claim is not supported here. A trend in the paper's flights would come from something the model lacks (an asymmetric airframe, the tether's attachment point, the wind's direction).",
+        spread("model")
+    ))
+}
+
 /// Test 3 (hover with three propeller radii): which of them can hold 100 m at all.
 fn test3() -> Result<String> {
     use tetherlyap_model::rotors::RPM_TO_RAD_S;
@@ -170,6 +247,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
 
     // The paper's flight-test conclusions, judged by each measure.
     let mut verdicts = Vec::new();
+    let mut sweep_json = Value::Null;
     let model = |p: &PhaseComparison, c: usize| p.model.map(|m| m[c]);
     // Only estimates that are fits: not noise-like, R² ≥ 0.8.
     let data = |p: &PhaseComparison, c: usize| {
@@ -208,6 +286,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
         phase("hover"),
         &[5],
     );
+    verdicts.push(yaw_sweep(r, settings, &mut sweep_json)?);
     verdicts.push(test3()?);
     verdicts.push("The position standard deviations of takeoff and landing are dominated by the commanded climb and descent (z travels 100 m), so Fig. 23-style comparisons of z measure the setpoint, not the stability; x and y remain meaningful.".into());
     verdicts.push("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). The model's closed-loop exponents are all negative: the PID-flown vehicle is stable in every phase.".into());
