@@ -292,6 +292,6 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     verdicts.push("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). The model's closed-loop exponents are all negative: the PID-flown vehicle is stable in every phase.".into());
     r.push(Block::List(verdicts));
     Ok(
-        json!({"scenario": "preset paper-flight", "dt": dt, "samples": cmp.log.t.len(), "phases": phases_json}),
+        json!({"scenario": "preset paper-flight", "dt": dt, "samples": cmp.log.t.len(), "phases": phases_json, "yaw_sweep": sweep_json}),
     )
 }
