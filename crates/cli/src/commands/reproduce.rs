@@ -207,19 +207,21 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         .num_threads(threads)
         .build()
         .context("thread pool")?;
-    let bar = ProgressBar::new(n as u64);
+    // The cases, then the flight tests as one more step.
+    let bar = ProgressBar::new(n as u64 + 1);
     if quiet || a.json || !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     } else {
         bar.set_style(
-            ProgressStyle::with_template("reproduce [{bar:40}] {pos}/{len} cases, eta {eta}")
-                .expect("template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "reproduce [{bar:40}] {pos}/{len} (cases, then flight tests), eta {eta}",
+            )
+            .expect("template")
+            .progress_chars("=> "),
         );
     }
     let start = Instant::now();
     let results = pool.install(|| run_cases(cases, settings, &|| bar.inc(1)));
-    bar.finish_and_clear();
     let compute_s = start.elapsed().as_secs_f64();
     let dir = &a.out;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -316,7 +318,10 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     t3.flush()?;
 
     let mut report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
-    let flight = crate::commands::flight_section::flight_section(dir, &mut report, &settings)?;
+    let flight = pool
+        .install(|| crate::commands::flight_section::flight_section(dir, &mut report, &settings))?;
+    bar.inc(1);
+    bar.finish_and_clear();
     // Machine-readable results.
     let all: Vec<serde_json::Value> = results
         .iter()
