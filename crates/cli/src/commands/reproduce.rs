@@ -322,6 +322,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         .install(|| crate::commands::flight_section::flight_section(dir, &mut report, &settings))?;
     bar.inc(1);
     bar.finish_and_clear();
+    let flight_s = flight_start.elapsed().as_secs_f64();
     // Machine-readable results.
     let all: Vec<serde_json::Value> = results
         .iter()
@@ -350,12 +351,12 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "wall_s": wall_s, "quick": a.quick})
+            json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "flight_s": flight_s, "wall_s": wall_s, "quick": a.quick})
         );
     } else {
         println!(
-            "{n} cases on {threads} thread(s) in {compute_s:.2} s (report and figures {:.2} s)",
-            wall_s - compute_s
+            "{n} cases on {threads} thread(s) in {compute_s:.2} s, flight tests {flight_s:.2} s (report and figures {:.2} s)",
+            wall_s - compute_s - flight_s
         );
         println!(
             "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b and flight_test (.svg, .png)",
