@@ -318,6 +318,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     t3.flush()?;
 
     let mut report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
+    let flight_start = Instant::now();
     let flight = pool
         .install(|| crate::commands::flight_section::flight_section(dir, &mut report, &settings))?;
     bar.inc(1);
