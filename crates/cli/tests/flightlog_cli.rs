@@ -60,6 +60,15 @@ fn phases_and_channels_from_a_simulated_log() {
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["phases"][0]["name"], "all");
     // Errors.
+    let out = run(&[
+        "flightlog",
+        log.to_str().unwrap(),
+        "--phase",
+        "late=500:600",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--phase late=500:600: 0 samples"));
+    let out = run(&["flightlog", log.to_str().unwrap(), "--dt", "0"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--dt must be a positive step"));
     let out = run(&["flightlog", log.to_str().unwrap(), "--phase", "bad=5:1"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("end must come after the start"));
     let ulg = dir.join("x.ulg");

@@ -84,6 +84,11 @@ struct Loaded {
 
 fn load(a: &FlightlogArgs) -> Result<Loaded> {
     let shown = a.file.display().to_string();
+    if let Some(dt) = a.dt
+        && (dt.is_nan() || dt <= 0.0)
+    {
+        bail!("--dt must be a positive step in seconds, got {dt}");
+    }
     if a.file.extension().is_some_and(|e| e == "ulg") {
         let f = ulog::read(&a.file)?;
         if let Some(d) = &f.damage {
@@ -198,6 +203,17 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
             start: t0,
             end: t1,
         });
+    }
+    for p in &phases {
+        let n = log.window(p.start, p.end).len();
+        if n < 10 {
+            bail!(
+                "--phase {}={}:{}: {n} samples of the log ({t0:.3}–{t1:.3} s) fall in it; at least 10 are needed",
+                p.name,
+                p.start,
+                p.end
+            );
+        }
     }
     let results: Vec<[ChannelStability; 6]> = phases
         .iter()
