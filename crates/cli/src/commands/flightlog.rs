@@ -283,6 +283,14 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
 
 const LABELS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
 
+/// Writes `DIR/STEM.svg` and `DIR/STEM.png`.
+fn write_both(dir: &Path, stem: &str, fig: &Figure<'_>) -> Result<()> {
+    for ext in ["svg", "png"] {
+        write_figure(&dir.join(format!("{stem}.{ext}")), fig)?;
+    }
+    Ok(())
+}
+
 fn write_outputs(
     dir: &Path,
     file: &Path,
@@ -304,8 +312,9 @@ fn write_outputs(
             .map(|(t, v)| (*t, *v))
             .collect(),
     };
-    write_figure(
-        &dir.join("responses.svg"),
+    write_both(
+        dir,
+        "responses",
         &Figure {
             title: &format!("Logged responses: {name}"),
             x_label: "time (s)",
@@ -350,8 +359,9 @@ fn write_outputs(
             band: None,
         })
         .collect();
-    write_figure(
-        &dir.join("divergence.svg"),
+    write_both(
+        dir,
+        "divergence",
         &Figure {
             title: &format!("Rosenstein divergence per phase: {name}"),
             x_label: "steps k (samples)",
@@ -380,8 +390,9 @@ fn write_outputs(
         .enumerate()
         .map(|(i, p)| format!("{} = {}", i + 1, p.name))
         .collect();
-    write_figure(
-        &dir.join("std.svg"),
+    write_both(
+        dir,
+        "std",
         &Figure {
             title: &format!("Standard deviation per phase: {name}"),
             x_label: &format!("phase ({})", order.join(", ")),
