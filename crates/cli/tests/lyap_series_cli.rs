@@ -214,3 +214,35 @@ fn eckmann_gives_the_henon_spectrum_and_nolds_numbers() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("multiple of matrix_dim"));
 }
+
+#[test]
+fn automatic_eckmann_on_lorenz_x() {
+    // Lorenz x at dt = 0.01, 20,000 samples: λ1 = 0.906, λ2 = 0.
+    let dir = common::scratch("eckmann-auto");
+    let file = dir.join("lorenz.csv");
+    let x = tetherlyap_numerics::reference_systems::lorenz_x(20_000, 0.01);
+    let text: String = std::iter::once("x".to_string())
+        .chain(x.iter().map(|v| v.to_string()))
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&file, text).unwrap();
+    let j = common::json(&[
+        "lyap-series",
+        file.to_str().unwrap(),
+        "--column",
+        "x",
+        "--dt",
+        "0.01",
+        "--method",
+        "eckmann",
+        "--json",
+    ]);
+    let l: Vec<f64> = serde_json::from_value(j["exponents"].clone()).unwrap();
+    assert!(
+        (l[0] / 0.906 - 1.0).abs() < 0.1 && l[1].abs() < 0.1,
+        "{l:?} ({j})"
+    );
+    // Cao's dimension, the step a lag divided by d − 1, both reported.
+    assert_eq!(j["matrix_dim"], j["cao"]["dim"]);
+    assert!(j["step"].as_u64().unwrap() < j["lag_acf"].as_u64().unwrap());
+}

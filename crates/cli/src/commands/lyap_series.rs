@@ -64,7 +64,8 @@ pub struct LyapSeriesArgs {
     /// How the embedding dimension is chosen (both are reported).
     #[arg(long, value_enum, default_value = "fnn")]
     dim_method: DimMethod,
-    /// Eckmann: number of exponents (default: the embedding dimension).
+    /// Eckmann: number of exponents (default: --emb-dim, else Cao's dimension); the step is
+    /// --lag, else the automatic lag divided by d − 1.
     #[arg(long)]
     matrix_dim: Option<usize>,
     /// Eckmann: minimum number of neighbours per fit (default: min(2d, d + 4)).
@@ -335,14 +336,24 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
 
 fn run_eckmann(a: &LyapSeriesArgs, x: &[f64], dt: f64, c: &Choice, start: Instant) -> Result<()> {
     let s = &c.auto.settings;
-    let d = a.matrix_dim.unwrap_or(s.dim);
+    // Without --matrix-dim or --emb-dim: Cao's dimension, else the false-neighbour
+    // criterion without the margin that the maximal-exponent methods add (spurious
+    // exponents come with every extra dimension).
+    let d = a.matrix_dim.or(a.emb_dim).unwrap_or_else(|| {
+        c.cao
+            .as_ref()
+            .and_then(|k| k.dim)
+            .unwrap_or(s.dim.saturating_sub(1).max(1))
+    });
     let mut settings = if a.nolds {
         let emb = a
             .emb_dim
             .context("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim")?;
         EckmannSettings::nolds(emb, a.matrix_dim.unwrap_or(4), a.min_nb, s.theiler)?
-    } else {
+    } else if a.lag.is_some() {
         EckmannSettings::new(d, s.lag, s.theiler)
+    } else {
+        EckmannSettings::automatic(d, s.lag, s.theiler)
     };
     if let Some(k) = a.min_nb {
         settings.min_nb = k;

@@ -82,6 +82,18 @@ impl EckmannSettings {
         }
     }
 
+    /// Automatic settings from an embedding choice: `d` exponents with the step chosen so
+    /// that the delay vector spans one embedding lag `L`, `step = max(1, round(L/(d − 1)))`
+    /// (`L` itself for `d = 1`): short steps keep each fitted map close to linear.
+    pub fn automatic(matrix_dim: usize, lag: usize, theiler: usize) -> Self {
+        let step = if matrix_dim > 1 {
+            ((lag as f64 / (matrix_dim - 1) as f64).round() as usize).max(1)
+        } else {
+            lag.max(1)
+        };
+        Self::new(matrix_dim, step, theiler)
+    }
+
     fn search_dim(&self) -> usize {
         match self.search {
             Search::Delay => self.matrix_dim,
