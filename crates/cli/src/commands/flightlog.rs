@@ -249,7 +249,7 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         return Ok(());
     }
     println!(
-        "log           {} ({}, {} samples, {t0:.3}–{t1:.3} s, dt = {dt} s)",
+        "log           {} ({}, {} samples, {t0:.3}–{t1:.3} s, dt = {dt:.6} s)",
         a.file.display(),
         loaded.format,
         log.t.len()
