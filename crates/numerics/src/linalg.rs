@@ -177,14 +177,9 @@ mod tests {
     use nalgebra::DMatrix;
 
     fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-            })
+        crate::reference_systems::white_noise(n, seed)
+            .iter()
+            .map(|u| 2.0 * u - 1.0)
             .collect()
     }
 

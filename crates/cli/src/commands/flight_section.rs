@@ -79,24 +79,18 @@ fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Re
     r.push(Block::Table(head, rows));
     // Does stability rise with ψ? Count the channels (ψ excluded) whose measure falls at
     // every step of the sweep.
-    let m_fall = (0..5)
-        .filter(|&c| {
-            let v: Vec<f64> = series
-                .iter()
-                .map(|s| s["model"][c].as_f64().unwrap_or(f64::NAN))
-                .collect();
-            v.windows(2).all(|w| w[1] < w[0])
-        })
-        .count();
-    let s_fall = (0..5)
-        .filter(|&c| {
-            let v: Vec<f64> = series
-                .iter()
-                .map(|s| s["std"][c].as_f64().unwrap_or(f64::NAN))
-                .collect();
-            v.windows(2).all(|w| w[1] < w[0])
-        })
-        .count();
+    let falls = |key: &str| {
+        (0..5)
+            .filter(|&c| {
+                let v: Vec<f64> = series
+                    .iter()
+                    .map(|s| s[key][c].as_f64().unwrap_or(f64::NAN))
+                    .collect();
+                v.windows(2).all(|w| w[1] < w[0])
+            })
+            .count()
+    };
+    let (m_fall, s_fall) = (falls("model"), falls("std"));
     let spread = |key: &str| {
         (0..5)
             .map(|c| {
