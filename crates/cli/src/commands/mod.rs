@@ -2,7 +2,6 @@
 
 pub mod analyze;
 pub mod delta_gamma;
-pub mod flight_section;
 pub mod flightlog;
 pub mod identify;
 pub mod lyap;

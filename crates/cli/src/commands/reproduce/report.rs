@@ -1,47 +1,13 @@
-//! `tetherlyap reproduce`: every simulation case of the paper, in parallel, with a report
-//! that holds each of the paper's conclusions against our model, with numbers.
+//! The `reproduce` report: one section per group of cases, the Table 3 analogue and each
+//! of the paper's conclusions judged against our numbers.
 
-use crate::commands::analyze::{CHANNEL_NOTE, analysis_json, channel_figure};
-use crate::plot::{Figure as Fig, Panel, Series, write_figure};
+use super::group;
+use crate::commands::analyze::CHANNEL_NOTE;
 use crate::report::{Block, Report};
-use anyhow::{Context, Result};
-use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::json;
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
-use tetherlyap_model::analysis::{AnalysisSettings, WindowResult, delta_gamma};
-use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons, paper_cases, run_cases};
+use tetherlyap_model::analysis::WindowResult;
+use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons};
 
-/// Arguments of `reproduce`.
-#[derive(Debug, Args)]
-pub struct ReproduceArgs {
-    /// Output folder.
-    #[arg(long, default_value = "reproduce", value_name = "DIR")]
-    out: PathBuf,
-    /// Short horizons: a smoke test in seconds.
-    #[arg(long)]
-    quick: bool,
-    /// Worker threads (default: all cores); results do not depend on it.
-    #[arg(long, value_name = "N")]
-    threads: Option<usize>,
-    /// Print a JSON summary.
-    #[arg(long)]
-    json: bool,
-}
-
-/// Table 3 of the paper: channel, takeoff, landing, printed Δγ (%).
-const TABLE3: [(&str, f64, f64, &str); 6] = [
-    ("x", 0.0481, -0.001, "100.35"),
-    ("y", -0.0084, -0.0170, "33.95"),
-    ("z", -0.0164, -0.0447, "17.38"),
-    ("phi", 0.0362, 0.0239, "20.54"),
-    ("theta", 0.0118, -0.0166, "597.29"),
-    ("psi", -0.0002, -0.0147, "97.27"),
-];
-
-fn phase<'a>(r: &'a CaseResult, name: &str) -> Option<&'a WindowResult> {
+pub(super) fn phase<'a>(r: &'a CaseResult, name: &str) -> Option<&'a WindowResult> {
     r.analysis
         .as_ref()
         .ok()?
@@ -51,7 +17,7 @@ fn phase<'a>(r: &'a CaseResult, name: &str) -> Option<&'a WindowResult> {
 }
 
 /// The window a hover-type case is judged on (its only phase).
-fn main_window(r: &CaseResult) -> Option<&WindowResult> {
+pub(super) fn main_window(r: &CaseResult) -> Option<&WindowResult> {
     r.analysis
         .as_ref()
         .ok()?
@@ -60,11 +26,11 @@ fn main_window(r: &CaseResult) -> Option<&WindowResult> {
         .filter(|w| w.spectrum.is_some())
 }
 
-fn lam1(w: &WindowResult) -> f64 {
+pub(super) fn lam1(w: &WindowResult) -> f64 {
     w.spectrum.as_ref().map_or(f64::NAN, |s| s.exponents[0])
 }
 
-fn f4(x: f64) -> String {
+pub(super) fn f4(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.4}")
     } else {
@@ -114,259 +80,6 @@ fn channel_header() -> Vec<String> {
     h
 }
 
-fn group(results: &[CaseResult], f: Figure) -> Vec<&CaseResult> {
-    results.iter().filter(|r| r.case.figure == f).collect()
-}
-
-fn figure_of(dir: &Path, stem: &str, title: &str, results: &[&CaseResult]) -> Result<()> {
-    let windows: Vec<WindowResult> = results
-        .iter()
-        .filter_map(|r| {
-            let mut w = main_window(r)?.clone();
-            w.name = r
-                .case
-                .label
-                .split(": ")
-                .last()
-                .unwrap_or(&r.case.label)
-                .to_string();
-            Some(w)
-        })
-        .collect();
-    let refs: Vec<&WindowResult> = windows.iter().collect();
-    for ext in ["svg", "png"] {
-        channel_figure(&dir.join(format!("{stem}.{ext}")), title, &refs)?;
-    }
-    Ok(())
-}
-
-fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
-    let pts = |f: &dyn Fn(&WindowResult) -> f64| -> Vec<(f64, f64)> {
-        results
-            .iter()
-            .filter_map(|r| Some((r.case.value, f(main_window(r)?))))
-            .collect()
-    };
-    let names = ["x", "y", "z", "φ", "θ", "ψ"];
-    let channels = (0..6)
-        .map(|k| Series {
-            markers: false,
-            label: format!("γ_{}", names[k]),
-            points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
-        })
-        .collect();
-    let panels = vec![
-        Panel {
-            y_label: "channel exponent (1/s)".into(),
-            series: channels,
-            band: None,
-        },
-        Panel {
-            y_label: "spectrum (1/s)".into(),
-            series: vec![
-                Series {
-                    markers: false,
-                    label: "λ1".into(),
-                    points: pts(&lam1),
-                },
-                Series {
-                    markers: false,
-                    label: "λ12".into(),
-                    points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
-                },
-            ],
-            band: None,
-        },
-    ];
-    let fig = Fig {
-        title: "Fig. 12 analogue: hover at 100 m against the cable tension",
-        x_label: "cable tension at the drone (N)",
-        log_x: false,
-        panels,
-    };
-    for ext in ["svg", "png"] {
-        write_figure(&dir.join(format!("fig12.{ext}")), &fig)?;
-    }
-    Ok(())
-}
-
-/// Runs `reproduce`.
-pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
-    let horizons = if a.quick {
-        Horizons::QUICK
-    } else {
-        Horizons::FULL
-    };
-    let settings = AnalysisSettings { tau: 0.1 };
-    let cases = paper_cases(horizons)?;
-    let n = cases.len();
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("thread pool")?;
-    // The cases, then the flight tests as one more step.
-    let bar = ProgressBar::new(n as u64 + 1);
-    if quiet || a.json || !std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    } else {
-        bar.set_style(
-            ProgressStyle::with_template(
-                "reproduce [{bar:40}] {pos}/{len} (cases, then flight tests), eta {eta}",
-            )
-            .expect("template")
-            .progress_chars("=> "),
-        );
-    }
-    let start = Instant::now();
-    let results = pool.install(|| run_cases(cases, settings, &|| bar.inc(1)));
-    let compute_s = start.elapsed().as_secs_f64();
-    let dir = &a.out;
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-
-    // Figures.
-    let case1 = &results[0];
-    let an1 = case1
-        .analysis
-        .as_ref()
-        .map_err(|e| anyhow::anyhow!("Case 1 failed: {e}"))?;
-    let fig11: Vec<&WindowResult> = an1.phases.iter().filter(|w| w.spectrum.is_some()).collect();
-    for ext in ["svg", "png"] {
-        channel_figure(
-            &dir.join(format!("fig11.{ext}")),
-            "Fig. 11 analogue: running channel exponents, Case 1",
-            &fig11,
-        )?;
-    }
-    tension_figure(dir, &group(&results, Figure::Tension))?;
-    figure_of(
-        dir,
-        "fig13",
-        "Fig. 13 analogue: yawing (Ω2 = Ω4 = 10,800 rpm)",
-        &group(&results, Figure::Yaw),
-    )?;
-    figure_of(
-        dir,
-        "fig14",
-        "Fig. 14 analogue: propeller radius at 10,800 rpm",
-        &group(&results, Figure::Radius),
-    )?;
-    figure_of(
-        dir,
-        "fig15a",
-        "Fig. 15a analogue: horizontal wind",
-        &group(&results, Figure::WindHorizontal),
-    )?;
-    figure_of(
-        dir,
-        "fig15b",
-        "Fig. 15b analogue: vertical wind",
-        &group(&results, Figure::WindVertical),
-    )?;
-
-    // Table 3 analogue.
-    let (takeoff, landing) = (phase(case1, "takeoff"), phase(case1, "landing"));
-    let mut t3 = csv::Writer::from_path(dir.join("table3.csv"))?;
-    t3.write_record([
-        "channel",
-        "takeoff",
-        "landing",
-        "delta_gamma_percent",
-        "paper_takeoff",
-        "paper_landing",
-        "paper_delta_gamma_percent",
-        "paper_inputs_delta_gamma_percent",
-    ])?;
-    let mut t3_rows = Vec::new();
-    for (k, (name, pt, pl, pd)) in TABLE3.iter().enumerate() {
-        let (ot, ol) = match (
-            takeoff.and_then(|w| w.channels()),
-            landing.and_then(|w| w.channels()),
-        ) {
-            (Some(a), Some(b)) => (a[k], b[k]),
-            _ => (f64::NAN, f64::NAN),
-        };
-        let ours = delta_gamma(ot, ol);
-        let from_printed = delta_gamma(*pt, *pl);
-        t3.write_record([
-            name.to_string(),
-            ot.to_string(),
-            ol.to_string(),
-            ours.to_string(),
-            pt.to_string(),
-            pl.to_string(),
-            pd.to_string(),
-            from_printed.to_string(),
-        ])?;
-        t3_rows.push(vec![
-            name.to_string(),
-            f4(ot),
-            f4(ol),
-            if ours.is_finite() {
-                format!("{ours:.1}")
-            } else {
-                "— (0/0)".into()
-            },
-            f4(*pt),
-            f4(*pl),
-            pd.to_string(),
-            format!("{from_printed:.1}"),
-        ]);
-    }
-    t3.flush()?;
-
-    let mut report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
-    let flight_start = Instant::now();
-    let flight = pool
-        .install(|| crate::commands::flight_section::flight_section(dir, &mut report, &settings))?;
-    bar.inc(1);
-    bar.finish_and_clear();
-    let flight_s = flight_start.elapsed().as_secs_f64();
-    // Machine-readable results.
-    let all: Vec<serde_json::Value> = results
-        .iter()
-        .map(|r| {
-            let mut v = json!({"id": r.case.id, "label": r.case.label, "value": r.case.value, "wall_s": r.wall_s});
-            match &r.analysis {
-                Ok(an) => v["analysis"] = analysis_json(&r.case.label, an, r.wall_s),
-                Err(e) => v["error"] = json!(e),
-            }
-            v
-        })
-        .collect();
-    std::fs::write(
-        dir.join("results.json"),
-        serde_json::to_string_pretty(
-            &json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight}),
-        )?,
-    )?;
-
-    std::fs::write(dir.join("report.md"), report.markdown())?;
-    std::fs::write(
-        dir.join("report.html"),
-        report.html(dir, "tetherlyap: the paper reproduced")?,
-    )?;
-    let wall_s = start.elapsed().as_secs_f64();
-    if a.json {
-        println!(
-            "{}",
-            json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "flight_s": flight_s, "wall_s": wall_s, "quick": a.quick})
-        );
-    } else {
-        println!(
-            "{n} cases on {threads} thread(s) in {compute_s:.2} s, flight tests {flight_s:.2} s (report and figures {:.2} s)",
-            wall_s - compute_s - flight_s
-        );
-        println!(
-            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b and flight_test (.svg, .png)",
-            dir.display()
-        );
-    }
-    Ok(())
-}
-
 /// A verdict that takes the statistics into account: a difference smaller than twice its
 /// standard error supports nothing.
 fn verdict(ok: bool, diff: f64, se: f64) -> String {
@@ -406,7 +119,7 @@ fn case_section(
     }
 }
 
-fn build_report(
+pub(super) fn build_report(
     results: &[CaseResult],
     t3: &[Vec<String>],
     h: Horizons,
