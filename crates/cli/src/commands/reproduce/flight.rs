@@ -204,8 +204,16 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 log_x: false,
                 panels: vec![
                     panel("model λ (1/s)", &|p, c| p.model.map(|m| m[c])),
-                    panel("data λ, Rosenstein (1/s)", &|p, c| data_lambda(p, c, dt)),
-                    panel("data std (m, rad)", &|p, c| Some(p.data[c].std)),
+                    panel("data λ, Rosenstein (1/s)", &|p, c| {
+                        (!p.data[c].noise_like)
+                            .then(|| data_lambda(p, c, dt))
+                            .flatten()
+                    }),
+                    // z climbs 100 m in takeoff and landing: its std would flatten the rest.
+                    panel("std x, y (m)", &|p, c| (c < 2).then(|| p.data[c].std)),
+                    panel("std φ, θ, ψ (rad)", &|p, c| {
+                        (c >= 3).then(|| p.data[c].std)
+                    }),
                 ],
             },
         )?;
@@ -236,7 +244,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     ));
     r.push(Block::Figure(
         "flight_test".into(),
-        "Model-based and data-driven exponents and standard deviations per phase".into(),
+        "Model-based and data-driven exponents (noise-like channels left out) and standard deviations per phase (z left out: it measures the commanded climb)".into(),
     ));
 
     // The paper's flight-test conclusions, judged by each measure.
