@@ -147,6 +147,9 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64)> {
     }
 }
 
+/// Cao's statistics use at most this many samples from the start of the series.
+const CAO_SAMPLES: usize = 100_000;
+
 /// The embedding choices, both dimension criteria reported.
 struct Choice {
     auto: AutoChoice,
@@ -165,11 +168,14 @@ fn choose(a: &LyapSeriesArgs, x: &[f64]) -> Result<Choice> {
     let mut auto =
         auto_settings(x, a.emb_dim, Some(lag), a.theiler, a.trajectory_len).with_context(ctx)?;
     let s = auto.settings;
-    // Cao's statistics where the record allows them (up to d = 10).
+    // Cao's statistics where the record allows them (up to d = 10), on at most the first
+    // CAO_SAMPLES samples: they settle long before that, and ten neighbour searches over a
+    // million points would cost more than the estimate itself.
+    let xc = &x[..x.len().min(CAO_SAMPLES)];
     let d_max = (1..=10)
         .rev()
-        .find(|d| (d + 1) * s.lag + 2 * s.theiler + 3 < x.len());
-    let cao = d_max.and_then(|d| cao(x, d, s.lag, s.theiler, 0.9).ok());
+        .find(|d| (d + 1) * s.lag + 2 * s.theiler + 3 < xc.len());
+    let cao = d_max.and_then(|d| cao(xc, d, s.lag, s.theiler, 0.9).ok());
     if a.emb_dim.is_none() && a.dim_method == DimMethod::Cao {
         match cao.as_ref().and_then(|c| c.dim) {
             Some(d) => auto.settings.dim = d,
@@ -193,7 +199,7 @@ fn choose(a: &LyapSeriesArgs, x: &[f64]) -> Result<Choice> {
 
 fn cao_json(c: &Option<Cao>) -> serde_json::Value {
     c.as_ref()
-        .map(|c| json!({"e1": c.e1, "e2": c.e2, "dim": c.dim}))
+        .map(|c| json!({"e1": c.e1, "e2": c.e2, "dim": c.dim, "samples_max": CAO_SAMPLES}))
         .unwrap_or(serde_json::Value::Null)
 }
 
