@@ -8,9 +8,11 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
-    AutoChoice, Cao, EckmannSettings, auto_settings, cao, eckmann, kantz, lag_from_autocorrelation,
+    AutoChoice, Cao, auto_settings, cao, kantz, lag_from_autocorrelation,
     lag_from_mutual_information, rosenstein,
 };
+
+mod eckmann;
 
 /// Estimators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -240,7 +242,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     let (x, dt) = read_series(a)?;
     let choice = choose(a, &x)?;
     if a.method == Method::Eckmann {
-        return run_eckmann(a, &x, dt, &choice, start);
+        return eckmann::run(a, &x, dt, &choice, start);
     }
     let settings = choice.auto.settings;
     let auto = &choice.auto;
@@ -335,92 +337,6 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             "λ1            {lyapunov:.6} 1/s ({:.6} per sample, {method})",
             d.per_sample
         );
-        println!("wall time     {wall_s:.3} s");
-    }
-    Ok(())
-}
-
-fn run_eckmann(a: &LyapSeriesArgs, x: &[f64], dt: f64, c: &Choice, start: Instant) -> Result<()> {
-    let s = &c.auto.settings;
-    // Without --matrix-dim or --emb-dim: Cao's dimension, else the false-neighbour
-    // criterion without the margin that the maximal-exponent methods add (spurious
-    // exponents come with every extra dimension).
-    let d = a.matrix_dim.or(a.emb_dim).unwrap_or_else(|| {
-        c.cao
-            .as_ref()
-            .and_then(|k| k.dim)
-            .unwrap_or(s.dim.saturating_sub(1).max(1))
-    });
-    let mut settings = if a.nolds {
-        let emb = a
-            .emb_dim
-            .context("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim")?;
-        EckmannSettings::nolds(emb, a.matrix_dim.unwrap_or(4), a.min_nb, s.theiler)?
-    } else if a.lag.is_some() {
-        EckmannSettings::new(d, s.lag, s.theiler)
-    } else {
-        EckmannSettings::automatic(d, s.lag, s.theiler)
-    };
-    if let Some(k) = a.min_nb {
-        settings.min_nb = k;
-    }
-    let r = eckmann(x, &settings).with_context(|| a.file.display().to_string())?;
-    let exponents: Vec<f64> = r.per_sample.iter().map(|v| v / dt).collect();
-    let wall_s = start.elapsed().as_secs_f64();
-    if let Some(p) = &a.plot {
-        let points = exponents
-            .iter()
-            .enumerate()
-            .map(|(i, v)| ((i + 1) as f64, *v))
-            .collect();
-        write_figure(
-            p,
-            &Figure {
-                title: &format!(
-                    "Eckmann spectrum: {} (d = {}, step {}, Theiler {})",
-                    a.column, settings.matrix_dim, settings.step, settings.theiler
-                ),
-                x_label: "exponent index i",
-                log_x: false,
-                panels: vec![Panel {
-                    y_label: "λ_i (1/s)".into(),
-                    series: vec![Series {
-                        markers: true,
-                        label: format!("{} fits, {:.1} neighbours each", r.n, r.mean_neighbours),
-                        points,
-                    }],
-                    band: None,
-                }],
-            },
-        )?;
-    }
-    if a.json {
-        println!(
-            "{}",
-            json!({
-                "method": "eckmann", "exponents": exponents, "lyapunov": exponents[0],
-                "per_sample": r.per_sample, "dt": dt, "emb_dim": s.dim, "matrix_dim": settings.matrix_dim,
-                "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
-                "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
-                "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
-                "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.auto.fnn, "cao": cao_json(&c.cao),
-                "mean_period": c.auto.mean_period, "wall_s": wall_s,
-            })
-        );
-    } else {
-        println!("{}", header_lines(a, x.len(), dt, c));
-        println!(
-            "Eckmann       d = {} exponents, step {} samples, ≥ {} neighbours ({:.1} on average), Theiler {}{}",
-            settings.matrix_dim,
-            settings.step,
-            settings.min_nb,
-            r.mean_neighbours,
-            settings.theiler,
-            if a.nolds { ", as nolds lyap_e" } else { "" }
-        );
-        for (i, (l, p)) in exponents.iter().zip(&r.per_sample).enumerate() {
-            println!("λ{:<13}{l:.6} 1/s ({p:.6} per sample)", i + 1);
-        }
         println!("wall time     {wall_s:.3} s");
     }
     Ok(())
