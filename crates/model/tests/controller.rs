@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use tetherlyap_model::scenario::Scenario;
 use tetherlyap_model::simulate::simulate;
 use tetherlyap_numerics::Flow;
-use tetherlyap_numerics::jacobian::jacobian;
+use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 
 fn set(k: &str, v: &str) -> (String, String) {
     (k.to_string(), v.to_string())
@@ -101,20 +101,10 @@ fn closed_loop_jacobian_matches_finite_differences() {
         .collect();
     let t = 10.013;
     let j = jacobian(&s.model, t, &x);
-    let f = |x: &[f64]| {
-        let mut d = vec![0.0; n];
-        s.model.rhs(t, x, &mut d);
-        d
-    };
+    let fd = central_differences(&s.model, t, &x, 1e-6);
     for c in 0..n {
-        let h = 1e-6 * x[c].abs().max(1.0);
-        let (mut a, mut b) = (x.clone(), x.clone());
-        a[c] += h;
-        b[c] -= h;
-        let (fa, fb) = (f(&a), f(&b));
         for r in 0..n {
-            let fd = (fa[r] - fb[r]) / (2.0 * h);
-            let ad = j[r * n + c];
+            let (fd, ad) = (fd[r * n + c], j[r * n + c]);
             assert!(
                 (fd - ad).abs() < 1e-5 * (1.0 + ad.abs()),
                 "∂f{r}/∂x{c}: AD {ad}, FD {fd}"

@@ -2,7 +2,7 @@
 //! tether model, with wind, drag and motor lag.
 
 use tetherlyap_model::scenario::Scenario;
-use tetherlyap_numerics::jacobian::jacobian;
+use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 use tetherlyap_numerics::system::VectorFunction;
 
 struct Lcg(u64);
@@ -19,17 +19,10 @@ impl Lcg {
 fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
     let n = x.len();
     let jac = jacobian(f, t, x);
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let fd = central_differences(f, t, x, 1e-6);
     for j in 0..n {
-        let h = 1e-6 * x[j].abs().max(1.0);
-        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-        xp[j] += h;
-        xm[j] -= h;
-        f.eval(t, &xp, &mut fp);
-        f.eval(t, &xm, &mut fm);
         for i in 0..n {
-            let fd = (fp[i] - fm[i]) / (2.0 * h);
-            let ad = jac[i * n + j];
+            let (fd, ad) = (fd[i * n + j], jac[i * n + j]);
             let tol = 1e-5 * (1.0 + ad.abs());
             assert!(
                 (fd - ad).abs() <= tol,

@@ -99,6 +99,33 @@ fn copy_small(dst: &mut [f64], src: &[f64; LANES]) {
     }
 }
 
+/// The Jacobian of `func` at `(s, x)` by central differences with steps
+/// `h_j = rel_step · max(1, |x_j|)`, row-major: an independent check of [`jacobian`]
+/// (truncation error O(h²), rounding O(ε/h)).
+pub fn central_differences<F: VectorFunction + ?Sized>(
+    func: &F,
+    s: f64,
+    x: &[f64],
+    rel_step: f64,
+) -> Vec<f64> {
+    let n = x.len();
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut jac = vec![0.0; n * n];
+    let mut xs = x.to_vec();
+    for j in 0..n {
+        let h = rel_step * x[j].abs().max(1.0);
+        xs[j] = x[j] + h;
+        func.eval(s, &xs, &mut fp);
+        xs[j] = x[j] - h;
+        func.eval(s, &xs, &mut fm);
+        xs[j] = x[j];
+        for i in 0..n {
+            jac[i * n + j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    jac
+}
+
 /// Convenience: the Jacobian of `func` at `(s, x)`, row-major, freshly allocated.
 pub fn jacobian<F: VectorFunction + ?Sized>(func: &F, s: f64, x: &[f64]) -> Vec<f64> {
     let n = x.len();
