@@ -30,6 +30,19 @@ pub(super) fn lam1(w: &WindowResult) -> f64 {
     w.spectrum.as_ref().map_or(f64::NAN, |s| s.exponents[0])
 }
 
+/// The table cells of a spectrum: the six channel exponents, λ1, the sum and the largest
+/// standard error.
+fn spectrum_cells(s: &tetherlyap_numerics::Spectrum) -> Vec<String> {
+    let mut cells: Vec<String> = s.unsorted[..6].iter().map(|x| f4(*x)).collect();
+    cells.push(f4(s.exponents[0]));
+    cells.push(f4(s.sum));
+    cells.push(format!(
+        "{:.1e}",
+        s.stderr.iter().copied().fold(0.0, f64::max)
+    ));
+    cells
+}
+
 pub(super) fn f4(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.4}")
@@ -46,13 +59,7 @@ fn channel_rows(results: &[&CaseResult]) -> Vec<Vec<String>> {
             match main_window(r) {
                 Some(w) => {
                     let s = w.spectrum.as_ref().unwrap();
-                    row.extend(s.unsorted[..6].iter().map(|x| f4(*x)));
-                    row.push(f4(s.exponents[0]));
-                    row.push(f4(s.sum));
-                    row.push(format!(
-                        "{:.1e}",
-                        s.stderr.iter().copied().fold(0.0, f64::max)
-                    ));
+                    row.extend(spectrum_cells(s));
                 }
                 None => {
                     let why = match &r.analysis {
@@ -152,13 +159,7 @@ pub(super) fn build_report(
             .filter_map(|w| {
                 let s = w.spectrum.as_ref()?;
                 let mut row = vec![format!("{} ({:.1}–{:.1} s)", w.name, w.start, w.end)];
-                row.extend(s.unsorted[..6].iter().map(|x| f4(*x)));
-                row.push(f4(s.exponents[0]));
-                row.push(f4(s.sum));
-                row.push(format!(
-                    "{:.1e}",
-                    s.stderr.iter().copied().fold(0.0, f64::max)
-                ));
+                row.extend(spectrum_cells(s));
                 Some(row)
             })
             .collect();
