@@ -8,6 +8,15 @@
 //! guess finds the taut branch. Then `H = λa`, `V = λ a sinh(μ + m)`, length
 //! `l = √(h² + (2a sinh μ)²)`. Near the vertical (`d → 0`) the exact small-angle limit
 //! `H = λ d / ln(T_d / (T_d − λh))` is used, so the horizontal stiffness stays finite.
+//!
+//! With ground contact (the winch at ground level), a cable whose free catenary would dip
+//! below the ground lies on it instead (the mooring line on the seabed, friction
+//! neglected): the hanging part is a catenary whose vertex is where it leaves the ground,
+//! so `T_d = H + λh`, i.e. `a = T_d/λ − h`, and it spans `r_g = a acosh(1 + h/a)`
+//! horizontally. When `d ≥ r_g` the cable touches down `d − r_g` from the winch:
+//! `H = λa`, `V = λ √(h² + 2ah)`, paid-out length `d − r_g + V/λ`; the grounded part
+//! carries `H` to the winch and no weight to the drone. At `d = r_g` both solutions have
+//! their vertex at the winch, where they join with a continuous first derivative.
 
 use super::{TetherError, TetherLoad, horizontal};
 use std::cell::Cell;
@@ -20,6 +29,8 @@ pub struct ConstantTension {
     pub lambda: f64,
     /// Tension held at the drone `T_d` (N).
     pub tension: f64,
+    /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
+    pub ground: bool,
     warm: Cell<f64>,
     error: Cell<Option<TetherError>>,
 }
@@ -33,9 +44,16 @@ impl ConstantTension {
         Self {
             lambda,
             tension,
+            ground: false,
             warm: Cell::new(f64::NAN),
             error: Cell::new(None),
         }
+    }
+
+    /// The same winch with the cable lying on the ground where it would dip below it.
+    pub fn with_ground(mut self, ground: bool) -> Self {
+        self.ground = ground;
+        self
     }
 
     /// The first failure since the last call, cleared.
@@ -101,9 +119,13 @@ impl ConstantTension {
     #[inline]
     pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
         let lam = self.lambda;
-        let h = pos[2];
+        let mut h = pos[2];
         if h.re() <= 0.0 {
-            return TetherLoad::slack(horizontal(pos).re());
+            if !self.ground {
+                return TetherLoad::slack(horizontal(pos).re());
+            }
+            // On the ground (or an integrator stage just below it): the cable lies flat.
+            h = T::from(0.0);
         }
         let s = self.tension / lam;
         if s <= h.re() {
@@ -115,6 +137,11 @@ impl ConstantTension {
             return nan_load();
         }
         let dre = horizontal(pos).re();
+        if self.ground
+            && let Some(load) = self.grounded(pos, h, s, dre)
+        {
+            return load;
+        }
         if dre <= NEAR_VERTICAL * h.re() {
             // Small-angle limit: H = λ d / ln(s / (s − h)), written as H e_h = λ (x, y) / ln(…).
             let k = (T::from(s) / (-h + s)).ln();
@@ -156,6 +183,50 @@ impl ConstantTension {
             horizontal: hz,
             length: (h * h + span * span).sqrt(),
         }
+    }
+}
+
+impl ConstantTension {
+    /// The cable partly on the ground, if the drone at horizontal distance `dre` (m) and
+    /// height `h` (m) is far enough out for it (`d ≥ r_g`); `s = T_d/λ` (m).
+    #[inline]
+    fn grounded<T: Scalar>(&self, pos: [T; 3], h: T, s: f64, dre: f64) -> Option<TetherLoad<T>> {
+        let lam = self.lambda;
+        if dre == 0.0 {
+            if h.re() > 0.0 {
+                return None;
+            }
+            // Resting on the winch itself: the cable pulls straight down.
+            let z = T::from(0.0);
+            let t = T::from(self.tension);
+            return Some(TetherLoad {
+                force: [z, z, -t],
+                tension: t,
+                horizontal: z,
+                length: z,
+            });
+        }
+        // r_g = a acosh(1 + h/a), written as a asinh(√(x (2 + x))), x = h/a, for accuracy.
+        let (hr, ar) = (h.re(), s - h.re());
+        let x = hr / ar;
+        let r_g = ar * (x * (2.0 + x)).sqrt().asinh();
+        if dre < r_g {
+            return None;
+        }
+        let d = horizontal(pos);
+        let a = -h + s;
+        let hz = a * lam;
+        let v = if hr > 0.0 {
+            (h * (h + a * 2.0)).sqrt() * lam
+        } else {
+            T::from(0.0)
+        };
+        Some(TetherLoad {
+            force: [-(pos[0] / d) * hz, -(pos[1] / d) * hz, -v],
+            tension: hz + h * lam,
+            horizontal: hz,
+            length: d - r_g + v / lam,
+        })
     }
 }
 

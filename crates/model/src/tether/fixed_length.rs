@@ -11,7 +11,23 @@
 //! solved by Newton in `(H, V)` from the inextensible solution (cold) or the previous one
 //! (warm). The horizontal distance is regularised as `√(x² + y² + ε²)`, `ε = 1e-6 L0`, so
 //! that the load is smooth over the winch and its stiffness there is the limit `H/d`.
-//! Contact of the cable with the ground is not modelled.
+//!
+//! With ground contact (the winch at ground level) a cable whose free shape would dip
+//! below the ground lies on it instead — the mooring line on a seabed, friction neglected.
+//! A free solution with `V < λL0` has its vertex inside the span, below the winch, so the
+//! ground regimes are:
+//! - *grounded, taut*: `L_s = V/λ` hangs from its touchdown point (vertex there, `V = 0`),
+//!   the rest lies on the ground carrying `H` to the winch and no weight to the drone:
+//!   ```text
+//!   d = L0 − V/λ + H L0/EA + (H/λ) asinh(V/H)
+//!   h = (H/λ) (√(1 + (V/H)²) − 1) + V²/(2 EA λ)
+//!   ```
+//!   (at `V = λL0` these equal the free equations, value and first derivatives);
+//! - *slack on the ground*: when `d + L_s0 ≤ L0`, with `L_s0` the length that hangs
+//!   straight down to the ground (`h = L_s0 + λ L_s0²/(2EA)`), the grounded part has slack
+//!   and, without friction, no tension: `H = 0`, `V = λ L_s0`.
+//!
+//! The reported length is the stretched arc length `∫ (1 + T/EA) ds` from the winch.
 
 use super::{TetherError, TetherLoad};
 use std::cell::Cell;
@@ -26,8 +42,21 @@ pub struct FixedLength {
     pub length: f64,
     /// Axial stiffness `EA` (N).
     pub stiffness: f64,
-    warm: Cell<Option<(f64, f64)>>,
+    /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
+    pub ground: bool,
+    warm: Cell<Option<(Regime, f64, f64)>>,
     error: Cell<Option<TetherError>>,
+}
+
+/// Which equations hold at the drone's position.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Regime {
+    /// Hanging free between the winch and the drone.
+    Free,
+    /// Partly on the ground, taut.
+    Grounded,
+    /// Hanging straight down from the drone; the rest lies slack on the ground.
+    Slack,
 }
 
 /// Residuals and their Jacobian in `(H, V)` at `(d, h)`.
@@ -43,9 +72,16 @@ impl FixedLength {
             lambda,
             length,
             stiffness,
+            ground: false,
             warm: Cell::new(None),
             error: Cell::new(None),
         }
+    }
+
+    /// The same cable lying on the ground where it would dip below it.
+    pub fn with_ground(mut self, ground: bool) -> Self {
+        self.ground = ground;
+        self
     }
 
     /// The first failure since the last call, cleared.
@@ -121,8 +157,11 @@ impl FixedLength {
         (lam * a, lam * a * (mu + m).sinh())
     }
 
-    fn solve(&self, d: f64, h: f64) -> Option<(f64, f64)> {
-        let (mut hh, mut v) = self.warm.get().unwrap_or_else(|| self.cold_start(d, h));
+    fn solve_free(&self, d: f64, h: f64) -> Option<(f64, f64)> {
+        let (mut hh, mut v) = match self.warm.get() {
+            Some((Regime::Free, a, b)) => (a, b),
+            _ => self.cold_start(d, h),
+        };
         for iter in 0..80 {
             let e = self.eval(hh, v, d, h);
             let norm = e.r[0].abs() + e.r[1].abs();
@@ -136,7 +175,6 @@ impl FixedLength {
                 return None;
             }
             if norm < 1e-12 * (d + h + self.length) {
-                self.warm.set(Some((hh, v)));
                 return Some((hh, v));
             }
             let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
@@ -164,12 +202,167 @@ impl FixedLength {
         None
     }
 
+    /// The grounded residuals (see the module docs) in any scalar type, without
+    /// cancellation: `√(1 + a²) − 1 = a²/(√(1 + a²) + 1)`.
+    fn residual_grounded<T: Scalar>(&self, h_t: T, v: T, d: T, h: T) -> [T; 2] {
+        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+        let a = v / h_t;
+        let q = (a * a + 1.0).sqrt();
+        let r1 = -(v / lam) + l0 + h_t * (l0 / ea) + h_t / lam * a.asinh() - d;
+        let r2 = h_t / lam * (a * a / (q + 1.0)) + v * v / (2.0 * ea * lam) - h;
+        [r1, r2]
+    }
+
+    fn eval_grounded(&self, hh: f64, v: f64, d: f64, h: f64) -> Eval {
+        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+        let r = self.residual_grounded(hh, v, d, h);
+        let a = v / hh;
+        let q = (1.0 + a * a).sqrt();
+        let off = -(a * a) / (lam * q * (q + 1.0)); // (1/q − 1)/λ
+        let j = [
+            [l0 / ea + (a.asinh() - a / q) / lam, off],
+            [off, a / (lam * q) + v / (ea * lam)],
+        ];
+        Eval { r, j }
+    }
+
+    /// Length hanging straight down from height `h` (m) to the ground (unstretched, m).
+    fn hanging_length(&self, h: f64) -> f64 {
+        let k = 2.0 * self.lambda * h / self.stiffness;
+        2.0 * h / (1.0 + (1.0 + k).sqrt())
+    }
+
+    /// A start for the grounded solve: the inextensible touchdown catenary (bisection in
+    /// `ln a` on the horizontal span), or a line stretched along the ground.
+    fn grounded_start(&self, d: f64, h: f64) -> (f64, f64) {
+        let (lam, l0) = (self.lambda, self.length);
+        if d >= l0 || h <= 0.0 {
+            let t = (self.stiffness * (d / l0 - 1.0)).max(1e-3 * lam * l0);
+            return (t, lam * h.max(0.0));
+        }
+        // f(a) = L0 − √(h² + 2ah) + a acosh(1 + h/a) − d rises from L0 − h − d < 0 to L0 − d.
+        let f = |a: f64| {
+            let x = h / a;
+            l0 - (h * h + 2.0 * a * h).sqrt() + a * (x * (2.0 + x)).sqrt().asinh() - d
+        };
+        let (mut lo, mut hi) = (1e-9 * (d + h), 1e9 * (d + h));
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if f(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi / lo < 1.0 + 1e-12 {
+                break;
+            }
+        }
+        let a = (lo * hi).sqrt();
+        (lam * a, lam * (h * h + 2.0 * a * h).sqrt())
+    }
+
+    fn solve_grounded(&self, d: f64, h: f64) -> Option<(f64, f64)> {
+        let (mut hh, mut v) = match self.warm.get() {
+            Some((Regime::Grounded, a, b)) => (a, b),
+            _ => self.grounded_start(d, h),
+        };
+        let vmax = self.lambda * self.length;
+        for _ in 0..80 {
+            let e = self.eval_grounded(hh, v, d, h);
+            let norm = e.r[0].abs() + e.r[1].abs();
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm < 1e-12 * (d + h + self.length) {
+                return Some((hh, v));
+            }
+            let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
+            let dh = (e.j[1][1] * e.r[0] - e.j[0][1] * e.r[1]) / det;
+            let dv = (-e.j[1][0] * e.r[0] + e.j[0][0] * e.r[1]) / det;
+            // Damped step: H positive, 0 ≤ V ≤ λL0, the residual falling.
+            let mut step = 1.0;
+            loop {
+                let (nh, nv) = (hh - step * dh, (v - step * dv).clamp(0.0, vmax));
+                if nh > 0.0 {
+                    let ne = self.eval_grounded(nh, nv, d, h);
+                    let nn = ne.r[0].abs() + ne.r[1].abs();
+                    if nn.is_finite() && (nn < norm || step < 1e-6) {
+                        hh = nh;
+                        v = nv;
+                        break;
+                    }
+                }
+                step *= 0.5;
+                if step < 1e-9 {
+                    return None;
+                }
+            }
+        }
+        None
+    }
+
+    /// The regime and `(H, V)` at `(d, h)`, warm-started from the last call.
+    fn solve(&self, d: f64, h: f64) -> Option<(Regime, f64, f64)> {
+        let vmax = self.lambda * self.length;
+        let found = if !self.ground {
+            self.solve_free(d, h).map(|(a, b)| (Regime::Free, a, b))
+        } else {
+            let h = h.max(0.0);
+            let hang = self.hanging_length(h);
+            if d + hang <= self.length {
+                Some((Regime::Slack, 0.0, self.lambda * hang))
+            } else if h == 0.0 {
+                // On the ground, stretched along it.
+                let t = self.stiffness * (d / self.length - 1.0);
+                Some((Regime::Grounded, t, 0.0))
+            } else {
+                let grounded = || {
+                    self.solve_grounded(d, h)
+                        .filter(|&(_, v)| v <= vmax)
+                        .map(|(a, b)| (Regime::Grounded, a, b))
+                };
+                let warm_grounded = matches!(self.warm.get(), Some((Regime::Grounded, ..)));
+                let first = if warm_grounded { grounded() } else { None };
+                first
+                    .or_else(|| {
+                        self.solve_free(d, h)
+                            .filter(|&(_, v)| v >= vmax)
+                            .map(|(a, b)| (Regime::Free, a, b))
+                    })
+                    .or_else(grounded)
+            }
+        };
+        if let Some(sol) = found {
+            self.warm.set(Some(sol));
+        }
+        found
+    }
+
+    /// Stretched arc length (m) of the solution `(H, V)` in `regime`: `L0 + ∫ T/EA ds`,
+    /// with `∫ √(H² + u²) du = ½ [u √(H² + u²) + H² asinh(u/H)]` along the hanging part.
+    fn stretched_length(&self, regime: Regime, hh: f64, v: f64) -> f64 {
+        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+        let prim = |u: f64| {
+            let root = (hh * hh + u * u).sqrt();
+            let ash = if hh > 0.0 { (u / hh).asinh() } else { 0.0 };
+            0.5 * (u * root + hh * hh * ash)
+        };
+        match regime {
+            Regime::Free => l0 + (prim(v) - prim(v - lam * l0)) / (lam * ea),
+            Regime::Grounded => l0 + hh * (l0 - v / lam) / ea + prim(v) / (lam * ea),
+            Regime::Slack => l0 + v * v / (2.0 * lam * ea),
+        }
+    }
+
     /// The load at drone position `pos` (E, m).
     pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
-        let h = pos[2];
+        let mut h = pos[2];
+        if self.ground && h.re() < 0.0 {
+            h = T::from(0.0);
+        }
         let eps = 1e-6 * self.length;
         let d = (pos[0] * pos[0] + pos[1] * pos[1] + eps * eps).sqrt();
-        let Some((hs, vs)) = self.solve(d.re(), h.re()) else {
+        let Some((regime, hs, vs)) = self.solve(d.re(), h.re()) else {
             if self.error.get().is_none() {
                 self.error.set(Some(TetherError::NoConvergence {
                     model: "fixed-length",
@@ -185,17 +378,99 @@ impl FixedLength {
                 length: n,
             };
         };
-        // One Newton step in T at the root: exact first derivatives of (H, V)(d, h).
-        let e = self.eval(hs, vs, d.re(), h.re());
-        let r = self.residual(T::from(hs), T::from(vs), d, h);
-        let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
-        let hz = T::from(hs) - (r[0] * e.j[1][1] - r[1] * e.j[0][1]) / det;
-        let v = T::from(vs) - (r[1] * e.j[0][0] - r[0] * e.j[1][0]) / det;
+        let length = T::from(self.stretched_length(regime, hs, vs));
+        let (hz, v) = match regime {
+            Regime::Slack => {
+                // V = λ L_s0(h): exact derivative through h; no horizontal stiffness.
+                let k = h * (2.0 * self.lambda / self.stiffness);
+                let hang = h * 2.0 / ((k + 1.0).sqrt() + 1.0);
+                (T::from(0.0), hang * self.lambda)
+            }
+            Regime::Grounded if vs == 0.0 => {
+                // Lying stretched along the ground: H = EA (d/L0 − 1), nothing hangs.
+                (
+                    d * (self.stiffness / self.length) - self.stiffness,
+                    T::from(0.0),
+                )
+            }
+            _ => {
+                // One Newton step in T at the root: exact first derivatives of (H, V)(d, h).
+                let (e, r) = if regime == Regime::Free {
+                    let r = self.residual(T::from(hs), T::from(vs), d, h);
+                    (self.eval(hs, vs, d.re(), h.re()), r)
+                } else {
+                    let r = self.residual_grounded(T::from(hs), T::from(vs), d, h);
+                    (self.eval_grounded(hs, vs, d.re(), h.re()), r)
+                };
+                let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
+                let hz = T::from(hs) - (r[0] * e.j[1][1] - r[1] * e.j[0][1]) / det;
+                let v = T::from(vs) - (r[1] * e.j[0][0] - r[0] * e.j[1][0]) / det;
+                (hz, v)
+            }
+        };
         TetherLoad {
             force: [-(pos[0] / d) * hz, -(pos[1] / d) * hz, -v],
             tension: (hz * hz + v * v).sqrt(),
             horizontal: hz,
-            length: T::from(self.length),
+            length,
+        }
+    }
+
+    /// Points `(r, z)` (m) of the static shape in the vertical plane through the winch and
+    /// the drone at horizontal distance `d` and height `h`, at unstretched arc lengths `s`
+    /// (m) from the winch; `None` if the solve fails.
+    pub(crate) fn profile(&self, d: f64, h: f64, s: &[f64]) -> Option<Vec<[f64; 2]>> {
+        let eps = 1e-6 * self.length;
+        let (regime, hh, v) = self.solve((d * d + eps * eps).sqrt(), h)?;
+        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+        // The hanging part from a point of vertical tension v0 (N), at arc length σ (m).
+        let hang = |v0: f64, sigma: f64| -> [f64; 2] {
+            if hh <= 0.0 {
+                return [0.0, sigma + lam * sigma * sigma / (2.0 * ea)];
+            }
+            let (a0, a1) = (v0 / hh, (v0 + lam * sigma) / hh);
+            let q = |a: f64| (1.0 + a * a).sqrt();
+            [
+                hh * sigma / ea + hh / lam * (a1.asinh() - a0.asinh()),
+                (v0 * sigma + 0.5 * lam * sigma * sigma) / ea + hh / lam * (q(a1) - q(a0)),
+            ]
+        };
+        let on_ground = match regime {
+            Regime::Free => 0.0,
+            _ => l0 - v / lam,
+        };
+        let run = on_ground * (1.0 + hh / ea); // horizontal extent of the grounded part
+        Some(
+            s.iter()
+                .map(|&si| match regime {
+                    Regime::Free => hang(v - lam * l0, si),
+                    _ if si <= on_ground => match regime {
+                        // Slack on the ground: laid evenly from the winch to below the drone.
+                        Regime::Slack => [si / on_ground.max(1e-300) * d, 0.0],
+                        _ => [si * (1.0 + hh / ea), 0.0],
+                    },
+                    Regime::Slack => {
+                        let p = hang(0.0, si - on_ground);
+                        [d, p[1]]
+                    }
+                    _ => {
+                        let p = hang(0.0, si - on_ground);
+                        [run + p[0], p[1]]
+                    }
+                })
+                .collect(),
+        )
+    }
+
+    /// Unstretched length on the ground (m) for the drone at `pos` (0 when hanging free).
+    pub fn grounded_length(&self, pos: [f64; 3]) -> f64 {
+        let eps = 1e-6 * self.length;
+        let d = (pos[0] * pos[0] + pos[1] * pos[1] + eps * eps).sqrt();
+        match self.solve(d, pos[2]) {
+            Some((Regime::Grounded, _, v)) | Some((Regime::Slack, _, v)) => {
+                self.length - v / self.lambda
+            }
+            _ => 0.0,
         }
     }
 }

@@ -6,8 +6,11 @@
 //! rest length `l_s = L0/(N + 1)`; its tension is `EA (ℓ − l_s)/l_s + c ℓ̇` when stretched
 //! and zero when slack (a cable does not push). Each node carries `ρ s L0/(N + 1)`; drag is
 //! `½ ρ_a C_d D l_s |v_rel| v_rel` (isotropic, `C_d = 1.2`, `D` the cable diameter); below
-//! `z = 0` a node meets a ground spring-damper. Its static equilibrium (solved by shooting
-//! on the drone-end tension) converges to the elastic catenary as `N` grows.
+//! `z = 0` a node meets a ground spring-damper (with ground contact; no friction). The
+//! drone carries the top segment's pull and the weight of the half segment next to it;
+//! the reported tension at the drone is the magnitude of that force. Its static
+//! equilibrium (Newton on the node forces, ground springs included, from the elastic
+//! catenary with ground contact) converges to the elastic catenary like `1/N²`.
 
 use super::{FixedLength, TetherLoad};
 use tetherlyap_numerics::Scalar;
@@ -34,7 +37,12 @@ pub struct LumpedMass {
     pub air_density: f64,
     /// Cable diameter (m).
     pub diameter: f64,
+    /// Whether nodes meet the ground (z = 0).
+    pub ground: bool,
 }
+
+/// Stiffness of the ground under a node per unit node mass (1/s²): a 20 Hz contact mode.
+const GROUND_RATE: f64 = (2.0 * std::f64::consts::PI * 20.0) * (2.0 * std::f64::consts::PI * 20.0);
 
 impl LumpedMass {
     /// Rest length of a segment (m).
@@ -122,7 +130,7 @@ impl LumpedMass {
         };
         let m = self.node_mass();
         let drag = 0.5 * self.air_density * CABLE_CD * self.diameter * self.segment();
-        let k_ground = m * (2.0 * std::f64::consts::PI * 20.0).powi(2);
+        let k_ground = m * GROUND_RATE;
         let c_ground = 2.0 * (k_ground * m).sqrt();
         // Segment 1 (winch → node 1) pulls node 1 back.
         let (mut below, _) = self.segment_force(pos(0), pos(1), vel(0), vel(1));
@@ -138,7 +146,7 @@ impl LumpedMass {
                 let mut f = above[k] - below[k] - rel[k] * speed * drag;
                 if k == 2 {
                     f -= T::from(m * self.gravity);
-                    if p[2].re() < 0.0 {
+                    if self.ground && p[2].re() < 0.0 {
                         f += -p[2] * k_ground - v[2] * c_ground;
                     }
                 }
@@ -156,22 +164,26 @@ impl LumpedMass {
         // `below` is now the top segment's pull on the last node, towards the drone: the
         // drone feels the opposite, plus the weight of the half segment next to it (the
         // consistent lumping: each end carries half a segment; the winch's is irrelevant).
-        let horizontal = (below[0] * below[0] + below[1] * below[1] + 1e-30).sqrt();
+        let _ = last_t;
+        let force = [-below[0], -below[1], -below[2] - 0.5 * m * self.gravity];
+        let horizontal = (force[0] * force[0] + force[1] * force[1] + 1e-30).sqrt();
         TetherLoad {
-            force: [-below[0], -below[1], -below[2] - 0.5 * m * self.gravity],
-            tension: last_t,
+            force,
+            tension: (horizontal * horizontal + force[2] * force[2]).sqrt(),
             horizontal,
             length: T::from(self.length),
         }
     }
 
-    /// Static node positions for the drone at `drone` (E, m), by shooting on the
-    /// drone-end tension from the elastic-catenary solution; `None` if it does not
-    /// converge (then a slack layout is used by the caller).
+    /// Static node positions for the drone at `drone` (E, m) and the drone-end load
+    /// `[horizontal, vertical]` (N, the vertical one upward positive as the drone feels it
+    /// downward): Newton on the node forces (ground springs included) from the elastic
+    /// catenary with the same ground contact; `None` if it does not converge.
     pub fn static_nodes(&self, drone: [f64; 3]) -> Option<(Vec<[f64; 3]>, [f64; 2])> {
+        let n = self.nodes;
         let d = (drone[0] * drone[0] + drone[1] * drone[1]).sqrt();
         let h = drone[2];
-        if h <= 0.0 || d + h <= 0.0 {
+        if !(h > 0.0 || self.ground && h == 0.0) || !d.is_finite() || !h.is_finite() {
             return None;
         }
         let eh = if d > 0.0 {
@@ -179,55 +191,107 @@ impl LumpedMass {
         } else {
             [1.0, 0.0]
         };
-        let cat = FixedLength::new(self.lambda, self.length, self.stiffness);
-        let l = cat.load([drone[0], drone[1], drone[2]]);
-        let mut hv = [l.horizontal, -l.force[2]];
-        if !(hv[0].is_finite() && hv[1].is_finite()) {
+        let cat =
+            FixedLength::new(self.lambda, self.length, self.stiffness).with_ground(self.ground);
+        let sink = if self.ground {
+            -self.gravity / GROUND_RATE
+        } else {
+            0.0
+        };
+        let continuum = cat.load([d, 0.0, h]);
+        let top = [continuum.horizontal, -continuum.force[2]];
+        if !(top[0].is_finite() && top[1].is_finite()) {
             return None;
         }
+        // The discrete chain by shooting from the drone when the cable is taut; the
+        // continuum shape (hanging straight down, slack on the ground) when it is not.
+        let plane = match (top[0] > 0.0)
+            .then(|| self.shoot_chain(d, h, top, sink))
+            .flatten()
+        {
+            Some(p) => p,
+            None => {
+                let s: Vec<f64> = (1..=n).map(|i| i as f64 * self.segment()).collect();
+                cat.profile(d, h, &s)?
+            }
+        };
+        let mut x: Vec<[f64; 3]> = plane
+            .iter()
+            .map(|p| {
+                let z = if self.ground && p[1] <= 0.0 {
+                    sink
+                } else {
+                    p[1]
+                };
+                [p[0] * eh[0], p[0] * eh[1], z]
+            })
+            .collect();
+        let mut scratch = StaticScratch::new(n);
+        if !self.relax(drone, &mut x, &mut scratch) {
+            return None;
+        }
+        let (top, _) = self.static_segment(x[n - 1], drone, false);
+        let w = self.node_mass() * self.gravity;
+        let hv = [top[0].hypot(top[1]), top[2] + 0.5 * w];
+        Some((x, hv))
+    }
+
+    /// Node positions `(r, z)` of the discrete chain in the vertical plane, by shooting
+    /// from the drone at `(d, h)` on its top-segment tension `(H, V)`, started at the
+    /// continuum's `top` (N): marching down, each node takes a weight off `V`; with ground
+    /// contact, once `V` is spent the rest lies on the ground (at `sink`, m) towards the
+    /// winch. The misses (the chain's end at the winch; the touchdown at the ground) are
+    /// zeroed by Newton with difference quotients.
+    fn shoot_chain(&self, d: f64, h: f64, top: [f64; 2], sink: f64) -> Option<Vec<[f64; 2]>> {
+        let n = self.nodes;
         let w = self.node_mass() * self.gravity;
         let ls = self.segment();
-        let n = self.nodes;
-        // March from the drone down to the winch; return the winch's miss (horizontal, vertical).
-        let shoot = |hv: [f64; 2], out: Option<&mut Vec<[f64; 3]>>| -> [f64; 2] {
-            let (mut r, mut zc) = (d, h);
-            let mut pts = Vec::with_capacity(n);
-            let mut v = hv[1];
+        let ea = self.stiffness;
+        let march = |hv: [f64; 2], pts: &mut Vec<[f64; 2]>| -> [f64; 2] {
+            pts.clear();
+            let (mut r, mut z) = (d, h);
+            let mut v = hv[1] - 0.5 * w; // the drone carries half a segment itself
+            let mut touch: Option<f64> = None;
             for j in (1..=n + 1).rev() {
-                let t = (hv[0] * hv[0] + v * v).sqrt().max(1e-300);
-                let len = ls * (1.0 + t / self.stiffness);
+                if self.ground && touch.is_none() && v <= 0.0 {
+                    touch = Some(z);
+                }
+                let vj = if touch.is_some() { 0.0 } else { v };
+                let t = (hv[0] * hv[0] + vj * vj).sqrt().max(1e-300);
+                let len = ls * (1.0 + t / ea);
                 r -= len * hv[0] / t;
-                zc -= len * v / t;
+                if touch.is_none() {
+                    z -= len * vj / t;
+                }
                 if j > 1 {
-                    pts.push([r * eh[0], r * eh[1], zc]);
+                    pts.push([r, z]);
                 }
                 v -= w;
             }
-            if let Some(o) = out {
-                pts.reverse();
-                *o = pts;
+            pts.reverse();
+            match touch {
+                Some(zt) => [r, zt - sink],
+                None => [r, z],
             }
-            [r, zc]
         };
+        let mut pts = Vec::with_capacity(n);
         let size = |m: [f64; 2]| m[0].abs() + m[1].abs();
+        let mut hv = [top[0], top[1]];
         for _ in 0..100 {
-            let miss = shoot(hv, None);
-            if miss[0].abs() + miss[1].abs() < 1e-10 * (self.length + 1.0) {
-                let mut pts = Vec::new();
-                shoot(hv, Some(&mut pts));
-                // The drone also carries the half segment next to it (see `dynamics`).
-                return Some((pts, [hv[0], hv[1] + 0.5 * w]));
+            let miss = march(hv, &mut pts);
+            if size(miss) < 1e-10 * (self.length + 1.0) {
+                return Some(pts);
             }
             let eps = [1e-7 * hv[0].abs().max(1e-6), 1e-7 * hv[1].abs().max(1e-6)];
-            let a = shoot([hv[0] + eps[0], hv[1]], None);
-            let b = shoot([hv[0], hv[1] + eps[1]], None);
+            let a = march([hv[0] + eps[0], hv[1]], &mut pts);
+            let b = march([hv[0], hv[1] + eps[1]], &mut pts);
             let j = [
                 [(a[0] - miss[0]) / eps[0], (b[0] - miss[0]) / eps[1]],
                 [(a[1] - miss[1]) / eps[0], (b[1] - miss[1]) / eps[1]],
             ];
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             if det == 0.0 || !det.is_finite() {
-                return None;
+                break;
             }
             let dh = (j[1][1] * miss[0] - j[0][1] * miss[1]) / det;
             let dv = (-j[1][0] * miss[0] + j[0][0] * miss[1]) / det;
@@ -235,17 +299,138 @@ impl LumpedMass {
             let mut step = 1.0;
             loop {
                 let cand = [(hv[0] - step * dh).max(0.5 * hv[0]), hv[1] - step * dv];
-                if size(shoot(cand, None)) < size(miss) {
+                if size(march(cand, &mut pts)) < size(miss) {
                     hv = cand;
                     break;
                 }
                 step *= 0.5;
                 if step < 1e-10 {
-                    return None;
+                    // Close enough for the Newton polish on the node forces to finish.
+                    march(hv, &mut pts);
+                    return (size(miss) < 1e-3 * (self.length + 1.0)).then_some(pts);
                 }
             }
         }
-        None
+        march(hv, &mut pts);
+        Some(pts)
+    }
+
+    /// Tension vector (N) of the segment from `a` to `b` at rest (pulling `a` to `b`) and
+    /// its stiffness `∂f/∂b` (N/m).
+    fn static_segment(&self, a: [f64; 3], b: [f64; 3], far: bool) -> ([f64; 3], [[f64; 3]; 3]) {
+        let dp = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let l = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2] + 1e-18).sqrt();
+        let ls = self.segment();
+        let k = self.spring();
+        let e = dp.map(|c| c / l);
+        // A slack segment pulls nothing; far from the solution (`far`) its axial stiffness
+        // is kept in the Newton matrix (a quasi-Newton step that pulls it taut instead of an
+        // unbounded one), near it the matrix is exact.
+        let (t, lateral, axial) = if l > ls {
+            (k * (l - ls), 1.0 - ls / l, 1.0)
+        } else {
+            (0.0, 0.0, if far { 1.0 } else { 0.0 })
+        };
+        let mut kk = [[0.0; 3]; 3];
+        for r in 0..3 {
+            for c in 0..3 {
+                let id = if r == c { 1.0 } else { 0.0 };
+                kk[r][c] = k * (lateral * id + axial * (1.0 - lateral) * e[r] * e[c]);
+            }
+        }
+        (e.map(|c| c * t), kk)
+    }
+
+    /// Net static force on every node (N) into `f`, and the blocks of `−∂f/∂x`: diagonal
+    /// `diag`, and `off[i]` coupling node `i` to node `i + 1`.
+    fn static_forces(
+        &self,
+        drone: [f64; 3],
+        x: &[[f64; 3]],
+        sc: &mut StaticScratch,
+        far: bool,
+    ) -> f64 {
+        let n = self.nodes;
+        let w = self.node_mass() * self.gravity;
+        let kg = self.node_mass() * GROUND_RATE;
+        let at = |i: usize| {
+            if i == 0 {
+                [0.0; 3]
+            } else if i == n + 1 {
+                drone
+            } else {
+                x[i - 1]
+            }
+        };
+        let (mut below, mut kb) = self.static_segment(at(0), at(1), far);
+        let mut worst: f64 = 0.0;
+        for i in 1..=n {
+            let (above, ka) = self.static_segment(at(i), at(i + 1), far);
+            let mut f = [
+                above[0] - below[0],
+                above[1] - below[1],
+                above[2] - below[2] - w,
+            ];
+            let mut dg = [[0.0; 3]; 3];
+            for r in 0..3 {
+                for c in 0..3 {
+                    dg[r][c] = ka[r][c] + kb[r][c];
+                }
+            }
+            if self.ground && x[i - 1][2] < 0.0 {
+                f[2] -= kg * x[i - 1][2];
+                dg[2][2] += kg;
+            }
+            worst = worst.max(f.iter().fold(0.0, |m, v| m.max(v.abs())));
+            sc.f[i - 1] = f;
+            sc.diag[i - 1] = dg;
+            sc.off[i - 1] = ka.map(|row| row.map(|v| -v));
+            below = above;
+            kb = ka;
+        }
+        worst
+    }
+
+    /// Damped Newton (Levenberg–Marquardt on the symmetric block-tridiagonal stiffness)
+    /// until every node force is below `1e-9` of a node's weight.
+    fn relax(&self, drone: [f64; 3], x: &mut [[f64; 3]], sc: &mut StaticScratch) -> bool {
+        let w = self.node_mass() * self.gravity;
+        let tol = 1e-9 * w;
+        let mut mu = 1e-9 * self.spring();
+        let far = |worst: f64| worst > 1e-3 * w;
+        let mut worst = self.static_forces(drone, x, sc, true);
+        let mut before = x.to_vec();
+        for _ in 0..200 {
+            if worst < tol {
+                return true;
+            }
+            if !worst.is_finite() {
+                return false;
+            }
+            self.static_forces(drone, x, sc, far(worst));
+            loop {
+                sc.solve(mu);
+                before.copy_from_slice(x);
+                for (xi, di) in x.iter_mut().zip(&sc.step) {
+                    for k in 0..3 {
+                        xi[k] += di[k];
+                    }
+                }
+                let next = self.static_forces(drone, x, sc, far(worst));
+                if next.is_finite() && next < worst {
+                    worst = next;
+                    mu = (mu * 0.1).max(1e-15 * self.spring());
+                    break;
+                }
+                x.copy_from_slice(&before);
+                self.static_forces(drone, x, sc, far(worst));
+                mu *= 10.0;
+                if mu > 1e12 * self.spring() {
+                    return worst < tol;
+                }
+            }
+        }
+        worst < tol
     }
 
     /// The static load at the drone (f64 only; used for trim and reporting).
@@ -290,6 +475,88 @@ impl LumpedMass {
     }
 }
 
+/// Scratch of the static solve: node forces, stiffness blocks, the step.
+struct StaticScratch {
+    f: Vec<[f64; 3]>,
+    diag: Vec<[[f64; 3]; 3]>,
+    off: Vec<[[f64; 3]; 3]>,
+    step: Vec<[f64; 3]>,
+    c: Vec<[[f64; 3]; 3]>,
+}
+
+impl StaticScratch {
+    fn new(n: usize) -> Self {
+        Self {
+            f: vec![[0.0; 3]; n],
+            diag: vec![[[0.0; 3]; 3]; n],
+            off: vec![[[0.0; 3]; 3]; n],
+            step: vec![[0.0; 3]; n],
+            c: vec![[[0.0; 3]; 3]; n],
+        }
+    }
+
+    /// Solves `(K + μI) step = f` (K = −∂f/∂x, symmetric block tridiagonal with `diag`
+    /// and `off`) by block elimination.
+    fn solve(&mut self, mu: f64) {
+        let n = self.f.len();
+        let mut rhs = self.f.clone();
+        // Forward sweep: D'_i = D_i + μI − B_{i−1}ᵀ D'_{i−1}⁻¹ B_{i−1}.
+        for i in 0..n {
+            let mut d = self.diag[i];
+            for k in 0..3 {
+                d[k][k] += mu;
+            }
+            if i > 0 {
+                let b = self.off[i - 1];
+                let ci = self.c[i - 1]; // D'_{i−1}⁻¹
+                let cb = mat_mul(&ci, &b);
+                let btcb = mat_mul(&transpose(&b), &cb);
+                let rb = mat_vec(&transpose(&b), mat_vec(&ci, rhs[i - 1]));
+                for r in 0..3 {
+                    rhs[i][r] -= rb[r];
+                    for c in 0..3 {
+                        d[r][c] -= btcb[r][c];
+                    }
+                }
+            }
+            self.c[i] = invert(&d);
+        }
+        // Back substitution: x_i = D'_i⁻¹ (r_i − B_i x_{i+1}).
+        for i in (0..n).rev() {
+            let mut r = rhs[i];
+            if i + 1 < n {
+                let bx = mat_vec(&self.off[i], self.step[i + 1]);
+                for k in 0..3 {
+                    r[k] -= bx[k];
+                }
+            }
+            self.step[i] = mat_vec(&self.c[i], r);
+        }
+    }
+}
+
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|r| std::array::from_fn(|c| (0..3).map(|k| a[r][k] * b[k][c]).sum()))
+}
+
+fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|r| std::array::from_fn(|c| a[c][r]))
+}
+
+fn mat_vec(a: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|r| (0..3).map(|k| a[r][k] * v[k]).sum())
+}
+
+fn invert(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c = |r: usize, s: usize| {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        let (s1, s2) = ((s + 1) % 3, (s + 2) % 3);
+        a[r1][s1] * a[r2][s2] - a[r1][s2] * a[r2][s1]
+    };
+    let det = a[0][0] * c(0, 0) + a[0][1] * c(0, 1) + a[0][2] * c(0, 2);
+    std::array::from_fn(|r| std::array::from_fn(|s| c(s, r) / det))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,17 +571,23 @@ mod tests {
             gravity: 9.81,
             air_density: 1.225,
             diameter: 3e-3,
+            ground: true,
         }
     }
 
     #[test]
     fn static_equilibrium_converges_to_the_elastic_catenary() {
+        // Without ground contact (the cable dips below the winch level).
         let drone = [40.0, 30.0, 90.0];
         let cat = FixedLength::new(0.14, 120.0, 2e4).load(drone);
         let (h_ref, v_ref) = (cat.horizontal, -cat.force[2]);
         let mut errors = Vec::new();
         for n in [4, 8, 16, 32, 64] {
-            let (_, hv) = tether(n).static_nodes(drone).expect("static solution");
+            let lm = LumpedMass {
+                ground: false,
+                ..tether(n)
+            };
+            let (_, hv) = lm.static_nodes(drone).expect("static solution");
             let err = ((hv[0] - h_ref).powi(2) + (hv[1] - v_ref).powi(2)).sqrt();
             eprintln!("N = {n:3}: drone-end tension error {err:.3e} N");
             errors.push(err);
@@ -345,5 +618,59 @@ mod tests {
         // Moving the drone off the static point makes the nodes accelerate.
         lm.dynamics([22.0, -10.0, 95.0], [0.0; 3], &x, [0.0; 3], &mut dn);
         assert!(dn[30..].iter().any(|a| a.abs() > 1e-2));
+    }
+
+    #[test]
+    fn static_equilibrium_with_cable_on_the_ground() {
+        // L0 = 120 m to (40, 30, 90): the free catenary would dip below the winch; with
+        // ground contact part of it lies on the ground. The chain's equilibrium (ground
+        // springs included) has zero net node force and approaches the grounded elastic
+        // catenary.
+        let drone = [40.0, 30.0, 90.0];
+        let cat = FixedLength::new(0.14, 120.0, 2e4).with_ground(true);
+        let load = cat.load(drone);
+        let on_ground = cat.grounded_length(drone);
+        assert!(on_ground > 1.0, "grounded length {on_ground} m");
+        let (h_ref, v_ref) = (load.horizontal, -load.force[2]);
+        let mut last = f64::MAX;
+        for n in [8, 32, 64] {
+            let lm = tether(n);
+            let (pts, hv) = lm.static_nodes(drone).expect("static solution");
+            let x = lm.initial_nodes(drone);
+            let mut dn = vec![0.0; lm.states()];
+            lm.dynamics(drone, [0.0; 3], &x, [0.0; 3], &mut dn);
+            let acc = dn[3 * n..].iter().map(|a| a.abs()).fold(0.0, f64::max);
+            assert!(acc < 1e-6, "N = {n}: residual acceleration {acc} m/s²");
+            let grounded = pts.iter().filter(|p| p[2] <= 0.0).count();
+            assert!(grounded > 0, "N = {n}: no node on the ground");
+            assert!(
+                pts.iter().all(|p| p[2] > -1e-3),
+                "N = {n}: a node underground"
+            );
+            let err = ((hv[0] - h_ref).powi(2) + (hv[1] - v_ref).powi(2)).sqrt();
+            eprintln!("N = {n:3}: {grounded} nodes grounded, tension error {err:.3e} N");
+            assert!(err < last);
+            last = err;
+        }
+        assert!(last < 1e-3 * v_ref);
+    }
+
+    #[test]
+    fn slack_cable_lies_on_the_ground() {
+        // 120 m of cable for a drone 100 m above the winch: 20 m lie slack on the ground,
+        // the rest hangs straight down (H = 0, V = λ × 100 m), a true equilibrium.
+        let drone = [0.0, 0.0, 100.0];
+        let lm = tether(12);
+        let (pts, hv) = lm.static_nodes(drone).expect("static solution");
+        assert!(hv[0].abs() < 1e-9, "{hv:?}");
+        // Within one node's weight (the discrete chain's touchdown).
+        let w = lm.node_mass() * lm.gravity;
+        assert!((hv[1] - 0.14 * 100.0).abs() < w, "{hv:?}");
+        assert!(pts.iter().all(|p| p[2] > -1e-3));
+        let x = lm.initial_nodes(drone);
+        let mut dn = vec![0.0; lm.states()];
+        lm.dynamics(drone, [0.0; 3], &x, [0.0; 3], &mut dn);
+        let acc = dn[36..].iter().map(|a| a.abs()).fold(0.0, f64::max);
+        assert!(acc < 1e-6, "residual acceleration {acc} m/s²");
     }
 }

@@ -118,9 +118,9 @@ impl Tether {
     /// the lumped-mass tether by the elastic catenary its equilibrium converges to.
     pub fn static_equivalent(&self) -> Tether {
         match self {
-            Tether::LumpedMass(c) => {
-                Tether::FixedLength(FixedLength::new(c.lambda, c.length, c.stiffness))
-            }
+            Tether::LumpedMass(c) => Tether::FixedLength(
+                FixedLength::new(c.lambda, c.length, c.stiffness).with_ground(c.ground),
+            ),
             other => other.clone(),
         }
     }

@@ -6,6 +6,17 @@
 //! `V = λ d sinh(u)/u` (vertical pull), `T = T0 + λ h` (eq. 20), `l = V/λ`, and the force
 //! on the drone `−T0 e_h − V e_z`, written as `(−λx/u, −λy/u, −V)` so that the limit above
 //! the winch (`u → ∞`, horizontal stiffness → 0 like `1/ln(1/d)`) is never `0/0`.
+//!
+//! Near the ground the vertex-at-winch rule demands `T0 = λ d²/(2h) → ∞` as `h → 0` at
+//! any `d > 0`. With ground contact we read the paper's winch as one that reels in slack
+//! only while its horizontal pull does not exceed the weight of the hanging cable:
+//! `T0 ≤ λh`, i.e. `D ≤ h`, which holds while `h/d ≥ 1/acosh 2 ≈ 0.759` (the drone seen
+//! at least 37° above the ground from the winch; the cable meets it at 60° or steeper).
+//! Below that the winch pays out: the cable lies on the ground from the winch and rises
+//! from a touchdown point as the catenary of parameter `a = h` (vertex on the ground),
+//! so `T0 = λh`, `V = √3 λh`, `T = 2λh`, paid-out length `d − h acosh 2 + √3 h`. Both
+//! branches agree on the boundary, and the load goes to zero on the ground, where no
+//! cable hangs.
 
 use super::catenary::{coth, ln_sinh};
 use super::{TetherLoad, horizontal};
@@ -17,8 +28,13 @@ use tetherlyap_numerics::Scalar;
 pub struct PaperCatenary {
     /// Weight per unit length `λ = ρ s g` (N/m).
     pub lambda: f64,
+    /// Whether the cable can lie on the ground (z = 0): the low-elevation branch above.
+    pub ground: bool,
     warm: Cell<f64>,
 }
+
+/// `1/acosh 2`: below `h/d` of this the paper's winch pays out (with ground contact).
+const LOW_ELEVATION: f64 = 0.759_325_717_500_207;
 
 /// Below this ratio `d/h` the cable is taken as hanging straight down (`u > 40`).
 const VERTICAL: f64 = 1e-16;
@@ -28,8 +44,15 @@ impl PaperCatenary {
     pub fn new(lambda: f64) -> Self {
         Self {
             lambda,
+            ground: false,
             warm: Cell::new(f64::NAN),
         }
+    }
+
+    /// The same cable with the ground-contact branch below 37° elevation.
+    pub fn with_ground(mut self, ground: bool) -> Self {
+        self.ground = ground;
+        self
     }
 
     /// `u = d/D` for `h/d = ratio`, by Newton (monotone: converges from any start above
@@ -70,6 +93,18 @@ impl PaperCatenary {
             return TetherLoad::slack(horizontal(pos).re());
         }
         let d = horizontal(pos);
+        if self.ground && h.re() < LOW_ELEVATION * d.re() {
+            // The winch pays out: vertex on the ground, a = h (see the module docs).
+            let t0 = h * lam;
+            let v = t0 * 3f64.sqrt();
+            let c = 1.0 / LOW_ELEVATION; // acosh 2
+            return TetherLoad {
+                force: [-(pos[0] / d) * t0, -(pos[1] / d) * t0, -v],
+                tension: t0 * 2.0,
+                horizontal: t0,
+                length: d - h * c + h * 3f64.sqrt(),
+            };
+        }
         if d.re() <= VERTICAL * h.re() {
             // Straight down: T0 = 0, V = λh, and the horizontal stiffness vanishes.
             let v = h * lam;
