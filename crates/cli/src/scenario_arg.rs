@@ -28,8 +28,18 @@ fn parse_set(s: &str) -> Result<(String, String), String> {
 }
 
 impl ScenarioArgs {
-    /// Loads and checks the scenario.
+    /// Loads and checks the scenario, printing its notes (phases clipped or dropped) to
+    /// stderr.
     pub fn load(&self) -> Result<Scenario> {
+        let s = self.load_quietly()?;
+        for n in &s.notes {
+            eprintln!("note: {n}");
+        }
+        Ok(s)
+    }
+
+    /// Loads and checks the scenario.
+    pub fn load_quietly(&self) -> Result<Scenario> {
         Ok(match &self.scenario {
             None => Scenario::preset(&self.preset, &self.set)?,
             Some(p) => {

@@ -55,13 +55,34 @@ impl WindowResult {
     }
 }
 
+/// What ends the airborne flight.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AirborneEnd {
+    /// The vehicle touched down.
+    Touchdown,
+    /// The simulation ended with the vehicle in the air.
+    EndOfSimulation,
+}
+
+impl AirborneEnd {
+    /// As reported (`touchdown`, `end of simulation`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            AirborneEnd::Touchdown => "touchdown",
+            AirborneEnd::EndOfSimulation => "end of simulation",
+        }
+    }
+}
+
 /// The analysis of a scenario.
 #[derive(Debug, Clone)]
 pub struct Analysis {
     /// The simulated trajectory it was computed along.
     pub trajectory: Trajectory,
-    /// Lift-off and touchdown (s) bounding the airborne flight.
+    /// Lift-off (or 0) and the end (s) bounding the airborne flight.
     pub airborne: (f64, f64),
+    /// Whether the airborne flight ends at a touchdown or at the end of the simulation.
+    pub airborne_end: AirborneEnd,
     /// The whole airborne flight.
     pub flight: WindowResult,
     /// The scenario's phases.
@@ -75,8 +96,13 @@ pub enum AnalysisError {
     #[error("simulation: {0}")]
     Simulation(SimError),
     /// The vehicle never left the ground.
-    #[error("the vehicle never leaves the ground: no airborne flight to analyse")]
-    NeverAirborne,
+    #[error(
+        "the vehicle never leaves the ground (the net upward force at rest peaks at {margin:.4} N: thrust below weight plus cable pull): no airborne flight to analyse"
+    )]
+    NeverAirborne {
+        /// The largest net upward force at rest (N).
+        margin: f64,
+    },
     /// A Lyapunov run failed.
     #[error("window `{window}`: {failure}")]
     Lyapunov {
@@ -93,6 +119,11 @@ pub enum AnalysisError {
 /// The airborne interval: from the first lift-off (or 0 if the flight starts in the air)
 /// to the first touchdown after it (or the end).
 pub fn airborne_interval(traj: &Trajectory) -> Option<(f64, f64)> {
+    airborne_window(traj).map(|(a, b, _)| (a, b))
+}
+
+/// The airborne interval and what ends it.
+pub fn airborne_window(traj: &Trajectory) -> Option<(f64, f64, AirborneEnd)> {
     let end = *traj.t.last()?;
     let start = if traj.on_ground[0] {
         traj.events.iter().find_map(|e| match e {
@@ -102,15 +133,15 @@ pub fn airborne_interval(traj: &Trajectory) -> Option<(f64, f64)> {
     } else {
         0.0
     };
-    let stop = traj
+    let (stop, why) = traj
         .events
         .iter()
         .find_map(|e| match e {
-            Event::Touchdown(t) if *t > start => Some(*t),
+            Event::Touchdown(t) if *t > start => Some((*t, AirborneEnd::Touchdown)),
             _ => None,
         })
-        .unwrap_or(end);
-    (stop > start).then_some((start, stop))
+        .unwrap_or((end, AirborneEnd::EndOfSimulation));
+    (stop > start).then_some((start, stop, why))
 }
 
 /// Runs the simulation, then the spectrum of the whole airborne flight and of each phase.
@@ -121,7 +152,11 @@ pub fn analyze(
 ) -> Result<Analysis, AnalysisError> {
     let traj = simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ())
         .map_err(|f| AnalysisError::Simulation(f.error))?;
-    let airborne = airborne_interval(&traj).ok_or(AnalysisError::NeverAirborne)?;
+    let (lift_off, stop, airborne_end) =
+        airborne_window(&traj).ok_or(AnalysisError::NeverAirborne {
+            margin: traj.ground_margin.unwrap_or(f64::NAN),
+        })?;
+    let airborne = (lift_off, stop);
     let mut windows = vec![("flight".to_string(), airborne.0, airborne.1)];
     windows.extend(
         scenario
@@ -136,7 +171,15 @@ pub fn analyze(
     let mut done = 0.0;
     let mut results = Vec::new();
     for (name, start, end) in windows {
-        let r = analyze_window(scenario, settings, &traj, airborne, &name, start, end)?;
+        let r = analyze_window(
+            scenario,
+            settings,
+            &traj,
+            (airborne, airborne_end),
+            &name,
+            start,
+            end,
+        )?;
         done += r.end - r.start;
         obs.progress(done, total);
         results.push(r);
@@ -145,6 +188,7 @@ pub fn analyze(
     Ok(Analysis {
         trajectory: traj,
         airborne,
+        airborne_end,
         flight,
         phases: results,
     })
@@ -154,7 +198,7 @@ fn analyze_window(
     scenario: &Scenario,
     settings: &AnalysisSettings,
     traj: &Trajectory,
-    airborne: (f64, f64),
+    (airborne, airborne_end): ((f64, f64), AirborneEnd),
     name: &str,
     start: f64,
     end: f64,
@@ -168,10 +212,16 @@ fn analyze_window(
         ));
     }
     if e < end {
-        notes.push(format!(
-            "ends at touchdown ({:.3} s), not {end} s: ground contact excluded",
-            airborne.1
-        ));
+        notes.push(match airborne_end {
+            AirborneEnd::Touchdown => format!(
+                "ends at touchdown ({:.3} s), not {end} s: ground contact excluded",
+                airborne.1
+            ),
+            AirborneEnd::EndOfSimulation => format!(
+                "ends at the end of the simulation ({:.3} s), not {end} s",
+                airborne.1
+            ),
+        });
     }
     // The state at the window's start: the first output row at or after it.
     let row = traj.t.iter().position(|&t| t >= s - 1e-9);

@@ -38,6 +38,18 @@ pub struct Trajectory {
     pub events: Vec<Event>,
     /// Whether the vehicle was on the ground at each output time.
     pub on_ground: Vec<bool>,
+    /// The largest net upward force (N) on the vehicle while it rested on the ground
+    /// (thrust − weight − the cable's pull), if it rested at all: negative when it never
+    /// lifted off.
+    pub ground_margin: Option<f64>,
+}
+
+impl Trajectory {
+    /// Whether the vehicle started on the ground and never left it.
+    pub fn never_lifted_off(&self) -> bool {
+        self.on_ground.first() == Some(&true)
+            && !self.events.iter().any(|e| matches!(e, Event::LiftOff(_)))
+    }
 }
 
 /// Why a simulation stopped.
@@ -80,14 +92,19 @@ pub struct SimFailure {
 /// Largest `|θ|` accepted (rad): closer to π/2 the kinematics are singular.
 const THETA_LIMIT: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
 
-/// Holds the vehicle at rest on the ground: level, still, and the controller's integrals
-/// at zero (as autopilots reset them while landed).
-fn rest_on_ground(model: &Quadrotor, x: &mut [f64]) {
+/// The pose `[x y z φ θ ψ]` a vehicle rests in where it stands: on the ground, level,
+/// heading kept.
+fn rest_pose(x: &[f64]) -> [f64; 6] {
+    [x[0], x[1], 0.0, 0.0, 0.0, x[5]]
+}
+
+/// Holds the vehicle at rest on the ground: exactly in its rest `pose`, still, and the
+/// controller's integrals at zero (as autopilots reset them while landed). The motors and
+/// a lumped-mass cable go on moving.
+fn rest_on_ground(model: &Quadrotor, x: &mut [f64], pose: &[f64; 6]) {
     let off = model.controller_offset();
     x[off..off + model.controller_states()].fill(0.0);
-    x[2] = 0.0;
-    x[3] = 0.0;
-    x[4] = 0.0;
+    x[..6].copy_from_slice(pose);
     for v in &mut x[6..12] {
         *v = 0.0;
     }
@@ -108,8 +125,9 @@ pub fn simulate(
     let mut traj = Trajectory::default();
     let ground = model.env.ground;
     let mut on_ground = ground && x[2] <= 0.0;
+    let mut pose = rest_pose(&x);
     if on_ground {
-        rest_on_ground(model, &mut x);
+        rest_on_ground(model, &mut x, &pose);
     }
     let record = |traj: &mut Trajectory, t: f64, x: &[f64], on_ground: bool| {
         traj.t.push(t);
@@ -121,15 +139,20 @@ pub fn simulate(
     let mut stepper = Rk4::new(settings.dt);
     let mut sys = StateOnly::new(model);
     let mut discard = 0.0;
+    let mut before = x.clone();
     for i in 0..steps {
         let t0 = i as f64 * settings.dt;
         let t1 = (i + 1) as f64 * settings.dt;
-        if on_ground && model.lift_margin(t0, &x) > 0.0 {
-            on_ground = false;
-            traj.events.push(crate::simulate::Event::LiftOff(t0));
+        if on_ground {
+            let margin = model.lift_margin(t0, &x);
+            traj.ground_margin = Some(traj.ground_margin.map_or(margin, |m| m.max(margin)));
+            if margin > 0.0 {
+                on_ground = false;
+                traj.events.push(Event::LiftOff(t0));
+            }
         }
         let mut t = t0;
-        let before = x.clone();
+        before.copy_from_slice(&x);
         let stepped = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9);
         // A failed tether solve poisons the step with NaN: report the cause, with the
         // last good state, rather than the NaN it produced.
@@ -138,7 +161,7 @@ pub fn simulate(
                 error: SimError::Tether {
                     t: t0,
                     error,
-                    state: before,
+                    state: before.clone(),
                 },
                 partial: traj,
             }));
@@ -161,9 +184,10 @@ pub fn simulate(
         }
         if ground {
             if on_ground {
-                rest_on_ground(model, &mut x);
+                rest_on_ground(model, &mut x, &pose);
             } else if x[2] < 0.0 {
-                rest_on_ground(model, &mut x);
+                pose = rest_pose(&x);
+                rest_on_ground(model, &mut x, &pose);
                 on_ground = true;
                 traj.events.push(Event::Touchdown(t1));
             }

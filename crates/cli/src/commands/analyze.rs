@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_model::analysis::{
-    Analysis, AnalysisSettings, WindowResult, analyze, channel_names, delta_gamma,
+    AirborneEnd, Analysis, AnalysisSettings, WindowResult, analyze, channel_names, delta_gamma,
 };
 use tetherlyap_model::quadrotor::STATE_NAMES;
 
@@ -98,7 +98,13 @@ pub fn delta_gamma_json(a: &WindowResult, b: &WindowResult) -> Option<Value> {
 pub fn analysis_json(source: &str, a: &Analysis, wall_s: f64) -> Value {
     let mut v = window_json(&a.flight);
     v["scenario"] = json!(source);
-    v["airborne"] = json!({"lift_off": a.airborne.0, "touchdown": a.airborne.1});
+    let touchdown = (a.airborne_end == AirborneEnd::Touchdown).then_some(a.airborne.1);
+    v["airborne"] = json!({
+        "lift_off": a.airborne.0,
+        "touchdown": touchdown,
+        "end": a.airborne.1,
+        "end_reason": a.airborne_end.as_str(),
+    });
     v["phases"] = json!(a.phases.iter().map(window_json).collect::<Vec<_>>());
     let mut pairs = Vec::new();
     for i in 0..a.phases.len() {
@@ -170,7 +176,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
 
 /// Runs `analyze`.
 pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
-    let s = a.scenario.load()?;
+    let s = a.scenario.load_quietly()?;
     let mut progress = Progress::new("analyze", quiet || a.json);
     let start = Instant::now();
     let result = analyze(&s, &AnalysisSettings { tau: a.tau }, &mut progress);
@@ -203,7 +209,9 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         }
     }
     if a.json {
-        println!("{}", analysis_json(&s.source_name, &an, wall_s));
+        let mut v = analysis_json(&s.source_name, &an, wall_s);
+        v["notes"] = json!(s.notes);
+        println!("{v}");
         return Ok(());
     }
     println!(
@@ -211,9 +219,14 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         s.source_name,
         s.model.tether.name()
     );
+    for n in &s.notes {
+        println!("note          {n}");
+    }
     println!(
-        "airborne      {:.3} s (lift-off) to {:.3} s (touchdown)",
-        an.airborne.0, an.airborne.1
+        "airborne      {:.3} s (lift-off) to {:.3} s ({})",
+        an.airborne.0,
+        an.airborne.1,
+        an.airborne_end.as_str()
     );
     for w in std::iter::once(&an.flight).chain(&an.phases) {
         println!("\n[{}] {:.3}–{:.3} s: {}", w.name, w.start, w.end, w.note);

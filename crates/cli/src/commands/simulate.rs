@@ -198,6 +198,10 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
             "wall_s": wall_s,
             "sim_s_per_wall_s": simulated / wall_s,
         });
+        if let Some(m) = traj.ground_margin {
+            v["ground_margin"] = json!(m);
+        }
+        v["never_lifted_off"] = json!(traj.never_lifted_off());
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
         }
@@ -218,6 +222,12 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
                 Event::LiftOff(t) => println!("lift-off      t = {t:.3} s"),
                 Event::Touchdown(t) => println!("touchdown     t = {t:.3} s"),
             }
+        }
+        if traj.never_lifted_off() {
+            println!(
+                "never lifted  the net upward force at rest peaked at {:.4} N: the thrust never exceeded the weight plus the cable's pull",
+                traj.ground_margin.unwrap_or(f64::NAN)
+            );
         }
         if !last.is_empty() {
             println!(

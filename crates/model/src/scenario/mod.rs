@@ -51,8 +51,10 @@ pub struct Scenario {
     pub x0: Vec<f64>,
     /// Simulation settings.
     pub sim: SimSettings,
-    /// Named phases.
+    /// Named phases (clipped to the simulated time).
     pub phases: Vec<Phase>,
+    /// What the checks changed and the user should know (phases clipped or dropped).
+    pub notes: Vec<String>,
 }
 
 /// Applies `KEY=VALUE` overrides (dotted keys, values parsed as TOML) to a parsed file.
@@ -292,24 +294,40 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     debug_assert_eq!(model.dim(), x0.len());
 
     let mut phases: Vec<Phase> = Vec::new();
+    let mut notes = Vec::new();
     for (i, p) in f.phase.iter().enumerate() {
         let key = format!("phase[{i}]");
-        if !(p.start >= 0.0 && p.end > p.start && p.end <= sim.duration + 1e-9) {
+        if !(p.start >= 0.0 && p.end > p.start && p.end.is_finite()) {
             return Err(c.fail(
                 &key,
                 format!(
-                    "`{}`: need 0 ≤ start < end ≤ sim.duration ({}), got {}..{}",
-                    p.name, sim.duration, p.start, p.end
+                    "`{}`: need 0 ≤ start < end, got {}..{}",
+                    p.name, p.start, p.end
                 ),
             ));
         }
         if phases.iter().any(|q| q.name == p.name) {
             return Err(c.fail(&key, format!("phase name `{}` used twice", p.name)));
         }
+        let end = if p.start >= sim.duration {
+            notes.push(format!(
+                "phase `{}` ({}..{} s) starts after the simulation ends ({} s): dropped",
+                p.name, p.start, p.end, sim.duration
+            ));
+            continue;
+        } else if p.end > sim.duration + 1e-9 {
+            notes.push(format!(
+                "phase `{}` ({}..{} s) ends after the simulation ({} s): clipped to {}..{} s",
+                p.name, p.start, p.end, sim.duration, p.start, sim.duration
+            ));
+            sim.duration
+        } else {
+            p.end
+        };
         phases.push(Phase {
             name: p.name.clone(),
             start: p.start,
-            end: p.end,
+            end,
         });
     }
     Ok(Scenario {
@@ -318,6 +336,7 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         x0,
         sim,
         phases,
+        notes,
     })
 }
 
@@ -352,7 +371,9 @@ fn build_tether(
             unused("stiffness", t.stiffness.is_some())?;
             unused("nodes", t.nodes.is_some())?;
             unused("damping_ratio", t.damping_ratio.is_some())?;
-            Ok(Tether::PaperCatenary(PaperCatenary::new(lambda()?)))
+            Ok(Tether::PaperCatenary(
+                PaperCatenary::new(lambda()?).with_ground(env.ground),
+            ))
         }
         "constant-tension" => {
             let tension = t
@@ -361,10 +382,10 @@ fn build_tether(
             unused("length", t.length.is_some())?;
             unused("stiffness", t.stiffness.is_some())?;
             unused("nodes", t.nodes.is_some())?;
-            Ok(Tether::ConstantTension(ConstantTension::new(
-                lambda()?,
-                c.positive("tether.tension", tension)?,
-            )))
+            Ok(Tether::ConstantTension(
+                ConstantTension::new(lambda()?, c.positive("tether.tension", tension)?)
+                    .with_ground(env.ground),
+            ))
         }
         "fixed-length" => {
             let length = t
@@ -378,11 +399,14 @@ fn build_tether(
             })?;
             unused("tension", t.tension.is_some())?;
             unused("nodes", t.nodes.is_some())?;
-            Ok(Tether::FixedLength(FixedLength::new(
-                lambda()?,
-                c.positive("tether.length", length)?,
-                c.positive("tether.stiffness", stiffness)?,
-            )))
+            Ok(Tether::FixedLength(
+                FixedLength::new(
+                    lambda()?,
+                    c.positive("tether.length", length)?,
+                    c.positive("tether.stiffness", stiffness)?,
+                )
+                .with_ground(env.ground),
+            ))
         }
         "lumped-mass" => {
             let length = t
@@ -417,6 +441,7 @@ fn build_tether(
                 gravity: g,
                 air_density: env.air_density,
                 diameter: (4.0 * t.section_area / std::f64::consts::PI).sqrt(),
+                ground: env.ground,
             }))
         }
         other => Err(c.fail(

@@ -152,7 +152,7 @@ pub(super) fn build_report(
         "Case 1: takeoff, hover, landing (Fig. 11, Table 3)".into(),
     ));
     if let Ok(an) = &case1.analysis {
-        r.push(Block::Para(format!("Lift-off at {:.2} s, touchdown at {:.2} s; the phases are clipped to that interval (ground contact is non-smooth).", an.airborne.0, an.airborne.1)));
+        r.push(Block::Para(format!("Lift-off at {:.2} s, {} at {:.2} s; the phases are clipped to that interval (ground contact is non-smooth).", an.airborne.0, an.airborne_end.as_str(), an.airborne.1)));
         let rows = an
             .phases
             .iter()
