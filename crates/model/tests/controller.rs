@@ -129,14 +129,14 @@ fn the_preset_flight_follows_its_setpoints() {
             "t {t}: {x:?}"
         );
     }
-    // The yaw turn to 1 rad ends within 0.05 rad, and the vehicle lands by 113.5 s.
+    // The yaw turn to 1 rad ends within 0.05 rad, and the vehicle lands by 114 s.
     assert!((at(60.0)[5] - 1.0).abs() < 0.05, "{:?}", at(60.0));
     let touchdown = traj.events.iter().find_map(|e| match e {
         tetherlyap_model::simulate::Event::Touchdown(t) => Some(*t),
         _ => None,
     });
     assert!(
-        matches!(touchdown, Some(t) if t > 100.0 && t < 113.5),
+        matches!(touchdown, Some(t) if t > 100.0 && t < 114.0),
         "{touchdown:?}"
     );
     // Resting on the ground, the integrals are held at zero (no windup before lift-off).

@@ -9,6 +9,7 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_numerics::expr::SystemKind;
+use tetherlyap_numerics::integrate::{step_within, steps_within};
 use tetherlyap_numerics::{
     Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
     flow_spectrum, map_max_exponent, map_spectrum,
@@ -84,6 +85,8 @@ struct Plan {
     cfg: SpectrumConfig,
     integ: IntegratorConfig,
     x0: Vec<f64>,
+    /// The RK4 step asked for, when it differs from the one used (which is in `integ`).
+    dt_requested: Option<f64>,
 }
 
 fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
@@ -119,7 +122,28 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
         batches: a.batches,
         ..Default::default()
     };
+    let mut dt_requested = None;
     let integ = match a.integrator {
+        IntegratorKind::Rk4 if !is_map => {
+            // The engine takes equal steps that end on every re-orthonormalisation: report
+            // the step it takes.
+            let asked = a.dt.unwrap_or(d.dt);
+            let intervals = (cfg.time / cfg.tau).round().max(1.0);
+            let used = if asked > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0 {
+                step_within(asked, cfg.time / intervals)
+            } else {
+                asked
+            };
+            if (used - asked).abs() > 1e-12 * asked {
+                eprintln!(
+                    "note: --dt {asked} does not divide the re-orthonormalisation interval {}: the step used is {used} ({} steps per interval)",
+                    cfg.time / intervals,
+                    steps_within(asked, cfg.time / intervals)
+                );
+                dt_requested = Some(asked);
+            }
+            IntegratorConfig::Rk4 { dt: used }
+        }
         IntegratorKind::Rk4 => IntegratorConfig::Rk4 {
             dt: a.dt.unwrap_or(d.dt),
         },
@@ -129,7 +153,12 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
             h_max: cfg.tau,
         },
     };
-    Ok(Plan { cfg, integ, x0 })
+    Ok(Plan {
+        cfg,
+        integ,
+        x0,
+        dt_requested,
+    })
 }
 
 fn spectrum(sys: &LoadedSystem, p: &Plan, obs: &mut dyn Observer) -> Result<Spectrum, Failure> {
@@ -226,6 +255,12 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
             "complete": failure.is_none(),
             "wall_s": wall_s,
         });
+        if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt }) = (sys.kind, p.integ) {
+            v["dt"] = json!(dt);
+        }
+        if let Some(asked) = p.dt_requested {
+            v["dt_requested"] = json!(asked);
+        }
         if let Some(m) = &check {
             v["two_trajectory"] = json!({"value": m.value, "stderr": m.stderr});
         }

@@ -198,6 +198,9 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
             "wall_s": wall_s,
             "sim_s_per_wall_s": simulated / wall_s,
         });
+        if let Some(l0) = s.model.tether.unstretched_length() {
+            v["cable_unstretched"] = json!(l0);
+        }
         if let Some(m) = traj.ground_margin {
             v["ground_margin"] = json!(m);
         }

@@ -43,6 +43,7 @@ pub fn run(a: &TrimArgs) -> Result<()> {
                 "tether_pull": p.tether_pull,
                 "tension": p.tension,
                 "cable_length": p.cable_length,
+                "cable_unstretched": s.model.tether.unstretched_length(),
             })
         );
     } else {
@@ -59,6 +60,9 @@ pub fn run(a: &TrimArgs) -> Result<()> {
             "tension       {:.6} N, paid-out length {:.4} m",
             p.tension, p.cable_length
         );
+        if let Some(l0) = s.model.tether.unstretched_length() {
+            println!("unstretched   {l0:.4} m");
+        }
     }
     Ok(())
 }

@@ -2,8 +2,9 @@
 //! own and interpolated, so that its level and correlation do not depend on the
 //! simulation's time step.
 //!
-//! Components along the E axes: `u` (x) with `R_u(τ) = σ_u² e^{−Vτ/L_u}`; `v` (y) and `w`
-//! (z) with `R(τ) = σ² (1 − Vτ/(2L)) e^{−Vτ/L}`. Each is sampled *exactly* at the grid
+//! Components in the mean wind's axes: `u` along the mean wind's horizontal direction
+//! (east when the air is calm), `v` across it (90° to the left), `w` vertical, with
+//! `R_u(τ) = σ_u² e^{−Vτ/L_u}` and `R(τ) = σ² (1 − Vτ/(2L)) e^{−Vτ/L}` for `v`, `w`. Each is sampled *exactly* at the grid
 //! points: `u` by its AR(1) recursion, `v`, `w` by the exact discretisation of the
 //! two-state shaping filter `(1 + √3 (L/V) s)/(1 + (L/V) s)²`, started in its stationary
 //! distribution. Low altitude (h < 1000 ft): `L_w = h`, `L_u = L_v = h/(0.177 +
@@ -59,6 +60,8 @@ pub struct Dryden {
     pub spec: DrydenSpec,
     /// Grid step (s).
     pub dt: f64,
+    /// Unit vector of `u` in the horizontal plane of E (the mean wind's direction).
+    pub along: [f64; 2],
     samples: Vec<[f64; 3]>,
 }
 
@@ -77,7 +80,24 @@ impl Dryden {
         let vy = second_order(n, sc.sigma[1], v / sc.length[1], dt, &mut normal);
         let w = second_order(n, sc.sigma[2], v / sc.length[2], dt, &mut normal);
         let samples = (0..n).map(|i| [u[i], vy[i], w[i]]).collect();
-        Self { spec, dt, samples }
+        Self {
+            spec,
+            dt,
+            along: [1.0, 0.0],
+            samples,
+        }
+    }
+
+    /// The same realisation with `u` along the horizontal direction of `wind` (m/s, E);
+    /// east when `wind` has no horizontal part.
+    pub fn aligned_with(mut self, wind: [f64; 3]) -> Self {
+        let h = wind[0].hypot(wind[1]);
+        self.along = if h > 0.0 {
+            [wind[0] / h, wind[1] / h]
+        } else {
+            [1.0, 0.0]
+        };
+        self
     }
 
     /// Turbulence velocity at time `t` (m/s, E); held constant outside the grid.
@@ -86,7 +106,9 @@ impl Dryden {
         let i = (x.floor() as usize).min(self.samples.len() - 2);
         let f = (x - i as f64).min(1.0);
         let (a, b) = (self.samples[i], self.samples[i + 1]);
-        [0, 1, 2].map(|k| a[k] + f * (b[k] - a[k]))
+        let [u, v, w] = [0, 1, 2].map(|k| a[k] + f * (b[k] - a[k]));
+        let [ex, ey] = self.along;
+        [u * ex - v * ey, u * ey + v * ex, w]
     }
 }
 

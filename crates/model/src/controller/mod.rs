@@ -117,7 +117,8 @@ impl CascadePid {
             dc[k] = if held { T::from(0.0) } else { e };
             acc[k] = e * g.position_kp[k]
                 + c[k] * g.position_ki[k]
-                + (T::from(reference.velocity[k]) - vel[k]) * g.position_kd[k];
+                + (T::from(reference.velocity[k]) - vel[k]) * g.position_kd[k]
+                + reference.acceleration[k];
         }
         // The thrust vector it takes, tilted at most max_tilt.
         let f = [

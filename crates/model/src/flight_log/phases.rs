@@ -7,8 +7,10 @@ use crate::scenario::Phase;
 /// With `R` the rise from the ground level (median of the first 2 % of samples) to the top
 /// level (95th percentile of the altitude, smoothed over about 1 s): takeoff runs from the
 /// last time below 5 % of `R` before the first time above 95 %; landing from the last time
-/// above 95 % to the first time after it below 5 %; hover lies in between. Returns the
-/// phases found and why any is missing.
+/// above 95 % to the first time after it below 5 %; hover lies in between. A profile of
+/// another shape — the vehicle dropping more than halfway between the first and the last
+/// time at the top, never coming back to its starting level, or climbing again after it
+/// came down — is refused with the reason: nothing is detected.
 pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, String> {
     let n = t.len();
     if n < 10 || z.len() != n {
@@ -51,10 +53,45 @@ pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, String> {
         .iter()
         .rposition(|v| *v <= lo)
         .unwrap_or(0);
-    let land_end = smooth[last_high..]
+    let not_a_flight = |why: String| {
+        Err(format!(
+            "{why}: the altitude profile is not a takeoff–hover–landing flight (ground {ground:.2} m, top {top:.2} m)"
+        ))
+    };
+    // One hover: between the first and last time at the top the vehicle never comes
+    // down more than halfway.
+    if let Some(k) = smooth[first_high..=last_high]
+        .iter()
+        .position(|v| *v < ground + 0.5 * rise)
+    {
+        return not_a_flight(format!(
+            "the vehicle comes down to {:.2} m at {:.1} s between reaching the top and leaving it",
+            smooth[first_high + k],
+            t[first_high + k]
+        ));
+    }
+    // A landing returns to the ground level it started from and stays there.
+    let Some(land_end) = smooth[last_high..]
         .iter()
         .position(|v| *v <= lo)
-        .map_or(n - 1, |k| last_high + k);
+        .map(|k| last_high + k)
+    else {
+        return not_a_flight(format!(
+            "the altitude never comes back to its starting level (it ends {:.2} m above it)",
+            smooth[n - 1] - ground
+        ));
+    };
+    if let Some(k) = smooth[land_end..]
+        .iter()
+        .position(|v| *v > ground + 0.2 * rise)
+    {
+        return not_a_flight(format!(
+            "after coming down at {:.1} s the vehicle climbs again ({:.2} m at {:.1} s)",
+            t[land_end],
+            smooth[land_end + k],
+            t[land_end + k]
+        ));
+    }
     let mut phases = Vec::new();
     let mut push = |name: &str, a: usize, b: usize| {
         if b > a {
@@ -97,5 +134,25 @@ mod tests {
         assert!(near(p[0].start, 6.0) && near(p[0].end, 24.0), "{p:?}");
         assert!(near(p[2].start, 61.0) && near(p[2].end, 79.0), "{p:?}");
         assert!(detect_phases(&t, &vec![1.0; 1000]).is_err());
+    }
+
+    #[test]
+    fn a_flight_that_never_lands_has_no_phases() {
+        // Takeoff to 2.5 m, wandering between 1.2 and 2.5 m, the log ending in the air.
+        let t: Vec<f64> = (0..2000).map(|i| i as f64 * 0.1).collect();
+        let z: Vec<f64> = t
+            .iter()
+            .map(|&t| match t {
+                t if t < 5.0 => 0.4,
+                t if t < 10.0 => 0.4 + 0.42 * (t - 5.0),
+                t => 1.85 + 0.65 * (t / 7.0).sin(),
+            })
+            .collect();
+        let err = detect_phases(&t, &z).unwrap_err();
+        assert!(err.contains("not a takeoff–hover–landing flight"), "{err}");
+        // Ending in the air at the top level: no landing either.
+        let z2: Vec<f64> = t.iter().map(|&t| (t * 5.0).min(50.0)).collect();
+        let err = detect_phases(&t, &z2).unwrap_err();
+        assert!(err.contains("never comes back"), "{err}");
     }
 }

@@ -100,8 +100,9 @@ pub(super) fn build_controller(
             yaw: row[4],
         });
     }
+    let smoothing = c.non_negative("controller.smoothing", k.smoothing.unwrap_or(0.0))?;
     Ok(CascadePid {
         gains,
-        setpoints: Setpoints::new(rows),
+        setpoints: Setpoints::new(rows).smoothed(smoothing),
     })
 }

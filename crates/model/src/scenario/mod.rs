@@ -476,7 +476,7 @@ fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {
                 },
                 seed: w.seed,
             };
-            Some(Dryden::generate(spec, f.sim.duration.max(0.0) + 1.0))
+            Some(Dryden::generate(spec, f.sim.duration.max(0.0) + 1.0).aligned_with(steady))
         }
     };
     Ok(Wind {

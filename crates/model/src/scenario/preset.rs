@@ -155,15 +155,20 @@ pub fn paper_flight() -> String {
 # Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`).
 
 {body}[controller]                 # cascade PID; gains per unit mass and inertia
-# rows [t (s), x, y, z (m), ψ (rad)]: linear between rows, held after the last
+# rows [t (s), x, y, z (m), ψ (rad)]: linear between rows, held after the last; the landing
+# descends at 7 m/s to 8 m, slows to 1.6 m/s by 1.6 m and touches down at under 0.5 m/s
 setpoints = [
   [0.0, 0.0, 0.0, 0.0, 0.0],
   [20.0, 0.0, 0.0, 100.0, 0.0],
   [46.0, 0.0, 0.0, 100.0, 0.0],
   [55.0, 0.0, 0.0, 100.0, 1.0],
   [93.0, 0.0, 0.0, 100.0, 1.0],
-  [113.0, 0.0, 0.0, -0.5, 1.0],
+  [106.0, 0.0, 0.0, 8.0, 1.0],
+  [110.0, 0.0, 0.0, 1.6, 1.0],
+  [114.5, 0.0, 0.0, -0.5, 1.0],
 ]
+smoothing = 2.0                  # s        moving average of the schedule: corners flown
+                                 #          at constant acceleration, fed forward
 position_kp = [1.0, 1.0, 2.0]    # 1/s²     acceleration per m of position error
 position_ki = [0.2, 0.2, 1.0]    # 1/s³     takes up the cable weight during the climb
 position_kd = [2.0, 2.0, 3.0]    # 1/s      acceleration per m/s of velocity error

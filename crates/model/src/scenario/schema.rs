@@ -152,6 +152,8 @@ pub struct ControllerFile {
     pub attitude_kd: Option<[f64; 3]>,
     /// Largest commanded roll or pitch (rad).
     pub max_tilt: Option<f64>,
+    /// Moving-average window of the setpoint schedule (s); 0 or absent = linear.
+    pub smoothing: Option<f64>,
 }
 
 /// `[sensors]`.

@@ -29,7 +29,8 @@ pub struct TetherLoad<T> {
     pub tension: T,
     /// Horizontal component of the tension (N).
     pub horizontal: T,
-    /// Paid-out cable length (m).
+    /// Paid-out cable length (m): for an elastic cable the stretched arc length, from the
+    /// winch (the part on the ground included).
     pub length: T,
 }
 
@@ -122,6 +123,15 @@ impl Tether {
                 FixedLength::new(c.lambda, c.length, c.stiffness).with_ground(c.ground),
             ),
             other => other.clone(),
+        }
+    }
+
+    /// The unstretched paid-out length `L0` (m) of a cable of fixed length.
+    pub fn unstretched_length(&self) -> Option<f64> {
+        match self {
+            Tether::FixedLength(c) => Some(c.length),
+            Tether::LumpedMass(c) => Some(c.length),
+            _ => None,
         }
     }
 

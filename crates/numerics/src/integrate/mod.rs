@@ -11,7 +11,7 @@ mod rk4;
 
 pub use augmented::{Augmented, Pair, StateOnly, WithTangent};
 pub use dopri5::Dopri5;
-pub use rk4::Rk4;
+pub use rk4::{Rk4, step_within, steps_within};
 
 use crate::error::NumericalError;
 

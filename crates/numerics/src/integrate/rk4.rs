@@ -3,6 +3,18 @@
 use super::{Augmented, Stepper, check_augmented, ensure_len};
 use crate::error::NumericalError;
 
+/// The step RK4 takes over an interval `span` for a nominal step `dt`: `span/m` with
+/// `m = ⌈span/dt⌉` equal steps, so that each interval ends exactly on its end (a `dt` that
+/// does not divide `span` is shortened; one larger than `span` becomes `span`).
+pub fn step_within(dt: f64, span: f64) -> f64 {
+    span / steps_within(dt, span) as f64
+}
+
+/// The number of RK4 steps over `span` for a nominal step `dt` (see [`step_within`]).
+pub fn steps_within(dt: f64, span: f64) -> u64 {
+    ((span / dt) - 1e-9).ceil().max(1.0) as u64
+}
+
 /// Fixed-step RK4; scratch is sized on first use and reused.
 #[derive(Debug, Clone)]
 pub struct Rk4 {
@@ -58,10 +70,9 @@ impl Stepper for Rk4 {
             return Ok(0);
         }
         // Equal steps that land exactly on t_end.
-        let m = ((span / self.dt) - 1e-9).ceil().max(1.0);
-        let h = span / m;
+        let steps = steps_within(self.dt, span);
+        let h = span / steps as f64;
         let t0 = *t;
-        let steps = m as u64;
         let (hh, h6) = (0.5 * h, h / 6.0);
         let state_len = sys.state_len();
         let y = &mut y[..len];
