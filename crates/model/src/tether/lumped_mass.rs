@@ -392,10 +392,13 @@ impl LumpedMass {
     }
 
     /// Damped Newton (Levenberg–Marquardt on the symmetric block-tridiagonal stiffness)
-    /// until every node force is below `1e-9` of a node's weight.
+    /// until every node force is below `1e-9` of a node's weight (or the rounding error of
+    /// the spring forces, for stiff fine chains).
     fn relax(&self, drone: [f64; 3], x: &mut [[f64; 3]], sc: &mut StaticScratch) -> bool {
         let w = self.node_mass() * self.gravity;
-        let tol = 1e-9 * w;
+        // 1e-9 of a node's weight, or the rounding of a spring force at this size.
+        let scale = self.length + drone.iter().map(|c| c.abs()).sum::<f64>();
+        let tol = (1e-9 * w).max(256.0 * f64::EPSILON * self.spring() * scale);
         let mut mu = 1e-9 * self.spring();
         let far = |worst: f64| worst > 1e-3 * w;
         let mut worst = self.static_forces(drone, x, sc, true);
