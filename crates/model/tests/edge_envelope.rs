@@ -12,6 +12,7 @@
 //! 8. fixed-length and the lumped-mass start put the cable under ground;
 //! 9. fixed-length reported the unstretched length as the cable length;
 //! 12. Dryden's `u` lay along east whatever the mean wind.
+//!
 //! Items 10 (lyap's step) and 11 (phase detection) are tested in the CLI and the
 //! flight-log module.
 
@@ -453,8 +454,8 @@ fn lumped_mass_tension_converges_like_one_over_n_squared() {
         ]);
     }
     for w in errors.windows(2) {
-        for q in 0..3 {
-            let ratio = w[1][q] / w[0][q];
+        for (q, (now, before)) in w[1].iter().zip(&w[0]).enumerate() {
+            let ratio = now / before;
             // Each doubling of N divides the error by about 4 ((N + 1)² segments).
             assert!(ratio > 0.15 && ratio < 0.35, "quantity {q}: {errors:?}");
         }
