@@ -6,7 +6,7 @@
 //! and the full tangent frame are integrated with RK4 at the scenario's step, and
 //! re-orthonormalised every `tau`. The sorted exponents are the finite-time spectrum; the
 //! same numbers in Gram–Schmidt order, labelled by state, are the paper's channel exponents
-//! (MODEL.md §8): basis-dependent, finite-time quantities, not properties of the channels.
+//! (docs/model.md §8): basis-dependent, finite-time quantities, not properties of the channels.
 //! Ground contact is non-smooth: every window is clipped to the airborne part of the
 //! flight (after lift-off, before touchdown), and the clipping is reported.
 
@@ -293,7 +293,7 @@ mod tests {
 
     #[test]
     fn delta_gamma_reproduces_table_3() {
-        // Table 3's printed exponents (takeoff, landing) and percentages; MODEL.md §8 has
+        // Table 3's printed exponents (takeoff, landing) and percentages; docs/model.md §8 has
         // the values they give: the paper's inputs were rounded for print.
         let rows = [
             ("y", -0.0084, -0.0170, 33.9),

@@ -1,4 +1,4 @@
-//! Frames and Euler angles (MODEL.md §1): earth frame E (z up, origin at the winch), body
+//! Frames and Euler angles (docs/model.md §1): earth frame E (z up, origin at the winch), body
 //! frame B; `R1 = Rz(ψ) Ry(θ) Rx(φ)` maps body to earth, `R2` maps body rates to Euler-angle
 //! rates (singular at θ = ±90°).
 

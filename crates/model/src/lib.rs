@@ -1,6 +1,6 @@
 //! # tetherlyap-model
 //!
-//! The tethered-quadrotor domain, built on `tetherlyap-numerics` (MODEL.md is the
+//! The tethered-quadrotor domain, built on `tetherlyap-numerics` (docs/model.md is the
 //! specification): [`frames`] and Euler angles, [`rotors`] and the X mixer, [`tether`]
 //! models, [`air`], the [`controller`], scenarios and presets, simulation and analysis.
 #![warn(missing_docs)]

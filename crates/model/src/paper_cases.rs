@@ -1,4 +1,4 @@
-//! The paper's simulation cases (section 5.2, MODEL.md §9) as scenarios derived from the
+//! The paper's simulation cases (section 5.2, docs/model.md §10) as scenarios derived from the
 //! `paper` preset, and a parallel runner whose results do not depend on the thread count
 //! (every case is analysed independently and sequentially inside).
 

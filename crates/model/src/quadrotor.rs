@@ -1,4 +1,4 @@
-//! The tethered quadrotor as a flow (MODEL.md §1–5): Newton–Euler in the body frame,
+//! The tethered quadrotor as a flow (docs/model.md §1–5): Newton–Euler in the body frame,
 //! written once, generic over the scalar type.
 //!
 //! State `[x y z φ θ ψ u v w p q r]` (+ `[Ω1 Ω2 Ω3 Ω4]` in rad/s with motor lag, + the

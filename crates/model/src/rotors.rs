@@ -1,4 +1,4 @@
-//! Rotors and the X mixer (eq. 8–9, MODEL.md §3).
+//! Rotors and the X mixer (eq. 8–9, docs/model.md §3).
 //!
 //! Rotor `i` gives thrust `F_i = k_F Ω_i²` and drag moment `M_i = k_M Ω_i²` with
 //! `k_F = ρ_a C_T A R²`, `k_M = ρ_a C_M A R³`, `A = π R²`, `Ω` in rad/s. Layout in

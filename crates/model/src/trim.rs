@@ -1,5 +1,5 @@
 //! Vertical trim above the winch: the hover rotor speed for an altitude, or the
-//! equilibrium altitude for a rotor speed (MODEL.md §7), with the tether load there.
+//! equilibrium altitude for a rotor speed (docs/model.md §10), with the tether load there.
 
 use crate::quadrotor::Quadrotor;
 use crate::rotors::RPM_TO_RAD_S;

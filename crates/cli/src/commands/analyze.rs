@@ -16,7 +16,7 @@ use tetherlyap_model::analysis::{
 use tetherlyap_model::quadrotor::STATE_NAMES;
 
 /// What the channel exponents are, printed wherever they are.
-pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (MODEL.md §8); basis-dependent finite-time quantities, not properties of the channels";
+pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (docs/model.md §8); basis-dependent finite-time quantities, not properties of the channels";
 
 /// Arguments of `analyze`.
 #[derive(Debug, Args)]

@@ -1,4 +1,4 @@
-//! The air around the vehicle (MODEL.md §5): wind `W = diag(k) V(t)` in E, with
+//! The air around the vehicle (docs/model.md §5): wind `W = diag(k) V(t)` in E, with
 //! `V(t)` = steady + discrete 1-cosine gust + Dryden turbulence.
 
 mod dryden;

@@ -70,7 +70,7 @@ mod tests {
             .iter()
             .map(|(_, r, w, a, i)| implied_mass(*i, *r, *a, *w, 9.81))
             .collect();
-        // MODEL.md §9: about 1.6, 1.8 and 4.4 kg.
+        // docs/model.md §10: about 1.6, 1.8 and 4.4 kg.
         for (m, want) in masses.iter().zip([1.57, 1.81, 4.40]) {
             assert!((m - want).abs() < 0.01, "{masses:?}");
         }

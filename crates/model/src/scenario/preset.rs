@@ -1,7 +1,7 @@
 //! The `paper` preset: every parameter with its source — `paper` (printed in the paper),
 //! `assumed` (lost with the empty Table 2: plausible values for a ~450 mm tethered
 //! quadrotor with a power tether), or `derived` (from the open-loop hover equilibrium at
-//! 10,800 rpm and 100 m, MODEL.md §7).
+//! 10,800 rpm and 100 m, docs/model.md §10).
 
 use crate::rotors::RPM_TO_RAD_S;
 
@@ -9,7 +9,7 @@ use crate::rotors::RPM_TO_RAD_S;
 pub const GRAVITY: f64 = 9.81;
 /// ISA sea-level air density (kg/m³), assumed.
 pub const AIR_DENSITY: f64 = 1.225;
-/// Vehicle mass (kg), assumed: an X450-class airframe with tether electronics; MODEL.md §9
+/// Vehicle mass (kg), assumed: an X450-class airframe with tether electronics; docs/model.md §10
 /// notes that Table 1's rows imply 1.6–4.4 kg.
 pub const MASS: f64 = 1.8;
 /// Table 1 inertias (kg·m²), paper.
@@ -55,7 +55,7 @@ pub fn paper() -> String {
 #   paper   printed in the paper
 #   assumed lost with the paper's empty Table 2; a plausible value for a ~450 mm
 #           tethered quadrotor with a power tether
-#   derived computed from the others (MODEL.md §7)
+#   derived computed from the others (docs/model.md §10)
 
 [environment]
 gravity = {GRAVITY}            # m/s²     assumed: standard gravity

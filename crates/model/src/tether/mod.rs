@@ -1,4 +1,4 @@
-//! Tether models behind one interface (MODEL.md §4): the load the cable puts on the drone,
+//! Tether models behind one interface (docs/model.md §4): the load the cable puts on the drone,
 //! with its tension, horizontal tension and paid-out length.
 //!
 //! The winch is at the origin of E; the drone at horizontal distance `d = √(x² + y²)` and

@@ -1,4 +1,4 @@
-//! The paper's catenary (eq. 17–20, MODEL.md §4): the cable leaves the winch horizontally
+//! The paper's catenary (eq. 17–20, docs/model.md §4): the cable leaves the winch horizontally
 //! (vertex at the winch), `z = D cosh(r/D) − D`; the drone at `(d, h)` fixes `D`.
 //!
 //! With `u = d/D`, the drone's position gives `h/d = (cosh u − 1)/u`, solved for `u` by

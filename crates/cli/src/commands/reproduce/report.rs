@@ -138,7 +138,7 @@ pub(super) fn build_report(
     let case1 = &results[0];
     r.push(Block::Heading(1, "tetherlyap: the paper reproduced".into()));
     r.push(Block::Para(format!(
-        "Every simulation case of the paper (section 5.2; MODEL.md §9) run on the corrected model of MODEL.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
+        "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
         if quick { "quick (smoke-test)" } else { "full" },
         h.hover,
         results.len()
@@ -187,7 +187,7 @@ pub(super) fn build_report(
         .collect(),
         t3.to_vec(),
     ));
-    r.push(Block::Para("The paper's y, φ, θ, ψ percentages follow from its printed exponents within their rounding; its x (100.35 %) and z (17.38 %) do not (104 % and 46 %). Our x, y and ψ channels are exactly 0 in this flight: directly above the winch the paper's catenary has no horizontal stiffness (MODEL.md §4) and nothing excites yaw, so those directions are pure integrators, and Δγ is 0/0 there.".into()));
+    r.push(Block::Para("The paper's y, φ, θ, ψ percentages follow from its printed exponents within their rounding; its x (100.35 %) and z (17.38 %) do not (104 % and 46 %). Our x, y and ψ channels are exactly 0 in this flight: directly above the winch the paper's catenary has no horizontal stiffness (docs/model.md §4) and nothing excites yaw, so those directions are pure integrators, and Δγ is 0/0 there.".into()));
 
     let tension = group(results, Figure::Tension);
     case_section(
@@ -317,7 +317,7 @@ pub(super) fn build_report(
         )),
         _ => items.push("(4) Wind: not evaluated (a wind case failed).".into()),
     }
-    items.push("(5) Plausibility of the prototype's parameters: **cannot be tested here**. The paper's Table 2 (intrinsic parameters) is empty in the published text, so mass, arm, C_M, cable and drag are assumptions of ours (marked in the preset), and C_T is derived from the very hover it is supposed to confirm; Table 1's inertias imply different masses per row through eq. 29 (about 1.6, 1.8 and 4.4 kg, MODEL.md §9).".into());
+    items.push("(5) Plausibility of the prototype's parameters: **cannot be tested here**. The paper's Table 2 (intrinsic parameters) is empty in the published text, so mass, arm, C_M, cable and drag are assumptions of ours (marked in the preset), and C_T is derived from the very hover it is supposed to confirm; Table 1's inertias imply different masses per row through eq. 29 (about 1.6, 1.8 and 4.4 kg, docs/model.md §10).".into());
     r.push(Block::List(items));
 
     r.push(Block::Heading(
@@ -325,7 +325,7 @@ pub(super) fn build_report(
         "Where our model differs from the paper, and why".into(),
     ));
     r.push(Block::List(vec![
-        "Frames: eq. 24 adds earth-frame thrust components to body-frame accelerations and divides the rotational rows by the wrong inertias; we integrate Newton–Euler in the body frame (MODEL.md §2). Signs and magnitudes of channel exponents therefore need not match the paper's.".into(),
+        "Frames: eq. 24 adds earth-frame thrust components to body-frame accelerations and divides the rotational rows by the wrong inertias; we integrate Newton–Euler in the body frame (docs/model.md §2). Signs and magnitudes of channel exponents therefore need not match the paper's.".into(),
         "Channel exponents are Gram–Schmidt exponents from the identity frame, labelled by state: basis-dependent finite-time quantities (the paper's Remark 4). The proper, basis-free result is the sorted spectrum, whose sum equals the mean trace of J to rounding in every window here.".into(),
         "Missing parameters: Table 2 is empty; our assumed values (preset) shift every number, which is why the report compares trends and signs, not digits.".into(),
         "Open loop: the paper's simulations run fixed rotor schedules; an open-loop quadrotor has no attitude restoring moment, so most positive finite-time exponents here are polynomial growth measured over a finite window, shrinking like ln(T)/T as the window grows.".into(),
