@@ -20,6 +20,11 @@ pub struct Waypoint {
 pub struct Setpoints {
     rows: Vec<Waypoint>,
     smoothing: f64,
+    /// `∫ [x y z ψ] dt` from the first waypoint to each waypoint (m·s, rad·s).
+    cumulative: Vec<[f64; 4]>,
+    /// The smoothed reference, exactly quadratic between the breakpoints `t_i ± τ_s/2`:
+    /// per piece its start (s) and `[c0, c1, c2]` of `[x y z ψ]` in `t − start`.
+    pieces: Vec<(f64, [[f64; 3]; 4])>,
 }
 
 /// The reference at one time.
@@ -38,16 +43,65 @@ pub struct Reference {
 impl Setpoints {
     /// From waypoints with increasing times.
     pub fn new(rows: Vec<Waypoint>) -> Self {
+        let mut cumulative = Vec::with_capacity(rows.len());
+        let mut sum = [0.0; 4];
+        for (i, w) in rows.iter().enumerate() {
+            if i > 0 {
+                let (p, q) = (values(&rows[i - 1]), values(w));
+                let span = w.t - rows[i - 1].t;
+                for k in 0..4 {
+                    sum[k] += 0.5 * (p[k] + q[k]) * span;
+                }
+            }
+            cumulative.push(sum);
+        }
         Self {
             rows,
             smoothing: 0.0,
+            cumulative,
+            pieces: Vec::new(),
         }
     }
 
     /// The same schedule smoothed by a moving average over `window` (s; 0 = linear).
     pub fn smoothed(mut self, window: f64) -> Self {
         self.smoothing = window.max(0.0);
+        self.pieces.clear();
+        if self.smoothing > 0.0 {
+            let h = 0.5 * self.smoothing;
+            let mut knots: Vec<f64> = self.rows.iter().flat_map(|r| [r.t - h, r.t + h]).collect();
+            knots.sort_by(f64::total_cmp);
+            knots.dedup();
+            for pair in knots.windows(2) {
+                let (a, b) = (pair[0], pair[1]);
+                let m = 0.5 * (a + b);
+                let (pa, pm, pb) = (self.averaged(a), self.averaged(m), self.averaged(b));
+                let c = [0, 1, 2, 3].map(|k| {
+                    // Through three points of a quadratic, in s = t − a, step Δ = (b − a)/2.
+                    let d = 0.5 * (b - a);
+                    let c2 = (pb[k] - 2.0 * pm[k] + pa[k]) / (2.0 * d * d);
+                    let c1 = (pm[k] - pa[k]) / d - c2 * d;
+                    [pa[k], c1, c2]
+                });
+                self.pieces.push((a, c));
+            }
+            // From the last breakpoint on, the schedule is held (see `at`).
+            if let Some(&last) = knots.last() {
+                self.pieces.push((last, [[0.0; 3]; 4]));
+            }
+        }
         self
+    }
+
+    /// The moving average of `[x y z ψ]` over the window centred on `t` (slow: used to
+    /// tabulate the pieces).
+    fn averaged(&self, t: f64) -> [f64; 4] {
+        let w = self.smoothing;
+        let (a, b) = (
+            self.antiderivative(t - 0.5 * w),
+            self.antiderivative(t + 0.5 * w),
+        );
+        [0, 1, 2, 3].map(|k| (b[k] - a[k]) / w)
     }
 
     /// The smoothing window (s).
@@ -66,47 +120,58 @@ impl Setpoints {
         if w <= 0.0 {
             return self.linear(t);
         }
-        let (a, b) = (t - 0.5 * w, t + 0.5 * w);
-        let (ra, rb) = (self.linear(a), self.linear(b));
-        let mean = self.integral(a, b).map(|v| v / w);
+        let i = self.pieces.partition_point(|p| p.0 <= t);
+        if i == 0 || i == self.pieces.len() {
+            // Before the first breakpoint or after the last the schedule is held.
+            return self.linear(t);
+        }
+        let (start, c) = &self.pieces[i - 1];
+        let s = t - start;
+        let pos = |k: usize| c[k][0] + s * (c[k][1] + s * c[k][2]);
         Reference {
-            position: [mean[0], mean[1], mean[2]],
-            velocity: [0, 1, 2].map(|k| (rb.position[k] - ra.position[k]) / w),
-            acceleration: [0, 1, 2].map(|k| (rb.velocity[k] - ra.velocity[k]) / w),
-            yaw: mean[3],
+            position: [pos(0), pos(1), pos(2)],
+            velocity: [0, 1, 2].map(|k| c[k][1] + 2.0 * c[k][2] * s),
+            acceleration: [0, 1, 2].map(|k| 2.0 * c[k][2]),
+            yaw: pos(3),
         }
     }
 
-    /// `∫ [x y z ψ] dt` of the linear schedule over `[a, b]` (exact: trapezoids between
-    /// the waypoints inside, held values outside).
-    fn integral(&self, a: f64, b: f64) -> [f64; 4] {
-        let value = |t: f64| {
-            let r = self.linear(t);
-            [r.position[0], r.position[1], r.position[2], r.yaw]
+    /// `∫ [x y z ψ] dt` of the linear schedule from the first waypoint to `t` (exact: the
+    /// integrals to the waypoints and a trapezoid; held values outside, negative before
+    /// the first).
+    fn antiderivative(&self, t: f64) -> [f64; 4] {
+        let rows = &self.rows;
+        let held = |i: usize, base: [f64; 4]| {
+            let v = values(&rows[i]);
+            [0, 1, 2, 3].map(|k| base[k] + v[k] * (t - rows[i].t))
         };
-        let mut knots = vec![a];
-        knots.extend(self.rows.iter().map(|w| w.t).filter(|&t| t > a && t < b));
-        knots.push(b);
-        let mut sum = [0.0; 4];
-        for pair in knots.windows(2) {
-            let (p, q) = (value(pair[0]), value(pair[1]));
-            for k in 0..4 {
-                sum[k] += 0.5 * (p[k] + q[k]) * (pair[1] - pair[0]);
+        match rows.partition_point(|w| w.t <= t) {
+            0 => held(0, [0.0; 4]),
+            n if n == rows.len() => held(n - 1, self.cumulative[n - 1]),
+            i => {
+                let (a, b) = (&rows[i - 1], &rows[i]);
+                let (pa, pb) = (values(a), values(b));
+                let f = (t - a.t) / (b.t - a.t);
+                let base = self.cumulative[i - 1];
+                [0, 1, 2, 3].map(|k| {
+                    let value = pa[k] + f * (pb[k] - pa[k]);
+                    base[k] + 0.5 * (pa[k] + value) * (t - a.t)
+                })
             }
         }
-        sum
     }
 
     /// The piecewise-linear reference at `t` (s).
     fn linear(&self, t: f64) -> Reference {
         let rows = &self.rows;
+        let next = rows.partition_point(|w| w.t <= t);
         let hold = |w: &Waypoint| Reference {
             position: w.position,
             velocity: [0.0; 3],
             acceleration: [0.0; 3],
             yaw: w.yaw,
         };
-        match rows.iter().position(|w| w.t > t) {
+        match (next < rows.len()).then_some(next) {
             None => rows.last().map_or(
                 Reference {
                     position: [0.0; 3],
@@ -131,6 +196,11 @@ impl Setpoints {
             }
         }
     }
+}
+
+/// `[x, y, z, ψ]` of a waypoint.
+fn values(w: &Waypoint) -> [f64; 4] {
+    [w.position[0], w.position[1], w.position[2], w.yaw]
 }
 
 #[cfg(test)]
@@ -190,6 +260,6 @@ mod tests {
         // Away from the corners it is the linear schedule.
         let (lin, sm) = (Setpoints::new(s.rows().to_vec()).at(10.0), s.at(10.0));
         assert!((lin.position[2] - sm.position[2]).abs() < 1e-9);
-        assert_eq!(sm.acceleration, [0.0; 3]);
+        assert!(sm.acceleration.iter().all(|a| a.abs() < 1e-9));
     }
 }

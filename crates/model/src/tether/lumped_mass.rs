@@ -134,9 +134,8 @@ impl LumpedMass {
         let c_ground = 2.0 * (k_ground * m).sqrt();
         // Segment 1 (winch → node 1) pulls node 1 back.
         let (mut below, _) = self.segment_force(pos(0), pos(1), vel(0), vel(1));
-        let mut last_t = z;
         for i in 1..=n {
-            let (above, t) = self.segment_force(pos(i), pos(i + 1), vel(i), vel(i + 1));
+            let (above, _) = self.segment_force(pos(i), pos(i + 1), vel(i), vel(i + 1));
             let v = vel(i);
             let p = pos(i);
             let rel = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];
@@ -154,17 +153,10 @@ impl LumpedMass {
                 dn[3 * n + o + k] = f / m;
             }
             below = above;
-            last_t = t;
-        }
-        if n == 0 {
-            let (f, t) = self.segment_force(pos(0), pos(1), vel(0), vel(1));
-            below = f;
-            last_t = t;
         }
         // `below` is now the top segment's pull on the last node, towards the drone: the
         // drone feels the opposite, plus the weight of the half segment next to it (the
         // consistent lumping: each end carries half a segment; the winch's is irrelevant).
-        let _ = last_t;
         let force = [-below[0], -below[1], -below[2] - 0.5 * m * self.gravity];
         let horizontal = (force[0] * force[0] + force[1] * force[1] + 1e-30).sqrt();
         TetherLoad {
