@@ -161,3 +161,37 @@ fn system_level_errors() {
         SystemError::Expression { error, .. } if matches!(error.kind, ExprErrorKind::TooDeep(_))
     ));
 }
+
+/// Hostile sizes (issue 10): each shape at 10× its limit (and the sizes that once
+/// overflowed the stack) is refused with an error, on a test thread's 2 MB stack.
+#[test]
+fn deep_and_long_expressions_are_refused_not_overflowed() {
+    use tetherlyap_numerics::expr::parse::{MAX_LENGTH, MAX_NESTING, MAX_TREE_DEPTH};
+    let too_deep = |src: &str| match kind_col(src).0 {
+        ExprErrorKind::TooNested { .. } | ExprErrorKind::TooLong { .. } => {}
+        k => panic!("{}…: {k:?}", &src[..40.min(src.len())]),
+    };
+    // A sum of many terms (40,000 once overflowed), 10× the tree-depth limit.
+    for n in [40_000, 10 * MAX_TREE_DEPTH] {
+        too_deep(&vec!["x"; n].join(" + "));
+        too_deep(&vec!["x"; n].join(" * "));
+    }
+    assert!(matches!(
+        kind_col(&vec!["x"; 10 * MAX_TREE_DEPTH].join("+")).0,
+        ExprErrorKind::TooNested { .. }
+    ));
+    // Nested parentheses, calls, unary minus and powers, 10× the nesting limit.
+    let n = 10 * MAX_NESTING;
+    too_deep(&format!("{}x{}", "(".repeat(n), ")".repeat(n)));
+    too_deep(&format!("{}x{}", "sin(".repeat(n), ")".repeat(n)));
+    too_deep(&format!("{}x", "-".repeat(15_000)));
+    too_deep(&format!("x{}", "^x".repeat(15_000)));
+    // Over-long text.
+    let long = format!("x{}", " + 0".repeat(MAX_LENGTH));
+    assert!(matches!(kind_col(&long).0, ExprErrorKind::TooLong { .. }));
+    // Inside the limits: a sum of 1,000 terms and 100 nested parentheses evaluate.
+    let sum = vec!["x"; 1000].join(" + ");
+    assert_eq!(one(&sum, 0.5, 0.0), 500.0);
+    let nested = format!("{}x + 1{}", "(".repeat(100), ")".repeat(100));
+    assert_eq!(one(&nested, 2.0, 0.0), 3.0);
+}

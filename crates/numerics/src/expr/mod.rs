@@ -8,7 +8,7 @@
 //! exp ln log log10 sqrt cbrt abs` (one argument) and `atan2 min max pow` (two).
 
 mod ast;
-mod parse;
+pub mod parse;
 mod program;
 mod system;
 
@@ -71,6 +71,24 @@ pub enum ExprErrorKind {
     /// A function name used as a value.
     #[error("`{0}` is a function: call it as {0}(...)")]
     FunctionAsValue(String),
+    /// The expression nests deeper than the parser follows.
+    #[error(
+        "expression too deep: its {what} exceeds {max} (a chain of + or * counts one level a term); split it into shorter expressions"
+    )]
+    TooNested {
+        /// Which limit (`nesting` or `tree depth`).
+        what: &'static str,
+        /// The limit.
+        max: usize,
+    },
+    /// The expression is longer than accepted.
+    #[error("expression of {length} characters is longer than the {max} accepted")]
+    TooLong {
+        /// Its length (characters).
+        length: usize,
+        /// The limit.
+        max: usize,
+    },
     /// The expression nests deeper than the evaluator's stack.
     #[error("expression nests too deeply (stack depth {0} > {max}); split it", max = program::MAX_STACK)]
     TooDeep(usize),

@@ -1,4 +1,5 @@
-//! Tokeniser and recursive-descent parser, resolving names as it goes.
+//! Tokeniser and recursive-descent parser, resolving names as it goes, with limits on
+//! nesting, tree depth and length (hostile input is refused, never a stack overflow).
 
 use super::ast::{Fn1, Fn2, Node};
 use super::{ExprError, ExprErrorKind};
@@ -145,9 +146,18 @@ fn tokenize(src: &str) -> Result<Vec<(Tok, usize)>, ExprError> {
     Ok(out)
 }
 
+/// Deepest nesting of parentheses, calls, signs and powers the parser follows.
+pub const MAX_NESTING: usize = 200;
+/// Deepest expression tree accepted (a chain of `+` or `*` counts a level a term), so that
+/// folding, compiling and dropping it stay well inside any thread's stack.
+pub const MAX_TREE_DEPTH: usize = 2_000;
+/// Longest expression accepted (characters).
+pub const MAX_LENGTH: usize = 100_000;
+
 struct Parser<'a> {
     toks: Vec<(Tok, usize)>,
     pos: usize,
+    nesting: usize,
     end_col: usize,
     scope: &'a Scope<'a>,
 }
@@ -175,62 +185,96 @@ impl Parser<'_> {
         }
     }
 
-    fn expr(&mut self) -> Result<Node, ExprError> {
-        let mut lhs = self.term()?;
+    /// Counts one more level of nesting (parentheses, unary signs, powers, calls).
+    fn enter(&mut self) -> Result<(), ExprError> {
+        self.nesting += 1;
+        if self.nesting > MAX_NESTING {
+            return Err(self.err(ExprErrorKind::TooNested {
+                what: "nesting",
+                max: MAX_NESTING,
+            }));
+        }
+        Ok(())
+    }
+
+    /// Checks the depth of a tree being built (a chain of `+` or `*` adds a level a term).
+    fn deep(&self, depth: usize) -> Result<usize, ExprError> {
+        if depth > MAX_TREE_DEPTH {
+            return Err(self.err(ExprErrorKind::TooNested {
+                what: "tree depth",
+                max: MAX_TREE_DEPTH,
+            }));
+        }
+        Ok(depth)
+    }
+
+    fn expr(&mut self) -> Result<(Node, usize), ExprError> {
+        let (mut lhs, mut d) = self.term()?;
         while let Some(Tok::Op(c @ ('+' | '-'))) = self.peek() {
             let f = if *c == '+' { Fn2::Add } else { Fn2::Sub };
             self.pos += 1;
-            let rhs = self.term()?;
+            let (rhs, dr) = self.term()?;
+            d = self.deep(d.max(dr) + 1)?;
             lhs = Node::Call2(f, Box::new(lhs), Box::new(rhs));
         }
-        Ok(lhs)
+        Ok((lhs, d))
     }
 
-    fn term(&mut self) -> Result<Node, ExprError> {
-        let mut lhs = self.unary()?;
+    fn term(&mut self) -> Result<(Node, usize), ExprError> {
+        let (mut lhs, mut d) = self.unary()?;
         while let Some(Tok::Op(c @ ('*' | '/'))) = self.peek() {
             let f = if *c == '*' { Fn2::Mul } else { Fn2::Div };
             self.pos += 1;
-            let rhs = self.unary()?;
+            let (rhs, dr) = self.unary()?;
+            d = self.deep(d.max(dr) + 1)?;
             lhs = Node::Call2(f, Box::new(lhs), Box::new(rhs));
         }
-        Ok(lhs)
+        Ok((lhs, d))
     }
 
-    fn unary(&mut self) -> Result<Node, ExprError> {
+    fn unary(&mut self) -> Result<(Node, usize), ExprError> {
         match self.peek() {
-            Some(Tok::Op('-')) => {
+            Some(Tok::Op(c @ ('-' | '+'))) => {
+                let neg = *c == '-';
                 self.pos += 1;
-                Ok(Node::Neg(Box::new(self.unary()?)))
-            }
-            Some(Tok::Op('+')) => {
-                self.pos += 1;
-                self.unary()
+                self.enter()?;
+                let (a, d) = self.unary()?;
+                self.nesting -= 1;
+                if neg {
+                    Ok((Node::Neg(Box::new(a)), self.deep(d + 1)?))
+                } else {
+                    Ok((a, d))
+                }
             }
             _ => self.power(),
         }
     }
 
-    fn power(&mut self) -> Result<Node, ExprError> {
-        let base = self.atom()?;
+    fn power(&mut self) -> Result<(Node, usize), ExprError> {
+        let (base, db) = self.atom()?;
         if let Some(Tok::Op('^')) = self.peek() {
             self.pos += 1;
-            let exp = self.unary()?;
-            return Ok(Node::Call2(Fn2::Pow, Box::new(base), Box::new(exp)));
+            self.enter()?;
+            let (exp, de) = self.unary()?;
+            self.nesting -= 1;
+            let d = self.deep(db.max(de) + 1)?;
+            return Ok((Node::Call2(Fn2::Pow, Box::new(base), Box::new(exp)), d));
         }
-        Ok(base)
+        Ok((base, db))
     }
 
-    fn atom(&mut self) -> Result<Node, ExprError> {
+    fn atom(&mut self) -> Result<(Node, usize), ExprError> {
         let col = self.col();
         match self.peek().cloned() {
             Some(Tok::Num(v)) => {
                 self.pos += 1;
-                Ok(Node::Const(v))
+                Ok((Node::Const(v), 1))
             }
             Some(Tok::LParen) => {
                 self.pos += 1;
+                self.enter()?;
                 let e = self.expr()?;
+                self.nesting -= 1;
                 if self.peek() != Some(&Tok::RParen) {
                     return Err(self.expected("`)`"));
                 }
@@ -241,10 +285,13 @@ impl Parser<'_> {
                 self.pos += 1;
                 if self.peek() == Some(&Tok::LParen) {
                     self.pos += 1;
-                    return self.call(name, col);
+                    self.enter()?;
+                    let call = self.call(name, col)?;
+                    self.nesting -= 1;
+                    return Ok(call);
                 }
                 if let Some(node) = self.scope.resolve(&name) {
-                    return Ok(node);
+                    return Ok((node, 1));
                 }
                 let kind = if Fn1::from_name(&name).is_some() || Fn2::from_name(&name).is_some() {
                     ExprErrorKind::FunctionAsValue(name)
@@ -261,11 +308,14 @@ impl Parser<'_> {
     }
 
     /// A call `name(` whose opening parenthesis is consumed.
-    fn call(&mut self, name: String, col: usize) -> Result<Node, ExprError> {
+    fn call(&mut self, name: String, col: usize) -> Result<(Node, usize), ExprError> {
         let mut args = Vec::new();
+        let mut depth = 0;
         if self.peek() != Some(&Tok::RParen) {
             loop {
-                args.push(self.expr()?);
+                let (a, d) = self.expr()?;
+                depth = depth.max(d);
+                args.push(a);
                 match self.peek() {
                     Some(Tok::Comma) => self.pos += 1,
                     Some(Tok::RParen) => break,
@@ -274,6 +324,7 @@ impl Parser<'_> {
             }
         }
         self.pos += 1;
+        let depth = self.deep(depth + 1)?;
         let arity = |expected: usize, got: usize| ExprError {
             column: col,
             kind: ExprErrorKind::Arity {
@@ -286,7 +337,7 @@ impl Parser<'_> {
             if args.len() != 1 {
                 return Err(arity(1, args.len()));
             }
-            return Ok(Node::Call1(f, Box::new(args.pop().unwrap())));
+            return Ok((Node::Call1(f, Box::new(args.pop().unwrap())), depth));
         }
         if let Some(f) = Fn2::from_name(&name) {
             if args.len() != 2 {
@@ -294,7 +345,7 @@ impl Parser<'_> {
             }
             let b = args.pop().unwrap();
             let a = args.pop().unwrap();
-            return Ok(Node::Call2(f, Box::new(a), Box::new(b)));
+            return Ok((Node::Call2(f, Box::new(a), Box::new(b)), depth));
         }
         Err(ExprError {
             column: col,
@@ -305,17 +356,28 @@ impl Parser<'_> {
 
 /// Parses one expression into a resolved, constant-folded tree.
 pub(crate) fn parse(src: &str, scope: &Scope<'_>) -> Result<Node, ExprError> {
+    let length = src.chars().count();
+    if length > MAX_LENGTH {
+        return Err(ExprError {
+            column: MAX_LENGTH + 1,
+            kind: ExprErrorKind::TooLong {
+                length,
+                max: MAX_LENGTH,
+            },
+        });
+    }
     let toks = tokenize(src)?;
     let mut p = Parser {
         toks,
         pos: 0,
+        nesting: 0,
         end_col: src.chars().count() + 1,
         scope,
     };
     if p.peek().is_none() {
         return Err(p.err(ExprErrorKind::UnexpectedEnd("an expression")));
     }
-    let node = p.expr()?;
+    let (node, _) = p.expr()?;
     if p.peek().is_some() {
         return Err(p.expected("an operator or the end"));
     }
