@@ -156,6 +156,7 @@ fn least_squares(xs: &mut [f64], beta: &mut [f64], d: usize, r: &mut [f64], a: &
 
 /// Eckmann's method on the series `x`.
 pub fn eckmann(x: &[f64], s: &EckmannSettings) -> Result<EckmannResult, SeriesError> {
+    super::check_series(x)?;
     let (d, m) = (s.matrix_dim, s.step);
     if d == 0 || m == 0 || s.min_nb < d {
         return Err(SeriesError::Setting(format!(

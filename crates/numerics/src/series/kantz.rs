@@ -58,6 +58,7 @@ pub fn kantz(
     s: &RosensteinSettings,
     eps: Option<f64>,
 ) -> Result<(Divergence, f64), SeriesError> {
+    super::check_series(x)?;
     let e = Embedding::new(x, s.dim, s.lag)?;
     let k_len = s.trajectory_len.max(2);
     let count = e.count();

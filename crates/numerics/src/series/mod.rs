@@ -30,4 +30,36 @@ pub enum SeriesError {
     /// A setting is out of range.
     #[error("{0}")]
     Setting(String),
+    /// The series does not change: there are no dynamics to measure.
+    #[error("the series is constant ({value} at all {n} samples): no dynamics to measure")]
+    Constant {
+        /// Its value.
+        value: f64,
+        /// Number of samples.
+        n: usize,
+    },
+    /// A sample is NaN or infinite.
+    #[error("sample {index} is {value}: the series must be finite")]
+    NonFinite {
+        /// Index of the first such sample (from 0).
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// Refuses a series no estimator can use: a non-finite sample, or no variation at all.
+pub fn check_series(x: &[f64]) -> Result<(), SeriesError> {
+    if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(SeriesError::NonFinite { index, value });
+    }
+    if let Some(&first) = x.first()
+        && x.iter().all(|&v| v == first)
+    {
+        return Err(SeriesError::Constant {
+            value: first,
+            n: x.len(),
+        });
+    }
+    Ok(())
 }

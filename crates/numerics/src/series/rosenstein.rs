@@ -101,6 +101,7 @@ fn auto_range(curve: &[f64]) -> (usize, usize) {
 
 /// Rosenstein's method on the series `x`.
 pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, SeriesError> {
+    super::check_series(x)?;
     let e = Embedding::new(x, s.dim, s.lag)?;
     let k_len = s.trajectory_len.max(2);
     let count = e.count();
@@ -177,6 +178,7 @@ pub fn auto_settings(
     theiler: Option<usize>,
     trajectory_len: Option<usize>,
 ) -> Result<AutoChoice, SeriesError> {
+    super::check_series(x)?;
     // Short records (a flight phase) cap the automatic scales at a tenth of the record,
     // so that an estimate exists; its R² and fit range say how much to trust it.
     let cap = (x.len() / 10).max(1);

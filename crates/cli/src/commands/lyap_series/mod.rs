@@ -8,7 +8,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
-    AutoChoice, Cao, auto_settings, cao, kantz, lag_from_autocorrelation,
+    AutoChoice, Cao, auto_settings, cao, check_series, kantz, lag_from_autocorrelation,
     lag_from_mutual_information, rosenstein,
 };
 
@@ -240,6 +240,15 @@ fn embedding_line(c: &Choice) -> String {
 pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     let start = Instant::now();
     let (x, dt) = read_series(a)?;
+    check_series(&x).with_context(|| format!("{}: column `{}`", a.file.display(), a.column))?;
+    if let Some(w) = a.theiler
+        && 2 * w + 2 >= x.len()
+    {
+        bail!(
+            "--theiler {w}: the window must be well under the series' {} samples",
+            x.len()
+        );
+    }
     let choice = choose(a, &x)?;
     if a.method == Method::Eckmann {
         return eckmann::run(a, &x, dt, &choice, start);
