@@ -18,6 +18,14 @@ struct Cli {
     /// No progress bar.
     #[arg(long, global = true)]
     quiet: bool,
+    /// Largest number of integration steps (or map iterations) one run may take; runs
+    /// that would take more are refused before they start.
+    #[arg(long, global = true, value_name = "N", default_value_t = tetherlyap_numerics::limits::DEFAULT_STEPS)]
+    max_steps: f64,
+    /// Largest memory (GB) one run may allocate for its tables and grids; larger requests
+    /// are refused before anything is allocated.
+    #[arg(long, global = true, value_name = "GB", default_value_t = tetherlyap_numerics::limits::DEFAULT_BYTES / 1e9)]
+    max_memory: f64,
     #[command(subcommand)]
     command: Command,
 }
@@ -55,6 +63,11 @@ fn main() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
+    if !(cli.max_steps > 0.0 && cli.max_memory > 0.0) {
+        eprintln!("error: --max-steps and --max-memory must be positive");
+        std::process::exit(2);
+    }
+    tetherlyap_numerics::limits::set(cli.max_steps, cli.max_memory * 1e9);
     let result = match &cli.command {
         Command::Lyap(a) => commands::lyap::run(a, cli.quiet),
         Command::Preset(a) => commands::preset::run(a),

@@ -1,6 +1,8 @@
 //! Hostile input refused with a clear error (issue 10): what broke —
 //! - class 5: a constant series made `lyap-series` grow quadratically (3 GB, 30 s for 20,000
 //!   rows); a Theiler window longer than the series was accepted;
+//! - classes 3 and 4: sizes and step counts were allocated or run before they were checked
+//!   (terabyte grids, runs of hours);
 //! - class 6: NaN and inf cells passed silently (λ with std NaN, C_T = NaN, a Theiler window
 //!   moved from 4 to 500 samples), and CSV line numbers skipped blank lines.
 
@@ -94,4 +96,95 @@ fn non_finite_cells_are_refused_with_file_line_and_column() {
         err.contains("line 5, column `x`: `abc` is not a number"),
         "{err}"
     );
+}
+
+/// Classes 3 and 4: every step count, grid and table is computed before the work and held
+/// against a limit; over it, an error with the number and the setting (and how to raise
+/// it), at once.
+#[test]
+fn work_and_memory_are_checked_before_the_work() {
+    let cases: [(&[&str], &str); 10] = [
+        (
+            &["simulate", "--set", "sim.duration=1e10"],
+            "sim.duration / sim.dt implies 5.00e12 steps",
+        ),
+        (&["simulate", "--set", "sim.duration=1e308"], "steps"),
+        (&["simulate", "--set", "sim.dt=1e-300"], "1.40e302 steps"),
+        (
+            &[
+                "simulate",
+                "--preset",
+                "paper-flight",
+                "--set",
+                "sensors.rate=1e9",
+            ],
+            "sensors.rate",
+        ),
+        (
+            &[
+                "simulate",
+                "--set",
+                "wind.dryden={w20=7.7, altitude=100.0, airspeed=1e17}",
+            ],
+            "Dryden grid",
+        ),
+        (&["lyap", "lorenz", "--dt", "1e-300"], "dt = 1e-300 implies"),
+        (
+            &["lyap", "lorenz", "--tau", "1e-300"],
+            "tau = 1e-300 implies",
+        ),
+        (&["lyap", "henon", "--transient", "1e18"], "1.00e18 steps"),
+        (
+            &[
+                "lyap",
+                "lorenz",
+                "--integrator",
+                "dopri5",
+                "--rtol",
+                "1e-300",
+            ],
+            "below 1e-14",
+        ),
+        (&["analyze", "--tau", "1e-300"], "tau = 1e-300 implies"),
+    ];
+    for (args, want) in cases {
+        let start = std::time::Instant::now();
+        let err = refused(args);
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(
+            err.contains("--max-steps") || err.contains("--max-memory") || err.contains("rtol")
+        );
+        assert!(
+            !err.contains("000000000000"),
+            "{args:?}: a 300-digit number in {err}"
+        );
+        // Refused up front, not after minutes of work (a generous bound for a loaded CI).
+        assert!(
+            start.elapsed().as_secs() < 20,
+            "{args:?} took {:?}",
+            start.elapsed()
+        );
+    }
+    // A log resampled at a tiny step (or with a gap of hours) is counted first.
+    let mut log = String::from("t,x,y,z,phi,theta,psi\n");
+    for i in 0..200 {
+        let t = i as f64 * 0.05;
+        log.push_str(&format!("{t},{},0,{},0,0,0\n", t.sin(), t.cos()));
+    }
+    let f = write("log.csv", &log);
+    let err = refused(&["flightlog", &f, "--dt", "1e-9"]);
+    assert!(
+        err.contains("rows") && err.contains("--max-memory"),
+        "{err}"
+    );
+    // The limits are settings: lowered, they refuse what the defaults allow.
+    assert!(
+        run(&["lyap", "lorenz", "--time", "10", "--json"])
+            .status
+            .success()
+    );
+    let err = refused(&["--max-steps", "1000", "lyap", "lorenz", "--time", "10"]);
+    assert!(err.contains("limit of 1000"), "{err}");
+    let err = refused(&["--max-memory", "0.000001", "simulate"]);
+    assert!(err.contains("output table"), "{err}");
 }

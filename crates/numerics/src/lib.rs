@@ -45,6 +45,7 @@ pub mod error;
 pub mod expr;
 pub mod integrate;
 pub mod jacobian;
+pub mod limits;
 pub mod linalg;
 pub mod reference_systems;
 pub mod scalar;

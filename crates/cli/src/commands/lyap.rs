@@ -129,15 +129,20 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
             // the step it takes.
             let asked = a.dt.unwrap_or(d.dt);
             let intervals = (cfg.time / cfg.tau).round().max(1.0);
-            let used = if asked > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0 {
+            let most = tetherlyap_numerics::limits::max_steps();
+            let sane = asked > 0.0 && cfg.time / asked < most && cfg.time / cfg.tau < most;
+            let used = if sane && cfg.time > 0.0 && cfg.tau > 0.0 {
                 step_within(asked, cfg.time / intervals)
             } else {
                 asked
             };
             if (used - asked).abs() > 1e-12 * asked {
+                let show = tetherlyap_numerics::limits::show;
                 eprintln!(
-                    "note: --dt {asked} does not divide the re-orthonormalisation interval {}: the step used is {used} ({} steps per interval)",
-                    cfg.time / intervals,
+                    "note: --dt {} does not divide the re-orthonormalisation interval {}: the step used is {} ({} steps per interval)",
+                    show(asked),
+                    show(cfg.time / intervals),
+                    show(used),
                     steps_within(asked, cfg.time / intervals)
                 );
                 dt_requested = Some(asked);

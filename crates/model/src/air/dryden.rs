@@ -66,14 +66,28 @@ pub struct Dryden {
 }
 
 impl Dryden {
-    /// Draws a realisation covering `[0, duration]` (s).
-    pub fn generate(spec: DrydenSpec, duration: f64) -> Self {
+    /// The grid step (s) and number of grid points a realisation over `[0, duration]`
+    /// (s) takes: 50 points per shortest correlation time (interpolation loses < 1 % of
+    /// the variance), at most 0.05 s apart. A count, in `f64`: check it before drawing.
+    pub fn grid(spec: &DrydenSpec, duration: f64) -> (f64, f64) {
         let sc = spec.scales();
         let v = spec.airspeed.max(0.1);
         let tau_min = sc.length[0].min(sc.length[2]) / v;
-        // 50 points per shortest correlation time: interpolation loses < 1 % of variance.
         let dt = (tau_min / 50.0).min(0.05);
-        let n = (duration.max(0.0) / dt).ceil() as usize + 2;
+        (dt, (duration.max(0.0) / dt).ceil() + 2.0)
+    }
+
+    /// Bytes a realisation over `[0, duration]` (s) needs while it is drawn.
+    pub fn bytes(spec: &DrydenSpec, duration: f64) -> f64 {
+        Self::grid(spec, duration).1 * 48.0
+    }
+
+    /// Draws a realisation covering `[0, duration]` (s); check [`Dryden::bytes`] first.
+    pub fn generate(spec: DrydenSpec, duration: f64) -> Self {
+        let sc = spec.scales();
+        let v = spec.airspeed.max(0.1);
+        let (dt, n) = Self::grid(&spec, duration);
+        let n = n as usize;
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut normal = move || -> f64 { rng.sample(StandardNormal) };
         let u = ar1(n, sc.sigma[0], v / sc.length[0], dt, &mut normal);

@@ -20,6 +20,9 @@ pub enum FlightLogError {
     /// Times that do not increase, or a non-finite value.
     #[error("{0}")]
     Bad(String),
+    /// The even grid would exceed the memory limit.
+    #[error("{0}")]
+    TooLarge(String),
 }
 
 /// A logged flight on an even grid.
@@ -120,7 +123,20 @@ impl FlightLog {
                 att[att.len() - 1].0
             )));
         }
-        let n = ((t1 - t0) / dt).floor() as usize + 1;
+        // The grid is counted before it is allocated: a gap of hours in a log, or a tiny
+        // --dt, is refused with the numbers rather than interpolated into billions of rows.
+        let rows = ((t1 - t0) / dt).floor() + 1.0;
+        tetherlyap_numerics::limits::check_bytes(
+            rows * 56.0,
+            &format!(
+                "a grid of {} rows ({} s of log at a step of {} s)",
+                tetherlyap_numerics::limits::show(rows),
+                tetherlyap_numerics::limits::show(t1 - t0),
+                tetherlyap_numerics::limits::show(dt)
+            ),
+        )
+        .map_err(FlightLogError::TooLarge)?;
+        let n = rows as usize;
         let mut log = FlightLog {
             t: Vec::with_capacity(n),
             channels: Default::default(),

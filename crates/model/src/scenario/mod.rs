@@ -244,6 +244,11 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         dt: c.positive("sim.dt", s.dt)?,
         output_dt: c.positive("sim.output_dt", s.output_dt)?,
     };
+    let limit = |key: &str, r: Result<(), String>| r.map_err(|m| c.fail(key, m));
+    limit(
+        "sim.dt",
+        tetherlyap_numerics::limits::check_steps(sim.duration / sim.dt, "sim.duration / sim.dt"),
+    )?;
     let ratio = sim.output_dt / sim.dt;
     if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
         return Err(c.fail(
@@ -255,7 +260,25 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         ));
     }
 
+    if let Some(n) = &f.sensors {
+        limit(
+            "sensors.rate",
+            tetherlyap_numerics::limits::check_bytes(
+                n.rate * sim.duration * 48.0,
+                "the sensor-noise table (sensors.rate × sim.duration)",
+            ),
+        )?;
+    }
     let mut model = Quadrotor::new(vehicle, env, tether, wind, schedule);
+    // The output table: a time, a state, the outputs and a flag per row.
+    let row = (8 * (model.dim() + 4) + std::mem::size_of::<crate::quadrotor::Outputs>()) as f64;
+    limit(
+        "sim.output_dt",
+        tetherlyap_numerics::limits::check_bytes(
+            (sim.duration / sim.output_dt + 1.0) * row,
+            "the output table (sim.duration / sim.output_dt rows)",
+        ),
+    )?;
     model.controller = controller;
     model.sensors = sensors.map(|n| n.tabulate(sim.duration));
     if f.initial.state.len() != 12 {
@@ -476,7 +499,13 @@ fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {
                 },
                 seed: w.seed,
             };
-            Some(Dryden::generate(spec, f.sim.duration.max(0.0) + 1.0).aligned_with(steady))
+            let span = f.sim.duration.max(0.0) + 1.0;
+            tetherlyap_numerics::limits::check_bytes(
+                Dryden::bytes(&spec, span),
+                "the Dryden grid (wind.dryden.airspeed and sim.duration)",
+            )
+            .map_err(|m| c.fail("wind.dryden", m))?;
+            Some(Dryden::generate(spec, span).aligned_with(steady))
         }
     };
     Ok(Wind {

@@ -50,6 +50,7 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
     let n = sys.dim();
     let k = cfg.validate(n, x0)?;
     integrator.validate()?;
+    integrator.check_work(cfg.transient + cfg.time)?;
     let total = cfg.transient + cfg.time;
     let mut throttle = Throttle::new(total);
     let mut qr = Householder::new(n, k);

@@ -100,6 +100,17 @@ impl SpectrumConfig {
                 self.transient
             ));
         }
+        // Each interval is a QR at least: refuse runs of hours before starting them.
+        crate::limits::check_steps(
+            (self.time + self.transient) / self.tau,
+            &format!(
+                "a window of {} plus a transient of {} at tau = {}",
+                crate::limits::show(self.time),
+                crate::limits::show(self.transient),
+                crate::limits::show(self.tau)
+            ),
+        )
+        .map_err(NumericalError::Config)?;
         if let Some(f) = &self.initial_frame
             && f.len() != n * k
         {

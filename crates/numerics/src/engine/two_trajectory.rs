@@ -57,6 +57,7 @@ pub fn flow_max_exponent<S: crate::system::Flow + ?Sized>(
     let n = sys.dim();
     cfg.validate(n, x0)?;
     integrator.validate()?;
+    integrator.check_work(cfg.transient + cfg.time)?;
     let total = cfg.transient + cfg.time;
     let mut throttle = Throttle::new(total);
     let mut t = t0;

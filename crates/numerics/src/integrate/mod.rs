@@ -34,7 +34,36 @@ pub enum IntegratorConfig {
     },
 }
 
+/// Tightest relative tolerance accepted by the adaptive integrator.
+pub const MIN_RTOL: f64 = 1e-14;
+
 impl IntegratorConfig {
+    /// The number of steps a fixed-step integrator takes over `span` (time units); `None`
+    /// for an adaptive one (its count depends on the solution).
+    pub fn fixed_steps(&self, span: f64) -> Option<f64> {
+        match *self {
+            IntegratorConfig::Rk4 { dt } => Some(span / dt),
+            IntegratorConfig::Dopri5 { .. } => None,
+        }
+    }
+
+    /// Checks that integrating over `span` stays within the step limit
+    /// ([`crate::limits`]).
+    pub fn check_work(&self, span: f64) -> Result<(), NumericalError> {
+        match (self.fixed_steps(span), self) {
+            (Some(steps), IntegratorConfig::Rk4 { dt }) => crate::limits::check_steps(
+                steps,
+                &format!(
+                    "integrating {} time units at dt = {}",
+                    crate::limits::show(span),
+                    crate::limits::show(*dt)
+                ),
+            )
+            .map_err(NumericalError::Config),
+            _ => Ok(()),
+        }
+    }
+
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), NumericalError> {
         match *self {
@@ -45,6 +74,11 @@ impl IntegratorConfig {
                 if !(rtol > 0.0 && rtol < 1.0) {
                     return Err(NumericalError::Config(format!(
                         "rtol must lie in (0, 1), got {rtol}"
+                    )));
+                }
+                if rtol < MIN_RTOL {
+                    return Err(NumericalError::Config(format!(
+                        "rtol {rtol:e} is below {MIN_RTOL:e}: f64 carries about 16 digits, so tighter relative tolerances cannot be met (the steps would shrink without end)"
                     )));
                 }
                 if !(atol > 0.0 && atol.is_finite()) {
