@@ -27,6 +27,10 @@ pub struct UlogFlight {
     pub attitude: Vec<(f64, [f64; 3])>,
     /// The damage that ended reading, if any.
     pub damage: Option<Damage>,
+    /// Damaged records skipped (their framing intact), in file order.
+    pub skipped: Vec<Damage>,
+    /// Samples dropped because a value was NaN or infinite.
+    pub non_finite: usize,
     /// File length (bytes).
     pub bytes: u64,
 }
@@ -44,6 +48,46 @@ fn floats(msg: &DataMessage, names: &[&str]) -> Option<Vec<f64>> {
         .collect()
 }
 
+/// Why a record cannot be handed to the parser: a payload shorter than its type needs
+/// (the ULog specification's fixed parts), or a key length beyond the payload. `None`
+/// for a record that may be parsed.
+fn record_problem(kind: u8, payload: &[u8]) -> Option<String> {
+    let n = payload.len();
+    let need = |min: usize, what: &str| {
+        (n < min).then(|| {
+            format!(
+                "{n} payload bytes, where {what} of a `{}` record take {min}",
+                kind as char
+            )
+        })
+    };
+    let key = |at: usize| {
+        let k = usize::from(payload[at]);
+        (at + 1 + k > n).then(|| format!("a key of {k} bytes runs past the {n} payload bytes"))
+    };
+    match kind {
+        b'B' => need(40, "the flag bits"),
+        b'I' | b'P' => need(1, "a key length").or_else(|| key(0)),
+        b'M' | b'Q' => need(2, "a flag and a key length").or_else(|| key(1)),
+        b'A' => need(3, "a multi id and a message id"),
+        b'R' | b'D' | b'O' => need(2, "a message id"),
+        b'L' => need(9, "a level and a timestamp"),
+        b'C' => need(11, "a level, a tag and a timestamp"),
+        b'S' => need(8, "the sync magic"),
+        _ => None,
+    }
+}
+
+/// Hands one record to the parser; a panic inside the third-party parser is contained
+/// and reported as an error.
+fn consume(parser: &mut LogParser<'_>, rec: &[u8]) -> Result<(), String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| parser.consume_bytes(rec))) {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(e)) => Err(e.to_string()),
+        Err(_) => Err("the ULog parser failed on it".into()),
+    }
+}
+
 /// Reads the position and attitude of the first instance of each topic.
 pub fn read(path: &Path) -> Result<UlogFlight> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -55,8 +99,14 @@ pub fn read(path: &Path) -> Result<UlogFlight> {
     };
     let (mut pos_fields, mut att_fields) = (None::<Vec<String>>, None::<Vec<String>>);
     let mut damage = None;
+    let mut skipped = Vec::new();
+    let mut non_finite = 0usize;
+    // A panic inside the parser is caught (see `consume`): keep its message off stderr.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
     {
         let (position, attitude) = (&mut out.position, &mut out.attitude);
+        let non_finite = &mut non_finite;
         let mut on_data = |msg: &DataMessage| {
             if msg.multi_id != px4_ulog::full_parser::MultiId::new(0) {
                 return;
@@ -66,12 +116,14 @@ pub fn read(path: &Path) -> Result<UlogFlight> {
             let t = ts.parse_timestamp(msg.data) as f64 * 1e-6;
             match f.message_name() {
                 "vehicle_local_position" => match floats(msg, &["x", "y", "z"]) {
+                    Some(v) if v.iter().any(|x| !x.is_finite()) => *non_finite += 1,
                     Some(v) => position.push((t, ned_to_enu([v[0], v[1], v[2]]))),
                     None => {
                         pos_fields.get_or_insert_with(|| field_names(msg));
                     }
                 },
                 "vehicle_attitude" => match floats(msg, &["q[0]", "q[1]", "q[2]", "q[3]"]) {
+                    Some(q) if q.iter().any(|x| !x.is_finite()) => *non_finite += 1,
                     Some(q) => {
                         attitude.push((t, px4_quaternion_to_euler([q[0], q[1], q[2], q[3]])))
                     }
@@ -85,14 +137,16 @@ pub fn read(path: &Path) -> Result<UlogFlight> {
         let mut parser = LogParser::default();
         parser.set_data_message_callback(&mut on_data);
         if bytes.len() < 16 {
+            std::panic::set_hook(hook);
             bail!(
                 "{name}: {} bytes: not a ULog file (the header alone is 16 bytes)",
                 len
             );
         }
-        parser
-            .consume_bytes(&bytes[..16])
-            .map_err(|e| anyhow::anyhow!("{name}: not a ULog file: {e}"))?;
+        if let Err(e) = consume(&mut parser, &bytes[..16]) {
+            std::panic::set_hook(hook);
+            bail!("{name}: not a ULog file: {e}");
+        }
         // Sections: the primary one, then any appended ones (their offsets come with the
         // flag-bits record).
         let mut at = 16u64;
@@ -155,22 +209,34 @@ pub fn read(path: &Path) -> Result<UlogFlight> {
                 bytes[at as usize + 1],
             ]));
             let rec = &bytes[at as usize..(at + 3 + size) as usize];
-            if let Err(e) = parser.consume_bytes(rec) {
+            // A damaged record whose framing is intact is skipped, and reading goes on.
+            let problem = record_problem(rec[2], &rec[3..]);
+            let result = match &problem {
+                Some(p) => Err(p.clone()),
+                None => consume(&mut parser, rec),
+            };
+            if let Err(e) = result {
                 if !parser.in_data() {
+                    std::panic::set_hook(hook);
                     bail!("{name}: corrupt definitions at byte {at}: {e}");
                 }
-                damage = Some(Damage {
+                skipped.push(Damage {
                     offset: at,
                     what: format!(
-                        "corrupt record (type {:?}) at byte {at}: {e}",
-                        rec[2] as char
+                        "damaged record (type {:?}, {} bytes) at byte {at} skipped: {}",
+                        rec[2] as char,
+                        rec.len(),
+                        short_error(&e)
                     ),
                 });
-                break;
+                parser.clear_leftover();
             }
             at += 3 + size;
         }
     }
+    std::panic::set_hook(hook);
+    out.skipped = skipped;
+    out.non_finite = non_finite;
     if out.position.is_empty() {
         match pos_fields {
             Some(f) => bail!(
@@ -191,6 +257,27 @@ pub fn read(path: &Path) -> Result<UlogFlight> {
     }
     out.damage = damage;
     Ok(out)
+}
+
+/// The first line of a parser error, at most 200 characters (its debug dumps of formats
+/// run to kilobytes).
+fn short_error(e: &str) -> String {
+    let line = e.lines().next().unwrap_or("");
+    // px4-ulog appends a debug dump of the format: the topic's name is what matters.
+    let line = match (line.find(", format:"), line.find("message_name: \"")) {
+        (Some(cut), Some(name)) => {
+            let rest = &line[name + 15..];
+            let topic = &rest[..rest.find('"').unwrap_or(rest.len())];
+            return format!("{} (topic {topic})", &line[..cut]);
+        }
+        (Some(cut), None) => &line[..cut],
+        _ => line,
+    };
+    if line.chars().count() > 200 {
+        format!("{}…", line.chars().take(200).collect::<String>())
+    } else {
+        line.to_string()
+    }
 }
 
 fn field_names(msg: &DataMessage) -> Vec<String> {

@@ -188,3 +188,73 @@ fn work_and_memory_are_checked_before_the_work() {
     let err = refused(&["--max-memory", "0.000001", "simulate"]);
     assert!(err.contains("output table"), "{err}");
 }
+
+#[path = "common/ulog_writer.rs"]
+mod ulog_writer;
+
+fn raw(kind: u8, payload: &[u8]) -> Vec<u8> {
+    let mut r = (payload.len() as u16).to_le_bytes().to_vec();
+    r.push(kind);
+    r.extend(payload);
+    r
+}
+
+/// Classes 1 and 11: records shorter than their type needs (an `A` of one byte, a `P`
+/// whose key runs past its payload) once panicked inside px4-ulog, and one record of the
+/// wrong size ended the read; a NaN quaternion rejected the whole log. Now each damaged
+/// record (framing intact) is skipped and named by its offset, and the rest is read.
+#[test]
+fn damaged_ulog_records_are_skipped_not_fatal() {
+    let pos: Vec<(f64, [f64; 3])> = (0..600)
+        .map(|i| (0.1 * i as f64, [0.0, 0.0, -10.0]))
+        .collect();
+    let att: Vec<(f64, [f64; 4])> = (0..600)
+        .map(|i| {
+            let q = if i == 300 {
+                [f64::NAN, 0.0, 0.0, 0.0]
+            } else {
+                [1.0, 0.0, 0.0, 0.0]
+            };
+            (0.1 * i as f64 + 0.05, q)
+        })
+        .collect();
+    let (bytes, offsets) = ulog_writer::ulog(&pos, &att);
+    let at = offsets[100];
+    let mut bad = Vec::new();
+    bad.extend(raw(b'A', &[0]));
+    bad.extend(raw(b'P', &[200, b'x', b'y']));
+    // A position record two bytes short of its format.
+    let mut short = 0u16.to_le_bytes().to_vec();
+    short.extend(7_000_000u64.to_le_bytes());
+    short.extend([0u8; 10]);
+    bad.extend(raw(b'D', &short));
+    let mut damaged = bytes[..at].to_vec();
+    damaged.extend(&bad);
+    damaged.extend(&bytes[at..]);
+    let f = common::scratch("hostile").join("damaged.ulg");
+    std::fs::write(&f, &damaged).unwrap();
+    let path = f.to_str().unwrap();
+    let err = refused(&["flightlog", path]);
+    assert!(
+        err.contains("3 damaged record(s)")
+            && err.contains(&format!("at byte {at}"))
+            && err.contains("--allow-truncated"),
+        "{err}"
+    );
+    assert!(err.len() < 1000, "a short message, not a dump: {err}");
+    let out = run(&["flightlog", path, "--allow-truncated", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let warn = String::from_utf8(out.stderr).unwrap();
+    assert!(warn.contains("1 position or attitude sample(s)"), "{warn}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let skipped = v["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 3, "{skipped:?}");
+    assert_eq!(skipped[0]["offset"].as_u64(), Some(at as u64));
+    assert_eq!(v["non_finite_dropped"], 1);
+    // Everything after the damage is read: the log ends near 59.9 s, not at 10 s.
+    assert!(v["end"].as_f64().unwrap() > 59.0, "{}", v["end"]);
+}

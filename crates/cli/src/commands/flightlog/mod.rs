@@ -80,6 +80,10 @@ struct Loaded {
     log: FlightLog,
     origin: f64,
     damage: Option<ulog::Damage>,
+    /// Damaged records skipped.
+    skipped: Vec<ulog::Damage>,
+    /// Samples dropped for NaN or infinite values.
+    non_finite: usize,
     format: &'static str,
 }
 
@@ -92,6 +96,24 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     }
     if a.file.extension().is_some_and(|e| e == "ulg") {
         let f = ulog::read(&a.file)?;
+        if let Some(first) = f.skipped.first() {
+            if !a.allow_truncated {
+                bail!(
+                    "{shown}: {} damaged record(s), the first: {}; --allow-truncated skips them and reads on",
+                    f.skipped.len(),
+                    first.what
+                );
+            }
+            for d in &f.skipped {
+                eprintln!("warning: {shown}: {}", d.what);
+            }
+        }
+        if f.non_finite > 0 {
+            eprintln!(
+                "warning: {shown}: {} position or attitude sample(s) with NaN or infinite values dropped",
+                f.non_finite
+            );
+        }
         if let Some(d) = &f.damage {
             if !a.allow_truncated {
                 bail!(
@@ -116,6 +138,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
             log,
             origin,
             damage: f.damage,
+            skipped: f.skipped,
+            non_finite: f.non_finite,
             format: "ulog",
         });
     }
@@ -158,6 +182,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         log,
         origin: 0.0,
         damage: None,
+        skipped: Vec::new(),
+        non_finite: 0,
         format: "csv",
     })
 }
@@ -239,6 +265,8 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         "source": a.file.display().to_string(), "format": loaded.format, "start": t0, "end": t1,
         "samples": log.t.len(), "dt": dt, "time_origin": loaded.origin,
         "damage": loaded.damage.as_ref().map(|d| json!({"offset": d.offset, "what": d.what})),
+        "skipped": loaded.skipped.iter().map(|d| json!({"offset": d.offset, "what": d.what})).collect::<Vec<_>>(),
+        "non_finite_dropped": loaded.non_finite,
         "phase_detection_failed": detection, "phases": phase_json,
         "wall_s": start.elapsed().as_secs_f64(),
     });
