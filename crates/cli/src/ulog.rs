@@ -403,7 +403,8 @@ mod tests {
         // Everything before the cut is kept, identical.
         assert!(f.position.len() > 300 && f.position.len() < whole.position.len());
         assert_eq!(f.position[..], whole.position[..f.position.len()]);
-        // A data record pointing at an unregistered message id: corrupt, at its offset.
+        // A data record pointing at an unregistered message id: skipped, named at its
+        // offset, and everything after it read.
         let mut bad = full.clone();
         let mut at = 16usize;
         while !(at > 400_000 && bad[at + 2] == b'D') {
@@ -413,9 +414,17 @@ mod tests {
         bad[at + 4] = 0xEE;
         let p = dir.join("bad.ulg");
         std::fs::write(&p, &bad).unwrap();
-        let d = read(&p).unwrap().damage.expect("corruption found");
-        assert_eq!(d.offset, at as u64);
-        assert!(d.what.contains("corrupt"), "{}", d.what);
+        let r = read(&p).unwrap();
+        assert!(r.damage.is_none());
+        assert_eq!(r.skipped.len(), 1, "{:?}", r.skipped);
+        assert_eq!(r.skipped[0].offset, at as u64);
+        assert!(
+            r.skipped[0].what.contains("damaged record"),
+            "{}",
+            r.skipped[0].what
+        );
+        assert!(r.position.len() + 1 >= whole.position.len());
+        assert!(r.attitude.len() + 1 >= whole.attitude.len());
         // Not a ULog at all.
         std::fs::write(dir.join("no.ulg"), b"hello, this is not a log").unwrap();
         let e = read(&dir.join("no.ulg")).unwrap_err().to_string();
