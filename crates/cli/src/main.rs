@@ -33,24 +33,31 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Lyapunov spectrum of a built-in system or of equations in a TOML file.
+    #[command(allow_negative_numbers = true)]
     Lyap(commands::lyap::LyapArgs),
     /// Print a built-in scenario (`paper`), every key commented with unit and source.
     Preset(commands::preset::PresetArgs),
     /// Simulate a scenario (default: the paper preset) and write its trajectory.
     Simulate(commands::simulate::SimulateArgs),
     /// Hover rotor speed for an altitude, or equilibrium altitude for a rotor speed.
+    #[command(allow_negative_numbers = true)]
     Trim(commands::trim::TrimArgs),
     /// Lyapunov spectra of a flight (default: the paper preset), whole and per phase.
+    #[command(allow_negative_numbers = true)]
     Analyze(commands::analyze::AnalyzeArgs),
     /// The paper's Δγ (eq. 30) of two exponents or two `analyze --json` results.
     DeltaGamma(commands::delta_gamma::DeltaGammaArgs),
     /// Run every case of the paper in parallel and write a report with figures.
+    #[command(allow_negative_numbers = true)]
     Reproduce(commands::reproduce::ReproduceArgs),
     /// Parameter identification: bifilar-pendulum inertia, rotor bench coefficients.
+    #[command(allow_negative_numbers = true)]
     Identify(commands::identify::IdentifyArgs),
     /// Maximal Lyapunov exponent of a measured time series (CSV).
+    #[command(allow_negative_numbers = true)]
     LyapSeries(commands::lyap_series::LyapSeriesArgs),
     /// Stability of a logged flight (CSV), per phase and channel.
+    #[command(allow_negative_numbers = true)]
     Flightlog(commands::flightlog::FlightlogArgs),
 }
 

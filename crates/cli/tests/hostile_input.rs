@@ -258,3 +258,64 @@ fn damaged_ulog_records_are_skipped_not_fatal() {
     // Everything after the damage is read: the log ends near 59.9 s, not at 10 s.
     assert!(v["end"].as_f64().unwrap() > 59.0, "{}", v["end"]);
 }
+
+/// Class 7 (degenerate results) and 12 (messages): each is an error or a stated undefined
+/// value, and messages name what the user wrote.
+#[test]
+fn degenerate_inputs_and_messages() {
+    let out = run(&["delta-gamma", "0.1", "-0.1"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("undefined") && !text.contains("inf"),
+        "{text}"
+    );
+    let err = refused(&[
+        "identify", "inertia", "--mass", "1", "--r", "0.2", "--a", "1", "--omega", "0",
+    ]);
+    assert!(err.contains("--omega must be a positive"), "{err}");
+    let err = refused(&["simulate", "--set", "sim.dt=200"]);
+    assert!(
+        err.contains("sim.dt") && err.contains("longer than the simulation"),
+        "{err}"
+    );
+    let mut sine = String::from("x\n");
+    for i in 0..2000 {
+        sine.push_str(&format!("{}\n", (i as f64 * 0.37).sin()));
+    }
+    let f = write("plain.csv", &sine);
+    let err = refused(&[
+        "lyap-series",
+        &f,
+        "--column",
+        "x",
+        "--dt",
+        "0.1",
+        "--trajectory-len",
+        "0",
+    ]);
+    assert!(err.contains("--trajectory-len 0"), "{err}");
+    // An unknown key given with --set is named by its full path.
+    let err = refused(&["simulate", "--set", "vehicle.masss=2"]);
+    assert!(
+        err.contains("unknown key `vehicle.masss`") && err.contains("`mass`"),
+        "{err}"
+    );
+    // A negative value is refused by its range check, not by clap's "use -- -5" advice.
+    let err = refused(&["lyap", "lorenz", "--time", "-5"]);
+    assert!(err.contains("time (-5)") && !err.contains("tip"), "{err}");
+    // An escape reports the component's value, not a negative "absolute value".
+    let out = run(&[
+        "lyap",
+        "lorenz",
+        "--set",
+        "rho=1e6",
+        "--dt",
+        "0.5",
+        "--time",
+        "10",
+        "--transient",
+        "0",
+    ]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(!err.contains("|x["), "{err}");
+}

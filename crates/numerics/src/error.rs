@@ -36,7 +36,7 @@ pub enum NumericalError {
     },
     /// The trajectory left the ball of radius `radius` (it escapes to infinity).
     #[error(
-        "trajectory escaped at t = {t}: |x[{component}]| = {value:e} exceeds the escape radius {radius:e}; state = {state}"
+        "trajectory escaped at t = {t}: x[{component}] = {value:e}, beyond the escape radius {radius:e}; state = {state}"
     )]
     Escaped {
         /// Time (or iteration index for a map) of the failure.

@@ -30,10 +30,22 @@ fn window<'a>(v: &'a Value, phase: Option<&str>, file: &str) -> Result<&'a Value
     }
 }
 
+/// Δγ for people: a percentage, or why it is undefined (eq. 30 divides by |γ_i + γ_j|).
+fn percent(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1} %")
+    } else {
+        "undefined (γ_i + γ_j = 0: eq. 30 divides by |γ_i + γ_j|)".into()
+    }
+}
+
 /// Runs `delta-gamma`.
 pub fn run(a: &DeltaGammaArgs) -> Result<()> {
     if let (Ok(i), Ok(j)) = (a.gamma_i.parse::<f64>(), a.gamma_j.parse::<f64>()) {
-        println!("Δγ = {:.1} %", delta_gamma(i, j));
+        if !(i.is_finite() && j.is_finite()) {
+            bail!("the exponents must be finite numbers, got {i} and {j}");
+        }
+        println!("Δγ = {}", percent(delta_gamma(i, j)));
         return Ok(());
     }
     let load = |f: &str| -> Result<Value> {
@@ -53,8 +65,8 @@ pub fn run(a: &DeltaGammaArgs) -> Result<()> {
     for (k, x) in ci {
         if let (Some(x), Some(y)) = (x.as_f64(), cj.get(k).and_then(Value::as_f64)) {
             println!(
-                "{k:>6}  {x:>10.5}  {y:>10.5}  Δγ = {:.1} %",
-                delta_gamma(x, y)
+                "{k:>6}  {x:>10.5}  {y:>10.5}  Δγ = {}",
+                percent(delta_gamma(x, y))
             );
         }
     }

@@ -153,11 +153,12 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
     }
     let mut fit = None;
     let omega = match (a.omega, a.period, &a.series) {
-        (Some(w), _, _) => Measured {
+        (Some(w), _, _) if w > 0.0 && w.is_finite() => Measured {
             value: w,
             sigma: a.omega_sigma,
         },
-        (None, Some(p), _) if p > 0.0 => Measured {
+        (Some(w), _, _) => bail!("--omega must be a positive angular frequency (rad/s), got {w}"),
+        (None, Some(p), _) if p > 0.0 && p.is_finite() => Measured {
             value: 2.0 * std::f64::consts::PI / p,
             sigma: 0.0,
         },

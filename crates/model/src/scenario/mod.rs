@@ -127,9 +127,41 @@ impl Scenario {
         } else {
             let mut table: toml::Table = toml::from_str(text).map_err(toml_err)?;
             apply_overrides(&mut table, sets, source_name)?;
-            toml::Value::Table(table).try_into().map_err(toml_err)?
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| unknown_override(&e, sets, source_name))
+                .map_err(|e| e.unwrap_or_else(toml_err))?
         };
         build(&file, source_name)
+    }
+}
+
+/// An unknown field that came from a `--set` key, named by its full dotted path (`Ok`);
+/// any other error unchanged (`Err`).
+fn unknown_override(
+    e: &toml::de::Error,
+    sets: &[(String, String)],
+    source_name: &str,
+) -> Result<ScenarioError, toml::de::Error> {
+    let msg = e.message();
+    let field = msg
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split('`').next());
+    let key = field.and_then(|f| {
+        sets.iter()
+            .map(|(k, _)| k)
+            .find(|k| k.rsplit('.').next() == Some(f))
+    });
+    match key {
+        Some(k) => {
+            let expected = msg.split_once(", ").map_or("", |(_, r)| r).trim_end();
+            Ok(ScenarioError {
+                source_name: format!("{source_name} (--set)"),
+                key: k.clone(),
+                message: format!("unknown key `{k}`; {expected}"),
+            })
+        }
+        None => Err(e.clone()),
     }
 }
 
@@ -244,6 +276,15 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         dt: c.positive("sim.dt", s.dt)?,
         output_dt: c.positive("sim.output_dt", s.output_dt)?,
     };
+    if sim.dt > sim.duration {
+        return Err(c.fail(
+            "sim.dt",
+            format!(
+                "the step ({} s) is longer than the simulation ({} s)",
+                sim.dt, sim.duration
+            ),
+        ));
+    }
     let limit = |key: &str, r: Result<(), String>| r.map_err(|m| c.fail(key, m));
     limit(
         "sim.dt",

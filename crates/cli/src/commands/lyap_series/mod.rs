@@ -241,6 +241,11 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     let start = Instant::now();
     let (x, dt) = read_series(a)?;
     check_series(&x).with_context(|| format!("{}: column `{}`", a.file.display(), a.column))?;
+    if let Some(k) = a.trajectory_len
+        && k < 2
+    {
+        bail!("--trajectory-len {k}: a divergence curve needs at least 2 steps");
+    }
     if let Some(w) = a.theiler
         && 2 * w + 2 >= x.len()
     {
