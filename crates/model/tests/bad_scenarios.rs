@@ -57,7 +57,7 @@ fn values_out_of_range_name_the_key() {
 fn structure_errors_name_the_key() {
     has(
         &err(&[("vehicle.colour", "\"red\"")]),
-        &["unknown field `colour`"],
+        &["unknown key `vehicle.colour`"],
     );
     has(
         &err(&[("vehicle.mass", "\"heavy\"")]),
@@ -180,7 +180,7 @@ fn controller_errors_name_the_key() {
     );
     has(
         &flight(&[("controller.gain", "1.0")]),
-        &["unknown field `gain`"],
+        &["unknown key `controller.gain`"],
     );
     let e = Scenario::preset("nope", &[]).unwrap_err().to_string();
     has(&e, &["unknown preset", "paper-flight"]);
