@@ -9,11 +9,15 @@ use std::path::Path;
 /// Every cell must be a finite number: NaN and infinities are refused with the file, the
 /// line (counting blank lines) and the column.
 pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
-    let shown = path.display();
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {shown}"))?;
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    read_columns_from(&bytes, &path.display().to_string(), names)
+}
+
+/// [`read_columns`] from the bytes of a file; `shown` names it in messages.
+pub fn read_columns_from(bytes: &[u8], shown: &str, names: &[&str]) -> Result<Vec<Vec<f64>>> {
     let mut r = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(bytes.as_slice());
+        .from_reader(bytes);
     let header = r
         .headers()
         .with_context(|| format!("{shown}: no header line"))?

@@ -91,7 +91,11 @@ fn consume(parser: &mut LogParser<'_>, rec: &[u8]) -> Result<(), String> {
 /// Reads the position and attitude of the first instance of each topic.
 pub fn read(path: &Path) -> Result<UlogFlight> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let name = path.display().to_string();
+    read_bytes(&bytes, &path.display().to_string())
+}
+
+/// [`read`] from the bytes of a log; `name` is used in messages.
+pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
     let len = bytes.len() as u64;
     let mut out = UlogFlight {
         bytes: len,

@@ -319,3 +319,36 @@ fn degenerate_inputs_and_messages() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(!err.contains("|x["), "{err}");
 }
+
+/// Class 8: `analyze` on a flight that fails midway (a pitch flip) printed nothing and
+/// wrote no folder; now the finished windows are printed and written, marked incomplete,
+/// and the exit code is still 1.
+#[test]
+fn analyze_keeps_what_finished_before_a_failure() {
+    let dir = common::scratch("hostile").join("flip");
+    let schedule =
+        "rotors.schedule=[[0,0,0,0,0],[5,11000,11000,11000,11000],[8,11500,11500,10500,10500]]";
+    let out = run(&[
+        "analyze",
+        "--set",
+        schedule,
+        "--set",
+        "sim.duration=30",
+        "--set",
+        "phase=[]",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("Euler angles singular") && err.contains("stopped early"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the partial result");
+    assert_eq!(v["complete"], false);
+    assert_eq!(v["airborne"]["end_reason"], "simulation failed");
+    assert_eq!(v["spectrum"].as_array().unwrap().len(), 12);
+    assert!(dir.join("trajectory.csv").exists() && dir.join("channels.svg").exists());
+}

@@ -62,6 +62,8 @@ pub enum AirborneEnd {
     Touchdown,
     /// The simulation ended with the vehicle in the air.
     EndOfSimulation,
+    /// The simulation failed (the analysis covers what it finished).
+    SimulationFailed,
 }
 
 impl AirborneEnd {
@@ -70,6 +72,7 @@ impl AirborneEnd {
         match self {
             AirborneEnd::Touchdown => "touchdown",
             AirborneEnd::EndOfSimulation => "end of simulation",
+            AirborneEnd::SimulationFailed => "simulation failed",
         }
     }
 }
@@ -150,12 +153,48 @@ pub fn analyze(
     settings: &AnalysisSettings,
     obs: &mut dyn Observer,
 ) -> Result<Analysis, AnalysisError> {
-    let traj = simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ())
-        .map_err(|f| AnalysisError::Simulation(f.error))?;
-    let (lift_off, stop, airborne_end) =
-        airborne_window(&traj).ok_or(AnalysisError::NeverAirborne {
-            margin: traj.ground_margin.unwrap_or(f64::NAN),
-        })?;
+    analyze_keeping(scenario, settings, obs).map_err(|f| f.error)
+}
+
+/// An analysis that stopped early, with what it finished.
+#[derive(Debug)]
+pub struct AnalysisFailure {
+    /// Why it stopped.
+    pub error: AnalysisError,
+    /// The windows finished before it (the last one with its partial spectrum, marked
+    /// in its note), along the trajectory simulated so far; `None` if nothing was.
+    pub partial: Option<Box<Analysis>>,
+}
+
+/// [`analyze`], keeping what was finished when a simulation or a window fails: a failed
+/// simulation is analysed up to its last good row (`airborne_end = SimulationFailed`); a
+/// failed window keeps its partial spectrum and ends the analysis there.
+pub fn analyze_keeping(
+    scenario: &Scenario,
+    settings: &AnalysisSettings,
+    obs: &mut dyn Observer,
+) -> Result<Analysis, AnalysisFailure> {
+    let (traj, sim_error) = match simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ()) {
+        Ok(t) => (t, None),
+        Err(f) => (f.partial, Some(f.error)),
+    };
+    let fail = |error: AnalysisError, partial: Option<Analysis>| AnalysisFailure {
+        error,
+        partial: partial.map(Box::new),
+    };
+    let Some((lift_off, stop, end)) = airborne_window(&traj) else {
+        let error = match sim_error {
+            Some(e) => AnalysisError::Simulation(e),
+            None => AnalysisError::NeverAirborne {
+                margin: traj.ground_margin.unwrap_or(f64::NAN),
+            },
+        };
+        return Err(fail(error, None));
+    };
+    let airborne_end = match (&sim_error, end) {
+        (Some(_), AirborneEnd::EndOfSimulation) => AirborneEnd::SimulationFailed,
+        (_, e) => e,
+    };
     let airborne = (lift_off, stop);
     let mut windows = vec![("flight".to_string(), airborne.0, airborne.1)];
     windows.extend(
@@ -170,8 +209,9 @@ pub fn analyze(
         .sum();
     let mut done = 0.0;
     let mut results = Vec::new();
+    let mut window_error = None;
     for (name, start, end) in windows {
-        let r = analyze_window(
+        match analyze_window(
             scenario,
             settings,
             &traj,
@@ -179,19 +219,36 @@ pub fn analyze(
             &name,
             start,
             end,
-        )?;
-        done += r.end - r.start;
-        obs.progress(done, total);
-        results.push(r);
+        ) {
+            Ok(r) => {
+                done += r.end - r.start;
+                obs.progress(done, total);
+                results.push(r);
+            }
+            Err(failed) => {
+                let (error, r) = *failed;
+                results.extend(r);
+                window_error = Some(error);
+                break;
+            }
+        }
+    }
+    let error = window_error.or(sim_error.map(AnalysisError::Simulation));
+    if results.is_empty() {
+        return Err(fail(error.expect("a window failed"), None));
     }
     let flight = results.remove(0);
-    Ok(Analysis {
+    let analysis = Analysis {
         trajectory: traj,
         airborne,
         airborne_end,
         flight,
         phases: results,
-    })
+    };
+    match error {
+        None => Ok(analysis),
+        Some(e) => Err(fail(e, Some(analysis))),
+    }
 }
 
 fn analyze_window(
@@ -202,7 +259,7 @@ fn analyze_window(
     name: &str,
     start: f64,
     end: f64,
-) -> Result<WindowResult, AnalysisError> {
+) -> Result<WindowResult, Box<(AnalysisError, Option<WindowResult>)>> {
     let mut notes = Vec::new();
     let (mut s, e) = (start.max(airborne.0), end.min(airborne.1));
     if s > start {
@@ -219,6 +276,10 @@ fn analyze_window(
             ),
             AirborneEnd::EndOfSimulation => format!(
                 "ends at the end of the simulation ({:.3} s), not {end} s",
+                airborne.1
+            ),
+            AirborneEnd::SimulationFailed => format!(
+                "ends where the simulation failed ({:.3} s), not {end} s",
                 airborne.1
             ),
         });
@@ -262,11 +323,32 @@ fn analyze_window(
     };
     let n = scenario.model.dim();
     debug_assert_eq!(traj.states[i].len(), n);
-    let spectrum = flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ())
-        .map_err(|failure| AnalysisError::Lyapunov {
-            window: name.to_string(),
-            failure,
-        })?;
+    let spectrum = match flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ()) {
+        Ok(sp) => sp,
+        Err(mut failure) => {
+            let partial = failure.partial.take();
+            let kept = partial.map(|sp| {
+                notes.push(format!(
+                    "incomplete: stopped at {:.3} s ({})",
+                    s + sp.time,
+                    failure.error
+                ));
+                WindowResult {
+                    name: name.to_string(),
+                    requested: (start, end),
+                    start: s,
+                    end: s + sp.time,
+                    note: notes.join("; "),
+                    spectrum: Some(*sp),
+                }
+            });
+            let error = AnalysisError::Lyapunov {
+                window: name.to_string(),
+                failure,
+            };
+            return Err(Box::new((error, kept)));
+        }
+    };
     Ok(WindowResult {
         name: name.to_string(),
         requested: (start, end),

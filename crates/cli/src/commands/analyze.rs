@@ -11,7 +11,8 @@ use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_model::analysis::{
-    AirborneEnd, Analysis, AnalysisSettings, WindowResult, analyze, channel_names, delta_gamma,
+    AirborneEnd, Analysis, AnalysisError, AnalysisFailure, AnalysisSettings, WindowResult,
+    analyze_keeping, channel_names, delta_gamma,
 };
 use tetherlyap_model::quadrotor::STATE_NAMES;
 
@@ -179,9 +180,18 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     let s = a.scenario.load_quietly()?;
     let mut progress = Progress::new("analyze", quiet || a.json);
     let start = Instant::now();
-    let result = analyze(&s, &AnalysisSettings { tau: a.tau }, &mut progress);
+    let result = analyze_keeping(&s, &AnalysisSettings { tau: a.tau }, &mut progress);
     progress.finish();
-    let an = result?;
+    // A failure midway keeps what finished: it is printed and written, marked incomplete,
+    // and the command still exits with the error.
+    let (an, failure) = match result {
+        Ok(an) => (an, None),
+        Err(AnalysisFailure {
+            error,
+            partial: Some(an),
+        }) => (*an, Some(error)),
+        Err(AnalysisFailure { error, .. }) => return Err(error.into()),
+    };
     let wall_s = start.elapsed().as_secs_f64();
     let dir = match (&a.out, a.plot) {
         (Some(d), _) => Some(d.clone()),
@@ -211,8 +221,12 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     if a.json {
         let mut v = analysis_json(&s.source_name, &an, wall_s);
         v["notes"] = json!(s.notes);
+        v["complete"] = json!(failure.is_none());
+        if let Some(e) = &failure {
+            v["error"] = json!(e.to_string());
+        }
         println!("{v}");
-        return Ok(());
+        return finish(failure);
     }
     println!(
         "scenario      {} (tether {})",
@@ -282,5 +296,14 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     if let Some(d) = dir {
         println!("wrote {}", d.display());
     }
-    Ok(())
+    finish(failure)
+}
+
+/// The command's result: the analysis's error, after what finished has been reported.
+fn finish(failure: Option<AnalysisError>) -> Result<()> {
+    match failure {
+        None => Ok(()),
+        Some(e) => Err(anyhow::Error::new(e)
+            .context("analyze stopped early; the windows above cover what finished")),
+    }
 }
