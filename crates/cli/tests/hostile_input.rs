@@ -352,3 +352,38 @@ fn analyze_keeps_what_finished_before_a_failure() {
     assert_eq!(v["spectrum"].as_array().unwrap().len(), 12);
     assert!(dir.join("trajectory.csv").exists() && dir.join("channels.svg").exists());
 }
+
+/// Class 9: output paths are checked before the work (once `reproduce --out /proc/sys/nope`
+/// computed for 17 s and then failed; `lyap --plot out.pdf` failed after the run).
+#[test]
+fn output_paths_are_checked_before_the_work() {
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["reproduce", "--out", "/proc/sys/nope"],
+            "--out /proc/sys/nope",
+        ),
+        (
+            &["lyap", "lorenz", "--plot", "out.pdf"],
+            "must end in .svg or .png",
+        ),
+        (
+            &["lyap", "lorenz", "--history", "/nonexistent/h.csv"],
+            "does not exist",
+        ),
+        (
+            &["simulate", "--plot", "/nonexistent/t.svg"],
+            "does not exist",
+        ),
+        (&["analyze", "--out", "/proc/sys/nope"], "cannot create"),
+    ];
+    for (args, want) in cases {
+        let start = std::time::Instant::now();
+        let err = refused(args);
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(
+            start.elapsed().as_secs() < 5,
+            "{args:?}: refused only after {:?}",
+            start.elapsed()
+        );
+    }
+}

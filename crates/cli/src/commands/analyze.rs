@@ -2,6 +2,7 @@
 //! paper's channel exponents and Δγ between phases.
 
 use crate::commands::simulate::write_csv;
+use crate::output_path::check_dir;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::progress::Progress;
 use crate::scenario_arg::ScenarioArgs;
@@ -177,6 +178,9 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
 
 /// Runs `analyze`.
 pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
+    if let Some(d) = &a.out {
+        check_dir(d, "--out")?;
+    }
     let s = a.scenario.load_quietly()?;
     let mut progress = Progress::new("analyze", quiet || a.json);
     let start = Instant::now();

@@ -1,5 +1,6 @@
 //! `tetherlyap identify`: inertia from a bifilar pendulum, rotor coefficients from a bench.
 
+use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::read_columns;
 use anyhow::{Context, Result, bail};
@@ -216,6 +217,12 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
 }
 
 fn run_rotor(a: &RotorArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        check_file(p, &["svg", "png"], "--plot")?;
+    }
+    if let Some(p) = &a.write_scenario {
+        check_file(p, &["toml"], "--write-scenario")?;
+    }
     let cols = read_columns(
         &a.bench,
         &[&a.rpm_column, &a.thrust_column, &a.torque_column],

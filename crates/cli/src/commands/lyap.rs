@@ -1,5 +1,6 @@
 //! `tetherlyap lyap`: the Lyapunov spectrum of a built-in or user-defined system.
 
+use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::progress::Progress;
 use crate::systems::{self, Dynamics, LoadedSystem, parse_set};
@@ -211,6 +212,12 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
 pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
     let sys = systems::load(&a.system, &a.set)?;
     let p = plan(a, &sys)?;
+    if let Some(path) = &a.history {
+        check_file(path, &["csv"], "--history")?;
+    }
+    if let Some(path) = &a.plot {
+        check_file(path, &["svg", "png"], "--plot")?;
+    }
     let mut progress = Progress::new(&format!("lyap {}", sys.name), quiet || a.json);
     let start = Instant::now();
     let outcome = spectrum(&sys, &p, &mut progress);

@@ -1,5 +1,6 @@
 //! `tetherlyap simulate`: a scenario in time; trajectory CSV, figure and summary.
 
+use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::progress::Progress;
 use crate::scenario_arg::ScenarioArgs;
@@ -143,6 +144,15 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     let s = a.scenario.load()?;
+    for (path, exts, flag) in [
+        (&a.out, &["csv"][..], "--out"),
+        (&a.flight_log, &["csv"][..], "--flight-log"),
+        (&a.plot, &["svg", "png"][..], "--plot"),
+    ] {
+        if let Some(p) = path {
+            check_file(p, exts, flag)?;
+        }
+    }
     let mut progress = Progress::new("simulate", quiet || a.json);
     let start = Instant::now();
     let outcome = simulate(&s.model, &s.x0, &s.sim, &mut progress);

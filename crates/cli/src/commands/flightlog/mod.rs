@@ -2,6 +2,7 @@
 //! channel — the maximal exponent of each channel's series (Rosenstein, automatic
 //! settings) and its standard deviation (the paper's Fig. 23) — with plots.
 
+use crate::output_path::check_dir;
 use crate::table::read_columns;
 use crate::ulog;
 use anyhow::{Context, Result, bail};
@@ -205,6 +206,9 @@ fn channel_json(c: &ChannelStability, dt: f64) -> Value {
 /// Runs `flightlog`.
 pub fn run(a: &FlightlogArgs) -> Result<()> {
     let start = Instant::now();
+    if let Some(dir) = &a.out {
+        check_dir(dir, "--out")?;
+    }
     let loaded = load(a)?;
     let log = &loaded.log;
     let dt = log.dt();

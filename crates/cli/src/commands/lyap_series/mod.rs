@@ -1,5 +1,6 @@
 //! `tetherlyap lyap-series`: the maximal Lyapunov exponent of a measured time series.
 
+use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::read_columns;
 use anyhow::{Context, Result, bail};
@@ -239,6 +240,12 @@ fn embedding_line(c: &Choice) -> String {
 /// Runs `lyap-series`.
 pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     let start = Instant::now();
+    if let Some(p) = &a.curve {
+        check_file(p, &["csv"], "--curve")?;
+    }
+    if let Some(p) = &a.plot {
+        check_file(p, &["svg", "png"], "--plot")?;
+    }
     let (x, dt) = read_series(a)?;
     check_series(&x).with_context(|| format!("{}: column `{}`", a.file.display(), a.column))?;
     if let Some(k) = a.trajectory_len

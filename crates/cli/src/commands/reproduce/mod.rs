@@ -5,6 +5,7 @@
 mod flight;
 mod report;
 
+use crate::output_path::check_dir;
 use report::{build_report, f4, lam1, main_window, phase};
 
 use crate::commands::analyze::{analysis_json, channel_figure};
@@ -129,6 +130,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     } else {
         Horizons::FULL
     };
+    check_dir(&a.out, "--out")?;
     let settings = AnalysisSettings { tau: 0.1 };
     let cases = paper_cases(horizons)?;
     let n = cases.len();
