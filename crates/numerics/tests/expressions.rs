@@ -195,3 +195,32 @@ fn deep_and_long_expressions_are_refused_not_overflowed() {
     let nested = format!("{}x + 1{}", "(".repeat(100), ")".repeat(100));
     assert_eq!(one(&nested, 2.0, 0.0), 3.0);
 }
+
+/// Found by `cargo fuzz run expression`: a first equation needing a deeper evaluation stack
+/// than the last one was evaluated on the last one's small stack (index out of bounds).
+#[test]
+fn fuzz_regression_stack_sized_for_the_deepest_equation() {
+    let deep = "x - (x - (x - (x - (x - (x - (x - (x - (x - (x - y)))))))))";
+    let sys = ExprSystem::new(
+        SystemKind::Flow,
+        vec!["x".into(), "y".into()],
+        vec![],
+        &[("x", deep), ("y", "x")],
+    )
+    .unwrap();
+    let mut out = [0.0; 2];
+    sys.rhs(0.0, &[2.0, 3.0], &mut out);
+    assert_eq!(out, [3.0, 2.0]);
+    // The fuzzer's own input, replayed.
+    let crash = include_str!("../../../fuzz/artifacts-kept/expression/crash-6230fb42");
+    let mut lines = crash.splitn(2, '\n');
+    let (fx, fy) = (lines.next().unwrap_or(""), lines.next().unwrap_or("0"));
+    if let Ok(sys) = ExprSystem::new(
+        SystemKind::Flow,
+        vec!["x".into(), "y".into()],
+        vec![("k".into(), 1.5)],
+        &[("x", fx), ("y", fy)],
+    ) {
+        sys.rhs(0.5, &[0.25, -2.0], &mut out);
+    }
+}

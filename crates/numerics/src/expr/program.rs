@@ -167,9 +167,12 @@ impl Program {
             depth: 0,
             max: 0,
         };
+        // The stack the whole program needs: the deepest of its trees (not the last's).
+        let mut deepest = 0;
         for (i, t) in trees.iter().enumerate() {
             e.max = 0;
             e.node(t);
+            deepest = deepest.max(e.max);
             if e.max > MAX_STACK {
                 return Err((
                     i,
@@ -184,7 +187,7 @@ impl Program {
         Ok(Self {
             ops: e.ops,
             outputs: trees.len(),
-            depth: e.max,
+            depth: deepest,
         })
     }
 
