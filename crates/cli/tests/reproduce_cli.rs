@@ -29,7 +29,18 @@ fn reproduce(dir: &Path, threads: &str) -> Value {
 fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
     let base = std::env::temp_dir().join(format!("tetherlyap-reproduce-{}", std::process::id()));
     let (one, two): (PathBuf, PathBuf) = (base.join("t1"), base.join("t2"));
+    // An earlier run's folder is replaced whole, never mixed with the new files (issue 10,
+    // class 10): a stale file in it is gone, and no staging folder is left behind.
+    std::fs::create_dir_all(&one).unwrap();
+    std::fs::write(one.join("stale.txt"), "from an earlier run").unwrap();
     let a = reproduce(&one, "1");
+    assert!(!one.join("stale.txt").exists());
+    let left: Vec<_> = std::fs::read_dir(&base)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     let b = reproduce(&two, "2");
     for f in ["report.md", "report.html", "table3.csv", "results.json"] {
         assert!(one.join(f).exists(), "{f} missing");
