@@ -158,48 +158,16 @@ impl FixedLength {
     }
 
     fn solve_free(&self, d: f64, h: f64) -> Option<(f64, f64)> {
-        let (mut hh, mut v) = match self.warm.get() {
+        let start = match self.warm.get() {
             Some((Regime::Free, a, b)) => (a, b),
             _ => self.cold_start(d, h),
         };
-        for iter in 0..80 {
-            let e = self.eval(hh, v, d, h);
-            let norm = e.r[0].abs() + e.r[1].abs();
-            if !norm.is_finite() {
-                if iter == 0 {
-                    let (a, b) = self.cold_start(d, h);
-                    hh = a;
-                    v = b;
-                    continue;
-                }
-                return None;
-            }
-            if norm < 1e-12 * (d + h + self.length) {
-                return Some((hh, v));
-            }
-            let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
-            let dh = (e.j[1][1] * e.r[0] - e.j[0][1] * e.r[1]) / det;
-            let dv = (-e.j[1][0] * e.r[0] + e.j[0][0] * e.r[1]) / det;
-            // Damped step: keep H positive and the residual falling.
-            let mut step = 1.0;
-            loop {
-                let (nh, nv) = (hh - step * dh, v - step * dv);
-                if nh > 0.0 {
-                    let ne = self.eval(nh, nv, d, h);
-                    let nn = ne.r[0].abs() + ne.r[1].abs();
-                    if nn.is_finite() && (nn < norm || step < 1e-6) {
-                        hh = nh;
-                        v = nv;
-                        break;
-                    }
-                }
-                step *= 0.5;
-                if step < 1e-9 {
-                    return None;
-                }
-            }
-        }
-        None
+        let eval = |hh, v| self.eval(hh, v, d, h);
+        let tol = 1e-12 * (d + h + self.length);
+        newton(start, eval, tol, f64::INFINITY).or_else(|| {
+            // A warm start from far away may leave the domain: retry cold.
+            newton(self.cold_start(d, h), eval, tol, f64::INFINITY)
+        })
     }
 
     /// The grounded residuals (see the module docs) in any scalar type, without
@@ -262,43 +230,17 @@ impl FixedLength {
     }
 
     fn solve_grounded(&self, d: f64, h: f64) -> Option<(f64, f64)> {
-        let (mut hh, mut v) = match self.warm.get() {
+        let start = match self.warm.get() {
             Some((Regime::Grounded, a, b)) => (a, b),
             _ => self.grounded_start(d, h),
         };
-        let vmax = self.lambda * self.length;
-        for _ in 0..80 {
-            let e = self.eval_grounded(hh, v, d, h);
-            let norm = e.r[0].abs() + e.r[1].abs();
-            if !norm.is_finite() {
-                return None;
-            }
-            if norm < 1e-12 * (d + h + self.length) {
-                return Some((hh, v));
-            }
-            let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
-            let dh = (e.j[1][1] * e.r[0] - e.j[0][1] * e.r[1]) / det;
-            let dv = (-e.j[1][0] * e.r[0] + e.j[0][0] * e.r[1]) / det;
-            // Damped step: H positive, 0 ≤ V ≤ λL0, the residual falling.
-            let mut step = 1.0;
-            loop {
-                let (nh, nv) = (hh - step * dh, (v - step * dv).clamp(0.0, vmax));
-                if nh > 0.0 {
-                    let ne = self.eval_grounded(nh, nv, d, h);
-                    let nn = ne.r[0].abs() + ne.r[1].abs();
-                    if nn.is_finite() && (nn < norm || step < 1e-6) {
-                        hh = nh;
-                        v = nv;
-                        break;
-                    }
-                }
-                step *= 0.5;
-                if step < 1e-9 {
-                    return None;
-                }
-            }
-        }
-        None
+        let eval = |hh, v| self.eval_grounded(hh, v, d, h);
+        newton(
+            start,
+            eval,
+            1e-12 * (d + h + self.length),
+            self.lambda * self.length,
+        )
     }
 
     /// The regime and `(H, V)` at `(d, h)`, warm-started from the last call.
@@ -473,6 +415,56 @@ impl FixedLength {
             _ => 0.0,
         }
     }
+}
+
+/// Damped Newton in `(H, V)` on residuals `eval` from `start`: `H` kept positive,
+/// `V ≤ v_max` (and `≥ 0` when bounded), each step halved until the residual falls; `None`
+/// if it cannot reach `tol` (N·m-scale residual norm) in 80 steps.
+fn newton(
+    start: (f64, f64),
+    eval: impl Fn(f64, f64) -> Eval,
+    tol: f64,
+    v_max: f64,
+) -> Option<(f64, f64)> {
+    let (mut hh, mut v) = start;
+    let bound = |v: f64| {
+        if v_max.is_finite() {
+            v.clamp(0.0, v_max)
+        } else {
+            v
+        }
+    };
+    for _ in 0..80 {
+        let e = eval(hh, v);
+        let norm = e.r[0].abs() + e.r[1].abs();
+        if !norm.is_finite() {
+            return None;
+        }
+        if norm < tol {
+            return Some((hh, v));
+        }
+        let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
+        let dh = (e.j[1][1] * e.r[0] - e.j[0][1] * e.r[1]) / det;
+        let dv = (-e.j[1][0] * e.r[0] + e.j[0][0] * e.r[1]) / det;
+        let mut step = 1.0;
+        loop {
+            let (nh, nv) = (hh - step * dh, bound(v - step * dv));
+            if nh > 0.0 {
+                let ne = eval(nh, nv);
+                let nn = ne.r[0].abs() + ne.r[1].abs();
+                if nn.is_finite() && (nn < norm || step < 1e-6) {
+                    hh = nh;
+                    v = nv;
+                    break;
+                }
+            }
+            step *= 0.5;
+            if step < 1e-9 {
+                return None;
+            }
+        }
+    }
+    None
 }
 
 #[cfg(test)]
