@@ -74,6 +74,9 @@ impl Setpoints {
             knots.dedup();
             for pair in knots.windows(2) {
                 let (a, b) = (pair[0], pair[1]);
+                if b - a < 1e-9 {
+                    continue; // a sliver between near-equal breakpoints: its neighbour covers it
+                }
                 let m = 0.5 * (a + b);
                 let (pa, pm, pb) = (self.averaged(a), self.averaged(m), self.averaged(b));
                 let c = [0, 1, 2, 3].map(|k| {
