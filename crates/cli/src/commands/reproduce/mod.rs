@@ -160,7 +160,9 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    check_dir(&parent, "--out")?;
+    if let Err(e) = check_dir(&parent, "its folder") {
+        bail!("--out {}: {e:#}", a.out.display());
+    }
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {}: exists and is not a folder", a.out.display());
     }
