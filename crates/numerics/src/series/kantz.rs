@@ -1,54 +1,81 @@
 //! Kantz's maximal exponent (Kantz 1994): the divergence averaged over all neighbours within
-//! `ε` of each reference point (outside the Theiler window), then over reference points.
+//! `ε` of each reference point (outside the Theiler window; at most [`MAX_NEIGHBOURS`], the
+//! nearest), then over reference points.
 
 use super::SeriesError;
 use super::embedding::Embedding;
+use super::groups::Groups;
 use super::neighbours::nearest_kdtree;
 use super::rosenstein::{Divergence, RosensteinSettings, choose_fit_range, line_fit};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
+/// The most neighbours a reference point's average takes (the nearest; ties by index):
+/// bounds the work where a flat stretch or quantised data puts thousands of points within ε.
+pub const MAX_NEIGHBOURS: usize = 256;
+
+/// Calls `f(i, hood)` for each reference point with its neighbours within `√eps2`,
+/// outside the Theiler window, nearest first, at most [`MAX_NEIGHBOURS`].
 fn within<const K: usize>(
     points: &[f64],
     usable: usize,
     eps2: f64,
     theiler: usize,
-) -> Vec<Vec<usize>> {
-    let pts: Vec<[f64; K]> = points
+    f: &mut dyn FnMut(usize, &[usize]),
+) {
+    let pts: Vec<[f64; K]> = points[..usable * K]
         .chunks_exact(K)
         .map(|c| c.try_into().unwrap())
         .collect();
-    let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&pts[..usable]) else {
-        return vec![Vec::new(); usable];
+    let groups = Groups::new(&pts);
+    let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique) else {
+        return brute(points, K, usable, eps2, theiler, f);
     };
-    (0..usable)
-        .map(|i| {
-            tree.query(&pts[i])
-                .within::<SquaredEuclidean<f64>>(eps2)
-                .unsorted()
-                .execute()
-                .iter()
-                .map(|q| q.item as usize)
-                .filter(|&j| j.abs_diff(i) > theiler)
-                .collect()
-        })
-        .collect()
+    let (mut cand, mut hood) = (Vec::new(), Vec::new());
+    for (i, p) in pts.iter().enumerate() {
+        cand.clear();
+        for q in tree
+            .query(p)
+            .within::<SquaredEuclidean<f64>>(eps2)
+            .unsorted()
+            .execute()
+        {
+            let d = q.distance;
+            groups.each_outside(q.item as usize, i, theiler, MAX_NEIGHBOURS, |j| {
+                cand.push((d, j))
+            });
+        }
+        cand.sort_by(|a: &(f64, usize), b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        hood.clear();
+        hood.extend(cand.iter().take(MAX_NEIGHBOURS).map(|c| c.1));
+        f(i, &hood);
+    }
 }
 
-fn brute(points: &[f64], dim: usize, usable: usize, eps2: f64, theiler: usize) -> Vec<Vec<usize>> {
-    (0..usable)
-        .map(|i| {
-            (0..usable)
-                .filter(|&j| j.abs_diff(i) > theiler)
-                .filter(|&j| {
-                    let (a, b) = (
-                        &points[i * dim..(i + 1) * dim],
-                        &points[j * dim..(j + 1) * dim],
-                    );
-                    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() <= eps2
-                })
-                .collect()
-        })
-        .collect()
+/// As [`within`], by exhaustive search (more than 16 dimensions).
+fn brute(
+    points: &[f64],
+    dim: usize,
+    usable: usize,
+    eps2: f64,
+    theiler: usize,
+    f: &mut dyn FnMut(usize, &[usize]),
+) {
+    let (mut cand, mut hood) = (Vec::new(), Vec::new());
+    for i in 0..usable {
+        let a = &points[i * dim..(i + 1) * dim];
+        cand.clear();
+        for j in (0..usable).filter(|&j| j.abs_diff(i) > theiler) {
+            let b = &points[j * dim..(j + 1) * dim];
+            let d = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>();
+            if d <= eps2 {
+                cand.push((d, j));
+            }
+        }
+        cand.sort_by(|a: &(f64, usize), b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        hood.clear();
+        hood.extend(cand.iter().take(MAX_NEIGHBOURS).map(|c| c.1));
+        f(i, &hood);
+    }
 }
 
 /// Kantz's method with neighbourhood radius `eps` (`None`: the median
@@ -92,21 +119,12 @@ pub fn kantz(
             d[d.len() / 2]
         }
     };
-    macro_rules! dispatch {
-        ($($k:literal)*) => {
-            match m {
-                $($k => within::<$k>(&e.points, usable, eps * eps, s.theiler),)*
-                _ => brute(&e.points, m, usable, eps * eps, s.theiler),
-            }
-        };
-    }
-    let hoods = dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     let mut sums = vec![0.0; k_len];
     let mut counts = vec![0usize; k_len];
     let mut refs = 0;
-    for (i, hood) in hoods.iter().enumerate() {
+    let mut accumulate = |i: usize, hood: &[usize]| {
         if hood.is_empty() {
-            continue;
+            return;
         }
         refs += 1;
         for k in 0..k_len {
@@ -128,7 +146,16 @@ pub fn kantz(
                 counts[k] += 1;
             }
         }
+    };
+    macro_rules! dispatch {
+        ($($k:literal)*) => {
+            match m {
+                $($k => within::<$k>(&e.points, usable, eps * eps, s.theiler, &mut accumulate),)*
+                _ => brute(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate),
+            }
+        };
     }
+    dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     if refs == 0 {
         return Err(SeriesError::TooShort(format!(
             "no reference point has a neighbour within ε = {eps:.3e}"
@@ -152,4 +179,49 @@ pub fn kantz(
         },
         eps,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tree_neighbourhoods_match_exhaustive_search_with_ties() {
+        // Flat, then a 4-level quantised orbit: neighbourhoods are mostly exact ties, many
+        // beyond the cap, which both searches must resolve the same way.
+        let mut v: f64 = 0.2;
+        let x: Vec<f64> = (0..1500)
+            .map(|i| {
+                v = 3.9 * v * (1.0 - v);
+                if i < 600 {
+                    0.5
+                } else {
+                    (v * 4.0).floor() / 4.0 + 1e-3 * v
+                }
+            })
+            .collect();
+        for dim in [1, 3] {
+            let e = Embedding::new(&x, dim, 1).unwrap();
+            let usable = e.count() - 5;
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            let eps2 = 0.01;
+            macro_rules! run {
+                ($k:literal) => {
+                    within::<$k>(&e.points, usable, eps2, 4, &mut |i, h| {
+                        a.push((i, h.to_vec()))
+                    })
+                };
+            }
+            match dim {
+                1 => run!(1),
+                _ => run!(3),
+            }
+            brute(&e.points, dim, usable, eps2, 4, &mut |i, h| {
+                b.push((i, h.to_vec()))
+            });
+            assert_eq!(a, b, "dim {dim}");
+            assert!(a.iter().all(|(_, h)| h.len() <= MAX_NEIGHBOURS));
+            assert_eq!(a[0].1.len(), MAX_NEIGHBOURS);
+        }
+    }
 }

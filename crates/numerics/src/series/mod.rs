@@ -7,6 +7,7 @@
 mod cao;
 mod eckmann;
 mod embedding;
+mod groups;
 mod kantz;
 mod neighbours;
 mod rosenstein;

@@ -3,6 +3,7 @@
 //! brute-force oracle for tests; k nearest in the Chebyshev distance (Eckmann, Cao).
 
 use super::SeriesError;
+use super::groups::Groups;
 use kiddo::{Chebyshev, ImmutableKdTree, SquaredEuclidean};
 use std::num::NonZero;
 
@@ -37,8 +38,17 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
         .map(|c| c.try_into().unwrap())
         .collect();
     let n = pts.len();
-    let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&pts) else {
+    // The tree holds each distinct vector once; a group answers with its smallest member
+    // outside the window, which is the brute-force tie-break (nearest, then lowest index).
+    let groups = Groups::new(&pts);
+    let gn = groups.unique.len();
+    let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique) else {
         return nearest_brute(points, K, theiler);
+    };
+    let best_of = |i: usize, found: &mut dyn Iterator<Item = (f64, usize)>| {
+        found
+            .filter_map(|(d, g)| groups.first_outside(g, i, theiler).map(|j| (j, d)))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
     };
     let mut out: Vec<Option<(usize, f64)>> = Vec::with_capacity(n);
     for i in 0..n {
@@ -61,32 +71,25 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
                     .within::<SquaredEuclidean<f64>>(r)
                     .unsorted()
                     .execute();
-                let best = found
-                    .iter()
-                    .filter(|q| (q.item as usize).abs_diff(i) > theiler)
-                    .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)));
-                if let Some(b) = best {
-                    out.push(Some((b.item as usize, b.distance)));
+                let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
+                if best.is_some() {
+                    out.push(best);
                     continue;
                 }
             }
         }
         // Otherwise ask for more candidates until one lies outside the Theiler window.
-        let mut k = 9.min(n);
+        let mut k = 9.min(gn);
         let found = loop {
             let found = tree
                 .query(&pts[i])
                 .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(k.max(1)).unwrap())
                 .execute();
-            let best = found
-                .iter()
-                .filter(|r| (r.item as usize).abs_diff(i) > theiler)
-                .min_by(|a, b| a.distance.total_cmp(&b.distance).then(a.item.cmp(&b.item)))
-                .map(|b| (b.item as usize, b.distance));
-            if best.is_some() || k >= n {
+            let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
+            if best.is_some() || k >= gn {
                 break best;
             }
-            k = (2 * k).min(n);
+            k = (2 * k).min(gn);
         };
         out.push(found);
     }
@@ -106,15 +109,23 @@ pub fn nearest_kdtree(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<
     dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
+/// The most neighbours a Chebyshev list holds (unless `min_nb` is larger): where more are
+/// tied at the distance of the `min_nb`-th, those with the lowest indices are kept, so that
+/// a flat stretch or coarsely quantised data cannot make the lists quadratic in length.
+pub const MAX_TIED_NEIGHBOURS: usize = 64;
+
 /// Neighbour lists by k-d tree: for each point the `min_nb` nearest outside the Theiler
-/// window, plus any at the same distance as the last.
+/// window, plus any at the same distance as the last (at most [`MAX_TIED_NEIGHBOURS`]).
 fn chebyshev_lists<const K: usize>(
     pts: &[[f64; K]],
     min_nb: usize,
     theiler: usize,
 ) -> Result<Vec<Vec<usize>>, SeriesError> {
     let n = pts.len();
-    let tree = ImmutableKdTree::<f64, K>::new_from_slice(pts)
+    let groups = Groups::new(pts);
+    let gn = groups.unique.len();
+    let cap = min_nb.max(MAX_TIED_NEIGHBOURS);
+    let tree = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique)
         .map_err(|e| SeriesError::Setting(format!("k-d tree: {e:?}")))?;
     let cheb = |a: &[f64; K], b: &[f64; K]| {
         a.iter()
@@ -122,33 +133,33 @@ fn chebyshev_lists<const K: usize>(
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max)
     };
+    // Members outside the Theiler window of the groups found (at most `cap` from each),
+    // nearest first, ties by index; returns the farthest group distance seen.
+    let gather =
+        |i: usize, found: &mut dyn Iterator<Item = (f64, usize)>, v: &mut Vec<(f64, usize)>| {
+            v.clear();
+            let mut far = f64::NEG_INFINITY;
+            for (d, g) in found {
+                far = far.max(d);
+                groups.each_outside(g, i, theiler, cap, |j| v.push((d, j)));
+            }
+            v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            far
+        };
+    // The list from gathered candidates: the `min_nb` nearest and their ties, up to `cap`.
+    let list = |v: &[(f64, usize)]| {
+        let r = v[min_nb - 1].0;
+        let h: Vec<usize> = v
+            .iter()
+            .take_while(|q| q.0 <= r)
+            .take(cap)
+            .map(|q| q.1)
+            .collect();
+        (h, r)
+    };
     let mut out: Vec<Vec<usize>> = Vec::with_capacity(n);
     let mut guess: Vec<(f64, usize)> = Vec::new();
-    // Query results outside the Theiler window, nearest first.
-    let outside = |i: usize, found: &mut dyn Iterator<Item = (f64, usize)>| {
-        let mut v: Vec<(f64, usize)> = found.filter(|&(_, j)| j.abs_diff(i) > theiler).collect();
-        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        v
-    };
-    let nearest = |p: &[f64; K], i: usize, k: usize| {
-        let found = outside(
-            i,
-            &mut tree
-                .query(p)
-                .nearest_n::<Chebyshev<f64>>(NonZero::new(k.max(1)).unwrap())
-                .execute()
-                .iter()
-                .map(|q| (q.distance, q.item as usize)),
-        );
-        // Enough, with no tie possibly hidden beyond the k asked for.
-        let enough = found.len() >= min_nb
-            && (k >= n || found.last().map(|l| l.0) > Some(found[min_nb - 1].0));
-        enough.then(|| {
-            let r = found[min_nb - 1].0;
-            let h: Vec<usize> = found.iter().filter(|q| q.0 <= r).map(|q| q.1).collect();
-            (h, r)
-        })
-    };
+    let mut cand: Vec<(f64, usize)> = Vec::new();
     let mut prev_r = f64::INFINITY;
     for (i, p) in pts.iter().enumerate() {
         // As in `kdtree`: the successors of the previous point's neighbours bound the
@@ -166,43 +177,49 @@ fn chebyshev_lists<const K: usize>(
             guess.sort_by(|a, b| a.0.total_cmp(&b.0));
             let r = guess[min_nb - 1].0;
             if r <= 4.0 * prev_r {
-                let found = outside(
+                let found = tree
+                    .query(p)
+                    .within::<Chebyshev<f64>>(r * (1.0 + 1e-12))
+                    .unsorted()
+                    .execute();
+                gather(
                     i,
-                    &mut tree
-                        .query(p)
-                        .within::<Chebyshev<f64>>(r * (1.0 + 1e-12))
-                        .unsorted()
-                        .execute()
-                        .iter()
-                        .map(|q| (q.distance, q.item as usize)),
+                    &mut found.iter().map(|q| (q.distance, q.item as usize)),
+                    &mut cand,
                 );
-                if found.len() >= min_nb {
-                    prev_r = found[min_nb - 1].0;
-                    out.push(
-                        found
-                            .iter()
-                            .filter(|q| q.0 <= prev_r)
-                            .map(|q| q.1)
-                            .collect(),
-                    );
+                if cand.len() >= min_nb {
+                    let (h, r) = list(&cand);
+                    prev_r = r;
+                    out.push(h);
                     continue;
                 }
             }
         }
-        let mut k = (min_nb + 8).min(n);
+        let mut k = (min_nb + 8).min(gn);
         loop {
-            if let Some((h, r)) = nearest(p, i, k) {
+            let found = tree
+                .query(p)
+                .nearest_n::<Chebyshev<f64>>(NonZero::new(k.max(1)).unwrap())
+                .execute();
+            let far = gather(
+                i,
+                &mut found.iter().map(|q| (q.distance, q.item as usize)),
+                &mut cand,
+            );
+            // Enough, with no tie possibly hidden beyond the k groups asked for.
+            if cand.len() >= min_nb && (k >= gn || far > cand[min_nb - 1].0) {
+                let (h, r) = list(&cand);
                 prev_r = r;
                 out.push(h);
                 break;
             }
-            if k >= n {
+            if k >= gn {
                 return Err(SeriesError::TooShort(format!(
                     "point {i} has fewer than {min_nb} neighbours outside a Theiler window \
                      of {theiler}"
                 )));
             }
-            k = (2 * k).min(n);
+            k = (2 * k).min(gn);
         }
     }
     Ok(out)
@@ -281,6 +298,79 @@ mod tests {
                 assert_eq!(hood.len(), want, "dim {dim}, point {i}");
                 assert!(hood.iter().all(|&j| d(j) <= r && j.abs_diff(i) > w));
             }
+        }
+    }
+
+    /// Brute-force Chebyshev lists with the documented tie rule: the `k` nearest by
+    /// (distance, index), their ties, at most `max(k, MAX_TIED_NEIGHBOURS)`.
+    fn cheb_brute(
+        x: &[f64],
+        count: usize,
+        dim: usize,
+        lag: usize,
+        k: usize,
+        w: usize,
+    ) -> Vec<Vec<usize>> {
+        (0..count)
+            .map(|i| {
+                let d = |j: usize| {
+                    (0..dim)
+                        .map(|c| (x[i + c * lag] - x[j + c * lag]).abs())
+                        .fold(0.0, f64::max)
+                };
+                let mut all: Vec<(f64, usize)> = (0..count)
+                    .filter(|j| j.abs_diff(i) > w)
+                    .map(|j| (d(j), j))
+                    .collect();
+                all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let r = all[k - 1].0;
+                all.iter()
+                    .take_while(|q| q.0 <= r)
+                    .take(k.max(MAX_TIED_NEIGHBOURS))
+                    .map(|q| q.1)
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// A flat stretch, then coarsely quantised chaos (a 3-bit ADC): exact ties everywhere.
+    fn tied_series(n: usize) -> Vec<f64> {
+        let mut v: f64 = 0.3;
+        (0..n)
+            .map(|i| {
+                if i < n / 2 {
+                    0.5
+                } else {
+                    v = 3.9 * v * (1.0 - v);
+                    (v * 8.0).floor() / 8.0
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn ties_give_the_brute_force_answer() {
+        let x = tied_series(1200);
+        for dim in [1, 2, 4] {
+            for w in [0, 5] {
+                let pts: Vec<f64> = (0..x.len() - dim)
+                    .flat_map(|i| x[i..i + dim].to_vec())
+                    .collect();
+                assert_eq!(
+                    nearest_kdtree(&pts, dim, w),
+                    nearest_brute(&pts, dim, w),
+                    "dim {dim}, w {w}"
+                );
+            }
+        }
+        for (dim, lag, k, w) in [(1, 1, 1, 0), (2, 1, 4, 3), (3, 2, 70, 10)] {
+            let count = x.len() - dim * lag;
+            let got = chebyshev_neighbours(&x, count, dim, lag, k, w).unwrap();
+            let want = cheb_brute(&x, count, dim, lag, k, w);
+            assert_eq!(got, want, "dim {dim}, k {k}");
+            assert!(got.iter().all(|h| h.len() <= k.max(MAX_TIED_NEIGHBOURS)));
+            // The flat half has hundreds of ties: the cap is what bounds the lists.
+            assert_eq!(got[0].len(), k.max(MAX_TIED_NEIGHBOURS));
         }
     }
 }
