@@ -169,6 +169,28 @@ fn bad_toml_inputs_name_file_key_and_column() {
         &format!("{GOOD_HEAD}[rhs]\nx = \"y\"\ny = \"k * (x + $)\"\n"),
         &[":8:15:", "rhs.y", "column 10", "unexpected character `$`"],
     );
+    // Multi-line and escaped strings (issue 10, class 12: once 5:13 was reported for 7:3):
+    // the position is where the character is in the file.
+    case(
+        "multiline.toml",
+        &format!("{GOOD_HEAD}[rhs]\nx = \"y\"\ny = \"\"\"\nk * x\n  + $\"\"\"\n"),
+        &[":10:5:", "rhs.y", "unexpected character `$`"],
+    );
+    case(
+        "escaped.toml",
+        &format!("{GOOD_HEAD}[rhs]\nx = \"y\"\ny = \"k\\t* \\u0078 + $\"\n"),
+        &[":8:20:", "rhs.y", "unexpected character `$`"],
+    );
+    case(
+        "continued.toml",
+        &format!("{GOOD_HEAD}[rhs]\nx = \"y\"\ny = \"\"\"k * x \\\n   + $\"\"\"\n"),
+        &[":9:6:", "rhs.y", "unexpected character `$`"],
+    );
+    case(
+        "literal.toml",
+        &format!("{GOOD_HEAD}[rhs]\nx = \"y\"\ny = \'\'\'\nx *\n\n # $\'\'\'\n"),
+        &[":11:2:", "rhs.y", "unexpected character `#`"],
+    );
     case(
         "unknown.toml",
         &format!("{GOOD_HEAD}[rhs]\nx = \"kk * y\"\ny = \"x\"\n"),

@@ -2,7 +2,7 @@
 
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
-use crate::table::read_columns;
+use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use serde_json::json;
@@ -67,6 +67,10 @@ struct InertiaArgs {
     /// Check the paper's Table 1: the mass each row implies.
     #[arg(long)]
     paper_table1: bool,
+    /// Leave out rows with a NaN or infinite cell (counted and reported) instead of
+    /// refusing the file.
+    #[arg(long)]
+    drop_non_finite: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -89,6 +93,10 @@ struct RotorArgs {
     thrust_column: String,
     #[arg(long, default_value = "torque")]
     torque_column: String,
+    /// Leave out rows with a NaN or infinite cell (counted and reported) instead of
+    /// refusing the file.
+    #[arg(long)]
+    drop_non_finite: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -165,7 +173,7 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
         },
         (None, Some(p), _) => bail!("--period must be positive, got {p}"),
         (None, None, Some(path)) => {
-            let cols = read_columns(path, &[&a.time_column, &a.column])?;
+            let cols = read_table(path, &[&a.time_column, &a.column], a.drop_non_finite)?;
             let f = fit_damped_sine(&cols[0], &cols[1])
                 .with_context(|| format!("{}", path.display()))?;
             fit = Some(f);
@@ -216,6 +224,24 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
     Ok(())
 }
 
+/// The named columns, rows with a non-finite cell refused or (with a warning) dropped.
+fn read_table(path: &std::path::Path, names: &[&str], drop: bool) -> Result<Vec<Vec<f64>>> {
+    let mode = if drop {
+        NonFinite::DropRow
+    } else {
+        NonFinite::Refuse
+    };
+    let r = read_columns_with(path, names, mode)?;
+    if !r.dropped.is_empty() {
+        eprintln!(
+            "warning: {}: {}",
+            path.display(),
+            dropped_summary(&r.dropped)
+        );
+    }
+    Ok(r.cols)
+}
+
 fn run_rotor(a: &RotorArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         check_file(p, &["svg", "png"], "--plot")?;
@@ -223,9 +249,10 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
     if let Some(p) = &a.write_scenario {
         check_file(p, &["toml"], "--write-scenario")?;
     }
-    let cols = read_columns(
+    let cols = read_table(
         &a.bench,
         &[&a.rpm_column, &a.thrust_column, &a.torque_column],
+        a.drop_non_finite,
     )?;
     let bench = RotorBench {
         rpm: cols[0].clone(),
@@ -266,6 +293,16 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         )?;
     }
     if let Some(out) = &a.write_scenario {
+        for (name, v) in [("C_T", f.ct.k), ("C_M", f.cm.k)] {
+            if !(v.is_finite() && v > 0.0) {
+                bail!(
+                    "{}: the bench fit gives {name} = {v}, which no scenario can hold; \
+                     nothing written to {}",
+                    a.bench.display(),
+                    out.display()
+                );
+            }
+        }
         let text = match &a.from {
             Some(p) => std::fs::read_to_string(p)
                 .with_context(|| format!("cannot read {}", p.display()))?,

@@ -55,6 +55,60 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// Byte offset, within the TOML string literal `raw` (quotes included), of the decoded
+/// string's character `index` (0-based): escapes, the newline trimmed after an opening
+/// `"""` or `'''`, and line-ending backslashes are walked as TOML defines them.
+fn literal_offset(raw: &str, index: usize) -> usize {
+    let (open, escapes) = if raw.starts_with("\"\"\"") {
+        (3, true)
+    } else if raw.starts_with("'''") {
+        (3, false)
+    } else if raw.starts_with('"') {
+        (1, true)
+    } else {
+        (1, false)
+    };
+    let b = raw.as_bytes();
+    let mut at = open;
+    if open == 3 {
+        if raw[at..].starts_with("\r\n") {
+            at += 2;
+        } else if raw[at..].starts_with('\n') {
+            at += 1;
+        }
+    }
+    let mut seen = 0;
+    while at < raw.len() {
+        if escapes && b[at] == b'\\' {
+            let next = raw[at + 1..].chars().next().unwrap_or(' ');
+            if next.is_whitespace() {
+                // A line-ending backslash: it and all whitespace after it vanish.
+                at += 1;
+                while at < raw.len() && (b[at] as char).is_ascii_whitespace() {
+                    at += 1;
+                }
+                continue;
+            }
+            if seen == index {
+                return at;
+            }
+            at += match next {
+                'u' => 6,
+                'U' => 10,
+                'x' => 4,
+                c => 1 + c.len_utf8(),
+            };
+        } else {
+            if seen == index {
+                return at;
+            }
+            at += raw[at..].chars().next().map_or(1, char::len_utf8);
+        }
+        seen += 1;
+    }
+    at
+}
+
 /// Loads and compiles a system file; `sets` override parameters.
 pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
     let shown = path.display();
@@ -115,21 +169,20 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
         .iter()
         .map(|(k, v)| (k.as_str(), v.get_ref().as_str()))
         .collect();
-    let system = ExprSystem::new(kind, file.vars.clone(), params, &equations).map_err(|e| {
-        match &e {
+    let system =
+        ExprSystem::new(kind, file.vars.clone(), params, &equations).map_err(|e| match &e {
             SystemError::Expression { variable, error } => {
-                let v = &rhs[variable];
-                // The expression starts one character after the opening quote.
-                let (l, c) = line_col(&text, v.span().start);
-                anyhow!("{shown}:{l}:{}: rhs.{variable}: {error}", c + error.column)
+                let span = rhs[variable].span();
+                let raw = &text[span.clone()];
+                let offset = literal_offset(raw, error.column.saturating_sub(1));
+                anyhow!("{}: rhs.{variable}: {error}", at(span.start + offset))
             }
             SystemError::ExtraEquation { name, .. } => {
                 anyhow!("{}: rhs.{name}: {e}", at(rhs[name].span().start))
             }
             SystemError::MissingEquation(_) => anyhow!("{}: rhs: {e}", at(file.rhs.span().start)),
             _ => anyhow!("{shown}: vars/params: {e}"),
-        }
-    })?;
+        })?;
     let base = match kind {
         SystemKind::Flow => Defaults::FLOW,
         SystemKind::Map => Defaults::MAP,

@@ -13,6 +13,7 @@ pub(super) fn run(
     a: &LyapSeriesArgs,
     x: &[f64],
     dt: f64,
+    dropped: usize,
     c: &Choice,
     start: Instant,
 ) -> Result<()> {
@@ -79,7 +80,7 @@ pub(super) fn run(
                 "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
                 "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
                 "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.auto.fnn, "cao": cao_json(&c.cao),
-                "mean_period": c.auto.mean_period, "wall_s": wall_s,
+                "mean_period": c.auto.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
             })
         );
     } else {

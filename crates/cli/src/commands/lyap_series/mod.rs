@@ -2,7 +2,7 @@
 
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
-use crate::table::read_columns;
+use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -58,6 +58,10 @@ pub struct LyapSeriesArgs {
     /// Sampling interval (s) when there is no time column.
     #[arg(long)]
     dt: Option<f64>,
+    /// Leave out rows with a NaN or infinite cell (counted and reported; the series is
+    /// joined across them) instead of refusing the file.
+    #[arg(long)]
+    drop_non_finite: bool,
     /// Estimator.
     #[arg(long, value_enum, default_value = "rosenstein")]
     method: Method,
@@ -122,11 +126,30 @@ fn parse_range(s: &str) -> Result<(usize, usize)> {
     ))
 }
 
-/// Reads the series and its sampling interval.
-fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64)> {
+/// The named columns of the series file, rows with non-finite cells refused or dropped
+/// (with a warning) as asked.
+fn read(a: &LyapSeriesArgs, names: &[&str]) -> Result<(Vec<Vec<f64>>, usize)> {
+    let mode = if a.drop_non_finite {
+        NonFinite::DropRow
+    } else {
+        NonFinite::Refuse
+    };
+    let r = read_columns_with(&a.file, names, mode)?;
+    if !r.dropped.is_empty() {
+        eprintln!(
+            "warning: {}: {}",
+            a.file.display(),
+            dropped_summary(&r.dropped)
+        );
+    }
+    Ok((r.cols, r.dropped.len()))
+}
+
+/// Reads the series, its sampling interval and the number of rows dropped.
+fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
     match (&a.time_column, a.dt) {
         (Some(tc), _) => {
-            let cols = read_columns(&a.file, &[tc, &a.column])?;
+            let (cols, dropped) = read(a, &[tc, &a.column])?;
             let t = &cols[0];
             if t.len() < 3 {
                 bail!("{}: too few samples", a.file.display());
@@ -142,9 +165,12 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64)> {
                     steps[steps.len() - 1]
                 );
             }
-            Ok((cols[1].clone(), dt))
+            Ok((cols[1].clone(), dt, dropped))
         }
-        (None, Some(dt)) if dt > 0.0 => Ok((read_columns(&a.file, &[&a.column])?.remove(0), dt)),
+        (None, Some(dt)) if dt > 0.0 => {
+            let (mut cols, dropped) = read(a, &[&a.column])?;
+            Ok((cols.remove(0), dt, dropped))
+        }
         (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
         (None, None) => bail!("give the sampling as --time-column NAME or --dt H"),
     }
@@ -246,7 +272,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         check_file(p, &["svg", "png"], "--plot")?;
     }
-    let (x, dt) = read_series(a)?;
+    let (x, dt, dropped) = read_series(a)?;
     check_series(&x).with_context(|| format!("{}: column `{}`", a.file.display(), a.column))?;
     if let Some(k) = a.trajectory_len
         && k < 2
@@ -263,7 +289,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     }
     let choice = choose(a, &x)?;
     if a.method == Method::Eckmann {
-        return eckmann::run(a, &x, dt, &choice, start);
+        return eckmann::run(a, &x, dt, dropped, &choice, start);
     }
     let settings = choice.auto.settings;
     let auto = &choice.auto;
@@ -338,7 +364,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                 "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
                 "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
                 "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
-                "r2": d.r2, "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao), "wall_s": wall_s,
+                "r2": d.r2, "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao), "dropped_rows": dropped, "wall_s": wall_s,
             })
         );
     } else {
