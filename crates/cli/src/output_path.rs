@@ -2,7 +2,7 @@
 //! a long run never fails at the end for want of somewhere to write.
 
 use anyhow::{Context, Result, bail};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Checks that `path` can be written as a file of one of the extensions `exts` (lower
 /// case, without the dot); `flag` names the option in the message.
@@ -35,12 +35,90 @@ pub fn check_file(path: &Path, exts: &[&str], flag: &str) -> Result<()> {
     writable(parent).with_context(|| format!("{flag} {}", path.display()))
 }
 
-/// Creates the folder `dir` (and its parents) if needed and checks that it is writable;
-/// `flag` names the option in the message.
-pub fn check_dir(dir: &Path, flag: &str) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{flag} {}: cannot create the folder", dir.display()))?;
-    writable(dir).with_context(|| format!("{flag} {}", dir.display()))
+/// An output folder written whole or not at all: the files go into a sibling
+/// `NAME.partial-PID` folder, which [`Staged::publish`] moves into place (replacing an
+/// earlier run's folder), so that an interrupted run never leaves old and new files mixed
+/// and an unfinished folder is recognisable by its name.
+#[derive(Debug)]
+pub struct Staged {
+    target: PathBuf,
+    staging: PathBuf,
+}
+
+impl Staged {
+    /// Checks that `target` can be made (its parent writable, not an existing file) before
+    /// any work; `flag` names the option in messages. Nothing is created yet.
+    pub fn check(target: &Path, flag: &str) -> Result<Staged> {
+        if target.exists() && !target.is_dir() {
+            bail!("{flag} {}: exists and is not a folder", target.display());
+        }
+        let parent = parent_of(target);
+        std::fs::create_dir_all(&parent).with_context(|| {
+            format!(
+                "{flag} {}: cannot create the folder {}",
+                target.display(),
+                parent.display()
+            )
+        })?;
+        writable(&parent).with_context(|| format!("{flag} {}", target.display()))?;
+        Ok(Staged {
+            target: target.to_path_buf(),
+            staging: sibling(target, "partial"),
+        })
+    }
+
+    /// Creates the (empty) staging folder and returns it: write everything there.
+    pub fn begin(&self) -> Result<&Path> {
+        if self.staging.exists() {
+            std::fs::remove_dir_all(&self.staging)
+                .with_context(|| format!("cannot clear {}", self.staging.display()))?;
+        }
+        std::fs::create_dir_all(&self.staging)
+            .with_context(|| format!("cannot create {}", self.staging.display()))?;
+        Ok(&self.staging)
+    }
+
+    /// Moves the finished staging folder to the target, replacing an earlier run's.
+    pub fn publish(&self) -> Result<()> {
+        let old = sibling(&self.target, "old");
+        if self.target.exists() {
+            std::fs::rename(&self.target, &old).with_context(|| {
+                format!("cannot move the earlier {} aside", self.target.display())
+            })?;
+        }
+        std::fs::rename(&self.staging, &self.target).with_context(|| {
+            format!(
+                "cannot move {} to {}",
+                self.staging.display(),
+                self.target.display()
+            )
+        })?;
+        if old.exists() {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        Ok(())
+    }
+
+    /// The folder the results end up in.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+}
+
+/// The folder holding `path` (`.` for a bare name).
+fn parent_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// `path` with its last component suffixed `.TAG-PID` (a sibling folder).
+fn sibling(path: &Path, tag: &str) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!("{name}.{tag}-{}", std::process::id()))
 }
 
 /// Whether a file can be created in `dir` (tried, then removed).

@@ -239,6 +239,20 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
         }
     }
     std::panic::set_hook(hook);
+    // Why a topic has no samples, where the file is damaged: it was cut (or records were
+    // skipped) before any arrived.
+    let cause = match (&damage, skipped.first()) {
+        (Some(d), _) => format!(
+            " before the file is cut short at byte {}: {}",
+            d.offset, d.what
+        ),
+        (None, Some(s)) => format!(
+            " ({} damaged record(s) skipped, the first at byte {})",
+            skipped.len(),
+            s.offset
+        ),
+        (None, None) => String::new(),
+    };
     out.skipped = skipped;
     out.non_finite = non_finite;
     if out.position.is_empty() {
@@ -247,7 +261,7 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
                 "{name}: vehicle_local_position has no float fields x, y, z (fields: {})",
                 f.join(", ")
             ),
-            None => bail!("{name}: no vehicle_local_position samples"),
+            None => bail!("{name}: no vehicle_local_position samples{cause}"),
         }
     }
     if out.attitude.is_empty() {
@@ -256,7 +270,7 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
                 "{name}: vehicle_attitude has no quaternion q[0]..q[3] (fields: {})",
                 f.join(", ")
             ),
-            None => bail!("{name}: no vehicle_attitude samples"),
+            None => bail!("{name}: no vehicle_attitude samples{cause}"),
         }
     }
     out.damage = damage;
@@ -272,6 +286,24 @@ fn short_error(e: &str) -> String {
         (Some(cut), Some(name)) => {
             let rest = &line[name + 15..];
             let topic = &rest[..rest.find('"').unwrap_or(rest.len())];
+            // The format's own size is the dump's last `size: N`.
+            let declared = line.rfind("size: ").and_then(|at| {
+                let digits: String = line[at + 6..]
+                    .chars()
+                    .take_while(char::is_ascii_digit)
+                    .collect();
+                digits.parse::<u64>().ok()
+            });
+            let found = line[..cut]
+                .strip_prefix("parse error: data message had wrong size ")
+                .or_else(|| line[..cut].strip_prefix("data message had wrong size "))
+                .and_then(|n| n.trim().parse::<u64>().ok());
+            if let (Some(found), Some(declared)) = (found, declared) {
+                return format!(
+                    "its {found} data bytes do not match the {declared} that the format of \
+                     topic {topic} declares"
+                );
+            }
             return format!("{} (topic {topic})", &line[..cut]);
         }
         (Some(cut), None) => &line[..cut],

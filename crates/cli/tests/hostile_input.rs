@@ -257,6 +257,25 @@ fn damaged_ulog_records_are_skipped_not_fatal() {
     assert_eq!(v["non_finite_dropped"], 1);
     // Everything after the damage is read: the log ends near 59.9 s, not at 10 s.
     assert!(v["end"].as_f64().unwrap() > 59.0, "{}", v["end"]);
+    // The wrong-size record is named by its size, not by a dump of its format.
+    let what = skipped[2]["what"].as_str().unwrap();
+    assert!(
+        what.contains("its 20 data bytes do not match the 22 that the format of topic vehicle_local_position declares")
+            && what.len() < 300,
+        "{what}"
+    );
+
+    // Class 12: a log cut inside its first position record once said only "no
+    // vehicle_local_position samples"; now it says where the file was cut.
+    let cut = &bytes[..offsets[0] + 5];
+    let f = common::scratch("hostile").join("cut.ulg");
+    std::fs::write(&f, cut).unwrap();
+    let err = refused(&["flightlog", f.to_str().unwrap(), "--allow-truncated"]);
+    assert!(
+        err.contains("no vehicle_local_position samples before the file is cut short at byte")
+            && err.contains(&format!("at byte {}", offsets[0])),
+        "{err}"
+    );
 }
 
 /// Class 7 (degenerate results) and 12 (messages): each is an error or a stated undefined
@@ -351,6 +370,15 @@ fn analyze_keeps_what_finished_before_a_failure() {
     assert_eq!(v["airborne"]["end_reason"], "simulation failed");
     assert_eq!(v["spectrum"].as_array().unwrap().len(), 12);
     assert!(dir.join("trajectory.csv").exists() && dir.join("channels.svg").exists());
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
+    assert_eq!(saved["complete"], false);
+    assert!(
+        saved["error"]
+            .as_str()
+            .unwrap()
+            .contains("Euler angles singular")
+    );
 }
 
 /// Class 9: output paths are checked before the work (once `reproduce --out /proc/sys/nope`
@@ -374,16 +402,204 @@ fn output_paths_are_checked_before_the_work() {
             &["simulate", "--plot", "/nonexistent/t.svg"],
             "does not exist",
         ),
-        (&["analyze", "--out", "/proc/sys/nope"], "cannot create"),
+        (
+            &["analyze", "--out", "/proc/sys/nope"],
+            "--out /proc/sys/nope: the folder /proc/sys is not writable",
+        ),
     ];
+    // The messages are those of the checks made before the work: the failures after it
+    // read "cannot write …" or "Permission denied".
     for (args, want) in cases {
-        let start = std::time::Instant::now();
         let err = refused(args);
         assert!(err.contains(want), "{args:?}: {err}");
-        assert!(
-            start.elapsed().as_secs() < 5,
-            "{args:?}: refused only after {:?}",
-            start.elapsed()
-        );
     }
+}
+
+/// Class 3: a log with a 4.8-hour hole in its position samples was interpolated across it
+/// (a straight line of invented data, 1.7 million rows at 10 ms). Now the gap is reported
+/// with where and how long it is; `--max-gap` bridges it on request.
+#[test]
+fn gaps_in_a_log_are_reported_not_interpolated() {
+    let gap = 4.8 * 3600.0;
+    let pos: Vec<(f64, [f64; 3])> = (0..600)
+        .map(|i| {
+            let t = 0.1 * i as f64 + if i >= 300 { gap } else { 0.0 };
+            (t, [0.0, (0.3 * t).sin(), -10.0])
+        })
+        .collect();
+    let att: Vec<(f64, [f64; 4])> = (0..600)
+        .map(|i| {
+            let t = 0.1 * i as f64 + 0.05 + if i >= 300 { gap } else { 0.0 };
+            (t, [1.0, 0.0, 0.0, 0.0])
+        })
+        .collect();
+    let (bytes, _) = ulog_writer::ulog(&pos, &att);
+    let f = common::scratch("hostile").join("gap.ulg");
+    std::fs::write(&f, &bytes).unwrap();
+    let path = f.to_str().unwrap();
+    let err = refused(&["flightlog", path]);
+    assert!(
+        err.contains("position: 1 gap(s) longer than 5 s")
+            && err.contains("the longest 17280.1 s without samples after t = 29.9 s")
+            && err.contains("--max-gap"),
+        "{err}"
+    );
+    // Asked for, the gap is bridged (here at a coarse step, to keep the grid small).
+    let out = run(&[
+        "flightlog",
+        path,
+        "--max-gap",
+        "20000",
+        "--dt",
+        "10",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = refused(&["flightlog", path, "--max-gap", "-1"]);
+    assert!(err.contains("--max-gap must be a positive time"), "{err}");
+}
+
+/// Class 10: `analyze --out` and `flightlog --out` into a folder from an earlier run once
+/// wrote the new files beside the old ones (an interruption left them mixed). Now the
+/// folder is written whole in a sibling `NAME.partial-PID` and moved into place: the
+/// earlier run's files are gone, and no staging folder is left behind.
+#[test]
+fn output_folders_are_replaced_whole() {
+    let root = common::scratch("hostile").join("staged");
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(root.join("an")).unwrap();
+    std::fs::write(root.join("an").join("stale.txt"), "from an earlier run").unwrap();
+    let out = run(&[
+        "analyze",
+        "--set",
+        "sim.duration=30",
+        "--set",
+        "phase=[]",
+        "--quiet",
+        "--out",
+        root.join("an").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let an = root.join("an");
+    assert!(!an.join("stale.txt").exists());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("results.json")).unwrap()).unwrap();
+    assert_eq!(v["complete"], true);
+    assert!(an.join("trajectory.csv").exists() && an.join("channels.png").exists());
+
+    let mut log = String::from("t,x,y,z,phi,theta,psi\n");
+    for i in 0..400 {
+        let t = i as f64 * 0.05;
+        log.push_str(&format!(
+            "{t},{},{},{},0,0,0\n",
+            t.sin(),
+            (1.3 * t).cos(),
+            (0.7 * t).sin()
+        ));
+    }
+    let f = write("staged_log.csv", &log);
+    std::fs::create_dir_all(root.join("fl")).unwrap();
+    std::fs::write(root.join("fl").join("stale.txt"), "old").unwrap();
+    let out = run(&["flightlog", &f, "--out", root.join("fl").to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!root.join("fl").join("stale.txt").exists());
+    assert!(root.join("fl").join("flightlog.json").exists());
+    let left: Vec<String> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".partial-") || n.contains(".old-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+    // A file where the folder should go is refused before the work.
+    std::fs::write(root.join("file"), "").unwrap();
+    let err = refused(&[
+        "flightlog",
+        &f,
+        "--out",
+        root.join("file").to_str().unwrap(),
+    ]);
+    assert!(err.contains("exists and is not a folder"), "{err}");
+}
+
+/// Class 6, the other half: where a user asks for it (`--drop-non-finite`), rows with a
+/// NaN or infinite cell are left out and counted (with their lines) instead of refused.
+#[test]
+fn non_finite_rows_can_be_dropped_with_a_count() {
+    let f = write(
+        "drop.csv",
+        "rpm,thrust,torque\n1000,1.0,0.01\n2000,inf,0.04\n\n3000,9.0,NaN\n4000,16.0,0.16\n5000,25.0,0.25\n",
+    );
+    let err = refused(&["identify", "rotor", &f, "--radius", "0.2"]);
+    assert!(err.contains("--drop-non-finite"), "{err}");
+    let out = run(&[
+        "identify",
+        "rotor",
+        &f,
+        "--radius",
+        "0.2",
+        "--drop-non-finite",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("2 rows with a non-finite cell left out (lines 3, 5)"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["n"], 3);
+    // thrust = k Ω² exactly on the rows kept: k_F = 1 / (1000 rpm in rad/s)².
+    let w = 1000.0 * std::f64::consts::PI / 30.0;
+    let k = v["k_f"].as_f64().unwrap();
+    assert!((k * w * w - 1.0).abs() < 1e-9, "{k}");
+
+    let mut text = String::from("x\n");
+    let mut v = 0.3f64;
+    for i in 0..3000 {
+        v = 3.9 * v * (1.0 - v);
+        text.push_str(&if i % 1000 == 7 {
+            "nan\n".to_string()
+        } else {
+            format!("{v}\n")
+        });
+    }
+    let f = write("drop_series.csv", &text);
+    let out = run(&[
+        "lyap-series",
+        &f,
+        "--column",
+        "x",
+        "--dt",
+        "1",
+        "--drop-non-finite",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["dropped_rows"], 3);
+    assert_eq!(v["samples"], 2997);
+    // Every row non-finite: nothing is left, and the message says why.
+    let f = write("all_nan.csv", "x\nnan\ninf\n");
+    let err = refused(&[
+        "lyap-series",
+        &f,
+        "--column",
+        "x",
+        "--dt",
+        "1",
+        "--drop-non-finite",
+    ]);
+    assert!(err.contains("no data rows left: 2 rows"), "{err}");
 }

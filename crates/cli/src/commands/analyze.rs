@@ -2,7 +2,7 @@
 //! paper's channel exponents and Δγ between phases.
 
 use crate::commands::simulate::write_csv;
-use crate::output_path::check_dir;
+use crate::output_path::Staged;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::progress::Progress;
 use crate::scenario_arg::ScenarioArgs;
@@ -178,9 +178,16 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
 
 /// Runs `analyze`.
 pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
-    if let Some(d) = &a.out {
-        check_dir(d, "--out")?;
-    }
+    // The folder is written whole into a sibling and moved into place when done (also
+    // when the analysis stopped early: its results.json then says `complete: false`).
+    let staged = match (&a.out, a.plot) {
+        (Some(d), _) => Some(Staged::check(d, "--out")?),
+        (None, true) => Some(Staged::check(
+            Path::new("analysis"),
+            "--plot (into analysis/)",
+        )?),
+        (None, false) => None,
+    };
     let s = a.scenario.load_quietly()?;
     let mut progress = Progress::new("analyze", quiet || a.json);
     let start = Instant::now();
@@ -197,13 +204,14 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         Err(AnalysisFailure { error, .. }) => return Err(error.into()),
     };
     let wall_s = start.elapsed().as_secs_f64();
-    let dir = match (&a.out, a.plot) {
-        (Some(d), _) => Some(d.clone()),
-        (None, true) => Some(PathBuf::from("analysis")),
-        (None, false) => None,
-    };
-    if let Some(dir) = &dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut v = analysis_json(&s.source_name, &an, wall_s);
+    v["notes"] = json!(s.notes);
+    v["complete"] = json!(failure.is_none());
+    if let Some(e) = &failure {
+        v["error"] = json!(e.to_string());
+    }
+    if let Some(staged) = &staged {
+        let dir = staged.begin()?;
         write_csv(&dir.join("trajectory.csv"), &an.trajectory)?;
         for w in std::iter::once(&an.flight).chain(&an.phases) {
             write_history(&dir.join(format!("history_{}.csv", w.name)), w)?;
@@ -221,14 +229,11 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
                 &windows,
             )?;
         }
+        std::fs::write(dir.join("results.json"), serde_json::to_string_pretty(&v)?)
+            .with_context(|| format!("cannot write {}", dir.join("results.json").display()))?;
+        staged.publish()?;
     }
     if a.json {
-        let mut v = analysis_json(&s.source_name, &an, wall_s);
-        v["notes"] = json!(s.notes);
-        v["complete"] = json!(failure.is_none());
-        if let Some(e) = &failure {
-            v["error"] = json!(e.to_string());
-        }
         println!("{v}");
         return finish(failure);
     }
@@ -297,8 +302,8 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     }
     println!("\n{CHANNEL_NOTE}");
     println!("wall time {wall_s:.3} s");
-    if let Some(d) = dir {
-        println!("wrote {}", d.display());
+    if let Some(staged) = &staged {
+        println!("wrote {}", staged.target().display());
     }
     finish(failure)
 }

@@ -23,6 +23,37 @@ pub enum FlightLogError {
     /// The even grid would exceed the memory limit.
     #[error("{0}")]
     TooLarge(String),
+    /// Samples missing over a stretch longer than the largest gap interpolated across.
+    #[error("{0}")]
+    Gap(String),
+}
+
+/// The largest gap between samples that resampling bridges by default (s): 50 median
+/// steps, and at least 1 s.
+pub fn default_max_gap(step: f64) -> f64 {
+    (50.0 * step).max(1.0)
+}
+
+/// Refuses a gap between consecutive samples longer than `max_gap` (s).
+fn check_gaps(name: &str, s: &Samples, max_gap: f64) -> Result<(), FlightLogError> {
+    let gaps: Vec<(f64, f64)> = s
+        .windows(2)
+        .map(|w| (w[0].0, w[1].0 - w[0].0))
+        .filter(|g| g.1 > max_gap)
+        .collect();
+    let Some(&(at, len)) = gaps.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+        return Ok(());
+    };
+    let show = |v: f64| tetherlyap_numerics::limits::show((v * 1e6).round() / 1e6);
+    Err(FlightLogError::Gap(format!(
+        "{name}: {} gap(s) longer than {} s, the longest {} s without samples after t = {} s; \
+         resampling would invent the data in it (raise the bridged gap with --max-gap, or \
+         cut the log)",
+        gaps.len(),
+        show(max_gap),
+        show(len),
+        show(at)
+    )))
 }
 
 /// A logged flight on an even grid.
@@ -96,14 +127,22 @@ pub fn median_step(t: &[f64]) -> f64 {
 impl FlightLog {
     /// Puts position and attitude samples on one grid of step `dt` (default: the median
     /// step of the position) over their common time range, by linear interpolation; the
-    /// angles are unwrapped first (so ψ is continuous through ±π).
+    /// angles are unwrapped first (so ψ is continuous through ±π). A gap between samples
+    /// longer than `max_gap` (s; default [`default_max_gap`] of each topic's median step)
+    /// is an error, not a stretch to interpolate.
     pub fn from_samples(
         position: &Samples,
         attitude: &Samples,
         dt: Option<f64>,
+        max_gap: Option<f64>,
     ) -> Result<Self, FlightLogError> {
         check("position", position)?;
         check("attitude", attitude)?;
+        for (name, s) in [("position", position), ("attitude", attitude)] {
+            let t: Vec<f64> = s.iter().map(|v| v.0).collect();
+            let limit = max_gap.unwrap_or_else(|| default_max_gap(median_step(&t)));
+            check_gaps(name, s, limit)?;
+        }
         let mut att = attitude.to_vec();
         for c in 0..3 {
             let mut a: Vec<f64> = att.iter().map(|s| s.1[c]).collect();

@@ -2,8 +2,8 @@
 //! channel — the maximal exponent of each channel's series (Rosenstein, automatic
 //! settings) and its standard deviation (the paper's Fig. 23) — with plots.
 
-use crate::output_path::check_dir;
-use crate::table::read_columns;
+use crate::output_path::Staged;
+use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use crate::ulog;
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -32,10 +32,18 @@ pub struct FlightlogArgs {
     /// Read a truncated or corrupt ULog up to the damage instead of failing.
     #[arg(long)]
     allow_truncated: bool,
+    /// CSV: leave out rows with a NaN or infinite cell (counted and reported) instead of
+    /// refusing the file; the rest must then be resampled with --dt.
+    #[arg(long)]
+    drop_non_finite: bool,
     /// Resampling step (s); default: the median step of the position (ULog) or the CSV's
     /// own step (which must then be even).
     #[arg(long)]
     dt: Option<f64>,
+    /// Largest gap between samples (s) that resampling bridges by interpolation; default 50
+    /// median steps and at least 1 s. A longer gap is an error.
+    #[arg(long, value_name = "S")]
+    max_gap: Option<f64>,
     /// CSV: time column (s).
     #[arg(long, default_value = "t")]
     time_column: String,
@@ -95,6 +103,11 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     {
         bail!("--dt must be a positive step in seconds, got {dt}");
     }
+    if let Some(g) = a.max_gap
+        && (g.is_nan() || g <= 0.0)
+    {
+        bail!("--max-gap must be a positive time in seconds, got {g}");
+    }
     if a.file.extension().is_some_and(|e| e == "ulg") {
         let f = ulog::read(&a.file)?;
         if let Some(first) = f.skipped.first() {
@@ -133,8 +146,9 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         let shift = |s: &[(f64, [f64; 3])]| -> Vec<(f64, [f64; 3])> {
             s.iter().map(|(t, v)| (t - origin, *v)).collect()
         };
-        let log = FlightLog::from_samples(&shift(&f.position), &shift(&f.attitude), a.dt)
-            .with_context(|| shown.clone())?;
+        let log =
+            FlightLog::from_samples(&shift(&f.position), &shift(&f.attitude), a.dt, a.max_gap)
+                .with_context(|| shown.clone())?;
         return Ok(Loaded {
             log,
             origin,
@@ -152,7 +166,16 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     }
     let mut names: Vec<&str> = vec![&a.time_column];
     names.extend(a.columns.iter().map(String::as_str));
-    let cols = read_columns(&a.file, &names)?;
+    let mode = if a.drop_non_finite {
+        NonFinite::DropRow
+    } else {
+        NonFinite::Refuse
+    };
+    let read = read_columns_with(&a.file, &names, mode)?;
+    if !read.dropped.is_empty() {
+        eprintln!("warning: {shown}: {}", dropped_summary(&read.dropped));
+    }
+    let cols = read.cols;
     let t = &cols[0];
     if t.len() < 3 {
         bail!("{shown}: {} rows are too few", t.len());
@@ -176,7 +199,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
                     .map(|i| (t[i], [cols[c0][i], cols[c0 + 1][i], cols[c0 + 2][i]]))
                     .collect()
             };
-            FlightLog::from_samples(&pick(1), &pick(4), Some(dt)).with_context(|| shown.clone())?
+            FlightLog::from_samples(&pick(1), &pick(4), Some(dt), a.max_gap)
+                .with_context(|| shown.clone())?
         }
     };
     Ok(Loaded {
@@ -184,7 +208,7 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         origin: 0.0,
         damage: None,
         skipped: Vec::new(),
-        non_finite: 0,
+        non_finite: read.dropped.len(),
         format: "csv",
     })
 }
@@ -206,9 +230,12 @@ fn channel_json(c: &ChannelStability, dt: f64) -> Value {
 /// Runs `flightlog`.
 pub fn run(a: &FlightlogArgs) -> Result<()> {
     let start = Instant::now();
-    if let Some(dir) = &a.out {
-        check_dir(dir, "--out")?;
-    }
+    // Written whole into a sibling folder, moved into place when done.
+    let staged = a
+        .out
+        .as_deref()
+        .map(|d| Staged::check(d, "--out"))
+        .transpose()?;
     let loaded = load(a)?;
     let log = &loaded.log;
     let dt = log.dt();
@@ -274,8 +301,9 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         "phase_detection_failed": detection, "phases": phase_json,
         "wall_s": start.elapsed().as_secs_f64(),
     });
-    if let Some(dir) = &a.out {
-        outputs::write_outputs(dir, &a.file, log, &phases, &results, &summary)?;
+    if let Some(staged) = &staged {
+        outputs::write_outputs(staged.begin()?, &a.file, log, &phases, &results, &summary)?;
+        staged.publish()?;
     }
     if a.json {
         println!("{summary}");

@@ -26,7 +26,6 @@ pub(super) fn write_outputs(
     results: &[[ChannelStability; 6]],
     summary: &Value,
 ) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let name = file.display().to_string();
     // The responses, as logged (Fig. 18–22).
     let series = |c: usize| Series {

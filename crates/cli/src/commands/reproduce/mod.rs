@@ -5,12 +5,12 @@
 mod flight;
 mod report;
 
-use crate::output_path::check_dir;
+use crate::output_path::Staged;
 use report::{build_report, f4, lam1, main_window, phase};
 
 use crate::commands::analyze::{analysis_json, channel_figure};
 use crate::plot::{Figure as Fig, Panel, Series, write_figure};
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
@@ -123,29 +123,6 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
     Ok(())
 }
 
-/// `path` with its last component suffixed `.TAG-PID` (a sibling folder).
-fn sibling(path: &Path, tag: &str) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(|| "reproduce".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!("{name}.{tag}-{}", std::process::id()))
-}
-
-/// Moves the finished `staging` folder to `target`, replacing an earlier run's.
-fn publish(staging: &Path, target: &Path) -> Result<()> {
-    let old = sibling(target, "old");
-    if target.exists() {
-        std::fs::rename(target, &old)
-            .with_context(|| format!("cannot move the earlier {} aside", target.display()))?;
-    }
-    std::fs::rename(staging, target)
-        .with_context(|| format!("cannot move {} to {}", staging.display(), target.display()))?;
-    if old.exists() {
-        let _ = std::fs::remove_dir_all(&old);
-    }
-    Ok(())
-}
-
 /// Runs `reproduce`.
 pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     let horizons = if a.quick {
@@ -154,18 +131,8 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         Horizons::FULL
     };
     // The outputs are written into a sibling folder and moved into place when complete,
-    // so that an interrupted run never leaves old and new files mixed (and a folder named
-    // `….partial-PID` is recognisably unfinished).
-    let parent = match a.out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    if let Err(e) = check_dir(&parent, "its folder") {
-        bail!("--out {}: {e:#}", a.out.display());
-    }
-    if a.out.exists() && !a.out.is_dir() {
-        bail!("--out {}: exists and is not a folder", a.out.display());
-    }
+    // so that an interrupted run never leaves old and new files mixed.
+    let staged = Staged::check(&a.out, "--out")?;
     let settings = AnalysisSettings { tau: 0.1 };
     let cases = paper_cases(horizons)?;
     let n = cases.len();
@@ -192,14 +159,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     let start = Instant::now();
     let results = pool.install(|| run_cases(cases, settings, &|| bar.inc(1)));
     let compute_s = start.elapsed().as_secs_f64();
-    let staging = sibling(&a.out, "partial");
-    if staging.exists() {
-        std::fs::remove_dir_all(&staging)
-            .with_context(|| format!("cannot clear {}", staging.display()))?;
-    }
-    std::fs::create_dir_all(&staging)
-        .with_context(|| format!("cannot create {}", staging.display()))?;
-    let dir = &staging;
+    let dir = staged.begin()?;
 
     // Figures.
     let case1 = &results[0];
@@ -322,7 +282,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         dir.join("report.html"),
         report.html(dir, "tetherlyap: the paper reproduced")?,
     )?;
-    publish(&staging, &a.out)?;
+    staged.publish()?;
     let dir = &a.out;
     let wall_s = start.elapsed().as_secs_f64();
     if a.json {
