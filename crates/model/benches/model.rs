@@ -78,6 +78,14 @@ fn bench(c: &mut Criterion) {
     });
     let mut ws = JacobianWorkspace::new(n);
     let mut jac = vec![0.0; n * n];
+    // The load on the drone alone, as outputs and the lift-off test ask for it.
+    g.bench_function("tether_load/lumped-mass-10", |b| {
+        b.iter(|| {
+            s.model
+                .tether_load(black_box(10.0), black_box(&s.x0))
+                .tension
+        })
+    });
     g.bench_function("rhs_and_jacobian/lumped-mass-10 (72x72)", |b| {
         b.iter(|| {
             ws.eval(
@@ -136,6 +144,19 @@ fn bench(c: &mut Criterion) {
     });
     let s = Scenario::preset("paper-flight", &[]).unwrap();
     g.bench_function("paper_flight_pid_120s_dt2ms", |b| {
+        b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
+    });
+    // From the ground with a 10-node cable: the lift-off test runs every step until
+    // lift-off (at 15 s), and the load is reported at every output row.
+    let s = scenario(&[
+        ("tether.model", "\"lumped-mass\""),
+        ("tether.length", "100.0"),
+        ("tether.stiffness", "2e5"),
+        ("tether.nodes", "10"),
+        ("sim.duration", "20.0"),
+        ("sim.output_dt", "0.002"),
+    ]);
+    g.bench_function("lumped_mass10_from_ground_20s_dt2ms", |b| {
         b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
     });
     g.finish();

@@ -155,20 +155,12 @@ impl Quadrotor {
     }
 
     /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it.
-    pub fn tether_load(&self, t: f64, x: &[f64]) -> TetherLoad<f64> {
+    pub fn tether_load(&self, _t: f64, x: &[f64]) -> TetherLoad<f64> {
         match &self.tether {
             Tether::LumpedMass(lm) => {
                 let r1 = body_to_earth(x[3], x[4], x[5]);
                 let vel = mul(&r1, [x[6], x[7], x[8]]);
-                let off = self.tether_offset();
-                let mut dn = vec![0.0; lm.states()];
-                lm.dynamics(
-                    [x[0], x[1], x[2]],
-                    vel,
-                    &x[off..],
-                    self.wind.velocity(t),
-                    &mut dn,
-                )
+                lm.drone_load([x[0], x[1], x[2]], vel, &x[self.tether_offset()..])
             }
             other => other.load([x[0], x[1], x[2]]),
         }

@@ -154,10 +154,16 @@ impl LumpedMass {
             }
             below = above;
         }
-        // `below` is now the top segment's pull on the last node, towards the drone: the
-        // drone feels the opposite, plus the weight of the half segment next to it (the
-        // consistent lumping: each end carries half a segment; the winch's is irrelevant).
-        let force = [-below[0], -below[1], -below[2] - 0.5 * m * self.gravity];
+        // `below` is now the top segment's pull on the last node, towards the drone.
+        self.load_from_top(below)
+    }
+
+    /// The load on the drone from the top segment's pull `top` on the last node: the drone
+    /// feels the opposite, plus the weight of the half segment next to it (the consistent
+    /// lumping: each end carries half a segment; the winch's is irrelevant).
+    fn load_from_top<T: Scalar>(&self, top: [T; 3]) -> TetherLoad<T> {
+        let m = self.node_mass();
+        let force = [-top[0], -top[1], -top[2] - 0.5 * m * self.gravity];
         let horizontal = (force[0] * force[0] + force[1] * force[1] + 1e-30).sqrt();
         TetherLoad {
             force,
@@ -165,6 +171,22 @@ impl LumpedMass {
             horizontal,
             length: T::from(self.length),
         }
+    }
+
+    /// The load on the drone (as [`LumpedMass::dynamics`] returns it) from the top segment
+    /// alone: no node derivatives, no allocation.
+    pub fn drone_load(
+        &self,
+        drone: [f64; 3],
+        drone_vel: [f64; 3],
+        nodes: &[f64],
+    ) -> TetherLoad<f64> {
+        let n = self.nodes;
+        let (p, v) = (3 * (n - 1), 3 * n + 3 * (n - 1));
+        let last = [nodes[p], nodes[p + 1], nodes[p + 2]];
+        let last_vel = [nodes[v], nodes[v + 1], nodes[v + 2]];
+        let (top, _) = self.segment_force(last, drone, last_vel, drone_vel);
+        self.load_from_top(top)
     }
 
     /// Static node positions for the drone at `drone` (E, m) and the drone-end load
@@ -667,5 +689,21 @@ mod tests {
         lm.dynamics(drone, [0.0; 3], &x, [0.0; 3], &mut dn);
         let acc = dn[36..].iter().map(|a| a.abs()).fold(0.0, f64::max);
         assert!(acc < 1e-6, "residual acceleration {acc} m/s²");
+    }
+
+    #[test]
+    fn drone_load_is_the_load_the_dynamics_return() {
+        let lm = tether(6);
+        let mut nodes = lm.initial_nodes([30.0, -20.0, 80.0]);
+        // Moving nodes, so that the damper term counts too.
+        for (k, v) in nodes[18..].iter_mut().enumerate() {
+            *v = 0.1 * (k as f64).sin();
+        }
+        let (drone, vel) = ([30.5, -20.2, 80.3], [1.0, -0.5, 0.2]);
+        let mut dn = vec![0.0; lm.states()];
+        let full = lm.dynamics(drone, vel, &nodes, [2.0, 0.0, 0.0], &mut dn);
+        let top = lm.drone_load(drone, vel, &nodes);
+        assert_eq!(full.force, top.force);
+        assert_eq!(full.tension, top.tension);
     }
 }
