@@ -15,7 +15,7 @@ pub struct ScenarioArgs {
     #[arg(long, default_value = "paper", conflicts_with = "scenario")]
     pub preset: String,
     /// Override a key by its dotted path; the value is TOML (repeatable), e.g.
-    /// --set wind.steady=[6,6,0] --set tether.model='"none"'.
+    /// `--set wind.steady=[6,6,0] --set tether.model='"none"'`.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
     pub set: Vec<(String, String)>,
 }

@@ -326,7 +326,8 @@ fn field_names(msg: &DataMessage) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     //! Against pyulog 1.2 on the public logs in `../shared/data/ulog/` (counts and sample 50
-    //! of each topic, read by `ULog(path).data_list`); skipped where that folder is absent.
+    //! of each topic, read by `ULog(path).data_list`); skipped where that folder is absent,
+    //! except under CI (`CI=true`), which has it: there a missing log fails the test.
     use super::*;
 
     fn shared(name: &str) -> Option<std::path::PathBuf> {
@@ -336,6 +337,11 @@ mod tests {
         if p.exists() {
             Some(p)
         } else {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "{} is missing under CI",
+                p.display()
+            );
             eprintln!("skipped: {} is absent", p.display());
             None
         }
