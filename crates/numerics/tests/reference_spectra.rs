@@ -2,7 +2,7 @@
 
 use tetherlyap_numerics::reference_systems::{Henon, Linear, Logistic, Lorenz, Rossler};
 use tetherlyap_numerics::{
-    IntegratorConfig, SpectrumConfig, flow_max_exponent, flow_spectrum, map_max_exponent,
+    IntegratorConfig, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum, map_max_exponent,
     map_spectrum,
 };
 
@@ -13,83 +13,148 @@ fn close(what: &str, got: f64, want: f64, tol: f64) {
     );
 }
 
-/// The Lorenz checks every integrator must pass (T = 2e4: the statistical error of λ1 is
-/// then about 1.5e-3, well inside the tolerance).
-fn lorenz_with(integ: IntegratorConfig) -> tetherlyap_numerics::Spectrum {
+/// A reference flow: its spectrum from a given integrator, and what it must be.
+struct Reference {
+    name: &'static str,
+    run: fn(&IntegratorConfig) -> Spectrum,
+    /// Exponents (published or closed-form) and tolerances.
+    want: &'static [(f64, f64)],
+    /// The sum of the exponents (`= mean trace of the Jacobian`) and its tolerance.
+    sum: (f64, f64),
+    /// Largest `|sum − mean trace|`.
+    residual: f64,
+}
+
+/// Block-diagonal with shear: eigenvalues 0.3 ± 2i, −0.5, −1.2, so the exponents are the
+/// real parts (a closed form).
+fn linear() -> Linear {
+    Linear {
+        n: 4,
+        a: vec![
+            0.3, 2.0, 0.0, 0.0, //
+            -2.0, 0.3, 0.0, 0.0, //
+            1.0, 0.0, -0.5, 0.0, //
+            0.0, 3.0, 0.0, -1.2,
+        ],
+    }
+}
+
+/// The reference problems every integrator must pass (diffsol's rule). Lorenz at T = 2e4
+/// (statistical error of λ1 about 1.5e-3) and Rössler at T = 1e5 against the published
+/// spectra (Sprott 2003), the linear flow against its eigenvalues.
+const REFERENCES: &[Reference] = &[
+    Reference {
+        name: "Lorenz",
+        run: |integ| {
+            let cfg = SpectrumConfig {
+                transient: 100.0,
+                time: 2e4,
+                tau: 0.1,
+                ..Default::default()
+            };
+            flow_spectrum(&Lorenz::default(), 0.0, &[1.0; 3], &cfg, integ, &mut ()).unwrap()
+        },
+        want: &[(0.9056, 0.005), (0.0, 0.002), (-14.5723, 0.01)],
+        sum: (-(10.0 + 1.0 + 8.0 / 3.0), 1e-3),
+        residual: 1e-3,
+    },
+    Reference {
+        name: "Rössler",
+        run: |integ| {
+            let cfg = SpectrumConfig {
+                transient: 1000.0,
+                time: 1e5,
+                tau: 1.0,
+                ..Default::default()
+            };
+            flow_spectrum(
+                &Rossler::default(),
+                0.0,
+                &[1.0, 1.0, 0.0],
+                &cfg,
+                integ,
+                &mut (),
+            )
+            .unwrap()
+        },
+        want: &[(0.0714, 0.002), (0.0, 0.002), (-5.3943, 0.01)],
+        sum: (0.0714 - 5.3943, 0.012),
+        residual: 1e-4,
+    },
+    Reference {
+        name: "linear",
+        run: |integ| {
+            let cfg = SpectrumConfig {
+                transient: 10.0,
+                time: 2000.0,
+                tau: 0.5,
+                escape_radius: f64::INFINITY,
+                ..Default::default()
+            };
+            flow_spectrum(&linear(), 0.0, &[1e-3; 4], &cfg, integ, &mut ()).unwrap()
+        },
+        want: &[(0.3, 5e-3), (0.3, 5e-3), (-0.5, 5e-3), (-1.2, 5e-3)],
+        sum: (0.6 - 1.7, 1e-6),
+        residual: 1e-6,
+    },
+];
+
+/// Runs every reference problem with `integ`.
+fn passes_every_reference(integ: IntegratorConfig) {
+    for r in REFERENCES {
+        let s = (r.run)(&integ);
+        eprintln!(
+            "{} {integ:?}: {:?} se {:?} sum {} tr {} steps {}",
+            r.name, s.exponents, s.stderr, s.sum, s.mean_trace, s.steps
+        );
+        let what = |q: &str| format!("{} with {integ:?}: {q}", r.name);
+        assert_eq!(s.exponents.len(), r.want.len(), "{}", what("count"));
+        for (i, (got, (want, tol))) in s.exponents.iter().zip(r.want).enumerate() {
+            close(&what(&format!("λ{}", i + 1)), *got, *want, *tol);
+        }
+        close(&what("sum"), s.sum, r.sum.0, r.sum.1);
+        close(
+            &what("sum − mean trace"),
+            s.residual.unwrap(),
+            0.0,
+            r.residual,
+        );
+        assert!(
+            s.stderr.iter().all(|e| e.is_finite() && *e >= 0.0),
+            "{}",
+            what("stderr")
+        );
+    }
+}
+
+#[test]
+fn rk4_passes_every_reference() {
+    passes_every_reference(IntegratorConfig::Rk4 { dt: 0.01 });
+}
+
+#[test]
+fn dopri5_passes_every_reference() {
+    passes_every_reference(IntegratorConfig::Dopri5 {
+        rtol: 1e-9,
+        atol: 1e-12,
+        h_max: f64::INFINITY,
+    });
+}
+
+#[test]
+fn lorenz_details() {
     let cfg = SpectrumConfig {
         transient: 100.0,
         time: 2e4,
         tau: 0.1,
         ..Default::default()
     };
-    let s = flow_spectrum(
-        &Lorenz::default(),
-        0.0,
-        &[1.0, 1.0, 1.0],
-        &cfg,
-        &integ,
-        &mut (),
-    )
-    .unwrap();
-    eprintln!(
-        "{integ:?}: {:?} se {:?} sum {}",
-        s.exponents, s.stderr, s.sum
-    );
-    close("λ1", s.exponents[0], 0.9056, 0.005);
-    close("λ2", s.exponents[1], 0.0, 0.002);
-    close("λ3", s.exponents[2], -14.5723, 0.01);
-    close("sum", s.sum, -(10.0 + 1.0 + 8.0 / 3.0), 1e-3);
-    close("residual", s.residual.unwrap(), 0.0, 1e-3);
-    close("Kaplan–Yorke", s.kaplan_yorke.unwrap(), 2.0621, 0.002);
-    assert!(s.stderr.iter().all(|e| *e > 0.0 && *e < 0.01));
-    s
-}
-
-#[test]
-fn lorenz_rk4() {
-    let s = lorenz_with(IntegratorConfig::Rk4 { dt: 0.01 });
+    let integ = IntegratorConfig::Rk4 { dt: 0.01 };
+    let s = flow_spectrum(&Lorenz::default(), 0.0, &[1.0; 3], &cfg, &integ, &mut ()).unwrap();
     // The trace of the Lorenz Jacobian is constant: the quadrature must give it exactly.
     close("mean trace", s.mean_trace, -(10.0 + 1.0 + 8.0 / 3.0), 1e-9);
-}
-
-#[test]
-fn lorenz_dopri5() {
-    lorenz_with(IntegratorConfig::Dopri5 {
-        rtol: 1e-8,
-        atol: 1e-10,
-        h_max: f64::INFINITY,
-    });
-}
-
-#[test]
-fn rossler() {
-    let cfg = SpectrumConfig {
-        transient: 1000.0,
-        time: 1e5,
-        tau: 1.0,
-        ..Default::default()
-    };
-    let s = flow_spectrum(
-        &Rossler::default(),
-        0.0,
-        &[1.0, 1.0, 0.0],
-        &cfg,
-        &IntegratorConfig::Dopri5 {
-            rtol: 1e-8,
-            atol: 1e-10,
-            h_max: f64::INFINITY,
-        },
-        &mut (),
-    )
-    .unwrap();
-    eprintln!(
-        "{:?} se {:?} sum {} tr {} steps {}",
-        s.exponents, s.stderr, s.sum, s.mean_trace, s.steps
-    );
-    close("λ1", s.exponents[0], 0.0714, 0.002);
-    close("λ2", s.exponents[1], 0.0, 0.002);
-    close("λ3", s.exponents[2], -5.3943, 0.01);
-    close("residual", s.residual.unwrap(), 0.0, 1e-4);
+    close("Kaplan–Yorke", s.kaplan_yorke.unwrap(), 2.0621, 0.002);
+    assert!(s.stderr.iter().all(|e| *e > 0.0 && *e < 0.01));
 }
 
 #[test]
@@ -122,40 +187,6 @@ fn logistic() {
     let s = map_spectrum(&Logistic::default(), 0, &[0.3], &cfg, &mut ()).unwrap();
     eprintln!("{:?} se {:?}", s.exponents, s.stderr);
     close("λ", s.exponents[0], 2f64.ln(), 1e-3);
-}
-
-#[test]
-fn linear_flow_exponents_are_real_parts_of_eigenvalues() {
-    // Block-diagonal A: eigenvalues 0.3 ± 2i, -0.5, -1.2 (with shear coupling).
-    let a = vec![
-        0.3, 2.0, 0.0, 0.0, //
-        -2.0, 0.3, 0.0, 0.0, //
-        1.0, 0.0, -0.5, 0.0, //
-        0.0, 3.0, 0.0, -1.2,
-    ];
-    let sys = Linear { n: 4, a };
-    for integ in [
-        IntegratorConfig::Rk4 { dt: 0.01 },
-        IntegratorConfig::Dopri5 {
-            rtol: 1e-9,
-            atol: 1e-12,
-            h_max: f64::INFINITY,
-        },
-    ] {
-        let cfg = SpectrumConfig {
-            transient: 10.0,
-            time: 2000.0,
-            tau: 0.5,
-            escape_radius: f64::INFINITY,
-            ..Default::default()
-        };
-        let s = flow_spectrum(&sys, 0.0, &[1e-3; 4], &cfg, &integ, &mut ()).unwrap();
-        eprintln!("{:?}", s.exponents);
-        for (got, want) in s.exponents.iter().zip([0.3, 0.3, -0.5, -1.2]) {
-            close("linear", *got, want, 5e-3);
-        }
-        close("sum", s.sum, 0.6 - 1.7, 1e-6);
-    }
 }
 
 #[test]
