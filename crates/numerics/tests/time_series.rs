@@ -17,7 +17,7 @@ fn rosenstein_on_lorenz_x_is_within_10_percent() {
     let r = rosenstein(&xs, &auto.settings).unwrap();
     let lambda = r.per_sample / 0.01;
     eprintln!(
-        "{:?} mean period {:.1}, fnn {:?}: λ = {lambda}, fit {:?}, R² {}",
+        "{:?} mean period {:?}, fnn {:?}: λ = {lambda}, fit {:?}, R² {}",
         auto.settings, auto.mean_period, auto.fnn, r.fit_range, r.r2
     );
     assert!((lambda / 0.906 - 1.0).abs() < 0.10, "λ = {lambda}");

@@ -2,7 +2,8 @@
 //! with automatic settings (capped on short records) and the standard deviation (Fig. 23).
 
 use tetherlyap_numerics::series::{
-    Divergence, RosensteinSettings, auto_settings, lag_from_autocorrelation, rosenstein,
+    AutoRequest, Divergence, RosensteinSettings, choose_embedding, lag_from_autocorrelation,
+    rosenstein,
 };
 
 /// One channel of one phase.
@@ -31,17 +32,23 @@ pub fn channel_stability(x: &[f64]) -> ChannelStability {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n.max(1.0);
     let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+    let mut lag_acf = None;
     let estimate = if std == 0.0 {
         Err("the channel is constant".to_string())
     } else {
-        auto_settings(x, None, None, None, None)
-            .and_then(|s| rosenstein(x, &s.settings).map(|d| (s.settings, d)))
+        // The library's one policy for automatic settings, as `lyap-series` uses it.
+        choose_embedding(x, &AutoRequest::default())
+            .and_then(|s| {
+                lag_acf = s.lag_acf;
+                rosenstein(x, &s.settings).map(|d| (s.settings, d))
+            })
             .map_err(|e| e.to_string())
     };
+    let noise_like = std > 0.0 && lag_acf.unwrap_or_else(|| lag_from_autocorrelation(x)) == 1;
     ChannelStability {
         samples: x.len(),
         std,
         estimate,
-        noise_like: std > 0.0 && lag_from_autocorrelation(x) == 1,
+        noise_like,
     }
 }

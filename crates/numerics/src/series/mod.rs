@@ -4,6 +4,7 @@
 //! maximal exponent by Rosenstein's method (Rosenstein, Collins & De Luca 1993) and by
 //! Kantz's (1994), and the spectrum by Eckmann's method (Eckmann et al. 1986).
 
+mod auto;
 mod cao;
 mod eckmann;
 mod embedding;
@@ -12,6 +13,10 @@ mod kantz;
 mod neighbours;
 mod rosenstein;
 
+pub use auto::{
+    AutoChoice, AutoRequest, CAO_SAMPLES, DimCriterion, LagCriterion, auto_settings,
+    choose_embedding,
+};
 pub use cao::{Cao, cao};
 pub use eckmann::{Chain, EckmannResult, EckmannSettings, Search, eckmann};
 pub use embedding::{
@@ -20,7 +25,7 @@ pub use embedding::{
 };
 pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
-pub use rosenstein::{AutoChoice, Divergence, RosensteinSettings, auto_settings, rosenstein};
+pub use rosenstein::{Divergence, RosensteinSettings, rosenstein};
 
 /// Why a time-series estimate failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -4,6 +4,7 @@
 use super::SeriesError;
 use super::embedding::Embedding;
 use super::neighbours::nearest_kdtree;
+use rayon::prelude::*;
 
 /// Settings; `None` means automatic.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -115,22 +116,32 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
     let usable = count - k_len + 1;
     let nn = nearest_kdtree(&e.points[..usable * s.dim], s.dim, s.theiler);
     let m = s.dim;
-    let mut sums = vec![0.0; k_len];
-    let mut counts = vec![0usize; k_len];
-    for (i, j) in nn.iter().enumerate() {
-        let Some((j, _)) = j else { continue };
-        for k in 0..k_len {
-            let (a, b) = (
-                &e.points[(i + k) * m..(i + k + 1) * m],
-                &e.points[(j + k) * m..(j + k + 1) * m],
-            );
-            let d2: f64 = a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
-            if d2 > 0.0 {
-                sums[k] += 0.5 * d2.ln();
-                counts[k] += 1;
+    let pairs: Vec<(usize, usize)> = nn
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| j.map(|(j, _)| (i, j)))
+        .collect();
+    // One step k per task, its sum over the pairs in their order: the same numbers,
+    // bit for bit, on any number of threads.
+    let per_step: Vec<(f64, usize)> = (0..k_len)
+        .into_par_iter()
+        .map(|k| {
+            let (mut sum, mut count) = (0.0, 0usize);
+            for &(i, j) in &pairs {
+                let (a, b) = (
+                    &e.points[(i + k) * m..(i + k + 1) * m],
+                    &e.points[(j + k) * m..(j + k + 1) * m],
+                );
+                let d2: f64 = a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
+                if d2 > 0.0 {
+                    sum += 0.5 * d2.ln();
+                    count += 1;
+                }
             }
-        }
-    }
+            (sum, count)
+        })
+        .collect();
+    let (sums, counts): (Vec<f64>, Vec<usize>) = per_step.into_iter().unzip();
     let curve: Vec<f64> = sums
         .iter()
         .zip(&counts)
@@ -150,77 +161,5 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
         intercept: icpt,
         r2,
         n: nn.iter().flatten().count(),
-    })
-}
-
-/// How the automatic settings were chosen.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AutoChoice {
-    /// The settings.
-    pub settings: RosensteinSettings,
-    /// Mean period from the power spectrum (samples).
-    pub mean_period: f64,
-    /// False-nearest-neighbour fraction for m = 1, 2, ….
-    pub fnn: Vec<f64>,
-}
-
-/// Automatic settings for `x`: lag where the autocorrelation falls below 1/e, Theiler
-/// window = the mean period, dimension = one more than the first with under 1 % false
-/// nearest neighbours (else than the one with the fewest, up to 10, stopping on a plateau
-/// under 5 %),
-/// divergence curve over
-/// `max(20, 1.25 × mean period)` steps; on short records the lag is capped at n/20 and the
-/// Theiler window and curve length at n/10. Any argument given overrides its choice.
-pub fn auto_settings(
-    x: &[f64],
-    dim: Option<usize>,
-    lag: Option<usize>,
-    theiler: Option<usize>,
-    trajectory_len: Option<usize>,
-) -> Result<AutoChoice, SeriesError> {
-    super::check_series(x)?;
-    // Short records (a flight phase) cap the automatic scales at a tenth of the record,
-    // so that an estimate exists; its R² and fit range say how much to trust it.
-    let cap = (x.len() / 10).max(1);
-    let lag = lag.unwrap_or_else(|| super::lag_from_autocorrelation(x).min((x.len() / 20).max(1)));
-    let period = super::mean_period(x);
-    let theiler = theiler.unwrap_or((period.round() as usize).min(cap));
-    let mut fnn = Vec::new();
-    let dim = match dim {
-        Some(m) => m,
-        None => {
-            let mut best = (1, f64::INFINITY);
-            for m in 1..=10 {
-                if (m * lag) + 1 >= x.len() {
-                    break;
-                }
-                let f = super::false_nearest_fraction(x, m, lag, theiler, 10.0)?;
-                fnn.push(f);
-                // Stop below 1 %, or on a plateau (no further gain once under 5 %).
-                let plateau = best.1 < 0.05 && f >= 0.95 * best.1;
-                if f < best.1 {
-                    best = (m, f);
-                }
-                if f < 0.01 || plateau {
-                    break;
-                }
-            }
-            // One dimension beyond the criterion: over-embedding costs little on clean
-            // data, while under-embedding leaves false neighbours that inflate the slope.
-            (best.0 + 1).min(10)
-        }
-    };
-    let trajectory_len =
-        trajectory_len.unwrap_or(((1.25 * period).round() as usize).max(20).min(cap.max(20)));
-    Ok(AutoChoice {
-        settings: RosensteinSettings {
-            dim,
-            lag,
-            theiler,
-            trajectory_len,
-            fit_range: None,
-        },
-        mean_period: period,
-        fnn,
     })
 }

@@ -17,16 +17,14 @@ pub(super) fn run(
     c: &Choice,
     start: Instant,
 ) -> Result<()> {
-    let s = &c.auto.settings;
+    let s = &c.settings;
     // Without --matrix-dim or --emb-dim: Cao's dimension, else the false-neighbour
     // criterion without the margin that the maximal-exponent methods add (spurious
     // exponents come with every extra dimension).
-    let d = a.matrix_dim.or(a.emb_dim).unwrap_or_else(|| {
-        c.cao
-            .as_ref()
-            .and_then(|k| k.dim)
-            .unwrap_or(s.dim.saturating_sub(1).max(1))
-    });
+    let d = a
+        .matrix_dim
+        .or(a.emb_dim)
+        .unwrap_or_else(|| c.eckmann_dim());
     let mut settings = if a.nolds {
         let emb = a
             .emb_dim
@@ -79,8 +77,8 @@ pub(super) fn run(
                 "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
                 "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
                 "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
-                "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.auto.fnn, "cao": cao_json(&c.cao),
-                "mean_period": c.auto.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
+                "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.fnn, "cao": cao_json(&c.cao),
+                "mean_period": c.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
             })
         );
     } else {

@@ -5,12 +5,13 @@ use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
+use serde_json::Value;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
-    AutoChoice, Cao, auto_settings, cao, check_series, kantz, lag_from_autocorrelation,
-    lag_from_mutual_information, rosenstein,
+    AutoChoice, AutoRequest, CAO_SAMPLES, Cao, DimCriterion, LagCriterion, check_series,
+    choose_embedding, kantz, rosenstein,
 };
 
 mod eckmann;
@@ -52,6 +53,10 @@ pub struct LyapSeriesArgs {
     /// Column holding the series.
     #[arg(long)]
     column: String,
+    /// Compute every embedding diagnostic (both lag criteria, false neighbours, Cao's
+    /// statistics, the mean period), also those that choose no setting of this run.
+    #[arg(long)]
+    diagnostics: bool,
     /// Column holding the time (s); the sampling interval is taken from it.
     #[arg(long, conflicts_with = "dt")]
     time_column: Option<String>,
@@ -176,60 +181,40 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
     }
 }
 
-/// Cao's statistics use at most this many samples from the start of the series.
-const CAO_SAMPLES: usize = 100_000;
+/// The embedding choices and the diagnostics computed for them.
+pub(super) type Choice = AutoChoice;
 
-/// The embedding choices, both dimension criteria reported.
-struct Choice {
-    auto: AutoChoice,
-    cao: Option<Cao>,
-    lag_acf: usize,
-    lag_ami: usize,
-}
-
+/// The settings by the library's one policy ([`choose_embedding`]), from the flags given.
 fn choose(a: &LyapSeriesArgs, x: &[f64]) -> Result<Choice> {
-    let ctx = || a.file.display().to_string();
-    let (lag_acf, lag_ami) = (lag_from_autocorrelation(x), lag_from_mutual_information(x));
-    let lag = a.lag.unwrap_or(match a.lag_method {
-        LagMethod::Acf => lag_acf,
-        LagMethod::Ami => lag_ami,
-    });
-    let mut auto =
-        auto_settings(x, a.emb_dim, Some(lag), a.theiler, a.trajectory_len).with_context(ctx)?;
-    let s = auto.settings;
-    // Cao's statistics where the record allows them (up to d = 10), on at most the first
-    // CAO_SAMPLES samples: they settle long before that, and ten neighbour searches over a
-    // million points would cost more than the estimate itself.
-    let xc = &x[..x.len().min(CAO_SAMPLES)];
-    let d_max = (1..=10)
-        .rev()
-        .find(|d| (d + 1) * s.lag + 2 * s.theiler + 3 < xc.len());
-    let cao = d_max.and_then(|d| cao(xc, d, s.lag, s.theiler, 0.9).ok());
-    if a.emb_dim.is_none() && a.dim_method == DimMethod::Cao {
-        match cao.as_ref().and_then(|c| c.dim) {
-            Some(d) => auto.settings.dim = d,
-            None => bail!(
-                "{}: Cao's E1 never reaches 0.9 up to d = {} (noise-like data?); give --emb-dim",
-                a.file.display(),
-                d_max.unwrap_or(0)
-            ),
-        }
-    }
+    let eckmann_needs_cao =
+        a.method == Method::Eckmann && a.matrix_dim.is_none() && a.emb_dim.is_none();
+    let req = AutoRequest {
+        dim: a.emb_dim,
+        lag: a.lag,
+        theiler: a.theiler,
+        trajectory_len: a.trajectory_len,
+        dim_criterion: match a.dim_method {
+            DimMethod::Fnn => DimCriterion::FalseNeighbours,
+            DimMethod::Cao => DimCriterion::Cao,
+        },
+        lag_criterion: match a.lag_method {
+            LagMethod::Acf => LagCriterion::Autocorrelation,
+            LagMethod::Ami => LagCriterion::MutualInformation,
+        },
+        cao: eckmann_needs_cao,
+        diagnostics: a.diagnostics,
+    };
+    let mut auto = choose_embedding(x, &req).with_context(|| a.file.display().to_string())?;
     if let Some(r) = &a.fit_range {
         auto.settings.fit_range = Some(parse_range(r)?);
     }
-    Ok(Choice {
-        auto,
-        cao,
-        lag_acf,
-        lag_ami,
-    })
+    Ok(auto)
 }
 
-fn cao_json(c: &Option<Cao>) -> serde_json::Value {
+fn cao_json(c: &Option<Cao>) -> Value {
     c.as_ref()
         .map(|c| json!({"e1": c.e1, "e2": c.e2, "dim": c.dim, "samples_max": CAO_SAMPLES}))
-        .unwrap_or(serde_json::Value::Null)
+        .unwrap_or(Value::Null)
 }
 
 /// The series and embedding lines of the text output.
@@ -243,23 +228,35 @@ fn header_lines(a: &LyapSeriesArgs, n: usize, dt: f64, c: &Choice) -> String {
 }
 
 fn embedding_line(c: &Choice) -> String {
-    let s = &c.auto.settings;
-    let cao = match &c.cao {
-        Some(Cao { dim: Some(d), .. }) => format!("Cao: {d}"),
-        Some(_) => "Cao: E1 < 0.9 throughout".into(),
-        None => "Cao: record too short".into(),
-    };
+    let s = &c.settings;
+    // Only the diagnostics that chose a setting (or all, with --diagnostics) are known.
+    let mut why = Vec::new();
+    if !c.fnn.is_empty() {
+        let f: Vec<String> = c.fnn.iter().map(|f| format!("{f:.3}")).collect();
+        why.push(format!("false neighbours [{}]", f.join(", ")));
+    }
+    match &c.cao {
+        Some(Cao { dim: Some(d), .. }) => why.push(format!("Cao: {d}")),
+        Some(_) => why.push("Cao: E1 < 0.9 throughout".into()),
+        None if c.fnn.is_empty() => why.push("given".into()),
+        None => {}
+    }
+    let mut lag_why = Vec::new();
+    if let Some(l) = c.lag_acf {
+        lag_why.push(format!("autocorrelation < 1/e at {l}"));
+    }
+    if let Some(l) = c.lag_ami {
+        lag_why.push(format!("first mutual-information minimum at {l}"));
+    }
+    if lag_why.is_empty() {
+        lag_why.push("given".into());
+    }
     format!(
-        "embedding     m = {} (false neighbours {:?}; {cao}), lag = {} samples (autocorrelation < 1/e at {}, first mutual-information minimum at {})",
+        "embedding     m = {} ({}), lag = {} samples ({})",
         s.dim,
-        c.auto
-            .fnn
-            .iter()
-            .map(|f| format!("{:.3}", f))
-            .collect::<Vec<_>>(),
+        why.join("; "),
         s.lag,
-        c.lag_acf,
-        c.lag_ami
+        lag_why.join(", ")
     )
 }
 
@@ -291,8 +288,8 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     if a.method == Method::Eckmann {
         return eckmann::run(a, &x, dt, dropped, &choice, start);
     }
-    let settings = choice.auto.settings;
-    let auto = &choice.auto;
+    let settings = choice.settings;
+    let auto = &choice;
     let (d, eps) = match a.method {
         Method::Kantz => {
             let (d, e) =
@@ -369,10 +366,13 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         );
     } else {
         println!("{}", header_lines(a, x.len(), dt, &choice));
-        println!(
-            "Theiler       {} samples (mean period {:.1} samples)",
-            settings.theiler, auto.mean_period
-        );
+        match auto.mean_period {
+            Some(p) => println!(
+                "Theiler       {} samples (mean period {p:.1} samples)",
+                settings.theiler
+            ),
+            None => println!("Theiler       {} samples (given)", settings.theiler),
+        }
         println!(
             "fit           steps {}:{} of {}, R² = {:.5}, {} reference points",
             d.fit_range.0, d.fit_range.1, settings.trajectory_len, d.r2, d.n
