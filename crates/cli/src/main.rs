@@ -8,7 +8,6 @@ mod report;
 mod scenario_arg;
 mod systems;
 mod table;
-mod ulog;
 
 use clap::{Parser, Subcommand};
 

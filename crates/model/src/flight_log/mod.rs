@@ -4,6 +4,7 @@
 
 mod phases;
 mod stability;
+pub mod ulog;
 
 pub use phases::detect_phases;
 pub use stability::{ChannelStability, channel_stability};
@@ -26,6 +27,9 @@ pub enum FlightLogError {
     /// Samples missing over a stretch longer than the largest gap interpolated across.
     #[error("{0}")]
     Gap(String),
+    /// Columns whose time steps differ, given without a step to resample at.
+    #[error("the time column is not evenly sampled; give a step to resample at")]
+    Uneven,
 }
 
 /// The largest gap between samples that resampling bridges by default (s): 50 median
@@ -192,6 +196,68 @@ impl FlightLog {
             }
         }
         Ok(log)
+    }
+
+    /// A log read from a ULog file ([`ulog::read`]) on an even grid, with times from the
+    /// first position or attitude sample; returns the log and that time origin (s, in the
+    /// log's own clock).
+    pub fn from_ulog(
+        f: &ulog::UlogFlight,
+        dt: Option<f64>,
+        max_gap: Option<f64>,
+    ) -> Result<(FlightLog, f64), FlightLogError> {
+        let (Some(p), Some(a)) = (f.position.first(), f.attitude.first()) else {
+            return Err(FlightLogError::TooShort(
+                "no position or no attitude samples".into(),
+            ));
+        };
+        let origin = p.0.min(a.0);
+        let shift = |s: &[(f64, [f64; 3])]| -> Vec<(f64, [f64; 3])> {
+            s.iter().map(|(t, v)| (t - origin, *v)).collect()
+        };
+        let log = FlightLog::from_samples(&shift(&f.position), &shift(&f.attitude), dt, max_gap)?;
+        Ok((log, origin))
+    }
+
+    /// A log from columns (time in s, then `x y z φ θ ψ` in our frames): as given where
+    /// the time steps are even (within 1 %) and no `dt` is asked for, else resampled at
+    /// `dt` (s) with gaps up to `max_gap` (s) bridged.
+    pub fn from_columns(
+        t: &[f64],
+        channels: [&[f64]; 6],
+        dt: Option<f64>,
+        max_gap: Option<f64>,
+    ) -> Result<FlightLog, FlightLogError> {
+        if t.len() < 3 {
+            return Err(FlightLogError::TooShort(format!(
+                "{} rows are too few",
+                t.len()
+            )));
+        }
+        if let Some(dt) = dt {
+            let pick = |c0: usize| -> Vec<(f64, [f64; 3])> {
+                (0..t.len())
+                    .map(|i| {
+                        (
+                            t[i],
+                            [channels[c0][i], channels[c0 + 1][i], channels[c0 + 2][i]],
+                        )
+                    })
+                    .collect()
+            };
+            return FlightLog::from_samples(&pick(0), &pick(3), Some(dt), max_gap);
+        }
+        let step = median_step(t);
+        let even = step > 0.0
+            && t.windows(2)
+                .all(|w| (w[1] - w[0] - step).abs() <= 0.01 * step);
+        if !even {
+            return Err(FlightLogError::Uneven);
+        }
+        Ok(FlightLog {
+            t: t.to_vec(),
+            channels: channels.map(<[f64]>::to_vec),
+        })
     }
 
     /// The sampling interval (s).

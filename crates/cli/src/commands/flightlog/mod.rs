@@ -4,14 +4,14 @@
 
 use crate::output_path::Staged;
 use crate::table::{NonFinite, dropped_summary, read_columns_with};
-use crate::ulog;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::time::Instant;
+use tetherlyap_model::flight_log::ulog;
 use tetherlyap_model::flight_log::{
-    CHANNELS, ChannelStability, FlightLog, channel_stability, detect_phases,
+    CHANNELS, ChannelStability, FlightLog, FlightLogError, channel_stability, detect_phases,
 };
 use tetherlyap_model::scenario::Phase;
 
@@ -142,13 +142,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
                 d.what, d.offset
             );
         }
-        let origin = f.position[0].0.min(f.attitude[0].0);
-        let shift = |s: &[(f64, [f64; 3])]| -> Vec<(f64, [f64; 3])> {
-            s.iter().map(|(t, v)| (t - origin, *v)).collect()
-        };
-        let log =
-            FlightLog::from_samples(&shift(&f.position), &shift(&f.attitude), a.dt, a.max_gap)
-                .with_context(|| shown.clone())?;
+        let (log, origin) =
+            FlightLog::from_ulog(&f, a.dt, a.max_gap).with_context(|| shown.clone())?;
         return Ok(Loaded {
             log,
             origin,
@@ -176,32 +171,13 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         eprintln!("warning: {shown}: {}", dropped_summary(&read.dropped));
     }
     let cols = read.cols;
-    let t = &cols[0];
-    if t.len() < 3 {
-        bail!("{shown}: {} rows are too few", t.len());
-    }
-    let step = tetherlyap_model::flight_log::median_step(t);
-    let even = step > 0.0
-        && t.windows(2)
-            .all(|w| (w[1] - w[0] - step).abs() <= 0.01 * step);
-    let log = match a.dt {
-        None if !even => bail!(
+    let channels: [&[f64]; 6] = std::array::from_fn(|c| cols[c + 1].as_slice());
+    let log = match FlightLog::from_columns(&cols[0], channels, a.dt, a.max_gap) {
+        Err(FlightLogError::Uneven) => bail!(
             "{shown}: column `{}` is not evenly sampled; give --dt to resample",
             a.time_column
         ),
-        None => FlightLog {
-            t: t.clone(),
-            channels: std::array::from_fn(|c| cols[c + 1].clone()),
-        },
-        Some(dt) => {
-            let pick = |c0: usize| -> Vec<(f64, [f64; 3])> {
-                (0..t.len())
-                    .map(|i| (t[i], [cols[c0][i], cols[c0 + 1][i], cols[c0 + 2][i]]))
-                    .collect()
-            };
-            FlightLog::from_samples(&pick(1), &pick(4), Some(dt), a.max_gap)
-                .with_context(|| shown.clone())?
-        }
+        other => other.with_context(|| shown.clone())?,
     };
     Ok(Loaded {
         log,

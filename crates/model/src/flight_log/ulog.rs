@@ -4,10 +4,62 @@
 //! so that a truncated or corrupt record is reported at its byte offset and everything
 //! before it is kept.
 
-use anyhow::{Context, Result, bail};
+use crate::frames::{ned_to_enu, px4_quaternion_to_euler};
 use px4_ulog::stream_parser::{DataMessage, LogParser};
 use std::path::Path;
-use tetherlyap_model::frames::{ned_to_enu, px4_quaternion_to_euler};
+
+/// Why a ULog file cannot be read. Each message names the file (as given) first.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UlogError {
+    /// The file cannot be read.
+    #[error("cannot read {name}: {cause}")]
+    Io {
+        /// The file.
+        name: String,
+        /// The system's reason.
+        cause: String,
+    },
+    /// Not a ULog file: no header, or a wrong one.
+    #[error("{name}: {what}")]
+    NotUlog {
+        /// The file.
+        name: String,
+        /// What is wrong.
+        what: String,
+    },
+    /// A damaged record among the definitions, where nothing after it can be trusted.
+    #[error("{name}: corrupt definitions at byte {offset}: {what}")]
+    CorruptDefinitions {
+        /// The file.
+        name: String,
+        /// Byte offset of the record.
+        offset: u64,
+        /// What is wrong.
+        what: String,
+    },
+    /// A topic has no samples (`cause`: where the file is damaged before any arrived).
+    #[error("{name}: no {topic} samples{cause}")]
+    NoSamples {
+        /// The file.
+        name: String,
+        /// The topic.
+        topic: &'static str,
+        /// Why, where known (empty, or text starting with a space).
+        cause: String,
+    },
+    /// A topic lacks the fields we read.
+    #[error("{name}: {topic} has no {expected} (fields: {})", fields.join(", "))]
+    MissingFields {
+        /// The file.
+        name: String,
+        /// The topic.
+        topic: &'static str,
+        /// The fields needed.
+        expected: &'static str,
+        /// The fields it has.
+        fields: Vec<String>,
+    },
+}
 
 /// Where a log is damaged.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,13 +141,17 @@ fn consume(parser: &mut LogParser<'_>, rec: &[u8]) -> Result<(), String> {
 }
 
 /// Reads the position and attitude of the first instance of each topic.
-pub fn read(path: &Path) -> Result<UlogFlight> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    read_bytes(&bytes, &path.display().to_string())
+pub fn read(path: &Path) -> Result<UlogFlight, UlogError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| UlogError::Io {
+        name: name.clone(),
+        cause: e.to_string(),
+    })?;
+    read_bytes(&bytes, &name)
 }
 
 /// [`read`] from the bytes of a log; `name` is used in messages.
-pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
+pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight, UlogError> {
     let len = bytes.len() as u64;
     let mut out = UlogFlight {
         bytes: len,
@@ -142,14 +198,17 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
         parser.set_data_message_callback(&mut on_data);
         if bytes.len() < 16 {
             std::panic::set_hook(hook);
-            bail!(
-                "{name}: {} bytes: not a ULog file (the header alone is 16 bytes)",
-                len
-            );
+            return Err(UlogError::NotUlog {
+                name: name.into(),
+                what: format!("{len} bytes: not a ULog file (the header alone is 16 bytes)"),
+            });
         }
         if let Err(e) = consume(&mut parser, &bytes[..16]) {
             std::panic::set_hook(hook);
-            bail!("{name}: not a ULog file: {e}");
+            return Err(UlogError::NotUlog {
+                name: name.into(),
+                what: format!("not a ULog file: {e}"),
+            });
         }
         // Sections: the primary one, then any appended ones (their offsets come with the
         // flag-bits record).
@@ -222,7 +281,11 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
             if let Err(e) = result {
                 if !parser.in_data() {
                     std::panic::set_hook(hook);
-                    bail!("{name}: corrupt definitions at byte {at}: {e}");
+                    return Err(UlogError::CorruptDefinitions {
+                        name: name.into(),
+                        offset: at,
+                        what: e,
+                    });
                 }
                 skipped.push(Damage {
                     offset: at,
@@ -257,20 +320,40 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<UlogFlight> {
     out.non_finite = non_finite;
     if out.position.is_empty() {
         match pos_fields {
-            Some(f) => bail!(
-                "{name}: vehicle_local_position has no float fields x, y, z (fields: {})",
-                f.join(", ")
-            ),
-            None => bail!("{name}: no vehicle_local_position samples{cause}"),
+            Some(fields) => {
+                return Err(UlogError::MissingFields {
+                    name: name.into(),
+                    topic: "vehicle_local_position",
+                    expected: "float fields x, y, z",
+                    fields,
+                });
+            }
+            None => {
+                return Err(UlogError::NoSamples {
+                    name: name.into(),
+                    topic: "vehicle_local_position",
+                    cause,
+                });
+            }
         }
     }
     if out.attitude.is_empty() {
         match att_fields {
-            Some(f) => bail!(
-                "{name}: vehicle_attitude has no quaternion q[0]..q[3] (fields: {})",
-                f.join(", ")
-            ),
-            None => bail!("{name}: no vehicle_attitude samples{cause}"),
+            Some(fields) => {
+                return Err(UlogError::MissingFields {
+                    name: name.into(),
+                    topic: "vehicle_attitude",
+                    expected: "quaternion q[0]..q[3]",
+                    fields,
+                });
+            }
+            None => {
+                return Err(UlogError::NoSamples {
+                    name: name.into(),
+                    topic: "vehicle_attitude",
+                    cause,
+                });
+            }
         }
     }
     out.damage = damage;
