@@ -89,6 +89,18 @@ pub struct SimFailure {
     pub partial: Trajectory,
 }
 
+impl std::fmt::Display for SimFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({} rows finished)", self.error, self.partial.t.len())
+    }
+}
+
+impl std::error::Error for SimFailure {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.error)
+    }
+}
+
 /// Largest `|θ|` accepted (rad): closer to π/2 the kinematics are singular.
 const THETA_LIMIT: f64 = std::f64::consts::FRAC_PI_2 - 1e-6;
 

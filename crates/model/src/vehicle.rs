@@ -1,10 +1,10 @@
 //! Vehicle and environment parameters, documented with units. These structs are also
 //! the scenario's `[vehicle]` and `[environment]` tables (every key required).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The airframe, rotors and motors.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Vehicle {
     /// Mass `m` (kg).
@@ -34,7 +34,7 @@ pub struct Vehicle {
 }
 
 /// Gravity, air and ground.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Gravitational acceleration `g` (m/s²).

@@ -5,7 +5,10 @@ mod commands;
 pub mod preset;
 mod schema;
 
-pub use schema::ScenarioFile;
+pub use schema::{
+    ControllerFile, DrydenFile, GustFile, InitialFile, PhaseFile, RotorsFile, ScenarioFile,
+    SensorsFile, SimFile, TetherFile, WindFile,
+};
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
 use crate::controller::SensorNoise;
@@ -133,6 +136,40 @@ impl Scenario {
                 .map_err(|e| e.unwrap_or_else(toml_err))?
         };
         build(&file, source_name)
+    }
+}
+
+impl ScenarioFile {
+    /// The built-in `paper` preset (Case 1) as typed values: the way into a scenario from
+    /// Rust code (change its fields, then [`ScenarioFile::build`]).
+    pub fn paper() -> Self {
+        Self::preset("paper").expect("the built-in presets parse")
+    }
+
+    /// A built-in preset by name (`paper`, `paper-flight`) as typed values.
+    pub fn preset(name: &str) -> Result<Self, ScenarioError> {
+        let text = preset::by_name(name).ok_or_else(|| ScenarioError {
+            source_name: format!("preset {name}"),
+            key: "preset".into(),
+            message: format!("unknown preset; known: {}", preset::NAMES.join(", ")),
+        })?;
+        toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError {
+            source_name: format!("preset {name}"),
+            key: "toml".into(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// Checks every value and builds the runnable scenario; an error names `source_name`
+    /// and the dotted key, exactly as for a scenario file.
+    pub fn build(&self, source_name: &str) -> Result<Scenario, ScenarioError> {
+        build(self, source_name)
+    }
+
+    /// The scenario as TOML text, loadable as a scenario file (without the presets'
+    /// comments: [`preset::by_name`] has those).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario file serialises to TOML")
     }
 }
 

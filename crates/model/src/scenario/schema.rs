@@ -1,10 +1,10 @@
 //! The scenario file format: every key, its unit and its default (the paper preset).
 
 use crate::vehicle::{Environment, Vehicle};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A whole scenario file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// `[environment]`.
@@ -17,10 +17,13 @@ pub struct ScenarioFile {
     #[serde(default)]
     pub wind: WindFile,
     /// `[rotors]` (open loop; not with `[controller]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub rotors: Option<RotorsFile>,
     /// `[controller]`: the cascade PID flight controller closes the loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub controller: Option<ControllerFile>,
     /// `[sensors]`: noise on the measured position and attitude.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sensors: Option<SensorsFile>,
     /// `[initial]`.
     pub initial: InitialFile,
@@ -32,7 +35,7 @@ pub struct ScenarioFile {
 }
 
 /// `[tether]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TetherFile {
     /// `none`, `paper-catenary`, `constant-tension`, `fixed-length` or `lumped-mass`.
@@ -42,19 +45,24 @@ pub struct TetherFile {
     /// Cable cross-section s (m²).
     pub section_area: f64,
     /// Tension held at the drone (N), `constant-tension`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tension: Option<f64>,
     /// Paid-out length (m), `fixed-length` and `lumped-mass`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub length: Option<f64>,
     /// Axial stiffness EA (N), `fixed-length` and `lumped-mass`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
     /// Number of nodes, `lumped-mass`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub nodes: Option<usize>,
     /// Damping ratio of a segment's axial mode, `lumped-mass` (default 0.3).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<f64>,
 }
 
 /// `[wind]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct WindFile {
     /// Steady wind in E (m/s).
@@ -67,8 +75,10 @@ pub struct WindFile {
     #[serde(default = "one_seed")]
     pub seed: u64,
     /// `[wind.gust]`: a discrete 1-cosine gust.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub gust: Option<GustFile>,
     /// `[wind.dryden]`: Dryden turbulence.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub dryden: Option<DrydenFile>,
 }
 
@@ -93,7 +103,7 @@ fn one_seed() -> u64 {
 }
 
 /// `[wind.gust]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GustFile {
     /// Start (s).
@@ -105,7 +115,7 @@ pub struct GustFile {
 }
 
 /// `[wind.dryden]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DrydenFile {
     /// Wind speed at 20 ft (m/s): 7.7 light, 15.4 moderate, 23 severe.
@@ -114,6 +124,7 @@ pub struct DrydenFile {
     #[serde(default = "hundred")]
     pub altitude: f64,
     /// Speed advecting the turbulence (m/s); default: the steady wind speed, at least 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub airspeed: Option<f64>,
 }
 
@@ -122,7 +133,7 @@ fn hundred() -> f64 {
 }
 
 /// `[rotors]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RotorsFile {
     /// Rows `[t (s), rpm1, rpm2, rpm3, rpm4]`, linear between rows, held after the last.
@@ -131,33 +142,42 @@ pub struct RotorsFile {
 
 /// `[controller]`: gains per unit mass and inertia; each defaults to
 /// [`crate::controller::Gains::default`].
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerFile {
     /// Rows `[t (s), x, y, z (m), ψ (rad)]`, linear between rows, held after the last.
     pub setpoints: Vec<Vec<f64>>,
     /// Position proportional gain `[x, y, z]` (1/s²).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position_kp: Option<[f64; 3]>,
     /// Position integral gain (1/s³).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position_ki: Option<[f64; 3]>,
     /// Velocity gain (1/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position_kd: Option<[f64; 3]>,
     /// Bound on each position integral (m·s).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub integral_limit: Option<[f64; 3]>,
     /// Attitude proportional gain `[φ, θ, ψ]` (1/s²).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub attitude_kp: Option<[f64; 3]>,
     /// Attitude integral gain (1/s³).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub attitude_ki: Option<[f64; 3]>,
     /// Body-rate gain `[p, q, r]` (1/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub attitude_kd: Option<[f64; 3]>,
     /// Largest commanded roll or pitch (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_tilt: Option<f64>,
     /// Moving-average window of the setpoint schedule (s); 0 or absent = linear.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub smoothing: Option<f64>,
 }
 
 /// `[sensors]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorsFile {
     /// Standard deviation of each measured position coordinate (m).
@@ -179,7 +199,7 @@ fn fifty() -> f64 {
 }
 
 /// `[initial]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialFile {
     /// `[x y z φ θ ψ u v w p q r]` (m, rad, m/s, rad/s).
@@ -187,7 +207,7 @@ pub struct InitialFile {
 }
 
 /// `[sim]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimFile {
     /// Simulated time (s).
@@ -199,7 +219,7 @@ pub struct SimFile {
 }
 
 /// `[[phase]]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseFile {
     /// Name.
