@@ -377,13 +377,10 @@ mod tests {
     fn delta_gamma_reproduces_table_3() {
         // Table 3's printed exponents (takeoff, landing) and percentages; docs/model.md §8 has
         // the values they give: the paper's inputs were rounded for print.
-        let rows = [
-            ("y", -0.0084, -0.0170, 33.9),
-            ("phi", 0.0362, 0.0239, 20.5),
-            ("theta", 0.0118, -0.0166, 591.7),
-            ("psi", -0.0002, -0.0147, 97.3),
-        ];
-        for (name, takeoff, landing, want) in rows {
+        let table = &crate::paper_claims::TABLE3;
+        let rows = [(1, 33.9), (3, 20.5), (4, 591.7), (5, 97.3)];
+        for (k, want) in rows {
+            let (name, takeoff, landing) = (table[k].channel, table[k].takeoff, table[k].landing);
             let got = delta_gamma(takeoff, landing);
             assert!(
                 (got - want).abs() < 0.05 + 0.001 * want,
@@ -413,12 +410,10 @@ mod tests {
     #[test]
     fn table_3_percentages_against_the_rounding_of_its_exponents() {
         // y, φ, θ, ψ: the printed percentage lies within what the rounded inputs allow.
-        for (gi, gj, printed) in [
-            (-0.0084, -0.0170, 33.95),
-            (0.0362, 0.0239, 20.54),
-            (0.0118, -0.0166, 597.29),
-            (-0.0002, -0.0147, 97.27),
-        ] {
+        for k in [1, 3, 4, 5] {
+            let row = &crate::paper_claims::TABLE3[k];
+            let (gi, gj) = (row.takeoff, row.landing);
+            let printed: f64 = row.delta_gamma_printed.parse().unwrap();
             let (lo, hi) = range(gi, 5e-5, gj, 5e-5);
             assert!(
                 lo <= printed && printed <= hi,
@@ -428,9 +423,10 @@ mod tests {
         // x and z: the printed 100.35 % and 17.38 % (or 47.38 %, the extraction garbles the
         // arrow) are not reachable from the printed exponents — a discrepancy of the
         // paper's Table 3, reported as such.
-        let (lo, hi) = range(0.0481, 5e-5, -0.001, 5e-4);
+        let t = &crate::paper_claims::TABLE3;
+        let (lo, hi) = range(t[0].takeoff, 5e-5, t[0].landing, 5e-4);
         assert!(!(lo..=hi).contains(&100.35), "x: [{lo}, {hi}]");
-        let (lo, hi) = range(-0.0164, 5e-5, -0.0447, 5e-5);
+        let (lo, hi) = range(t[2].takeoff, 5e-5, t[2].landing, 5e-5);
         assert!(
             !(lo..=hi).contains(&17.38) && !(lo..=hi).contains(&47.38),
             "z: [{lo}, {hi}]"

@@ -45,6 +45,7 @@ pub mod flight_test;
 pub mod frames;
 pub mod identify;
 pub mod paper_cases;
+pub mod paper_claims;
 pub mod quadrotor;
 pub mod rotors;
 pub mod scenario;

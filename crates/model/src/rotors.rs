@@ -48,6 +48,11 @@ impl RotorSet {
         ]
     }
 
+    /// Total thrust (N) of four equal rotors at speed `omega` (rad/s): `4 k_F ω²`.
+    pub fn total_thrust(&self, omega: f64) -> f64 {
+        4.0 * self.k_f * omega * omega
+    }
+
     /// The rotor speed (rad/s) at which four equal rotors give total thrust `thrust` (N).
     pub fn hover_speed(&self, thrust: f64) -> f64 {
         (thrust.max(0.0) / (4.0 * self.k_f)).sqrt()
@@ -83,5 +88,14 @@ mod tests {
         let u = r.mix([3.0; 4]);
         assert_eq!(&u[1..], &[0.0, 0.0, 0.0]);
         assert!((r.hover_speed(u[0]) - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn total_thrust_is_the_mixers_thrust_and_inverts_hover_speed() {
+        let r = RotorSet::from_coefficients(0.226, 1.225, 0.0114, 0.001, 0.32);
+        let w = 1130.0;
+        let u = r.mix([w; 4]);
+        assert!((r.total_thrust(w) - u[0]).abs() <= 1e-12 * u[0]);
+        assert!((r.hover_speed(r.total_thrust(w)) - w).abs() < 1e-9);
     }
 }

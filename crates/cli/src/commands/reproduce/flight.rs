@@ -124,7 +124,7 @@ fn test3() -> Result<String> {
         )?;
         let m = &s.model;
         let w = m.vehicle.rpm_max * RPM_TO_RAD_S;
-        let max_thrust = 4.0 * m.rotors.k_f * w * w;
+        let max_thrust = m.rotors.total_thrust(w);
         parts.push(match hover_rpm(m, 100.0) {
             Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
             Err(_) => {

@@ -6,7 +6,8 @@ mod flight;
 mod report;
 
 use crate::output_path::Staged;
-use report::{build_report, f4, lam1, main_window, phase};
+use report::{build_report, f4};
+use tetherlyap_model::paper_claims::{TABLE3, lam1, main_window, phase};
 
 use crate::commands::analyze::{analysis_json, channel_figure};
 use crate::plot::{Figure as Fig, Panel, Series, write_figure};
@@ -36,16 +37,6 @@ pub struct ReproduceArgs {
     #[arg(long)]
     json: bool,
 }
-
-/// Table 3 of the paper: channel, takeoff, landing, printed Δγ (%).
-const TABLE3: [(&str, f64, f64, &str); 6] = [
-    ("x", 0.0481, -0.001, "100.35"),
-    ("y", -0.0084, -0.0170, "33.95"),
-    ("z", -0.0164, -0.0447, "17.38"),
-    ("phi", 0.0362, 0.0239, "20.54"),
-    ("theta", 0.0118, -0.0166, "597.29"),
-    ("psi", -0.0002, -0.0147, "97.27"),
-];
 
 pub(super) fn group(results: &[CaseResult], f: Figure) -> Vec<&CaseResult> {
     results.iter().filter(|r| r.case.figure == f).collect()
@@ -215,7 +206,13 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         "paper_inputs_delta_gamma_percent",
     ])?;
     let mut t3_rows = Vec::new();
-    for (k, (name, pt, pl, pd)) in TABLE3.iter().enumerate() {
+    for (k, row) in TABLE3.iter().enumerate() {
+        let (name, pt, pl, pd) = (
+            row.channel,
+            &row.takeoff,
+            &row.landing,
+            row.delta_gamma_printed,
+        );
         let (ot, ol) = match (
             takeoff.and_then(|w| w.channels()),
             landing.and_then(|w| w.channels()),

@@ -4,31 +4,8 @@
 use super::group;
 use crate::commands::analyze::CHANNEL_NOTE;
 use crate::report::{Block, Report};
-use tetherlyap_model::analysis::WindowResult;
 use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons};
-
-pub(super) fn phase<'a>(r: &'a CaseResult, name: &str) -> Option<&'a WindowResult> {
-    r.analysis
-        .as_ref()
-        .ok()?
-        .phases
-        .iter()
-        .find(|p| p.name == name)
-}
-
-/// The window a hover-type case is judged on (its only phase).
-pub(super) fn main_window(r: &CaseResult) -> Option<&WindowResult> {
-    r.analysis
-        .as_ref()
-        .ok()?
-        .phases
-        .first()
-        .filter(|w| w.spectrum.is_some())
-}
-
-pub(super) fn lam1(w: &WindowResult) -> f64 {
-    w.spectrum.as_ref().map_or(f64::NAN, |s| s.exponents[0])
-}
+use tetherlyap_model::paper_claims::{Verdict, evaluate_claims, main_window};
 
 /// The table cells of a spectrum: the six channel exponents, λ1, the sum and the largest
 /// standard error.
@@ -87,24 +64,19 @@ fn channel_header() -> Vec<String> {
     h
 }
 
-/// A verdict that takes the statistics into account: a difference smaller than twice its
-/// standard error supports nothing.
-fn verdict(ok: bool, diff: f64, se: f64) -> String {
-    if diff.abs() < 2.0 * se {
-        format!(
-            "**inconclusive** (the difference, {:.4} 1/s, is within 2 batch-means standard errors, {:.4}; the batches of a window started from the identity frame also carry its transient, so this yardstick is conservative)",
-            diff.abs(),
-            2.0 * se
-        )
-    } else if ok {
-        "**supported**".into()
-    } else {
-        "**not supported**".into()
+/// A verdict in words; an inconclusive one says why.
+fn verdict(v: Verdict) -> String {
+    match v {
+        Verdict::Inconclusive {
+            difference,
+            yardstick,
+        } => format!(
+            "**inconclusive** (the difference, {difference:.4} 1/s, is within 2 batch-means standard errors, {yardstick:.4}; the batches of a window started from the identity frame also carry its transient, so this yardstick is conservative)"
+        ),
+        Verdict::Supported => "**supported**".into(),
+        Verdict::NotSupported => "**not supported**".into(),
+        Verdict::NotTestable => "**not testable** (fewer than two radii fly)".into(),
     }
-}
-
-fn se1(w: &WindowResult) -> f64 {
-    w.spectrum.as_ref().map_or(f64::NAN, |s| s.stderr[0])
 }
 
 /// A section of the report for one group of cases: heading, optional text, the table of
@@ -249,73 +221,43 @@ pub(super) fn build_report(
         "The paper's conclusions against our model".into(),
     ));
     let mut items = Vec::new();
-    match (phase(case1, "takeoff"), phase(case1, "landing")) {
-        (Some(t), Some(l)) if t.spectrum.is_some() && l.spectrum.is_some() => {
-            let (lt, ll) = (lam1(t), lam1(l));
-            items.push(format!(
-                "(1) Landing more stable than takeoff: {}. Largest finite-time exponent λ1 = {} (takeoff, {:.0} s window) vs {} (landing, {:.0} s window). In our model both come from the polynomially growing attitude–position chains of the open-loop vehicle (bias ~ k ln(T)/T, larger for the shorter landing window), not from the cable length; the sum of the spectrum, which is exact (= mean trace of J), is {} vs {}.",
-                verdict(ll < lt, ll - lt, se1(t).hypot(se1(l))), f4(lt), t.end - t.start, f4(ll), l.end - l.start,
-                f4(t.spectrum.as_ref().unwrap().sum), f4(l.spectrum.as_ref().unwrap().sum)
-            ));
-        }
-        _ => items
+    let claims = evaluate_claims(results);
+    match &claims.landing_vs_takeoff {
+        Some(c) => items.push(format!(
+            "(1) Landing more stable than takeoff: {}. Largest finite-time exponent λ1 = {} (takeoff, {:.0} s window) vs {} (landing, {:.0} s window). In our model both come from the polynomially growing attitude–position chains of the open-loop vehicle (bias ~ k ln(T)/T, larger for the shorter landing window), not from the cable length; the sum of the spectrum, which is exact (= mean trace of J), is {} vs {}.",
+            verdict(c.verdict), f4(c.lam1.0), c.window_s.0, f4(c.lam1.1), c.window_s.1,
+            f4(c.sum.0), f4(c.sum.1)
+        )),
+        None => items
             .push("(1) Landing vs takeoff: not evaluated (a phase has no airborne window).".into()),
     }
-    let yl: Vec<(f64, f64, f64, f64)> = yaw
-        .iter()
-        .filter_map(|r| {
-            let w = main_window(r)?;
-            let psi = r.analysis.as_ref().ok()?.trajectory.states.last()?[5];
-            Some((r.case.value, lam1(w), psi, se1(w)))
-        })
-        .collect();
-    if yl.len() == 3 {
-        // Lower Ω1 = Ω3 means a larger yaw moment and a larger yaw angle.
-        let larger_yaw_more_stable = yl[0].1 < yl[1].1 && yl[1].1 < yl[2].1;
+    if let Some(c) = &claims.yaw {
+        let (a, b, d) = (c.cases[0], c.cases[1], c.cases[2]);
         items.push(format!(
             "(2) The larger the yaw angle, the more stable: {}. λ1 = {} / {} / {} for Ω1 = Ω3 = 5,800 / 7,800 / 9,800 rpm, whose final yaw angles are {:.0} / {:.0} / {:.0} rad.",
-            verdict(larger_yaw_more_stable, yl[2].1 - yl[0].1, yl[0].3.hypot(yl[2].3)), f4(yl[0].1), f4(yl[1].1), f4(yl[2].1), yl[0].2, yl[1].2, yl[2].2
+            verdict(c.verdict), f4(a.1), f4(b.1), f4(d.1), a.2, b.2, d.2
         ));
     }
-    let rl: Vec<String> = radius
+    let rl: Vec<String> = claims
+        .radius
+        .cases
         .iter()
-        .map(|r| match main_window(r) {
-            Some(w) => format!("R = {} m: λ1 = {}", r.case.value, f4(lam1(w))),
-            None => format!(
-                "R = {} m: cannot fly ({})",
-                r.case.value,
-                r.analysis.as_ref().err().cloned().unwrap_or_default()
-            ),
+        .map(|(r, v)| match v {
+            Ok(l) => format!("R = {r} m: λ1 = {}", f4(*l)),
+            Err(why) => format!("R = {r} m: cannot fly ({why})"),
         })
         .collect();
-    let flown: Vec<(f64, f64, f64)> = radius
-        .iter()
-        .filter_map(|r| {
-            let w = main_window(r)?;
-            Some((r.case.value, lam1(w), se1(w)))
-        })
-        .collect();
-    let big_more_stable = flown.windows(2).all(|w| w[0].1 <= w[1].1); // radii listed large to small
     items.push(format!(
         "(3) High stability depends on a large propeller radius: {} among the radii our model can fly ({}). With C_T unchanged the thrust falls like R⁴, so the smaller propellers hover much lower or not at all — the paper's comparison at equal rotor speed is not a like-for-like hover.",
-        if flown.len() >= 2 {
-            let (a, b) = (flown[0], flown[flown.len() - 1]);
-            verdict(big_more_stable, a.1 - b.1, a.2.hypot(b.2))
-        } else {
-            "**not testable** (fewer than two radii fly)".into()
-        },
+        verdict(claims.radius.verdict),
         rl.join("; ")
     ));
-    let change = |g: &[&CaseResult]| -> Option<(f64, f64)> {
-        let (calm, strong) = (main_window(g.first()?)?, main_window(g.get(1)?)?);
-        Some((lam1(strong) - lam1(calm), se1(strong).hypot(se1(calm))))
-    };
-    match (change(&wh), change(&wv)) {
-        (Some((dh, sh)), Some((dv, sv))) => items.push(format!(
+    match &claims.wind {
+        Some(c) => items.push(format!(
             "(4) Horizontal stability more affected by gusts than vertical: {}. Going from 0.2 to 6 m/s changes λ1 by {:+.4} ± {:.4} 1/s for horizontal wind and by {:+.4} ± {:.4} 1/s for vertical wind.",
-            verdict(dh.abs() > dv.abs(), dh.abs() - dv.abs(), sh.hypot(sv)), dh, sh, dv, sv
+            verdict(c.verdict), c.horizontal.0, c.horizontal.1, c.vertical.0, c.vertical.1
         )),
-        _ => items.push("(4) Wind: not evaluated (a wind case failed).".into()),
+        None => items.push("(4) Wind: not evaluated (a wind case failed).".into()),
     }
     items.push("(5) Plausibility of the prototype's parameters: **cannot be tested here**. The paper's Table 2 (intrinsic parameters) is empty in the published text, so mass, arm, C_M, cable and drag are assumptions of ours (marked in the preset), and C_T is derived from the very hover it is supposed to confirm; Table 1's inertias imply different masses per row through eq. 29 (about 1.6, 1.8 and 4.4 kg, docs/model.md §10).".into());
     r.push(Block::List(items));
