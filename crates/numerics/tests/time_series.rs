@@ -169,3 +169,30 @@ fn cao_finds_the_dimension_and_tells_noise_from_chaos() {
     assert!(r.e2.iter().all(|v| (v - 1.0).abs() < 0.05), "{r:?}");
     assert!(h.e2[0] < 0.7, "{h:?}");
 }
+
+/// The divergence curve and the neighbour search run in parallel blocks: the numbers must
+/// be the same, bit for bit, on one thread or several.
+#[test]
+fn rosenstein_is_identical_on_any_number_of_threads() {
+    let xs = tetherlyap_numerics::reference_systems::lorenz_x(9000, 0.01);
+    let s = tetherlyap_numerics::series::RosensteinSettings {
+        dim: 5,
+        lag: 11,
+        theiler: 100,
+        trajectory_len: 150,
+        fit_range: None,
+    };
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| rosenstein(&xs, &s).unwrap())
+    };
+    let one = on(1);
+    for threads in [2, 3, 7] {
+        let many = on(threads);
+        assert_eq!(one.curve, many.curve, "{threads} threads");
+        assert_eq!(one.per_sample.to_bits(), many.per_sample.to_bits());
+    }
+}

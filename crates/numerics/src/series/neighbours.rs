@@ -5,6 +5,7 @@
 use super::SeriesError;
 use super::groups::Groups;
 use kiddo::{Chebyshev, ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 use std::num::NonZero;
 
 /// For each point, its nearest neighbour `j` with `|i − j| > theiler` and the squared
@@ -50,50 +51,59 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
             .filter_map(|(d, g)| groups.first_outside(g, i, theiler).map(|j| (j, d)))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
     };
-    let mut out: Vec<Option<(usize, f64)>> = Vec::with_capacity(n);
-    for i in 0..n {
-        // Neighbours travel along trajectories: the successor of the previous point's
-        // neighbour is usually close to the answer, so every point within its distance is
-        // a short list (a few temporal neighbours and the true nearest one). Where it is
-        // not close (maps, projections that do not fix the future) the radius would hold
-        // many points: then a few nearest are asked for instead.
-        let guess = out
-            .last()
-            .copied()
-            .flatten()
-            .map(|(j, d2)| (j + 1, d2))
-            .filter(|&(c, _)| c < n && c.abs_diff(i) > theiler);
-        if let Some((c, d2_prev)) = guess {
-            let r = dist2(&pts[i], &pts[c]);
-            if r <= 16.0 * d2_prev {
-                let found = tree
-                    .query(&pts[i])
-                    .within::<SquaredEuclidean<f64>>(r)
-                    .unsorted()
-                    .execute();
-                let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
-                if best.is_some() {
-                    out.push(best);
-                    continue;
+    // Blocks of points are searched in parallel; each answer is the exact nearest
+    // neighbour (ties to the lowest index), so the result does not depend on the split.
+    let search = |range: std::ops::Range<usize>| {
+        let mut out: Vec<Option<(usize, f64)>> = Vec::with_capacity(range.len());
+        for i in range {
+            // Neighbours travel along trajectories: the successor of the previous point's
+            // neighbour is usually close to the answer, so every point within its distance is
+            // a short list (a few temporal neighbours and the true nearest one). Where it is
+            // not close (maps, projections that do not fix the future) the radius would hold
+            // many points: then a few nearest are asked for instead.
+            let guess = out
+                .last()
+                .copied()
+                .flatten()
+                .map(|(j, d2)| (j + 1, d2))
+                .filter(|&(c, _)| c < n && c.abs_diff(i) > theiler);
+            if let Some((c, d2_prev)) = guess {
+                let r = dist2(&pts[i], &pts[c]);
+                if r <= 16.0 * d2_prev {
+                    let found = tree
+                        .query(&pts[i])
+                        .within::<SquaredEuclidean<f64>>(r)
+                        .unsorted()
+                        .execute();
+                    let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
+                    if best.is_some() {
+                        out.push(best);
+                        continue;
+                    }
                 }
             }
+            // Otherwise ask for more candidates until one lies outside the Theiler window.
+            let mut k = 9.min(gn);
+            let found = loop {
+                let found = tree
+                    .query(&pts[i])
+                    .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(k.max(1)).unwrap())
+                    .execute();
+                let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
+                if best.is_some() || k >= gn {
+                    break best;
+                }
+                k = (2 * k).min(gn);
+            };
+            out.push(found);
         }
-        // Otherwise ask for more candidates until one lies outside the Theiler window.
-        let mut k = 9.min(gn);
-        let found = loop {
-            let found = tree
-                .query(&pts[i])
-                .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(k.max(1)).unwrap())
-                .execute();
-            let best = best_of(i, &mut found.iter().map(|q| (q.distance, q.item as usize)));
-            if best.is_some() || k >= gn {
-                break best;
-            }
-            k = (2 * k).min(gn);
-        };
-        out.push(found);
-    }
-    out
+        out
+    };
+    const BLOCK: usize = 4096;
+    (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .flat_map_iter(|b| search(b * BLOCK..((b + 1) * BLOCK).min(n)))
+        .collect()
 }
 
 /// As [`nearest_brute`], with a k-d tree (dimensions 1–16).

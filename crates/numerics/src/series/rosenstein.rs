@@ -121,24 +121,33 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
         .enumerate()
         .filter_map(|(i, j)| j.map(|(j, _)| (i, j)))
         .collect();
-    // One step k per task, its sum over the pairs in their order: the same numbers,
-    // bit for bit, on any number of threads.
-    let per_step: Vec<(f64, usize)> = (0..k_len)
+    // Steps are summed in blocks, one block per task, each step's sum over the pairs in
+    // their order: the same numbers, bit for bit, on any number of threads. Within a
+    // block the squared differences of the two orbits are formed once per sample and
+    // summed per step in coordinate order, as the distance of the embedded vectors is.
+    const BLOCK: usize = 32;
+    let lag = s.lag;
+    let span = (m - 1) * lag;
+    let per_step: Vec<(f64, usize)> = (0..k_len.div_ceil(BLOCK))
         .into_par_iter()
-        .map(|k| {
-            let (mut sum, mut count) = (0.0, 0usize);
+        .flat_map_iter(|b| {
+            let (k0, k1) = (b * BLOCK, ((b + 1) * BLOCK).min(k_len));
+            let mut sums = vec![(0.0, 0usize); k1 - k0];
+            let mut sq = vec![0.0; k1 - k0 + span];
             for &(i, j) in &pairs {
-                let (a, b) = (
-                    &e.points[(i + k) * m..(i + k + 1) * m],
-                    &e.points[(j + k) * m..(j + k + 1) * m],
-                );
-                let d2: f64 = a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum();
-                if d2 > 0.0 {
-                    sum += 0.5 * d2.ln();
-                    count += 1;
+                for (t, v) in sq.iter_mut().enumerate() {
+                    let d = x[i + k0 + t] - x[j + k0 + t];
+                    *v = d * d;
+                }
+                for (k, acc) in sums.iter_mut().enumerate() {
+                    let d2: f64 = (0..m).map(|c| sq[k + c * lag]).sum();
+                    if d2 > 0.0 {
+                        acc.0 += 0.5 * d2.ln();
+                        acc.1 += 1;
+                    }
                 }
             }
-            (sum, count)
+            sums
         })
         .collect();
     let (sums, counts): (Vec<f64>, Vec<usize>) = per_step.into_iter().unzip();
