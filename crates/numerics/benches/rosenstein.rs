@@ -28,6 +28,18 @@ fn bench(c: &mut Criterion) {
     g.bench_function("lorenz_x_10k_m10", |b| {
         b.iter(|| rosenstein(&small, &settings).unwrap().per_sample)
     });
+    // nolds.lyap_r's settings of the end-to-end comparison (issue 11): m = 10, lag 10,
+    // Theiler 100, 300 steps.
+    let nolds = RosensteinSettings {
+        dim: 10,
+        lag: 10,
+        theiler: 100,
+        trajectory_len: 300,
+        fit_range: None,
+    };
+    g.bench_function("lorenz_x_10k_nolds_lyap_r_settings", |b| {
+        b.iter(|| rosenstein(&small, &nolds).unwrap().per_sample)
+    });
     g.finish();
     let mut g = c.benchmark_group("eckmann");
     g.sample_size(10);
