@@ -5,7 +5,30 @@
 
 use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
 use crate::flight_log::{ChannelStability, FlightLog, channel_stability};
-use crate::scenario::Scenario;
+use crate::scenario::{PhaseFile, Scenario, ScenarioFile};
+
+/// The paper's flight Test 2 as a scenario: the `paper-flight` preset with the heading
+/// turned to `psi` (rad) after the climb (from 46 to 55 s) and held through the hover and
+/// the landing, analysed over the turned hover (60–90 s).
+pub fn yaw_test(psi: f64) -> ScenarioFile {
+    let mut f = ScenarioFile::preset("paper-flight").expect("the built-in presets parse");
+    if let Some(c) = f.controller.as_mut() {
+        c.setpoints = vec![
+            vec![0.0, 0.0, 0.0, 0.0, 0.0],
+            vec![20.0, 0.0, 0.0, 100.0, 0.0],
+            vec![46.0, 0.0, 0.0, 100.0, 0.0],
+            vec![55.0, 0.0, 0.0, 100.0, psi],
+            vec![93.0, 0.0, 0.0, 100.0, psi],
+            vec![113.0, 0.0, 0.0, -0.5, psi],
+        ];
+    }
+    f.phase = vec![PhaseFile {
+        name: "turned".into(),
+        start: 60.0,
+        end: 90.0,
+    }];
+    f
+}
 
 /// One phase: the model's channel exponents and the data's estimates.
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 //! (every case is analysed independently and sequentially inside).
 
 use crate::analysis::{Analysis, AnalysisSettings, analyze};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{PhaseFile, RotorsFile, Scenario, ScenarioError, ScenarioFile};
 use crate::trim::{equilibrium_altitude, hover_rpm};
 use rayon::prelude::*;
 
@@ -50,42 +50,41 @@ pub struct CaseResult {
     pub wall_s: f64,
 }
 
-fn set(k: &str, v: impl ToString) -> (String, String) {
-    (k.to_string(), v.to_string())
+/// A change to the paper preset (typed, as a library user makes one).
+type Change = fn(&mut ScenarioFile, f64);
+
+/// The paper preset with `change` applied for the swept `value`.
+fn paper_with(change: Change, value: f64) -> ScenarioFile {
+    let mut f = ScenarioFile::paper();
+    change(&mut f, value);
+    f
 }
 
-fn schedule(rows: &[(f64, [f64; 4])]) -> String {
-    let r: Vec<String> = rows
-        .iter()
-        .map(|(t, w)| format!("[{t}, {}, {}, {}, {}]", w[0], w[1], w[2], w[3]))
-        .collect();
-    format!("[{}]", r.join(", "))
-}
-
-/// A hover at `(0, 0, z0)` from rest with the given schedule, analysed over one `hover`
-/// phase covering the whole run.
+/// A hover at `(0, 0, z0)` from rest with the given schedule, analysed over one `phase`
+/// from `from` to the end of the run.
 fn hover(
-    extra: &[(String, String)],
+    mut f: ScenarioFile,
     rows: &[(f64, [f64; 4])],
     z0: f64,
     duration: f64,
     phase: &str,
     from: f64,
 ) -> Result<Scenario, ScenarioError> {
-    let mut sets = extra.to_vec();
-    sets.extend([
-        set("rotors.schedule", schedule(rows)),
-        set(
-            "initial.state",
-            format!("[0.0, 0.0, {z0}, 0, 0, 0, 0, 0, 0, 0, 0, 0]"),
-        ),
-        set("sim.duration", duration),
-        set(
-            "phase",
-            format!("[{{ name = \"{phase}\", start = {from}, end = {duration} }}]"),
-        ),
-    ]);
-    Scenario::paper(&sets)
+    f.rotors = Some(RotorsFile {
+        schedule: rows
+            .iter()
+            .map(|(t, w)| vec![*t, w[0], w[1], w[2], w[3]])
+            .collect(),
+    });
+    f.controller = None;
+    f.initial.state = vec![0.0, 0.0, z0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    f.sim.duration = duration;
+    f.phase = vec![PhaseFile {
+        name: phase.into(),
+        start: from,
+        end: duration,
+    }];
+    f.build("preset paper")
 }
 
 /// Horizons of a run.
@@ -113,7 +112,7 @@ impl Horizons {
 /// The cases of the paper (Case 1 with the tension sweep, Cases 2–4).
 pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
     let mut cases = Vec::new();
-    let base = Scenario::paper(&[])?;
+    let base = ScenarioFile::paper().build("preset paper")?;
     let rpm0 = crate::scenario::preset::HOVER_RPM;
     cases.push(Case {
         id: "case1".into(),
@@ -124,17 +123,24 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
     });
     // Fig. 12: a winch holding a constant tension; the hover re-trimmed for each tension.
     for &t in h.tensions {
-        let extra = vec![
-            set("tether.model", "\"constant-tension\""),
-            set("tether.tension", t),
-            set("vehicle.rpm_max", 40000.0),
-        ];
-        let s = Scenario::paper(&extra)?;
+        let extra: Change = |f, t| {
+            f.tether.model = "constant-tension".into();
+            f.tether.tension = Some(t);
+            f.vehicle.rpm_max = 40000.0;
+        };
+        let s = paper_with(extra, t).build("preset paper")?;
         let scenario = hover_rpm(&s.model, 100.0)
             .map_err(|e| e.to_string())
             .and_then(|p| {
-                hover(&extra, &[(0.0, [p.rpm; 4])], 100.0, h.hover, "hover", 0.0)
-                    .map_err(|e| e.to_string())
+                hover(
+                    paper_with(extra, t),
+                    &[(0.0, [p.rpm; 4])],
+                    100.0,
+                    h.hover,
+                    "hover",
+                    0.0,
+                )
+                .map_err(|e| e.to_string())
             });
         cases.push(Case {
             id: format!("tension_{t}"),
@@ -156,19 +162,20 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
             figure: Figure::Yaw,
             label: format!("Case 2: Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 = {w} rpm"),
             value: w,
-            scenario: hover(&[], &rows, 100.0, h.hover, "yawing", 3.0).map_err(|e| e.to_string()),
+            scenario: hover(ScenarioFile::paper(), &rows, 100.0, h.hover, "yawing", 3.0)
+                .map_err(|e| e.to_string()),
         });
     }
     // Fig. 14 (Case 3): propeller radius at 10,800 rpm, other parameters unchanged: each
     // radius hovers at its own open-loop equilibrium altitude, if it has one.
     for r in [0.226, 0.200, 0.165] {
-        let extra = vec![set("vehicle.rotor_radius", r)];
-        let s = Scenario::paper(&extra)?;
+        let extra: Change = |f, r| f.vehicle.rotor_radius = r;
+        let s = paper_with(extra, r).build("preset paper")?;
         let scenario = equilibrium_altitude(&s.model, rpm0)
             .map_err(|e| format!("R = {r} m: {e}"))
             .and_then(|p| {
                 hover(
-                    &extra,
+                    paper_with(extra, r),
                     &[(0.0, [rpm0; 4])],
                     p.altitude,
                     h.hover,
@@ -192,12 +199,19 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         (Figure::WindVertical, [0.0, 0.0, 1.0]),
     ] {
         for (v, retrim) in [(0.2, false), (6.0, false), (6.0, true)] {
-            let wind = format!("[{}, {}, {}]", dir[0] * v, dir[1] * v, dir[2] * v);
-            let extra = vec![set("wind.steady", &wind)];
-            let mut scenario = hover(&extra, &[(0.0, [rpm0; 4])], 100.0, h.hover, "hover", 0.0)
-                .map_err(|e| e.to_string());
+            let mut windy = ScenarioFile::paper();
+            windy.wind.steady = [dir[0] * v, dir[1] * v, dir[2] * v];
+            let mut scenario = hover(
+                windy.clone(),
+                &[(0.0, [rpm0; 4])],
+                100.0,
+                h.hover,
+                "hover",
+                0.0,
+            )
+            .map_err(|e| e.to_string());
             if retrim {
-                scenario = scenario.and_then(|s| retrimmed(&s, &extra, h.hover));
+                scenario = scenario.and_then(|s| retrimmed(&s, windy, h.hover));
             }
             let kind = if fig == Figure::WindHorizontal {
                 "horizontal"
@@ -225,7 +239,7 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
 
 /// The "optimized propeller speed" of Case 4: the rotor speed that cancels the net
 /// vertical force where the untrimmed flight ends.
-fn retrimmed(s: &Scenario, extra: &[(String, String)], duration: f64) -> Result<Scenario, String> {
+fn retrimmed(s: &Scenario, file: ScenarioFile, duration: f64) -> Result<Scenario, String> {
     let traj = crate::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ())
         .map_err(|f| f.error.to_string())?;
     let (t, x) = (*traj.t.last().unwrap(), traj.states.last().unwrap());
@@ -237,7 +251,7 @@ fn retrimmed(s: &Scenario, extra: &[(String, String)], duration: f64) -> Result<
         return Err("no re-trimmed rotor speed: the wind alone lifts the vehicle".into());
     }
     let rpm = w2.sqrt() / crate::rotors::RPM_TO_RAD_S;
-    hover(extra, &[(0.0, [rpm; 4])], 100.0, duration, "hover", 0.0).map_err(|e| e.to_string())
+    hover(file, &[(0.0, [rpm; 4])], 100.0, duration, "hover", 0.0).map_err(|e| e.to_string())
 }
 
 /// Runs every case on the current rayon pool; the order of the results is that of the

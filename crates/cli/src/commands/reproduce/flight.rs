@@ -10,7 +10,7 @@ use std::path::Path;
 use tetherlyap_model::analysis::AnalysisSettings;
 use tetherlyap_model::flight_log::CHANNELS;
 use tetherlyap_model::flight_test::{FlightComparison, PhaseComparison, compare_flight};
-use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 
 const LABELS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
 
@@ -49,14 +49,7 @@ fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Re
     let runs: Vec<Result<FlightComparison>> = yaws
         .par_iter()
         .map(|psi| {
-            let sets = [
-                (
-                    "controller.setpoints".to_string(),
-                    format!("[[0,0,0,0,0],[20,0,0,100,0],[46,0,0,100,0],[55,0,0,100,{psi}],[93,0,0,100,{psi}],[113,0,0,-0.5,{psi}]]"),
-                ),
-                ("phase".to_string(), "[{name=\"turned\", start=60.0, end=90.0}]".to_string()),
-            ];
-            let s = Scenario::preset("paper-flight", &sets)?;
+            let s = tetherlyap_model::flight_test::yaw_test(*psi).build("preset paper-flight")?;
             compare_flight(&s, settings).map_err(|e| anyhow!("yaw sweep ψ = {psi}: {e}"))
         })
         .collect();
@@ -118,10 +111,9 @@ fn test3() -> Result<String> {
     use tetherlyap_model::trim::hover_rpm;
     let mut parts = Vec::new();
     for r in [0.226, 0.200, 0.165] {
-        let s = Scenario::preset(
-            "paper-flight",
-            &[("vehicle.rotor_radius".into(), r.to_string())],
-        )?;
+        let mut f = ScenarioFile::preset("paper-flight")?;
+        f.vehicle.rotor_radius = r;
+        let s = f.build("preset paper-flight")?;
         let m = &s.model;
         let w = m.vehicle.rpm_max * RPM_TO_RAD_S;
         let max_thrust = m.rotors.total_thrust(w);
