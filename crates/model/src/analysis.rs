@@ -10,7 +10,6 @@
 //! Ground contact is non-smooth: every window is clipped to the airborne part of the
 //! flight (after lift-off, before touchdown), and the clipping is reported.
 
-use crate::quadrotor::STATE_NAMES;
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
@@ -366,7 +365,7 @@ pub fn delta_gamma(gamma_i: f64, gamma_j: f64) -> f64 {
 
 /// Names of the channels (the first six states).
 pub fn channel_names() -> &'static [&'static str] {
-    &STATE_NAMES[..6]
+    &crate::quadrotor::CHANNEL_NAMES
 }
 
 #[cfg(test)]

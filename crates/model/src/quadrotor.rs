@@ -25,6 +25,20 @@ pub const STATE_NAMES: [&str; 12] = [
     "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
 ];
 
+/// The six channels of the paper's per-channel exponents: position and Euler angles, by
+/// their state names (`x y z phi theta psi`).
+pub const CHANNEL_NAMES: [&str; 6] = [
+    STATE_NAMES[0],
+    STATE_NAMES[1],
+    STATE_NAMES[2],
+    STATE_NAMES[3],
+    STATE_NAMES[4],
+    STATE_NAMES[5],
+];
+
+/// The channels' symbols for plots and tables (`x y z φ θ ψ`).
+pub const CHANNEL_SYMBOLS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
+
 /// The whole model: vehicle, environment, tether, wind and rotor commands.
 #[derive(Debug, Clone)]
 pub struct Quadrotor {

@@ -141,7 +141,7 @@ fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
 /// The paper-style figure: one panel per channel (x … ψ), the running channel exponent of
 /// each window against the time since that window's start.
 pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Result<()> {
-    let names = ["x", "y", "z", "φ", "θ", "ψ"];
+    let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
     let panels = (0..6)
         .map(|k| Panel {
             y_label: format!("γ_{}", names[k]),

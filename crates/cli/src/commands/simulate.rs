@@ -9,7 +9,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tetherlyap_model::quadrotor::{Quadrotor, STATE_NAMES};
+use tetherlyap_model::quadrotor::{CHANNEL_SYMBOLS, Quadrotor, STATE_NAMES};
 use tetherlyap_model::simulate::{Event, SimFailure, Trajectory, simulate};
 
 /// Arguments of `simulate`.
@@ -94,12 +94,12 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
     let panels = vec![
         Panel {
             y_label: "position (m)".into(),
-            series: vec![state(0, "x"), state(1, "y"), state(2, "z")],
+            series: (0..3).map(|c| state(c, CHANNEL_SYMBOLS[c])).collect(),
             band: None,
         },
         Panel {
             y_label: "attitude (rad)".into(),
-            series: vec![state(3, "φ"), state(4, "θ"), state(5, "ψ")],
+            series: (3..6).map(|c| state(c, CHANNEL_SYMBOLS[c])).collect(),
             band: None,
         },
         Panel {

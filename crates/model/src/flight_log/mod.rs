@@ -10,7 +10,7 @@ pub use phases::detect_phases;
 pub use stability::{ChannelStability, channel_stability};
 
 /// The channels, in order: position (m) and Euler angles (rad) in our frames.
-pub const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+pub const CHANNELS: [&str; 6] = crate::quadrotor::CHANNEL_NAMES;
 
 /// Why a flight log cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -8,7 +8,7 @@ use std::path::Path;
 use tetherlyap_model::flight_log::{ChannelStability, FlightLog};
 use tetherlyap_model::scenario::Phase;
 
-const LABELS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
+const LABELS: [&str; 6] = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
 
 /// Writes `DIR/STEM.svg` and `DIR/STEM.png`.
 fn write_both(dir: &Path, stem: &str, fig: &Figure<'_>) -> Result<()> {
@@ -132,7 +132,7 @@ pub(super) fn write_outputs(
     // The log as analysed (resampled, in our frames) and the results.
     let mut w = csv::Writer::from_path(dir.join("log.csv"))
         .with_context(|| format!("cannot write {}", dir.join("log.csv").display()))?;
-    w.write_record(["t", "x", "y", "z", "phi", "theta", "psi"])?;
+    w.write_record(std::iter::once("t").chain(tetherlyap_model::quadrotor::CHANNEL_NAMES))?;
     for i in 0..log.t.len() {
         let mut row = vec![log.t[i].to_string()];
         row.extend(log.channels.iter().map(|c| c[i].to_string()));

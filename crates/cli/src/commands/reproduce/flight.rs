@@ -12,7 +12,7 @@ use tetherlyap_model::flight_log::CHANNELS;
 use tetherlyap_model::flight_test::{FlightComparison, PhaseComparison, compare_flight};
 use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 
-const LABELS: [&str; 6] = ["x", "y", "z", "φ", "θ", "ψ"];
+const LABELS: [&str; 6] = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
 
 fn data_lambda(p: &PhaseComparison, c: usize, dt: f64) -> Option<f64> {
     p.data[c].lyapunov(dt)

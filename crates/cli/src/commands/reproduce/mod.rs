@@ -71,7 +71,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             .filter_map(|r| Some((r.case.value, f(main_window(r)?))))
             .collect()
     };
-    let names = ["x", "y", "z", "φ", "θ", "ψ"];
+    let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
     let channels = (0..6)
         .map(|k| Series {
             markers: false,
