@@ -6,7 +6,7 @@
 use tetherlyap_model::analysis::{AnalysisSettings, analyze, channel_names};
 use tetherlyap_model::scenario::ScenarioFile;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), tetherlyap_model::Error> {
     let scenario = ScenarioFile::paper().build("example analyze_spectrum")?;
     // Re-orthonormalise every 0.1 s, as the paper's analysis does.
     let an = analyze(&scenario, &AnalysisSettings { tau: 0.1 }, &mut ())?;

@@ -6,7 +6,7 @@
 use tetherlyap_model::scenario::{ScenarioFile, TetherFile};
 use tetherlyap_model::simulate::simulate;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), tetherlyap_model::Error> {
     let mut file = ScenarioFile::paper();
     // 4 m/s from the west (E, m/s), and 110 m of cable with EA = 2e5 N.
     file.wind.steady = [4.0, 0.0, 0.0];

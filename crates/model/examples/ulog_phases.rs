@@ -7,7 +7,7 @@
 use tetherlyap_model::flight_log::{CHANNELS, FlightLog, channel_stability, detect_phases, ulog};
 use tetherlyap_model::scenario::Phase;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), tetherlyap_model::Error> {
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
             env!("CARGO_MANIFEST_DIR"),

@@ -31,6 +31,9 @@
 //!   equilibrium, [`identify`] its parameter identification (eq. 29, rotor bench fits),
 //!   [`flight_test`] its flight-test comparison.
 //!
+//! Every layer has its own structured error; [`Error`] wraps them all, so that `?` works
+//! across layers.
+//!
 //! `crates/model/examples/` shows each step in a few lines of Rust: `simulate_in_wind`,
 //! `analyze_spectrum`, `ulog_phases`.
 #![warn(missing_docs)]
@@ -40,6 +43,7 @@
 pub mod air;
 pub mod analysis;
 pub mod controller;
+mod error;
 pub mod flight_log;
 pub mod flight_test;
 pub mod frames;
@@ -54,3 +58,5 @@ pub mod simulate;
 pub mod tether;
 pub mod trim;
 pub mod vehicle;
+
+pub use error::{Error, Result};

@@ -6,7 +6,7 @@ mod phases;
 mod stability;
 pub mod ulog;
 
-pub use phases::detect_phases;
+pub use phases::{PhaseError, detect_phases};
 pub use stability::{ChannelStability, channel_stability};
 
 /// The channels, in order: position (m) and Euler angles (rad) in our frames.

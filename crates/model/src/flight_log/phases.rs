@@ -3,6 +3,35 @@
 
 use crate::scenario::Phase;
 
+/// Why no takeoff–hover–landing flight was found in an altitude profile.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PhaseError {
+    /// Too few samples.
+    #[error("{samples} samples are too few to find flight phases")]
+    TooFew {
+        /// Number of samples.
+        samples: usize,
+    },
+    /// The altitude barely changes.
+    #[error("the altitude rises only {rise:.2} m above its start: no takeoff or landing to find")]
+    NoRise {
+        /// Rise from the ground level to the top level (m).
+        rise: f64,
+    },
+    /// The profile has another shape.
+    #[error(
+        "{why}: the altitude profile is not a takeoff–hover–landing flight (ground {ground:.2} m, top {top:.2} m)"
+    )]
+    NotAFlight {
+        /// What breaks the pattern, with its time and level.
+        why: String,
+        /// Ground level (m).
+        ground: f64,
+        /// Top level (m).
+        top: f64,
+    },
+}
+
 /// Takeoff, hover and landing found in an altitude series `z` (m, up) at times `t` (s).
 /// With `R` the rise from the ground level (median of the first 2 % of samples) to the top
 /// level (95th percentile of the altitude, smoothed over about 1 s): takeoff runs from the
@@ -11,10 +40,10 @@ use crate::scenario::Phase;
 /// another shape — the vehicle dropping more than halfway between the first and the last
 /// time at the top, never coming back to its starting level, or climbing again after it
 /// came down — is refused with the reason: nothing is detected.
-pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, String> {
+pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, PhaseError> {
     let n = t.len();
     if n < 10 || z.len() != n {
-        return Err(format!("{n} samples are too few to find flight phases"));
+        return Err(PhaseError::TooFew { samples: n });
     }
     let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
     let half = ((0.5 / dt).round() as usize).clamp(0, n / 4);
@@ -36,9 +65,7 @@ pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, String> {
     let top = sorted[(0.95 * (n - 1) as f64) as usize];
     let rise = top - ground;
     if rise < 0.5 {
-        return Err(format!(
-            "the altitude rises only {rise:.2} m above its start: no takeoff or landing to find"
-        ));
+        return Err(PhaseError::NoRise { rise });
     }
     let (lo, hi) = (ground + 0.05 * rise, top - 0.05 * rise);
     let first_high = smooth
@@ -53,11 +80,7 @@ pub fn detect_phases(t: &[f64], z: &[f64]) -> Result<Vec<Phase>, String> {
         .iter()
         .rposition(|v| *v <= lo)
         .unwrap_or(0);
-    let not_a_flight = |why: String| {
-        Err(format!(
-            "{why}: the altitude profile is not a takeoff–hover–landing flight (ground {ground:.2} m, top {top:.2} m)"
-        ))
-    };
+    let not_a_flight = |why: String| Err(PhaseError::NotAFlight { why, ground, top });
     // One hover: between the first and last time at the top the vehicle never comes
     // down more than halfway.
     if let Some(k) = smooth[first_high..=last_high]
@@ -149,10 +172,15 @@ mod tests {
             })
             .collect();
         let err = detect_phases(&t, &z).unwrap_err();
-        assert!(err.contains("not a takeoff–hover–landing flight"), "{err}");
+        assert!(matches!(err, PhaseError::NotAFlight { .. }), "{err}");
+        assert!(
+            err.to_string()
+                .contains("not a takeoff–hover–landing flight"),
+            "{err}"
+        );
         // Ending in the air at the top level: no landing either.
         let z2: Vec<f64> = t.iter().map(|&t| (t * 5.0).min(50.0)).collect();
         let err = detect_phases(&t, &z2).unwrap_err();
-        assert!(err.contains("never comes back"), "{err}");
+        assert!(err.to_string().contains("never comes back"), "{err}");
     }
 }

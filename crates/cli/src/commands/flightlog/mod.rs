@@ -227,7 +227,7 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
             Ok(found) => phases.extend(found),
             Err(why) => {
                 eprintln!("warning: {}: no phases detected: {why}", a.file.display());
-                detection = json!(why);
+                detection = json!(why.to_string());
             }
         }
     }
