@@ -204,7 +204,7 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         Err(AnalysisFailure { error, .. }) => return Err(error.into()),
     };
     let wall_s = start.elapsed().as_secs_f64();
-    let mut v = analysis_json(&s.source_name, &an, wall_s);
+    let mut v = crate::json_out::versioned(analysis_json(&s.source_name, &an, wall_s));
     v["notes"] = json!(s.notes);
     v["complete"] = json!(failure.is_none());
     if let Some(e) = &failure {

@@ -136,7 +136,7 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
             .collect();
         if a.json {
             let v: Vec<_> = rows.iter().map(|(ax, r, w, l, i, m)| json!({"axis": ax, "r": r, "omega": w, "a": l, "inertia": i, "implied_mass": m})).collect();
-            println!("{}", json!({"rows": v}));
+            println!("{}", crate::json_out::versioned(json!({"rows": v})));
         } else {
             println!("Table 1 of the paper, eq. 29 solved for the mass:");
             for (ax, r, w, l, i, m) in &rows {
@@ -208,7 +208,7 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
         if let Some(f) = fit {
             v["fit"] = json!({"period": f.period, "decay": f.decay, "amplitude": f.amplitude, "residual_std": f.residual_std, "r2": f.r2});
         }
-        println!("{v}");
+        println!("{}", crate::json_out::versioned(v));
     } else {
         if let Some(f) = fit {
             println!(
@@ -335,14 +335,14 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         let fit = |x: &tetherlyap_model::identify::Fit| json!({"value": x.k, "se": x.se, "ci95": [x.ci95.0, x.ci95.1]});
         println!(
             "{}",
-            json!({
+            crate::json_out::versioned(json!({
                 "n": f.n, "radius": a.radius, "air_density": a.air_density,
                 "k_f": f.k_f.k, "k_m": f.k_m.k, "ct": f.ct.k, "cm": f.cm.k,
                 "k_f_fit": fit(&f.k_f), "k_m_fit": fit(&f.k_m), "ct_fit": fit(&f.ct), "cm_fit": fit(&f.cm),
                 "ci95_k_f": [f.k_f.ci95.0, f.k_f.ci95.1], "ci95_k_m": [f.k_m.ci95.0, f.k_m.ci95.1],
                 "ci95_ct": [f.ct.ci95.0, f.ct.ci95.1], "ci95_cm": [f.cm.ci95.0, f.cm.ci95.1],
                 "r2_thrust": f.k_f.r2, "r2_torque": f.k_m.r2,
-            })
+            }))
         );
     } else {
         println!("samples       {}", f.n);

@@ -279,7 +279,7 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
         }
-        println!("{v}");
+        println!("{}", crate::json_out::versioned(v));
     } else {
         print_table(&sys, &p, &spec, check.as_ref(), wall_s);
     }

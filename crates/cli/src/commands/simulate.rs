@@ -218,7 +218,7 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
         }
-        println!("{v}");
+        println!("{}", crate::json_out::versioned(v));
     } else {
         println!(
             "scenario      {} (tether {})",

@@ -35,7 +35,7 @@ pub fn run(a: &TrimArgs) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            json!({
+            crate::json_out::versioned(json!({
                 "tether": s.model.tether.name(),
                 "altitude": p.altitude,
                 "rpm": p.rpm,
@@ -44,7 +44,7 @@ pub fn run(a: &TrimArgs) -> Result<()> {
                 "tension": p.tension,
                 "cable_length": p.cable_length,
                 "cable_unstretched": s.model.tether.unstretched_length(),
-            })
+            }))
         );
     } else {
         println!(

@@ -268,7 +268,7 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
             json!({"name": p.name, "start": p.start, "end": p.end, "channels": channels})
         })
         .collect();
-    let summary = json!({
+    let summary = crate::json_out::versioned(json!({
         "source": a.file.display().to_string(), "format": loaded.format, "start": t0, "end": t1,
         "samples": log.t.len(), "dt": dt, "time_origin": loaded.origin,
         "damage": loaded.damage.as_ref().map(|d| json!({"offset": d.offset, "what": d.what})),
@@ -276,7 +276,7 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         "non_finite_dropped": loaded.non_finite,
         "phase_detection_failed": detection, "phases": phase_json,
         "wall_s": start.elapsed().as_secs_f64(),
-    });
+    }));
     if let Some(staged) = &staged {
         outputs::write_outputs(staged.begin()?, &a.file, log, &phases, &results, &summary)?;
         staged.publish()?;

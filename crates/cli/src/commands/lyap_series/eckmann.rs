@@ -71,7 +71,7 @@ pub(super) fn run(
     if a.json {
         println!(
             "{}",
-            json!({
+            crate::json_out::versioned(json!({
                 "method": "eckmann", "exponents": exponents, "lyapunov": exponents[0],
                 "per_sample": r.per_sample, "dt": dt, "emb_dim": s.dim, "matrix_dim": settings.matrix_dim,
                 "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
@@ -79,7 +79,7 @@ pub(super) fn run(
                 "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
                 "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.fnn, "cao": cao_json(&c.cao),
                 "mean_period": c.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
-            })
+            }))
         );
     } else {
         println!("{}", header_lines(a, x.len(), dt, c));

@@ -357,12 +357,12 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            json!({
+            crate::json_out::versioned(json!({
                 "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
                 "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
                 "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
                 "r2": d.r2, "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao), "dropped_rows": dropped, "wall_s": wall_s,
-            })
+            }))
         );
     } else {
         println!("{}", header_lines(a, x.len(), dt, &choice));

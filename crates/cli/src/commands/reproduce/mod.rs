@@ -269,9 +269,9 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
         .collect();
     std::fs::write(
         dir.join("results.json"),
-        serde_json::to_string_pretty(
-            &json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight}),
-        )?,
+        serde_json::to_string_pretty(&crate::json_out::versioned(
+            json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight}),
+        ))?,
     )?;
 
     std::fs::write(dir.join("report.md"), report.markdown())?;
@@ -285,7 +285,9 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "flight_s": flight_s, "wall_s": wall_s, "quick": a.quick})
+            crate::json_out::versioned(
+                json!({"out": dir, "cases": n, "threads": threads, "compute_s": compute_s, "flight_s": flight_s, "wall_s": wall_s, "quick": a.quick})
+            )
         );
     } else {
         println!(

@@ -1,0 +1,46 @@
+//! Every `--json` output carries `schema_version` (issue 11): field names are an
+//! interface, and readers can tell which layout they hold.
+
+mod common;
+
+fn write(name: &str, text: &str) -> String {
+    let p = common::scratch("schema").join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn every_json_output_has_a_schema_version() {
+    let mut series = String::from("t,x\n");
+    let mut v = 0.3f64;
+    for i in 0..2000 {
+        v = 3.9 * v * (1.0 - v);
+        series.push_str(&format!("{},{v}\n", i as f64 * 0.01));
+    }
+    let series = write("series.csv", &series);
+    let mut log = String::from("t,x,y,z,phi,theta,psi\n");
+    for i in 0..400 {
+        let t = i as f64 * 0.05;
+        log.push_str(&format!("{t},{},{},{},0,0,0\n", t.sin(), (1.3 * t).cos(), (0.7 * t).sin()));
+    }
+    let log = write("log.csv", &log);
+    let bench = write(
+        "bench.csv",
+        "rpm,thrust,torque\n1000,1.0,0.01\n2000,4.1,0.04\n3000,8.9,0.09\n4000,16.2,0.16\n",
+    );
+    let runs: [&[&str]; 9] = [
+        &["lyap", "lorenz", "--time", "10", "--json"],
+        &["trim", "--altitude", "100", "--json"],
+        &["simulate", "--set", "sim.duration=5", "--json"],
+        &["analyze", "--set", "sim.duration=30", "--set", "phase=[]", "--json", "--quiet"],
+        &["lyap-series", &series, "--column", "x", "--time-column", "t", "--json"],
+        &["lyap-series", &series, "--column", "x", "--time-column", "t", "--method", "eckmann", "--json"],
+        &["flightlog", &log, "--json"],
+        &["identify", "inertia", "--paper-table1", "--json"],
+        &["identify", "rotor", &bench, "--radius", "0.2", "--json"],
+    ];
+    for args in runs {
+        let v = common::json(args);
+        assert_eq!(v["schema_version"], 1, "{args:?}");
+    }
+}
