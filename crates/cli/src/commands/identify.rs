@@ -4,6 +4,7 @@ use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use anyhow::{Context, Result, bail};
+use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 use clap::{Args, Subcommand};
 use serde_json::json;
 use std::path::PathBuf;
@@ -303,31 +304,24 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                 );
             }
         }
-        let text = match &a.from {
-            Some(p) => std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read {}", p.display()))?,
-            None => tetherlyap_model::scenario::preset::paper(),
+        // The base scenario (a file, checked as any scenario is, or the paper preset) as
+        // typed values; the fitted values go into their fields.
+        let mut file = match &a.from {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .with_context(|| format!("cannot read {}", p.display()))?;
+                let shown = p.display().to_string();
+                Scenario::from_toml(&text, &shown, &[])?;
+                toml::from_str::<ScenarioFile>(&text).with_context(|| shown.clone())?
+            }
+            None => ScenarioFile::paper(),
         };
-        let mut table: toml::Table =
-            toml::from_str(&text).context("the base scenario is not valid TOML")?;
-        let sets = vec![
-            ("vehicle.rotor_radius".to_string(), a.radius.to_string()),
-            (
-                "vehicle.thrust_coefficient".to_string(),
-                format!("{:e}", f.ct.k),
-            ),
-            (
-                "vehicle.moment_coefficient".to_string(),
-                format!("{:e}", f.cm.k),
-            ),
-            (
-                "environment.air_density".to_string(),
-                a.air_density.to_string(),
-            ),
-        ];
-        tetherlyap_model::scenario::apply_overrides(&mut table, &sets, "identify")?;
-        let body = toml::to_string(&table)?;
-        tetherlyap_model::scenario::Scenario::from_toml(&body, &out.display().to_string(), &[])?;
+        file.vehicle.rotor_radius = a.radius;
+        file.vehicle.thrust_coefficient = f.ct.k;
+        file.vehicle.moment_coefficient = f.cm.k;
+        file.environment.air_density = a.air_density;
+        file.build(&out.display().to_string())?;
+        let body = file.to_toml();
         std::fs::write(out, format!("# Written by `tetherlyap identify rotor {}`: rotor_radius, thrust_coefficient,\n# moment_coefficient and air_density from the bench fit.\n{body}", a.bench.display()))
             .with_context(|| format!("cannot write {}", out.display()))?;
     }
