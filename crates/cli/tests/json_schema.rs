@@ -21,7 +21,12 @@ fn every_json_output_has_a_schema_version() {
     let mut log = String::from("t,x,y,z,phi,theta,psi\n");
     for i in 0..400 {
         let t = i as f64 * 0.05;
-        log.push_str(&format!("{t},{},{},{},0,0,0\n", t.sin(), (1.3 * t).cos(), (0.7 * t).sin()));
+        log.push_str(&format!(
+            "{t},{},{},{},0,0,0\n",
+            t.sin(),
+            (1.3 * t).cos(),
+            (0.7 * t).sin()
+        ));
     }
     let log = write("log.csv", &log);
     let bench = write(
@@ -32,9 +37,35 @@ fn every_json_output_has_a_schema_version() {
         &["lyap", "lorenz", "--time", "10", "--json"],
         &["trim", "--altitude", "100", "--json"],
         &["simulate", "--set", "sim.duration=5", "--json"],
-        &["analyze", "--set", "sim.duration=30", "--set", "phase=[]", "--json", "--quiet"],
-        &["lyap-series", &series, "--column", "x", "--time-column", "t", "--json"],
-        &["lyap-series", &series, "--column", "x", "--time-column", "t", "--method", "eckmann", "--json"],
+        &[
+            "analyze",
+            "--set",
+            "sim.duration=30",
+            "--set",
+            "phase=[]",
+            "--json",
+            "--quiet",
+        ],
+        &[
+            "lyap-series",
+            &series,
+            "--column",
+            "x",
+            "--time-column",
+            "t",
+            "--json",
+        ],
+        &[
+            "lyap-series",
+            &series,
+            "--column",
+            "x",
+            "--time-column",
+            "t",
+            "--method",
+            "eckmann",
+            "--json",
+        ],
         &["flightlog", &log, "--json"],
         &["identify", "inertia", "--paper-table1", "--json"],
         &["identify", "rotor", &bench, "--radius", "0.2", "--json"],

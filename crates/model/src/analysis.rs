@@ -31,7 +31,7 @@ impl Default for AnalysisSettings {
 }
 
 /// One analysed window.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct WindowResult {
     /// Name (`flight` for the whole airborne flight).
     pub name: String,
@@ -55,13 +55,16 @@ impl WindowResult {
 }
 
 /// What ends the airborne flight.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum AirborneEnd {
     /// The vehicle touched down.
+    #[serde(rename = "touchdown")]
     Touchdown,
     /// The simulation ended with the vehicle in the air.
+    #[serde(rename = "end of simulation")]
     EndOfSimulation,
     /// The simulation failed (the analysis covers what it finished).
+    #[serde(rename = "simulation failed")]
     SimulationFailed,
 }
 
@@ -77,7 +80,7 @@ impl AirborneEnd {
 }
 
 /// The analysis of a scenario.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct Analysis {
     /// The simulated trajectory it was computed along.
     pub trajectory: Trajectory,

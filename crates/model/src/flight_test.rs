@@ -31,7 +31,7 @@ pub fn yaw_test(psi: f64) -> ScenarioFile {
 }
 
 /// One phase: the model's channel exponents and the data's estimates.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct PhaseComparison {
     /// Phase name.
     pub name: String,
@@ -46,7 +46,7 @@ pub struct PhaseComparison {
 }
 
 /// The comparison over a scenario's phases.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct FlightComparison {
     /// The model-based analysis (trajectory included).
     pub analysis: Analysis,

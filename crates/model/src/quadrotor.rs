@@ -61,7 +61,7 @@ pub struct Quadrotor {
 }
 
 /// Quantities reported along a trajectory besides the state.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Outputs {
     /// Actual rotor speeds (rpm).
     pub rpm: [f64; 4],

@@ -17,7 +17,7 @@ pub struct SimSettings {
 }
 
 /// A contact event.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum Event {
     /// The thrust lifted the vehicle off the ground at this time (s).
     LiftOff(f64),
@@ -26,7 +26,7 @@ pub enum Event {
 }
 
 /// Output rows of a simulation.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Trajectory {
     /// Times (s).
     pub t: Vec<f64>,

@@ -5,7 +5,7 @@ use crate::quadrotor::Quadrotor;
 use crate::rotors::RPM_TO_RAD_S;
 
 /// A vertical equilibrium at `(0, 0, altitude)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TrimPoint {
     /// Altitude (m).
     pub altitude: f64,

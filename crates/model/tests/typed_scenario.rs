@@ -54,3 +54,30 @@ fn typed_values_are_checked_with_the_key_named() {
             .contains("known: paper")
     );
 }
+
+/// Results are data (issue 11): an analysis serialises, with the field names of the
+/// `--json` outputs where they overlap.
+#[test]
+fn results_serialise() {
+    let mut f = ScenarioFile::paper();
+    f.sim.duration = 30.0;
+    f.phase.clear();
+    let s = f.build("typed").unwrap();
+    let an = tetherlyap_model::analysis::analyze(
+        &s,
+        &tetherlyap_model::analysis::AnalysisSettings { tau: 0.1 },
+        &mut (),
+    )
+    .unwrap();
+    let v = serde_json::to_value(&an.flight).unwrap();
+    let sp = &v["spectrum"];
+    assert_eq!(sp["exponents"].as_array().unwrap().len(), 12);
+    assert_eq!(
+        sp["sum"].as_f64(),
+        Some(an.flight.spectrum.as_ref().unwrap().sum)
+    );
+    assert_eq!(
+        serde_json::to_value(an.airborne_end).unwrap(),
+        "end of simulation"
+    );
+}

@@ -4,13 +4,13 @@ use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::{NonFinite, dropped_summary, read_columns_with};
 use anyhow::{Context, Result, bail};
-use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 use clap::{Args, Subcommand};
 use serde_json::json;
 use std::path::PathBuf;
 use tetherlyap_model::identify::{
     Bifilar, Measured, PAPER_TABLE_1, RotorBench, fit_damped_sine, fit_rotor, implied_mass, inertia,
 };
+use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 
 /// Arguments of `identify`.
 #[derive(Debug, Args)]

@@ -61,7 +61,7 @@ fn check_gaps(name: &str, s: &Samples, max_gap: f64) -> Result<(), FlightLogErro
 }
 
 /// A logged flight on an even grid.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FlightLog {
     /// Sample times (s).
     pub t: Vec<f64>,

@@ -7,7 +7,7 @@ use tetherlyap_numerics::series::{
 };
 
 /// One channel of one phase.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ChannelStability {
     /// Number of samples.
     pub samples: usize,

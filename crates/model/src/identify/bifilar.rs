@@ -3,7 +3,7 @@
 //! of the oscillation (rad/s; the paper calls it the period, but its Table 1 gives rad/s).
 
 /// A value with its standard uncertainty.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Measured {
     /// The value.
     pub value: f64,
@@ -19,7 +19,7 @@ impl Measured {
 }
 
 /// A bifilar-pendulum measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Bifilar {
     /// Mass (kg).
     pub mass: Measured,

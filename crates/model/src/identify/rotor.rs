@@ -7,7 +7,7 @@ use super::{IdentifyError, t95};
 use crate::rotors::RPM_TO_RAD_S;
 
 /// Bench samples.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct RotorBench {
     /// Rotor speed (rpm).
     pub rpm: Vec<f64>,
@@ -18,7 +18,7 @@ pub struct RotorBench {
 }
 
 /// A one-parameter fit `y = k x`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Fit {
     /// The coefficient.
     pub k: f64,
@@ -31,7 +31,7 @@ pub struct Fit {
 }
 
 /// The rotor identification.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RotorFit {
     /// `k_F` (N·s²).
     pub k_f: Fit,

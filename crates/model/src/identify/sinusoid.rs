@@ -5,7 +5,7 @@
 use super::IdentifyError;
 
 /// The fitted oscillation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SineFit {
     /// Angular frequency ω (rad/s).
     pub omega: f64,

@@ -33,7 +33,7 @@ pub struct ScenarioError {
 }
 
 /// A named time window of the flight.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Phase {
     /// Name.
     pub name: String,

@@ -21,7 +21,7 @@ pub use paper::PaperCatenary;
 use tetherlyap_numerics::Scalar;
 
 /// What the tether does to the drone at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TetherLoad<T> {
     /// Force on the drone in E (N).
     pub force: [T; 3],

@@ -2,7 +2,7 @@
 //! Kaplan–Yorke dimension.
 
 /// Running estimates against time since the start of accumulation.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct History {
     /// Times since the start of accumulation.
     pub t: Vec<f64>,

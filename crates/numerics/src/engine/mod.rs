@@ -152,7 +152,7 @@ pub trait Observer {
 impl Observer for () {}
 
 /// The result of a spectrum run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Spectrum {
     /// Exponents, sorted descending (1/time unit, or per iteration for a map).
     pub exponents: Vec<f64>,

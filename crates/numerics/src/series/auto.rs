@@ -52,7 +52,7 @@ pub struct AutoRequest {
 
 /// The settings chosen, and the diagnostics computed on the way (`None` or empty where
 /// nothing needed them).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct AutoChoice {
     /// The settings.
     pub settings: RosensteinSettings,

@@ -5,7 +5,7 @@ use super::SeriesError;
 use super::neighbours::chebyshev_neighbours;
 
 /// Cao's statistics for `d = 1 … d_max`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Cao {
     /// `E1(d) = E(d + 1) / E(d)`: tends to 1 once `d` is large enough.
     pub e1: Vec<f64>,

@@ -110,7 +110,7 @@ impl EckmannSettings {
 }
 
 /// Eckmann's result.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EckmannResult {
     /// Exponents per sample, largest first.
     pub per_sample: Vec<f64>,

@@ -7,7 +7,7 @@ use super::neighbours::nearest_kdtree;
 use rayon::prelude::*;
 
 /// Settings; `None` means automatic.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct RosensteinSettings {
     /// Embedding dimension.
     pub dim: usize,
@@ -22,7 +22,7 @@ pub struct RosensteinSettings {
 }
 
 /// The divergence curve and its fit.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Divergence {
     /// `⟨ln d_i(k)⟩` for `k = 0 … trajectory_len − 1`.
     pub curve: Vec<f64>,
