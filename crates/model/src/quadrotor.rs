@@ -119,6 +119,28 @@ impl Quadrotor {
         self.controller.as_ref().map_or(0, CascadePid::states)
     }
 
+    /// The full initial state from the rigid body's 12 values `[x y z φ θ ψ u v w p q r]`
+    /// (m, rad, m/s, rad/s). The layout: the rigid body; the four rotor speeds (rad/s)
+    /// with motor lag, starting at their first command; a lumped-mass cable's node
+    /// positions then velocities (m, m/s; at its static equilibrium, slack on the ground
+    /// when the drone is on it); the controller's integrals, starting at zero.
+    pub fn initial_state(&self, body: &[f64; 12]) -> Vec<f64> {
+        let mut x0 = body.to_vec();
+        if self.has_motor_lag() {
+            x0.extend([0.0; 4]);
+        }
+        if let Tether::LumpedMass(lm) = &self.tether {
+            x0.extend(lm.initial_nodes([x0[0], x0[1], x0[2]]));
+        }
+        x0.extend(std::iter::repeat_n(0.0, self.controller_states()));
+        if self.has_motor_lag() {
+            let w = self.command(0.0, &x0);
+            x0[12..16].copy_from_slice(&w);
+        }
+        debug_assert_eq!(self.dim(), x0.len());
+        x0
+    }
+
     /// The measured `[x y z φ θ ψ]` (m, rad): the state plus the sensor noise at `t`.
     pub fn measured<T: Scalar>(&self, t: f64, x: &[T]) -> [T; 6] {
         let n = self.sensors.as_ref().map_or([0.0; 6], |s| s.at(t));

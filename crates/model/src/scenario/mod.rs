@@ -377,22 +377,10 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
             "θ must lie strictly between −π/2 and π/2 (Euler angles are singular there)",
         ));
     }
-    let mut x0 = f.initial.state.clone();
-    if model.has_motor_lag() {
-        x0.extend([0.0; 4]);
-    }
-    if let Tether::LumpedMass(lm) = &model.tether {
-        // Nodes start at the static equilibrium for the initial position (slack on the
-        // ground when the drone is on it).
-        x0.extend(lm.initial_nodes([x0[0], x0[1], x0[2]]));
-    }
-    // Controller integrals start at zero; motors at their first command.
-    x0.extend(std::iter::repeat_n(0.0, model.controller_states()));
-    if model.has_motor_lag() {
-        let w = model.command(0.0, &x0);
-        x0[12..16].copy_from_slice(&w);
-    }
-    debug_assert_eq!(model.dim(), x0.len());
+    let body: [f64; 12] = f.initial.state[..12]
+        .try_into()
+        .expect("12 values, checked");
+    let x0 = model.initial_state(&body);
 
     let mut phases: Vec<Phase> = Vec::new();
     let mut notes = Vec::new();
