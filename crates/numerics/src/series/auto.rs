@@ -159,13 +159,13 @@ pub fn choose_embedding(x: &[f64], req: &AutoRequest) -> Result<AutoChoice, Seri
     let dim = match (req.dim, req.dim_criterion) {
         (Some(m), _) => m,
         (None, DimCriterion::FalseNeighbours) => fnn_dim.unwrap_or(1),
-        (None, DimCriterion::Cao) => cao.as_ref().and_then(|c| c.dim).ok_or_else(|| {
-            SeriesError::Setting(format!(
-                "Cao's E1 never reaches 0.9 up to d = {} (noise-like data?); give the \
-                 embedding dimension",
-                d_max.unwrap_or(0)
-            ))
-        })?,
+        (None, DimCriterion::Cao) => {
+            cao.as_ref()
+                .and_then(|c| c.dim)
+                .ok_or(SeriesError::CaoNoDimension {
+                    d_max: d_max.unwrap_or(0),
+                })?
+        }
     };
     let trajectory_len = req
         .trajectory_len

@@ -19,11 +19,11 @@ pub struct Cao {
 fn e_and_star(x: &[f64], d: usize, lag: usize, w: usize) -> Result<(f64, f64), SeriesError> {
     let count = x.len().saturating_sub(d * lag);
     if count < 2 * w + 3 {
-        return Err(SeriesError::TooShort(format!(
-            "{} samples are too few for Cao's statistics at d = {} with lag {lag}",
-            x.len(),
-            d + 1
-        )));
+        return Err(SeriesError::TooShortForCao {
+            samples: x.len(),
+            dim: d + 1,
+            lag,
+        });
     }
     let hoods = chebyshev_neighbours(x, count, d, lag, 1, w)?;
     let (mut sum_a, mut sum_star, mut used) = (0.0, 0.0, 0usize);
@@ -41,9 +41,7 @@ fn e_and_star(x: &[f64], d: usize, lag: usize, w: usize) -> Result<(f64, f64), S
         used += 1;
     }
     if used == 0 {
-        return Err(SeriesError::TooShort(format!(
-            "every nearest neighbour at d = {d} coincides with its point"
-        )));
+        return Err(SeriesError::CaoCoincident { dim: d });
     }
     Ok((sum_a / used as f64, sum_star / used as f64))
 }
@@ -58,9 +56,7 @@ pub fn cao(
     threshold: f64,
 ) -> Result<Cao, SeriesError> {
     if d_max == 0 || d_max > 15 || lag == 0 {
-        return Err(SeriesError::Setting(format!(
-            "Cao's method needs 1 ≤ d_max ≤ 15 and lag ≥ 1, got d_max = {d_max}, lag = {lag}"
-        )));
+        return Err(SeriesError::CaoSettings { d_max, lag });
     }
     let es = (1..=d_max + 1)
         .map(|d| e_and_star(x, d, lag, theiler))

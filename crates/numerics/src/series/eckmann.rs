@@ -54,11 +54,10 @@ impl EckmannSettings {
         min_tsep: usize,
     ) -> Result<Self, SeriesError> {
         if matrix_dim < 2 || emb_dim < matrix_dim || !(emb_dim - 1).is_multiple_of(matrix_dim - 1) {
-            return Err(SeriesError::Setting(format!(
-                "emb_dim − 1 = {} must be a multiple of matrix_dim − 1 = {} (matrix_dim ≥ 2)",
-                emb_dim as i64 - 1,
-                matrix_dim as i64 - 1
-            )));
+            return Err(SeriesError::EckmannDims {
+                emb_dim,
+                matrix_dim,
+            });
         }
         Ok(Self {
             matrix_dim,
@@ -159,22 +158,23 @@ pub fn eckmann(x: &[f64], s: &EckmannSettings) -> Result<EckmannResult, SeriesEr
     super::check_series(x)?;
     let (d, m) = (s.matrix_dim, s.step);
     if d == 0 || m == 0 || s.min_nb < d {
-        return Err(SeriesError::Setting(format!(
-            "Eckmann needs matrix_dim ≥ 1, step ≥ 1 and min_nb ≥ matrix_dim, got {d}, {m}, {}",
-            s.min_nb
-        )));
+        return Err(SeriesError::EckmannSettings {
+            matrix_dim: d,
+            step: m,
+            min_nb: s.min_nb,
+        });
     }
     // A point i needs x up to i + d·m (its map's image).
     let span = d * m;
     let span_search = (s.search_dim() - 1) * s.search_lag();
     if x.len() <= span.max(span_search) + s.min_nb + 2 * s.theiler + 1 {
-        return Err(SeriesError::TooShort(format!(
-            "{} samples are too few for matrix_dim {d}, step {m}, {} neighbours and a \
-             Theiler window of {}",
-            x.len(),
-            s.min_nb,
-            s.theiler
-        )));
+        return Err(SeriesError::TooShortForEckmann {
+            samples: x.len(),
+            matrix_dim: d,
+            step: m,
+            min_nb: s.min_nb,
+            theiler: s.theiler,
+        });
     }
     // Window and delay vectors span (d − 1)·m ≤ d·m samples.
     let count = x.len() - span;

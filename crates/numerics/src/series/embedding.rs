@@ -20,16 +20,15 @@ impl Embedding {
     /// Embeds `x` (needs `(m − 1) L + 1 ≤ n`).
     pub fn new(x: &[f64], dim: usize, lag: usize) -> Result<Self, SeriesError> {
         if dim == 0 || lag == 0 {
-            return Err(SeriesError::Setting(format!(
-                "embedding dimension and lag must be ≥ 1, got m = {dim}, lag = {lag}"
-            )));
+            return Err(SeriesError::BadEmbedding { dim, lag });
         }
         let span = (dim - 1) * lag;
         if x.len() <= span {
-            return Err(SeriesError::TooShort(format!(
-                "{} samples cannot be embedded with m = {dim}, lag = {lag}",
-                x.len()
-            )));
+            return Err(SeriesError::TooShortToEmbed {
+                samples: x.len(),
+                dim,
+                lag,
+            });
         }
         let count = x.len() - span;
         let mut points = Vec::with_capacity(count * dim);

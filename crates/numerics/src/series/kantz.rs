@@ -90,19 +90,18 @@ pub fn kantz(
     let k_len = s.trajectory_len.max(2);
     let count = e.count();
     if count <= k_len + 2 * s.theiler + 2 {
-        return Err(SeriesError::TooShort(format!(
-            "{count} embedded points are too few for {k_len} steps with a Theiler window of {}",
-            s.theiler
-        )));
+        return Err(SeriesError::TooShortForCurve {
+            points: count,
+            steps: k_len,
+            theiler: s.theiler,
+        });
     }
     let usable = count - k_len + 1;
     let m = s.dim;
     let eps = match eps {
         Some(v) if v > 0.0 => v,
         Some(v) => {
-            return Err(SeriesError::Setting(format!(
-                "the neighbourhood radius must be positive, got {v}"
-            )));
+            return Err(SeriesError::BadRadius { eps: v });
         }
         None => {
             let mut d: Vec<f64> = nearest_kdtree(&e.points[..usable * m], m, s.theiler)
@@ -111,9 +110,7 @@ pub fn kantz(
                 .map(|(_, d2)| d2.sqrt())
                 .collect();
             if d.is_empty() {
-                return Err(SeriesError::TooShort(
-                    "no neighbours outside the Theiler window".into(),
-                ));
+                return Err(SeriesError::NoNeighbours);
             }
             d.sort_by(f64::total_cmp);
             d[d.len() / 2]
@@ -157,9 +154,7 @@ pub fn kantz(
     }
     dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     if refs == 0 {
-        return Err(SeriesError::TooShort(format!(
-            "no reference point has a neighbour within ε = {eps:.3e}"
-        )));
+        return Err(SeriesError::NoneWithinRadius { eps });
     }
     let curve: Vec<f64> = sums
         .iter()

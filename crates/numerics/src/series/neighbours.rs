@@ -136,7 +136,7 @@ fn chebyshev_lists<const K: usize>(
     let gn = groups.unique.len();
     let cap = min_nb.max(MAX_TIED_NEIGHBOURS);
     let tree = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique)
-        .map_err(|e| SeriesError::Setting(format!("k-d tree: {e:?}")))?;
+        .map_err(|e| SeriesError::Tree(format!("{e:?}")))?;
     let cheb = |a: &[f64; K], b: &[f64; K]| {
         a.iter()
             .zip(b)
@@ -224,10 +224,11 @@ fn chebyshev_lists<const K: usize>(
                 break;
             }
             if k >= gn {
-                return Err(SeriesError::TooShort(format!(
-                    "point {i} has fewer than {min_nb} neighbours outside a Theiler window \
-                     of {theiler}"
-                )));
+                return Err(SeriesError::TooFewNeighbours {
+                    point: i,
+                    needed: min_nb,
+                    theiler,
+                });
             }
             k = (2 * k).min(gn);
         }
@@ -255,9 +256,7 @@ pub(crate) fn chebyshev_neighbours(
                         .collect();
                     chebyshev_lists::<$k>(&pts, min_nb, theiler)
                 })*
-                _ => Err(SeriesError::Setting(format!(
-                    "neighbour search in {dim} dimensions: at most 16 are supported"
-                ))),
+                _ => Err(SeriesError::TooManyDimensions { dim }),
             }
         };
     }

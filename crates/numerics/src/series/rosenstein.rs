@@ -72,9 +72,11 @@ pub(crate) fn choose_fit_range(
     let k_len = curve.len();
     match requested {
         Some((a, b)) if a + 2 <= b && b <= k_len => Ok((a, b)),
-        Some((a, b)) => Err(SeriesError::Setting(format!(
-            "fit range {a}:{b} must satisfy a + 2 ≤ b ≤ trajectory length {k_len}"
-        ))),
+        Some((a, b)) => Err(SeriesError::FitRange {
+            start: a,
+            end: b,
+            steps: k_len,
+        }),
         None => Ok(auto_range(curve)),
     }
 }
@@ -107,10 +109,11 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
     let k_len = s.trajectory_len.max(2);
     let count = e.count();
     if count <= k_len + 2 * s.theiler + 2 {
-        return Err(SeriesError::TooShort(format!(
-            "{count} embedded points are too few for a divergence curve of {k_len} steps with a Theiler window of {}",
-            s.theiler
-        )));
+        return Err(SeriesError::TooShortForCurve {
+            points: count,
+            steps: k_len,
+            theiler: s.theiler,
+        });
     }
     // Neighbours among the points that still have k_len successors.
     let usable = count - k_len + 1;
@@ -157,9 +160,7 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
         .map(|(s, c)| if *c > 0 { s / *c as f64 } else { f64::NAN })
         .collect();
     if curve.iter().any(|v| !v.is_finite()) {
-        return Err(SeriesError::TooShort(
-            "the divergence curve has empty steps (identical points?)".into(),
-        ));
+        return Err(SeriesError::EmptyCurveSteps);
     }
     let fit_range = choose_fit_range(s.fit_range, &curve)?;
     let (slope, icpt, r2) = line_fit(&curve, fit_range.0, fit_range.1);
