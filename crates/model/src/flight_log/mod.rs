@@ -15,18 +15,78 @@ pub const CHANNELS: [&str; 6] = crate::quadrotor::CHANNEL_NAMES;
 /// Why a flight log cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FlightLogError {
-    /// Too few samples, or none in common between position and attitude.
-    #[error("{0}")]
-    TooShort(String),
-    /// Times that do not increase, or a non-finite value.
-    #[error("{0}")]
-    Bad(String),
-    /// The even grid would exceed the memory limit.
+    /// Fewer than two samples of a topic.
+    #[error("{topic}: {samples} samples")]
+    TooFewSamples {
+        /// `position` or `attitude`.
+        topic: &'static str,
+        /// Samples found.
+        samples: usize,
+    },
+    /// Fewer than three rows of columns.
+    #[error("{rows} rows are too few")]
+    TooFewRows {
+        /// Rows found.
+        rows: usize,
+    },
+    /// A sample time that does not follow the one before it.
+    #[error("{topic}: sample {index}: time {t} s does not follow {previous} s")]
+    TimeNotIncreasing {
+        /// `position` or `attitude`.
+        topic: &'static str,
+        /// Index of the sample.
+        index: usize,
+        /// Its time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
+    /// A NaN or infinite value.
+    #[error("{topic}: sample {index} at {t} s is not finite")]
+    NonFinite {
+        /// `position` or `attitude`.
+        topic: &'static str,
+        /// Index of the sample.
+        index: usize,
+        /// Its time (s).
+        t: f64,
+    },
+    /// Position and attitude share no time range (or the step is not positive).
+    #[error(
+        "position ({}–{} s) and attitude ({}–{} s) share no time range at a step of {dt} s",
+        position.0, position.1, attitude.0, attitude.1
+    )]
+    NoCommonRange {
+        /// First and last position time (s).
+        position: (f64, f64),
+        /// First and last attitude time (s).
+        attitude: (f64, f64),
+        /// The step (s).
+        dt: f64,
+    },
+    /// No position or no attitude samples at all.
+    #[error("no position or no attitude samples")]
+    NoSamples,
+    /// The even grid would exceed the memory limit (the limit's own message).
     #[error("{0}")]
     TooLarge(String),
     /// Samples missing over a stretch longer than the largest gap interpolated across.
-    #[error("{0}")]
-    Gap(String),
+    #[error(
+        "{topic}: {count} gap(s) longer than {} s, the longest {} s without samples after t = {} s; resampling would invent the data in it (raise the bridged gap with --max-gap, or cut the log)",
+        show_rounded(*max_gap), show_rounded(*longest), show_rounded(*after)
+    )]
+    Gap {
+        /// `position` or `attitude`.
+        topic: &'static str,
+        /// Number of such gaps.
+        count: usize,
+        /// The largest gap bridged (s).
+        max_gap: f64,
+        /// The longest gap (s).
+        longest: f64,
+        /// Where it starts (s).
+        after: f64,
+    },
     /// Columns whose time steps differ, given without a step to resample at.
     #[error("the time column is not evenly sampled; give a step to resample at")]
     Uneven,
@@ -38,8 +98,13 @@ pub fn default_max_gap(step: f64) -> f64 {
     (50.0 * step).max(1.0)
 }
 
+/// A time for messages, to a microsecond (s).
+fn show_rounded(v: f64) -> String {
+    tetherlyap_numerics::limits::show((v * 1e6).round() / 1e6)
+}
+
 /// Refuses a gap between consecutive samples longer than `max_gap` (s).
-fn check_gaps(name: &str, s: &Samples, max_gap: f64) -> Result<(), FlightLogError> {
+fn check_gaps(name: &'static str, s: &Samples, max_gap: f64) -> Result<(), FlightLogError> {
     let gaps: Vec<(f64, f64)> = s
         .windows(2)
         .map(|w| (w[0].0, w[1].0 - w[0].0))
@@ -48,16 +113,13 @@ fn check_gaps(name: &str, s: &Samples, max_gap: f64) -> Result<(), FlightLogErro
     let Some(&(at, len)) = gaps.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
         return Ok(());
     };
-    let show = |v: f64| tetherlyap_numerics::limits::show((v * 1e6).round() / 1e6);
-    Err(FlightLogError::Gap(format!(
-        "{name}: {} gap(s) longer than {} s, the longest {} s without samples after t = {} s; \
-         resampling would invent the data in it (raise the bridged gap with --max-gap, or \
-         cut the log)",
-        gaps.len(),
-        show(max_gap),
-        show(len),
-        show(at)
-    )))
+    Err(FlightLogError::Gap {
+        topic: name,
+        count: gaps.len(),
+        max_gap,
+        longest: len,
+        after: at,
+    })
 }
 
 /// A logged flight on an even grid.
@@ -72,21 +134,21 @@ pub struct FlightLog {
 /// Timed samples of three quantities: `(t (s), [a, b, c])`.
 pub type Samples = [(f64, [f64; 3])];
 
-fn check(name: &str, s: &Samples) -> Result<(), FlightLogError> {
+fn check(name: &'static str, s: &Samples) -> Result<(), FlightLogError> {
     if s.len() < 2 {
-        return Err(FlightLogError::TooShort(format!(
-            "{name}: {} samples",
-            s.len()
-        )));
+        return Err(FlightLogError::TooFewSamples {
+            topic: name,
+            samples: s.len(),
+        });
     }
     for (i, w) in s.windows(2).enumerate() {
         if w[1].0 <= w[0].0 || !w[1].0.is_finite() {
-            return Err(FlightLogError::Bad(format!(
-                "{name}: sample {}: time {} s does not follow {} s",
-                i + 1,
-                w[1].0,
-                w[0].0
-            )));
+            return Err(FlightLogError::TimeNotIncreasing {
+                topic: name,
+                index: i + 1,
+                t: w[1].0,
+                previous: w[0].0,
+            });
         }
     }
     if let Some((i, _)) = s
@@ -94,10 +156,11 @@ fn check(name: &str, s: &Samples) -> Result<(), FlightLogError> {
         .enumerate()
         .find(|(_, v)| v.1.iter().any(|x| !x.is_finite()))
     {
-        return Err(FlightLogError::Bad(format!(
-            "{name}: sample {i} at {} s is not finite",
-            s[i].0
-        )));
+        return Err(FlightLogError::NonFinite {
+            topic: name,
+            index: i,
+            t: s[i].0,
+        });
     }
     Ok(())
 }
@@ -158,13 +221,11 @@ impl FlightLog {
         let pos_t: Vec<f64> = position.iter().map(|s| s.0).collect();
         let dt = dt.unwrap_or_else(|| median_step(&pos_t));
         if dt.is_nan() || dt <= 0.0 || t1 <= t0 {
-            return Err(FlightLogError::TooShort(format!(
-                "position ({}–{} s) and attitude ({}–{} s) share no time range at a step of {dt} s",
-                position[0].0,
-                position[position.len() - 1].0,
-                att[0].0,
-                att[att.len() - 1].0
-            )));
+            return Err(FlightLogError::NoCommonRange {
+                position: (position[0].0, position[position.len() - 1].0),
+                attitude: (att[0].0, att[att.len() - 1].0),
+                dt,
+            });
         }
         // The grid is counted before it is allocated: a gap of hours in a log, or a tiny
         // --dt, is refused with the numbers rather than interpolated into billions of rows.
@@ -207,9 +268,7 @@ impl FlightLog {
         max_gap: Option<f64>,
     ) -> Result<(FlightLog, f64), FlightLogError> {
         let (Some(p), Some(a)) = (f.position.first(), f.attitude.first()) else {
-            return Err(FlightLogError::TooShort(
-                "no position or no attitude samples".into(),
-            ));
+            return Err(FlightLogError::NoSamples);
         };
         let origin = p.0.min(a.0);
         let shift = |s: &[(f64, [f64; 3])]| -> Vec<(f64, [f64; 3])> {
@@ -229,10 +288,7 @@ impl FlightLog {
         max_gap: Option<f64>,
     ) -> Result<FlightLog, FlightLogError> {
         if t.len() < 3 {
-            return Err(FlightLogError::TooShort(format!(
-                "{} rows are too few",
-                t.len()
-            )));
+            return Err(FlightLogError::TooFewRows { rows: t.len() });
         }
         if let Some(dt) = dt {
             let pick = |c0: usize| -> Vec<(f64, [f64; 3])> {
