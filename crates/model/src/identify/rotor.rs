@@ -77,18 +77,17 @@ fn scaled(f: &Fit, s: f64) -> Fit {
 pub fn fit_rotor(b: &RotorBench, radius: f64, air_density: f64) -> Result<RotorFit, IdentifyError> {
     let n = b.rpm.len();
     if n < 3 || b.thrust.len() != n || b.torque.len() != n {
-        return Err(IdentifyError::Data(format!(
-            "need at least 3 samples of rpm, thrust and torque, got {n}"
-        )));
+        return Err(IdentifyError::BenchTooShort { samples: n });
     }
     if !(radius > 0.0 && air_density > 0.0) {
-        return Err(IdentifyError::Data(
-            "radius and air density must be positive".into(),
-        ));
+        return Err(IdentifyError::BadGeometry {
+            radius,
+            air_density,
+        });
     }
     let w2: Vec<f64> = b.rpm.iter().map(|r| (r * RPM_TO_RAD_S).powi(2)).collect();
     if w2.iter().all(|v| *v == 0.0) {
-        return Err(IdentifyError::Data("every sample is at 0 rpm".into()));
+        return Err(IdentifyError::NoRotation);
     }
     let k_f = through_origin(&w2, &b.thrust);
     let k_m = through_origin(&w2, &b.torque);

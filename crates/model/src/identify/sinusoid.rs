@@ -64,9 +64,7 @@ fn solve5(mut m: [[f64; 5]; 5], mut b: [f64; 5]) -> Option<[f64; 5]> {
 pub fn fit_damped_sine(t: &[f64], y: &[f64]) -> Result<SineFit, IdentifyError> {
     let n = t.len();
     if n < 10 || y.len() != n {
-        return Err(IdentifyError::Data(format!(
-            "need at least 10 samples with a time each, got {n}"
-        )));
+        return Err(IdentifyError::SineTooShort { samples: n });
     }
     let t0 = t[0];
     let ts: Vec<f64> = t.iter().map(|v| v - t0).collect();
@@ -80,10 +78,9 @@ pub fn fit_damped_sine(t: &[f64], y: &[f64]) -> Result<SineFit, IdentifyError> {
         })
         .collect();
     if crossings.len() < 3 {
-        return Err(IdentifyError::Data(format!(
-            "the signal crosses its mean only {} times: record at least one and a half periods",
-            crossings.len()
-        )));
+        return Err(IdentifyError::TooFewCrossings {
+            crossings: crossings.len(),
+        });
     }
     let half = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let w0 = std::f64::consts::PI / half;
@@ -159,12 +156,12 @@ pub fn fit_damped_sine(t: &[f64], y: &[f64]) -> Result<SineFit, IdentifyError> {
     }
     let s2 = c / (n - 5) as f64;
     let Some(col) = solve5(jtj, [0.0, 0.0, 0.0, 1.0, 0.0]) else {
-        return Err(IdentifyError::NoFit("singular normal equations".into()));
+        return Err(IdentifyError::Singular);
     };
     let ss_tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
     let omega = p[3].abs();
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(IdentifyError::NoFit(format!("ω = {omega}")));
+        return Err(IdentifyError::BadFrequency { omega });
     }
     Ok(SineFit {
         omega,
@@ -214,7 +211,7 @@ mod tests {
         let y: Vec<f64> = t.iter().map(|t| (t * 1.0).sin()).collect();
         assert!(matches!(
             fit_damped_sine(&t, &y),
-            Err(IdentifyError::Data(_))
+            Err(IdentifyError::TooFewCrossings { .. })
         ));
     }
 }
