@@ -76,9 +76,71 @@ pub enum NumericalError {
         /// The state at that time.
         state: StateDump,
     },
-    /// The run configuration is inconsistent.
+    /// A setting out of its range.
+    #[error("invalid configuration: {name} must be {expected}, got {value}")]
+    Setting {
+        /// The setting.
+        name: &'static str,
+        /// Its range, in words.
+        expected: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An initial state of the wrong length.
+    #[error(
+        "invalid configuration: initial state has {got} values, the system has {expected} variables"
+    )]
+    StateLength {
+        /// Values given.
+        got: usize,
+        /// The system's dimension.
+        expected: usize,
+    },
+    /// An initial state with a NaN or infinite component.
+    #[error("invalid configuration: initial state component {index} is not finite")]
+    NonFiniteInitial {
+        /// The component.
+        index: usize,
+    },
+    /// A number of exponents outside `1..=n`.
+    #[error("invalid configuration: number of exponents must be between 1 and {n}, got {k}")]
+    ExponentCount {
+        /// Exponents asked for.
+        k: usize,
+        /// The system's dimension.
+        n: usize,
+    },
+    /// A window shorter than one re-orthonormalisation interval (or not finite).
+    #[error(
+        "invalid configuration: time ({time}) must be finite and at least one interval tau ({tau})"
+    )]
+    TimeTooShort {
+        /// The window (time units).
+        time: f64,
+        /// The interval (time units).
+        tau: f64,
+    },
+    /// An initial tangent frame of the wrong size.
+    #[error("invalid configuration: initial frame has {got} values, expected n*k = {expected}")]
+    FrameLength {
+        /// Values given.
+        got: usize,
+        /// `n · k`.
+        expected: usize,
+    },
+    /// A relative tolerance tighter than f64 can meet.
+    #[error(
+        "invalid configuration: rtol {rtol:e} is below {min:e}: f64 carries about 16 digits, so tighter relative tolerances cannot be met (the steps would shrink without end)"
+    )]
+    RtolBelowPrecision {
+        /// The tolerance given.
+        rtol: f64,
+        /// The smallest accepted.
+        min: f64,
+    },
+    /// A run beyond the step limit ([`crate::limits`]; its own message).
     #[error("invalid configuration: {0}")]
-    Config(String),
+    WorkLimit(String),
 }
 
 /// Checks that a state is finite and inside the escape radius.

@@ -69,36 +69,37 @@ impl SpectrumConfig {
     /// Checks the settings against a system of dimension `n` with initial state `x0`;
     /// returns `k`.
     pub(crate) fn validate(&self, n: usize, x0: &[f64]) -> Result<usize, NumericalError> {
-        let bad = |m: String| Err(NumericalError::Config(m));
+        let setting = |name, expected, value| {
+            Err(NumericalError::Setting {
+                name,
+                expected,
+                value,
+            })
+        };
         if x0.len() != n {
-            return bad(format!(
-                "initial state has {} values, the system has {n} variables",
-                x0.len()
-            ));
+            return Err(NumericalError::StateLength {
+                got: x0.len(),
+                expected: n,
+            });
         }
-        if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
-            return bad(format!("initial state component {i} is not finite"));
+        if let Some(index) = x0.iter().position(|v| !v.is_finite()) {
+            return Err(NumericalError::NonFiniteInitial { index });
         }
         let k = self.exponents.unwrap_or(n);
         if k == 0 || k > n {
-            return bad(format!(
-                "number of exponents must be between 1 and {n}, got {k}"
-            ));
+            return Err(NumericalError::ExponentCount { k, n });
         }
         if !(self.tau > 0.0 && self.tau.is_finite()) {
-            return bad(format!("tau must be positive, got {}", self.tau));
+            return setting("tau", "positive", self.tau);
         }
         if !(self.time >= self.tau && self.time.is_finite()) {
-            return bad(format!(
-                "time ({}) must be finite and at least one interval tau ({})",
-                self.time, self.tau
-            ));
+            return Err(NumericalError::TimeTooShort {
+                time: self.time,
+                tau: self.tau,
+            });
         }
         if !(self.transient >= 0.0 && self.transient.is_finite()) {
-            return bad(format!(
-                "transient must be non-negative, got {}",
-                self.transient
-            ));
+            return setting("transient", "non-negative", self.transient);
         }
         // Each interval is a QR at least: refuse runs of hours before starting them.
         crate::limits::check_steps(
@@ -110,21 +111,17 @@ impl SpectrumConfig {
                 crate::limits::show(self.tau)
             ),
         )
-        .map_err(NumericalError::Config)?;
+        .map_err(NumericalError::WorkLimit)?;
         if let Some(f) = &self.initial_frame
             && f.len() != n * k
         {
-            return bad(format!(
-                "initial frame has {} values, expected n*k = {}",
-                f.len(),
-                n * k
-            ));
+            return Err(NumericalError::FrameLength {
+                got: f.len(),
+                expected: n * k,
+            });
         }
         if !(self.separation > 0.0 && self.separation < 1e-2) {
-            return bad(format!(
-                "separation must lie in (0, 1e-2), got {}",
-                self.separation
-            ));
+            return setting("separation", "in (0, 1e-2)", self.separation);
         }
         Ok(k)
     }

@@ -59,7 +59,7 @@ impl IntegratorConfig {
                     crate::limits::show(*dt)
                 ),
             )
-            .map_err(NumericalError::Config),
+            .map_err(NumericalError::WorkLimit),
             _ => Ok(()),
         }
     }
@@ -67,29 +67,40 @@ impl IntegratorConfig {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), NumericalError> {
         match *self {
-            IntegratorConfig::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => Err(
-                NumericalError::Config(format!("dt must be positive and finite, got {dt}")),
-            ),
+            IntegratorConfig::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => {
+                Err(NumericalError::Setting {
+                    name: "dt",
+                    expected: "positive and finite",
+                    value: dt,
+                })
+            }
             IntegratorConfig::Dopri5 { rtol, atol, h_max } => {
                 if !(rtol > 0.0 && rtol < 1.0) {
-                    return Err(NumericalError::Config(format!(
-                        "rtol must lie in (0, 1), got {rtol}"
-                    )));
+                    return Err(NumericalError::Setting {
+                        name: "rtol",
+                        expected: "in (0, 1)",
+                        value: rtol,
+                    });
                 }
                 if rtol < MIN_RTOL {
-                    return Err(NumericalError::Config(format!(
-                        "rtol {rtol:e} is below {MIN_RTOL:e}: f64 carries about 16 digits, so tighter relative tolerances cannot be met (the steps would shrink without end)"
-                    )));
+                    return Err(NumericalError::RtolBelowPrecision {
+                        rtol,
+                        min: MIN_RTOL,
+                    });
                 }
                 if !(atol > 0.0 && atol.is_finite()) {
-                    return Err(NumericalError::Config(format!(
-                        "atol must be positive, got {atol}"
-                    )));
+                    return Err(NumericalError::Setting {
+                        name: "atol",
+                        expected: "positive",
+                        value: atol,
+                    });
                 }
                 if h_max.is_nan() || h_max <= 0.0 {
-                    return Err(NumericalError::Config(format!(
-                        "h_max must be positive, got {h_max}"
-                    )));
+                    return Err(NumericalError::Setting {
+                        name: "h_max",
+                        expected: "positive",
+                        value: h_max,
+                    });
                 }
                 Ok(())
             }
