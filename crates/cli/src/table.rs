@@ -31,6 +31,25 @@ pub fn read_columns_with(path: &Path, names: &[&str], non_finite: NonFinite) -> 
     read_columns_from(&bytes, &path.display().to_string(), names, non_finite)
 }
 
+/// [`read_columns_with`] for a command's `--drop-non-finite` flag: rows with a NaN or
+/// infinite cell refused, or (`drop`) left out with a warning on stderr.
+pub fn read_columns_warning(path: &Path, names: &[&str], drop: bool) -> Result<Columns> {
+    let mode = if drop {
+        NonFinite::DropRow
+    } else {
+        NonFinite::Refuse
+    };
+    let r = read_columns_with(path, names, mode)?;
+    if !r.dropped.is_empty() {
+        eprintln!(
+            "warning: {}: {}",
+            path.display(),
+            dropped_summary(&r.dropped)
+        );
+    }
+    Ok(r)
+}
+
 /// A summary of dropped rows for a warning: their count and the first few lines.
 pub fn dropped_summary(dropped: &[usize]) -> String {
     let shown: Vec<String> = dropped.iter().take(5).map(|l| l.to_string()).collect();

@@ -2,7 +2,7 @@
 
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
-use crate::table::{NonFinite, dropped_summary, read_columns_with};
+use crate::table::read_columns_warning;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use serde_json::json;
@@ -174,7 +174,8 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
         },
         (None, Some(p), _) => bail!("--period must be positive, got {p}"),
         (None, None, Some(path)) => {
-            let cols = read_table(path, &[&a.time_column, &a.column], a.drop_non_finite)?;
+            let cols =
+                read_columns_warning(path, &[&a.time_column, &a.column], a.drop_non_finite)?.cols;
             let f = fit_damped_sine(&cols[0], &cols[1])
                 .with_context(|| format!("{}", path.display()))?;
             fit = Some(f);
@@ -225,24 +226,6 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
     Ok(())
 }
 
-/// The named columns, rows with a non-finite cell refused or (with a warning) dropped.
-fn read_table(path: &std::path::Path, names: &[&str], drop: bool) -> Result<Vec<Vec<f64>>> {
-    let mode = if drop {
-        NonFinite::DropRow
-    } else {
-        NonFinite::Refuse
-    };
-    let r = read_columns_with(path, names, mode)?;
-    if !r.dropped.is_empty() {
-        eprintln!(
-            "warning: {}: {}",
-            path.display(),
-            dropped_summary(&r.dropped)
-        );
-    }
-    Ok(r.cols)
-}
-
 fn run_rotor(a: &RotorArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         check_file(p, &["svg", "png"], "--plot")?;
@@ -250,11 +233,12 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
     if let Some(p) = &a.write_scenario {
         check_file(p, &["toml"], "--write-scenario")?;
     }
-    let cols = read_table(
+    let cols = read_columns_warning(
         &a.bench,
         &[&a.rpm_column, &a.thrust_column, &a.torque_column],
         a.drop_non_finite,
-    )?;
+    )?
+    .cols;
     let bench = RotorBench {
         rpm: cols[0].clone(),
         thrust: cols[1].clone(),

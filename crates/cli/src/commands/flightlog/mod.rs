@@ -3,7 +3,7 @@
 //! settings) and its standard deviation (the paper's Fig. 23) — with plots.
 
 use crate::output_path::Staged;
-use crate::table::{NonFinite, dropped_summary, read_columns_with};
+use crate::table::read_columns_warning;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde_json::{Value, json};
@@ -161,15 +161,7 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     }
     let mut names: Vec<&str> = vec![&a.time_column];
     names.extend(a.columns.iter().map(String::as_str));
-    let mode = if a.drop_non_finite {
-        NonFinite::DropRow
-    } else {
-        NonFinite::Refuse
-    };
-    let read = read_columns_with(&a.file, &names, mode)?;
-    if !read.dropped.is_empty() {
-        eprintln!("warning: {shown}: {}", dropped_summary(&read.dropped));
-    }
+    let read = read_columns_warning(&a.file, &names, a.drop_non_finite)?;
     let cols = read.cols;
     let channels: [&[f64]; 6] = std::array::from_fn(|c| cols[c + 1].as_slice());
     let log = match FlightLog::from_columns(&cols[0], channels, a.dt, a.max_gap) {

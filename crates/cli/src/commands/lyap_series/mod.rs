@@ -2,7 +2,7 @@
 
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
-use crate::table::{NonFinite, dropped_summary, read_columns_with};
+use crate::table::read_columns_warning;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use serde_json::Value;
@@ -134,19 +134,7 @@ fn parse_range(s: &str) -> Result<(usize, usize)> {
 /// The named columns of the series file, rows with non-finite cells refused or dropped
 /// (with a warning) as asked.
 fn read(a: &LyapSeriesArgs, names: &[&str]) -> Result<(Vec<Vec<f64>>, usize)> {
-    let mode = if a.drop_non_finite {
-        NonFinite::DropRow
-    } else {
-        NonFinite::Refuse
-    };
-    let r = read_columns_with(&a.file, names, mode)?;
-    if !r.dropped.is_empty() {
-        eprintln!(
-            "warning: {}: {}",
-            a.file.display(),
-            dropped_summary(&r.dropped)
-        );
-    }
+    let r = read_columns_warning(&a.file, names, a.drop_non_finite)?;
     Ok((r.cols, r.dropped.len()))
 }
 
