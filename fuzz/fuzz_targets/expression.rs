@@ -17,6 +17,6 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         &[("x", fx), ("y", fy)],
     ) {
         let mut out = [0.0; 2];
-        sys.rhs(0.5, &[0.25, -2.0], &mut out);
+        sys.rhs(0.5, &[0.25, -2.0], &mut out).unwrap();
     }
 });

@@ -47,7 +47,9 @@ fn bench(c: &mut Criterion) {
         let mut dx = [0.0; 12];
         g.bench_function(format!("rhs/{name}"), |b| {
             b.iter(|| {
-                s.model.rhs(black_box(10.0), black_box(&x), &mut dx);
+                s.model
+                    .rhs(black_box(10.0), black_box(&x), &mut dx)
+                    .unwrap();
                 dx[8]
             })
         });
@@ -72,7 +74,9 @@ fn bench(c: &mut Criterion) {
     let mut dx = vec![0.0; n];
     g.bench_function("rhs/lumped-mass-10", |b| {
         b.iter(|| {
-            s.model.rhs(black_box(10.0), black_box(&s.x0), &mut dx);
+            s.model
+                .rhs(black_box(10.0), black_box(&s.x0), &mut dx)
+                .unwrap();
             dx[8]
         })
     });
@@ -83,6 +87,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             s.model
                 .tether_load(black_box(10.0), black_box(&s.x0))
+                .unwrap()
                 .tension
         })
     });
@@ -104,7 +109,9 @@ fn bench(c: &mut Criterion) {
     let mut dx = vec![0.0; 15];
     g.bench_function("rhs/closed-loop-pid", |b| {
         b.iter(|| {
-            s.model.rhs(black_box(30.0), black_box(&xc), &mut dx);
+            s.model
+                .rhs(black_box(30.0), black_box(&xc), &mut dx)
+                .unwrap();
             dx[8]
         })
     });

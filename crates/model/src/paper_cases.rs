@@ -243,7 +243,7 @@ fn retrimmed(s: &Scenario, file: ScenarioFile, duration: f64) -> Result<Scenario
     let traj = crate::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ())
         .map_err(|f| f.error.to_string())?;
     let (t, x) = (*traj.t.last().unwrap(), traj.states.last().unwrap());
-    let margin = s.model.lift_margin(t, x);
+    let margin = s.model.lift_margin(t, x).map_err(|e| e.to_string())?;
     let tilt = x[3].cos() * x[4].cos();
     let w = crate::scenario::preset::HOVER_RPM * crate::rotors::RPM_TO_RAD_S;
     let w2 = w * w - margin / (4.0 * s.model.rotors.k_f * tilt);

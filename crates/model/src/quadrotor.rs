@@ -16,9 +16,9 @@ use crate::controller::{CascadePid, Plant, SensorNoise};
 use crate::frames::{body_to_earth, cross, euler_rates, mul, mul_transpose};
 use crate::rotors::{RPM_TO_RAD_S, RotorSet};
 use crate::schedule::RotorSchedule;
-use crate::tether::{Tether, TetherLoad};
+use crate::tether::{Tether, TetherError, TetherLoad};
 use crate::vehicle::{Environment, Vehicle};
-use tetherlyap_numerics::{Flow, Scalar};
+use tetherlyap_numerics::{Flow, RhsError, Scalar};
 
 /// Names of the 12 rigid-body states, in order.
 pub const STATE_NAMES: [&str; 12] = [
@@ -129,9 +129,7 @@ impl Quadrotor {
         if self.has_motor_lag() {
             x0.extend([0.0; 4]);
         }
-        if let Tether::LumpedMass(lm) = &self.tether {
-            x0.extend(lm.initial_nodes([x0[0], x0[1], x0[2]]));
-        }
+        x0.extend(self.tether.initial_states([x0[0], x0[1], x0[2]]));
         x0.extend(std::iter::repeat_n(0.0, self.controller_states()));
         if self.has_motor_lag() {
             let w = self.command(0.0, &x0);
@@ -190,34 +188,32 @@ impl Quadrotor {
         }
     }
 
-    /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it.
-    pub fn tether_load(&self, _t: f64, x: &[f64]) -> TetherLoad<f64> {
-        match &self.tether {
-            Tether::LumpedMass(lm) => {
-                let r1 = body_to_earth(x[3], x[4], x[5]);
-                let vel = mul(&r1, [x[6], x[7], x[8]]);
-                lm.drone_load([x[0], x[1], x[2]], vel, &x[self.tether_offset()..])
-            }
-            other => other.load([x[0], x[1], x[2]]),
-        }
+    /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it, or
+    /// why the tether cannot be solved there.
+    pub fn tether_load(&self, _t: f64, x: &[f64]) -> Result<TetherLoad<f64>, TetherError> {
+        let r1 = body_to_earth(x[3], x[4], x[5]);
+        let vel = mul(&r1, [x[6], x[7], x[8]]);
+        let (off, n) = (self.tether_offset(), self.tether.states());
+        self.tether
+            .load_in_state([x[0], x[1], x[2]], vel, &x[off..off + n])
     }
 
-    /// Reported quantities at `(t, x)`.
-    pub fn outputs(&self, t: f64, x: &[f64]) -> Outputs {
-        Outputs {
+    /// Reported quantities at `(t, x)`, or why the tether cannot be solved there.
+    pub fn outputs(&self, t: f64, x: &[f64]) -> Result<Outputs, TetherError> {
+        Ok(Outputs {
             rpm: self.speeds(t, x).map(|w| w / RPM_TO_RAD_S),
-            tether: self.tether_load(t, x),
+            tether: self.tether_load(t, x)?,
             wind: self.wind.velocity(t),
-        }
+        })
     }
 
     /// Net vertical force in E (N) on the vehicle at rest at `(t, x)`: positive means the
-    /// thrust lifts it off the ground.
-    pub fn lift_margin(&self, t: f64, x: &[f64]) -> f64 {
+    /// thrust lifts it off the ground (or why the tether cannot be solved there).
+    pub fn lift_margin(&self, t: f64, x: &[f64]) -> Result<f64, TetherError> {
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let u = self.rotors.mix(self.speeds(t, x));
-        let load = self.tether_load(t, x);
-        r1[2][2] * u[0] - self.vehicle.mass * self.env.gravity + load.force[2]
+        let load = self.tether_load(t, x)?;
+        Ok(r1[2][2] * u[0] - self.vehicle.mass * self.env.gravity + load.force[2])
     }
 }
 
@@ -227,7 +223,7 @@ impl Flow for Quadrotor {
     }
 
     #[inline]
-    fn rhs<T: Scalar>(&self, t: f64, s: &[T], ds: &mut [T]) {
+    fn rhs<T: Scalar>(&self, t: f64, s: &[T], ds: &mut [T]) -> Result<(), RhsError> {
         let veh = &self.vehicle;
         let (phi, theta, psi) = (s[3], s[4], s[5]);
         let v = [s[6], s[7], s[8]];
@@ -244,16 +240,14 @@ impl Flow for Quadrotor {
         };
         let u = self.rotors.mix(omega);
 
-        // Forces in E, brought into B; a lumped-mass tether integrates its nodes too.
+        // Forces in E, brought into B; a dynamic tether integrates its own states too.
         let wind = self.wind.velocity(t);
         let pos = [s[0], s[1], s[2]];
-        let load = match &self.tether {
-            Tether::LumpedMass(lm) => {
-                let off = self.tether_offset();
-                lm.dynamics(pos, dpos, &s[off..], wind, &mut ds[off..])
-            }
-            other => other.load(pos),
-        };
+        let (off, n) = (self.tether_offset(), self.tether.states());
+        let load = self
+            .tether
+            .rhs(pos, dpos, &s[off..off + n], wind, &mut ds[off..off + n])
+            .map_err(RhsError::new)?;
         let m = veh.mass;
         let fe = [
             load.force[0],
@@ -292,5 +286,6 @@ impl Flow for Quadrotor {
         }
         let (off, n) = (self.controller_offset(), self.controller_states());
         ds[off..off + n].copy_from_slice(&dc[..n]);
+        Ok(())
     }
 }

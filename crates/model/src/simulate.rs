@@ -2,6 +2,7 @@
 //! explicit errors (with time and state) for every numerical blow-up.
 
 use crate::quadrotor::{Outputs, Quadrotor};
+use crate::tether::TetherError;
 use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
 use tetherlyap_numerics::{Flow, NumericalError, Observer};
 
@@ -141,22 +142,35 @@ pub fn simulate(
     if on_ground {
         rest_on_ground(model, &mut x, &pose);
     }
+    let tether_failure = |t: f64, x: &[f64], error: TetherError| SimError::Tether {
+        t,
+        error,
+        state: x.to_vec(),
+    };
+    // A row is written whole or not at all: the outputs are computed first.
     let record = |traj: &mut Trajectory, t: f64, x: &[f64], on_ground: bool| {
+        let outputs = model.outputs(t, x).map_err(|e| tether_failure(t, x, e))?;
         traj.t.push(t);
         traj.states.push(x.to_vec());
-        traj.outputs.push(model.outputs(t, x));
+        traj.outputs.push(outputs);
         traj.on_ground.push(on_ground);
+        Ok::<(), SimError>(())
     };
-    record(&mut traj, 0.0, &x, on_ground);
+    let fail = |error: SimError, partial: Trajectory| Box::new(SimFailure { error, partial });
+    if let Err(e) = record(&mut traj, 0.0, &x, on_ground) {
+        return Err(fail(e, traj));
+    }
     let mut stepper = Rk4::new(settings.dt);
     let mut sys = StateOnly::new(model);
     let mut discard = 0.0;
-    let mut before = x.clone();
     for i in 0..steps {
         let t0 = i as f64 * settings.dt;
         let t1 = (i + 1) as f64 * settings.dt;
         if on_ground {
-            let margin = model.lift_margin(t0, &x);
+            let margin = match model.lift_margin(t0, &x) {
+                Ok(m) => m,
+                Err(e) => return Err(fail(tether_failure(t0, &x, e), traj)),
+            };
             traj.ground_margin = Some(traj.ground_margin.map_or(margin, |m| m.max(margin)));
             if margin > 0.0 {
                 on_ground = false;
@@ -164,25 +178,18 @@ pub fn simulate(
             }
         }
         let mut t = t0;
-        before.copy_from_slice(&x);
-        let stepped = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9);
-        // A failed tether solve poisons the step with NaN: report the cause, with the
-        // last good state, rather than the NaN it produced.
-        if let Some(error) = model.tether.take_error() {
-            return Err(Box::new(SimFailure {
-                error: SimError::Tether {
-                    t: t0,
-                    error,
-                    state: before.clone(),
-                },
-                partial: traj,
-            }));
-        }
-        if let Err(e) = stepped {
-            return Err(Box::new(SimFailure {
-                error: e.into(),
-                partial: traj,
-            }));
+        if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9) {
+            // A failed tether solve is reported as itself, with the last good state.
+            let error = match e {
+                NumericalError::System { t, error, state } => {
+                    match error.downcast_ref::<TetherError>() {
+                        Some(te) => tether_failure(t, &state.0, *te),
+                        None => SimError::Numerical(NumericalError::System { t, error, state }),
+                    }
+                }
+                other => other.into(),
+            };
+            return Err(fail(error, traj));
         }
         if x[4].abs() > THETA_LIMIT {
             return Err(Box::new(SimFailure {
@@ -204,8 +211,10 @@ pub fn simulate(
                 traj.events.push(Event::Touchdown(t1));
             }
         }
-        if (i + 1) % every == 0 {
-            record(&mut traj, t1, &x, on_ground);
+        if (i + 1) % every == 0
+            && let Err(e) = record(&mut traj, t1, &x, on_ground)
+        {
+            return Err(fail(e, traj));
         }
         if i % 256 == 0 {
             obs.progress(t1, settings.duration);

@@ -41,7 +41,7 @@ fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
     let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
     let spec = a.flight.spectrum.as_ref().unwrap();
     // The linearisation at the equilibrium.
-    let j = jacobian(&s.model, 0.0, &s.x0);
+    let j = jacobian(&s.model, 0.0, &s.x0).unwrap();
     let m = DMatrix::from_row_slice(12, 12, &j);
     let mut re: Vec<f64> = m.complex_eigenvalues().iter().map(|c| c.re).collect();
     re.sort_by(|x, y| y.total_cmp(x));

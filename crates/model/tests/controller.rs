@@ -52,7 +52,7 @@ fn hover_linearisation_has_the_loops_characteristic_roots() {
     assert_eq!(n, 15, "12 rigid-body states and 3 position integrals");
     let mut x = s.x0.clone();
     x[2] = 100.0;
-    let j = jacobian(&s.model, 30.0, &x);
+    let j = jacobian(&s.model, 30.0, &x).unwrap();
     let eig: Vec<(f64, f64)> = DMatrix::from_row_slice(n, n, &j)
         .complex_eigenvalues()
         .iter()
@@ -100,8 +100,8 @@ fn closed_loop_jacobian_matches_finite_differences() {
         })
         .collect();
     let t = 10.013;
-    let j = jacobian(&s.model, t, &x);
-    let fd = central_differences(&s.model, t, &x, 1e-6);
+    let j = jacobian(&s.model, t, &x).unwrap();
+    let fd = central_differences(&s.model, t, &x, 1e-6).unwrap();
     for c in 0..n {
         for r in 0..n {
             let (fd, ad) = (fd[r * n + c], j[r * n + c]);

@@ -107,12 +107,12 @@ fn check_force_derivatives(t: &Tether, pos: [f64; 3], label: &str) {
     for j in 0..3 {
         let mut p = pos.map(|v| Jet::<1>::new(v, [0.0]));
         p[j] = Jet::new(pos[j], [1.0]);
-        let ad = t.load(p).force.map(|f| f.du[0]);
+        let ad = t.load(p).unwrap().force.map(|f| f.du[0]);
         let h = 1e-6 * pos[j].abs().max(1.0);
         let (mut a, mut b) = (pos, pos);
         a[j] += h;
         b[j] -= h;
-        let (fa, fb) = (t.load(a).force, t.load(b).force);
+        let (fa, fb) = (t.load(a).unwrap().force, t.load(b).unwrap().force);
         for i in 0..3 {
             let fd = (fa[i] - fb[i]) / (2.0 * h);
             assert!(
@@ -132,7 +132,7 @@ fn constant_tension_on_the_ground_is_the_mooring_line_solution() {
     let td = 20.0;
     let c = Tether::ConstantTension(ConstantTension::new(LAMBDA, td).with_ground(true));
     for &(d, h) in &[(60.0, 5.0), (30.0, 0.5), (80.0, 20.0)] {
-        let l = c.load([d * 0.6, d * 0.8, h]);
+        let l = c.load([d * 0.6, d * 0.8, h]).unwrap();
         let (hz, v) = (l.horizontal, -l.force[2]);
         let a = hz / LAMBDA;
         let r = a * (v / hz).asinh(); // horizontal span of the hanging part
@@ -147,22 +147,27 @@ fn constant_tension_on_the_ground_is_the_mooring_line_solution() {
         check_force_derivatives(&c, [d * 0.6, d * 0.8, h], "constant-tension grounded");
     }
     // Without ground contact the same winch holds the free catenary (it dips below z = 0).
-    let free = ConstantTension::new(LAMBDA, td).load([60.0, 0.0, 5.0]);
-    let grounded = c.load([60.0, 0.0, 5.0]);
+    let free = ConstantTension::new(LAMBDA, td)
+        .load([60.0, 0.0, 5.0])
+        .unwrap();
+    let grounded = c.load([60.0, 0.0, 5.0]).unwrap();
     assert!(free.horizontal < grounded.horizontal);
     // Continuity where the vertex reaches the winch: d = r_g.
     let h = 10.0;
     let a = td / LAMBDA - h;
     let rg = a * (1.0 + h / a).acosh();
-    let (lo, hi) = (c.load([rg - 1e-6, 0.0, h]), c.load([rg + 1e-6, 0.0, h]));
+    let (lo, hi) = (
+        c.load([rg - 1e-6, 0.0, h]).unwrap(),
+        c.load([rg + 1e-6, 0.0, h]).unwrap(),
+    );
     assert!(
         (lo.horizontal - hi.horizontal).abs() < 1e-6,
         "{lo:?} {hi:?}"
     );
     assert!((lo.force[2] - hi.force[2]).abs() < 1e-6);
     // Resting on the ground at the winch the cable pulls straight down; beside it, flat.
-    assert_eq!(c.load([0.0, 0.0, 0.0]).force, [0.0, 0.0, -td]);
-    let flat = c.load([3.0, 4.0, 0.0]);
+    assert_eq!(c.load([0.0, 0.0, 0.0]).unwrap().force, [0.0, 0.0, -td]);
+    let flat = c.load([3.0, 4.0, 0.0]).unwrap();
     assert!((flat.force[0] + 0.6 * td).abs() < 1e-12 && flat.force[2] == 0.0);
 }
 
@@ -172,7 +177,10 @@ fn paper_catenary_pays_out_near_the_ground() {
     // Continuous where h/d = 1/acosh 2 (the branch boundary), bounded as h → 0.
     let d = 50.0;
     let hb = d / 2f64.acosh();
-    let (lo, hi) = (c.load([d, 0.0, hb - 1e-7]), c.load([d, 0.0, hb + 1e-7]));
+    let (lo, hi) = (
+        c.load([d, 0.0, hb - 1e-7]).unwrap(),
+        c.load([d, 0.0, hb + 1e-7]).unwrap(),
+    );
     assert!(
         (lo.horizontal - hi.horizontal).abs() < 1e-5,
         "{lo:?} {hi:?}"
@@ -180,13 +188,13 @@ fn paper_catenary_pays_out_near_the_ground() {
     assert!((lo.force[2] - hi.force[2]).abs() < 1e-5);
     assert!((lo.tension - hi.tension).abs() < 1e-5);
     for h in [1.0, 1e-2, 1e-6] {
-        let l = c.load([d, 0.0, h]);
+        let l = c.load([d, 0.0, h]).unwrap();
         assert!((l.horizontal - LAMBDA * h).abs() < 1e-12, "{l:?}");
         assert!((l.tension - 2.0 * LAMBDA * h).abs() < 1e-12);
     }
     // The paper's own branch where it applies: unchanged (no ground flag = the paper).
     let paper = PaperCatenary::new(LAMBDA).load([10.0, 0.0, 100.0]);
-    assert_eq!(c.load([10.0, 0.0, 100.0]), paper);
+    assert_eq!(c.load([10.0, 0.0, 100.0]).unwrap(), paper);
     check_force_derivatives(&c, [30.0, 10.0, 5.0], "paper-catenary grounded");
 }
 
@@ -220,7 +228,7 @@ fn fixed_length_cable_lies_on_the_ground_instead_of_under_it() {
     let (l0, ea) = (120.0, 2e5);
     let c = FixedLength::new(LAMBDA, l0, ea).with_ground(true);
     for &(d, h) in &[(40.0, 85.0), (100.0, 25.0), (112.0, 10.0)] {
-        let l = c.load([d, 0.0, h]);
+        let l = c.load([d, 0.0, h]).unwrap();
         let (hz, v) = (l.horizontal, -l.force[2]);
         assert!(v < LAMBDA * l0, "({d}, {h}): should touch down, {l:?}");
         // March the cable down from the drone to its touchdown; the rest (L0 − hanging)
@@ -238,12 +246,12 @@ fn fixed_length_cable_lies_on_the_ground_instead_of_under_it() {
     }
     // 120 m of cable at 100 m above the winch: 20 m lie slack on the ground, the rest
     // hangs straight down: the pull is the weight of 100 m of cable (not 15.26 N).
-    let above = c.load([0.0, 0.0, 100.0]);
+    let above = c.load([0.0, 0.0, 100.0]).unwrap();
     assert!((-above.force[2] - LAMBDA * 100.0).abs() < 1e-3, "{above:?}");
     assert!(above.horizontal.abs() < 1e-12);
     // Continuity across V = λL0 (vertex at the winch): find the height where the free
     // solution takes over at d = 70 m and compare the loads just below and above it.
-    let v_at = |h: f64| -c.load([70.0, 0.0, h]).force[2] - LAMBDA * l0;
+    let v_at = |h: f64| -c.load([70.0, 0.0, h]).unwrap().force[2] - LAMBDA * l0;
     let (mut lo, mut hi) = (60.0, 98.0);
     assert!(v_at(lo) < 0.0 && v_at(hi) > 0.0);
     for _ in 0..60 {
@@ -251,8 +259,8 @@ fn fixed_length_cable_lies_on_the_ground_instead_of_under_it() {
         if v_at(mid) < 0.0 { lo = mid } else { hi = mid }
     }
     let (a, b) = (
-        c.load([70.0, 0.0, lo - 1e-6]),
-        c.load([70.0, 0.0, hi + 1e-6]),
+        c.load([70.0, 0.0, lo - 1e-6]).unwrap(),
+        c.load([70.0, 0.0, hi + 1e-6]).unwrap(),
     );
     assert!((a.horizontal - b.horizontal).abs() < 1e-3, "{a:?} {b:?}");
     assert!((a.force[2] - b.force[2]).abs() < 1e-3, "{a:?} {b:?}");
@@ -421,7 +429,7 @@ fn shortening_a_run_clips_and_drops_phases() {
 #[test]
 fn lumped_mass_tension_converges_like_one_over_n_squared() {
     let (drone, l0, ea) = ([30.0, 40.0, 85.0], 100.0, 2e5);
-    let cat = FixedLength::new(LAMBDA, l0, ea).load(drone);
+    let cat = FixedLength::new(LAMBDA, l0, ea).load(drone).unwrap();
     // Irvine's elastic catenary for this cable (the value the issue quotes).
     assert!((cat.tension - 19.4704).abs() < 1e-4, "{cat:?}");
     let mut errors = Vec::new();
@@ -483,7 +491,7 @@ fn lumped_mass_starts_in_equilibrium_with_its_ground_springs() {
     assert!(nodes.chunks(3).any(|p| p[2] <= 0.0), "{nodes:?}");
     assert!(nodes.chunks(3).all(|p| p[2] > -1e-3), "{nodes:?}");
     let mut dx = vec![0.0; s.x0.len()];
-    s.model.rhs(0.0, &s.x0, &mut dx);
+    s.model.rhs(0.0, &s.x0, &mut dx).unwrap();
     let acc = dx[off + 36..off + 72]
         .iter()
         .map(|a| a.abs())
@@ -498,7 +506,7 @@ fn fixed_length_reports_the_stretched_length() {
     let (l0, ea) = (100.0, 2e4);
     let c = FixedLength::new(LAMBDA, l0, ea);
     let (d, h) = (60.0, 80.3); // chord 100.24 m > L0: taut
-    let l = c.load([d, 0.0, h]);
+    let l = c.load([d, 0.0, h]).unwrap();
     let chord = d.hypot(h);
     assert!(l.length > chord, "{} vs chord {chord}", l.length);
     // ∫ (1 + T/EA) ds by the midpoint rule along the cable from the drone.

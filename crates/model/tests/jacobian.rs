@@ -18,8 +18,8 @@ impl Lcg {
 
 fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
     let n = x.len();
-    let jac = jacobian(f, t, x);
-    let fd = central_differences(f, t, x, 1e-6);
+    let jac = jacobian(f, t, x).unwrap();
+    let fd = central_differences(f, t, x, 1e-6).unwrap();
     for j in 0..n {
         for i in 0..n {
             let (fd, ad) = (fd[i * n + j], jac[i * n + j]);

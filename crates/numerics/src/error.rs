@@ -19,9 +19,44 @@ impl fmt::Display for StateDump {
     }
 }
 
+/// A failure a system reports from its own right-hand side (a solve inside the model that
+/// did not converge, a state outside the model's domain): the system's error, kept whole
+/// (see [`RhsError::downcast_ref`]).
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{0}")]
+pub struct RhsError(std::sync::Arc<dyn std::error::Error + Send + Sync + 'static>);
+
+impl RhsError {
+    /// Wraps a system's error.
+    pub fn new(error: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(error))
+    }
+
+    /// The system's error as its own type, if it is one.
+    pub fn downcast_ref<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        self.0.downcast_ref::<E>()
+    }
+}
+
+impl PartialEq for RhsError {
+    fn eq(&self, other: &Self) -> bool {
+        self.to_string() == other.to_string()
+    }
+}
+
 /// Why a numerical run stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NumericalError {
+    /// The system's right-hand side failed (its own error, at the last good state).
+    #[error("the system failed at t = {t}: {error}; state = {state}")]
+    System {
+        /// Time of the evaluation that failed.
+        t: f64,
+        /// The system's error.
+        error: RhsError,
+        /// The state at the start of the failed step (the last good one).
+        state: StateDump,
+    },
     /// A state component became NaN or infinite.
     #[error("state is not finite at t = {t}: component {component} is {value}; state = {state}")]
     NonFinite {
@@ -141,6 +176,15 @@ pub enum NumericalError {
     /// A run beyond the step limit ([`crate::limits`]; its own message).
     #[error("invalid configuration: {0}")]
     WorkLimit(String),
+}
+
+/// The step from `(t, x)` failed inside the system: the error with the last good state.
+pub(crate) fn system_failure(t: f64, x: &[f64], error: RhsError) -> NumericalError {
+    NumericalError::System {
+        t,
+        error,
+        state: StateDump(x.to_vec()),
+    }
 }
 
 /// Checks that a state is finite and inside the escape radius.

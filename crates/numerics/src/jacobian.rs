@@ -6,6 +6,7 @@
 //! than per column amortises the primal arithmetic (and, for compiled expressions, the
 //! instruction dispatch) over several columns.
 
+use crate::error::RhsError;
 use crate::scalar::Jet;
 use crate::system::VectorFunction;
 
@@ -50,7 +51,8 @@ impl JacobianWorkspace {
     }
 
     /// Evaluates `value = F(s, x)` and the Jacobian `jac = dF/dx`, row-major `n × n`
-    /// (`jac[i * n + j] = dF_i/dx_j`). Returns the trace of the Jacobian.
+    /// (`jac[i * n + j] = dF_i/dx_j`). Returns the trace of the Jacobian, or the
+    /// function's error.
     pub fn eval<F: VectorFunction + ?Sized>(
         &mut self,
         func: &F,
@@ -58,12 +60,12 @@ impl JacobianWorkspace {
         x: &[f64],
         value: &mut [f64],
         jac: &mut [f64],
-    ) -> f64 {
+    ) -> Result<f64, RhsError> {
         let n = x.len();
         debug_assert_eq!(self.fd.len(), n);
         debug_assert_eq!(jac.len(), n * n);
         if n == 0 {
-            return 0.0;
+            return Ok(0.0);
         }
         for (c, xd) in self.passes.iter_mut().enumerate() {
             let c0 = c * LANES;
@@ -71,7 +73,7 @@ impl JacobianWorkspace {
             for (l, &xj) in xd.iter_mut().zip(x) {
                 l.re = xj;
             }
-            func.eval(s, xd, &mut self.fd);
+            func.eval(s, xd, &mut self.fd)?;
             for (i, fd) in self.fd.iter().enumerate() {
                 let row = &mut jac[i * n + c0..i * n + c0 + width];
                 copy_small(row, &fd.du);
@@ -82,7 +84,7 @@ impl JacobianWorkspace {
                 }
             }
         }
-        (0..n).map(|i| jac[i * n + i]).sum()
+        Ok((0..n).map(|i| jac[i * n + i]).sum())
     }
 }
 
@@ -107,7 +109,7 @@ pub fn central_differences<F: VectorFunction + ?Sized>(
     s: f64,
     x: &[f64],
     rel_step: f64,
-) -> Vec<f64> {
+) -> Result<Vec<f64>, RhsError> {
     let n = x.len();
     let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     let mut jac = vec![0.0; n * n];
@@ -115,23 +117,27 @@ pub fn central_differences<F: VectorFunction + ?Sized>(
     for j in 0..n {
         let h = rel_step * x[j].abs().max(1.0);
         xs[j] = x[j] + h;
-        func.eval(s, &xs, &mut fp);
+        func.eval(s, &xs, &mut fp)?;
         xs[j] = x[j] - h;
-        func.eval(s, &xs, &mut fm);
+        func.eval(s, &xs, &mut fm)?;
         xs[j] = x[j];
         for i in 0..n {
             jac[i * n + j] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
-    jac
+    Ok(jac)
 }
 
 /// Convenience: the Jacobian of `func` at `(s, x)`, row-major, freshly allocated.
-pub fn jacobian<F: VectorFunction + ?Sized>(func: &F, s: f64, x: &[f64]) -> Vec<f64> {
+pub fn jacobian<F: VectorFunction + ?Sized>(
+    func: &F,
+    s: f64,
+    x: &[f64],
+) -> Result<Vec<f64>, RhsError> {
     let n = x.len();
     let mut ws = JacobianWorkspace::new(n);
     let mut value = vec![0.0; n];
     let mut jac = vec![0.0; n * n];
-    ws.eval(func, s, x, &mut value, &mut jac);
-    jac
+    ws.eval(func, s, x, &mut value, &mut jac)?;
+    Ok(jac)
 }

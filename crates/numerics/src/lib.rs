@@ -18,15 +18,18 @@
 //!   on them.
 //!
 //! ```
-//! use tetherlyap_numerics::{Flow, IntegratorConfig, Scalar, SpectrumConfig, flow_spectrum};
+//! use tetherlyap_numerics::{
+//!     Flow, IntegratorConfig, Scalar, SpectrumConfig, RhsError, flow_spectrum,
+//! };
 //!
 //! /// A damped oscillator: both exponents are -0.1 (the real part of its eigenvalues).
 //! struct Damped;
 //! impl Flow for Damped {
 //!     fn dim(&self) -> usize { 2 }
-//!     fn rhs<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) {
+//!     fn rhs<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError> {
 //!         dx[0] = x[1];
 //!         dx[1] = -x[0] - x[1] * 0.2;
+//!         Ok(())
 //!     }
 //! }
 //!
@@ -56,7 +59,7 @@ pub use engine::{
     Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum,
     map_max_exponent, map_spectrum,
 };
-pub use error::NumericalError;
+pub use error::{NumericalError, RhsError};
 pub use integrate::IntegratorConfig;
 pub use scalar::{Jet, Scalar};
 pub use system::{Flow, Map};

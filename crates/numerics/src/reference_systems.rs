@@ -9,6 +9,7 @@
 //! | [`Logistic`] | r = 4 | ln 2 (exact) |
 //! | [`Linear`] | matrix A | real parts of the eigenvalues of A (exact) |
 
+use crate::error::RhsError;
 use crate::scalar::Scalar;
 use crate::system::{Flow, Map};
 
@@ -38,11 +39,12 @@ impl Flow for Lorenz {
         3
     }
     #[inline]
-    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) {
+    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) -> Result<(), RhsError> {
         let (x, y, z) = (s[0], s[1], s[2]);
         d[0] = (y - x) * self.sigma;
         d[1] = x * (-z + self.rho) - y;
         d[2] = x * y - z * self.beta;
+        Ok(())
     }
 }
 
@@ -72,11 +74,12 @@ impl Flow for Rossler {
         3
     }
     #[inline]
-    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) {
+    fn rhs<T: Scalar>(&self, _t: f64, s: &[T], d: &mut [T]) -> Result<(), RhsError> {
         let (x, y, z) = (s[0], s[1], s[2]);
         d[0] = -y - z;
         d[1] = x + y * self.a;
         d[2] = z * (x - self.c) + self.b;
+        Ok(())
     }
 }
 
@@ -142,7 +145,7 @@ impl Flow for Linear {
     fn dim(&self) -> usize {
         self.n
     }
-    fn rhs<T: Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) {
+    fn rhs<T: Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) -> Result<(), RhsError> {
         for i in 0..self.n {
             let mut s = T::from(0.0);
             for j in 0..self.n {
@@ -150,6 +153,7 @@ impl Flow for Linear {
             }
             d[i] = s;
         }
+        Ok(())
     }
 }
 

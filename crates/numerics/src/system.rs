@@ -3,14 +3,17 @@
 //! The right-hand side is written once, generic over [`Scalar`]; the engine evaluates it
 //! in `f64` for the trajectory and in dual numbers for the exact Jacobian.
 
+use crate::error::RhsError;
 use crate::scalar::Scalar;
 
 /// A continuous-time system `dx/dt = f(x, t)` of dimension [`Flow::dim`].
 pub trait Flow {
     /// Number of state variables.
     fn dim(&self) -> usize;
-    /// Writes `f(x, t)` into `dx` (`x.len() == dx.len() == dim`). `t` is the time.
-    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]);
+    /// Writes `f(x, t)` into `dx` (`x.len() == dx.len() == dim`). `t` is the time. A
+    /// system that can fail (a solve inside it) returns its error; the engine stops with
+    /// [`NumericalError::System`](crate::NumericalError::System), the time and the state.
+    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError>;
 }
 
 /// A discrete-time system `x_{n+1} = g(x_n, n)` of dimension [`Map::dim`].
@@ -27,8 +30,8 @@ pub trait Map {
 pub trait VectorFunction {
     /// Number of inputs and outputs.
     fn dim(&self) -> usize;
-    /// Writes `F(s, x)` into `out`.
-    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]);
+    /// Writes `F(s, x)` into `out`, or returns the system's error.
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) -> Result<(), RhsError>;
 }
 
 impl<F: Flow + ?Sized> VectorFunction for F {
@@ -36,7 +39,7 @@ impl<F: Flow + ?Sized> VectorFunction for F {
         Flow::dim(self)
     }
     #[inline]
-    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) {
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) -> Result<(), RhsError> {
         self.rhs(s, x, out)
     }
 }
@@ -49,7 +52,8 @@ impl<M: Map + ?Sized> VectorFunction for AsFunction<'_, M> {
         self.0.dim()
     }
     #[inline]
-    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) {
-        self.0.next(s as u64, x, out)
+    fn eval<T: Scalar>(&self, s: f64, x: &[T], out: &mut [T]) -> Result<(), RhsError> {
+        self.0.next(s as u64, x, out);
+        Ok(())
     }
 }

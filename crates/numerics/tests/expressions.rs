@@ -13,7 +13,7 @@ fn one(src: &str, x: f64, y: f64) -> f64 {
     )
     .unwrap_or_else(|e| panic!("{src}: {e}"));
     let mut out = [0.0; 2];
-    sys.rhs(0.25, &[x, y], &mut out);
+    sys.rhs(0.25, &[x, y], &mut out).unwrap();
     out[0]
 }
 
@@ -209,7 +209,7 @@ fn fuzz_regression_stack_sized_for_the_deepest_equation() {
     )
     .unwrap();
     let mut out = [0.0; 2];
-    sys.rhs(0.0, &[2.0, 3.0], &mut out);
+    sys.rhs(0.0, &[2.0, 3.0], &mut out).unwrap();
     assert_eq!(out, [3.0, 2.0]);
     // The fuzzer's own input, replayed.
     let crash = include_str!("../../../fuzz/artifacts-kept/expression/crash-6230fb42");
@@ -221,6 +221,6 @@ fn fuzz_regression_stack_sized_for_the_deepest_equation() {
         vec![("k".into(), 1.5)],
         &[("x", fx), ("y", fy)],
     ) {
-        sys.rhs(0.5, &[0.25, -2.0], &mut out);
+        sys.rhs(0.5, &[0.25, -2.0], &mut out).unwrap();
     }
 }

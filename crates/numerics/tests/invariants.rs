@@ -3,7 +3,9 @@
 //! comes in ± pairs.
 
 use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
-use tetherlyap_numerics::{Flow, IntegratorConfig, Scalar, SpectrumConfig, flow_spectrum};
+use tetherlyap_numerics::{
+    Flow, IntegratorConfig, RhsError, Scalar, SpectrumConfig, flow_spectrum,
+};
 
 /// `dx/dt = (a + b cos t) x`: λ = a exactly (the mean of the coefficient), and trace J is
 /// the coefficient itself, so the mean trace is a too.
@@ -16,8 +18,9 @@ impl Flow for Periodic {
     fn dim(&self) -> usize {
         1
     }
-    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) {
+    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError> {
         dx[0] = x[0] * (self.a + self.b * t.cos());
+        Ok(())
     }
 }
 

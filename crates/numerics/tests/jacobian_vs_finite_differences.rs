@@ -21,7 +21,7 @@ impl Lcg {
 /// rounding O(eps/h), so agreement to ~1e-7 relative is expected and 1e-6 required.
 fn check<F: VectorFunction>(f: &F, s: f64, x: &[f64]) {
     let n = x.len();
-    let jac = jacobian(f, s, x);
+    let jac = jacobian(f, s, x).unwrap();
     let mut fp = vec![0.0; n];
     let mut fm = vec![0.0; n];
     for j in 0..n {
@@ -30,8 +30,8 @@ fn check<F: VectorFunction>(f: &F, s: f64, x: &[f64]) {
         let mut xm = x.to_vec();
         xp[j] += h;
         xm[j] -= h;
-        f.eval(s, &xp, &mut fp);
-        f.eval(s, &xm, &mut fm);
+        f.eval(s, &xp, &mut fp).unwrap();
+        f.eval(s, &xm, &mut fm).unwrap();
         for i in 0..n {
             let fd = (fp[i] - fm[i]) / (2.0 * h);
             let ad = jac[i * n + j];

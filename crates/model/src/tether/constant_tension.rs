@@ -32,7 +32,6 @@ pub struct ConstantTension {
     /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
     pub ground: bool,
     warm: Cell<f64>,
-    error: Cell<Option<TetherError>>,
 }
 
 /// Below `d/h` of this the small-angle (near-vertical) solution is used.
@@ -46,7 +45,6 @@ impl ConstantTension {
             tension,
             ground: false,
             warm: Cell::new(f64::NAN),
-            error: Cell::new(None),
         }
     }
 
@@ -54,18 +52,6 @@ impl ConstantTension {
     pub fn with_ground(mut self, ground: bool) -> Self {
         self.ground = ground;
         self
-    }
-
-    /// The first failure since the last call, cleared.
-    pub fn take_error(&self) -> Option<TetherError> {
-        self.error.take()
-    }
-
-    /// Keeps the first failure: later ones are its consequences (NaN inputs).
-    fn fail(&self, e: TetherError) {
-        if self.error.get().is_none() {
-            self.error.set(Some(e));
-        }
     }
 
     /// `s(a) − s_target` and its derivative in `a`, for the taut-branch solve.
@@ -115,32 +101,31 @@ impl ConstantTension {
         })
     }
 
-    /// The load at drone position `pos` (E, m).
+    /// The load at drone position `pos` (E, m), or why the cable cannot reach it.
     #[inline]
-    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
+    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> Result<TetherLoad<T>, TetherError> {
         let lam = self.lambda;
         let mut h = pos[2];
         if h.re() <= 0.0 {
             if !self.ground {
-                return TetherLoad::slack(horizontal(pos).re());
+                return Ok(TetherLoad::slack(horizontal(pos).re()));
             }
             // On the ground (or an integrator stage just below it): the cable lies flat.
             h = T::from(0.0);
         }
         let s = self.tension / lam;
         if s <= h.re() {
-            self.fail(TetherError::TensionTooLow {
+            return Err(TetherError::TensionTooLow {
                 tension: self.tension,
                 h: h.re(),
                 weight: lam * h.re(),
             });
-            return nan_load();
         }
         let dre = horizontal(pos).re();
         if self.ground
             && let Some(load) = self.grounded(pos, h, s, dre)
         {
-            return load;
+            return Ok(load);
         }
         if dre <= NEAR_VERTICAL * h.re() {
             // Small-angle limit: H = λ d / ln(s / (s − h)), written as H e_h = λ (x, y) / ln(…).
@@ -148,21 +133,20 @@ impl ConstantTension {
             let hx = pos[0] * lam / k;
             let hy = pos[1] * lam / k;
             let v = T::from(self.tension);
-            return TetherLoad {
+            return Ok(TetherLoad {
                 force: [-hx, -hy, -v],
                 tension: v,
                 horizontal: (hx * hx + hy * hy).sqrt(),
                 length: h,
-            };
+            });
         }
-        let Some(a_star) = self.solve_a(dre, h.re(), s) else {
-            self.fail(TetherError::NoConvergence {
+        let a_star = self
+            .solve_a(dre, h.re(), s)
+            .ok_or(TetherError::NoConvergence {
                 model: "constant-tension",
                 d: dre,
                 h: h.re(),
-            });
-            return nan_load();
-        };
+            })?;
         let d = horizontal(pos);
         // One Newton step in T at the root carries the derivatives of a(d, h).
         let f_t = |a: T| {
@@ -177,12 +161,12 @@ impl ConstantTension {
         let hz = a * lam;
         let v = a * (mu + m).sinh() * lam;
         let span = a * 2.0 * mu.sinh();
-        TetherLoad {
+        Ok(TetherLoad {
             force: [-(pos[0] / d) * hz, -(pos[1] / d) * hz, -v],
             tension: (hz * hz + v * v).sqrt(),
             horizontal: hz,
             length: (h * h + span * span).sqrt(),
-        }
+        })
     }
 }
 
@@ -230,16 +214,6 @@ impl ConstantTension {
     }
 }
 
-fn nan_load<T: Scalar>() -> TetherLoad<T> {
-    let n = T::from(f64::NAN);
-    TetherLoad {
-        force: [n; 3],
-        tension: n,
-        horizontal: n,
-        length: n,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -254,7 +228,7 @@ mod tests {
             let h = z(d);
             let td = lam * a * ((d - r0) / a).cosh();
             let c = ConstantTension::new(lam, td);
-            let l = c.load([0.0, d, h]);
+            let l = c.load([0.0, d, h]).unwrap();
             assert!(
                 (l.horizontal - lam * a).abs() < 1e-7 * lam * a,
                 "{a} {r0}: {l:?}"
@@ -273,15 +247,18 @@ mod tests {
         let h = 100.0;
         let k = (50.0f64 / (50.0 - 20.0)).ln();
         for d in [1e-4, 1e-3, 1e-2] {
-            let l = c.load([d, 0.0, h]);
+            let l = c.load([d, 0.0, h]).unwrap();
             let expect = 0.2 * d / k;
             assert!(
                 (l.horizontal - expect).abs() < 1e-3 * expect,
                 "d = {d}: {l:?}"
             );
         }
-        let l = c.load([1e-8, 0.0, h]);
+        let l = c.load([1e-8, 0.0, h]).unwrap();
         assert!((l.horizontal - 0.2e-8 / k).abs() < 1e-12);
-        assert!(ConstantTension::new(0.2, 10.0).load([1.0, 0.0, h]).force[0].is_nan());
+        assert!(matches!(
+            ConstantTension::new(0.2, 10.0).load([1.0, 0.0, h]),
+            Err(TetherError::TensionTooLow { .. })
+        ));
     }
 }

@@ -45,7 +45,6 @@ pub struct FixedLength {
     /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
     pub ground: bool,
     warm: Cell<Option<(Regime, f64, f64)>>,
-    error: Cell<Option<TetherError>>,
 }
 
 /// Which equations hold at the drone's position.
@@ -74,7 +73,6 @@ impl FixedLength {
             stiffness,
             ground: false,
             warm: Cell::new(None),
-            error: Cell::new(None),
         }
     }
 
@@ -82,11 +80,6 @@ impl FixedLength {
     pub fn with_ground(mut self, ground: bool) -> Self {
         self.ground = ground;
         self
-    }
-
-    /// The first failure since the last call, cleared.
-    pub fn take_error(&self) -> Option<TetherError> {
-        self.error.take()
     }
 
     /// The residuals in any scalar type (used once in dual numbers at the root), written
@@ -296,30 +289,21 @@ impl FixedLength {
         }
     }
 
-    /// The load at drone position `pos` (E, m).
-    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
+    /// The load at drone position `pos` (E, m), or the solve's failure.
+    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> Result<TetherLoad<T>, TetherError> {
         let mut h = pos[2];
         if self.ground && h.re() < 0.0 {
             h = T::from(0.0);
         }
         let eps = 1e-6 * self.length;
         let d = (pos[0] * pos[0] + pos[1] * pos[1] + eps * eps).sqrt();
-        let Some((regime, hs, vs)) = self.solve(d.re(), h.re()) else {
-            if self.error.get().is_none() {
-                self.error.set(Some(TetherError::NoConvergence {
-                    model: "fixed-length",
-                    d: d.re(),
-                    h: h.re(),
-                }));
-            }
-            let n = T::from(f64::NAN);
-            return TetherLoad {
-                force: [n; 3],
-                tension: n,
-                horizontal: n,
-                length: n,
-            };
-        };
+        let (regime, hs, vs) = self
+            .solve(d.re(), h.re())
+            .ok_or(TetherError::NoConvergence {
+                model: "fixed-length",
+                d: d.re(),
+                h: h.re(),
+            })?;
         let length = T::from(self.stretched_length(regime, hs, vs));
         let (hz, v) = match regime {
             Regime::Slack => {
@@ -350,12 +334,12 @@ impl FixedLength {
                 (hz, v)
             }
         };
-        TetherLoad {
+        Ok(TetherLoad {
             force: [-(pos[0] / d) * hz, -(pos[1] / d) * hz, -v],
             tension: (hz * hz + v * v).sqrt(),
             horizontal: hz,
             length,
-        }
+        })
     }
 
     /// Points `(r, z)` (m) of the static shape in the vertical plane through the winch and
@@ -483,7 +467,7 @@ mod tests {
             let h = z(d);
             let length = a * (((d - r0) / a).sinh() - (-r0 / a).sinh());
             let c = FixedLength::new(lam, length, 1e12);
-            let l = c.load([d, 0.0, h]);
+            let l = c.load([d, 0.0, h]).unwrap();
             assert!(
                 (l.horizontal - lam * a).abs() < 1e-5 * lam * a,
                 "{a}: {l:?}"
@@ -498,7 +482,7 @@ mod tests {
         // Ends at the same height: L0 = 2a sinh(d/2a), H = λa, each end carries λL0/2.
         let (lam, a, d) = (0.2, 30.0, 40.0);
         let l0 = 2.0 * a * (d / (2.0 * a)).sinh();
-        let l = FixedLength::new(lam, l0, 1e12).load([0.0, d, 0.0]);
+        let l = FixedLength::new(lam, l0, 1e12).load([0.0, d, 0.0]).unwrap();
         assert!((l.horizontal - lam * a).abs() < 1e-6 * lam * a, "{l:?}");
         assert!(
             (-l.force[2] - lam * l0 / 2.0).abs() < 1e-6 * lam * l0,
@@ -511,7 +495,7 @@ mod tests {
         // λ → 0 (1e-7 N/m: the sag correction is below 1e-9): a spring of stiffness EA/L0.
         let c = FixedLength::new(1e-7, 100.0, 2e4);
         let (d, h) = (60.0, 80.3); // chord 100.24 m: stretched by 0.24 m
-        let l = c.load([d, 0.0, h]);
+        let l = c.load([d, 0.0, h]).unwrap();
         let chord = (d * d + h * h).sqrt();
         let t = 2e4 * (chord - 100.0) / 100.0;
         assert!((l.tension - t).abs() < 1e-6 * t, "{l:?} vs {t}");
@@ -521,8 +505,8 @@ mod tests {
     #[test]
     fn smooth_over_the_winch() {
         let c = FixedLength::new(0.14, 120.0, 2e5);
-        let above = c.load([0.0, 0.0, 100.0]);
-        let near = c.load([1e-3, 0.0, 100.0]);
+        let above = c.load([0.0, 0.0, 100.0]).unwrap();
+        let near = c.load([1e-3, 0.0, 100.0]).unwrap();
         assert!(above.force[0].abs() < 1e-12);
         assert!((near.force[2] - above.force[2]).abs() < 1e-6);
         assert!(near.force[0] < 0.0);

@@ -212,7 +212,7 @@ impl LumpedMass {
         } else {
             0.0
         };
-        let continuum = cat.load([d, 0.0, h]);
+        let continuum = cat.load([d, 0.0, h]).ok()?;
         let top = [continuum.horizontal, -continuum.force[2]];
         if !(top[0].is_finite() && top[1].is_finite()) {
             return None;
@@ -596,7 +596,7 @@ mod tests {
     fn static_equilibrium_converges_to_the_elastic_catenary() {
         // Without ground contact (the cable dips below the winch level).
         let drone = [40.0, 30.0, 90.0];
-        let cat = FixedLength::new(0.14, 120.0, 2e4).load(drone);
+        let cat = FixedLength::new(0.14, 120.0, 2e4).load(drone).unwrap();
         let (h_ref, v_ref) = (cat.horizontal, -cat.force[2]);
         let mut errors = Vec::new();
         for n in [4, 8, 16, 32, 64] {
@@ -645,7 +645,7 @@ mod tests {
         // catenary.
         let drone = [40.0, 30.0, 90.0];
         let cat = FixedLength::new(0.14, 120.0, 2e4).with_ground(true);
-        let load = cat.load(drone);
+        let load = cat.load(drone).unwrap();
         let on_ground = cat.grounded_length(drone);
         assert!(on_ground > 1.0, "grounded length {on_ground} m");
         let (h_ref, v_ref) = (load.horizontal, -load.force[2]);

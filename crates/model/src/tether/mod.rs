@@ -90,28 +90,60 @@ pub enum Tether {
 }
 
 impl Tether {
-    /// The load at drone position `pos` (E, m). On failure the load is NaN and the error
-    /// is kept for [`Tether::take_error`]. For the lumped-mass tether this is its static
-    /// equilibrium (no derivatives); its dynamics go through [`LumpedMass::dynamics`].
+    /// The quasi-static load at drone position `pos` (E, m), or why the solve failed. For
+    /// the lumped-mass tether this is its static equilibrium (no derivatives); its dynamics
+    /// go through [`Tether::rhs`].
     #[inline]
-    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
+    pub fn load<T: Scalar>(&self, pos: [T; 3]) -> Result<TetherLoad<T>, TetherError> {
         match self {
-            Tether::None => TetherLoad::slack(0.0),
-            Tether::PaperCatenary(c) => c.load(pos),
+            Tether::None => Ok(TetherLoad::slack(0.0)),
+            Tether::PaperCatenary(c) => Ok(c.load(pos)),
             Tether::ConstantTension(c) => c.load(pos),
             Tether::FixedLength(c) => c.load(pos),
-            Tether::LumpedMass(c) => c.static_load(pos),
+            Tether::LumpedMass(c) => Ok(c.static_load(pos)),
         }
     }
 
-    /// The last solve failure, if any, cleared by the call.
-    pub fn take_error(&self) -> Option<TetherError> {
+    /// The load on the drone at `drone` (E, m) moving at `drone_vel` (E, m/s) with the
+    /// tether's own states `states` (see [`Tether::states`]), exactly as [`Tether::rhs`]
+    /// sees it, without the state derivatives.
+    pub fn load_in_state(
+        &self,
+        drone: [f64; 3],
+        drone_vel: [f64; 3],
+        states: &[f64],
+    ) -> Result<TetherLoad<f64>, TetherError> {
         match self {
-            Tether::None => None,
-            Tether::PaperCatenary(_) => None,
-            Tether::ConstantTension(c) => c.take_error(),
-            Tether::FixedLength(c) => c.take_error(),
-            Tether::LumpedMass(_) => None,
+            Tether::LumpedMass(c) => Ok(c.drone_load(drone, drone_vel, states)),
+            other => other.load(drone),
+        }
+    }
+
+    /// The load on the drone and the derivatives `dstates` of the tether's own states
+    /// (none for a quasi-static model) from the drone's position `drone` (E, m), velocity
+    /// `drone_vel` (E, m/s), the tether's states and the wind (E, m/s).
+    #[inline]
+    pub fn rhs<T: Scalar>(
+        &self,
+        drone: [T; 3],
+        drone_vel: [T; 3],
+        states: &[T],
+        wind: [f64; 3],
+        dstates: &mut [T],
+    ) -> Result<TetherLoad<T>, TetherError> {
+        match self {
+            Tether::LumpedMass(c) => Ok(c.dynamics(drone, drone_vel, states, wind, dstates)),
+            other => other.load(drone),
+        }
+    }
+
+    /// The tether's initial states for the drone at `drone` (E, m): a lumped-mass cable's
+    /// node positions then velocities (m, m/s) at its static equilibrium (slack on the
+    /// ground when the drone is on it); empty for a quasi-static model.
+    pub fn initial_states(&self, drone: [f64; 3]) -> Vec<f64> {
+        match self {
+            Tether::LumpedMass(c) => c.initial_nodes(drone),
+            _ => Vec::new(),
         }
     }
 
@@ -123,6 +155,15 @@ impl Tether {
                 FixedLength::new(c.lambda, c.length, c.stiffness).with_ground(c.ground),
             ),
             other => other.clone(),
+        }
+    }
+
+    /// The largest drone height (m) the cable can be held up to: a winch's tension `T`
+    /// holds `(1 − 10⁻⁹) T/λ` of cable; unbounded for the other models.
+    pub fn max_height(&self) -> f64 {
+        match self {
+            Tether::ConstantTension(c) => (1.0 - 1e-9) * c.tension / c.lambda,
+            _ => f64::INFINITY,
         }
     }
 

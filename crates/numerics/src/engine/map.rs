@@ -3,7 +3,7 @@
 use super::accumulate::Accumulator;
 use super::flow::finish;
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
-use crate::error::{NumericalError, check_state};
+use crate::error::{NumericalError, check_state, system_failure};
 use crate::jacobian::JacobianWorkspace;
 use crate::linalg::{Householder, ln_abs_det, tangent_product};
 use crate::system::{AsFunction, Map};
@@ -31,7 +31,8 @@ impl<M: Map + ?Sized> MapState<'_, M> {
         let n = self.n;
         let (x, q) = y.split_at_mut(n);
         self.ws
-            .eval(&self.func, it as f64, x, &mut self.next, &mut self.jac);
+            .eval(&self.func, it as f64, x, &mut self.next, &mut self.jac)
+            .map_err(|e| system_failure(it as f64, x, e))?;
         tangent_product(n, &self.jac, q, &mut self.q_next);
         q.copy_from_slice(&self.q_next);
         x.copy_from_slice(&self.next);

@@ -3,6 +3,7 @@
 use super::ExprError;
 use super::parse::{Scope, parse};
 use super::program::Program;
+use crate::error::RhsError;
 use crate::scalar::Scalar;
 use crate::system::{Flow, Map};
 
@@ -148,8 +149,9 @@ impl Flow for ExprSystem {
         self.vars.len()
     }
     #[inline]
-    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) {
-        self.program.eval(t, x, dx)
+    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError> {
+        self.program.eval(t, x, dx);
+        Ok(())
     }
 }
 

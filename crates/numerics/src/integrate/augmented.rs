@@ -1,6 +1,7 @@
 //! The flat systems the steppers integrate: state only, state plus tangent vectors, and a
 //! pair of trajectories.
 
+use crate::error::RhsError;
 use crate::jacobian::JacobianWorkspace;
 use crate::linalg::tangent_product;
 use crate::system::Flow;
@@ -15,8 +16,9 @@ pub trait Augmented {
     }
     /// Length of the leading physical state inside `y` (checked for escape).
     fn state_len(&self) -> usize;
-    /// Writes `F(t, y)` into `dy`; returns `trace J` at the state (0 when not tracked).
-    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> f64;
+    /// Writes `F(t, y)` into `dy`; returns `trace J` at the state (0 when not tracked), or
+    /// the system's error.
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError>;
 }
 
 /// The state of a [`Flow`] alone: `y = x`.
@@ -39,9 +41,9 @@ impl<S: Flow + ?Sized> Augmented for StateOnly<'_, S> {
         self.sys.dim()
     }
     #[inline]
-    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
-        self.sys.rhs(t, y, dy);
-        0.0
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
+        self.sys.rhs(t, y, dy)?;
+        Ok(0.0)
     }
 }
 
@@ -76,13 +78,13 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
         self.n
     }
     #[inline]
-    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
         let n = self.n;
         let (x, q) = y.split_at(n);
         let (dx, dq) = dy.split_at_mut(n);
-        let trace = self.ws.eval(self.sys, t, x, dx, &mut self.jac);
+        let trace = self.ws.eval(self.sys, t, x, dx, &mut self.jac)?;
         tangent_product(n, &self.jac, q, dq);
-        trace
+        Ok(trace)
     }
 }
 
@@ -106,12 +108,12 @@ impl<S: Flow + ?Sized> Augmented for Pair<'_, S> {
         2 * self.sys.dim()
     }
     #[inline]
-    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
         let n = self.sys.dim();
         let (a, b) = y.split_at(n);
         let (da, db) = dy.split_at_mut(n);
-        self.sys.rhs(t, a, da);
-        self.sys.rhs(t, b, db);
-        0.0
+        self.sys.rhs(t, a, da)?;
+        self.sys.rhs(t, b, db)?;
+        Ok(0.0)
     }
 }

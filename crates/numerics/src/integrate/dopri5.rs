@@ -2,7 +2,7 @@
 //! the error estimated over every component of the augmented vector, tangents included.
 
 use super::{Augmented, Stepper, check_augmented, ensure_len};
-use crate::error::{NumericalError, StateDump};
+use crate::error::{NumericalError, StateDump, system_failure};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -85,7 +85,13 @@ impl Dopri5 {
     }
 
     /// Hairer's starting step (HNW I, II.4).
-    fn initial_step<A: Augmented>(&mut self, sys: &mut A, t: f64, y: &[f64], span: f64) -> f64 {
+    fn initial_step<A: Augmented>(
+        &mut self,
+        sys: &mut A,
+        t: f64,
+        y: &[f64],
+        span: f64,
+    ) -> Result<f64, NumericalError> {
         let d0 = self.rms_scaled(y, y);
         let d1 = self.rms_scaled(&self.k[0], y);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
@@ -98,7 +104,8 @@ impl Dopri5 {
             *s = yv + h0 * k;
         }
         let (k0, rest) = self.k.split_at_mut(1);
-        sys.eval(t + h0, &self.ys, &mut rest[0]);
+        sys.eval(t + h0, &self.ys, &mut rest[0])
+            .map_err(|e| system_failure(t, &y[..sys.state_len()], e))?;
         let diff: Vec<f64> = rest[0].iter().zip(&k0[0]).map(|(a, b)| a - b).collect();
         let d2 = self.rms_scaled(&diff, y) / h0;
         let m = d1.max(d2);
@@ -107,7 +114,7 @@ impl Dopri5 {
         } else {
             (0.01 / m).powf(0.2)
         };
-        (100.0 * h0).min(h1).min(self.h_max)
+        Ok((100.0 * h0).min(h1).min(self.h_max))
     }
 }
 
@@ -131,11 +138,13 @@ impl Stepper for Dopri5 {
         ensure_len(&mut self.ys, len);
         ensure_len(&mut self.ynew, len);
         if !self.fsal_valid {
-            self.tr1 = sys.eval(*t, y, &mut self.k[0]);
+            self.tr1 = sys
+                .eval(*t, y, &mut self.k[0])
+                .map_err(|e| system_failure(*t, &y[..sys.state_len()], e))?;
             self.fsal_valid = true;
         }
         if self.h <= 0.0 {
-            self.h = self.initial_step(sys, *t, y, t_end - *t);
+            self.h = self.initial_step(sys, *t, y, t_end - *t)?;
         }
         let mut steps = 0;
         let mut last_rejected = false;
@@ -146,37 +155,40 @@ impl Stepper for Dopri5 {
                 h = t_end - *t;
             }
             let tt = *t;
+            let state_len = sys.state_len();
+            // A failure inside the system stops with the state at the start of the step.
+            let fail = |e| system_failure(tt, &y[..state_len], e);
             let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
             let ys = &mut self.ys;
             for i in 0..len {
                 ys[i] = y[i] + h * A21 * k1[i];
             }
             // b2 = 0: the second stage's trace does not enter the quadrature.
-            let _ = sys.eval(tt + C2 * h, ys, k2);
+            sys.eval(tt + C2 * h, ys, k2).map_err(fail)?;
             for i in 0..len {
                 ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
-            let tr3 = sys.eval(tt + C3 * h, ys, k3);
+            let tr3 = sys.eval(tt + C3 * h, ys, k3).map_err(fail)?;
             for i in 0..len {
                 ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
-            let tr4 = sys.eval(tt + C4 * h, ys, k4);
+            let tr4 = sys.eval(tt + C4 * h, ys, k4).map_err(fail)?;
             for i in 0..len {
                 ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
-            let tr5 = sys.eval(tt + C5 * h, ys, k5);
+            let tr5 = sys.eval(tt + C5 * h, ys, k5).map_err(fail)?;
             for i in 0..len {
                 ys[i] = y[i]
                     + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
-            let tr6 = sys.eval(tt + h, ys, k6);
+            let tr6 = sys.eval(tt + h, ys, k6).map_err(fail)?;
             let ynew = &mut self.ynew;
             for i in 0..len {
                 ynew[i] =
                     y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
             }
             let t_new = if landing { t_end } else { tt + h };
-            let tr7 = sys.eval(t_new, ynew, k7);
+            let tr7 = sys.eval(t_new, ynew, k7).map_err(fail)?;
             let mut err2 = 0.0;
             let mut finite = true;
             for i in 0..len {

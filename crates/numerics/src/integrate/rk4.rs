@@ -1,7 +1,7 @@
 //! Classical fourth-order Runge–Kutta with a fixed step.
 
 use super::{Augmented, Stepper, check_augmented, ensure_len};
-use crate::error::NumericalError;
+use crate::error::{NumericalError, system_failure};
 
 /// The step RK4 takes over an interval `span` for a nominal step `dt`: `span/m` with
 /// `m = ⌈span/dt⌉` equal steps, so that each interval ends exactly on its end (a `dt` that
@@ -84,21 +84,23 @@ impl Stepper for Rk4 {
         let (k4, ys) = (&mut self.k4[..len], &mut self.ys[..len]);
         for i in 0..steps {
             let ti = t0 + i as f64 * h;
-            let tr1 = sys.eval(ti, y, k1);
+            // A failure inside the system stops with the state at the start of the step.
+            let fail = |e| system_failure(ti, &y[..state_len], e);
+            let tr1 = sys.eval(ti, y, k1).map_err(fail)?;
             for j in 0..len {
                 ys[j] = y[j] + hh * k1[j];
             }
-            let tr2 = sys.eval(ti + hh, ys, k2);
+            let tr2 = sys.eval(ti + hh, ys, k2).map_err(fail)?;
             for j in 0..len {
                 ys[j] = y[j] + hh * k2[j];
                 k1[j] += 2.0 * k2[j]; // k1 now accumulates the weighted sum
             }
-            let tr3 = sys.eval(ti + hh, ys, k3);
+            let tr3 = sys.eval(ti + hh, ys, k3).map_err(fail)?;
             for j in 0..len {
                 ys[j] = y[j] + h * k3[j];
                 k1[j] += 2.0 * k3[j];
             }
-            let tr4 = sys.eval(ti + h, ys, k4);
+            let tr4 = sys.eval(ti + h, ys, k4).map_err(fail)?;
             for j in 0..len {
                 y[j] += h6 * (k1[j] + k4[j]);
             }

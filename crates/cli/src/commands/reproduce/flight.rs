@@ -107,20 +107,19 @@ fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Re
 
 /// Test 3 (hover with three propeller radii): which of them can hold 100 m at all.
 fn test3() -> Result<String> {
-    use tetherlyap_model::rotors::RPM_TO_RAD_S;
-    use tetherlyap_model::trim::hover_rpm;
+    use tetherlyap_model::trim::{hover_demand, hover_rpm};
     let mut parts = Vec::new();
     for r in [0.226, 0.200, 0.165] {
         let mut f = ScenarioFile::preset("paper-flight")?;
         f.vehicle.rotor_radius = r;
         let s = f.build("preset paper-flight")?;
         let m = &s.model;
-        let w = m.vehicle.rpm_max * RPM_TO_RAD_S;
-        let max_thrust = m.rotors.total_thrust(w);
+        let demand = hover_demand(m, 100.0)?;
+        let max_thrust = demand.available;
         parts.push(match hover_rpm(m, 100.0) {
             Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
             Err(_) => {
-                let need = m.vehicle.mass * m.env.gravity + m.tether.load([0.0, 0.0, 100.0]).force[2].abs();
+                let need = demand.needed;
                 format!("R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {need:.1} N of vehicle and cable", m.vehicle.rpm_max)
             }
         });
