@@ -3,19 +3,23 @@
 //!
 //! `cargo run --release -p tetherlyap-model --example simulate_in_wind`
 
-use tetherlyap_model::scenario::{ScenarioFile, TetherFile};
+use tetherlyap_model::scenario::{CableFile, FixedLengthFile, ScenarioFile, TetherFile};
 use tetherlyap_model::simulate::simulate;
 
 fn main() -> Result<(), tetherlyap_model::Error> {
     let mut file = ScenarioFile::paper();
     // 4 m/s from the west (E, m/s), and 110 m of cable with EA = 2e5 N.
     file.wind.steady = [4.0, 0.0, 0.0];
-    file.tether = TetherFile {
-        model: "fixed-length".into(),
-        length: Some(110.0),
-        stiffness: Some(2e5),
-        ..file.tether
+    // The paper's cable material (3 mm, 2000 kg/m³).
+    let cable = CableFile {
+        density: 2000.0,
+        section_area: std::f64::consts::PI * 1.5e-3 * 1.5e-3,
     };
+    file.tether = TetherFile::FixedLength(FixedLengthFile {
+        cable,
+        length: 110.0,
+        stiffness: 2e5,
+    });
     file.sim.duration = 60.0;
     let scenario = file.build("example simulate_in_wind")?;
     let traj = simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ())?;

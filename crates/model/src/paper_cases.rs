@@ -3,7 +3,9 @@
 //! (every case is analysed independently and sequentially inside).
 
 use crate::analysis::{Analysis, AnalysisSettings, analyze};
-use crate::scenario::{PhaseFile, RotorsFile, Scenario, ScenarioError, ScenarioFile};
+use crate::scenario::{
+    ConstantTensionFile, PhaseFile, RotorsFile, Scenario, ScenarioError, ScenarioFile, TetherFile,
+};
 use crate::trim::{equilibrium_altitude, hover_rpm};
 use rayon::prelude::*;
 
@@ -124,8 +126,8 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
     // Fig. 12: a winch holding a constant tension; the hover re-trimmed for each tension.
     for &t in h.tensions {
         let extra: Change = |f, t| {
-            f.tether.model = "constant-tension".into();
-            f.tether.tension = Some(t);
+            let cable = *f.tether.cable().expect("the paper preset has a cable");
+            f.tether = TetherFile::ConstantTension(ConstantTensionFile { cable, tension: t });
             f.vehicle.rpm_max = 40000.0;
         };
         let s = paper_with(extra, t).build("preset paper")?;

@@ -1,7 +1,9 @@
 //! Scenarios from typed Rust: the presets as values, checked like files, round-tripping
 //! through TOML to the same model (issue 11).
 
-use tetherlyap_model::scenario::{Scenario, ScenarioFile, TetherFile};
+use tetherlyap_model::scenario::{
+    FixedLengthFile, LumpedMassFile, Scenario, ScenarioFile, TetherFile,
+};
 use tetherlyap_model::simulate::simulate;
 
 /// The final state after `seconds` of simulation.
@@ -40,19 +42,82 @@ fn typed_values_are_checked_with_the_key_named() {
     assert_eq!(e.source_name, "my code");
     assert!(e.message.contains("positive"), "{e}");
     let mut f = ScenarioFile::paper();
-    f.tether = TetherFile {
-        model: "fixed-length".into(),
-        length: None,
-        ..f.tether.clone()
-    };
+    let cable = *f.tether.cable().unwrap();
+    f.tether = TetherFile::FixedLength(FixedLengthFile {
+        cable,
+        length: 0.0,
+        stiffness: 2e5,
+    });
     let e = f.build("my code").unwrap_err();
-    assert!(e.key.starts_with("tether"), "{e}");
+    assert_eq!(e.key, "tether.length", "{e}");
     assert!(
         ScenarioFile::preset("nope")
             .unwrap_err()
             .message
             .contains("known: paper")
     );
+}
+
+/// Every tether model round-trips through TOML as its own variant with its own keys; a
+/// key of another model is refused by name (and, in a file, with its line).
+#[test]
+fn tether_models_are_variants_with_their_own_keys() {
+    let mut f = ScenarioFile::paper();
+    let cable = *f.tether.cable().unwrap();
+    let variants = [
+        TetherFile::None,
+        TetherFile::PaperCatenary(cable),
+        TetherFile::ConstantTension(tetherlyap_model::scenario::ConstantTensionFile {
+            cable,
+            tension: 30.0,
+        }),
+        TetherFile::FixedLength(FixedLengthFile {
+            cable,
+            length: 120.0,
+            stiffness: 2e5,
+        }),
+        TetherFile::LumpedMass(LumpedMassFile {
+            cable,
+            length: 120.0,
+            stiffness: 2e5,
+            nodes: 8,
+            damping_ratio: 0.3,
+        }),
+    ];
+    for t in variants {
+        f.tether = t.clone();
+        let text = f.to_toml();
+        assert!(
+            text.contains(&format!("model = \"{}\"", t.model_name())),
+            "{text}"
+        );
+        let back: ScenarioFile = toml::from_str(&text).unwrap();
+        assert_eq!(back.tether, t);
+        let s = back.build("round trip").unwrap();
+        assert_eq!(s.model.tether.name(), t.model_name());
+    }
+    // A key of another model, in a file: the key, the model and the table's line.
+    f.tether = TetherFile::PaperCatenary(cable);
+    let text = f.to_toml().replace(
+        "model = \"paper-catenary\"",
+        "model = \"paper-catenary\"\nnodes = 4",
+    );
+    let line = 1 + text.lines().position(|l| l == "[tether]").unwrap();
+    let e = Scenario::from_toml(&text, "cable.toml", &[]).unwrap_err();
+    assert_eq!(e.key, "tether.nodes", "{e}");
+    assert!(
+        e.message
+            .contains("does not apply to tether.model = \"paper-catenary\""),
+        "{e}"
+    );
+    assert!(e.message.contains(&format!("line {line}")), "{e}");
+    // A model's missing key, through an override.
+    let e = Scenario::paper(&[("tether.model".into(), "\"lumped-mass\"".into())]).unwrap_err();
+    assert_eq!(e.key, "tether.length", "{e}");
+    assert!(e.message.contains("required by lumped-mass"), "{e}");
+    // Switching the cable off keeps its material in the file without complaint.
+    let s = Scenario::paper(&[("tether.model".into(), "\"none\"".into())]).unwrap();
+    assert_eq!(s.model.tether.name(), "none");
 }
 
 /// Results are data (issue 11): an analysis serialises, with the field names of the

@@ -6,8 +6,9 @@ pub mod preset;
 mod schema;
 
 pub use schema::{
-    ControllerFile, DrydenFile, GustFile, InitialFile, PhaseFile, RotorsFile, ScenarioFile,
-    SensorsFile, SimFile, TetherFile, WindFile,
+    CableFile, ConstantTensionFile, ControllerFile, DrydenFile, FixedLengthFile, GustFile,
+    InitialFile, LUMPED_DAMPING_RATIO, LumpedMassFile, PhaseFile, RotorsFile, ScenarioFile,
+    SensorsFile, SimFile, TetherFile, TetherKeyError, WindFile,
 };
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
@@ -120,11 +121,7 @@ impl Scenario {
         source_name: &str,
         sets: &[(String, String)],
     ) -> Result<Self, ScenarioError> {
-        let toml_err = |e: toml::de::Error| ScenarioError {
-            source_name: source_name.to_string(),
-            key: "toml".into(),
-            message: e.to_string().trim_end().to_string(),
-        };
+        let toml_err = |e: toml::de::Error| toml_error(&e, Some(text), source_name);
         let file: ScenarioFile = if sets.is_empty() {
             toml::from_str(text).map_err(toml_err)?
         } else {
@@ -133,7 +130,7 @@ impl Scenario {
             toml::Value::Table(table)
                 .try_into()
                 .map_err(|e: toml::de::Error| unknown_override(&e, sets, source_name))
-                .map_err(|e| e.unwrap_or_else(toml_err))?
+                .map_err(|e| e.unwrap_or_else(|e| toml_error(&e, None, source_name)))?
         };
         build(&file, source_name)
     }
@@ -153,11 +150,8 @@ impl ScenarioFile {
             key: "preset".into(),
             message: format!("unknown preset; known: {}", preset::NAMES.join(", ")),
         })?;
-        toml::from_str(&text).map_err(|e: toml::de::Error| ScenarioError {
-            source_name: format!("preset {name}"),
-            key: "toml".into(),
-            message: e.to_string().trim_end().to_string(),
-        })
+        toml::from_str(&text)
+            .map_err(|e: toml::de::Error| toml_error(&e, Some(&text), &format!("preset {name}")))
     }
 
     /// Checks every value and builds the runnable scenario; an error names `source_name`
@@ -170,6 +164,34 @@ impl ScenarioFile {
     /// comments: [`preset::by_name`] has those).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario file serialises to TOML")
+    }
+}
+
+/// A TOML error as a scenario error: a `[tether]` table whose keys do not fit its model
+/// ([`TetherKeyError`]) by its dotted key, with the table's line when the text is known;
+/// anything else under the key `toml`, with toml's own report of the place.
+fn toml_error(e: &toml::de::Error, text: Option<&str>, source_name: &str) -> ScenarioError {
+    let msg = e.message();
+    if let Some((key, message)) = msg.split_once(": ")
+        && key.starts_with("tether.")
+        && !key.contains(' ')
+    {
+        let line = text
+            .zip(e.span())
+            .map(|(t, span)| t[..span.start.min(t.len())].matches('\n').count() + 1);
+        return ScenarioError {
+            source_name: source_name.to_string(),
+            key: key.to_string(),
+            message: match line {
+                Some(l) => format!("{message} (the [tether] table at line {l})"),
+                None => message.to_string(),
+            },
+        };
+    }
+    ScenarioError {
+        source_name: source_name.to_string(),
+        key: "toml".into(),
+        message: e.to_string().trim_end().to_string(),
     }
 }
 
@@ -435,109 +457,48 @@ fn build_tether(
     env: &Environment,
 ) -> Result<Tether, ScenarioError> {
     let g = env.gravity;
-    let t = &f.tether;
-    let known = "none, paper-catenary, constant-tension, fixed-length, lumped-mass";
-    let lambda = || -> Result<f64, ScenarioError> {
-        Ok(c.positive("tether.density", t.density)?
-            * c.positive("tether.section_area", t.section_area)?
+    let lambda = |m: &CableFile| -> Result<f64, ScenarioError> {
+        Ok(c.positive("tether.density", m.density)?
+            * c.positive("tether.section_area", m.section_area)?
             * g)
     };
-    let unused = |key: &str, present: bool| -> Result<(), ScenarioError> {
-        if present {
-            Err(c.fail(
-                &format!("tether.{key}"),
-                format!("does not apply to tether.model = \"{}\"", t.model),
-            ))
-        } else {
-            Ok(())
+    Ok(match &f.tether {
+        TetherFile::None => Tether::None,
+        TetherFile::PaperCatenary(m) => {
+            Tether::PaperCatenary(PaperCatenary::new(lambda(m)?).with_ground(env.ground))
         }
-    };
-    match t.model.as_str() {
-        "none" => Ok(Tether::None),
-        "paper-catenary" => {
-            unused("tension", t.tension.is_some())?;
-            unused("length", t.length.is_some())?;
-            unused("stiffness", t.stiffness.is_some())?;
-            unused("nodes", t.nodes.is_some())?;
-            unused("damping_ratio", t.damping_ratio.is_some())?;
-            Ok(Tether::PaperCatenary(
-                PaperCatenary::new(lambda()?).with_ground(env.ground),
-            ))
-        }
-        "constant-tension" => {
-            let tension = t
-                .tension
-                .ok_or_else(|| c.fail("tether.tension", "required by constant-tension (N)"))?;
-            unused("length", t.length.is_some())?;
-            unused("stiffness", t.stiffness.is_some())?;
-            unused("nodes", t.nodes.is_some())?;
-            Ok(Tether::ConstantTension(
-                ConstantTension::new(lambda()?, c.positive("tether.tension", tension)?)
-                    .with_ground(env.ground),
-            ))
-        }
-        "fixed-length" => {
-            let length = t
-                .length
-                .ok_or_else(|| c.fail("tether.length", "required by fixed-length (m)"))?;
-            let stiffness = t.stiffness.ok_or_else(|| {
-                c.fail(
-                    "tether.stiffness",
-                    "required by fixed-length (axial stiffness EA, N)",
-                )
-            })?;
-            unused("tension", t.tension.is_some())?;
-            unused("nodes", t.nodes.is_some())?;
-            Ok(Tether::FixedLength(
-                FixedLength::new(
-                    lambda()?,
-                    c.positive("tether.length", length)?,
-                    c.positive("tether.stiffness", stiffness)?,
-                )
+        TetherFile::ConstantTension(t) => Tether::ConstantTension(
+            ConstantTension::new(lambda(&t.cable)?, c.positive("tether.tension", t.tension)?)
                 .with_ground(env.ground),
-            ))
-        }
-        "lumped-mass" => {
-            let length = t
-                .length
-                .ok_or_else(|| c.fail("tether.length", "required by lumped-mass (m)"))?;
-            let stiffness = t.stiffness.ok_or_else(|| {
-                c.fail(
-                    "tether.stiffness",
-                    "required by lumped-mass (axial stiffness EA, N)",
-                )
-            })?;
-            let nodes = t.nodes.ok_or_else(|| {
-                c.fail(
-                    "tether.nodes",
-                    "required by lumped-mass (number of point masses)",
-                )
-            })?;
-            if nodes == 0 || nodes > 500 {
+        ),
+        TetherFile::FixedLength(t) => Tether::FixedLength(
+            FixedLength::new(
+                lambda(&t.cable)?,
+                c.positive("tether.length", t.length)?,
+                c.positive("tether.stiffness", t.stiffness)?,
+            )
+            .with_ground(env.ground),
+        ),
+        TetherFile::LumpedMass(t) => {
+            if t.nodes == 0 || t.nodes > 500 {
                 return Err(c.fail(
                     "tether.nodes",
-                    format!("expected 1 to 500 nodes, got {nodes}"),
+                    format!("expected 1 to 500 nodes, got {}", t.nodes),
                 ));
             }
-            unused("tension", t.tension.is_some())?;
-            Ok(Tether::LumpedMass(LumpedMass {
-                lambda: lambda()?,
-                length: c.positive("tether.length", length)?,
-                stiffness: c.positive("tether.stiffness", stiffness)?,
-                nodes,
-                damping_ratio: c
-                    .non_negative("tether.damping_ratio", t.damping_ratio.unwrap_or(0.3))?,
+            Tether::LumpedMass(LumpedMass {
+                lambda: lambda(&t.cable)?,
+                length: c.positive("tether.length", t.length)?,
+                stiffness: c.positive("tether.stiffness", t.stiffness)?,
+                nodes: t.nodes,
+                damping_ratio: c.non_negative("tether.damping_ratio", t.damping_ratio)?,
                 gravity: g,
                 air_density: env.air_density,
-                diameter: (4.0 * t.section_area / std::f64::consts::PI).sqrt(),
+                diameter: (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt(),
                 ground: env.ground,
-            }))
+            })
         }
-        other => Err(c.fail(
-            "tether.model",
-            format!("unknown model `{other}` (expected one of: {known})"),
-        )),
-    }
+    })
 }
 
 fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {

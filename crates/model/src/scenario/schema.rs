@@ -34,31 +34,210 @@ pub struct ScenarioFile {
     pub phase: Vec<PhaseFile>,
 }
 
-/// `[tether]`.
+/// `[tether]`: `model = "…"` selects the cable model, each with its own keys
+/// (docs/model.md §4). A key another model needs is refused with the model's name.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct TetherFile {
-    /// `none`, `paper-catenary`, `constant-tension`, `fixed-length` or `lumped-mass`.
-    pub model: String,
+#[serde(tag = "model", rename_all = "kebab-case", try_from = "TetherTable")]
+pub enum TetherFile {
+    /// `none`: no cable.
+    None,
+    /// `paper-catenary`: the paper's catenary, vertex at the winch (eq. 17–20).
+    PaperCatenary(CableFile),
+    /// `constant-tension`: a winch holding a constant tension at the drone.
+    ConstantTension(ConstantTensionFile),
+    /// `fixed-length`: a fixed paid-out length, the elastic catenary through both ends.
+    FixedLength(FixedLengthFile),
+    /// `lumped-mass`: a dynamic chain of point masses (adds 6 states per node).
+    LumpedMass(LumpedMassFile),
+}
+
+impl TetherFile {
+    /// The model's name, as `model = "…"` spells it.
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            TetherFile::None => "none",
+            TetherFile::PaperCatenary(_) => "paper-catenary",
+            TetherFile::ConstantTension(_) => "constant-tension",
+            TetherFile::FixedLength(_) => "fixed-length",
+            TetherFile::LumpedMass(_) => "lumped-mass",
+        }
+    }
+
+    /// The cable's material, if there is a cable.
+    pub fn cable(&self) -> Option<&CableFile> {
+        match self {
+            TetherFile::None => None,
+            TetherFile::PaperCatenary(c) => Some(c),
+            TetherFile::ConstantTension(c) => Some(&c.cable),
+            TetherFile::FixedLength(c) => Some(&c.cable),
+            TetherFile::LumpedMass(c) => Some(&c.cable),
+        }
+    }
+}
+
+/// The cable's material: its weight per metre is `λ = ρ s g`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CableFile {
     /// Cable density ρ (kg/m³).
     pub density: f64,
     /// Cable cross-section s (m²).
     pub section_area: f64,
-    /// Tension held at the drone (N), `constant-tension`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tension: Option<f64>,
-    /// Paid-out length (m), `fixed-length` and `lumped-mass`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub length: Option<f64>,
-    /// Axial stiffness EA (N), `fixed-length` and `lumped-mass`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stiffness: Option<f64>,
-    /// Number of nodes, `lumped-mass`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub nodes: Option<usize>,
-    /// Damping ratio of a segment's axial mode, `lumped-mass` (default 0.3).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub damping_ratio: Option<f64>,
+}
+
+/// `model = "constant-tension"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ConstantTensionFile {
+    /// The cable's material.
+    #[serde(flatten)]
+    pub cable: CableFile,
+    /// Tension held at the drone (N).
+    pub tension: f64,
+}
+
+/// `model = "fixed-length"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FixedLengthFile {
+    /// The cable's material.
+    #[serde(flatten)]
+    pub cable: CableFile,
+    /// Unstretched paid-out length L0 (m).
+    pub length: f64,
+    /// Axial stiffness EA (N).
+    pub stiffness: f64,
+}
+
+/// `model = "lumped-mass"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LumpedMassFile {
+    /// The cable's material.
+    #[serde(flatten)]
+    pub cable: CableFile,
+    /// Unstretched paid-out length L0 (m).
+    pub length: f64,
+    /// Axial stiffness EA (N).
+    pub stiffness: f64,
+    /// Number of point masses.
+    pub nodes: usize,
+    /// Damping ratio of a segment's axial mode (default 0.3).
+    pub damping_ratio: f64,
+}
+
+/// Default damping ratio of a lumped-mass segment.
+pub const LUMPED_DAMPING_RATIO: f64 = 0.3;
+
+/// `[tether]` as written, every key optional: what the file says before the model's
+/// variant is chosen (the serde layer only; its errors name the key and the model).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TetherTable {
+    model: String,
+    density: Option<f64>,
+    section_area: Option<f64>,
+    tension: Option<f64>,
+    length: Option<f64>,
+    stiffness: Option<f64>,
+    nodes: Option<usize>,
+    damping_ratio: Option<f64>,
+}
+
+/// A `[tether]` table that names no model or mixes two models' keys: the dotted key and
+/// what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct TetherKeyError {
+    /// Dotted key (`tether.tension`).
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl TryFrom<TetherTable> for TetherFile {
+    type Error = TetherKeyError;
+
+    fn try_from(t: TetherTable) -> Result<Self, TetherKeyError> {
+        let model = t.model.as_str();
+        let fail = |key: &str, message: String| TetherKeyError {
+            key: format!("tether.{key}"),
+            message,
+        };
+        let known = "none, paper-catenary, constant-tension, fixed-length, lumped-mass";
+        let required: &[&str] = match model {
+            "none" => &[],
+            "paper-catenary" => &["density", "section_area"],
+            "constant-tension" => &["density", "section_area", "tension"],
+            "fixed-length" | "lumped-mass" => &["density", "section_area", "length", "stiffness"],
+            other => {
+                return Err(fail(
+                    "model",
+                    format!("unknown model `{other}` (expected one of: {known})"),
+                ));
+            }
+        };
+        let optional: &[&str] = match model {
+            // The cable's material may stay in the file when the cable is switched off.
+            "none" => &["density", "section_area"],
+            "lumped-mass" => &["nodes", "damping_ratio"],
+            _ => &[],
+        };
+        let keys = [
+            ("density", t.density.is_some()),
+            ("section_area", t.section_area.is_some()),
+            ("tension", t.tension.is_some()),
+            ("length", t.length.is_some()),
+            ("stiffness", t.stiffness.is_some()),
+            ("nodes", t.nodes.is_some()),
+            ("damping_ratio", t.damping_ratio.is_some()),
+        ];
+        for (key, present) in keys {
+            if !present && required.contains(&key) {
+                let what = match key {
+                    "density" => "cable density ρ, kg/m³",
+                    "section_area" => "cable cross-section s, m²",
+                    "tension" => "tension held at the drone, N",
+                    "length" => "paid-out length, m",
+                    _ => "axial stiffness EA, N",
+                };
+                return Err(fail(key, format!("required by {model} ({what})")));
+            }
+            if present && !required.contains(&key) && !optional.contains(&key) {
+                return Err(fail(
+                    key,
+                    format!("does not apply to tether.model = \"{model}\""),
+                ));
+            }
+        }
+        if model == "lumped-mass" && t.nodes.is_none() {
+            return Err(fail(
+                "nodes",
+                "required by lumped-mass (number of point masses)".into(),
+            ));
+        }
+        let cable = || CableFile {
+            density: t.density.unwrap_or_default(),
+            section_area: t.section_area.unwrap_or_default(),
+        };
+        let num = |v: Option<f64>| v.unwrap_or_default();
+        Ok(match model {
+            "none" => TetherFile::None,
+            "paper-catenary" => TetherFile::PaperCatenary(cable()),
+            "constant-tension" => TetherFile::ConstantTension(ConstantTensionFile {
+                cable: cable(),
+                tension: num(t.tension),
+            }),
+            "fixed-length" => TetherFile::FixedLength(FixedLengthFile {
+                cable: cable(),
+                length: num(t.length),
+                stiffness: num(t.stiffness),
+            }),
+            _ => TetherFile::LumpedMass(LumpedMassFile {
+                cable: cable(),
+                length: num(t.length),
+                stiffness: num(t.stiffness),
+                nodes: t.nodes.unwrap_or_default(),
+                damping_ratio: t.damping_ratio.unwrap_or(LUMPED_DAMPING_RATIO),
+            }),
+        })
+    }
 }
 
 /// `[wind]`.
