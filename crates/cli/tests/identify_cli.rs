@@ -99,6 +99,17 @@ fn rotor_fit_writes_a_flyable_scenario() {
     );
     assert!(lo < 2.3e-5 && 2.3e-5 < hi, "[{lo}, {hi}]");
     assert!(plot.exists());
+    // The written scenario says where its values came from, and holds the fit exactly.
+    let text = std::fs::read_to_string(&out_toml).unwrap();
+    assert!(text.contains("identified: "), "{text}");
+    let ct: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("thrust_coefficient = "))
+        .and_then(|r| r.split_whitespace().next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(ct, v["ct"].as_f64().unwrap());
     let out = run(&[
         "trim",
         out_toml.to_str().unwrap(),

@@ -127,12 +127,20 @@ fn file_syntax_errors_give_the_line() {
         .unwrap_err()
         .to_string();
     has(&e, &["bad.toml", "line 2"]);
-    let mut text = tetherlyap_model::scenario::preset::paper();
+    let mut text = tetherlyap_model::scenario::preset::commented("paper").unwrap();
     text = text.replace("mass = 1.8", "mass = 1.8\nmasss = 2.0");
+    let line = 1 + text.lines().position(|l| l.starts_with("masss")).unwrap();
     let e = Scenario::from_toml(&text, "typo.toml", &[])
         .unwrap_err()
         .to_string();
-    has(&e, &["typo.toml", "unknown field `masss`", "line 16"]);
+    has(
+        &e,
+        &[
+            "typo.toml",
+            "unknown field `masss`",
+            &format!("line {line}"),
+        ],
+    );
 }
 
 #[test]

@@ -10,7 +10,8 @@ use std::path::PathBuf;
 use tetherlyap_model::identify::{
     Bifilar, Measured, PAPER_TABLE_1, RotorBench, fit_damped_sine, fit_rotor, implied_mass, inertia,
 };
-use tetherlyap_model::scenario::{Scenario, ScenarioFile};
+use tetherlyap_model::scenario::commented::commented_toml;
+use tetherlyap_model::scenario::{Scenario, ScenarioFile, preset};
 
 /// Arguments of `identify`.
 #[derive(Debug, Args)]
@@ -305,8 +306,30 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         file.vehicle.moment_coefficient = f.cm.k;
         file.environment.air_density = a.air_density;
         file.build(&out.display().to_string())?;
-        let body = file.to_toml();
-        std::fs::write(out, format!("# Written by `tetherlyap identify rotor {}`: rotor_radius, thrust_coefficient,\n# moment_coefficient and air_density from the bench fit.\n{body}", a.bench.display()))
+        let bench = a.bench.display().to_string();
+        let fitted = format!("identified: {bench}");
+        let mut sources: Vec<(&str, &str)> = vec![
+            ("vehicle.rotor_radius", "given to identify (--radius)"),
+            ("vehicle.thrust_coefficient", &fitted),
+            ("vehicle.moment_coefficient", &fitted),
+            (
+                "environment.air_density",
+                "given to identify (--air-density)",
+            ),
+        ];
+        if a.from.is_none() {
+            sources.extend(preset::SOURCES.iter().copied());
+        }
+        let header = format!(
+            "Written by `tetherlyap identify rotor {bench}`: rotor_radius, thrust_coefficient,\nmoment_coefficient and air_density from the bench fit; the rest from {}.\n{}",
+            a.from
+                .as_ref()
+                .map_or("the `paper` preset".to_string(), |p| p
+                    .display()
+                    .to_string()),
+            preset::LEGEND
+        );
+        std::fs::write(out, commented_toml(&file, &header, &sources))
             .with_context(|| format!("cannot write {}", out.display()))?;
     }
     if a.json {

@@ -14,7 +14,7 @@ pub struct PresetArgs {
 /// Runs `preset`.
 pub fn run(a: &PresetArgs) -> Result<()> {
     use tetherlyap_model::scenario::preset;
-    match preset::by_name(&a.name) {
+    match preset::commented(&a.name) {
         Some(text) => {
             print!("{text}");
             Ok(())

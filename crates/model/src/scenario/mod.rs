@@ -2,6 +2,7 @@
 //! key and turned into a model, an initial state, simulation settings and phases.
 
 mod commands;
+pub mod commented;
 pub mod preset;
 mod schema;
 
@@ -102,17 +103,17 @@ pub fn apply_overrides(
 impl Scenario {
     /// The built-in `paper` preset (Case 1), with overrides.
     pub fn paper(sets: &[(String, String)]) -> Result<Self, ScenarioError> {
-        Self::from_toml(&preset::paper(), "preset paper", sets)
+        Self::preset("paper", sets)
     }
 
     /// A built-in preset by name (`paper`, `paper-flight`), with overrides.
     pub fn preset(name: &str, sets: &[(String, String)]) -> Result<Self, ScenarioError> {
-        let text = preset::by_name(name).ok_or_else(|| ScenarioError {
-            source_name: format!("preset {name}"),
-            key: "preset".into(),
-            message: format!("unknown preset; known: {}", preset::NAMES.join(", ")),
-        })?;
-        Self::from_toml(&text, &format!("preset {name}"), sets)
+        let file = ScenarioFile::preset(name)?;
+        let source_name = format!("preset {name}");
+        if sets.is_empty() {
+            return file.build(&source_name);
+        }
+        Self::from_toml(&file.to_toml(), &source_name, sets)
     }
 
     /// Parses, overrides, checks and builds a scenario from TOML text.
@@ -140,18 +141,16 @@ impl ScenarioFile {
     /// The built-in `paper` preset (Case 1) as typed values: the way into a scenario from
     /// Rust code (change its fields, then [`ScenarioFile::build`]).
     pub fn paper() -> Self {
-        Self::preset("paper").expect("the built-in presets parse")
+        preset::paper()
     }
 
     /// A built-in preset by name (`paper`, `paper-flight`) as typed values.
     pub fn preset(name: &str) -> Result<Self, ScenarioError> {
-        let text = preset::by_name(name).ok_or_else(|| ScenarioError {
+        preset::by_name(name).ok_or_else(|| ScenarioError {
             source_name: format!("preset {name}"),
             key: "preset".into(),
             message: format!("unknown preset; known: {}", preset::NAMES.join(", ")),
-        })?;
-        toml::from_str(&text)
-            .map_err(|e: toml::de::Error| toml_error(&e, Some(&text), &format!("preset {name}")))
+        })
     }
 
     /// Checks every value and builds the runnable scenario; an error names `source_name`
@@ -160,8 +159,8 @@ impl ScenarioFile {
         build(self, source_name)
     }
 
-    /// The scenario as TOML text, loadable as a scenario file (without the presets'
-    /// comments: [`preset::by_name`] has those).
+    /// The scenario as TOML text, loadable as a scenario file (without comments:
+    /// [`commented::commented_toml`] adds units and sources).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario file serialises to TOML")
     }

@@ -43,186 +43,215 @@ pub fn moment_coefficient() -> f64 {
     thrust_coefficient() * MOMENT_ARM / RADIUS
 }
 
-/// The full, commented scenario file of the paper's Case 1 flight.
-pub fn paper() -> String {
-    let ct = thrust_coefficient();
-    let cm = moment_coefficient();
-    let [ixx, iyy, izz] = INERTIA;
-    format!(
-        r#"# tetherlyap scenario: the `paper` preset — Case 1 of the paper: takeoff with the rotors
-# ramped 0 → 10,800 rpm, hover at the open-loop equilibrium of 100 m, landing.
-# Units are SI, angles in radians, rotor speeds in rpm. Each value names its source:
-#   paper   printed in the paper
-#   assumed lost with the paper's empty Table 2; a plausible value for a ~450 mm
-#           tethered quadrotor with a power tether
-#   derived computed from the others (docs/model.md §10)
+use super::{
+    CableFile, ControllerFile, DrydenFile, InitialFile, PhaseFile, RotorsFile, ScenarioFile,
+    SensorsFile, SimFile, TetherFile, WindFile,
+};
+use crate::vehicle::{Environment, Vehicle};
 
-[environment]
-gravity = {GRAVITY}            # m/s²     assumed: standard gravity
-air_density = {AIR_DENSITY}       # kg/m³    assumed: ISA sea level
-ground = true              # ground contact at z = 0: rest until the thrust lifts off
-
-[vehicle]
-mass = {MASS}                 # kg       assumed: X450 class (Table 1's rows imply 1.6–4.4 kg)
-inertia = [{ixx}, {iyy}, {izz}]   # kg·m²  paper: Table 1 (Ixx, Iyy, Izz)
-arm_length = {ARM}          # m        assumed: 450 mm motor-to-motor diagonal
-rotor_radius = {RADIUS}        # m        paper: Case 3, scenario 1
-thrust_coefficient = {ct:e}   # –   derived: 4 ρ_a C_T π R⁴ Ω² = m g + λ h at 10,800 rpm, 100 m
-moment_coefficient = {cm:e}   # –   assumed: k_M/k_F = {MOMENT_ARM} m
-drag_linear = [0.25, 0.25, 0.5]        # N·s/m     assumed (body x, y, z)
-drag_quadratic = [0.05, 0.05, 0.1]     # N·s²/m²   assumed
-drag_rotational = [0.01, 0.01, 0.02]   # N·m·s/rad assumed
-motor_time_constant = 0.0  # s        0 = rotors follow their command (as in the paper)
-rpm_min = 0.0              # rpm
-rpm_max = 12000.0          # rpm      assumed
-
-[tether]
-model = "paper-catenary"   # none | paper-catenary | constant-tension | fixed-length | lumped-mass
-density = {CABLE_DENSITY}          # kg/m³    assumed (the paper's ρ)
-section_area = {CABLE_SECTION:e}   # m²  assumed: 3 mm diameter (the paper's s)
-# tension = 50.0           # N        constant-tension: tension held at the drone
-# length = 120.0           # m        fixed-length / lumped-mass: paid-out length
-# stiffness = 2.0e5        # N        fixed-length / lumped-mass: axial stiffness EA
-# nodes = 10               #          lumped-mass: number of point masses
-
-[wind]                     # W = diag(k) (steady + gust + turbulence), E frame
-steady = [0.0, 0.0, 0.0]   # m/s
-k = [1.0, 1.0, 1.0]        # –        eq. 31 gains
-seed = 1                   #          turbulence seed
-# [wind.gust]              # discrete 1-cosine gust
-# start = 60.0             # s
-# duration = 4.0           # s
-# amplitude = [6.0, 6.0, 0.0]   # m/s, peak
-# [wind.dryden]            # MIL-F-8785C low-altitude Dryden turbulence
-# w20 = 7.7                # m/s      wind at 20 ft: 7.7 light, 15.4 moderate, 23 severe
-# altitude = 100.0         # m        for the scale lengths
-# airspeed = 5.0           # m/s      speed advecting the turbulence
-
-[rotors]                   # [t (s), rpm1, rpm2, rpm3, rpm4]: linear between rows, held after
-schedule = [
-  [0.0, 0.0, 0.0, 0.0, 0.0],
-  [20.0, 10800.0, 10800.0, 10800.0, 10800.0],
-  [90.0, 10800.0, 10800.0, 10800.0, 10800.0],
-  [110.0, 7600.0, 7600.0, 7600.0, 7600.0],
-  [130.0, 0.0, 0.0, 0.0, 0.0],
-]
-
-[initial]                  # [x y z φ θ ψ u v w p q r]: on the ground above the winch
-state = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-
-[sim]
-duration = 140.0           # s
-dt = 0.002                 # s        RK4 step
-output_dt = 0.05           # s        output interval (a multiple of dt)
-
-[[phase]]
-name = "takeoff"
-start = 0.0
-end = 60.0
-
-[[phase]]
-name = "hover"
-start = 60.0
-end = 90.0
-
-[[phase]]
-name = "landing"
-start = 90.0
-end = 140.0
-"#
-    )
+/// The paper's Case 1 flight: takeoff with the rotors ramped 0 → 10,800 rpm, hover at the
+/// open-loop equilibrium of 100 m, landing.
+pub fn paper() -> ScenarioFile {
+    let phase = |name: &str, start: f64, end: f64| PhaseFile {
+        name: name.into(),
+        start,
+        end,
+    };
+    let hover = [HOVER_RPM; 4];
+    let row = |t: f64, rpm: [f64; 4]| vec![t, rpm[0], rpm[1], rpm[2], rpm[3]];
+    ScenarioFile {
+        environment: Environment {
+            gravity: GRAVITY,
+            air_density: AIR_DENSITY,
+            ground: true,
+        },
+        vehicle: Vehicle {
+            mass: MASS,
+            inertia: INERTIA,
+            arm_length: ARM,
+            rotor_radius: RADIUS,
+            thrust_coefficient: thrust_coefficient(),
+            moment_coefficient: moment_coefficient(),
+            drag_linear: [0.25, 0.25, 0.5],
+            drag_quadratic: [0.05, 0.05, 0.1],
+            drag_rotational: [0.01, 0.01, 0.02],
+            motor_time_constant: 0.0,
+            rpm_min: 0.0,
+            rpm_max: 12000.0,
+        },
+        tether: TetherFile::PaperCatenary(CableFile {
+            density: CABLE_DENSITY,
+            section_area: CABLE_SECTION,
+        }),
+        wind: WindFile::default(),
+        rotors: Some(RotorsFile {
+            schedule: vec![
+                row(0.0, [0.0; 4]),
+                row(20.0, hover),
+                row(90.0, hover),
+                row(110.0, [7600.0; 4]),
+                row(130.0, [0.0; 4]),
+            ],
+        }),
+        controller: None,
+        sensors: None,
+        initial: InitialFile {
+            state: vec![0.0; 12],
+        },
+        sim: SimFile {
+            duration: 140.0,
+            dt: 0.002,
+            output_dt: 0.05,
+        },
+        phase: vec![
+            phase("takeoff", 0.0, 60.0),
+            phase("hover", 60.0, 90.0),
+            phase("landing", 90.0, 140.0),
+        ],
+    }
 }
 
-/// The `paper-flight` preset: the paper's flight tests (section 5.3, Tests 1–2) flown by
-/// the cascade PID — takeoff to 100 m in 20 s, hover, a yaw turn at 46–55 s, landing at
-/// 93–113 s — in light Dryden turbulence with sensor noise; vehicle, tether and air as in
-/// `paper`.
-pub fn paper_flight() -> String {
+/// The paper's flight tests (section 5.3, Tests 1–2) flown by the cascade PID of Fig. 16:
+/// takeoff to 100 m in 20 s (Test 1), hover with a yaw turn at 46–55 s (Test 2), landing
+/// at 93–113 s, in light Dryden turbulence with sensor noise; vehicle, tether and air as in
+/// [`paper`].
+pub fn paper_flight() -> ScenarioFile {
+    let phase = |name: &str, start: f64, end: f64| PhaseFile {
+        name: name.into(),
+        start,
+        end,
+    };
     let base = paper();
-    let start = base.find("[environment]").expect("preset layout");
-    let end = base.find("[rotors]").expect("preset layout");
-    let body = base[start..end].replace(
-        "# [wind.dryden]            # MIL-F-8785C low-altitude Dryden turbulence\n# w20 = 7.7 ",
-        "[wind.dryden]              # MIL-F-8785C low-altitude Dryden turbulence\nw20 = 7.7   ",
-    );
-    let body = body
-        .replace("# altitude = 100.0 ", "altitude = 100.0   ")
-        .replace("# airspeed = 5.0 ", "airspeed = 5.0   ");
-    format!(
-        r#"# tetherlyap scenario: the `paper-flight` preset — the paper's flight tests (section 5.3)
-# flown by the cascade PID of Fig. 16: takeoff to 100 m in 20 s (Test 1), hover with a yaw
-# turn at 46–55 s (Test 2), landing at 93–113 s; light Dryden turbulence, sensor noise.
-# Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`).
-
-{body}[controller]                 # cascade PID; gains per unit mass and inertia
-# rows [t (s), x, y, z (m), ψ (rad)]: linear between rows, held after the last; the landing
-# descends at 7 m/s to 8 m, slows to 1.6 m/s by 1.6 m and touches down at under 0.5 m/s
-setpoints = [
-  [0.0, 0.0, 0.0, 0.0, 0.0],
-  [20.0, 0.0, 0.0, 100.0, 0.0],
-  [46.0, 0.0, 0.0, 100.0, 0.0],
-  [55.0, 0.0, 0.0, 100.0, 1.0],
-  [93.0, 0.0, 0.0, 100.0, 1.0],
-  [106.0, 0.0, 0.0, 8.0, 1.0],
-  [110.0, 0.0, 0.0, 1.6, 1.0],
-  [114.5, 0.0, 0.0, -0.5, 1.0],
-]
-smoothing = 2.0                  # s        moving average of the schedule: corners flown
-                                 #          at constant acceleration, fed forward
-position_kp = [1.0, 1.0, 2.0]    # 1/s²     acceleration per m of position error
-position_ki = [0.2, 0.2, 1.0]    # 1/s³     takes up the cable weight during the climb
-position_kd = [2.0, 2.0, 3.0]    # 1/s      acceleration per m/s of velocity error
-integral_limit = [20.0, 20.0, 20.0]  # m·s  anti-windup bound on each position integral
-attitude_kp = [36.0, 36.0, 9.0]  # 1/s²     angular acceleration per rad of attitude error
-attitude_ki = [0.0, 0.0, 0.0]    # 1/s³     0: no attitude integrator states
-attitude_kd = [12.0, 12.0, 6.0]  # 1/s      angular acceleration per rad/s of body rate
-max_tilt = 0.35                  # rad      largest commanded roll or pitch
-
-[sensors]                        # what the controller sees and the flight log records
-position_noise = 0.02            # m        1σ per coordinate (RTK-class GNSS)
-attitude_noise = 0.002           # rad      1σ per Euler angle
-rate = 50.0                      # Hz       a new sample every 20 ms, held in between
-seed = 7
-
-[initial]                  # [x y z φ θ ψ u v w p q r]: on the ground above the winch
-state = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-
-[sim]
-duration = 120.0           # s
-dt = 0.002                 # s        RK4 step
-output_dt = 0.02           # s        output interval: the 50 Hz of the sensors
-
-[[phase]]
-name = "takeoff"
-start = 0.0
-end = 20.0
-
-[[phase]]
-name = "hover"
-start = 25.0
-end = 45.0
-
-[[phase]]
-name = "yaw"
-start = 46.0
-end = 55.0
-
-[[phase]]
-name = "landing"
-start = 93.0
-end = 113.0
-"#
-    )
+    ScenarioFile {
+        wind: WindFile {
+            dryden: Some(DrydenFile {
+                w20: 7.7,
+                altitude: 100.0,
+                airspeed: Some(5.0),
+            }),
+            ..base.wind
+        },
+        rotors: None,
+        controller: Some(ControllerFile {
+            // The landing descends at 7 m/s to 8 m, slows to 1.6 m/s by 1.6 m and touches
+            // down at under 0.5 m/s.
+            setpoints: vec![
+                vec![0.0, 0.0, 0.0, 0.0, 0.0],
+                vec![20.0, 0.0, 0.0, 100.0, 0.0],
+                vec![46.0, 0.0, 0.0, 100.0, 0.0],
+                vec![55.0, 0.0, 0.0, 100.0, 1.0],
+                vec![93.0, 0.0, 0.0, 100.0, 1.0],
+                vec![106.0, 0.0, 0.0, 8.0, 1.0],
+                vec![110.0, 0.0, 0.0, 1.6, 1.0],
+                vec![114.5, 0.0, 0.0, -0.5, 1.0],
+            ],
+            smoothing: Some(2.0),
+            position_kp: Some([1.0, 1.0, 2.0]),
+            position_ki: Some([0.2, 0.2, 1.0]),
+            position_kd: Some([2.0, 2.0, 3.0]),
+            integral_limit: Some([20.0, 20.0, 20.0]),
+            attitude_kp: Some([36.0, 36.0, 9.0]),
+            attitude_ki: Some([0.0, 0.0, 0.0]),
+            attitude_kd: Some([12.0, 12.0, 6.0]),
+            max_tilt: Some(0.35),
+        }),
+        sensors: Some(SensorsFile {
+            position_noise: 0.02,
+            attitude_noise: 0.002,
+            rate: 50.0,
+            seed: 7,
+        }),
+        sim: SimFile {
+            duration: 120.0,
+            dt: 0.002,
+            output_dt: 0.02,
+        },
+        phase: vec![
+            phase("takeoff", 0.0, 20.0),
+            phase("hover", 25.0, 45.0),
+            phase("yaw", 46.0, 55.0),
+            phase("landing", 93.0, 113.0),
+        ],
+        ..base
+    }
 }
+
+/// Where each value of the presets comes from, by dotted key.
+pub const SOURCES: &[(&str, &str)] = &[
+    ("environment.gravity", "assumed: standard gravity"),
+    ("environment.air_density", "assumed: ISA sea level"),
+    (
+        "vehicle.mass",
+        "assumed: X450 class (Table 1's rows imply 1.6–4.4 kg)",
+    ),
+    ("vehicle.inertia", "paper: Table 1"),
+    (
+        "vehicle.arm_length",
+        "assumed: 450 mm motor-to-motor diagonal",
+    ),
+    ("vehicle.rotor_radius", "paper: Case 3, scenario 1"),
+    (
+        "vehicle.thrust_coefficient",
+        "derived: 4 ρ_a C_T π R⁴ Ω² = m g + λ h at 10,800 rpm, 100 m",
+    ),
+    ("vehicle.moment_coefficient", "assumed: k_M/k_F = 0.02 m"),
+    ("vehicle.drag_linear", "assumed"),
+    ("vehicle.drag_quadratic", "assumed"),
+    ("vehicle.drag_rotational", "assumed"),
+    ("vehicle.motor_time_constant", "as in the paper"),
+    ("vehicle.rpm_max", "assumed"),
+    ("tether.density", "assumed (the paper's ρ)"),
+    (
+        "tether.section_area",
+        "assumed: 3 mm diameter (the paper's s)",
+    ),
+    ("rotors.schedule", "paper: Case 1"),
+    ("controller.setpoints", "paper: section 5.3, Tests 1–2"),
+    ("sensors.position_noise", "assumed: RTK-class GNSS"),
+    ("wind.dryden.w20", "assumed: light turbulence"),
+];
+
+/// The preset's introduction, printed above its keys.
+fn header(name: &str) -> Option<&'static str> {
+    match name {
+        "paper" => Some(
+            "tetherlyap scenario: the `paper` preset — Case 1 of the paper: takeoff with the rotors
+ramped 0 → 10,800 rpm, hover at the open-loop equilibrium of 100 m, landing.",
+        ),
+        "paper-flight" => Some(
+            "tetherlyap scenario: the `paper-flight` preset — the paper's flight tests (section 5.3)
+flown by the cascade PID of Fig. 16: takeoff to 100 m in 20 s (Test 1), hover with a yaw
+turn at 46–55 s (Test 2), landing at 93–113 s; light Dryden turbulence, sensor noise.
+Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`).",
+        ),
+        _ => None,
+    }
+}
+
+/// What every commented scenario says about its units and sources.
+pub const LEGEND: &str =
+    "Units are SI, angles in radians, rotor speeds in rpm. Each value names its source:
+  paper       printed in the paper
+  assumed     lost with the paper's empty Table 2; a plausible value for a ~450 mm
+              tethered quadrotor with a power tether
+  derived     computed from the others (docs/model.md §10)
+  identified  fitted to bench data (`tetherlyap identify`)";
 
 /// Names of the built-in presets.
 pub const NAMES: [&str; 2] = ["paper", "paper-flight"];
 
-/// A preset's scenario text by name.
-pub fn by_name(name: &str) -> Option<String> {
+/// A preset by name as typed values.
+pub fn by_name(name: &str) -> Option<ScenarioFile> {
     match name {
         "paper" => Some(paper()),
         "paper-flight" => Some(paper_flight()),
         _ => None,
     }
+}
+
+/// A preset by name as commented TOML: every key with its unit, meaning and source.
+pub fn commented(name: &str) -> Option<String> {
+    let file = by_name(name)?;
+    let head = format!("{}\n{LEGEND}", header(name)?);
+    Some(super::commented::commented_toml(&file, &head, SOURCES))
 }
