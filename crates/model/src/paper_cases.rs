@@ -2,10 +2,13 @@
 //! `paper` preset, and a parallel runner whose results do not depend on the thread count
 //! (every case is analysed independently and sequentially inside).
 
-use crate::analysis::{Analysis, AnalysisSettings, analyze};
+use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
 use crate::scenario::{
     ConstantTensionFile, PhaseFile, RotorsFile, Scenario, ScenarioError, ScenarioFile, TetherFile,
 };
+use crate::simulate::SimError;
+use crate::tether::TetherError;
+use crate::trim::TrimError;
 use crate::trim::{equilibrium_altitude, hover_rpm};
 use rayon::prelude::*;
 
@@ -26,6 +29,37 @@ pub enum Figure {
     WindVertical,
 }
 
+/// Why a case of the paper cannot be flown or analysed in our model.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum CaseError {
+    /// The case's scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// No hover trim for the case's setting.
+    #[error(transparent)]
+    Trim(#[from] TrimError),
+    /// A propeller radius with no equilibrium altitude at the paper's rotor speed.
+    #[error("R = {radius} m: {error}")]
+    NoEquilibrium {
+        /// Propeller radius (m).
+        radius: f64,
+        /// Why.
+        error: TrimError,
+    },
+    /// The run that fixes the case's setting (the untrimmed flight of a re-trim) failed.
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+    /// The tether cannot be solved where the case needs it.
+    #[error(transparent)]
+    Tether(#[from] TetherError),
+    /// The wind alone lifts the vehicle: no rotor speed re-trims it.
+    #[error("no re-trimmed rotor speed: the wind alone lifts the vehicle")]
+    NoRetrim,
+    /// The analysis failed.
+    #[error(transparent)]
+    Analysis(std::sync::Arc<AnalysisError>),
+}
+
 /// One case to run.
 #[derive(Debug, Clone)]
 pub struct Case {
@@ -38,7 +72,7 @@ pub struct Case {
     /// The swept value (tension N, rpm, radius m, wind m/s), if any.
     pub value: f64,
     /// The scenario, or why the paper's setting cannot be flown in our model.
-    pub scenario: Result<Scenario, String>,
+    pub scenario: Result<Scenario, CaseError>,
 }
 
 /// A case with its analysis.
@@ -47,7 +81,7 @@ pub struct CaseResult {
     /// The case.
     pub case: Case,
     /// Its analysis, or why there is none.
-    pub analysis: Result<Analysis, String>,
+    pub analysis: Result<Analysis, CaseError>,
     /// Wall time of this case (s).
     pub wall_s: f64,
 }
@@ -132,17 +166,16 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         };
         let s = paper_with(extra, t).build("preset paper")?;
         let scenario = hover_rpm(&s.model, 100.0)
-            .map_err(|e| e.to_string())
+            .map_err(CaseError::from)
             .and_then(|p| {
-                hover(
+                Ok(hover(
                     paper_with(extra, t),
                     &[(0.0, [p.rpm; 4])],
                     100.0,
                     h.hover,
                     "hover",
                     0.0,
-                )
-                .map_err(|e| e.to_string())
+                )?)
             });
         cases.push(Case {
             id: format!("tension_{t}"),
@@ -165,7 +198,7 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
             label: format!("Case 2: Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 = {w} rpm"),
             value: w,
             scenario: hover(ScenarioFile::paper(), &rows, 100.0, h.hover, "yawing", 3.0)
-                .map_err(|e| e.to_string()),
+                .map_err(CaseError::from),
         });
     }
     // Fig. 14 (Case 3): propeller radius at 10,800 rpm, other parameters unchanged: each
@@ -174,17 +207,16 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         let extra: Change = |f, r| f.vehicle.rotor_radius = r;
         let s = paper_with(extra, r).build("preset paper")?;
         let scenario = equilibrium_altitude(&s.model, rpm0)
-            .map_err(|e| format!("R = {r} m: {e}"))
+            .map_err(|error| CaseError::NoEquilibrium { radius: r, error })
             .and_then(|p| {
-                hover(
+                Ok(hover(
                     paper_with(extra, r),
                     &[(0.0, [rpm0; 4])],
                     p.altitude,
                     h.hover,
                     "hover",
                     0.0,
-                )
-                .map_err(|e| e.to_string())
+                )?)
             });
         cases.push(Case {
             id: format!("radius_{r}"),
@@ -211,7 +243,7 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
                 "hover",
                 0.0,
             )
-            .map_err(|e| e.to_string());
+            .map_err(CaseError::from);
             if retrim {
                 scenario = scenario.and_then(|s| retrimmed(&s, windy, h.hover));
             }
@@ -241,19 +273,25 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
 
 /// The "optimized propeller speed" of Case 4: the rotor speed that cancels the net
 /// vertical force where the untrimmed flight ends.
-fn retrimmed(s: &Scenario, file: ScenarioFile, duration: f64) -> Result<Scenario, String> {
-    let traj = crate::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ())
-        .map_err(|f| f.error.to_string())?;
+fn retrimmed(s: &Scenario, file: ScenarioFile, duration: f64) -> Result<Scenario, CaseError> {
+    let traj = crate::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ()).map_err(|f| f.error)?;
     let (t, x) = (*traj.t.last().unwrap(), traj.states.last().unwrap());
-    let margin = s.model.lift_margin(t, x).map_err(|e| e.to_string())?;
+    let margin = s.model.lift_margin(t, x)?;
     let tilt = x[3].cos() * x[4].cos();
     let w = crate::scenario::preset::HOVER_RPM * crate::rotors::RPM_TO_RAD_S;
     let w2 = w * w - margin / (4.0 * s.model.rotors.k_f * tilt);
     if w2 <= 0.0 {
-        return Err("no re-trimmed rotor speed: the wind alone lifts the vehicle".into());
+        return Err(CaseError::NoRetrim);
     }
     let rpm = w2.sqrt() / crate::rotors::RPM_TO_RAD_S;
-    hover(file, &[(0.0, [rpm; 4])], 100.0, duration, "hover", 0.0).map_err(|e| e.to_string())
+    Ok(hover(
+        file,
+        &[(0.0, [rpm; 4])],
+        100.0,
+        duration,
+        "hover",
+        0.0,
+    )?)
 }
 
 /// Runs every case on the current rayon pool; the order of the results is that of the
@@ -268,7 +306,8 @@ pub fn run_cases(
         .map(|case| {
             let start = std::time::Instant::now();
             let analysis = match &case.scenario {
-                Ok(s) => analyze(s, &settings, &mut ()).map_err(|e| e.to_string()),
+                Ok(s) => analyze(s, &settings, &mut ())
+                    .map_err(|e| CaseError::Analysis(std::sync::Arc::new(e))),
                 Err(e) => Err(e.clone()),
             };
             progress();

@@ -4,7 +4,7 @@
 //! CLI's report only renders these.
 
 use crate::analysis::WindowResult;
-use crate::paper_cases::{CaseResult, Figure};
+use crate::paper_cases::{CaseError, CaseResult, Figure};
 
 /// One row of the paper's Table 3: a channel's exponents in takeoff and landing (1/s)
 /// and the printed Δγ (%), kept as printed.
@@ -130,12 +130,13 @@ pub struct YawClaim {
 }
 
 /// (3) High stability depends on a large propeller radius.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct RadiusClaim {
     /// The verdict ([`Verdict::NotTestable`] when fewer than two radii fly).
     pub verdict: Verdict,
-    /// Per radius (m, largest first): λ1 (1/s), or why it cannot fly.
-    pub cases: Vec<(f64, Result<f64, String>)>,
+    /// Per radius (m, largest first): λ1 (1/s), or why it cannot fly (`None`: it flew,
+    /// but has no airborne window to measure).
+    pub cases: Vec<(f64, Result<f64, Option<CaseError>>)>,
 }
 
 /// (4) Horizontal stability is more affected by wind than vertical.
@@ -151,7 +152,7 @@ pub struct WindClaim {
 
 /// The paper's conclusions (1)–(4) judged on the case results (conclusion (5), the
 /// prototype's parameters, cannot be tested: Table 2 is empty in the published text).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Claims {
     /// (1), if both phases of Case 1 have a spectrum.
     pub landing_vs_takeoff: Option<LandingVsTakeoff>,
@@ -220,7 +221,7 @@ pub fn evaluate_claims(results: &[CaseResult]) -> Claims {
             .map(|r| {
                 let v = match main_window(r) {
                     Some(w) => Ok(lam1(w)),
-                    None => Err(r.analysis.as_ref().err().cloned().unwrap_or_default()),
+                    None => Err(r.analysis.as_ref().err().cloned()),
                 };
                 (r.case.value, v)
             })

@@ -262,7 +262,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
             let mut v = json!({"id": r.case.id, "label": r.case.label, "value": r.case.value, "wall_s": r.wall_s});
             match &r.analysis {
                 Ok(an) => v["analysis"] = analysis_json(&r.case.label, an, r.wall_s),
-                Err(e) => v["error"] = json!(e),
+                Err(e) => v["error"] = json!(e.to_string()),
             }
             v
         })

@@ -40,7 +40,7 @@ fn channel_rows(results: &[&CaseResult]) -> Vec<Vec<String>> {
                 }
                 None => {
                     let why = match &r.analysis {
-                        Err(e) => e.clone(),
+                        Err(e) => e.to_string(),
                         Ok(_) => "no airborne window".into(),
                     };
                     row.push(format!("not flown: {why}"));
@@ -244,7 +244,10 @@ pub(super) fn build_report(
         .iter()
         .map(|(r, v)| match v {
             Ok(l) => format!("R = {r} m: λ1 = {}", f4(*l)),
-            Err(why) => format!("R = {r} m: cannot fly ({why})"),
+            Err(why) => format!(
+                "R = {r} m: cannot fly ({})",
+                why.as_ref().map(|e| e.to_string()).unwrap_or_default()
+            ),
         })
         .collect();
     items.push(format!(
