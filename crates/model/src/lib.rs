@@ -29,7 +29,8 @@
 //!   [`flight_log::channel_stability`] give per-phase exponents from the data.
 //! - **The paper**: [`paper_cases`] holds its simulation cases, [`trim`] the hover
 //!   equilibrium, [`identify`] its parameter identification (eq. 29, rotor bench fits),
-//!   [`flight_test`] its flight-test comparison.
+//!   [`flight_test`] its flight-test comparison; [`paper_claims`] and [`flight_claims`]
+//!   judge its conclusions on our numbers.
 //!
 //! Every layer has its own structured error; [`Error`] wraps them all, so that `?` works
 //! across layers.
@@ -44,6 +45,7 @@ pub mod air;
 pub mod analysis;
 pub mod controller;
 mod error;
+pub mod flight_claims;
 pub mod flight_log;
 pub mod flight_test;
 pub mod frames;

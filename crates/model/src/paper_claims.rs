@@ -45,7 +45,8 @@ const fn row(
 }
 
 /// The verdict on one conclusion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "verdict")]
 pub enum Verdict {
     /// Our numbers show the claimed ordering, beyond the statistics.
     Supported,

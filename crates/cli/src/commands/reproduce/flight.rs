@@ -8,9 +8,11 @@ use anyhow::{Result, anyhow};
 use serde_json::{Value, json};
 use std::path::Path;
 use tetherlyap_model::analysis::AnalysisSettings;
+use tetherlyap_model::flight_claims;
 use tetherlyap_model::flight_log::CHANNELS;
 use tetherlyap_model::flight_test::{FlightComparison, PhaseComparison, compare_flight};
-use tetherlyap_model::scenario::{Scenario, ScenarioFile};
+use tetherlyap_model::paper_claims::Verdict;
+use tetherlyap_model::scenario::Scenario;
 
 const LABELS: [&str; 6] = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
 
@@ -22,112 +24,58 @@ fn cell(v: Option<f64>) -> String {
     v.map_or("—".into(), |v| format!("{v:.4}"))
 }
 
-/// In how many channels phase `a` is more stable (smaller) than phase `b`, by a measure.
-fn count(
-    a: &PhaseComparison,
-    b: &PhaseComparison,
-    f: &dyn Fn(&PhaseComparison, usize) -> Option<f64>,
-    skip: &[usize],
-) -> (usize, usize) {
-    let mut n = (0, 0);
-    for c in (0..6).filter(|c| !skip.contains(c)) {
-        if let (Some(x), Some(y)) = (f(a, c), f(b, c)) {
-            n.1 += 1;
-            if x < y {
-                n.0 += 1;
-            }
-        }
-    }
-    n
-}
-
 /// Test 2 as a sweep: the same flight turning to ψ = 0 … 1.5 rad, the hover after the turn
 /// (60–90 s) analysed; adds its table and returns the verdict.
 fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Result<String> {
-    use rayon::prelude::*;
-    let yaws = [0.0, 0.5, 1.0, 1.5];
-    let runs: Vec<Result<FlightComparison>> = yaws
-        .par_iter()
-        .map(|psi| {
-            let s = tetherlyap_model::flight_test::yaw_test(*psi).build("preset paper-flight")?;
-            compare_flight(&s, settings).map_err(|e| anyhow!("yaw sweep ψ = {psi}: {e}"))
-        })
-        .collect();
+    let sweep = flight_claims::yaw_sweep(settings).map_err(|e| anyhow!("yaw sweep: {e}"))?;
     let mut rows = Vec::new();
-    let mut series = Vec::new();
-    for (psi, run) in yaws.iter().zip(runs) {
-        let run = run?;
-        let p = &run.phases[0];
-        let m = p.model.unwrap_or([f64::NAN; 6]);
-        let mut row = vec![format!("{psi}")];
-        row.extend(m.iter().map(|v| format!("{v:.4}")));
-        row.extend((0..6).map(|c| format!("{:.4}", p.data[c].std)));
+    for p in &sweep.points {
+        let mut row = vec![format!("{}", p.psi)];
+        row.extend(p.model.iter().map(|v| format!("{v:.4}")));
+        row.extend(p.std.iter().map(|v| format!("{v:.4}")));
         rows.push(row);
-        series.push(json!({"psi": psi, "model": m, "std": p.data.iter().map(|d| d.std).collect::<Vec<_>>()}));
     }
     let mut head = vec!["ψ (rad)".to_string()];
     head.extend(LABELS.iter().map(|l| format!("model λ_{l}")));
     head.extend(LABELS.iter().map(|l| format!("std {l}")));
     r.push(Block::Para("Test 2 as a sweep: the same flight turning to ψ = 0, 0.5, 1.0 and 1.5 rad at 46–55 s; the hover after the turn (60–90 s), model channel exponents (1/s) and standard deviations of the sensor log (m, rad):".into()));
     r.push(Block::Table(head, rows));
-    // Does stability rise with ψ? Count the channels (ψ excluded) whose measure falls at
-    // every step of the sweep.
-    let falls = |key: &str| {
-        (0..5)
-            .filter(|&c| {
-                let v: Vec<f64> = series
-                    .iter()
-                    .map(|s| s[key][c].as_f64().unwrap_or(f64::NAN))
-                    .collect();
-                v.windows(2).all(|w| w[1] < w[0])
-            })
-            .count()
+    *out = json!(sweep.points);
+    let (m_fall, s_fall) = (sweep.model_falls, sweep.std_falls);
+    let conclusion = match sweep.verdict {
+        Verdict::Supported => "the claim is supported here",
+        _ => "the claim is not supported here",
     };
-    let (m_fall, s_fall) = (falls("model"), falls("std"));
-    let spread = |key: &str| {
-        (0..5)
-            .map(|c| {
-                let v: Vec<f64> = series
-                    .iter()
-                    .map(|s| s[key][c].as_f64().unwrap_or(f64::NAN))
-                    .collect();
-                let (lo, hi) = v
-                    .iter()
-                    .fold((f64::MAX, f64::MIN), |a, x| (a.0.min(*x), a.1.max(*x)));
-                hi - lo
-            })
-            .fold(0.0, f64::max)
-    };
-    *out = json!(series);
     Ok(format!(
-        "Test 2 as a sweep (table above): from ψ = 0 to 1.5 rad the model's exponent falls at every step in {m_fall} of the 5 channels x y z φ θ (largest spread over the sweep {:.4} 1/s), the logged standard deviation in {s_fall} of 5. Our airframe is nearly symmetric under yaw (only Ixx ≠ Iyy and the per-axis drag break it), the controller's gains are equal in x and y and the turbulence's horizontal statistics are isotropic, so a held yaw angle barely moves this model's stability: the claim is not supported here. A trend in the paper's flights would come from something the model lacks (an asymmetric airframe, the tether's attachment point, the wind's direction).",
-        spread("model")
+        "Test 2 as a sweep (table above): from ψ = 0 to 1.5 rad the model's exponent falls at every step in {m_fall} of the 5 channels x y z φ θ (largest spread over the sweep {:.4} 1/s), the logged standard deviation in {s_fall} of 5. Our airframe is nearly symmetric under yaw (only Ixx ≠ Iyy and the per-axis drag break it), the controller's gains are equal in x and y and the turbulence's horizontal statistics are isotropic, so a held yaw angle barely moves this model's stability: {conclusion}. A trend in the paper's flights would come from something the model lacks (an asymmetric airframe, the tether's attachment point, the wind's direction).",
+        sweep.model_spread
     ))
 }
 
 /// Test 3 (hover with three propeller radii): which of them can hold 100 m at all.
 fn test3() -> Result<String> {
-    use tetherlyap_model::trim::{hover_demand, hover_rpm};
-    let mut parts = Vec::new();
-    for r in [0.226, 0.200, 0.165] {
-        let mut f = ScenarioFile::preset("paper-flight")?;
-        f.vehicle.rotor_radius = r;
-        let s = f.build("preset paper-flight")?;
-        let m = &s.model;
-        let demand = hover_demand(m, 100.0)?;
-        let max_thrust = demand.available;
-        parts.push(match hover_rpm(m, 100.0) {
-            Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
-            Err(_) => {
-                let need = demand.needed;
-                format!("R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {need:.1} N of vehicle and cable", m.vehicle.rpm_max)
+    let radii = flight_claims::radius_test()?;
+    let parts: Vec<String> = radii
+        .iter()
+        .map(|h| {
+            let (r, max_thrust) = (h.radius, h.demand.available);
+            match &h.hover {
+                Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
+                Err(_) => format!("R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {:.1} N of vehicle and cable", h.rpm_max, h.demand.needed),
             }
-        });
-    }
-    Ok(format!(
-        "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m) cannot be flown with the paper's parameters: with one C_T (derived for R = 0.226 m at 10,800 rpm) and our assumed 12,000 rpm limit, {}. The paper's smaller propellers must have come with other coefficients or motors, which it does not give; its Test 3 conclusion is not testable here.",
-        parts.join("; ")
-    ))
+        })
+        .collect();
+    Ok(if flight_claims::radius_testable(&radii) {
+        format!(
+            "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m): {}; the radii that hover are compared by their exponents in Case 3 above.",
+            parts.join("; ")
+        )
+    } else {
+        format!(
+            "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m) cannot be flown with the paper's parameters: with one C_T (derived for R = 0.226 m at 10,800 rpm) and our assumed 12,000 rpm limit, {}. The paper's smaller propellers must have come with other coefficients or motors, which it does not give; its Test 3 conclusion is not testable here.",
+            parts.join("; ")
+        )
+    })
 }
 
 /// Runs the flight, writes its figure and adds the section; returns its JSON.
@@ -241,29 +189,16 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     // The paper's flight-test conclusions, judged by each measure.
     let mut verdicts = Vec::new();
     let mut sweep_json = Value::Null;
-    let model = |p: &PhaseComparison, c: usize| p.model.map(|m| m[c]);
-    // Only estimates that are fits: not noise-like, R² ≥ 0.8.
-    let data = |p: &PhaseComparison, c: usize| {
-        let d = &p.data[c];
-        let fit = d.estimate.as_ref().is_ok_and(|(_, div)| div.r2 >= 0.8);
-        (!d.noise_like && fit)
-            .then(|| data_lambda(p, c, dt))
-            .flatten()
-    };
-    let std = |p: &PhaseComparison, c: usize| Some(p.data[c].std);
     let mut judge = |claim: &str,
                      a: Option<&PhaseComparison>,
                      b: Option<&PhaseComparison>,
                      skip: &[usize]| {
         if let (Some(a), Some(b)) = (a, b) {
-            let (m, d, s) = (
-                count(a, b, &model, skip),
-                count(a, b, &data, skip),
-                count(a, b, &std, skip),
-            );
+            let n = flight_claims::compare_phases(a, b, skip, dt);
+            let (m, d, s) = (n.model, n.data, n.std);
             verdicts.push(format!(
-                "{claim}: {} is more stable than {} in {} of {} channels by the model's exponents, in {} of {} by the data's (channels with a noise-like log or a fit of R² < 0.8 left out), and has the smaller standard deviation in {} of {}.",
-                a.name, b.name, m.0, m.1, d.0, d.1, s.0, s.1
+                "{claim}: {} is more stable than {} in {} of {} channels by the model's exponents, in {} of {} by the data's (channels with a noise-like log or a fit of R² < {} left out), and has the smaller standard deviation in {} of {}.",
+                a.name, b.name, m.0, m.1, d.0, d.1, flight_claims::MIN_R2, s.0, s.1
             ));
         }
     };
@@ -282,7 +217,12 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     verdicts.push(yaw_sweep(r, settings, &mut sweep_json)?);
     verdicts.push(test3()?);
     verdicts.push("The position standard deviations of takeoff and landing are dominated by the commanded climb and descent (z travels 100 m), so Fig. 23-style comparisons of z measure the setpoint, not the stability; x and y remain meaningful.".into());
-    verdicts.push("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). The model's closed-loop exponents are all negative: the PID-flown vehicle is stable in every phase.".into());
+    let stable = if flight_claims::model_stable_throughout(&cmp) {
+        "The model's closed-loop exponents are all negative: the PID-flown vehicle is stable in every phase."
+    } else {
+        "Not all of the model's closed-loop exponents are negative (table above): the PID-flown vehicle is not stable in every phase."
+    };
+    verdicts.push(format!("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). {stable}"));
     r.push(Block::List(verdicts));
     Ok(
         json!({"scenario": "preset paper-flight", "dt": dt, "samples": cmp.log.t.len(), "phases": phases_json, "yaw_sweep": sweep_json}),
