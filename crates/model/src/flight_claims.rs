@@ -66,7 +66,7 @@ pub fn model_stable_throughout(cmp: &FlightComparison) -> bool {
     for p in &cmp.phases {
         if let Some(m) = p.model {
             any = true;
-            if m.iter().any(|l| !(*l < 0.0)) {
+            if m.iter().any(|l| l.is_nan() || *l >= 0.0) {
                 return false;
             }
         }
