@@ -17,8 +17,9 @@ pub struct SimSettings {
     pub output_dt: f64,
 }
 
-/// A contact event.
+/// A contact event (serialised as `{"event": "lift-off", "t": …}`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "event", content = "t", rename_all = "kebab-case")]
 pub enum Event {
     /// The thrust lifted the vehicle off the ground at this time (s).
     LiftOff(f64),
@@ -51,6 +52,59 @@ impl Trajectory {
         self.on_ground.first() == Some(&true)
             && !self.events.iter().any(|e| matches!(e, Event::LiftOff(_)))
     }
+
+    /// What the run came to, for `model` stepped at `dt` (s).
+    pub fn summary(&self, model: &Quadrotor, dt: f64) -> SimSummary {
+        let simulated_s = self.t.last().copied().unwrap_or(0.0);
+        let last = self.states.last().map_or(&[][..], Vec::as_slice);
+        SimSummary {
+            tether: model.tether.name(),
+            simulated_s,
+            steps: (simulated_s / dt).round(),
+            rows: self.t.len(),
+            final_state: crate::quadrotor::STATE_NAMES
+                .iter()
+                .copied()
+                .zip(last.iter().copied())
+                .collect(),
+            max_tension: self
+                .outputs
+                .iter()
+                .map(|o| o.tether.tension)
+                .fold(0.0, f64::max),
+            events: self.events.clone(),
+            cable_unstretched: model.tether.unstretched_length(),
+            ground_margin: self.ground_margin,
+            never_lifted_off: self.never_lifted_off(),
+        }
+    }
+}
+
+/// What a simulation came to (the fields of `tetherlyap simulate --json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SimSummary {
+    /// Tether model name.
+    pub tether: &'static str,
+    /// Simulated time reached (s).
+    pub simulated_s: f64,
+    /// RK4 steps taken (a whole number).
+    pub steps: f64,
+    /// Output rows.
+    pub rows: usize,
+    /// The last rigid-body state by name (m, rad, m/s, rad/s).
+    pub final_state: std::collections::BTreeMap<&'static str, f64>,
+    /// Largest cable tension at the drone over the rows (N).
+    pub max_tension: f64,
+    /// Lift-off and touchdown events.
+    pub events: Vec<Event>,
+    /// Unstretched paid-out length of a cable of fixed length (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cable_unstretched: Option<f64>,
+    /// Largest net upward force while on the ground (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground_margin: Option<f64>,
+    /// Whether the vehicle started on the ground and never left it.
+    pub never_lifted_off: bool,
 }
 
 /// Why a simulation stopped.

@@ -135,12 +135,19 @@ fn results_serialise() {
     )
     .unwrap();
     let v = serde_json::to_value(&an.flight).unwrap();
-    let sp = &v["spectrum"];
-    assert_eq!(sp["exponents"].as_array().unwrap().len(), 12);
+    assert_eq!(v["spectrum"].as_array().unwrap().len(), 12);
     assert_eq!(
-        sp["sum"].as_f64(),
+        v["sum"].as_f64(),
         Some(an.flight.spectrum.as_ref().unwrap().sum)
     );
+    assert_eq!(
+        v["channels"]["theta"].as_f64(),
+        Some(an.flight.channels().unwrap()[4])
+    );
+    let whole = serde_json::to_value(&an).unwrap();
+    assert_eq!(whole["airborne"]["end_reason"], "end of simulation");
+    assert!(whole["airborne"]["touchdown"].is_null());
+    assert!(whole.get("trajectory").is_none());
     assert_eq!(
         serde_json::to_value(an.airborne_end).unwrap(),
         "end of simulation"

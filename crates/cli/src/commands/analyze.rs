@@ -11,14 +11,12 @@ use clap::Args;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+pub use tetherlyap_model::analysis::CHANNEL_NOTE;
 use tetherlyap_model::analysis::{
-    AirborneEnd, Analysis, AnalysisError, AnalysisFailure, AnalysisSettings, WindowResult,
-    analyze_keeping, channel_names, delta_gamma,
+    Analysis, AnalysisError, AnalysisFailure, AnalysisSettings, WindowResult, analyze_keeping,
+    channel_names,
 };
 use tetherlyap_model::quadrotor::STATE_NAMES;
-
-/// What the channel exponents are, printed wherever they are.
-pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (docs/model.md §8); basis-dependent finite-time quantities, not properties of the channels";
 
 /// Arguments of `analyze`.
 #[derive(Debug, Args)]
@@ -45,77 +43,11 @@ fn state_name(i: usize) -> String {
         .map_or_else(|| format!("s{i}"), |s| s.to_string())
 }
 
-fn window_json(w: &WindowResult) -> Value {
-    let mut v = json!({
-        "name": w.name,
-        "start": w.start,
-        "end": w.end,
-        "requested_start": w.requested.0,
-        "requested_end": w.requested.1,
-        "note": w.note,
-    });
-    if let Some(s) = &w.spectrum {
-        let channels: serde_json::Map<String, Value> = channel_names()
-            .iter()
-            .zip(&s.unsorted)
-            .map(|(k, x)| (k.to_string(), json!(x)))
-            .collect();
-        v["spectrum"] = json!(s.exponents);
-        v["stderr"] = json!(s.stderr);
-        v["channels"] = Value::Object(channels);
-        v["channels_all"] = json!(s.unsorted);
-        v["sum"] = json!(s.sum);
-        v["mean_trace"] = json!(s.mean_trace);
-        v["residual"] = json!(s.residual);
-        v["kaplan_yorke"] = json!(s.kaplan_yorke);
-    }
-    v
-}
-
-/// Δγ between two windows, per channel and per spectrum index.
-pub fn delta_gamma_json(a: &WindowResult, b: &WindowResult) -> Option<Value> {
-    let (sa, sb) = (a.spectrum.as_ref()?, b.spectrum.as_ref()?);
-    let channels: serde_json::Map<String, Value> = channel_names()
-        .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            (
-                k.to_string(),
-                json!(delta_gamma(sa.unsorted[i], sb.unsorted[i])),
-            )
-        })
-        .collect();
-    let spectrum: Vec<f64> = sa
-        .exponents
-        .iter()
-        .zip(&sb.exponents)
-        .map(|(x, y)| delta_gamma(*x, *y))
-        .collect();
-    Some(
-        json!({"i": a.name, "j": b.name, "channels_percent": channels, "spectrum_percent": spectrum}),
-    )
-}
-
-/// The whole analysis as JSON.
+/// The whole analysis as JSON: the model's record of it ([`Analysis`]'s fields) with the
+/// run's source and wall time.
 pub fn analysis_json(source: &str, a: &Analysis, wall_s: f64) -> Value {
-    let mut v = window_json(&a.flight);
+    let mut v = serde_json::to_value(a).expect("an analysis serialises");
     v["scenario"] = json!(source);
-    let touchdown = (a.airborne_end == AirborneEnd::Touchdown).then_some(a.airborne.1);
-    v["airborne"] = json!({
-        "lift_off": a.airborne.0,
-        "touchdown": touchdown,
-        "end": a.airborne.1,
-        "end_reason": a.airborne_end.as_str(),
-    });
-    v["phases"] = json!(a.phases.iter().map(window_json).collect::<Vec<_>>());
-    let mut pairs = Vec::new();
-    for i in 0..a.phases.len() {
-        for j in (i + 1)..a.phases.len() {
-            pairs.extend(delta_gamma_json(&a.phases[i], &a.phases[j]));
-        }
-    }
-    v["delta_gamma"] = json!(pairs);
-    v["channel_note"] = json!(CHANNEL_NOTE);
     v["wall_s"] = json!(wall_s);
     v
 }
@@ -279,25 +211,15 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     }
     if an.phases.len() >= 2 {
         println!();
-        for i in 0..an.phases.len() {
-            for j in (i + 1)..an.phases.len() {
-                if let Some(v) = delta_gamma_json(&an.phases[i], &an.phases[j]) {
-                    let ch = v["channels_percent"].as_object().unwrap();
-                    let parts: Vec<String> = channel_names()
-                        .iter()
-                        .map(|k| match ch.get(*k).and_then(Value::as_f64) {
-                            Some(x) if x.is_finite() => format!("{k} {x:.1}%"),
-                            _ => format!("{k} — (0/0)"),
-                        })
-                        .collect();
-                    println!(
-                        "Δγ({} vs {})  {}",
-                        an.phases[i].name,
-                        an.phases[j].name,
-                        parts.join(", ")
-                    );
-                }
-            }
+        for d in an.delta_gammas() {
+            let parts: Vec<String> = channel_names()
+                .iter()
+                .map(|k| match d.channels_percent.get(*k) {
+                    Some(x) if x.is_finite() => format!("{k} {x:.1}%"),
+                    _ => format!("{k} — (0/0)"),
+                })
+                .collect();
+            println!("Δγ({} vs {})  {}", d.i, d.j, parts.join(", "));
         }
     }
     println!("\n{CHANNEL_NOTE}");

@@ -9,7 +9,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tetherlyap_model::quadrotor::{CHANNEL_SYMBOLS, Quadrotor, STATE_NAMES};
+use tetherlyap_model::quadrotor::{CHANNEL_SYMBOLS, Quadrotor};
 use tetherlyap_model::simulate::{Event, SimFailure, Trajectory, simulate};
 
 /// Arguments of `simulate`.
@@ -174,47 +174,15 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     if let Some(p) = &a.plot {
         plot(p, &format!("Simulation: {}", s.source_name), &traj)?;
     }
-    let last = traj.states.last().cloned().unwrap_or_default();
-    let simulated = traj.t.last().copied().unwrap_or(0.0);
-    let max_tension = traj
-        .outputs
-        .iter()
-        .map(|o| o.tether.tension)
-        .fold(0.0, f64::max);
-    let events: Vec<serde_json::Value> = traj
-        .events
-        .iter()
-        .map(|e| match e {
-            Event::LiftOff(t) => json!({"event": "lift-off", "t": t}),
-            Event::Touchdown(t) => json!({"event": "touchdown", "t": t}),
-        })
-        .collect();
+    let summary = traj.summary(&s.model, s.sim.dt);
+    let simulated = summary.simulated_s;
+    let max_tension = summary.max_tension;
     if a.json {
-        let final_state: serde_json::Map<String, serde_json::Value> = STATE_NAMES
-            .iter()
-            .zip(&last)
-            .map(|(k, v)| (k.to_string(), json!(v)))
-            .collect();
-        let mut v = json!({
-            "scenario": s.source_name,
-            "tether": s.model.tether.name(),
-            "simulated_s": simulated,
-            "steps": (simulated / s.sim.dt).round(),
-            "rows": traj.t.len(),
-            "final_state": final_state,
-            "max_tension": max_tension,
-            "events": events,
-            "complete": failure.is_none(),
-            "wall_s": wall_s,
-            "sim_s_per_wall_s": simulated / wall_s,
-        });
-        if let Some(l0) = s.model.tether.unstretched_length() {
-            v["cable_unstretched"] = json!(l0);
-        }
-        if let Some(m) = traj.ground_margin {
-            v["ground_margin"] = json!(m);
-        }
-        v["never_lifted_off"] = json!(traj.never_lifted_off());
+        let mut v = serde_json::to_value(&summary)?;
+        v["scenario"] = json!(s.source_name);
+        v["complete"] = json!(failure.is_none());
+        v["wall_s"] = json!(wall_s);
+        v["sim_s_per_wall_s"] = json!(simulated / wall_s);
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
         }
@@ -242,7 +210,7 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
                 traj.ground_margin.unwrap_or(f64::NAN)
             );
         }
-        if !last.is_empty() {
+        if let Some(last) = traj.states.last() {
             println!(
                 "final         x = {:.4} m, y = {:.4} m, z = {:.4} m; φ = {:.4}, θ = {:.4}, ψ = {:.4} rad",
                 last[0], last[1], last[2], last[3], last[4], last[5]

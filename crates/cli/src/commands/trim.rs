@@ -35,16 +35,12 @@ pub fn run(a: &TrimArgs) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            crate::json_out::versioned(json!({
-                "tether": s.model.tether.name(),
-                "altitude": p.altitude,
-                "rpm": p.rpm,
-                "thrust": p.thrust,
-                "tether_pull": p.tether_pull,
-                "tension": p.tension,
-                "cable_length": p.cable_length,
-                "cable_unstretched": s.model.tether.unstretched_length(),
-            }))
+            crate::json_out::versioned({
+                let mut v = serde_json::to_value(p)?;
+                v["tether"] = json!(s.model.tether.name());
+                v["cable_unstretched"] = json!(s.model.tether.unstretched_length());
+                v
+            })
         );
     } else {
         println!(

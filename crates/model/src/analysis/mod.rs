@@ -10,6 +10,9 @@
 //! Ground contact is non-smooth: every window is clipped to the airborne part of the
 //! flight (after lift-off, before touchdown), and the clipping is reported.
 
+pub mod record;
+pub use record::{CHANNEL_NOTE, DeltaGamma};
+
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
@@ -30,8 +33,8 @@ impl Default for AnalysisSettings {
     }
 }
 
-/// One analysed window.
-#[derive(Debug, Clone, serde::Serialize)]
+/// One analysed window (serialised as in `tetherlyap analyze --json`: [`record`]).
+#[derive(Debug, Clone)]
 pub struct WindowResult {
     /// Name (`flight` for the whole airborne flight).
     pub name: String,
@@ -79,8 +82,9 @@ impl AirborneEnd {
     }
 }
 
-/// The analysis of a scenario.
-#[derive(Debug, Clone, serde::Serialize)]
+/// The analysis of a scenario (serialised as in `tetherlyap analyze --json`, without the
+/// trajectory: [`record`]).
+#[derive(Debug, Clone)]
 pub struct Analysis {
     /// The simulated trajectory it was computed along.
     pub trajectory: Trajectory,
