@@ -2,7 +2,10 @@
 //! a line `---`. Checked and built (never simulated): an error or a scenario, no panic.
 #![no_main]
 
-use tetherlyap_model::scenario::Scenario;
+/// The CLI's `--set` layer, the code the binary runs.
+#[path = "../../crates/cli/src/overrides.rs"]
+#[allow(dead_code)]
+mod overrides;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     // Keep every allocation the scenario asks for under libFuzzer's memory limit.
@@ -15,5 +18,5 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         .filter_map(|l| l.split_once('='))
         .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
         .collect();
-    let _ = Scenario::from_toml(file, "fuzz.toml", &sets);
+    let _ = overrides::from_toml(file, "fuzz.toml", &sets);
 });

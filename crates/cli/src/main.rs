@@ -3,6 +3,7 @@
 mod commands;
 mod json_out;
 mod output_path;
+mod overrides;
 mod plot;
 mod progress;
 mod report;

@@ -41,11 +41,11 @@ impl ScenarioArgs {
     /// Loads and checks the scenario.
     pub fn load_quietly(&self) -> Result<Scenario> {
         Ok(match &self.scenario {
-            None => Scenario::preset(&self.preset, &self.set)?,
+            None => crate::overrides::preset(&self.preset, &self.set)?,
             Some(p) => {
                 let text = std::fs::read_to_string(p)
                     .with_context(|| format!("cannot read scenario {}", p.display()))?;
-                Scenario::from_toml(&text, &p.display().to_string(), &self.set)?
+                crate::overrides::from_toml(&text, &p.display().to_string(), &self.set)?
             }
         })
     }

@@ -4,17 +4,24 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::scenario::{
+    ConstantTensionFile, FixedLengthFile, LUMPED_DAMPING_RATIO, LumpedMassFile, Scenario,
+    ScenarioFile, TetherFile,
+};
 use tetherlyap_model::simulate::simulate;
 use tetherlyap_numerics::Flow;
 use tetherlyap_numerics::jacobian::JacobianWorkspace;
 
-fn scenario(tether: &[(&str, &str)]) -> Scenario {
-    let sets: Vec<(String, String)> = tether
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    Scenario::paper(&sets).unwrap()
+/// The paper preset with its tether (and anything else) changed by `change`.
+fn scenario(change: impl FnOnce(&mut ScenarioFile)) -> Scenario {
+    let mut f = ScenarioFile::paper();
+    change(&mut f);
+    f.build("bench").unwrap()
+}
+
+/// The paper's cable material with another model's keys.
+fn cable() -> tetherlyap_model::scenario::CableFile {
+    *ScenarioFile::paper().tether.cable().unwrap()
 }
 
 fn bench(c: &mut Criterion) {
@@ -22,28 +29,38 @@ fn bench(c: &mut Criterion) {
     let x = [
         3.0, -2.0, 80.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05,
     ];
+    let cab = cable();
     let variants = [
-        ("none", vec![("tether.model", "\"none\"")]),
-        ("paper-catenary", vec![]),
+        ("none", TetherFile::None),
+        ("paper-catenary", TetherFile::PaperCatenary(cab)),
         (
             "constant-tension",
-            vec![
-                ("tether.model", "\"constant-tension\""),
-                ("tether.tension", "60.0"),
-            ],
+            TetherFile::ConstantTension(ConstantTensionFile {
+                cable: cab,
+                tension: 60.0,
+            }),
         ),
         (
             "fixed-length",
-            vec![
-                ("tether.model", "\"fixed-length\""),
-                ("tether.length", "110.0"),
-                ("tether.stiffness", "2e5"),
-            ],
+            TetherFile::FixedLength(FixedLengthFile {
+                cable: cab,
+                length: 110.0,
+                stiffness: 2e5,
+            }),
         ),
     ];
+    let lumped = |length: f64, nodes: usize| {
+        TetherFile::LumpedMass(LumpedMassFile {
+            cable: cab,
+            length,
+            stiffness: 2e5,
+            nodes,
+            damping_ratio: LUMPED_DAMPING_RATIO,
+        })
+    };
     let mut g = c.benchmark_group("model");
-    for (name, sets) in &variants {
-        let s = scenario(sets);
+    for (name, tether) in &variants {
+        let s = scenario(|f| f.tether = tether.clone());
         let mut dx = [0.0; 12];
         g.bench_function(format!("rhs/{name}"), |b| {
             b.iter(|| {
@@ -60,16 +77,12 @@ fn bench(c: &mut Criterion) {
         });
     }
     // The lumped-mass tether adds 6N states: its Jacobian is (12 + 6N)².
-    let s = scenario(&[
-        ("tether.model", "\"lumped-mass\""),
-        ("tether.length", "100.0"),
-        ("tether.stiffness", "2e5"),
-        ("tether.nodes", "10"),
-        (
-            "initial.state",
-            "[20.0, -10.0, 95.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05]",
-        ),
-    ]);
+    let s = scenario(|f| {
+        f.tether = lumped(100.0, 10);
+        f.initial.state = vec![
+            20.0, -10.0, 95.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05,
+        ];
+    });
     let n = s.x0.len();
     let mut dx = vec![0.0; n];
     g.bench_function("rhs/lumped-mass-10", |b| {
@@ -103,7 +116,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     // The closed loop: paper-flight (cable, Dryden, sensor noise, cascade PID): 15 states.
-    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    let s = Scenario::preset("paper-flight").unwrap();
     let mut xc = x.to_vec();
     xc.extend([0.5, -0.2, 3.0]);
     let mut dx = vec![0.0; 15];
@@ -125,7 +138,7 @@ fn bench(c: &mut Criterion) {
     // at 1 ms RK4 steps, single thread.
     let mut g = c.benchmark_group("spectrum");
     g.sample_size(10);
-    let s = scenario(&[]);
+    let s = scenario(|_| {});
     let x0 = [0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let cfg = tetherlyap_numerics::SpectrumConfig {
         transient: 0.0,
@@ -145,24 +158,21 @@ fn bench(c: &mut Criterion) {
     g.finish();
     let mut g = c.benchmark_group("simulate");
     g.sample_size(20);
-    let s = scenario(&[]);
+    let s = scenario(|_| {});
     g.bench_function("paper_case1_140s_dt2ms", |b| {
         b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
     });
-    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    let s = Scenario::preset("paper-flight").unwrap();
     g.bench_function("paper_flight_pid_120s_dt2ms", |b| {
         b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
     });
     // From the ground with a 10-node cable: the lift-off test runs every step until
     // lift-off (at 15 s), and the load is reported at every output row.
-    let s = scenario(&[
-        ("tether.model", "\"lumped-mass\""),
-        ("tether.length", "100.0"),
-        ("tether.stiffness", "2e5"),
-        ("tether.nodes", "10"),
-        ("sim.duration", "20.0"),
-        ("sim.output_dt", "0.002"),
-    ]);
+    let s = scenario(|f| {
+        f.tether = lumped(100.0, 10);
+        f.sim.duration = 20.0;
+        f.sim.output_dt = 0.002;
+    });
     g.bench_function("lumped_mass10_from_ground_20s_dt2ms", |b| {
         b.iter(|| simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap().t.len())
     });

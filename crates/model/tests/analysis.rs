@@ -2,42 +2,34 @@
 //! the linearisation's eigenvalues and their sum is the mean trace; a free rigid body's
 //! exponents go to zero with the horizon; Case 1 is analysed per phase.
 
+mod support;
+
 use nalgebra::DMatrix;
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
-use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::scenario::{Scenario, ScenarioFile, TetherFile};
 use tetherlyap_model::trim::hover_rpm;
 use tetherlyap_numerics::jacobian::jacobian;
 
-fn set(k: &str, v: &str) -> (String, String) {
-    (k.to_string(), v.to_string())
-}
-
-fn hover(extra: &[(String, String)], duration: f64) -> Scenario {
-    let base = Scenario::paper(extra).unwrap();
+/// Hovering at the trim of 100 m (the paper preset changed by `extra`) for `duration` s.
+fn hover(extra: fn(&mut ScenarioFile), duration: f64) -> Scenario {
+    let base = support::paper(extra);
     let rpm = hover_rpm(&base.model, 100.0).unwrap().rpm;
-    let mut sets = extra.to_vec();
-    sets.extend([
-        set(
-            "rotors.schedule",
-            &format!("[[0.0, {rpm}, {rpm}, {rpm}, {rpm}]]"),
-        ),
-        set(
-            "initial.state",
-            "[0.0, 0.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0]",
-        ),
-        set("environment.ground", "false"),
-        set("sim.duration", &duration.to_string()),
-        set("sim.dt", "0.01"),
-        set("sim.output_dt", "0.1"),
-        set("phase", "[]"),
-    ]);
-    Scenario::paper(&sets).unwrap()
+    support::paper(|f| {
+        extra(f);
+        f.rotors = support::schedule(&[[0.0, rpm, rpm, rpm, rpm]]);
+        f.initial.state = vec![0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        f.environment.ground = false;
+        f.sim.duration = duration;
+        f.sim.dt = 0.01;
+        f.sim.output_dt = 0.1;
+        f.phase.clear();
+    })
 }
 
 #[test]
 fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
     let t = 1000.0;
-    let s = hover(&[], t);
+    let s = hover(|_| {}, t);
     let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
     let spec = a.flight.spectrum.as_ref().unwrap();
     // The linearisation at the equilibrium.
@@ -67,15 +59,13 @@ fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
 
 #[test]
 fn free_rigid_body_hover_exponents_vanish_with_the_horizon() {
-    let free = [
-        set("tether.model", "\"none\""),
-        set("vehicle.drag_linear", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_quadratic", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_rotational", "[0.0, 0.0, 0.0]"),
-    ];
+    let free = |f: &mut ScenarioFile| {
+        f.tether = TetherFile::None;
+        support::no_drag(f);
+    };
     let mut largest = Vec::new();
     for t in [50.0, 500.0] {
-        let s = hover(&free, t);
+        let s = hover(free, t);
         let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
         let spec = a.flight.spectrum.unwrap();
         let m = spec.exponents.iter().map(|l| l.abs()).fold(0.0, f64::max);
@@ -90,7 +80,7 @@ fn free_rigid_body_hover_exponents_vanish_with_the_horizon() {
 
 #[test]
 fn case_1_is_analysed_per_phase_after_lift_off() {
-    let s = Scenario::paper(&[]).unwrap();
+    let s = Scenario::paper().unwrap();
     let a = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
     assert!(a.airborne.0 > 14.0 && a.airborne.1 > 100.0);
     let takeoff = &a.phases[0];

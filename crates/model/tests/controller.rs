@@ -4,29 +4,24 @@
 //! Jacobian of the closed loop equals central finite differences; integrals windup-free on
 //! the ground.
 
+mod support;
+
 use nalgebra::DMatrix;
-use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::scenario::{Scenario, TetherFile};
 use tetherlyap_model::simulate::simulate;
 use tetherlyap_numerics::Flow;
 use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 
-fn set(k: &str, v: &str) -> (String, String) {
-    (k.to_string(), v.to_string())
-}
-
 /// `paper-flight` in still air, without noise, cable or drag.
-fn clean(extra: &[(String, String)]) -> Scenario {
-    let mut sets = vec![
-        set("wind.dryden.w20", "0.0"),
-        set("sensors.position_noise", "0.0"),
-        set("sensors.attitude_noise", "0.0"),
-        set("tether.model", "\"none\""),
-        set("vehicle.drag_linear", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_quadratic", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_rotational", "[0.0, 0.0, 0.0]"),
-    ];
-    sets.extend_from_slice(extra);
-    Scenario::preset("paper-flight", &sets).unwrap()
+fn clean() -> Scenario {
+    support::paper_flight(|f| {
+        f.wind.dryden.as_mut().unwrap().w20 = 0.0;
+        let n = f.sensors.as_mut().unwrap();
+        n.position_noise = 0.0;
+        n.attitude_noise = 0.0;
+        f.tether = TetherFile::None;
+        support::no_drag(f);
+    })
 }
 
 fn roots(monic_desc: &[f64]) -> Vec<(f64, f64)> {
@@ -47,7 +42,7 @@ fn roots(monic_desc: &[f64]) -> Vec<(f64, f64)> {
 
 #[test]
 fn hover_linearisation_has_the_loops_characteristic_roots() {
-    let s = clean(&[]);
+    let s = clean();
     let n = s.model.dim();
     assert_eq!(n, 15, "12 rigid-body states and 3 position integrals");
     let mut x = s.x0.clone();
@@ -89,7 +84,7 @@ fn hover_linearisation_has_the_loops_characteristic_roots() {
 #[test]
 fn closed_loop_jacobian_matches_finite_differences() {
     // With the cable, drag, turbulence and noise on, away from the equilibrium.
-    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    let s = Scenario::preset("paper-flight").unwrap();
     let n = s.model.dim();
     let x: Vec<f64> = (0..n)
         .map(|k| match k {
@@ -115,7 +110,7 @@ fn closed_loop_jacobian_matches_finite_differences() {
 
 #[test]
 fn the_preset_flight_follows_its_setpoints() {
-    let s = Scenario::preset("paper-flight", &[]).unwrap();
+    let s = Scenario::preset("paper-flight").unwrap();
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     let at = |t: f64| {
         let k = traj.t.iter().position(|v| *v >= t).unwrap();

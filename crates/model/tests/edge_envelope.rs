@@ -17,19 +17,14 @@
 //! flight-log module.
 
 use tetherlyap_model::analysis::{AirborneEnd, AnalysisError, AnalysisSettings, analyze};
-use tetherlyap_model::scenario::Scenario;
+mod support;
+
+use tetherlyap_model::scenario::{DrydenFile, PhaseFile, Scenario, ScenarioFile, TetherFile};
 use tetherlyap_model::simulate::{Event, SimError, simulate};
 use tetherlyap_model::tether::{
     ConstantTension, FixedLength, LumpedMass, PaperCatenary, Tether, TetherError,
 };
 use tetherlyap_numerics::Flow;
-
-fn set(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect()
-}
 
 /// The paper's cable: λ = ρ s g (N/m).
 const LAMBDA: f64 = 2000.0 * std::f64::consts::PI * 1.5e-3 * 1.5e-3 * 9.81;
@@ -38,38 +33,20 @@ const LAMBDA: f64 = 2000.0 * std::f64::consts::PI * 1.5e-3 * 1.5e-3 * 9.81;
 
 #[test]
 fn wind_from_the_ground_flies_with_every_tether() {
-    let models: [(&str, &[(&str, &str)]); 5] = [
-        ("paper-catenary", &[]),
-        (
-            "constant-tension",
-            &[
-                ("tether.model", "\"constant-tension\""),
-                ("tether.tension", "10.0"),
-            ],
-        ),
-        (
-            "fixed-length",
-            &[
-                ("tether.model", "\"fixed-length\""),
-                ("tether.length", "120.0"),
-                ("tether.stiffness", "2e5"),
-            ],
-        ),
-        (
-            "lumped-mass",
-            &[
-                ("tether.model", "\"lumped-mass\""),
-                ("tether.length", "120.0"),
-                ("tether.stiffness", "2e5"),
-                ("tether.nodes", "8"),
-            ],
-        ),
-        ("none", &[("tether.model", "\"none\"")]),
+    let models = [
+        TetherFile::PaperCatenary(support::cable()),
+        support::constant_tension(10.0),
+        support::fixed_length(120.0, 2e5),
+        support::lumped_mass(120.0, 2e5, 8),
+        TetherFile::None,
     ];
-    for (name, extra) in models {
-        let mut sets = set(&[("wind.steady", "[6.0, 6.0, 0.0]"), ("sim.duration", "60.0")]);
-        sets.extend(set(extra));
-        let s = Scenario::paper(&sets).unwrap();
+    for tether in models {
+        let name = tether.model_name();
+        let s = support::paper(|f| {
+            f.wind.steady = [6.0, 6.0, 0.0];
+            f.sim.duration = 60.0;
+            f.tether = tether;
+        });
         let traj = match simulate(&s.model, &s.x0, &s.sim, &mut ()) {
             Ok(t) => t,
             // A winch whose tension cannot hold the cable up stops the flight for that
@@ -268,12 +245,9 @@ fn fixed_length_cable_lies_on_the_ground_instead_of_under_it() {
 
 #[test]
 fn trim_with_slack_on_the_ground() {
-    let s = Scenario::paper(&set(&[
-        ("tether.model", "\"fixed-length\""),
-        ("tether.length", "120.0"),
-        ("tether.stiffness", "2e5"),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::fixed_length(120.0, 2e5);
+    });
     let p = tetherlyap_model::trim::hover_rpm(&s.model, 100.0).unwrap();
     assert!((p.tether_pull - LAMBDA * 100.0).abs() < 1e-3, "{p:?}");
 }
@@ -282,21 +256,17 @@ fn trim_with_slack_on_the_ground() {
 
 #[test]
 fn grounded_vehicle_stays_put_in_wind() {
-    for dt in ["0.01", "0.002"] {
-        let s = Scenario::paper(&set(&[
-            ("tether.model", "\"none\""),
-            ("wind.steady", "[6.0, 0.0, 0.0]"),
-            ("rotors.schedule", "[[0.0, 0.0, 0.0, 0.0, 0.0]]"),
-            ("sim.duration", "100.0"),
-            ("sim.dt", dt),
-            ("sim.output_dt", "0.1"),
-            ("phase", "[]"),
-            (
-                "initial.state",
-                "[1.5, -2.0, 0.0, 0.0, 0.0, 0.7, 0, 0, 0, 0, 0, 0]",
-            ),
-        ]))
-        .unwrap();
+    for dt in [0.01, 0.002] {
+        let s = support::paper(|f| {
+            f.tether = TetherFile::None;
+            f.wind.steady = [6.0, 0.0, 0.0];
+            f.rotors = support::schedule(&[[0.0, 0.0, 0.0, 0.0, 0.0]]);
+            f.sim.duration = 100.0;
+            f.sim.dt = dt;
+            f.sim.output_dt = 0.1;
+            f.phase.clear();
+            f.initial.state = vec![1.5, -2.0, 0.0, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        });
         let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
         for x in &traj.states {
             assert_eq!(&x[..6], &[1.5, -2.0, 0.0, 0.0, 0.0, 0.7], "dt {dt}");
@@ -309,11 +279,9 @@ fn grounded_vehicle_stays_put_in_wind() {
 #[test]
 fn constant_tension_winch_that_cannot_be_lifted_says_so_once() {
     // 14 N at the drone: the paper preset's 10,800 rpm give mg + 13.87 N, short of it.
-    let s = Scenario::paper(&set(&[
-        ("tether.model", "\"constant-tension\""),
-        ("tether.tension", "14.0"),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::constant_tension(14.0);
+    });
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     assert!(
         traj.events.is_empty(),
@@ -328,12 +296,10 @@ fn constant_tension_winch_that_cannot_be_lifted_says_so_once() {
         other => panic!("{other:?}"),
     }
     // 10 N: one lift-off, when the thrust exceeds mg + 10 N, then a climb.
-    let s = Scenario::paper(&set(&[
-        ("tether.model", "\"constant-tension\""),
-        ("tether.tension", "10.0"),
-        ("sim.duration", "30.0"),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::constant_tension(10.0);
+        f.sim.duration = 30.0;
+    });
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     assert_eq!(traj.events.len(), 1, "{:?}", traj.events);
     assert!(traj.states.last().unwrap()[2] > 10.0);
@@ -343,15 +309,21 @@ fn constant_tension_winch_that_cannot_be_lifted_says_so_once() {
 
 #[test]
 fn end_of_simulation_is_not_a_touchdown() {
-    for tether in ["\"paper-catenary\"", "\"none\""] {
-        let s =
-            Scenario::paper(&set(&[("sim.duration", "50.0"), ("tether.model", tether)])).unwrap();
+    for tether in [
+        TetherFile::PaperCatenary(support::cable()),
+        TetherFile::None,
+    ] {
+        let name = tether.model_name();
+        let s = support::paper(|f| {
+            f.sim.duration = 50.0;
+            f.tether = tether;
+        });
         let a = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
-        assert_eq!(a.airborne_end, AirborneEnd::EndOfSimulation, "{tether}");
+        assert_eq!(a.airborne_end, AirborneEnd::EndOfSimulation, "{name}");
         assert_eq!(a.airborne.1, 50.0);
         assert!(a.trajectory.states.last().unwrap()[2] > 10.0);
     }
-    let s = Scenario::paper(&[]).unwrap();
+    let s = Scenario::paper().unwrap();
     let a = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
     assert_eq!(a.airborne_end, AirborneEnd::Touchdown);
 }
@@ -360,7 +332,9 @@ fn end_of_simulation_is_not_a_touchdown() {
 
 #[test]
 fn paper_flight_lands_gently_without_saturating() {
-    let s = Scenario::preset("paper-flight", &set(&[("sim.output_dt", "0.002")])).unwrap();
+    let s = support::paper_flight(|f| {
+        f.sim.output_dt = 0.002;
+    });
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     let touchdown = traj
         .events
@@ -403,7 +377,9 @@ fn paper_flight_lands_gently_without_saturating() {
 
 #[test]
 fn shortening_a_run_clips_and_drops_phases() {
-    let s = Scenario::paper(&set(&[("sim.duration", "70.0")])).unwrap();
+    let s = support::paper(|f| {
+        f.sim.duration = 70.0;
+    });
     let names: Vec<(&str, f64, f64)> = s
         .phases
         .iter()
@@ -413,11 +389,13 @@ fn shortening_a_run_clips_and_drops_phases() {
     assert_eq!(s.notes.len(), 2, "{:?}", s.notes);
     assert!(s.notes[0].contains("`hover`") && s.notes[0].contains("clipped"));
     assert!(s.notes[1].contains("`landing`") && s.notes[1].contains("dropped"));
-    let e = Scenario::paper(&set(&[(
-        "phase",
-        "[{ name = \"bad\", start = 30.0, end = 30.0 }]",
-    )]))
-    .unwrap_err();
+    let mut f = ScenarioFile::paper();
+    f.phase = vec![PhaseFile {
+        name: "bad".into(),
+        start: 30.0,
+        end: 30.0,
+    }];
+    let e = f.build("test").unwrap_err();
     assert!(
         e.key == "phase[0]" && e.message.contains("start < end"),
         "{e}"
@@ -475,17 +453,10 @@ fn lumped_mass_tension_converges_like_one_over_n_squared() {
 #[test]
 fn lumped_mass_starts_in_equilibrium_with_its_ground_springs() {
     // 130 m of cable to a drone at (40, 0, 60): part of it rests on the ground.
-    let s = Scenario::paper(&set(&[
-        ("tether.model", "\"lumped-mass\""),
-        ("tether.length", "130.0"),
-        ("tether.stiffness", "2e5"),
-        ("tether.nodes", "12"),
-        (
-            "initial.state",
-            "[40.0, 0.0, 60.0, 0, 0, 0, 0, 0, 0, 0, 0, 0]",
-        ),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::lumped_mass(130.0, 2e5, 12);
+        f.initial.state = vec![40.0, 0.0, 60.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    });
     let off = s.model.tether_offset();
     let nodes = &s.x0[off..off + 36];
     assert!(nodes.chunks(3).any(|p| p[2] <= 0.0), "{nodes:?}");
@@ -519,12 +490,9 @@ fn fixed_length_reports_the_stretched_length() {
         })
         .sum();
     assert!((l.length - arc).abs() < 1e-8 * arc, "{} vs {arc}", l.length);
-    let s = Scenario::paper(&set(&[
-        ("tether.model", "\"fixed-length\""),
-        ("tether.length", "100.0"),
-        ("tether.stiffness", "2e4"),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::fixed_length(100.0, 2e4);
+    });
     assert_eq!(s.model.tether.unstretched_length(), Some(100.0));
 }
 
@@ -532,11 +500,14 @@ fn fixed_length_reports_the_stretched_length() {
 
 #[test]
 fn dryden_turbulence_is_laid_along_the_mean_wind() {
-    let s = Scenario::paper(&set(&[
-        ("wind.steady", "[0.0, 6.0, 0.0]"),
-        ("wind.dryden", "{ w20 = 7.7, altitude = 100.0 }"),
-    ]))
-    .unwrap();
+    let s = support::paper(|f| {
+        f.wind.steady = [0.0, 6.0, 0.0];
+        f.wind.dryden = Some(DrydenFile {
+            w20: 7.7,
+            altitude: 100.0,
+            airspeed: None,
+        });
+    });
     let d = s.model.wind.turbulence.clone().unwrap();
     assert_eq!(d.along, [0.0, 1.0]);
     assert_eq!(d.spec.airspeed, 6.0);

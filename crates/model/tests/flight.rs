@@ -1,17 +1,15 @@
 //! Flights of the paper preset: the derived hover holds, Case 1 takes off, climbs to the
 //! equilibrium and lands, and the ground is never passed.
 
-use tetherlyap_model::scenario::Scenario;
+mod support;
+
+use tetherlyap_model::scenario::{Scenario, TetherFile};
 use tetherlyap_model::simulate::{Event, SimSettings, simulate};
 use tetherlyap_model::trim::{equilibrium_altitude, hover_rpm};
 
-fn set(k: &str, v: &str) -> (String, String) {
-    (k.to_string(), v.to_string())
-}
-
 #[test]
 fn derived_thrust_coefficient_gives_the_papers_hover() {
-    let s = Scenario::paper(&[]).unwrap();
+    let s = Scenario::paper().unwrap();
     let t = hover_rpm(&s.model, 100.0).unwrap();
     assert!((t.rpm - 10_800.0).abs() < 1e-8, "{t:?}");
     let a = equilibrium_altitude(&s.model, 10_800.0).unwrap();
@@ -23,27 +21,24 @@ fn derived_thrust_coefficient_gives_the_papers_hover() {
 
 #[test]
 fn trimmed_hover_holds_within_a_millimetre_for_60_s() {
-    for tether in ["\"paper-catenary\"", "\"none\""] {
-        let base = Scenario::paper(&[set("tether.model", tether)]).unwrap();
+    for tether in [
+        TetherFile::PaperCatenary(support::cable()),
+        TetherFile::None,
+    ] {
+        let name = tether.model_name();
+        let base = support::paper(|f| f.tether = tether.clone());
         let rpm = hover_rpm(&base.model, 100.0).unwrap().rpm;
-        let s = Scenario::paper(&[
-            set("tether.model", tether),
-            set(
-                "rotors.schedule",
-                &format!("[[0.0, {rpm}, {rpm}, {rpm}, {rpm}]]"),
-            ),
-            set(
-                "initial.state",
-                "[0.0, 0.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0]",
-            ),
-            set("sim.duration", "60.0"),
-            set("phase", "[]"),
-        ])
-        .unwrap();
+        let s = support::paper(|f| {
+            f.tether = tether.clone();
+            f.rotors = support::schedule(&[[0.0, rpm, rpm, rpm, rpm]]);
+            f.initial.state = vec![0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            f.sim.duration = 60.0;
+            f.phase.clear();
+        });
         let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
         for x in &traj.states {
             let drift = (x[0].powi(2) + x[1].powi(2) + (x[2] - 100.0).powi(2)).sqrt();
-            assert!(drift < 1e-3, "{tether}: drift {drift} m");
+            assert!(drift < 1e-3, "{name}: drift {drift} m");
         }
         assert_eq!(*traj.t.last().unwrap(), 60.0);
     }
@@ -51,7 +46,7 @@ fn trimmed_hover_holds_within_a_millimetre_for_60_s() {
 
 #[test]
 fn case_1_takes_off_hovers_and_lands() {
-    let s = Scenario::paper(&[]).unwrap();
+    let s = Scenario::paper().unwrap();
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     let lift = traj.events.iter().find_map(|e| match e {
         Event::LiftOff(t) => Some(*t),

@@ -1,7 +1,9 @@
 //! The exact (AD) Jacobian of the full model against central finite differences, for each
 //! tether model, with wind, drag and motor lag.
 
-use tetherlyap_model::scenario::Scenario;
+mod support;
+
+use tetherlyap_model::scenario::{GustFile, ScenarioFile, TetherFile};
 use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 use tetherlyap_numerics::system::VectorFunction;
 
@@ -32,42 +34,33 @@ fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
     }
 }
 
+/// A change to the paper preset.
+type Change = fn(&mut ScenarioFile);
+
 #[test]
 fn ad_jacobian_matches_finite_differences_for_every_tether() {
-    let set = |k: &str, v: &str| (k.to_string(), v.to_string());
-    let variants: Vec<(&str, Vec<(String, String)>)> = vec![
-        ("none", vec![set("tether.model", "\"none\"")]),
-        ("paper-catenary", vec![]),
-        (
-            "constant-tension",
-            vec![
-                set("tether.model", "\"constant-tension\""),
-                set("tether.tension", "60.0"),
-            ],
-        ),
-        (
-            "fixed-length",
-            vec![
-                set("tether.model", "\"fixed-length\""),
-                set("tether.length", "110.0"),
-                set("tether.stiffness", "2e5"),
-            ],
-        ),
-        (
-            "motor lag + wind",
-            vec![
-                set("vehicle.motor_time_constant", "0.05"),
-                set("wind.steady", "[3.0, -2.0, 0.5]"),
-                set(
-                    "wind.gust",
-                    "{ start = 0.0, duration = 10.0, amplitude = [2.0, 1.0, -1.0] }",
-                ),
-            ],
-        ),
+    let variants: Vec<(&str, Change)> = vec![
+        ("none", |f| f.tether = TetherFile::None),
+        ("paper-catenary", |_| {}),
+        ("constant-tension", |f| {
+            f.tether = support::constant_tension(60.0)
+        }),
+        ("fixed-length", |f| {
+            f.tether = support::fixed_length(110.0, 2e5)
+        }),
+        ("motor lag + wind", |f| {
+            f.vehicle.motor_time_constant = 0.05;
+            f.wind.steady = [3.0, -2.0, 0.5];
+            f.wind.gust = Some(GustFile {
+                start: 0.0,
+                duration: 10.0,
+                amplitude: [2.0, 1.0, -1.0],
+            });
+        }),
     ];
     let mut r = Lcg(11);
-    for (label, sets) in variants {
-        let s = Scenario::paper(&sets).unwrap();
+    for (label, change) in variants {
+        let s = support::paper(change);
         for _ in 0..50 {
             let mut x: Vec<f64> = vec![
                 r.uniform(-20.0, 20.0),
@@ -88,19 +81,13 @@ fn ad_jacobian_matches_finite_differences_for_every_tether() {
 
 #[test]
 fn ad_jacobian_matches_finite_differences_for_the_lumped_mass_tether() {
-    let set = |k: &str, v: &str| (k.to_string(), v.to_string());
-    let s = Scenario::paper(&[
-        set("tether.model", "\"lumped-mass\""),
-        set("tether.length", "97.0"),
-        set("tether.stiffness", "2e4"),
-        set("tether.nodes", "6"),
-        set("wind.steady", "[2.0, 1.0, 0.0]"),
-        set(
-            "initial.state",
-            "[20.0, -10.0, 95.0, 0.1, -0.1, 0.3, 0.5, 0.2, -0.1, 0.05, 0.02, -0.03]",
-        ),
-    ])
-    .unwrap();
+    let s = support::paper(|f| {
+        f.tether = support::lumped_mass(97.0, 2e4, 6);
+        f.wind.steady = [2.0, 1.0, 0.0];
+        f.initial.state = vec![
+            20.0, -10.0, 95.0, 0.1, -0.1, 0.3, 0.5, 0.2, -0.1, 0.05, 0.02, -0.03,
+        ];
+    });
     assert_eq!(s.x0.len(), 12 + 36);
     // A cable shorter than the chord (97 m for 97.6 m): every segment is stretched by
     // several centimetres, so the load is smooth within the ±1 mm perturbations used here.

@@ -2,27 +2,25 @@
 //! and angular momentum in E are conserved, and spin about the intermediate principal axis
 //! is unstable while spin about the others is stable (the tennis-racket theorem).
 
+mod support;
+
 use tetherlyap_model::frames::{body_to_earth, mul};
-use tetherlyap_model::scenario::Scenario;
+use tetherlyap_model::scenario::{Scenario, TetherFile};
 use tetherlyap_model::simulate::simulate;
 
-fn free_body(state: &str, duration: f64) -> Scenario {
-    let set = |k: &str, v: &str| (k.to_string(), v.to_string());
-    Scenario::paper(&[
-        set("tether.model", "\"none\""),
-        set("environment.gravity", "0.0"),
-        set("environment.ground", "false"),
-        set("vehicle.drag_linear", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_quadratic", "[0.0, 0.0, 0.0]"),
-        set("vehicle.drag_rotational", "[0.0, 0.0, 0.0]"),
-        set("rotors.schedule", "[[0.0, 0.0, 0.0, 0.0, 0.0]]"),
-        set("initial.state", state),
-        set("sim.duration", &duration.to_string()),
-        set("sim.dt", "0.001"),
-        set("sim.output_dt", "0.1"),
-        set("phase", "[]"),
-    ])
-    .unwrap()
+fn free_body(state: [f64; 12], duration: f64) -> Scenario {
+    support::paper(|f| {
+        f.tether = TetherFile::None;
+        f.environment.gravity = 0.0;
+        f.environment.ground = false;
+        support::no_drag(f);
+        f.rotors = support::schedule(&[[0.0; 5]]);
+        f.initial.state = state.to_vec();
+        f.sim.duration = duration;
+        f.sim.dt = 0.001;
+        f.sim.output_dt = 0.1;
+        f.phase.clear();
+    })
 }
 
 /// Inertias of the paper preset (Table 1): Iyy > Ixx > Izz, so x is the intermediate axis.
@@ -38,7 +36,9 @@ fn energy_and_momentum(x: &[f64]) -> (f64, [f64; 3]) {
 #[test]
 fn energy_and_angular_momentum_are_conserved() {
     let s = free_body(
-        "[0, 0, 50, 0.1, -0.2, 0.3, 0.5, -0.2, 0.1, 0.05, 0.03, 1.0]",
+        [
+            0.0, 0.0, 50.0, 0.1, -0.2, 0.3, 0.5, -0.2, 0.1, 0.05, 0.03, 1.0,
+        ],
         100.0,
     );
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
@@ -67,8 +67,15 @@ fn energy_and_angular_momentum_are_conserved() {
     assert!((last[0] - 100.0 * v0[0]).abs() < 1e-8);
 }
 
+/// At rest 50 m up, spinning at body rates `w` (rad/s).
+fn spin(w: [f64; 3]) -> [f64; 12] {
+    [
+        0.0, 0.0, 50.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w[0], w[1], w[2],
+    ]
+}
+
 /// Largest deviation of the two transverse body rates from zero over the run.
-fn wobble(state: &str, axes: [usize; 2]) -> f64 {
+fn wobble(state: [f64; 12], axes: [usize; 2]) -> f64 {
     let s = free_body(state, 30.0);
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     traj.states
@@ -81,12 +88,16 @@ fn wobble(state: &str, axes: [usize; 2]) -> f64 {
 fn intermediate_axis_is_unstable_the_others_stable() {
     // Spin 1 rad/s with a 1e-6 rad/s perturbation of the transverse rates.
     // About x (intermediate), level attitude: grows like e^{0.286 t}.
-    let x = wobble("[0, 0, 50, 0, 0, 0, 0, 0, 0, 1.0, 1e-6, 1e-6]", [1, 2]);
+    let x = wobble(spin([1.0, 1e-6, 1e-6]), [1, 2]);
     // About z (smallest inertia), level attitude.
-    let z = wobble("[0, 0, 50, 0, 0, 0, 0, 0, 0, 1e-6, 1e-6, 1.0]", [0, 1]);
+    let z = wobble(spin([1e-6, 1e-6, 1.0]), [0, 1]);
     // About y (largest inertia), rolled 90° so that body y points up (no Euler singularity).
     let y = wobble(
-        "[0, 0, 50, 1.5707963267948966, 0, 0, 0, 0, 0, 1e-6, 1.0, 1e-6]",
+        {
+            let mut x = spin([1e-6, 1.0, 1e-6]);
+            x[3] = std::f64::consts::FRAC_PI_2;
+            x
+        },
         [0, 2],
     );
     assert!(x > 1e-3, "intermediate axis should be unstable: wobble {x}");

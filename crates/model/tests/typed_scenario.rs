@@ -24,12 +24,9 @@ fn presets_round_trip_through_toml_to_the_same_flight() {
         let back: ScenarioFile = toml::from_str(&text).unwrap();
         assert_eq!(back, f, "{name}");
         let a = f.build("typed").unwrap();
-        let b = Scenario::from_toml(&text, "text", &[]).unwrap();
-        // The same preset through the string path, as the CLI builds it.
-        let c = Scenario::preset(name, &[("sim.duration".into(), "20.0".into())]).unwrap();
-        assert_eq!(a.x0, c.x0);
+        let b = Scenario::from_toml(&text, "text").unwrap();
+        assert_eq!(a.x0, b.x0);
         assert_eq!(end_state(&a), end_state(&b), "{name}");
-        assert_eq!(end_state(&a), end_state(&c), "{name}");
     }
 }
 
@@ -103,7 +100,7 @@ fn tether_models_are_variants_with_their_own_keys() {
         "model = \"paper-catenary\"\nnodes = 4",
     );
     let line = 1 + text.lines().position(|l| l == "[tether]").unwrap();
-    let e = Scenario::from_toml(&text, "cable.toml", &[]).unwrap_err();
+    let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
     assert_eq!(e.key, "tether.nodes", "{e}");
     assert!(
         e.message
@@ -111,12 +108,18 @@ fn tether_models_are_variants_with_their_own_keys() {
         "{e}"
     );
     assert!(e.message.contains(&format!("line {line}")), "{e}");
-    // A model's missing key, through an override.
-    let e = Scenario::paper(&[("tether.model".into(), "\"lumped-mass\"".into())]).unwrap_err();
+    // A model's missing key.
+    let text = f
+        .to_toml()
+        .replace("model = \"paper-catenary\"", "model = \"lumped-mass\"");
+    let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
     assert_eq!(e.key, "tether.length", "{e}");
     assert!(e.message.contains("required by lumped-mass"), "{e}");
     // Switching the cable off keeps its material in the file without complaint.
-    let s = Scenario::paper(&[("tether.model".into(), "\"none\"".into())]).unwrap();
+    let text = f
+        .to_toml()
+        .replace("model = \"paper-catenary\"", "model = \"none\"");
+    let s = Scenario::from_toml(&text, "cable.toml").unwrap();
     assert_eq!(s.model.tether.name(), "none");
 }
 

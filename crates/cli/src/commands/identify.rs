@@ -296,7 +296,7 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                 let text = std::fs::read_to_string(p)
                     .with_context(|| format!("cannot read {}", p.display()))?;
                 let shown = p.display().to_string();
-                Scenario::from_toml(&text, &shown, &[])?;
+                Scenario::from_toml(&text, &shown)?;
                 toml::from_str::<ScenarioFile>(&text).with_context(|| shown.clone())?
             }
             None => ScenarioFile::paper(),

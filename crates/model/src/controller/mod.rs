@@ -181,7 +181,7 @@ mod tests {
 
     #[test]
     fn unmix_inverts_the_mixer_inside_the_limits() {
-        let veh = crate::scenario::Scenario::paper(&[]).unwrap().model.vehicle;
+        let veh = crate::scenario::Scenario::paper().unwrap().model.vehicle;
         let rotors = RotorSet::from_coefficients(
             veh.rotor_radius,
             1.225,

@@ -62,78 +62,21 @@ pub struct Scenario {
     pub notes: Vec<String>,
 }
 
-/// Applies `KEY=VALUE` overrides (dotted keys, values parsed as TOML) to a parsed file.
-pub fn apply_overrides(
-    table: &mut toml::Table,
-    sets: &[(String, String)],
-    source_name: &str,
-) -> Result<(), ScenarioError> {
-    for (key, value) in sets {
-        let err = |message: String| ScenarioError {
-            source_name: format!("{source_name} (--set)"),
-            key: key.clone(),
-            message,
-        };
-        let parsed: toml::Table = toml::from_str(&format!("v = {value}")).map_err(|e| {
-            err(format!(
-                "`{value}` is not a TOML value ({}); quote strings: --set {key}='\"text\"'",
-                e.message()
-            ))
-        })?;
-        let value = parsed["v"].clone();
-        let parts: Vec<&str> = key.split('.').collect();
-        let mut node = &mut *table;
-        for (i, part) in parts.iter().enumerate() {
-            if i + 1 == parts.len() {
-                node.insert(part.to_string(), value.clone());
-                break;
-            }
-            let entry = node
-                .entry(part.to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            node = match entry {
-                toml::Value::Table(t) => t,
-                _ => return Err(err(format!("`{}` is not a table", parts[..=i].join(".")))),
-            };
-        }
-    }
-    Ok(())
-}
-
 impl Scenario {
-    /// The built-in `paper` preset (Case 1), with overrides.
-    pub fn paper(sets: &[(String, String)]) -> Result<Self, ScenarioError> {
-        Self::preset("paper", sets)
+    /// The built-in `paper` preset (Case 1), checked and built.
+    pub fn paper() -> Result<Self, ScenarioError> {
+        Self::preset("paper")
     }
 
-    /// A built-in preset by name (`paper`, `paper-flight`), with overrides.
-    pub fn preset(name: &str, sets: &[(String, String)]) -> Result<Self, ScenarioError> {
-        let file = ScenarioFile::preset(name)?;
-        let source_name = format!("preset {name}");
-        if sets.is_empty() {
-            return file.build(&source_name);
-        }
-        Self::from_toml(&file.to_toml(), &source_name, sets)
+    /// A built-in preset by name (`paper`, `paper-flight`), checked and built.
+    pub fn preset(name: &str) -> Result<Self, ScenarioError> {
+        ScenarioFile::preset(name)?.build(&format!("preset {name}"))
     }
 
-    /// Parses, overrides, checks and builds a scenario from TOML text.
-    pub fn from_toml(
-        text: &str,
-        source_name: &str,
-        sets: &[(String, String)],
-    ) -> Result<Self, ScenarioError> {
-        let toml_err = |e: toml::de::Error| toml_error(&e, Some(text), source_name);
-        let file: ScenarioFile = if sets.is_empty() {
-            toml::from_str(text).map_err(toml_err)?
-        } else {
-            let mut table: toml::Table = toml::from_str(text).map_err(toml_err)?;
-            apply_overrides(&mut table, sets, source_name)?;
-            toml::Value::Table(table)
-                .try_into()
-                .map_err(|e: toml::de::Error| unknown_override(&e, sets, source_name))
-                .map_err(|e| e.unwrap_or_else(|e| toml_error(&e, None, source_name)))?
-        };
-        build(&file, source_name)
+    /// Parses, checks and builds a scenario from TOML text; `source_name` (a path) is
+    /// named in every error, with the line for a syntax error.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        ScenarioFile::from_toml(text, source_name)?.build(source_name)
     }
 }
 
@@ -153,6 +96,11 @@ impl ScenarioFile {
         })
     }
 
+    /// Parses TOML text into typed values (nothing checked yet but the types and keys).
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        toml::from_str(text).map_err(|e| ScenarioError::from_toml(&e, Some(text), source_name))
+    }
+
     /// Checks every value and builds the runnable scenario; an error names `source_name`
     /// and the dotted key, exactly as for a scenario file.
     pub fn build(&self, source_name: &str) -> Result<Scenario, ScenarioError> {
@@ -166,60 +114,33 @@ impl ScenarioFile {
     }
 }
 
-/// A TOML error as a scenario error: a `[tether]` table whose keys do not fit its model
-/// ([`TetherKeyError`]) by its dotted key, with the table's line when the text is known;
-/// anything else under the key `toml`, with toml's own report of the place.
-fn toml_error(e: &toml::de::Error, text: Option<&str>, source_name: &str) -> ScenarioError {
-    let msg = e.message();
-    if let Some((key, message)) = msg.split_once(": ")
-        && key.starts_with("tether.")
-        && !key.contains(' ')
-    {
-        let line = text
-            .zip(e.span())
-            .map(|(t, span)| t[..span.start.min(t.len())].matches('\n').count() + 1);
-        return ScenarioError {
-            source_name: source_name.to_string(),
-            key: key.to_string(),
-            message: match line {
-                Some(l) => format!("{message} (the [tether] table at line {l})"),
-                None => message.to_string(),
-            },
-        };
-    }
-    ScenarioError {
-        source_name: source_name.to_string(),
-        key: "toml".into(),
-        message: e.to_string().trim_end().to_string(),
-    }
-}
-
-/// An unknown field that came from a `--set` key, named by its full dotted path (`Ok`);
-/// any other error unchanged (`Err`).
-fn unknown_override(
-    e: &toml::de::Error,
-    sets: &[(String, String)],
-    source_name: &str,
-) -> Result<ScenarioError, toml::de::Error> {
-    let msg = e.message();
-    let field = msg
-        .strip_prefix("unknown field `")
-        .and_then(|r| r.split('`').next());
-    let key = field.and_then(|f| {
-        sets.iter()
-            .map(|(k, _)| k)
-            .find(|k| k.rsplit('.').next() == Some(f))
-    });
-    match key {
-        Some(k) => {
-            let expected = msg.split_once(", ").map_or("", |(_, r)| r).trim_end();
-            Ok(ScenarioError {
-                source_name: format!("{source_name} (--set)"),
-                key: k.clone(),
-                message: format!("unknown key `{k}`; {expected}"),
-            })
+impl ScenarioError {
+    /// A TOML error as a scenario error: a `[tether]` table whose keys do not fit its
+    /// model ([`TetherKeyError`]) by its dotted key, with the table's line when the text
+    /// is known; anything else under the key `toml`, with toml's own report of the place.
+    pub fn from_toml(e: &toml::de::Error, text: Option<&str>, source_name: &str) -> Self {
+        let msg = e.message();
+        if let Some((key, message)) = msg.split_once(": ")
+            && key.starts_with("tether.")
+            && !key.contains(' ')
+        {
+            let line = text
+                .zip(e.span())
+                .map(|(t, span)| t[..span.start.min(t.len())].matches('\n').count() + 1);
+            return ScenarioError {
+                source_name: source_name.to_string(),
+                key: key.to_string(),
+                message: match line {
+                    Some(l) => format!("{message} (the [tether] table at line {l})"),
+                    None => message.to_string(),
+                },
+            };
         }
-        None => Err(e.clone()),
+        ScenarioError {
+            source_name: source_name.to_string(),
+            key: "toml".into(),
+            message: e.to_string().trim_end().to_string(),
+        }
     }
 }
 

@@ -80,7 +80,7 @@ fn test3() -> Result<String> {
 
 /// Runs the flight, writes its figure and adds the section; returns its JSON.
 pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -> Result<Value> {
-    let s = Scenario::preset("paper-flight", &[])?;
+    let s = Scenario::preset("paper-flight")?;
     let cmp: FlightComparison =
         compare_flight(&s, settings).map_err(|e| anyhow!("paper-flight: {e}"))?;
     let dt = cmp.log.dt();

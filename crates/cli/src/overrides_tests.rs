@@ -1,13 +1,14 @@
-//! Every class of bad scenario input gets an error that names the source and the key.
+//! Every class of bad scenario input, from a file or a `--set` override, gets an error
+//! that names the source and the key.
 
-use tetherlyap_model::scenario::Scenario;
+use super::{from_toml, preset};
 
 fn err(sets: &[(&str, &str)]) -> String {
     let sets: Vec<(String, String)> = sets
         .iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
         .collect();
-    match Scenario::paper(&sets) {
+    match preset("paper", &sets) {
         Ok(_) => panic!("{sets:?} was accepted"),
         Err(e) => e.to_string(),
     }
@@ -123,16 +124,14 @@ fn override_errors_name_the_override() {
 
 #[test]
 fn file_syntax_errors_give_the_line() {
-    let e = Scenario::from_toml("[vehicle]\nmass = \n", "bad.toml", &[])
+    let e = from_toml("[vehicle]\nmass = \n", "bad.toml", &[])
         .unwrap_err()
         .to_string();
     has(&e, &["bad.toml", "line 2"]);
     let mut text = tetherlyap_model::scenario::preset::commented("paper").unwrap();
     text = text.replace("mass = 1.8", "mass = 1.8\nmasss = 2.0");
     let line = 1 + text.lines().position(|l| l.starts_with("masss")).unwrap();
-    let e = Scenario::from_toml(&text, "typo.toml", &[])
-        .unwrap_err()
-        .to_string();
+    let e = from_toml(&text, "typo.toml", &[]).unwrap_err().to_string();
     has(
         &e,
         &[
@@ -150,7 +149,7 @@ fn controller_errors_name_the_key() {
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect();
-        match Scenario::preset("paper-flight", &sets) {
+        match preset("paper-flight", &sets) {
             Ok(_) => panic!("{sets:?} was accepted"),
             Err(e) => e.to_string(),
         }
@@ -190,6 +189,25 @@ fn controller_errors_name_the_key() {
         &flight(&[("controller.gain", "1.0")]),
         &["unknown key `controller.gain`"],
     );
-    let e = Scenario::preset("nope", &[]).unwrap_err().to_string();
+    let e = preset("nope", &[]).unwrap_err().to_string();
     has(&e, &["unknown preset", "paper-flight"]);
+}
+
+#[test]
+fn overrides_switch_the_tether_model_by_name() {
+    let sets = |m: &str| vec![("tether.model".to_string(), format!("\"{m}\""))];
+    let e = preset("paper", &sets("lumped-mass")).unwrap_err();
+    assert_eq!(e.key, "tether.length", "{e}");
+    assert!(e.message.contains("required by lumped-mass"), "{e}");
+    // Switching the cable off keeps its material in the file without complaint.
+    let s = preset("paper", &sets("none")).unwrap();
+    assert_eq!(s.model.tether.name(), "none");
+    // An override gives the same scenario as the typed change.
+    let a = preset("paper", &[("sim.duration".into(), "20.0".into())]).unwrap();
+    let mut f = tetherlyap_model::scenario::ScenarioFile::paper();
+    f.sim.duration = 20.0;
+    let b = f.build("typed").unwrap();
+    assert_eq!(a.x0, b.x0);
+    assert_eq!(a.sim.duration, b.sim.duration);
+    assert_eq!(a.phases, b.phases);
 }

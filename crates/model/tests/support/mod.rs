@@ -1,0 +1,69 @@
+//! Typed scenarios for the model's tests: the presets changed in Rust, as a library user
+//! changes them (the string overrides live at the CLI's edge).
+#![allow(dead_code)]
+
+use tetherlyap_model::scenario::{
+    CableFile, ConstantTensionFile, FixedLengthFile, LUMPED_DAMPING_RATIO, LumpedMassFile,
+    RotorsFile, Scenario, ScenarioFile, TetherFile,
+};
+
+/// The `paper` preset changed by `change`, checked and built.
+pub fn paper(change: impl FnOnce(&mut ScenarioFile)) -> Scenario {
+    let mut f = ScenarioFile::paper();
+    change(&mut f);
+    f.build("test").unwrap()
+}
+
+/// The `paper-flight` preset changed by `change`, checked and built.
+pub fn paper_flight(change: impl FnOnce(&mut ScenarioFile)) -> Scenario {
+    let mut f = ScenarioFile::preset("paper-flight").unwrap();
+    change(&mut f);
+    f.build("test").unwrap()
+}
+
+/// The paper's cable material.
+pub fn cable() -> CableFile {
+    *ScenarioFile::paper().tether.cable().unwrap()
+}
+
+/// A winch holding `tension` (N).
+pub fn constant_tension(tension: f64) -> TetherFile {
+    TetherFile::ConstantTension(ConstantTensionFile {
+        cable: cable(),
+        tension,
+    })
+}
+
+/// A fixed paid-out `length` (m) of stiffness `stiffness` (N).
+pub fn fixed_length(length: f64, stiffness: f64) -> TetherFile {
+    TetherFile::FixedLength(FixedLengthFile {
+        cable: cable(),
+        length,
+        stiffness,
+    })
+}
+
+/// A chain of `nodes` point masses, `length` (m), `stiffness` (N).
+pub fn lumped_mass(length: f64, stiffness: f64, nodes: usize) -> TetherFile {
+    TetherFile::LumpedMass(LumpedMassFile {
+        cable: cable(),
+        length,
+        stiffness,
+        nodes,
+        damping_ratio: LUMPED_DAMPING_RATIO,
+    })
+}
+
+/// An open-loop schedule of rows `[t (s), rpm1, rpm2, rpm3, rpm4]`.
+pub fn schedule(rows: &[[f64; 5]]) -> Option<RotorsFile> {
+    Some(RotorsFile {
+        schedule: rows.iter().map(|r| r.to_vec()).collect(),
+    })
+}
+
+/// No drag at all.
+pub fn no_drag(f: &mut ScenarioFile) {
+    f.vehicle.drag_linear = [0.0; 3];
+    f.vehicle.drag_quadratic = [0.0; 3];
+    f.vehicle.drag_rotational = [0.0; 3];
+}
