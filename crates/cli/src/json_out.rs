@@ -14,3 +14,30 @@ pub fn versioned(mut v: Value) -> Value {
     }
     v
 }
+
+/// One object of the fields of several records (each serialising to an object), later
+/// records' fields replacing earlier ones of the same name.
+pub fn merge(records: &[&dyn erased::Record]) -> Value {
+    let mut out = serde_json::Map::new();
+    for r in records {
+        if let Value::Object(m) = r.value() {
+            out.extend(m);
+        }
+    }
+    Value::Object(out)
+}
+
+/// Object-safe serialisation for [`merge`].
+pub mod erased {
+    /// A record that serialises to JSON.
+    pub trait Record {
+        /// Its JSON value.
+        fn value(&self) -> serde_json::Value;
+    }
+
+    impl<T: serde::Serialize> Record for T {
+        fn value(&self) -> serde_json::Value {
+            serde_json::to_value(self).expect("a record serialises")
+        }
+    }
+}

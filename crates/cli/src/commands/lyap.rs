@@ -245,28 +245,20 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         plot_history(path, &sys, &spec)?;
     }
     if a.json {
-        let mut v = json!({
-            "system": sys.name,
-            "kind": if sys.kind == SystemKind::Flow { "flow" } else { "map" },
-            "vars": sys.vars,
-            "method": method_text(&sys, &p),
-            "exponents": spec.exponents,
-            "stderr": spec.stderr,
-            "unsorted": spec.unsorted,
-            "sum": spec.sum,
-            "mean_trace": spec.mean_trace,
-            "residual": spec.residual,
-            "kaplan_yorke": spec.kaplan_yorke,
-            "time": spec.time,
-            "transient": p.cfg.transient,
-            "tau": p.cfg.tau,
-            "steps": spec.steps,
-            "transient_steps": spec.transient_steps,
-            "intervals": spec.intervals,
-            "final_state": spec.final_state,
-            "complete": failure.is_none(),
-            "wall_s": wall_s,
+        // The spectrum's own record, with what was run and how long it took.
+        let mut v = serde_json::to_value(&spec)?;
+        v["system"] = json!(sys.name);
+        v["kind"] = json!(if sys.kind == SystemKind::Flow {
+            "flow"
+        } else {
+            "map"
         });
+        v["vars"] = json!(sys.vars);
+        v["method"] = json!(method_text(&sys, &p));
+        v["transient"] = json!(p.cfg.transient);
+        v["tau"] = json!(p.cfg.tau);
+        v["complete"] = json!(failure.is_none());
+        v["wall_s"] = json!(wall_s);
         if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt }) = (sys.kind, p.integ) {
             v["dt"] = json!(dt);
         }

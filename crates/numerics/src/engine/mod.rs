@@ -176,7 +176,9 @@ pub struct Spectrum {
     pub transient_steps: u64,
     /// Re-orthonormalisations in the accumulation window.
     pub intervals: u64,
-    /// Running estimates against time (Gram–Schmidt order).
+    /// Running estimates against time (Gram–Schmidt order); not serialised (long: a
+    /// caller writes it as a table).
+    #[serde(skip_serializing)]
     pub history: History,
     /// Time (or iteration) at the end.
     pub final_time: f64,

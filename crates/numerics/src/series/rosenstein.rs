@@ -9,7 +9,8 @@ use rayon::prelude::*;
 /// Settings; `None` means automatic.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct RosensteinSettings {
-    /// Embedding dimension.
+    /// Embedding dimension (serialised as `emb_dim`, as nolds and the CLI name it).
+    #[serde(rename = "emb_dim")]
     pub dim: usize,
     /// Lag (samples).
     pub lag: usize,

@@ -183,12 +183,15 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
 
 fn channel_json(c: &ChannelStability, dt: f64) -> Value {
     match &c.estimate {
-        Ok((s, d)) => json!({
-            "lyapunov": d.per_sample / dt, "per_sample": d.per_sample, "std": c.std,
-            "emb_dim": s.dim, "lag": s.lag, "theiler": s.theiler, "trajectory_len": s.trajectory_len,
-            "fit_range": [d.fit_range.0, d.fit_range.1], "r2": d.r2, "samples": c.samples,
-            "noise_like": c.noise_like,
-        }),
+        // The settings run and the divergence fit's own records, with the channel's.
+        Ok((s, d)) => crate::json_out::merge(&[
+            s,
+            d,
+            &json!({
+                "lyapunov": d.per_sample / dt, "std": c.std, "samples": c.samples,
+                "noise_like": c.noise_like,
+            }),
+        ]),
         Err(e) => {
             json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e})
         }

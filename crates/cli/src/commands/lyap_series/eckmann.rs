@@ -1,7 +1,7 @@
 //! `lyap-series --method eckmann`: the spectrum from local linear maps, its settings
 //! automatic (Cao's dimension, a step of one lag over d − 1) or nolds's.
 
-use super::{Choice, LyapSeriesArgs, cao_json, header_lines};
+use super::{Choice, LyapSeriesArgs, header_lines};
 use crate::plot::{Figure, Panel, Series, write_figure};
 use anyhow::{Context, Result};
 use serde_json::json;
@@ -71,15 +71,19 @@ pub(super) fn run(
     if a.json {
         println!(
             "{}",
-            crate::json_out::versioned(json!({
-                "method": "eckmann", "exponents": exponents, "lyapunov": exponents[0],
-                "per_sample": r.per_sample, "dt": dt, "emb_dim": s.dim, "matrix_dim": settings.matrix_dim,
-                "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
-                "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
-                "n": r.n, "mean_neighbours": r.mean_neighbours, "samples": x.len(),
-                "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.fnn, "cao": cao_json(&c.cao),
-                "mean_period": c.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
-            }))
+            crate::json_out::versioned(crate::json_out::merge(&[
+                // The fit's own record, then the settings run and the diagnostics.
+                &r,
+                &json!({
+                    "method": "eckmann", "exponents": exponents, "lyapunov": exponents[0],
+                    "dt": dt, "emb_dim": s.dim, "matrix_dim": settings.matrix_dim,
+                    "step": settings.step, "lag": settings.step, "min_nb": settings.min_nb,
+                    "theiler": settings.theiler, "nolds": a.nolds, "fit_range": null, "r2": null,
+                    "samples": x.len(),
+                    "lag_acf": c.lag_acf, "lag_ami": c.lag_ami, "fnn": c.fnn, "cao": super::cao_json(&c.cao),
+                    "mean_period": c.mean_period, "dropped_rows": dropped, "wall_s": wall_s,
+                }),
+            ]))
         );
     } else {
         println!("{}", header_lines(a, x.len(), dt, c));

@@ -1,5 +1,6 @@
 //! `tetherlyap lyap-series`: the maximal Lyapunov exponent of a measured time series.
 
+use crate::json_out::merge;
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::table::read_columns_warning;
@@ -345,12 +346,18 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            crate::json_out::versioned(json!({
-                "method": method, "eps": eps, "lyapunov": lyapunov, "per_sample": d.per_sample, "dt": dt,
-                "emb_dim": settings.dim, "lag": settings.lag, "theiler": settings.theiler,
-                "trajectory_len": settings.trajectory_len, "fit_range": [d.fit_range.0, d.fit_range.1],
-                "r2": d.r2, "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "n": d.n, "samples": x.len(), "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao), "dropped_rows": dropped, "wall_s": wall_s,
-            }))
+            crate::json_out::versioned(merge(&[
+                // The settings run, then the divergence curve and its fit (which replaces
+                // a requested fit range with the one used).
+                &settings,
+                &d,
+                &json!({
+                    "method": method, "eps": eps, "lyapunov": lyapunov, "dt": dt,
+                    "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "samples": x.len(),
+                    "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao),
+                    "dropped_rows": dropped, "wall_s": wall_s,
+                }),
+            ]))
         );
     } else {
         println!("{}", header_lines(a, x.len(), dt, &choice));
