@@ -75,3 +75,43 @@ fn every_json_output_has_a_schema_version() {
         assert_eq!(v["schema_version"], 1, "{args:?}");
     }
 }
+
+/// The JSON outputs are the model's records (issue 11): every field of the library's
+/// serialised analysis and simulation summary is in the CLI's output, with the same value.
+#[test]
+fn analyze_and_simulate_print_the_models_records() {
+    use tetherlyap_model::analysis::{AnalysisSettings, analyze};
+    use tetherlyap_model::scenario::ScenarioFile;
+    use tetherlyap_model::simulate::simulate;
+    let mut f = ScenarioFile::paper();
+    f.sim.duration = 30.0;
+    f.phase.clear();
+    let s = f.build("typed").unwrap();
+    // Both sides through JSON text (serde_json's float parsing can differ in the last bit
+    // from the value that was printed).
+    let same = |cli: &serde_json::Value, record: String| {
+        let record: serde_json::Value = serde_json::from_str(&record).unwrap();
+        let record = record.as_object().unwrap();
+        assert!(record.len() > 5);
+        for (k, v) in record {
+            assert_eq!(&cli[k], v, "{k}");
+        }
+    };
+    let cli = common::json(&[
+        "analyze",
+        "--set",
+        "sim.duration=30",
+        "--set",
+        "phase=[]",
+        "--json",
+        "--quiet",
+    ]);
+    let an = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
+    same(&cli, serde_json::to_string(&an).unwrap());
+    let cli = common::json(&["simulate", "--set", "sim.duration=30", "--json"]);
+    let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
+    same(
+        &cli,
+        serde_json::to_string(&traj.summary(&s.model, s.sim.dt)).unwrap(),
+    );
+}
