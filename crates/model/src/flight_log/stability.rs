@@ -2,9 +2,29 @@
 //! with automatic settings (capped on short records) and the standard deviation (Fig. 23).
 
 use tetherlyap_numerics::series::{
-    AutoRequest, Divergence, RosensteinSettings, choose_embedding, lag_from_autocorrelation,
-    rosenstein,
+    AutoRequest, Divergence, RosensteinSettings, SeriesError, choose_embedding,
+    lag_from_autocorrelation, rosenstein,
 };
+
+/// Why a channel has no exponent.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoEstimate {
+    /// Every sample is the same.
+    #[error("the channel is constant")]
+    Constant,
+    /// The estimator refused the series (too short, too flat, …).
+    #[error(transparent)]
+    Series(#[from] SeriesError),
+}
+
+/// The estimate serialised as `{"Ok": [settings, divergence]}` or `{"Err": "why"}`.
+fn estimate_record<S: serde::Serializer>(
+    e: &Result<(RosensteinSettings, Divergence), NoEstimate>,
+    ser: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::Serialize;
+    e.as_ref().map_err(|e| e.to_string()).serialize(ser)
+}
 
 /// One channel of one phase.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -14,7 +34,8 @@ pub struct ChannelStability {
     /// Sample standard deviation (m or rad).
     pub std: f64,
     /// The estimate and its settings, or why there is none.
-    pub estimate: Result<(RosensteinSettings, Divergence), String>,
+    #[serde(serialize_with = "estimate_record")]
+    pub estimate: Result<(RosensteinSettings, Divergence), NoEstimate>,
     /// The series decorrelates within one sample (autocorrelation below 1/e at lag 1):
     /// white-noise-like, so the exponent measures the noise, not the dynamics.
     pub noise_like: bool,
@@ -34,7 +55,7 @@ pub fn channel_stability(x: &[f64]) -> ChannelStability {
     let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
     let mut lag_acf = None;
     let estimate = if std == 0.0 {
-        Err("the channel is constant".to_string())
+        Err(NoEstimate::Constant)
     } else {
         // The library's one policy for automatic settings, as `lyap-series` uses it.
         choose_embedding(x, &AutoRequest::default())
@@ -42,7 +63,7 @@ pub fn channel_stability(x: &[f64]) -> ChannelStability {
                 lag_acf = s.lag_acf;
                 rosenstein(x, &s.settings).map(|d| (s.settings, d))
             })
-            .map_err(|e| e.to_string())
+            .map_err(NoEstimate::from)
     };
     let noise_like = std > 0.0 && lag_acf.unwrap_or_else(|| lag_from_autocorrelation(x)) == 1;
     ChannelStability {

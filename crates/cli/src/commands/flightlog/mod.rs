@@ -193,7 +193,7 @@ fn channel_json(c: &ChannelStability, dt: f64) -> Value {
             }),
         ]),
         Err(e) => {
-            json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e})
+            json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e.to_string()})
         }
     }
 }

@@ -111,7 +111,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
             chans.insert(
                 CHANNELS[c].into(),
                 json!({"model": p.model.map(|m| m[c]), "data": data_lambda(p, c, dt), "std": d.std,
-                       "noise_like": d.noise_like, "error": d.estimate.as_ref().err()}),
+                       "noise_like": d.noise_like, "error": d.estimate.as_ref().err().map(|e| e.to_string())}),
             );
         }
         phases_json
