@@ -31,6 +31,14 @@ fn presets_round_trip_through_toml_to_the_same_flight() {
 }
 
 #[test]
+fn the_default_scenario_is_the_papers() {
+    assert_eq!(ScenarioFile::default(), ScenarioFile::paper());
+    let s = ScenarioFile::default().build("default").unwrap();
+    assert_eq!(s.model.tether.name(), "paper-catenary");
+    assert_eq!(s.sim.duration, 140.0);
+}
+
+#[test]
 fn typed_values_are_checked_with_the_key_named() {
     let mut f = ScenarioFile::paper();
     f.vehicle.mass = -1.0;

@@ -80,6 +80,13 @@ impl Scenario {
     }
 }
 
+impl Default for ScenarioFile {
+    /// The paper's values: the `paper` preset (Case 1).
+    fn default() -> Self {
+        preset::paper()
+    }
+}
+
 impl ScenarioFile {
     /// The built-in `paper` preset (Case 1) as typed values: the way into a scenario from
     /// Rust code (change its fields, then [`ScenarioFile::build`]).
