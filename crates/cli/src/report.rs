@@ -1,15 +1,16 @@
-//! A small document model rendered twice: Markdown (figures beside it as SVG) and
-//! self-contained HTML (figures embedded as PNG).
+//! A small document model rendered as Markdown (figures beside it as SVG), and that
+//! Markdown rendered to self-contained HTML (figures embedded as PNG).
 
 use anyhow::{Context, Result};
 use base64::Engine;
+use pulldown_cmark::{CowStr, Event, Options, Parser, Tag};
 use std::path::Path;
 
 /// A block of the report.
 pub enum Block {
     /// Heading of a level (1–3).
     Heading(u8, String),
-    /// A paragraph (plain text; `**bold**` allowed in Markdown, shown as is in HTML).
+    /// A paragraph (Markdown: `**bold**`, `` `code` ``).
     Para(String),
     /// A bulleted list.
     List(Vec<String>),
@@ -64,52 +65,54 @@ impl Report {
         out
     }
 
-    /// Self-contained HTML: the PNG of every figure embedded.
+    /// Self-contained HTML rendered from the same Markdown by a Markdown parser
+    /// (pulldown-cmark, with tables): every figure's PNG embedded, readable on a phone
+    /// (the viewport follows the device; wide tables scroll).
     pub fn html(&self, dir: &Path, title: &str) -> Result<String> {
-        let mut out = format!(
-            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{}</title>\n<style>body{{font-family:sans-serif;max-width:1050px;margin:2em auto;line-height:1.45}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%}}figcaption{{font-style:italic}}</style></head><body>\n",
-            esc(title)
-        );
-        for b in &self.blocks {
-            match b {
-                Block::Heading(l, t) => out += &format!("<h{l}>{}</h{l}>\n", esc(t)),
-                Block::Para(t) => out += &format!("<p>{}</p>\n", esc(t).replace("**", "")),
-                Block::List(items) => {
-                    out += "<ul>\n";
-                    for i in items {
-                        out += &format!("<li>{}</li>\n", esc(i).replace("**", ""));
+        let md = self.markdown();
+        let mut missing = None;
+        let events = Parser::new_ext(&md, Options::ENABLE_TABLES).map(|ev| match ev {
+            Event::Start(Tag::Image {
+                link_type,
+                dest_url,
+                title,
+                id,
+            }) => {
+                let stem = dest_url.strip_suffix(".svg").unwrap_or(&dest_url);
+                let png = dir.join(format!("{stem}.png"));
+                let dest_url = match std::fs::read(&png) {
+                    Ok(bytes) => CowStr::from(format!(
+                        "data:image/png;base64,{}",
+                        base64::engine::general_purpose::STANDARD.encode(bytes)
+                    )),
+                    Err(e) => {
+                        missing.get_or_insert((png, e));
+                        dest_url
                     }
-                    out += "</ul>\n";
-                }
-                Block::Table(h, rows) => {
-                    out += "<table><tr>";
-                    for c in h {
-                        out += &format!("<th>{}</th>", esc(c));
-                    }
-                    out += "</tr>\n";
-                    for r in rows {
-                        out += "<tr>";
-                        for c in r {
-                            out += &format!("<td>{}</td>", esc(c));
-                        }
-                        out += "</tr>\n";
-                    }
-                    out += "</table>\n";
-                }
-                Block::Figure(stem, cap) => {
-                    let png = dir.join(format!("{stem}.png"));
-                    let bytes = std::fs::read(&png)
-                        .with_context(|| format!("cannot read {}", png.display()))?;
-                    let b64 = base64::engine::general_purpose::STANDARD.encode(bytes);
-                    out += &format!(
-                        "<figure><img alt=\"{}\" src=\"data:image/png;base64,{b64}\"><figcaption>{}</figcaption></figure>\n",
-                        esc(cap),
-                        esc(cap)
-                    );
-                }
+                };
+                Event::Start(Tag::Image {
+                    link_type,
+                    dest_url,
+                    title,
+                    id,
+                })
             }
+            other => other,
+        });
+        let mut body = String::new();
+        pulldown_cmark::html::push_html(&mut body, events);
+        if let Some((png, e)) = missing {
+            return Err(e).with_context(|| format!("cannot read {}", png.display()));
         }
-        out += "</body></html>\n";
-        Ok(out)
+        Ok(format!(
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{}</title>\n<style>{STYLE}</style></head><body>\n{body}</body></html>\n",
+            esc(title)
+        ))
     }
 }
+
+/// The page's style: one readable column, tables that scroll rather than overflow.
+const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1050px;margin:1.5em auto;padding:0 1em;line-height:1.5}\
+table{border-collapse:collapse;margin:1em 0;display:block;overflow-x:auto;max-width:100%}\
+td,th{border:1px solid #bbb;padding:3px 8px;text-align:right;white-space:nowrap}th{background:#eee}\
+img{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 .2em;border-radius:3px}";

@@ -6,6 +6,25 @@
 use crate::analysis::WindowResult;
 use crate::paper_cases::{CaseError, CaseResult, Figure};
 
+/// The paper reproduced, as its text prints it: the title and the corresponding author
+/// (the text we hold, `../shared/paper/`, prints no venue, year or co-authors).
+pub const PAPER: Citation = Citation {
+    title: "Quantitative Stability Analysis of an Unmanned Tethered Quadrotor",
+    corresponding_author: "Li Ding",
+    kind: "original paper",
+};
+
+/// A paper's citation, as far as its text prints it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Citation {
+    /// Title.
+    pub title: &'static str,
+    /// The corresponding author.
+    pub corresponding_author: &'static str,
+    /// What the paper calls itself ("original paper").
+    pub kind: &'static str,
+}
+
 /// One row of the paper's Table 3: a channel's exponents in takeoff and landing (1/s)
 /// and the printed Δγ (%), kept as printed.
 #[derive(Debug, Clone, Copy, PartialEq)]

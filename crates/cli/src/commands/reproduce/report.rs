@@ -109,6 +109,19 @@ pub(super) fn build_report(
     let mut r = Report::default();
     let case1 = &results[0];
     r.push(Block::Heading(1, "tetherlyap: the paper reproduced".into()));
+    let paper = tetherlyap_model::paper_claims::PAPER;
+    let command: Vec<String> = std::env::args()
+        .skip(1)
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect();
+    r.push(Block::Para(format!(
+        "Reproduces *{}* ({}; corresponding author {}; the text we hold prints no venue or year). Made by tetherlyap {} with `tetherlyap {}`.",
+        paper.title,
+        paper.kind,
+        paper.corresponding_author,
+        env!("CARGO_PKG_VERSION"),
+        command.join(" ")
+    )));
     r.push(Block::Para(format!(
         "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
         if quick { "quick (smoke-test)" } else { "full" },
