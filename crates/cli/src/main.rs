@@ -37,7 +37,8 @@ enum Command {
     /// Lyapunov spectrum of a built-in system or of equations in a TOML file.
     #[command(allow_negative_numbers = true)]
     Lyap(commands::lyap::LyapArgs),
-    /// Print a built-in scenario (`paper`), every key commented with unit and source.
+    /// Print a built-in scenario (`paper`, `paper-flight`), every key commented with unit
+    /// and source.
     Preset(commands::preset::PresetArgs),
     /// Simulate a scenario (default: the paper preset) and write its trajectory.
     Simulate(commands::simulate::SimulateArgs),
@@ -58,7 +59,7 @@ enum Command {
     /// Maximal Lyapunov exponent of a measured time series (CSV).
     #[command(allow_negative_numbers = true)]
     LyapSeries(commands::lyap_series::LyapSeriesArgs),
-    /// Stability of a logged flight (CSV), per phase and channel.
+    /// Stability of a logged flight (PX4 ULog `.ulg` or CSV), per phase and channel.
     #[command(allow_negative_numbers = true)]
     Flightlog(commands::flightlog::FlightlogArgs),
 }

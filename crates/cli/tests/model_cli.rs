@@ -125,3 +125,27 @@ fn a_tether_failure_is_an_error_with_time_and_state_and_keeps_the_rows() {
     );
     assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 2);
 }
+
+/// `--help` shows every default (issue 12): lyap's run settings, the presets, ULog input.
+#[test]
+fn help_shows_the_defaults_and_the_inputs() {
+    let out = run(&["lyap", "--help"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for flag in ["--transient", "--time", "--dt", "--tau"] {
+        let at = text
+            .find(&format!("{flag} <"))
+            .unwrap_or_else(|| panic!("{flag}"));
+        let entry = &text[at..];
+        let entry = &entry[..entry[2..].find("\n      --").map_or(entry.len(), |e| e + 2)];
+        assert!(
+            entry.contains("[default:"),
+            "{flag} shows no default: {entry}"
+        );
+    }
+    let out = run(&["--help"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("paper-flight") && text.contains("ULog"),
+        "{text}"
+    );
+}

@@ -41,16 +41,20 @@ pub struct LyapArgs {
         value_name = "A,B,..."
     )]
     pub x0: Option<Vec<f64>>,
-    /// Transient before accumulation (time units; iterations for a map).
+    /// Transient before accumulation (time units; iterations for a map) [default: the
+    /// system's: 100 for a flow (rossler 1000), 1000 iterations for a map; a file's
+    /// `[defaults]` table].
     #[arg(long, value_name = "T")]
     pub transient: Option<f64>,
-    /// Length of the accumulation window (time units; iterations for a map).
+    /// Length of the accumulation window (time units; iterations for a map) [default: 1e4
+    /// for a flow (rossler 1e5), 1e6 iterations for a map; a file's `[defaults]` table].
     #[arg(long, value_name = "T")]
     pub time: Option<f64>,
-    /// RK4 step (time units; flows only).
+    /// RK4 step (time units; flows only) [default: 0.01; a file's `[defaults]` table].
     #[arg(long, value_name = "H")]
     pub dt: Option<f64>,
-    /// Re-orthonormalisation interval (time units; iterations for a map).
+    /// Re-orthonormalisation interval (time units; iterations for a map) [default: 0.1
+    /// for a flow (rossler 1), 1 for a map; a file's `[defaults]` table].
     #[arg(long, value_name = "T")]
     pub tau: Option<f64>,
     /// Number of exponents to compute (default: all).
