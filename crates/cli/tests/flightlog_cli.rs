@@ -249,3 +249,46 @@ fn simulate_writes_a_reproducible_noisy_flight_log() {
         );
     }
 }
+
+/// Estimates that cannot be believed are marked, in the text and the JSON (issue 12): a
+/// sine's channel is periodic (its slope is the phase drift), a fit of R² < 0.8 is not a
+/// slope; a chaotic channel is left unmarked.
+#[test]
+fn unreliable_estimates_are_marked() {
+    let d = common::scratch("unreliable");
+    let mut log = String::from("t,x,y,z,phi,theta,psi\n");
+    // x: a 1.3 Hz sine over 3 s; y: the logistic map at r = 3.99 (chaotic, but white at
+    // this sampling); z: Hénon's x (chaotic, broadband).
+    let (mut v, mut hx, mut hy) = (0.3f64, 0.1f64, 0.1f64);
+    for i in 0..300 {
+        let t = i as f64 * 0.01;
+        v = 3.99 * v * (1.0 - v);
+        let nx = 1.0 - 1.4 * hx * hx + hy;
+        hy = 0.3 * hx;
+        hx = nx;
+        log.push_str(&format!(
+            "{t},{},{v},{hx},0,0,0\n",
+            (2.0 * std::f64::consts::PI * 1.3 * t).sin()
+        ));
+    }
+    let file = d.join("marked.csv");
+    std::fs::write(&file, log).unwrap();
+    let v = common::json(&["flightlog", file.to_str().unwrap(), "--json"]);
+    let ch = &v["phases"][0]["channels"];
+    assert_eq!(ch["x"]["periodic"], true, "{}", ch["x"]);
+    assert_eq!(ch["x"]["reliable"], false);
+    assert_eq!(ch["z"]["periodic"], false, "{}", ch["z"]);
+    assert!(ch["z"]["line_share"].as_f64().unwrap() < 0.5);
+    for c in ["x", "y", "z"] {
+        let r2 = ch[c]["r2"].as_f64().unwrap_or(0.0);
+        let marked = ch[c]["noise_like"] == true || ch[c]["periodic"] == true || r2 < 0.8;
+        assert_eq!(ch[c]["reliable"], !marked, "{c}: {}", ch[c]);
+    }
+    let out = common::run(&["flightlog", file.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let x_line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("x "))
+        .unwrap();
+    assert!(x_line.contains("UNRELIABLE (periodic"), "{text}");
+}

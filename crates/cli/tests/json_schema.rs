@@ -115,3 +115,40 @@ fn analyze_and_simulate_print_the_models_records() {
         serde_json::to_string(&traj.summary(&s.model, s.sim.dt)).unwrap(),
     );
 }
+
+/// `lyap-series` warns that a periodic series' slope is no exponent (issue 12), and says
+/// so in its JSON; a chaotic series gets no warning.
+#[test]
+fn lyap_series_warns_on_a_periodic_series() {
+    let mut sine = String::from("t,x\n");
+    for i in 0..300 {
+        let t = i as f64 * 0.01;
+        sine.push_str(&format!(
+            "{t},{}\n",
+            (2.0 * std::f64::consts::PI * 1.3 * t).sin()
+        ));
+    }
+    let sine = write("sine.csv", &sine);
+    let args = ["lyap-series", &sine, "--column", "x", "--time-column", "t"];
+    let out = common::run(&args);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("looks periodic"));
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    assert_eq!(common::json(&with_json)["periodic"], true);
+    let mut logistic = String::from("t,x\n");
+    let mut v = 0.3f64;
+    for i in 0..2000 {
+        v = 3.9 * v * (1.0 - v);
+        logistic.push_str(&format!("{},{v}\n", i as f64 * 0.01));
+    }
+    let logistic = write("logistic.csv", &logistic);
+    let out = common::run(&[
+        "lyap-series",
+        &logistic,
+        "--column",
+        "x",
+        "--time-column",
+        "t",
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("periodic"));
+}

@@ -10,8 +10,7 @@ use crate::scenario::ScenarioFile;
 use crate::trim::{HoverDemand, TrimError, TrimPoint, hover_demand, hover_rpm};
 use rayon::prelude::*;
 
-/// Smallest R² of a data estimate's divergence fit that counts as a fit.
-pub const MIN_R2: f64 = 0.8;
+pub use crate::flight_log::MIN_R2;
 
 /// The data's exponent of channel `c` (1/s; sampling step `dt`, s) if it is a fit: not
 /// noise-like and with R² ≥ [`MIN_R2`].

@@ -7,7 +7,7 @@ mod stability;
 pub mod ulog;
 
 pub use phases::{PhaseError, detect_phases};
-pub use stability::{ChannelStability, NoEstimate, channel_stability};
+pub use stability::{ChannelStability, MIN_R2, NoEstimate, channel_stability};
 
 /// The channels, in order: position (m) and Euler angles (rad) in our frames.
 pub const CHANNELS: [&str; 6] = crate::quadrotor::CHANNEL_NAMES;

@@ -2,9 +2,12 @@
 //! with automatic settings (capped on short records) and the standard deviation (Fig. 23).
 
 use tetherlyap_numerics::series::{
-    AutoRequest, Divergence, RosensteinSettings, SeriesError, choose_embedding,
-    lag_from_autocorrelation, rosenstein,
+    AutoRequest, Divergence, Periodicity, RosensteinSettings, SeriesError, choose_embedding,
+    lag_from_autocorrelation, periodicity, rosenstein,
 };
+
+/// Smallest R² of a divergence fit that counts as a slope.
+pub const MIN_R2: f64 = 0.8;
 
 /// Why a channel has no exponent.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,6 +42,12 @@ pub struct ChannelStability {
     /// The series decorrelates within one sample (autocorrelation below 1/e at lag 1):
     /// white-noise-like, so the exponent measures the noise, not the dynamics.
     pub noise_like: bool,
+    /// How much of the series' power sits in spectral lines: a periodic signal's slope
+    /// is its phase drift, not chaos.
+    pub periodicity: Periodicity,
+    /// Whether the exponent can be believed: an estimate with R² ≥ [`MIN_R2`], from a
+    /// series neither noise-like nor periodic.
+    pub reliable: bool,
 }
 
 impl ChannelStability {
@@ -66,10 +75,16 @@ pub fn channel_stability(x: &[f64]) -> ChannelStability {
             .map_err(NoEstimate::from)
     };
     let noise_like = std > 0.0 && lag_acf.unwrap_or_else(|| lag_from_autocorrelation(x)) == 1;
+    let periodicity = periodicity(x);
+    let reliable = !noise_like
+        && !periodicity.periodic
+        && estimate.as_ref().is_ok_and(|(_, d)| d.r2 >= MIN_R2);
     ChannelStability {
         samples: x.len(),
         std,
         estimate,
         noise_like,
+        periodicity,
+        reliable,
     }
 }

@@ -11,6 +11,7 @@ mod embedding;
 mod groups;
 mod kantz;
 mod neighbours;
+mod periodicity;
 mod rosenstein;
 
 pub use auto::{
@@ -25,6 +26,7 @@ pub use embedding::{
 };
 pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
+pub use periodicity::{PERIODIC_LINE_SHARE, Periodicity, periodicity};
 pub use rosenstein::{Divergence, RosensteinSettings, rosenstein};
 
 /// Why a time-series estimate failed.

@@ -181,6 +181,33 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     })
 }
 
+/// Why an estimate should not be believed, for the text output ("" when it can be).
+fn caution(c: &ChannelStability) -> String {
+    let mut why = Vec::new();
+    if c.noise_like {
+        why.push("noise-like: decorrelates within one sample".to_string());
+    }
+    if c.periodicity.periodic {
+        why.push(format!(
+            "periodic: {:.0} % of the power in spectral lines, the slope is the phase drift",
+            100.0 * c.periodicity.line_share
+        ));
+    }
+    if let Ok((_, d)) = &c.estimate
+        && d.r2 < tetherlyap_model::flight_log::MIN_R2
+    {
+        why.push(format!(
+            "R² below {}: not a slope",
+            tetherlyap_model::flight_log::MIN_R2
+        ));
+    }
+    if why.is_empty() {
+        String::new()
+    } else {
+        format!("  UNRELIABLE ({})", why.join("; "))
+    }
+}
+
 fn channel_json(c: &ChannelStability, dt: f64) -> Value {
     match &c.estimate {
         // The settings run and the divergence fit's own records, with the channel's.
@@ -189,11 +216,13 @@ fn channel_json(c: &ChannelStability, dt: f64) -> Value {
             d,
             &json!({
                 "lyapunov": d.per_sample / dt, "std": c.std, "samples": c.samples,
-                "noise_like": c.noise_like,
+                "noise_like": c.noise_like, "reliable": c.reliable,
+                "periodic": c.periodicity.periodic, "line_share": c.periodicity.line_share,
             }),
         ]),
         Err(e) => {
-            json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e.to_string()})
+            json!({"lyapunov": Value::Null, "std": c.std, "samples": c.samples, "error": e.to_string(),
+                   "reliable": false, "periodic": c.periodicity.periodic, "line_share": c.periodicity.line_share})
         }
     }
 }
@@ -297,11 +326,7 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
                     s.dim,
                     s.lag,
                     d.r2,
-                    if c.noise_like {
-                        "  noise-like: decorrelates within one sample"
-                    } else {
-                        ""
-                    }
+                    caution(c)
                 ),
                 Err(e) => println!("  {key:>6}  λ = —   std = {:.5}   ({e})", c.std),
             }

@@ -343,6 +343,17 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         )?;
     }
     let lyapunov = d.per_sample / dt;
+    // A periodic series' slope is its phase drift over the fit range, not chaos.
+    let periodic = tetherlyap_numerics::series::periodicity(&x);
+    if periodic.periodic {
+        eprintln!(
+            "warning: {}: `{}` looks periodic ({:.0} % of its power in spectral lines, period {:.1} samples): the slope measures the phase drift, not chaos",
+            a.file.display(),
+            a.column,
+            100.0 * periodic.line_share,
+            periodic.period.unwrap_or(f64::NAN)
+        );
+    }
     if a.json {
         println!(
             "{}",
@@ -356,6 +367,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                     "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "samples": x.len(),
                     "mean_period": auto.mean_period, "fnn": auto.fnn, "cao": cao_json(&choice.cao),
                     "dropped_rows": dropped, "wall_s": wall_s,
+                    "periodic": periodic.periodic, "line_share": periodic.line_share,
                 }),
             ]))
         );
