@@ -60,7 +60,7 @@ pub fn periodicity(x: &[f64]) -> Periodicity {
     let half = n / 2;
     let power: Vec<f64> = buf[..=half].iter().map(|c| c.norm_sqr()).collect();
     let total: f64 = power[1..].iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return none;
     }
     let peak = (1..=half)
