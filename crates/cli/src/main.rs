@@ -1,6 +1,7 @@
 //! `tetherlyap`: Lyapunov stability of tethered quadrotors (and of any system you write).
 
 mod commands;
+mod human;
 mod json_out;
 mod output_path;
 mod overrides;

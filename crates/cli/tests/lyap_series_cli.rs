@@ -249,3 +249,36 @@ fn automatic_eckmann_on_lorenz_x() {
     assert_eq!(j["matrix_dim"], j["cao"]["dim"]);
     assert!(j["step"].as_u64().unwrap() < j["lag_acf"].as_u64().unwrap());
 }
+
+/// A column `t` is the time column when none is named (issue 12), as in flightlog, and the
+/// step is printed at its precision.
+#[test]
+fn a_t_column_is_the_time_by_default() {
+    let d = std::env::temp_dir().join(format!("tetherlyap-tcol-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let mut text = String::from("t,x\n");
+    let mut v = 0.3f64;
+    for i in 0..2000 {
+        v = 3.9 * v * (1.0 - v);
+        text.push_str(&format!("{},{v}\n", i as f64 * 0.01));
+    }
+    let file = d.join("series.csv");
+    std::fs::write(&file, text).unwrap();
+    let out = common::run(&["lyap-series", file.to_str().unwrap(), "--column", "x"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("dt = 0.01 s"), "{stdout}");
+    // Without a `t` column the message says what to give.
+    let bare = d.join("bare.csv");
+    std::fs::write(&bare, "x\n1\n2\n3\n").unwrap();
+    let out = common::run(&["lyap-series", bare.to_str().unwrap(), "--column", "x"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--time-column") && err.contains("bare.csv"),
+        "{err}"
+    );
+}

@@ -149,3 +149,41 @@ fn help_shows_the_defaults_and_the_inputs() {
         "{text}"
     );
 }
+
+/// Numbers for people are rounded to their precision (issue 12): the CSV's time column
+/// reads 19.9, not 19.900000000000002; JSON counts are integers.
+#[test]
+fn times_and_counts_are_printed_at_their_precision() {
+    let csv = tmp("rounded.csv");
+    let out = run(&[
+        "simulate",
+        "--set",
+        "sim.duration=19.9",
+        "--set",
+        "phase=[]",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("simulated     19.9 s at dt = 0.002 s"),
+        "{text}"
+    );
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let last = table.lines().last().unwrap();
+    assert!(last.starts_with("19.9,"), "{last}");
+    for row in table.lines().skip(1) {
+        let t = row.split(',').next().unwrap();
+        assert!(t.len() <= 8, "time cell `{t}`");
+    }
+    let v = ok_json(&[
+        "simulate",
+        "--set",
+        "sim.duration=19.9",
+        "--set",
+        "phase=[]",
+        "--json",
+    ]);
+    assert_eq!(v["steps"].as_u64(), Some(9950), "{}", v["steps"]);
+}

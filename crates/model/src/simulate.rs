@@ -60,7 +60,7 @@ impl Trajectory {
         SimSummary {
             tether: model.tether.name(),
             simulated_s,
-            steps: (simulated_s / dt).round(),
+            steps: (simulated_s / dt).round() as u64,
             rows: self.t.len(),
             final_state: crate::quadrotor::STATE_NAMES
                 .iter()
@@ -87,8 +87,8 @@ pub struct SimSummary {
     pub tether: &'static str,
     /// Simulated time reached (s).
     pub simulated_s: f64,
-    /// RK4 steps taken (a whole number).
-    pub steps: f64,
+    /// RK4 steps taken.
+    pub steps: u64,
     /// Output rows.
     pub rows: usize,
     /// The last rigid-body state by name (m, rad, m/s, rad/s).

@@ -201,7 +201,7 @@ fn two_trajectory(sys: &LoadedSystem, p: &Plan) -> Result<MaxExponent, Failure> 
 fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
     let integ = match (sys.kind, p.integ) {
         (SystemKind::Map, _) => "iterated".to_string(),
-        (_, IntegratorConfig::Rk4 { dt }) => format!("RK4 dt = {dt}"),
+        (_, IntegratorConfig::Rk4 { dt }) => format!("RK4 dt = {}", crate::human::num(dt)),
         (_, IntegratorConfig::Dopri5 { rtol, atol, .. }) => {
             format!("Dopri5 rtol = {rtol:e}, atol = {atol:e}")
         }

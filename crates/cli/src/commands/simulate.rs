@@ -65,7 +65,8 @@ pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
     for i in 0..traj.t.len() {
         let x = &traj.states[i];
         let o = &traj.outputs[i];
-        let mut row: Vec<String> = vec![traj.t[i].to_string()];
+        // The time as i·dt rounded to the precision it carries (not 19.900000000000002).
+        let mut row: Vec<String> = vec![crate::human::num(traj.t[i])];
         row.extend(x[..12].iter().map(|v| v.to_string()));
         row.extend(o.rpm.iter().map(|v| v.to_string()));
         row.extend(
@@ -194,8 +195,9 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
             s.model.tether.name()
         );
         println!(
-            "simulated     {simulated} s at dt = {} s, {} output rows",
-            s.sim.dt,
+            "simulated     {} s at dt = {} s, {} output rows",
+            crate::human::num(simulated),
+            crate::human::num(s.sim.dt),
             traj.t.len()
         );
         for e in &traj.events {
@@ -225,7 +227,8 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     match failure {
         None => Ok(()),
         Some(e) => Err(anyhow::Error::new(e).context(format!(
-            "simulation stopped at {simulated} s; the rows before it were kept"
+            "simulation stopped at {} s; the rows before it were kept",
+            crate::human::num(simulated)
         ))),
     }
 }

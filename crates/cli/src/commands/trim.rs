@@ -51,7 +51,13 @@ pub fn run(a: &TrimArgs) -> Result<()> {
         println!("altitude      {:.6} m", p.altitude);
         println!("rotor speed   {:.4} rpm (all four)", p.rpm);
         println!("thrust        {:.6} N", p.thrust);
-        println!("tether pull   {:.6} N downward at the drone", p.tether_pull);
+        // No "-0.000000": a pull below the printed precision is zero.
+        let pull = if p.tether_pull.abs() < 5e-7 {
+            0.0
+        } else {
+            p.tether_pull
+        };
+        println!("tether pull   {pull:.6} N downward at the drone");
         println!(
             "tension       {:.6} N, paid-out length {:.4} m",
             p.tension, p.cable_length

@@ -58,7 +58,8 @@ pub struct LyapSeriesArgs {
     /// statistics, the mean period), also those that choose no setting of this run.
     #[arg(long)]
     diagnostics: bool,
-    /// Column holding the time (s); the sampling interval is taken from it.
+    /// Column holding the time (s); the sampling interval is taken from it [default: `t`
+    /// when the file has such a column].
     #[arg(long, conflicts_with = "dt")]
     time_column: Option<String>,
     /// Sampling interval (s) when there is no time column.
@@ -139,34 +140,51 @@ fn read(a: &LyapSeriesArgs, names: &[&str]) -> Result<(Vec<Vec<f64>>, usize)> {
     Ok((r.cols, r.dropped.len()))
 }
 
+/// The series and its sampling interval from the time column `tc`, which must be evenly
+/// sampled.
+fn from_time_column(a: &LyapSeriesArgs, tc: &str) -> Result<(Vec<f64>, f64, usize)> {
+    let (cols, dropped) = read(a, &[tc, &a.column])?;
+    let t = &cols[0];
+    if t.len() < 3 {
+        bail!("{}: too few samples", a.file.display());
+    }
+    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let dt = steps[steps.len() / 2];
+    if dt.is_nan() || dt <= 0.0 || steps.iter().any(|s| (s - dt).abs() > 0.01 * dt) {
+        bail!(
+            "{}: column `{tc}` is not evenly sampled (steps from {} to {} s); resample first",
+            a.file.display(),
+            steps[0],
+            steps[steps.len() - 1]
+        );
+    }
+    Ok((cols[1].clone(), dt, dropped))
+}
+
 /// Reads the series, its sampling interval and the number of rows dropped.
 fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
     match (&a.time_column, a.dt) {
-        (Some(tc), _) => {
-            let (cols, dropped) = read(a, &[tc, &a.column])?;
-            let t = &cols[0];
-            if t.len() < 3 {
-                bail!("{}: too few samples", a.file.display());
-            }
-            let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-            steps.sort_by(f64::total_cmp);
-            let dt = steps[steps.len() / 2];
-            if dt.is_nan() || dt <= 0.0 || steps.iter().any(|s| (s - dt).abs() > 0.01 * dt) {
-                bail!(
-                    "{}: column `{tc}` is not evenly sampled (steps from {} to {} s); resample first",
-                    a.file.display(),
-                    steps[0],
-                    steps[steps.len() - 1]
-                );
-            }
-            Ok((cols[1].clone(), dt, dropped))
-        }
+        (Some(tc), _) => from_time_column(a, tc),
         (None, Some(dt)) if dt > 0.0 => {
             let (mut cols, dropped) = read(a, &[&a.column])?;
             Ok((cols.remove(0), dt, dropped))
         }
         (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
-        (None, None) => bail!("give the sampling as --time-column NAME or --dt H"),
+        (None, None) => {
+            // A column `t` is the time, as in flightlog's files.
+            let has_t = csv::Reader::from_path(&a.file)
+                .ok()
+                .and_then(|mut r| r.headers().ok().map(|h| h.iter().any(|c| c.trim() == "t")))
+                .unwrap_or(false);
+            if has_t && a.column != "t" {
+                return from_time_column(a, "t");
+            }
+            bail!(
+                "{}: no column `t`: give the sampling as --time-column NAME or --dt H",
+                a.file.display()
+            )
+        }
     }
 }
 
@@ -209,9 +227,10 @@ fn cao_json(c: &Option<Cao>) -> Value {
 /// The series and embedding lines of the text output.
 fn header_lines(a: &LyapSeriesArgs, n: usize, dt: f64, c: &Choice) -> String {
     format!(
-        "series        {} of {} ({n} samples, dt = {dt} s)\n{}",
+        "series        {} of {} ({n} samples, dt = {} s)\n{}",
         a.column,
         a.file.display(),
+        crate::human::num(dt),
         embedding_line(c)
     )
 }
