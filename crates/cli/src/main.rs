@@ -63,6 +63,10 @@ enum Command {
     /// Stability of a logged flight (PX4 ULog `.ulg` or CSV), per phase and channel.
     #[command(allow_negative_numbers = true)]
     Flightlog(commands::flightlog::FlightlogArgs),
+    /// Shell completions (bash, zsh, fish, elvish, powershell) on standard output.
+    Completions(commands::shell::CompletionsArgs),
+    /// The man page (roff) on standard output, every subcommand included.
+    Man,
 }
 
 fn main() {
@@ -90,6 +94,8 @@ fn main() {
         Command::Identify(a) => commands::identify::run(a),
         Command::LyapSeries(a) => commands::lyap_series::run(a),
         Command::Flightlog(a) => commands::flightlog::run(a),
+        Command::Completions(a) => commands::shell::completions::<Cli>(a),
+        Command::Man => commands::shell::man::<Cli>(),
     };
     if let Err(e) = result {
         // `{:#}` prints the chain of causes and never a backtrace.

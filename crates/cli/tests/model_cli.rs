@@ -187,3 +187,23 @@ fn times_and_counts_are_printed_at_their_precision() {
     ]);
     assert_eq!(v["steps"].as_u64(), Some(9950), "{}", v["steps"]);
 }
+
+/// Shell completions and the man page come from the same definitions as `--help`.
+#[test]
+fn completions_and_man_page() {
+    for shell in ["bash", "zsh", "fish"] {
+        let out = run(&["completions", shell]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{shell}");
+        assert!(
+            text.contains("lyap-series") && text.contains("flightlog"),
+            "{shell}"
+        );
+    }
+    let out = run(&["man"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(".TH tetherlyap 1"));
+    // roff escapes the hyphens of options.
+    assert!(text.contains(".TH tetherlyap-flightlog 1") && text.contains(r"\-\-time\-column"));
+    assert!(!run(&["completions", "nushell-9"]).status.success());
+}

@@ -8,5 +8,6 @@ pub mod lyap;
 pub mod lyap_series;
 pub mod preset;
 pub mod reproduce;
+pub mod shell;
 pub mod simulate;
 pub mod trim;
