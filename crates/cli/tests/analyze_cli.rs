@@ -76,5 +76,44 @@ fn analyze_json_has_the_promised_fields_and_files() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("Δγ = 0.0 %"));
+    // The same as JSON: every channel 0 % (equal exponents).
+    let v: serde_json::Value = serde_json::from_slice(
+        &run(&[
+            "delta-gamma",
+            a.to_str().unwrap(),
+            a.to_str().unwrap(),
+            "--phase",
+            "landing",
+            "--json",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    let ch = v["channels_percent"].as_object().unwrap();
+    assert!(
+        ch.len() >= 6 && ch.values().all(|x| x.is_null() || x == 0.0),
+        "{v}"
+    );
+    // A number and a file: the message names the one that is not a number.
+    let out = run(&["delta-gamma", "0.1", a.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("γ_j") && err.contains("a.json"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn delta_gamma_of_two_numbers_as_json_and_its_misuse() {
+    let v: serde_json::Value =
+        serde_json::from_slice(&run(&["delta-gamma", "0.1", "0.05", "--json"]).stdout).unwrap();
+    // eq. 30: |0.1 − 0.05| / |0.1 + 0.05| = 33.3 %.
+    assert!((v["delta_gamma_percent"].as_f64().unwrap() - 100.0 / 3.0).abs() < 1e-9);
+    let v: serde_json::Value =
+        serde_json::from_slice(&run(&["delta-gamma", "0.1", "-0.1", "--json"]).stdout).unwrap();
+    assert!(v["delta_gamma_percent"].is_null(), "undefined is null: {v}");
+    let out = run(&["delta-gamma", "0.1", "0.2", "--phase", "hover"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--phase"));
 }

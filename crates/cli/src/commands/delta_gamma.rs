@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use serde_json::Value;
+use serde_json::{Value, json};
 use tetherlyap_model::analysis::delta_gamma;
 
 /// Arguments of `delta-gamma`.
@@ -18,6 +18,10 @@ pub struct DeltaGammaArgs {
     /// With files: compare this phase (default: the whole flight).
     #[arg(long)]
     pub phase: Option<String>,
+    /// Print JSON: `delta_gamma_percent` for two numbers; per channel and spectrum index
+    /// for two files (`null` where eq. 30 is undefined).
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn window<'a>(v: &'a Value, phase: Option<&str>, file: &str) -> Result<&'a Value> {
@@ -39,14 +43,49 @@ fn percent(v: f64) -> String {
     }
 }
 
+/// A finite Δγ or `null`.
+fn json_percent(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
 /// Runs `delta-gamma`.
 pub fn run(a: &DeltaGammaArgs) -> Result<()> {
-    if let (Ok(i), Ok(j)) = (a.gamma_i.parse::<f64>(), a.gamma_j.parse::<f64>()) {
-        if !(i.is_finite() && j.is_finite()) {
-            bail!("the exponents must be finite numbers, got {i} and {j}");
+    let (ni, nj) = (a.gamma_i.parse::<f64>(), a.gamma_j.parse::<f64>());
+    match (&ni, &nj) {
+        (Ok(i), Ok(j)) => {
+            if a.phase.is_some() {
+                bail!(
+                    "--phase picks a phase of two `analyze --json` files; γ_i and γ_j are numbers"
+                );
+            }
+            for (name, v) in [("γ_i", i), ("γ_j", j)] {
+                if !v.is_finite() {
+                    bail!("{name}: the exponent must be a finite number, got {v}");
+                }
+            }
+            let d = delta_gamma(*i, *j);
+            if a.json {
+                println!(
+                    "{}",
+                    crate::json_out::versioned(
+                        json!({"gamma_i": i, "gamma_j": j, "delta_gamma_percent": json_percent(d)})
+                    )
+                );
+            } else {
+                println!("Δγ = {}", percent(d));
+            }
+            return Ok(());
         }
-        println!("Δγ = {}", percent(delta_gamma(i, j)));
-        return Ok(());
+        // One number and one file: name the argument that is not like the other.
+        (Ok(_), Err(_)) => bail!(
+            "γ_i is a number but γ_j (`{}`) is not: give two numbers, or two `analyze --json` files",
+            a.gamma_j
+        ),
+        (Err(_), Ok(_)) => bail!(
+            "γ_j is a number but γ_i (`{}`) is not: give two numbers, or two `analyze --json` files",
+            a.gamma_i
+        ),
+        _ => {}
     }
     let load = |f: &str| -> Result<Value> {
         let text = std::fs::read_to_string(f)
@@ -62,24 +101,36 @@ pub fn run(a: &DeltaGammaArgs) -> Result<()> {
     let (Some(ci), Some(cj)) = (wi["channels"].as_object(), wj["channels"].as_object()) else {
         bail!("both results need channel exponents (is a window entirely on the ground?)");
     };
+    let mut channels = serde_json::Map::new();
     for (k, x) in ci {
         if let (Some(x), Some(y)) = (x.as_f64(), cj.get(k).and_then(Value::as_f64)) {
-            println!(
-                "{k:>6}  {x:>10.5}  {y:>10.5}  Δγ = {}",
-                percent(delta_gamma(x, y))
-            );
+            let d = delta_gamma(x, y);
+            channels.insert(k.clone(), json_percent(d));
+            if !a.json {
+                println!("{k:>6}  {x:>10.5}  {y:>10.5}  Δγ = {}", percent(d));
+            }
         }
     }
+    let mut spectrum = Vec::new();
     if let (Some(si), Some(sj)) = (wi["spectrum"].as_array(), wj["spectrum"].as_array()) {
         for (n, (x, y)) in si.iter().zip(sj).enumerate() {
             if let (Some(x), Some(y)) = (x.as_f64(), y.as_f64()) {
-                println!(
-                    "   λ{:<3} {x:>10.5}  {y:>10.5}  Δγ = {:.1} %",
-                    n + 1,
-                    delta_gamma(x, y)
-                );
+                let d = delta_gamma(x, y);
+                spectrum.push(json_percent(d));
+                if !a.json {
+                    println!("   λ{:<3} {x:>10.5}  {y:>10.5}  Δγ = {}", n + 1, percent(d));
+                }
             }
         }
+    }
+    if a.json {
+        println!(
+            "{}",
+            crate::json_out::versioned(json!({
+                "i": a.gamma_i, "j": a.gamma_j, "phase": a.phase,
+                "channels_percent": channels, "spectrum_percent": spectrum,
+            }))
+        );
     }
     Ok(())
 }
