@@ -102,8 +102,67 @@ fn x_range(fig: &Figure<'_>) -> (f64, f64) {
     }
     if fig.log_x {
         x0 = x0.max(x1 / 10f64.powf(LOG_DECADES));
+    } else if fig.panels.iter().flat_map(|p| &p.series).any(|s| s.markers) {
+        // Markers at the ends would sit half outside the frame.
+        let pad = 0.03 * (x1 - x0);
+        (x0, x1) = (x0 - pad, x1 + pad);
     }
     (x0, x1)
+}
+
+/// The corner of a panel with the fewest points under where its legend goes (about a
+/// third of the width and a quarter of the height), so that the legend hides no data.
+fn emptiest_corner(
+    p: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    log_x: bool,
+) -> SeriesLabelPosition {
+    let fx = |x: f64| {
+        if log_x {
+            (x.ln() - x0.ln()) / (x1.ln() - x0.ln())
+        } else {
+            (x - x0) / (x1 - x0)
+        }
+    };
+    let fy = |y: f64| (y - y0) / (y1 - y0);
+    let rows = p.series.len().max(1) as f64;
+    let h = (0.08 * rows + 0.06).min(0.6);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (0.62, 1.0), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::UpperLeft, (0.0, 0.38), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::LowerRight, (0.62, 1.0), (0.0, h)),
+        (SeriesLabelPosition::LowerLeft, (0.0, 0.38), (0.0, h)),
+    ];
+    let count = |(xa, xb): (f64, f64), (ya, yb): (f64, f64)| {
+        p.series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|pt| keep(log_x)(pt))
+            .filter(|(x, y)| {
+                let (u, v) = (fx(*x), fy(*y));
+                (xa..=xb).contains(&u) && (ya..=yb).contains(&v)
+            })
+            .count()
+    };
+    // Ties go to the first (upper right, then upper left, …).
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, xs, ys) in corners {
+        let n = count(xs, ys);
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
+/// A tick label: the shortest form of the value at the precision ticks carry, and no
+/// "-0" (a tick at zero computed as −1e-17 reads 0).
+fn tick(v: f64, step: f64) -> String {
+    if v.abs() < 1e-9 * step.abs().max(f64::MIN_POSITIVE) {
+        return "0".into();
+    }
+    crate::human::num(v)
 }
 
 /// Decades shown on a log-x figure: earlier points (the first estimates, which swing
@@ -152,15 +211,24 @@ where
         let mut builder = ChartBuilder::on(area);
         builder
             .margin(10)
+            // Room for the rightmost tick label, centred on the frame's edge.
+            .margin_right(36)
             .x_label_area_size(if last { 44 } else { 20 })
             .y_label_area_size(80);
+        let (x_step, y_step) = ((x1 - x0) / 10.0, (y1 - y0) / 5.0);
+        let x_tick = move |v: &f64| tick(*v, x_step);
+        let y_tick = move |v: &f64| tick(*v, y_step);
         macro_rules! body {
             ($chart:expr) => {{
                 let mut chart = $chart;
                 let mut mesh = chart.configure_mesh();
                 mesh.y_desc(panel.y_label.as_str())
                     .label_style(("sans-serif", 14))
-                    .y_labels(5);
+                    .y_labels(5)
+                    .y_label_formatter(&y_tick);
+                if !fig.log_x {
+                    mesh.x_label_formatter(&x_tick);
+                }
                 if last {
                     mesh.x_desc(fig.x_label);
                 }
@@ -190,16 +258,22 @@ where
                     } else {
                         chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))
                     };
-                    drawn
-                        .map_err(err)?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                        });
+                    // The legend shows what the series draws: a marker or a line.
+                    let markers = s.markers;
+                    drawn.map_err(err)?.label(s.label.clone()).legend(
+                        move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
+                            if markers {
+                                Circle::new((x + 10, y), 3, color.filled()).into_dyn()
+                            } else {
+                                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                                    .into_dyn()
+                            }
+                        },
+                    );
                 }
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(emptiest_corner(panel, (x0, x1), (y0, y1), fig.log_x))
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 14))

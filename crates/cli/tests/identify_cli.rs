@@ -147,3 +147,60 @@ fn rotor_fit_writes_a_flyable_scenario() {
     ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("no column `speed`"));
 }
+
+/// A bench without a torque column fits thrust only (issue 12): no k_M or C_M, the written
+/// scenario keeps its moment coefficient, says so, and names what it wrote.
+#[test]
+fn a_thrust_only_bench_fits_c_t_and_keeps_c_m() {
+    let d = std::env::temp_dir().join(format!("tetherlyap-thrust-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let bench = d.join("thrust.csv");
+    std::fs::write(
+        &bench,
+        "rpm,thrust\n1000,1.0\n2000,4.1\n3000,8.9\n4000,16.2\n",
+    )
+    .unwrap();
+    let out_toml = d.join("thrust.toml");
+    let out = run(&[
+        "identify",
+        "rotor",
+        bench.to_str().unwrap(),
+        "--radius",
+        "0.2",
+        "--json",
+        "--write-scenario",
+        out_toml.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["ct"].as_f64().unwrap() > 0.0);
+    assert!(v["cm"].is_null() && v["k_m"].is_null() && v["torque_column"].is_null());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("wrote") && err.contains("kept: no torque column"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&out_toml).unwrap();
+    let preset = tetherlyap_model::scenario::ScenarioFile::paper();
+    let written: tetherlyap_model::scenario::ScenarioFile = toml::from_str(&text).unwrap();
+    assert_eq!(
+        written.vehicle.moment_coefficient,
+        preset.vehicle.moment_coefficient
+    );
+    assert!(text.contains("moment_coefficient kept"), "{text}");
+    // Naming a torque column the file lacks is an error that names it.
+    let out = run(&[
+        "identify",
+        "rotor",
+        bench.to_str().unwrap(),
+        "--radius",
+        "0.2",
+        "--torque-column",
+        "torque",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no column `torque`"));
+}

@@ -80,7 +80,7 @@ struct InertiaArgs {
 
 #[derive(Debug, Args)]
 struct RotorArgs {
-    /// Bench data (CSV with rpm, thrust in N, torque in N·m).
+    /// Bench data (CSV with rpm, thrust in N and, optionally, torque in N·m).
     bench: PathBuf,
     /// Propeller radius (m).
     #[arg(long)]
@@ -93,8 +93,9 @@ struct RotorArgs {
     rpm_column: String,
     #[arg(long, default_value = "thrust")]
     thrust_column: String,
-    #[arg(long, default_value = "torque")]
-    torque_column: String,
+    /// Torque column (N·m) [default: `torque` if the file has one; without it, no k_M, C_M].
+    #[arg(long)]
+    torque_column: Option<String>,
     /// Leave out rows with a NaN or infinite cell (counted and reported) instead of
     /// refusing the file.
     #[arg(long)]
@@ -234,16 +235,26 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
     if let Some(p) = &a.write_scenario {
         check_file(p, &["toml"], "--write-scenario")?;
     }
-    let cols = read_columns_warning(
-        &a.bench,
-        &[&a.rpm_column, &a.thrust_column, &a.torque_column],
-        a.drop_non_finite,
-    )?
-    .cols;
+    // The torque column named, or `torque` if the file has one, or none (thrust only).
+    let torque_column = match &a.torque_column {
+        Some(c) => Some(c.clone()),
+        None => csv::Reader::from_path(&a.bench)
+            .ok()
+            .and_then(|mut r| {
+                r.headers()
+                    .ok()
+                    .map(|h| h.iter().any(|c| c.trim() == "torque"))
+            })
+            .unwrap_or(false)
+            .then(|| "torque".to_string()),
+    };
+    let mut names = vec![a.rpm_column.as_str(), a.thrust_column.as_str()];
+    names.extend(torque_column.as_deref());
+    let cols = read_columns_warning(&a.bench, &names, a.drop_non_finite)?.cols;
     let bench = RotorBench {
         rpm: cols[0].clone(),
         thrust: cols[1].clone(),
-        torque: cols[2].clone(),
+        torque: cols.get(2).cloned(),
     };
     let f = fit_rotor(&bench, a.radius, a.air_density)
         .with_context(|| format!("{}", a.bench.display()))?;
@@ -252,34 +263,40 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         write_figure(
             p,
             &Figure {
-                title: "Rotor bench: residuals of F = k_F Ω² and M = k_M Ω²",
+                title: if f.k_m.is_some() {
+                    "Rotor bench: residuals of F = k_F Ω² and M = k_M Ω²"
+                } else {
+                    "Rotor bench: residuals of F = k_F Ω² (no torque column)"
+                },
                 x_label: "rotor speed (rpm)",
                 log_x: false,
-                panels: vec![
-                    Panel {
-                        y_label: "thrust residual (N)".into(),
-                        series: vec![Series {
-                            markers: true,
-                            label: format!("R² = {:.5}", f.k_f.r2),
-                            points: pts(&f.residuals.0),
-                        }],
-                        band: None,
-                    },
-                    Panel {
-                        y_label: "torque residual (N·m)".into(),
-                        series: vec![Series {
-                            markers: true,
-                            label: format!("R² = {:.5}", f.k_m.r2),
-                            points: pts(&f.residuals.1),
-                        }],
-                        band: None,
-                    },
-                ],
+                panels: std::iter::once(Panel {
+                    y_label: "thrust residual (N)".into(),
+                    series: vec![Series {
+                        markers: true,
+                        label: format!("R² = {:.5}", f.k_f.r2),
+                        points: pts(&f.residuals.0),
+                    }],
+                    band: None,
+                })
+                .chain(f.k_m.zip(f.residuals.1.as_ref()).map(|(k_m, res)| Panel {
+                    y_label: "torque residual (N·m)".into(),
+                    series: vec![Series {
+                        markers: true,
+                        label: format!("R² = {:.5}", k_m.r2),
+                        points: pts(res),
+                    }],
+                    band: None,
+                }))
+                .collect(),
             },
         )?;
     }
     if let Some(out) = &a.write_scenario {
-        for (name, v) in [("C_T", f.ct.k), ("C_M", f.cm.k)] {
+        for (name, v) in [("C_T", Some(f.ct.k)), ("C_M", f.cm.map(|c| c.k))]
+            .into_iter()
+            .filter_map(|(n, v)| v.map(|v| (n, v)))
+        {
             if !(v.is_finite() && v > 0.0) {
                 bail!(
                     "{}: the bench fit gives {name} = {v}, which no scenario can hold; \
@@ -303,7 +320,9 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         };
         file.vehicle.rotor_radius = a.radius;
         file.vehicle.thrust_coefficient = f.ct.k;
-        file.vehicle.moment_coefficient = f.cm.k;
+        if let Some(cm) = f.cm {
+            file.vehicle.moment_coefficient = cm.k;
+        }
         file.environment.air_density = a.air_density;
         file.build(&out.display().to_string())?;
         let bench = a.bench.display().to_string();
@@ -311,17 +330,24 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         let mut sources: Vec<(&str, &str)> = vec![
             ("vehicle.rotor_radius", "given to identify (--radius)"),
             ("vehicle.thrust_coefficient", &fitted),
-            ("vehicle.moment_coefficient", &fitted),
             (
                 "environment.air_density",
                 "given to identify (--air-density)",
             ),
         ];
+        if f.cm.is_some() {
+            sources.push(("vehicle.moment_coefficient", &fitted));
+        }
         if a.from.is_none() {
             sources.extend(preset::SOURCES.iter().copied());
         }
+        let changed = if f.cm.is_some() {
+            "rotor_radius, thrust_coefficient, moment_coefficient and air_density"
+        } else {
+            "rotor_radius, thrust_coefficient and air_density (no torque column: moment_coefficient kept)"
+        };
         let header = format!(
-            "Written by `tetherlyap identify rotor {bench}`: rotor_radius, thrust_coefficient,\nmoment_coefficient and air_density from the bench fit; the rest from {}.\n{}",
+            "Written by `tetherlyap identify rotor {bench}`: {changed} from the bench fit;\nthe rest from {}.\n{}",
             a.from
                 .as_ref()
                 .map_or("the `paper` preset".to_string(), |p| p
@@ -331,18 +357,37 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
         );
         std::fs::write(out, commented_toml(&file, &header, &sources))
             .with_context(|| format!("cannot write {}", out.display()))?;
+        let v = &file.vehicle;
+        eprintln!(
+            "wrote {}: rotor_radius = {} m, thrust_coefficient = {:e}, moment_coefficient = {:e}{}, air_density = {} kg/m³ (the rest from {})",
+            out.display(),
+            v.rotor_radius,
+            v.thrust_coefficient,
+            v.moment_coefficient,
+            if f.cm.is_some() {
+                ""
+            } else {
+                " (kept: no torque column)"
+            },
+            file.environment.air_density,
+            a.from
+                .as_ref()
+                .map_or("the paper preset".to_string(), |p| p.display().to_string())
+        );
     }
     if a.json {
         let fit = |x: &tetherlyap_model::identify::Fit| json!({"value": x.k, "se": x.se, "ci95": [x.ci95.0, x.ci95.1]});
+        let (k_m, cm) = (f.k_m.as_ref(), f.cm.as_ref());
         println!(
             "{}",
             crate::json_out::versioned(json!({
                 "n": f.n, "radius": a.radius, "air_density": a.air_density,
-                "k_f": f.k_f.k, "k_m": f.k_m.k, "ct": f.ct.k, "cm": f.cm.k,
-                "k_f_fit": fit(&f.k_f), "k_m_fit": fit(&f.k_m), "ct_fit": fit(&f.ct), "cm_fit": fit(&f.cm),
-                "ci95_k_f": [f.k_f.ci95.0, f.k_f.ci95.1], "ci95_k_m": [f.k_m.ci95.0, f.k_m.ci95.1],
-                "ci95_ct": [f.ct.ci95.0, f.ct.ci95.1], "ci95_cm": [f.cm.ci95.0, f.cm.ci95.1],
-                "r2_thrust": f.k_f.r2, "r2_torque": f.k_m.r2,
+                "k_f": f.k_f.k, "k_m": k_m.map(|x| x.k), "ct": f.ct.k, "cm": cm.map(|x| x.k),
+                "k_f_fit": fit(&f.k_f), "k_m_fit": k_m.map(fit), "ct_fit": fit(&f.ct), "cm_fit": cm.map(fit),
+                "ci95_k_f": [f.k_f.ci95.0, f.k_f.ci95.1], "ci95_k_m": k_m.map(|x| [x.ci95.0, x.ci95.1]),
+                "ci95_ct": [f.ct.ci95.0, f.ct.ci95.1], "ci95_cm": cm.map(|x| [x.ci95.0, x.ci95.1]),
+                "r2_thrust": f.k_f.r2, "r2_torque": k_m.map(|x| x.r2),
+                "torque_column": torque_column,
             }))
         );
     } else {
@@ -351,18 +396,24 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
             "k_F           {:.6e} N·s²   95 % CI [{:.6e}, {:.6e}], R² = {:.5}",
             f.k_f.k, f.k_f.ci95.0, f.k_f.ci95.1, f.k_f.r2
         );
-        println!(
-            "k_M           {:.6e} N·m·s² 95 % CI [{:.6e}, {:.6e}], R² = {:.5}",
-            f.k_m.k, f.k_m.ci95.0, f.k_m.ci95.1, f.k_m.r2
-        );
+        match &f.k_m {
+            Some(k) => println!(
+                "k_M           {:.6e} N·m·s² 95 % CI [{:.6e}, {:.6e}], R² = {:.5}",
+                k.k, k.ci95.0, k.ci95.1, k.r2
+            ),
+            None => println!("k_M           — (no torque column)"),
+        }
         println!(
             "C_T           {:.6e}        95 % CI [{:.6e}, {:.6e}]  (R = {} m, ρ_a = {} kg/m³)",
             f.ct.k, f.ct.ci95.0, f.ct.ci95.1, a.radius, a.air_density
         );
-        println!(
-            "C_M           {:.6e}        95 % CI [{:.6e}, {:.6e}]",
-            f.cm.k, f.cm.ci95.0, f.cm.ci95.1
-        );
+        match &f.cm {
+            Some(c) => println!(
+                "C_M           {:.6e}        95 % CI [{:.6e}, {:.6e}]",
+                c.k, c.ci95.0, c.ci95.1
+            ),
+            None => println!("C_M           — (no torque column)"),
+        }
     }
     Ok(())
 }

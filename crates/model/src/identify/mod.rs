@@ -44,7 +44,7 @@ pub enum IdentifyError {
         omega: f64,
     },
     /// Too few bench samples.
-    #[error("need at least 3 samples of rpm, thrust and torque, got {samples}")]
+    #[error("need at least 3 samples of rpm and thrust (and torque, if given), got {samples}")]
     BenchTooShort {
         /// Samples given (rpm column).
         samples: usize,

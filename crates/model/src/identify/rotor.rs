@@ -13,8 +13,8 @@ pub struct RotorBench {
     pub rpm: Vec<f64>,
     /// Thrust (N).
     pub thrust: Vec<f64>,
-    /// Torque (N·m).
-    pub torque: Vec<f64>,
+    /// Torque (N·m), if the bench measured it (without it there is no `k_M`, `C_M`).
+    pub torque: Option<Vec<f64>>,
 }
 
 /// A one-parameter fit `y = k x`.
@@ -35,14 +35,14 @@ pub struct Fit {
 pub struct RotorFit {
     /// `k_F` (N·s²).
     pub k_f: Fit,
-    /// `k_M` (N·m·s²).
-    pub k_m: Fit,
+    /// `k_M` (N·m·s²), with a torque column.
+    pub k_m: Option<Fit>,
     /// `C_T` with its interval (the `k_F` fit scaled).
     pub ct: Fit,
-    /// `C_M` with its interval.
-    pub cm: Fit,
-    /// Residuals of thrust (N) and torque (N·m), per sample.
-    pub residuals: (Vec<f64>, Vec<f64>),
+    /// `C_M` with its interval, with a torque column.
+    pub cm: Option<Fit>,
+    /// Residuals of thrust (N) and torque (N·m, with a torque column), per sample.
+    pub residuals: (Vec<f64>, Option<Vec<f64>>),
     /// Samples used.
     pub n: usize,
 }
@@ -76,7 +76,7 @@ fn scaled(f: &Fit, s: f64) -> Fit {
 /// Fits the bench data for a propeller of `radius` (m) in air of `air_density` (kg/m³).
 pub fn fit_rotor(b: &RotorBench, radius: f64, air_density: f64) -> Result<RotorFit, IdentifyError> {
     let n = b.rpm.len();
-    if n < 3 || b.thrust.len() != n || b.torque.len() != n {
+    if n < 3 || b.thrust.len() != n || b.torque.as_ref().is_some_and(|t| t.len() != n) {
         return Err(IdentifyError::BenchTooShort { samples: n });
     }
     if !(radius > 0.0 && air_density > 0.0) {
@@ -90,21 +90,23 @@ pub fn fit_rotor(b: &RotorBench, radius: f64, air_density: f64) -> Result<RotorF
         return Err(IdentifyError::NoRotation);
     }
     let k_f = through_origin(&w2, &b.thrust);
-    let k_m = through_origin(&w2, &b.torque);
+    let k_m = b.torque.as_ref().map(|t| through_origin(&w2, t));
     let area = std::f64::consts::PI * radius * radius;
     let residuals = (
         w2.iter()
             .zip(&b.thrust)
             .map(|(x, y)| y - k_f.k * x)
             .collect(),
-        w2.iter()
-            .zip(&b.torque)
-            .map(|(x, y)| y - k_m.k * x)
-            .collect(),
+        b.torque
+            .as_ref()
+            .zip(k_m.as_ref())
+            .map(|(t, k)| w2.iter().zip(t).map(|(x, y)| y - k.k * x).collect()),
     );
     Ok(RotorFit {
         ct: scaled(&k_f, 1.0 / (air_density * area * radius * radius)),
-        cm: scaled(&k_m, 1.0 / (air_density * area * radius.powi(3))),
+        cm: k_m
+            .as_ref()
+            .map(|k| scaled(k, 1.0 / (air_density * area * radius.powi(3)))),
         k_f,
         k_m,
         residuals,
@@ -131,18 +133,30 @@ mod tests {
             }
             (acc - 6.0) * sd
         };
-        let mut b = RotorBench::default();
+        let mut b = RotorBench {
+            torque: Some(Vec::new()),
+            ..Default::default()
+        };
         for i in 0..60 {
             let rpm = 2000.0 + 150.0 * i as f64;
             let w2 = (rpm * RPM_TO_RAD_S).powi(2);
             b.rpm.push(rpm);
             b.thrust.push(kf * w2 + noise(0.05));
-            b.torque.push(km * w2 + noise(0.002));
+            b.torque.as_mut().unwrap().push(km * w2 + noise(0.002));
         }
         let f = fit_rotor(&b, 0.226, 1.225).unwrap();
         assert!(f.k_f.ci95.0 < kf && kf < f.k_f.ci95.1, "{:?}", f.k_f);
-        assert!(f.k_m.ci95.0 < km && km < f.k_m.ci95.1, "{:?}", f.k_m);
-        assert!(f.k_f.r2 > 0.999 && f.k_m.r2 > 0.99);
+        let k_m = f.k_m.unwrap();
+        assert!(k_m.ci95.0 < km && km < k_m.ci95.1, "{k_m:?}");
+        assert!(f.k_f.r2 > 0.999 && k_m.r2 > 0.99);
+        // Without the torque column: the same thrust fit, no moment coefficients.
+        let thrust_only = RotorBench {
+            torque: None,
+            ..b.clone()
+        };
+        let g = fit_rotor(&thrust_only, 0.226, 1.225).unwrap();
+        assert_eq!(g.k_f, f.k_f);
+        assert!(g.k_m.is_none() && g.cm.is_none() && g.residuals.1.is_none());
         // eq. 9 inverted: C_T = k_F / (ρ π R⁴).
         let ct = kf / (1.225 * std::f64::consts::PI * 0.226f64.powi(4));
         assert!((f.ct.k / ct - 1.0).abs() < 0.01);
