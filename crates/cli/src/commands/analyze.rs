@@ -83,6 +83,8 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
                     let s = w.spectrum.as_ref()?;
                     Some(Series {
                         markers: false,
+                        errors: Vec::new(),
+                        color: None,
                         label: format!("{} → {:.4}", w.name, s.unsorted[k]),
                         points: s
                             .history
@@ -103,6 +105,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
             title,
             x_label: "time since the window's start (s)",
             log_x: false,
+            categories: Vec::new(),
             panels,
         },
     )

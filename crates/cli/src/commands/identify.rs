@@ -270,10 +270,13 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                 },
                 x_label: "rotor speed (rpm)",
                 log_x: false,
+                categories: Vec::new(),
                 panels: std::iter::once(Panel {
                     y_label: "thrust residual (N)".into(),
                     series: vec![Series {
                         markers: true,
+                        errors: Vec::new(),
+                        color: None,
                         label: format!("R² = {:.5}", f.k_f.r2),
                         points: pts(&f.residuals.0),
                     }],
@@ -283,6 +286,8 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                     y_label: "torque residual (N·m)".into(),
                     series: vec![Series {
                         markers: true,
+                        errors: Vec::new(),
+                        color: None,
                         label: format!("R² = {:.5}", k_m.r2),
                         points: pts(res),
                     }],

@@ -374,6 +374,8 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
     };
     let series_of = |j: usize| Series {
         markers: false,
+        errors: Vec::new(),
+        color: None,
         label: format!("λ{} → {:.5}", j + 1, s.unsorted[j]),
         points: s
             .history
@@ -415,6 +417,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
             ),
             x_label,
             log_x: true,
+            categories: Vec::new(),
             panels,
         },
     )

@@ -89,6 +89,8 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
     };
     let state = |k: usize, label: &str| Series {
         markers: false,
+        errors: Vec::new(),
+        color: None,
         label: label.to_string(),
         points: col(&|i| traj.states[i][k]),
     };
@@ -108,6 +110,8 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             series: (0..4)
                 .map(|k| Series {
                     markers: false,
+                    errors: Vec::new(),
+                    color: None,
                     label: format!("Ω{}", k + 1),
                     points: col(&|i| traj.outputs[i].rpm[k]),
                 })
@@ -119,11 +123,15 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             series: vec![
                 Series {
                     markers: false,
+                    errors: Vec::new(),
+                    color: None,
                     label: "tension".into(),
                     points: col(&|i| traj.outputs[i].tether.tension),
                 },
                 Series {
                     markers: false,
+                    errors: Vec::new(),
+                    color: None,
                     label: "horizontal".into(),
                     points: col(&|i| traj.outputs[i].tether.horizontal),
                 },
@@ -137,6 +145,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             title,
             x_label: "time (s)",
             log_x: false,
+            categories: Vec::new(),
             panels,
         },
     )

@@ -30,6 +30,8 @@ pub(super) fn write_outputs(
     // The responses, as logged (Fig. 18–22).
     let series = |c: usize| Series {
         markers: false,
+        errors: Vec::new(),
+        color: None,
         label: LABELS[c].into(),
         points: log
             .t
@@ -45,6 +47,7 @@ pub(super) fn write_outputs(
             title: &format!("Logged responses: {name}"),
             x_label: "time (s)",
             log_x: false,
+            categories: Vec::new(),
             panels: vec![
                 Panel {
                     y_label: "position (m)".into(),
@@ -59,28 +62,50 @@ pub(super) fn write_outputs(
             ],
         },
     )?;
-    // Divergence curves: one panel per phase, one line per channel.
+    // Divergence curves: one panel per phase, a line per channel with its fitted slope
+    // drawn over the fit range, against time (s) so that the slope reads in 1/s.
+    let dt = log.dt();
     let panels = phases
         .iter()
         .zip(results)
         .map(|(p, r)| Panel {
-            y_label: format!("{}: ⟨ln d(k)⟩", p.name),
+            y_label: format!("{}: ⟨ln d⟩", p.name),
             series: r
                 .iter()
                 .enumerate()
                 .filter_map(|(c, s)| {
                     let (_, d) = s.estimate.as_ref().ok()?;
-                    Some(Series {
+                    let curve = Series {
                         markers: false,
-                        label: format!("{} (slope {:.4}/sample)", LABELS[c], d.per_sample),
+                        errors: Vec::new(),
+                        color: Some(c),
+                        label: format!(
+                            "{}: λ = {:.3} 1/s, R² {:.2}, fit on the dots{}",
+                            LABELS[c],
+                            d.per_sample / dt,
+                            d.r2,
+                            if s.reliable { "" } else { " (unreliable)" }
+                        ),
                         points: d
                             .curve
                             .iter()
                             .enumerate()
-                            .map(|(k, v)| (k as f64, *v))
+                            .map(|(k, v)| (k as f64 * dt, *v))
                             .collect(),
-                    })
+                    };
+                    let fit = Series {
+                        markers: true,
+                        errors: Vec::new(),
+                        // The fit in its curve's colour, without a legend entry of its own.
+                        color: Some(c),
+                        label: String::new(),
+                        points: (d.fit_range.0..d.fit_range.1)
+                            .map(|k| (k as f64 * dt, d.intercept + d.per_sample * k as f64))
+                            .collect(),
+                    };
+                    Some([curve, fit])
                 })
+                .flatten()
                 .collect(),
             band: None,
         })
@@ -90,8 +115,9 @@ pub(super) fn write_outputs(
         "divergence",
         &Figure {
             title: &format!("Rosenstein divergence per phase: {name}"),
-            x_label: "steps k (samples)",
+            x_label: "time along the divergence, k·dt (s)",
             log_x: false,
+            categories: Vec::new(),
             panels,
         },
     )?;
@@ -101,6 +127,8 @@ pub(super) fn write_outputs(
         series: range
             .map(|c| Series {
                 markers: true,
+                errors: Vec::new(),
+                color: None,
                 label: LABELS[c].into(),
                 points: results
                     .iter()
@@ -111,18 +139,14 @@ pub(super) fn write_outputs(
             .collect(),
         band: None,
     };
-    let order: Vec<String> = phases
-        .iter()
-        .enumerate()
-        .map(|(i, p)| format!("{} = {}", i + 1, p.name))
-        .collect();
     write_both(
         dir,
         "std",
         &Figure {
             title: &format!("Standard deviation per phase: {name}"),
-            x_label: &format!("phase ({})", order.join(", ")),
+            x_label: "phase",
             log_x: false,
+            categories: phases.iter().map(|p| p.name.clone()).collect(),
             panels: vec![
                 std_panel(0..3, "position std (m)"),
                 std_panel(3..6, "attitude std (rad)"),

@@ -56,10 +56,13 @@ pub(super) fn run(
                 ),
                 x_label: "exponent index i",
                 log_x: false,
+                categories: Vec::new(),
                 panels: vec![Panel {
                     y_label: "λ_i (1/s)".into(),
                     series: vec![Series {
                         markers: true,
+                        errors: Vec::new(),
+                        color: None,
                         label: format!("{} fits, {:.1} neighbours each", r.n, r.mean_neighbours),
                         points,
                     }],

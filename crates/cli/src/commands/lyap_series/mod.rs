@@ -339,16 +339,21 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                 ),
                 x_label: "steps k (samples)",
                 log_x: false,
+                categories: Vec::new(),
                 panels: vec![Panel {
                     y_label: "⟨ln d(k)⟩".into(),
                     series: vec![
                         Series {
                             markers: false,
+                            errors: Vec::new(),
+                            color: None,
                             label: "divergence".into(),
                             points: curve,
                         },
                         Series {
                             markers: false,
+                            errors: Vec::new(),
+                            color: None,
                             label: format!(
                                 "fit {}:{}, slope {:.4}/sample, R² {:.4}",
                                 d.fit_range.0, d.fit_range.1, d.per_sample, d.r2

@@ -126,6 +126,8 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
             .iter()
             .map(|p| Series {
                 markers: true,
+                errors: Vec::new(),
+                color: None,
                 label: p.name.clone(),
                 points: (0..6)
                     .filter_map(|c| f(p, c).map(|v| ((c + 1) as f64, v)))
@@ -138,9 +140,10 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
         write_figure(
             &dir.join(format!("flight_test.{ext}")),
             &Figure {
-                title: "Flight test (paper-flight): model vs data, channels 1–6 = x y z φ θ ψ",
+                title: "Flight test (paper-flight): model against data per channel and phase",
                 x_label: "channel",
                 log_x: false,
+                categories: LABELS.iter().map(|l| l.to_string()).collect(),
                 panels: vec![
                     panel("model λ (1/s)", &|p, c| p.model.map(|m| m[c])),
                     panel("data λ, Rosenstein (1/s)", &|p, c| {

@@ -75,6 +75,8 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
     let channels = (0..6)
         .map(|k| Series {
             markers: false,
+            errors: Vec::new(),
+            color: None,
             label: format!("γ_{}", names[k]),
             points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
         })
@@ -90,11 +92,15 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             series: vec![
                 Series {
                     markers: false,
+                    errors: Vec::new(),
+                    color: None,
                     label: "λ1".into(),
                     points: pts(&lam1),
                 },
                 Series {
                     markers: false,
+                    errors: Vec::new(),
+                    color: None,
                     label: "λ12".into(),
                     points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
                 },
@@ -106,6 +112,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
         title: "Fig. 12 analogue: hover at 100 m against the cable tension",
         x_label: "cable tension at the drone (N)",
         log_x: false,
+        categories: Vec::new(),
         panels,
     };
     for ext in ["svg", "png"] {

@@ -1,0 +1,253 @@
+//! Where things go on a panel: the axis ranges (a few outliers clipped, marked, rather
+//! than squashing the rest), tick labels, the legend's corner, which series coincide.
+
+use super::{Panel, Series};
+use plotters::prelude::SeriesLabelPosition;
+
+/// Whether a point can be drawn on the axes.
+pub(super) fn keep(log_x: bool) -> impl Fn(&(f64, f64)) -> bool {
+    move |(x, y)| x.is_finite() && y.is_finite() && (!log_x || *x > 0.0)
+}
+
+/// Decades shown on a log-x figure: earlier points (the first estimates, which swing
+/// widely) would flatten what a reader looks at, the approach to the final value.
+pub(super) const LOG_DECADES: f64 = 3.0;
+
+/// A panel's y range over `x ≥ x_from`, and whether points beyond it were clipped: when a
+/// few values dwarf the rest (the full range over 5 times the 5–95 % range), the axis
+/// shows the bulk and the others are drawn at its edge, marked.
+pub(super) fn y_range(p: &Panel, log_x: bool, x_from: f64) -> ((f64, f64), bool) {
+    let mut ys: Vec<f64> = Vec::new();
+    for s in &p.series {
+        for (i, pt) in s.points.iter().enumerate() {
+            if keep(log_x)(pt) && pt.0 >= x_from {
+                let e = s
+                    .errors
+                    .get(i)
+                    .copied()
+                    .filter(|e| e.is_finite())
+                    .unwrap_or(0.0);
+                ys.push(pt.1 - e);
+                ys.push(pt.1 + e);
+            }
+        }
+    }
+    if let Some((v, w)) = p.band {
+        ys.push(v - w);
+        ys.push(v + w);
+    }
+    if ys.is_empty() {
+        return ((-1.0, 1.0), false);
+    }
+    ys.sort_by(f64::total_cmp);
+    let (mut y0, mut y1) = (ys[0], ys[ys.len() - 1]);
+    let mut clipped = false;
+    if ys.len() >= 10 {
+        let q = |f: f64| ys[((ys.len() - 1) as f64 * f).round() as usize];
+        let (lo, hi) = (q(0.05), q(0.95));
+        if hi > lo && y1 - y0 > 5.0 * (hi - lo) {
+            let w = hi - lo;
+            (y0, y1) = (y0.max(lo - 0.5 * w), y1.min(hi + 0.5 * w));
+            clipped = true;
+        }
+    }
+    if y1 - y0 <= 1e-12 * y0.abs().max(1.0) {
+        // A constant series: centre it in a unit-wide window.
+        return ((y0 - 1.0, y1 + 1.0), clipped);
+    }
+    let pad = ((y1 - y0) * 0.08).max(1e-6 * y0.abs().max(y1.abs()).max(1e-9));
+    ((y0 - pad, y1 + pad), clipped)
+}
+
+/// A tick label: the shortest form of the value at the precision ticks carry, and no
+/// "-0" (a tick at zero computed as −1e-17 reads 0).
+pub(super) fn tick(v: f64, step: f64) -> String {
+    if v.abs() < 1e-9 * step.abs().max(f64::MIN_POSITIVE) {
+        return "0".into();
+    }
+    crate::human::num(v)
+}
+
+/// A category axis's tick label: the name at a whole position, nothing between.
+pub(super) fn category_tick(v: f64, names: &[String]) -> String {
+    let i = v.round();
+    if (v - i).abs() > 1e-6 || i < 1.0 {
+        return String::new();
+    }
+    names.get(i as usize - 1).cloned().unwrap_or_default()
+}
+
+/// The corner of a panel with the fewest points under where its legend goes (about a
+/// third of the width and `h` of the height), so that the legend hides the least data.
+pub(super) fn emptiest_corner(
+    p: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    log_x: bool,
+    h: f64,
+) -> SeriesLabelPosition {
+    let fx = |x: f64| {
+        if log_x {
+            (x.ln() - x0.ln()) / (x1.ln() - x0.ln())
+        } else {
+            (x - x0) / (x1 - x0)
+        }
+    };
+    let fy = |y: f64| (y - y0) / (y1 - y0);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (0.62, 1.0), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::UpperLeft, (0.0, 0.38), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::LowerRight, (0.62, 1.0), (0.0, h)),
+        (SeriesLabelPosition::LowerLeft, (0.0, 0.38), (0.0, h)),
+    ];
+    let count = |(xa, xb): (f64, f64), (ya, yb): (f64, f64)| {
+        p.series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|pt| keep(log_x)(pt))
+            .filter(|(x, y)| {
+                let (u, v) = (fx(*x), fy(*y));
+                (xa..=xb).contains(&u) && (ya..=yb).contains(&v)
+            })
+            .count()
+    };
+    // Ties go to the first (upper right, then upper left, …).
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, xs, ys) in corners {
+        let n = count(xs, ys);
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
+/// The y range with headroom for the legend (`h` of the plot's height) when every corner
+/// holds data: the top is raised so that the data lie below the legend's band.
+pub(super) fn with_legend_room(
+    p: &Panel,
+    x: (f64, f64),
+    (y0, y1): (f64, f64),
+    log_x: bool,
+    h: f64,
+) -> (f64, f64) {
+    let pos = emptiest_corner(p, x, (y0, y1), log_x, h);
+    let occupied = corner_count(p, x, (y0, y1), log_x, &pos, h) > 0;
+    if occupied && h < 0.8 {
+        (y0, y1 + h / (1.0 - h) * (y1 - y0))
+    } else {
+        (y0, y1)
+    }
+}
+
+/// Points under the legend at `pos`, `h` of the plot's height tall.
+fn corner_count(
+    p: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    log_x: bool,
+    pos: &SeriesLabelPosition,
+    h: f64,
+) -> usize {
+    let fx = |x: f64| {
+        if log_x {
+            (x.ln() - x0.ln()) / (x1.ln() - x0.ln())
+        } else {
+            (x - x0) / (x1 - x0)
+        }
+    };
+    let fy = |y: f64| (y - y0) / (y1 - y0);
+    let (xs, ys) = match pos {
+        SeriesLabelPosition::UpperLeft => ((0.0, 0.38), (1.0 - h, 1.0)),
+        SeriesLabelPosition::LowerRight => ((0.62, 1.0), (0.0, h)),
+        SeriesLabelPosition::LowerLeft => ((0.0, 0.38), (0.0, h)),
+        _ => ((0.62, 1.0), (1.0 - h, 1.0)),
+    };
+    p.series
+        .iter()
+        .flat_map(|s| &s.points)
+        .filter(|pt| keep(log_x)(pt))
+        .filter(|(x, y)| {
+            let (u, v) = (fx(*x), fy(*y));
+            (xs.0..=xs.1).contains(&u) && (ys.0..=ys.1).contains(&v)
+        })
+        .count()
+}
+
+/// For each series, the label of an earlier one it coincides with (the same x and y
+/// within a thousandth of the panel's height at every point), if any: a legend entry for
+/// a line the reader cannot see says so.
+pub(super) fn coincident(series: &[Series], height: f64) -> Vec<Option<String>> {
+    let tol = 1e-3 * height.abs();
+    (0..series.len())
+        .map(|k| {
+            let a = &series[k].points;
+            series[..k]
+                .iter()
+                .find(|b| {
+                    !a.is_empty()
+                        && b.points.len() == a.len()
+                        && a.iter()
+                            .zip(&b.points)
+                            .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tol)
+                })
+                .map(|b| b.label.clone())
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(label: &str, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            markers: false,
+            label: label.into(),
+            points,
+            errors: Vec::new(),
+            color: None,
+        }
+    }
+
+    #[test]
+    fn an_outlier_is_clipped_not_squashing_the_rest() {
+        let mut pts: Vec<(f64, f64)> = (0..20).map(|i| (i as f64, 0.01 * i as f64)).collect();
+        pts.push((20.0, -10.56));
+        let p = Panel {
+            y_label: String::new(),
+            series: vec![series("a", pts)],
+            band: None,
+        };
+        let ((y0, y1), clipped) = y_range(&p, false, f64::NEG_INFINITY);
+        assert!(clipped && y0 > -1.0 && y1 < 1.0, "{y0} {y1}");
+        // Without the outlier nothing is clipped.
+        let p = Panel {
+            series: vec![series("a", (0..20).map(|i| (i as f64, i as f64)).collect())],
+            ..p
+        };
+        assert!(!y_range(&p, false, f64::NEG_INFINITY).1);
+    }
+
+    #[test]
+    fn ticks_read_cleanly_and_categories_by_name() {
+        assert_eq!(tick(-1e-17, 0.05), "0");
+        assert_eq!(tick(140.0, 20.0), "140");
+        assert_eq!(tick(0.30000000000000004, 0.1), "0.3");
+        let names: Vec<String> = ["x", "y", "z"].map(String::from).to_vec();
+        assert_eq!(category_tick(2.0, &names), "y");
+        assert_eq!(category_tick(2.5, &names), "");
+        assert_eq!(category_tick(4.0, &names), "");
+    }
+
+    #[test]
+    fn coinciding_series_are_found() {
+        let a = series("γ_x", vec![(1.0, 0.5), (2.0, 0.6)]);
+        let b = series("γ_y", vec![(1.0, 0.5), (2.0, 0.6000001)]);
+        let c = series("γ_z", vec![(1.0, 0.1), (2.0, 0.2)]);
+        assert_eq!(
+            coincident(&[a, b, c], 1.0),
+            vec![None, Some("γ_x".to_string()), None]
+        );
+    }
+}
