@@ -13,8 +13,8 @@ pub(super) fn keep(log_x: bool) -> impl Fn(&(f64, f64)) -> bool {
 /// widely) would flatten what a reader looks at, the approach to the final value.
 pub(super) const LOG_DECADES: f64 = 3.0;
 
-/// A panel's y range over `x ≥ x_from`, and whether points beyond it were clipped: when a
-/// few values dwarf the rest (the full range over 5 times the 5–95 % range), the axis
+/// A panel's y range over `x ≥ x_from`, and whether points beyond it were clipped: in a
+/// panel of markers only, when a few values dwarf the rest (the full range over 5 times the 5–95 % range), the axis
 /// shows the bulk and the others are drawn at its edge, marked.
 pub(super) fn y_range(p: &Panel, log_x: bool, x_from: f64) -> ((f64, f64), bool) {
     let mut ys: Vec<f64> = Vec::new();
@@ -42,7 +42,9 @@ pub(super) fn y_range(p: &Panel, log_x: bool, x_from: f64) -> ((f64, f64), bool)
     ys.sort_by(f64::total_cmp);
     let (mut y0, mut y1) = (ys[0], ys[ys.len() - 1]);
     let mut clipped = false;
-    if ys.len() >= 10 {
+    // Only scattered markers are clipped: a line's early transient is part of its shape.
+    let scatter = p.series.iter().all(|s| s.markers);
+    if scatter && ys.len() >= 10 {
         let q = |f: f64| ys[((ys.len() - 1) as f64 * f).round() as usize];
         let (lo, hi) = (q(0.05), q(0.95));
         if hi > lo && y1 - y0 > 5.0 * (hi - lo) {
@@ -202,7 +204,7 @@ mod tests {
 
     fn series(label: &str, points: Vec<(f64, f64)>) -> Series {
         Series {
-            markers: false,
+            markers: true,
             label: label.into(),
             points,
             errors: Vec::new(),
