@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod delta_gamma;
+pub mod flight_picture;
 pub mod flightlog;
 pub mod identify;
 pub mod lyap;

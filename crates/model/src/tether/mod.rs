@@ -12,6 +12,7 @@ mod constant_tension;
 mod fixed_length;
 mod lumped_mass;
 mod paper;
+mod shape;
 
 pub use constant_tension::ConstantTension;
 pub use fixed_length::FixedLength;

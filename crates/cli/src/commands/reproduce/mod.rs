@@ -173,6 +173,23 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
             &fig11,
         )?;
     }
+    // Pictures of Case 1 and of the 6 m/s horizontal wind: the path and the cable's shape.
+    let mut pictures = vec![("case1_flight", "Case 1", case1)];
+    if let Some(w) = results.iter().find(|r| r.case.id == "wind_horizontal_6") {
+        pictures.push(("wind6_flight", "Case 4, horizontal wind 6 m/s", w));
+    }
+    for (stem, title, r) in pictures {
+        if let (Ok(s), Ok(an)) = (&r.case.scenario, &r.analysis) {
+            for ext in ["svg", "png"] {
+                crate::commands::flight_picture::write_flight_picture(
+                    &dir.join(format!("{stem}.{ext}")),
+                    title,
+                    &s.model,
+                    &an.trajectory,
+                )?;
+            }
+        }
+    }
     tension_figure(dir, &group(&results, Figure::Tension))?;
     figure_of(
         dir,
@@ -302,7 +319,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
             wall_s - compute_s - flight_s
         );
         println!(
-            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b and flight_test (.svg, .png)",
+            "wrote {}/report.md, report.html, table3.csv, results.json, fig11–fig15b, flight_test and the flight pictures (.svg, .png)",
             dir.display()
         );
     }

@@ -151,6 +151,10 @@ pub(super) fn build_report(
         r.push(Block::Table(channel_header(), rows));
     }
     r.push(Block::Figure(
+        "case1_flight_side".into(),
+        "Case 1 from the side: the vehicle's path and the cable at six instants (the paper's catenary, vertex at the winch)".into(),
+    ));
+    r.push(Block::Figure(
         "fig11".into(),
         "Fig. 11 analogue: running channel exponents of the takeoff, hover and landing windows"
             .into(),
@@ -225,6 +229,14 @@ pub(super) fn build_report(
         &[
             ("fig15a", "Fig. 15a analogue: horizontal wind"),
             ("fig15b", "Fig. 15b analogue: vertical wind"),
+            (
+                "wind6_flight_side",
+                "6 m/s of horizontal wind from the side: the drift and the cable's shape",
+            ),
+            (
+                "wind6_flight_top",
+                "The same from above: the drift downwind of the winch",
+            ),
         ],
     );
 

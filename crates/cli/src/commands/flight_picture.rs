@@ -1,0 +1,120 @@
+//! A picture of the flight: the vehicle's path with the cable drawn at a few instants, from
+//! the side (horizontal distance from the winch against height) and from above, so that a
+//! reader sees the catenary's sag and the wind's drift.
+
+use crate::plot::{Figure, Panel, Series, write_figure};
+use anyhow::Result;
+use std::path::{Path, PathBuf};
+use tetherlyap_model::quadrotor::Quadrotor;
+use tetherlyap_model::simulate::Trajectory;
+
+/// Instants at which the cable is drawn.
+const SNAPSHOTS: usize = 6;
+
+/// `DIR/STEM_side.EXT` and `DIR/STEM_top.EXT` beside `path` (`DIR/STEM.EXT`).
+pub fn picture_paths(path: &Path) -> (PathBuf, PathBuf) {
+    let stem = path
+        .file_stem()
+        .map_or("flight".into(), |s| s.to_string_lossy().into_owned());
+    let ext = path
+        .extension()
+        .map_or("svg".into(), |e| e.to_string_lossy().into_owned());
+    let dir = path.parent().unwrap_or(Path::new(""));
+    (
+        dir.join(format!("{stem}_side.{ext}")),
+        dir.join(format!("{stem}_top.{ext}")),
+    )
+}
+
+/// Writes the side and top views of `traj` flown by `model` beside `path`; returns their
+/// paths.
+pub fn write_flight_picture(
+    path: &Path,
+    title: &str,
+    model: &Quadrotor,
+    traj: &Trajectory,
+) -> Result<(PathBuf, PathBuf)> {
+    let (side, top) = picture_paths(path);
+    let n = traj.t.len();
+    let horizontal = |x: &[f64]| x[0].hypot(x[1]);
+    let path_series = |f: &dyn Fn(&[f64]) -> (f64, f64)| Series {
+        markers: false,
+        errors: Vec::new(),
+        color: Some(0),
+        label: "vehicle path".into(),
+        points: traj.states.iter().map(|x| f(x)).collect(),
+    };
+    // Snapshots spread over the airborne rows (or all rows if it never flew).
+    let airborne: Vec<usize> = (0..n).filter(|&i| !traj.on_ground[i]).collect();
+    let rows = if airborne.is_empty() {
+        (0..n).collect()
+    } else {
+        airborne
+    };
+    let picks: Vec<usize> = (0..SNAPSHOTS.min(rows.len()))
+        .map(|k| rows[(k * (rows.len() - 1)) / (SNAPSHOTS - 1).max(1)])
+        .collect();
+    let off = model.tether_offset();
+    let cables: Vec<(f64, Vec<[f64; 3]>)> = picks
+        .iter()
+        .map(|&i| {
+            let x = &traj.states[i];
+            let pts =
+                model
+                    .tether
+                    .shape([x[0], x[1], x[2]], &traj.outputs[i].tether, &x[off..], 60);
+            (traj.t[i], pts)
+        })
+        .filter(|(_, p)| !p.is_empty())
+        .collect();
+    let cable_series = |f: &dyn Fn(&[f64; 3]) -> (f64, f64)| -> Vec<Series> {
+        cables
+            .iter()
+            .enumerate()
+            .map(|(k, (t, pts))| Series {
+                markers: false,
+                errors: Vec::new(),
+                color: Some(k + 1),
+                label: format!(
+                    "cable at t = {} s",
+                    crate::human::num((t * 10.0).round() / 10.0)
+                ),
+                points: pts.iter().map(f).collect(),
+            })
+            .collect()
+    };
+    let mut side_series = vec![path_series(&|x| (horizontal(x), x[2]))];
+    side_series.extend(cable_series(&|p| (p[0].hypot(p[1]), p[2])));
+    let mut top_series = vec![path_series(&|x| (x[0], x[1]))];
+    top_series.extend(cable_series(&|p| (p[0], p[1])));
+    let cable_note = if cables.is_empty() { " (no cable)" } else { "" };
+    write_figure(
+        &side,
+        &Figure {
+            title: &format!("{title}: side view, winch at 0{cable_note}"),
+            x_label: "horizontal distance from the winch (m)",
+            log_x: false,
+            categories: Vec::new(),
+            panels: vec![Panel {
+                y_label: "height (m)".into(),
+                series: side_series,
+                band: None,
+            }],
+        },
+    )?;
+    write_figure(
+        &top,
+        &Figure {
+            title: &format!("{title}: from above, winch at (0, 0){cable_note}"),
+            x_label: "x, north (m)",
+            log_x: false,
+            categories: Vec::new(),
+            panels: vec![Panel {
+                y_label: "y, east (m)".into(),
+                series: top_series,
+                band: None,
+            }],
+        },
+    )?;
+    Ok((side, top))
+}
