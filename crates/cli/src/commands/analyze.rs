@@ -76,7 +76,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
     let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
     let panels = (0..6)
         .map(|k| Panel {
-            y_label: format!("γ_{}", names[k]),
+            y_label: format!("γ({}) (1/s)", names[k]),
             series: windows
                 .iter()
                 .filter_map(|w| {

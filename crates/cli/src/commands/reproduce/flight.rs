@@ -105,7 +105,8 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 cell(p.model.map(|m| m[c])),
                 cell(data_lambda(p, c, dt)),
                 r2,
-                format!("{:.4}", d.std),
+                // Positions in m, angles in rad: the unit on each row.
+                format!("{:.4} {}", d.std, if c < 3 { "m" } else { "rad" }),
                 note.into(),
             ]);
             chans.insert(

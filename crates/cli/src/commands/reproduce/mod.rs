@@ -77,7 +77,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             markers: false,
             errors: Vec::new(),
             color: None,
-            label: format!("γ_{}", names[k]),
+            label: format!("γ({})", names[k]),
             points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
         })
         .collect();

@@ -56,7 +56,7 @@ fn channel_header() -> Vec<String> {
     let mut h = vec!["case".to_string()];
     h.extend(
         [
-            "γ_x", "γ_y", "γ_z", "γ_φ", "γ_θ", "γ_ψ", "λ1", "Σλ", "max s.e.",
+            "γ(x)", "γ(y)", "γ(z)", "γ(φ)", "γ(θ)", "γ(ψ)", "λ1", "Σλ", "max s.e.",
         ]
         .iter()
         .map(|s| s.to_string()),
