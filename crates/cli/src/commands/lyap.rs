@@ -385,12 +385,18 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
             .map(|(t, row)| (*t, row[j]))
             .collect(),
     };
+    // Per unit of the system's time (1/s when it is in seconds), or per iteration.
+    let unit = if sys.kind == SystemKind::Map {
+        "per iteration"
+    } else {
+        "1/time unit"
+    };
     let panels = if k <= 8 {
         (0..k)
             .map(|j| {
                 let se = stderr_of(s.unsorted[j]);
                 Panel {
-                    y_label: format!("λ{}", j + 1),
+                    y_label: format!("λ{} ({unit})", j + 1),
                     series: vec![series_of(j)],
                     band: Some((s.unsorted[j], if se.is_finite() { 2.0 * se } else { 0.0 })),
                 }
@@ -398,7 +404,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
             .collect()
     } else {
         vec![Panel {
-            y_label: "running estimate".into(),
+            y_label: format!("running estimate ({unit})"),
             series: (0..k).map(series_of).collect(),
             band: None,
         }]
@@ -406,7 +412,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
     let x_label = if sys.kind == SystemKind::Map {
         "iterations after the transient"
     } else {
-        "time after the transient"
+        "time after the transient (the system's time unit)"
     };
     write_figure(
         path,

@@ -266,9 +266,7 @@ where
                     .label_style(("sans-serif", 14))
                     .y_labels(5)
                     .y_label_formatter(&y_tick);
-                if !fig.log_x {
-                    mesh.x_label_formatter(&x_tick);
-                }
+                mesh.x_label_formatter(&x_tick);
                 if !categories.is_empty() {
                     // Ticks every half: the names at the whole positions.
                     mesh.x_labels(2 * categories.len() + 1).disable_x_mesh();
