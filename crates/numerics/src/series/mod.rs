@@ -26,7 +26,7 @@ pub use embedding::{
 };
 pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
-pub use periodicity::{PERIODIC_LINE_SHARE, Periodicity, periodicity};
+pub use periodicity::{MIN_CYCLES, PERIODIC_LINE_SHARE, Periodicity, periodicity};
 pub use rosenstein::{Divergence, RosensteinSettings, rosenstein};
 
 /// Why a time-series estimate failed.
