@@ -72,14 +72,36 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             .collect()
     };
     let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
-    let channels = (0..6)
-        .map(|k| Series {
-            markers: false,
-            errors: Vec::new(),
-            color: None,
-            label: format!("γ({})", names[k]),
-            points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
-        })
+    // A sweep: each line with a marker on every computed tension (and ±1 s.e. for λ1).
+    let marked = |lines: Vec<Series>, errors: Vec<Vec<f64>>| -> Vec<Series> {
+        let dots: Vec<Series> = lines
+            .iter()
+            .enumerate()
+            .map(|(k, l)| Series {
+                markers: true,
+                errors: errors.get(k).cloned().unwrap_or_default(),
+                color: Some(k),
+                label: String::new(),
+                points: l.points.clone(),
+            })
+            .collect();
+        lines.into_iter().chain(dots).collect()
+    };
+    let channels = marked(
+        (0..6)
+            .map(|k| Series {
+                markers: false,
+                errors: Vec::new(),
+                color: None,
+                label: format!("γ({})", names[k]),
+                points: pts(&|w| w.spectrum.as_ref().unwrap().unsorted[k]),
+            })
+            .collect(),
+        Vec::new(),
+    );
+    let lam1_se: Vec<f64> = pts(&|w| w.spectrum.as_ref().unwrap().stderr[0])
+        .into_iter()
+        .map(|(_, e)| e)
         .collect();
     let panels = vec![
         Panel {
@@ -89,22 +111,25 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
         },
         Panel {
             y_label: "spectrum (1/s)".into(),
-            series: vec![
-                Series {
-                    markers: false,
-                    errors: Vec::new(),
-                    color: None,
-                    label: "λ1".into(),
-                    points: pts(&lam1),
-                },
-                Series {
-                    markers: false,
-                    errors: Vec::new(),
-                    color: None,
-                    label: "λ12".into(),
-                    points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
-                },
-            ],
+            series: marked(
+                vec![
+                    Series {
+                        markers: false,
+                        errors: Vec::new(),
+                        color: None,
+                        label: "λ1 (± 1 s.e.)".into(),
+                        points: pts(&lam1),
+                    },
+                    Series {
+                        markers: false,
+                        errors: Vec::new(),
+                        color: None,
+                        label: "λ12".into(),
+                        points: pts(&|w| *w.spectrum.as_ref().unwrap().exponents.last().unwrap()),
+                    },
+                ],
+                vec![lam1_se],
+            ),
             band: None,
         },
     ];
