@@ -50,6 +50,15 @@ pub fn read_columns_warning(path: &Path, names: &[&str], drop: bool) -> Result<C
     Ok(r)
 }
 
+/// Whether the CSV file at `path` has a column `name` in its header (false if it cannot
+/// be read: the read that follows reports why).
+pub fn has_column(path: &Path, name: &str) -> bool {
+    csv::Reader::from_path(path)
+        .ok()
+        .and_then(|mut r| r.headers().ok().map(|h| h.iter().any(|c| c.trim() == name)))
+        .unwrap_or(false)
+}
+
 /// A summary of dropped rows for a warning: their count and the first few lines.
 pub fn dropped_summary(dropped: &[usize]) -> String {
     let shown: Vec<String> = dropped.iter().take(5).map(|l| l.to_string()).collect();

@@ -238,15 +238,7 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
     // The torque column named, or `torque` if the file has one, or none (thrust only).
     let torque_column = match &a.torque_column {
         Some(c) => Some(c.clone()),
-        None => csv::Reader::from_path(&a.bench)
-            .ok()
-            .and_then(|mut r| {
-                r.headers()
-                    .ok()
-                    .map(|h| h.iter().any(|c| c.trim() == "torque"))
-            })
-            .unwrap_or(false)
-            .then(|| "torque".to_string()),
+        None => crate::table::has_column(&a.bench, "torque").then(|| "torque".to_string()),
     };
     let mut names = vec![a.rpm_column.as_str(), a.thrust_column.as_str()];
     names.extend(torque_column.as_deref());

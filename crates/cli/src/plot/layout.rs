@@ -88,35 +88,16 @@ pub(super) fn emptiest_corner(
     log_x: bool,
     h: f64,
 ) -> SeriesLabelPosition {
-    let fx = |x: f64| {
-        if log_x {
-            (x.ln() - x0.ln()) / (x1.ln() - x0.ln())
-        } else {
-            (x - x0) / (x1 - x0)
-        }
-    };
-    let fy = |y: f64| (y - y0) / (y1 - y0);
     let corners = [
-        (SeriesLabelPosition::UpperRight, (0.62, 1.0), (1.0 - h, 1.0)),
-        (SeriesLabelPosition::UpperLeft, (0.0, 0.38), (1.0 - h, 1.0)),
-        (SeriesLabelPosition::LowerRight, (0.62, 1.0), (0.0, h)),
-        (SeriesLabelPosition::LowerLeft, (0.0, 0.38), (0.0, h)),
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
     ];
-    let count = |(xa, xb): (f64, f64), (ya, yb): (f64, f64)| {
-        p.series
-            .iter()
-            .flat_map(|s| &s.points)
-            .filter(|pt| keep(log_x)(pt))
-            .filter(|(x, y)| {
-                let (u, v) = (fx(*x), fy(*y));
-                (xa..=xb).contains(&u) && (ya..=yb).contains(&v)
-            })
-            .count()
-    };
     // Ties go to the first (upper right, then upper left, …).
     let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
-    for (pos, xs, ys) in corners {
-        let n = count(xs, ys);
+    for pos in corners {
+        let n = corner_count(p, (x0, x1), (y0, y1), log_x, &pos, h);
         if n < best.0 {
             best = (n, pos);
         }

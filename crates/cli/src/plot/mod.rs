@@ -231,7 +231,7 @@ where
     let categories = &fig.categories;
     for (i, (panel, area)) in fig.panels.iter().zip(areas.iter()).enumerate() {
         let last = i + 1 == fig.panels.len();
-        let ((y0, y1), clipped) = y_range(panel, fig.log_x, x0);
+        let ((y0, y1), _clipped) = y_range(panel, fig.log_x, x0);
         // The legend's height as a share of the plotting area (rows of 14 px text).
         let plot_px = area.dim_in_pixel().1 as f64 - if last { 74.0 } else { 50.0 };
         let legend_h = ((entries(panel) as f64 * 19.0 + 14.0) / plot_px.max(40.0)).min(1.0);
@@ -382,7 +382,6 @@ where
                             .map_err(err)?;
                     }
                 }
-                let _ = clipped;
                 chart
                     .configure_series_labels()
                     .position(emptiest_corner(

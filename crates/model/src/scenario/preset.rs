@@ -49,14 +49,18 @@ use super::{
 };
 use crate::vehicle::{Environment, Vehicle};
 
-/// The paper's Case 1 flight: takeoff with the rotors ramped 0 → 10,800 rpm, hover at the
-/// open-loop equilibrium of 100 m, landing.
-pub fn paper() -> ScenarioFile {
-    let phase = |name: &str, start: f64, end: f64| PhaseFile {
+/// A named window `start..end` (s).
+fn phase(name: &str, start: f64, end: f64) -> PhaseFile {
+    PhaseFile {
         name: name.into(),
         start,
         end,
-    };
+    }
+}
+
+/// The paper's Case 1 flight: takeoff with the rotors ramped 0 → 10,800 rpm, hover at the
+/// open-loop equilibrium of 100 m, landing.
+pub fn paper() -> ScenarioFile {
     let hover = [HOVER_RPM; 4];
     let row = |t: f64, rpm: [f64; 4]| vec![t, rpm[0], rpm[1], rpm[2], rpm[3]];
     ScenarioFile {
@@ -116,11 +120,6 @@ pub fn paper() -> ScenarioFile {
 /// at 93–113 s, in light Dryden turbulence with sensor noise; vehicle, tether and air as in
 /// [`paper`].
 pub fn paper_flight() -> ScenarioFile {
-    let phase = |name: &str, start: f64, end: f64| PhaseFile {
-        name: name.into(),
-        start,
-        end,
-    };
     let base = paper();
     ScenarioFile {
         wind: WindFile {

@@ -173,10 +173,7 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
         (None, Some(dt)) => bail!("--dt must be positive, got {dt}"),
         (None, None) => {
             // A column `t` is the time, as in flightlog's files.
-            let has_t = csv::Reader::from_path(&a.file)
-                .ok()
-                .and_then(|mut r| r.headers().ok().map(|h| h.iter().any(|c| c.trim() == "t")))
-                .unwrap_or(false);
+            let has_t = crate::table::has_column(&a.file, "t");
             if has_t && a.column != "t" {
                 return from_time_column(a, "t");
             }
