@@ -23,11 +23,11 @@ struct Cli {
     quiet: bool,
     /// Largest number of integration steps (or map iterations) one run may take; runs
     /// that would take more are refused before they start.
-    #[arg(long, global = true, value_name = "N", default_value_t = tetherlyap_numerics::limits::DEFAULT_STEPS)]
+    #[arg(long, global = true, value_name = "N", default_value = "2e9")]
     max_steps: f64,
-    /// Largest memory (GB) one run may allocate for its tables and grids; larger requests
-    /// are refused before anything is allocated.
-    #[arg(long, global = true, value_name = "GB", default_value_t = tetherlyap_numerics::limits::DEFAULT_BYTES / 1e9)]
+    /// Largest memory (GB, 10⁹ bytes) one run may allocate for its tables and grids;
+    /// larger requests are refused before anything is allocated [default: 4.295, i.e. 4 GiB].
+    #[arg(long, global = true, value_name = "GB", hide_default_value = true, default_value_t = tetherlyap_numerics::limits::DEFAULT_BYTES / 1e9)]
     max_memory: f64,
     #[command(subcommand)]
     command: Command,
@@ -101,5 +101,22 @@ fn main() {
         // `{:#}` prints the chain of causes and never a backtrace.
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::{CommandFactory, Parser};
+
+    #[test]
+    fn the_command_line_is_well_formed_and_its_defaults_are_the_librarys() {
+        Cli::command().debug_assert();
+        let cli = Cli::parse_from(["tetherlyap", "man"]);
+        assert_eq!(cli.max_steps, tetherlyap_numerics::limits::DEFAULT_STEPS);
+        assert_eq!(
+            cli.max_memory * 1e9,
+            tetherlyap_numerics::limits::DEFAULT_BYTES
+        );
     }
 }

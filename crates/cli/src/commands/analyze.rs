@@ -62,7 +62,7 @@ fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
     header.extend((0..s.unsorted.len()).map(state_name));
     out.write_record(&header)?;
     for (t, row) in s.history.t.iter().zip(&s.history.values) {
-        let mut rec = vec![t.to_string()];
+        let mut rec = vec![crate::human::num(*t)];
         rec.extend(row.iter().map(|x| x.to_string()));
         out.write_record(&rec)?;
     }

@@ -64,10 +64,10 @@ pub struct LyapArgs {
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorKind,
     /// Relative tolerance of dopri5.
-    #[arg(long, default_value_t = 1e-8, value_name = "R")]
+    #[arg(long, default_value = "1e-8", value_name = "R")]
     pub rtol: f64,
     /// Absolute tolerance of dopri5.
-    #[arg(long, default_value_t = 1e-10, value_name = "A")]
+    #[arg(long, default_value = "1e-10", value_name = "A")]
     pub atol: f64,
     /// Batches for the batch-means standard errors.
     #[arg(long, default_value_t = 20)]
@@ -355,7 +355,7 @@ fn write_history(path: &Path, s: &Spectrum) -> Result<()> {
     header.extend((1..=k).map(|i| format!("lambda{i}")));
     w.write_record(&header)?;
     for (t, row) in s.history.t.iter().zip(&s.history.values) {
-        let mut rec = vec![t.to_string()];
+        let mut rec = vec![crate::human::num(*t)];
         rec.extend(row.iter().map(|v| v.to_string()));
         w.write_record(&rec)?;
     }

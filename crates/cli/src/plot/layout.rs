@@ -157,26 +157,52 @@ fn corner_count(
         .count()
 }
 
-/// For each series, the label of an earlier one it coincides with (the same x and y
-/// within a thousandth of the panel's height at every point), if any: a legend entry for
-/// a line the reader cannot see says so.
-pub(super) fn coincident(series: &[Series], height: f64) -> Vec<Option<String>> {
+/// For each series, the index of an earlier one it coincides with, if any: a legend entry
+/// for a line the reader cannot see says so. Two series coincide where their y agree
+/// within a thousandth of the panel's height at every point of one inside the other's x
+/// range (the other interpolated linearly when its x increase, compared point by point
+/// otherwise), that overlap covering at least half of each.
+pub(super) fn coincident(series: &[Series], height: f64) -> Vec<Option<usize>> {
     let tol = 1e-3 * height.abs();
     (0..series.len())
         .map(|k| {
             let a = &series[k].points;
             series[..k]
                 .iter()
-                .find(|b| {
-                    !a.is_empty()
-                        && b.points.len() == a.len()
-                        && a.iter()
-                            .zip(&b.points)
-                            .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tol)
-                })
-                .map(|b| b.label.clone())
+                .position(|b| covers(a, &b.points, tol) && covers(&b.points, a, tol))
         })
         .collect()
+}
+
+/// Whether `b` passes within `tol` of the points of `a` inside its x range, and those are
+/// at least half of `a`.
+fn covers(a: &[(f64, f64)], b: &[(f64, f64)], tol: f64) -> bool {
+    if a.is_empty() || b.is_empty() {
+        return false;
+    }
+    let increasing = b.windows(2).all(|w| w[1].0 > w[0].0);
+    if !increasing {
+        return a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tol);
+    }
+    let (lo, hi) = (b[0].0, b[b.len() - 1].0);
+    let mut inside = 0;
+    for &(x, y) in a.iter().filter(|p| p.0 >= lo && p.0 <= hi) {
+        let j = b.partition_point(|q| q.0 < x).min(b.len() - 1);
+        let v = if j == 0 || b[j].0 == x {
+            b[j].1
+        } else {
+            let (p, q) = (b[j - 1], b[j]);
+            p.1 + (q.1 - p.1) * (x - p.0) / (q.0 - p.0)
+        };
+        if (v - y).abs() > tol {
+            return false;
+        }
+        inside += 1;
+    }
+    2 * inside >= a.len()
 }
 
 #[cfg(test)]
@@ -228,9 +254,14 @@ mod tests {
         let a = series("γ_x", vec![(1.0, 0.5), (2.0, 0.6)]);
         let b = series("γ_y", vec![(1.0, 0.5), (2.0, 0.6000001)]);
         let c = series("γ_z", vec![(1.0, 0.1), (2.0, 0.2)]);
+        // A longer line on the same path, sampled elsewhere: it coincides where both run.
+        let d = series("γ_φ", vec![(1.5, 0.55), (2.0, 0.6), (2.5, 0.65)]);
+        // On a tenth of the other: the legend could not claim it is hidden.
+        let e = series("γ_θ", vec![(3.0, 0.3), (4.0, 0.4)]);
+        let f = series("γ_ψ", (0..20).map(|i| (i as f64, 0.1 * i as f64)).collect());
         assert_eq!(
-            coincident(&[a, b, c], 1.0),
-            vec![None, Some("γ_x".to_string()), None]
+            coincident(&[a, b, c, d, f, e], 1.0),
+            vec![None, Some(0), None, Some(0), None, None]
         );
     }
 }

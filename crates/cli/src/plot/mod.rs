@@ -66,7 +66,7 @@ pub struct Figure<'a> {
 }
 
 /// Okabe–Ito's palette (distinguishable with the common colour-vision deficiencies),
-/// black first, yellow last (weak on white).
+/// blue first, yellow last (weak on white).
 const COLORS: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
@@ -84,6 +84,32 @@ enum Dash {
     Solid,
     Dashed,
     Dotted,
+}
+
+/// The palette's colours by name, as a legend refers to them.
+const COLOR_NAMES: [&str; 8] = [
+    "blue",
+    "vermilion",
+    "green",
+    "purple",
+    "sky-blue",
+    "orange",
+    "black",
+    "yellow",
+];
+
+/// How a reader finds series `look` on the figure: "the dashed vermilion line".
+fn look_name(look: usize, markers: bool) -> String {
+    let color = COLOR_NAMES[look % COLORS.len()];
+    if markers {
+        return format!("the {color} markers");
+    }
+    let style = match dash(look) {
+        Dash::Solid => "solid",
+        Dash::Dashed => "dashed",
+        Dash::Dotted => "dotted",
+    };
+    format!("the {style} {color} line")
 }
 
 fn dash(k: usize) -> Dash {
@@ -334,8 +360,12 @@ where
                             )),
                         }
                     };
-                    let label = match &same[k] {
-                        Some(other) => format!("{} (coincides with {other})", s.label),
+                    let label = match same[k] {
+                        Some(j) => {
+                            let other = &panel.series[j];
+                            let under = look_name(other.color.unwrap_or(j), other.markers);
+                            format!("{} (coincides with {under})", s.label)
+                        }
                         None => s.label.clone(),
                     };
                     // The legend shows what the series draws: a marker or the line's style.

@@ -158,7 +158,7 @@ pub(super) fn write_outputs(
         .with_context(|| format!("cannot write {}", dir.join("log.csv").display()))?;
     w.write_record(std::iter::once("t").chain(tetherlyap_model::quadrotor::CHANNEL_NAMES))?;
     for i in 0..log.t.len() {
-        let mut row = vec![log.t[i].to_string()];
+        let mut row = vec![crate::human::num(log.t[i])];
         row.extend(log.channels.iter().map(|c| c[i].to_string()));
         w.write_record(row)?;
     }

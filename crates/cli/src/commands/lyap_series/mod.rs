@@ -313,7 +313,11 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             csv::Writer::from_path(p).with_context(|| format!("cannot write {}", p.display()))?;
         w.write_record(["k", "t", "mean_ln_divergence"])?;
         for (k, v) in d.curve.iter().enumerate() {
-            w.write_record([k.to_string(), (k as f64 * dt).to_string(), v.to_string()])?;
+            w.write_record([
+                k.to_string(),
+                crate::human::num(k as f64 * dt),
+                v.to_string(),
+            ])?;
         }
         w.flush()?;
     }
