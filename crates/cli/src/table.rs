@@ -53,10 +53,20 @@ pub fn read_columns_warning(path: &Path, names: &[&str], drop: bool) -> Result<C
 /// Whether the CSV file at `path` has a column `name` in its header (false if it cannot
 /// be read: the read that follows reports why).
 pub fn has_column(path: &Path, name: &str) -> bool {
+    header(path).iter().any(|c| c == name)
+}
+
+/// The column names of the CSV file at `path`, trimmed (none if it cannot be read: the
+/// read that follows reports why).
+pub fn header(path: &Path) -> Vec<String> {
     csv::Reader::from_path(path)
         .ok()
-        .and_then(|mut r| r.headers().ok().map(|h| h.iter().any(|c| c.trim() == name)))
-        .unwrap_or(false)
+        .and_then(|mut r| {
+            r.headers()
+                .ok()
+                .map(|h| h.iter().map(|c| c.trim().to_string()).collect())
+        })
+        .unwrap_or_default()
 }
 
 /// A summary of dropped rows for a warning: their count and the first few lines.
@@ -109,6 +119,9 @@ pub fn read_columns_from(
         .headers()
         .with_context(|| format!("{shown}: no header line"))?
         .clone();
+    if header.iter().all(str::is_empty) {
+        bail!("{shown}: no header line (expected a CSV file whose first line names its columns)");
+    }
     let idx: Vec<usize> = names
         .iter()
         .map(|n| {

@@ -6,6 +6,12 @@ mod common;
 use common::run;
 use serde_json::Value;
 
+fn write(name: &str, text: &str) -> String {
+    let p = common::scratch("lyap-series").join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
 #[test]
 fn logistic_series_gives_ln_2_per_sample() {
     let dir = std::env::temp_dir().join(format!("tetherlyap-series-{}", std::process::id()));
@@ -281,4 +287,82 @@ fn a_t_column_is_the_time_by_default() {
         !out.status.success() && err.contains("--time-column") && err.contains("bare.csv"),
         "{err}"
     );
+}
+
+/// `lyap-series` warns that a periodic series' slope is no exponent (issue 12), and says
+/// so in its JSON; a chaotic series gets no warning.
+#[test]
+fn lyap_series_warns_on_a_periodic_series() {
+    let mut sine = String::from("t,x\n");
+    for i in 0..300 {
+        let t = i as f64 * 0.01;
+        sine.push_str(&format!(
+            "{t},{}\n",
+            (2.0 * std::f64::consts::PI * 1.3 * t).sin()
+        ));
+    }
+    let sine = write("sine.csv", &sine);
+    let args = ["lyap-series", &sine, "--column", "x", "--time-column", "t"];
+    let out = common::run(&args);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("looks periodic"));
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    assert_eq!(common::json(&with_json)["periodic"], true);
+    let mut logistic = String::from("t,x\n");
+    let mut v = 0.3f64;
+    for i in 0..2000 {
+        v = 3.9 * v * (1.0 - v);
+        logistic.push_str(&format!("{},{v}\n", i as f64 * 0.01));
+    }
+    let logistic = write("logistic.csv", &logistic);
+    let out = common::run(&[
+        "lyap-series",
+        &logistic,
+        "--column",
+        "x",
+        "--time-column",
+        "t",
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("periodic"));
+}
+
+/// Without --column the series is the file's one column besides the time (issue 12); with
+/// several the message lists them; an empty file is named as such, a missing one as missing.
+#[test]
+fn the_series_column_is_found_or_asked_for() {
+    let mut one = String::from("t,x\n");
+    let mut v = 0.3f64;
+    for i in 0..2000 {
+        v = 3.9 * v * (1.0 - v);
+        one.push_str(&format!("{},{v}\n", i as f64 * 0.01));
+    }
+    let one = write("one.csv", &one);
+    let out = run(&["lyap-series", &one]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && stdout.contains("series        x of"),
+        "{stdout}"
+    );
+    let two = write("two.csv", "t,x,y\n0,1,2\n0.1,2,3\n");
+    let out = run(&["lyap-series", &two]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--column") && err.contains("t, x, y"),
+        "{err}"
+    );
+    let empty = write("empty.csv", "");
+    for args in [
+        vec!["lyap-series", &empty],
+        vec!["lyap-series", &empty, "--column", "x"],
+    ] {
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains("no header line"),
+            "{err}"
+        );
+    }
+    let out = run(&["lyap-series", "/nonexistent/series.csv"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot read /nonexistent/series.csv"), "{err}");
 }

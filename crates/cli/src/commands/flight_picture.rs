@@ -44,8 +44,13 @@ pub fn write_flight_picture(
         label: "vehicle path".into(),
         points: traj.states.iter().map(|x| f(x)).collect(),
     };
-    // Snapshots spread over the airborne rows (or all rows if it never flew).
-    let airborne: Vec<usize> = (0..n).filter(|&i| !traj.on_ground[i]).collect();
+    // Snapshots spread over the airborne rows (or all rows if it never flew), leaving out
+    // the lowest tenth of the climb, where the cable is too short to show a shape.
+    let highest = traj.states.iter().map(|x| x[2]).fold(0.0, f64::max);
+    let low = 0.1 * highest;
+    let airborne: Vec<usize> = (0..n)
+        .filter(|&i| !traj.on_ground[i] && traj.states[i][2] > low)
+        .collect();
     let rows = if airborne.is_empty() {
         (0..n).collect()
     } else {

@@ -256,9 +256,9 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
             p,
             &Figure {
                 title: if f.k_m.is_some() {
-                    "Rotor bench: residuals of F = k_F Ω² and M = k_M Ω²"
+                    "Rotor bench: residuals of the fits thrust ∝ Ω² and torque ∝ Ω²"
                 } else {
-                    "Rotor bench: residuals of F = k_F Ω² (no torque column)"
+                    "Rotor bench: residuals of the fit thrust ∝ Ω² (no torque column)"
                 },
                 x_label: "rotor speed (rpm)",
                 log_x: false,

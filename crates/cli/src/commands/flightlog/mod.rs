@@ -317,18 +317,20 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
     );
     for (p, r) in phases.iter().zip(&results) {
         println!("\n[{}] {:.3}–{:.3} s", p.name, p.start, p.end);
-        for (key, c) in CHANNELS.iter().zip(r) {
+        for (k, (key, c)) in CHANNELS.iter().zip(r).enumerate() {
+            // Positions in m, attitude angles in rad.
+            let unit = if k < 3 { "m" } else { "rad" };
+            let std = format!("std = {:>9.5} {unit:<3}", c.std);
             match &c.estimate {
                 Ok((s, d)) => println!(
-                    "  {key:>6}  λ = {:>10.5} 1/s   std = {:.5}   (m = {}, lag = {}, R² = {:.3}){}",
+                    "  {key:>6}  λ = {:>10.5} 1/s   {std}   (m = {}, lag = {}, R² = {:.3}){}",
                     d.per_sample / dt,
-                    c.std,
                     s.dim,
                     s.lag,
                     d.r2,
                     caution(c)
                 ),
-                Err(e) => println!("  {key:>6}  λ = —   std = {:.5}   ({e})", c.std),
+                Err(e) => println!("  {key:>6}  λ = {:>10} 1/s   {std}   ({e})", "—"),
             }
         }
     }

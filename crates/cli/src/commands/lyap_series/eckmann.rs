@@ -51,19 +51,22 @@ pub(super) fn run(
             p,
             &Figure {
                 title: &format!(
-                    "Eckmann spectrum: {} (d = {}, step {}, Theiler {})",
+                    "Eckmann spectrum: {} (d = {}, step {}, Theiler = {} samples)",
                     a.column, settings.matrix_dim, settings.step, settings.theiler
                 ),
-                x_label: "exponent index i",
+                x_label: "exponent",
                 log_x: false,
-                categories: Vec::new(),
+                categories: (1..=exponents.len()).map(|i| format!("λ{i}")).collect(),
                 panels: vec![Panel {
-                    y_label: "λ_i (1/s)".into(),
+                    y_label: "exponent (1/s)".into(),
                     series: vec![Series {
                         markers: true,
                         errors: Vec::new(),
                         color: None,
-                        label: format!("{} fits, {:.1} neighbours each", r.n, r.mean_neighbours),
+                        label: format!(
+                            "{} local fits, {:.1} neighbours on average",
+                            r.n, r.mean_neighbours
+                        ),
                         points,
                     }],
                     band: None,

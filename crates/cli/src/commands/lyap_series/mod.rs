@@ -47,12 +47,15 @@ pub enum LagMethod {
 }
 
 /// Arguments of `lyap-series`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct LyapSeriesArgs {
     /// CSV file with a header line.
     file: PathBuf,
-    /// Column holding the series.
-    #[arg(long)]
+    /// Column holding the series [default: the file's one column besides the time].
+    #[arg(long = "column", value_name = "COLUMN")]
+    column_arg: Option<String>,
+    /// The series' column: `--column`, or the one resolved from the header.
+    #[arg(skip)]
     column: String,
     /// Compute every embedding diagnostic (both lag criteria, false neighbours, Cao's
     /// statistics, the mean period), also those that choose no setting of this run.
@@ -162,6 +165,30 @@ fn from_time_column(a: &LyapSeriesArgs, tc: &str) -> Result<(Vec<f64>, f64, usiz
     Ok((cols[1].clone(), dt, dropped))
 }
 
+/// The series' column: `--column`, else the file's only column besides the time column
+/// (`--time-column`, else `t`).
+fn series_column(a: &LyapSeriesArgs) -> Result<String> {
+    if let Some(c) = &a.column_arg {
+        return Ok(c.clone());
+    }
+    std::fs::File::open(&a.file).with_context(|| format!("cannot read {}", a.file.display()))?;
+    let header = crate::table::header(&a.file);
+    let time = a.time_column.as_deref().unwrap_or("t");
+    let rest: Vec<&String> = header.iter().filter(|c| *c != time).collect();
+    match rest.as_slice() {
+        [one] => Ok((*one).clone()),
+        [] if header.is_empty() => bail!(
+            "{}: no header line (expected a CSV file whose first line names its columns)",
+            a.file.display()
+        ),
+        _ => bail!(
+            "{}: which column is the series? Give --column NAME (the file's columns: {})",
+            a.file.display(),
+            header.join(", ")
+        ),
+    }
+}
+
 /// Reads the series, its sampling interval and the number of rows dropped.
 fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
     match (&a.time_column, a.dt) {
@@ -174,7 +201,8 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
         (None, None) => {
             // A column `t` is the time, as in flightlog's files.
             let has_t = crate::table::has_column(&a.file, "t");
-            if has_t && a.column != "t" {
+            if (has_t && a.column != "t") || crate::table::header(&a.file).is_empty() {
+                // (Without a header the read says so.)
                 return from_time_column(a, "t");
             }
             bail!(
@@ -268,6 +296,10 @@ fn embedding_line(c: &Choice) -> String {
 /// Runs `lyap-series`.
 pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     let start = Instant::now();
+    let a = &LyapSeriesArgs {
+        column: series_column(a)?,
+        ..a.clone()
+    };
     if let Some(p) = &a.curve {
         check_file(p, &["csv"], "--curve")?;
     }
@@ -322,27 +354,29 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         w.flush()?;
     }
     if let Some(p) = &a.plot {
+        // Against time along the divergence (s), so that the slope reads in the text's 1/s.
         let curve = d
             .curve
             .iter()
             .enumerate()
-            .map(|(k, v)| (k as f64, *v))
+            .map(|(k, v)| (k as f64 * dt, *v))
             .collect();
         let fit = (d.fit_range.0..d.fit_range.1)
-            .map(|k| (k as f64, d.intercept + d.per_sample * k as f64))
+            .map(|k| (k as f64 * dt, d.intercept + d.per_sample * k as f64))
             .collect();
+        let name = if eps.is_some() { "Kantz" } else { "Rosenstein" };
         write_figure(
             p,
             &Figure {
                 title: &format!(
-                    "{method} divergence: {} (m = {}, lag = {}, Theiler = {})",
+                    "{name} divergence: {} (m = {}, lag = {}, Theiler = {} samples)",
                     a.column, settings.dim, settings.lag, settings.theiler
                 ),
-                x_label: "steps k (samples)",
+                x_label: "time along the divergence, k·dt (s)",
                 log_x: false,
                 categories: Vec::new(),
                 panels: vec![Panel {
-                    y_label: "⟨ln d(k)⟩".into(),
+                    y_label: "⟨ln d⟩".into(),
                     series: vec![
                         Series {
                             markers: false,
@@ -356,8 +390,12 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                             errors: Vec::new(),
                             color: None,
                             label: format!(
-                                "fit {}:{}, slope {:.4}/sample, R² {:.4}",
-                                d.fit_range.0, d.fit_range.1, d.per_sample, d.r2
+                                "fit on steps {}:{}: λ = {:.4} 1/s ({:.4} per sample), R² {:.4}",
+                                d.fit_range.0,
+                                d.fit_range.1,
+                                d.per_sample / dt,
+                                d.per_sample,
+                                d.r2
                             ),
                             points: fit,
                         },
