@@ -92,7 +92,21 @@ pub fn write_flight_picture(
     side_series.extend(cable_series(&|p| (p[0].hypot(p[1]), p[2])));
     let mut top_series = vec![path_series(&|x| (x[0], x[1]))];
     top_series.extend(cable_series(&|p| (p[0], p[1])));
-    let cable_note = if cables.is_empty() { " (no cable)" } else { "" };
+    let mut cable_note = if cables.is_empty() { " (no cable)" } else { "" }.to_string();
+    // A flight straight up and down draws a vertical line and a dot: say so.
+    let reach = traj
+        .states
+        .iter()
+        .map(|x| horizontal(x))
+        .chain(
+            cables
+                .iter()
+                .flat_map(|(_, p)| p.iter().map(|q| q[0].hypot(q[1]))),
+        )
+        .fold(0.0, f64::max);
+    if reach < 1e-3 {
+        cable_note.push_str(" (straight above the winch: no horizontal motion)");
+    }
     write_figure(
         &side,
         &Figure {

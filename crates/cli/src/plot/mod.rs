@@ -164,8 +164,13 @@ fn x_range(fig: &Figure<'_>) -> (f64, f64) {
     if !x0.is_finite() {
         return (1.0, 10.0);
     }
-    if x1 <= x0 {
-        x1 = if fig.log_x { x0 * 10.0 } else { x0 + 1.0 };
+    if x1 - x0 <= 1e-12 * x0.abs().max(1.0) {
+        // One x: centred, so that a vertical line is not drawn on the frame.
+        (x0, x1) = if fig.log_x {
+            (x0 / 3.0, x0 * 3.0)
+        } else {
+            (x0 - 1.0, x0 + 1.0)
+        };
     }
     if fig.log_x {
         x0 = x0.max(x1 / 10f64.powf(LOG_DECADES));
