@@ -27,6 +27,9 @@
 //! - **Flight logs**: [`flight_log::ulog::read`] reads a PX4 ULog file;
 //!   [`flight_log::FlightLog`] puts it on an even grid; [`flight_log::detect_phases`] and
 //!   [`flight_log::channel_stability`] give per-phase exponents from the data.
+//! - **Sweeps**: [`sweep::Sweep`] reads a sweep file (a base, axes over dotted keys);
+//!   [`sweep::evaluate`] computes one point, the same way for a local run, a shard or a
+//!   cluster task.
 //! - **The paper**: [`paper_cases`] holds its simulation cases, [`trim`] the hover
 //!   equilibrium, [`identify`] its parameter identification (eq. 29, rotor bench fits),
 //!   [`flight_test`] its flight-test comparison; [`paper_claims`] and [`flight_claims`]
@@ -57,6 +60,7 @@ pub mod rotors;
 pub mod scenario;
 pub mod schedule;
 pub mod simulate;
+pub mod sweep;
 pub mod tether;
 pub mod trim;
 pub mod vehicle;

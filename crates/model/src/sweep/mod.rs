@@ -1,0 +1,128 @@
+//! Parameter sweeps: a grid of points over dotted keys, each point a pure function of
+//! (sweep file, index). The local run, a shard, a Slurm array task and a library call all
+//! go through [`evaluate`], so that their numbers agree exactly whatever the order, the
+//! thread count or the machine.
+//!
+//! - [`Sweep`] (in `spec`): the sweep file, checked; points are numbered row-major over
+//!   the axes in file order (the last axis fastest), zipped axes moving together.
+//! - [`Compute`]: what a point computes, as named quantities. [`ScenarioCompute`] runs
+//!   `analyze`, `trim` or `simulate` on a scenario; the Lyapunov spectrum of a system is
+//!   computed where systems are loaded (the command line's `lyap`).
+//! - [`Row`]: one point's result, `ok` with its quantities or `failed` with the error.
+//! - [`shard_of`]: which of N shards runs a point (index mod N).
+
+mod scenario_compute;
+mod spec;
+
+pub use scenario_compute::ScenarioCompute;
+pub use spec::{Axis, BaseSource, ComputeKind, Sweep};
+
+use crate::scenario::overrides::Override;
+use std::time::Instant;
+
+/// A bad sweep file: where, which key, what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{source_name}: {key}: {message}")]
+pub struct SweepError {
+    /// The sweep file's path.
+    pub source_name: String,
+    /// The key (`base.compute`, `axis[1]`, `toml` for a syntax error).
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl SweepError {
+    fn new(source_name: &str, key: &str, message: impl Into<String>) -> Self {
+        Self {
+            source_name: source_name.into(),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// What a sweep point computes: named quantities from the point's overrides.
+pub trait Compute: Sync {
+    /// Names of the quantities, in order (CSV column names; none ends in `_s`).
+    fn columns(&self) -> Vec<String>;
+    /// The quantities at one point; an error is the point's failure, as a message.
+    fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String>;
+}
+
+/// Whether a point finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Computed.
+    Ok,
+    /// Failed; the row's error says why.
+    Failed,
+}
+
+impl Status {
+    /// `ok` or `failed`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+/// One point's result.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Row {
+    /// Point index (row-major over the axes).
+    pub index: usize,
+    /// The axes' values at the point, in axis order.
+    pub values: Vec<toml::Value>,
+    /// `ok` or `failed`.
+    pub status: Status,
+    /// The error of a failed point (empty when ok).
+    pub error: String,
+    /// The quantities ([`Compute::columns`]); NaN where a point has no value.
+    pub quantities: Vec<f64>,
+    /// Wall time of the point (s): the only number that differs between runs.
+    pub wall_s: f64,
+}
+
+/// Point `index` of `sweep`, computed by `compute`: the one function every way of running
+/// a sweep calls.
+pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
+    let start = Instant::now();
+    let n = compute.columns().len();
+    let (status, error, quantities) = if index >= sweep.len() {
+        (
+            Status::Failed,
+            format!("no point {index}: the sweep has {}", sweep.len()),
+            vec![f64::NAN; n],
+        )
+    } else {
+        match compute.run(&sweep.overrides(index)) {
+            Ok(q) => (Status::Ok, String::new(), q),
+            Err(e) => (Status::Failed, e, vec![f64::NAN; n]),
+        }
+    };
+    Row {
+        index,
+        values: if index < sweep.len() {
+            sweep.values(index)
+        } else {
+            Vec::new()
+        },
+        status,
+        error,
+        quantities,
+        wall_s: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// The shard (of `shards`) that runs point `index`: `index mod shards`, so that every
+/// shard gets points from all over the grid (costs vary smoothly along an axis).
+pub fn shard_of(index: usize, shards: usize) -> usize {
+    index % shards.max(1)
+}
+
+#[cfg(test)]
+mod tests;

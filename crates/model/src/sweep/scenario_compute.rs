@@ -1,0 +1,229 @@
+//! Sweep points on a scenario: `analyze` (the airborne window's spectrum, channel
+//! exponents and optionally a Δγ), `trim` or `simulate`. Keys under `analyze.` or `trim.`
+//! set the computation (`analyze.tau`, `trim.altitude`, `trim.rpm`); every other key is a
+//! scenario override.
+
+use super::{BaseSource, Compute, ComputeKind, Sweep, SweepError};
+use crate::analysis::{AnalysisSettings, DeltaGamma, analyze};
+use crate::quadrotor::CHANNEL_NAMES;
+use crate::scenario::overrides::Override;
+use crate::scenario::{Scenario, ScenarioFile};
+use crate::simulate::{Event, simulate};
+use crate::trim::{equilibrium_altitude, hover_rpm};
+
+/// Where sweep overrides come from, in messages.
+const ORIGIN: &str = "sweep";
+
+/// A scenario computation for sweep points.
+#[derive(Debug, Clone)]
+pub struct ScenarioCompute {
+    table: toml::Table,
+    source_name: String,
+    kind: ComputeKind,
+    delta_gamma: Option<(String, String)>,
+}
+
+impl ScenarioCompute {
+    /// The computation of `sweep` (a preset or scenario base), checked on its first point
+    /// so that a bad base or fixed override fails before any point runs.
+    pub fn new(sweep: &Sweep) -> Result<Self, SweepError> {
+        let (table, source_name) = match &sweep.base {
+            BaseSource::Preset(name) => {
+                let file = ScenarioFile::preset(name)
+                    .map_err(|e| SweepError::new("sweep", "base.preset", e.message.clone()))?;
+                (file.to_table(), format!("preset {name}"))
+            }
+            BaseSource::Scenario { path, text } => {
+                let shown = path.display().to_string();
+                let table = toml::from_str(text).map_err(|e: toml::de::Error| {
+                    SweepError::new(&shown, "toml", e.to_string().trim_end())
+                })?;
+                (table, shown)
+            }
+            BaseSource::System { .. } => {
+                return Err(SweepError::new(
+                    "sweep",
+                    "base.system",
+                    "a system is computed by `lyap`, not on a scenario",
+                ));
+            }
+        };
+        let c = Self {
+            table,
+            source_name,
+            kind: sweep.compute,
+            delta_gamma: sweep.delta_gamma.clone(),
+        };
+        c.scenario(&sweep.overrides(0))
+            .map_err(|e| SweepError::new("sweep", "base", e))?;
+        Ok(c)
+    }
+
+    /// The scenario with the scenario overrides among `overrides`, and the computation's own
+    /// settings (`analyze.*`, `trim.*`) by key.
+    fn split(&self, overrides: &[Override]) -> Result<(Scenario, Vec<(String, f64)>), String> {
+        let (own, rest): (Vec<&Override>, Vec<&Override>) = overrides
+            .iter()
+            .partition(|o| o.key.starts_with("analyze.") || o.key.starts_with("trim."));
+        let mut settings = Vec::new();
+        for o in own {
+            let allowed: &[&str] = match self.kind {
+                ComputeKind::Analyze => &["analyze.tau"],
+                ComputeKind::Trim => &["trim.altitude", "trim.rpm"],
+                _ => &[],
+            };
+            if !allowed.contains(&o.key.as_str()) {
+                return Err(format!(
+                    "{}: unknown setting for compute = \"{}\" (known: {})",
+                    o.key,
+                    kind_name(self.kind),
+                    if allowed.is_empty() {
+                        "none".to_string()
+                    } else {
+                        allowed.join(", ")
+                    }
+                ));
+            }
+            let v = match &o.value {
+                toml::Value::Float(v) => *v,
+                toml::Value::Integer(v) => *v as f64,
+                other => return Err(format!("{}: expected a number, got {other}", o.key)),
+            };
+            settings.push((o.key.clone(), v));
+        }
+        let rest: Vec<Override> = rest.into_iter().cloned().collect();
+        let s = ScenarioFile::from_table_with(self.table.clone(), &self.source_name, &rest, ORIGIN)
+            .and_then(|f| f.build(&self.source_name))
+            .map_err(|e| e.to_string())?;
+        Ok((s, settings))
+    }
+
+    fn scenario(&self, overrides: &[Override]) -> Result<(), String> {
+        let (_, settings) = self.split(overrides)?;
+        if self.kind == ComputeKind::Trim {
+            let n = settings
+                .iter()
+                .filter(|(k, _)| k.starts_with("trim."))
+                .count();
+            if n != 1 {
+                return Err(
+                    "compute = \"trim\" needs exactly one of trim.altitude (m) or trim.rpm, in base.set or an axis"
+                        .into(),
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+fn kind_name(k: ComputeKind) -> &'static str {
+    match k {
+        ComputeKind::Analyze => "analyze",
+        ComputeKind::Lyap => "lyap",
+        ComputeKind::Trim => "trim",
+        ComputeKind::Simulate => "simulate",
+    }
+}
+
+impl Compute for ScenarioCompute {
+    fn columns(&self) -> Vec<String> {
+        let mut c: Vec<String> = match self.kind {
+            ComputeKind::Analyze => ["lambda1", "sum"].map(String::from).to_vec(),
+            ComputeKind::Trim => ["altitude", "rpm", "thrust", "tension", "cable_length"]
+                .map(String::from)
+                .to_vec(),
+            _ => Vec::new(),
+        };
+        match self.kind {
+            ComputeKind::Analyze => {
+                c.extend(CHANNEL_NAMES.iter().map(|k| format!("gamma_{k}")));
+                c.extend(["lift_off", "airborne_end", "max_tension"].map(String::from));
+                if self.delta_gamma.is_some() {
+                    c.extend(CHANNEL_NAMES.iter().map(|k| format!("dgamma_{k}")));
+                }
+            }
+            ComputeKind::Simulate => c.extend(
+                [
+                    "lift_off",
+                    "touchdown",
+                    "max_tension",
+                    "final_x",
+                    "final_y",
+                    "final_z",
+                ]
+                .map(String::from),
+            ),
+            _ => {}
+        }
+        c
+    }
+
+    fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String> {
+        let (s, settings) = self.split(overrides)?;
+        let setting = |k: &str| settings.iter().find(|(n, _)| n == k).map(|(_, v)| *v);
+        match self.kind {
+            ComputeKind::Analyze => {
+                let tau = setting("analyze.tau").unwrap_or(AnalysisSettings::default().tau);
+                let an =
+                    analyze(&s, &AnalysisSettings { tau }, &mut ()).map_err(|e| e.to_string())?;
+                let sp = an
+                    .flight
+                    .spectrum
+                    .as_ref()
+                    .ok_or("the airborne window has no spectrum")?;
+                let mut q = vec![sp.exponents[0], sp.sum];
+                q.extend(sp.unsorted.iter().take(6));
+                let max_tension = an.trajectory.summary(&s.model, s.sim.dt).max_tension;
+                q.extend([an.airborne.0, an.airborne.1, max_tension]);
+                if let Some((a, b)) = &self.delta_gamma {
+                    let find = |name: &str| {
+                        an.phases.iter().find(|w| w.name == *name).ok_or_else(|| {
+                            let names: Vec<&str> =
+                                an.phases.iter().map(|w| w.name.as_str()).collect();
+                            format!(
+                                "base.delta_gamma: no phase `{name}` (phases: {})",
+                                names.join(", ")
+                            )
+                        })
+                    };
+                    let d = DeltaGamma::between(find(a)?, find(b)?)
+                        .ok_or_else(|| format!("Δγ({a}, {b}): a phase has no airborne part"))?;
+                    q.extend(CHANNEL_NAMES.iter().map(|k| d.channels_percent[*k]));
+                }
+                Ok(q)
+            }
+            ComputeKind::Trim => {
+                let t = match (setting("trim.altitude"), setting("trim.rpm")) {
+                    (Some(h), None) => hover_rpm(&s.model, h),
+                    (None, Some(n)) => equilibrium_altitude(&s.model, n),
+                    _ => return Err("give exactly one of trim.altitude or trim.rpm".into()),
+                }
+                .map_err(|e| e.to_string())?;
+                Ok(vec![t.altitude, t.rpm, t.thrust, t.tension, t.cable_length])
+            }
+            ComputeKind::Simulate => {
+                let traj =
+                    simulate(&s.model, &s.x0, &s.sim, &mut ()).map_err(|f| f.error.to_string())?;
+                let event = |want: fn(&Event) -> Option<f64>| {
+                    traj.events.iter().find_map(want).unwrap_or(f64::NAN)
+                };
+                let last = traj.states.last().ok_or("no output rows")?;
+                Ok(vec![
+                    event(|e| match e {
+                        Event::LiftOff(t) => Some(*t),
+                        _ => None,
+                    }),
+                    event(|e| match e {
+                        Event::Touchdown(t) => Some(*t),
+                        _ => None,
+                    }),
+                    traj.summary(&s.model, s.sim.dt).max_tension,
+                    last[0],
+                    last[1],
+                    last[2],
+                ])
+            }
+            ComputeKind::Lyap => Err("compute = \"lyap\" runs on a system".into()),
+        }
+    }
+}

@@ -1,0 +1,178 @@
+use super::*;
+use crate::scenario::Scenario;
+use std::path::Path;
+
+fn sweep(text: &str) -> Result<Sweep, SweepError> {
+    Sweep::from_toml(text, "test.toml", Path::new("."))
+}
+
+const GRID: &str = r#"
+[base]
+preset = "paper"
+compute = "trim"
+set = { "trim.altitude" = 50.0 }
+
+[[axis]]
+key = "tether.density"
+values = [0.01, 0.02]
+
+[[axis]]
+key = "vehicle.mass"
+linspace = { start = 1.0, stop = 2.0, n = 3 }
+"#;
+
+#[test]
+fn points_are_row_major_with_the_last_axis_fastest() {
+    let s = sweep(GRID).unwrap();
+    assert_eq!(s.len(), 6);
+    assert_eq!(s.coordinates(0), vec![0, 0]);
+    assert_eq!(s.coordinates(1), vec![0, 1]);
+    assert_eq!(s.coordinates(3), vec![1, 0]);
+    assert_eq!(s.coordinates(5), vec![1, 2]);
+    let v = s.values(4);
+    assert_eq!((v[0].as_float(), v[1].as_float()), (Some(0.02), Some(1.5)));
+    // linspace ends exactly on its stop.
+    assert_eq!(s.axes[1].values[2].as_float(), Some(2.0));
+    let o = s.overrides(4);
+    assert_eq!(o[0].key, "trim.altitude");
+    assert_eq!(o.last().unwrap().key, "vehicle.mass");
+}
+
+#[test]
+fn zipped_axes_move_together_and_logspace_is_geometric() {
+    let text = r#"
+[base]
+preset = "paper"
+compute = "simulate"
+[[axis]]
+key = "wind.steady[0]"
+logspace = { start = 0.1, stop = 10.0, n = 3 }
+[[axis]]
+key = "wind.steady[1]"
+values = [1.0, 2.0, 3.0]
+zip = true
+[[axis]]
+seeds = 2
+"#;
+    let s = sweep(text).unwrap();
+    assert_eq!(s.len(), 6);
+    assert_eq!(s.dims, vec![vec![0, 1], vec![2]]);
+    let x: Vec<f64> = s.axes[0]
+        .values
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect();
+    assert!((x[1] - 1.0).abs() < 1e-12 && x[2] == 10.0, "{x:?}");
+    assert_eq!(s.axes[2].key, "wind.seed");
+    assert!(s.axes[2].replicates);
+    let v = s.values(3);
+    assert_eq!(v[1].as_float(), Some(2.0));
+    assert_eq!(v[2].as_integer(), Some(2));
+}
+
+#[test]
+fn bad_sweep_files_name_the_key() {
+    let cases = [
+        ("[base]\npreset = \"paper\"\n", "compute"),
+        (
+            "[base]\npreset = \"paper\"\ncompute = \"lyap\"\n",
+            "base.compute",
+        ),
+        (
+            "[base]\nsystem = \"lorenz\"\ncompute = \"analyze\"\n",
+            "base.compute",
+        ),
+        (
+            "[base]\npreset = \"paper\"\ncompute = \"trim\"\n[[axis]]\nkey = \"a\"\n",
+            "axis[0]: give exactly one",
+        ),
+        (
+            "[base]\npreset = \"paper\"\ncompute = \"trim\"\n[[axis]]\nkey = \"a\"\nvalues = [1]\n[[axis]]\nkey = \"b\"\nvalues = [1, 2]\nzip = true\n",
+            "axis[1]: zipped with `a`",
+        ),
+        (
+            "[base]\npreset = \"paper\"\ncompute = \"trim\"\nbogus = 1\n",
+            "unknown field `bogus`",
+        ),
+        (
+            "[base]\npreset = \"paper\"\ncompute = \"trim\"\n[[axis]]\nkey = \"a\"\nlogspace = { start = 0.0, stop = 1.0, n = 3 }\n",
+            "positive",
+        ),
+        (
+            "[base]\nscenario = \"no/such.toml\"\ncompute = \"trim\"\n",
+            "base.scenario: cannot read",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = sweep(text).unwrap_err().to_string();
+        assert!(
+            e.contains(want) && e.starts_with("test.toml"),
+            "{want}: {e}"
+        );
+    }
+}
+
+#[test]
+fn the_hash_follows_the_file() {
+    let a = sweep(GRID).unwrap().hash;
+    assert_eq!(a, sweep(GRID).unwrap().hash);
+    assert_ne!(a, sweep(&GRID.replace("0.02", "0.03")).unwrap().hash);
+    assert_eq!(a.len(), 16);
+}
+
+#[test]
+fn a_trim_point_equals_the_direct_call_and_failures_are_rows() {
+    let s = sweep(GRID).unwrap();
+    let c = ScenarioCompute::new(&s).unwrap();
+    assert_eq!(c.columns()[1], "rpm");
+    let row = evaluate(&s, &c, 4);
+    assert_eq!(row.status, Status::Ok, "{}", row.error);
+    let direct = Scenario::preset_with(
+        "paper",
+        &[
+            Override::new("tether.density", 0.02),
+            Override::new("vehicle.mass", 1.5),
+        ],
+        "test",
+    )
+    .unwrap();
+    let t = crate::trim::hover_rpm(&direct.model, 50.0).unwrap();
+    assert_eq!(row.quantities[1], t.rpm);
+    // The same point again, bit for bit.
+    assert_eq!(evaluate(&s, &c, 4).quantities, row.quantities);
+    // A point that cannot hover is a failed row with the trim's message.
+    let heavy = sweep(&GRID.replace("stop = 2.0", "stop = 200.0")).unwrap();
+    let c = ScenarioCompute::new(&heavy).unwrap();
+    let row = evaluate(&heavy, &c, 2);
+    assert_eq!(row.status, Status::Failed);
+    assert!(!row.error.is_empty() && row.quantities.iter().all(|q| q.is_nan()));
+    assert_eq!(evaluate(&heavy, &c, 99).status, Status::Failed);
+}
+
+#[test]
+fn a_bad_override_fails_before_any_point() {
+    let e = ScenarioCompute::new(&sweep(&GRID.replace("vehicle.mass", "vehicle.nope")).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("vehicle.nope"), "{e}");
+    let no_trim = GRID.replace("set = { \"trim.altitude\" = 50.0 }", "");
+    let e = ScenarioCompute::new(&sweep(&no_trim).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("trim.altitude"), "{e}");
+}
+
+#[test]
+fn shards_partition_the_points() {
+    for n in [1, 2, 3, 7] {
+        let mut seen = [0; 20];
+        for k in 0..n {
+            for (i, s) in seen.iter_mut().enumerate() {
+                if shard_of(i, n) == k {
+                    *s += 1;
+                }
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1), "{n}");
+    }
+}
