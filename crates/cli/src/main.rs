@@ -63,6 +63,9 @@ enum Command {
     /// Stability of a logged flight (PX4 ULog `.ulg` or CSV), per phase and channel.
     #[command(allow_negative_numbers = true)]
     Flightlog(commands::flightlog::FlightlogArgs),
+    /// Stability maps: a grid of parameters on every core, as shards, or on Slurm.
+    #[command(allow_negative_numbers = true)]
+    Sweep(commands::sweep::SweepArgs),
     /// Shell completions (bash, zsh, fish, elvish, powershell) on standard output.
     Completions(commands::shell::CompletionsArgs),
     /// The man page (roff) on standard output, every subcommand included.
@@ -94,6 +97,7 @@ fn main() {
         Command::Identify(a) => commands::identify::run(a),
         Command::LyapSeries(a) => commands::lyap_series::run(a),
         Command::Flightlog(a) => commands::flightlog::run(a),
+        Command::Sweep(a) => commands::sweep::run(a, cli.quiet),
         Command::Completions(a) => commands::shell::completions::<Cli>(a),
         Command::Man => commands::shell::man::<Cli>(),
     };

@@ -172,7 +172,17 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
 }
 
 fn spectrum(sys: &LoadedSystem, p: &Plan, obs: &mut dyn Observer) -> Result<Spectrum, Failure> {
-    let (c, i, x) = (&p.cfg, &p.integ, p.x0.as_slice());
+    spectrum_of(sys, &p.cfg, &p.integ, &p.x0, obs)
+}
+
+/// The spectrum of `sys` from `x` with settings `c` and integrator `i` (flows).
+pub(crate) fn spectrum_of(
+    sys: &LoadedSystem,
+    c: &SpectrumConfig,
+    i: &IntegratorConfig,
+    x: &[f64],
+    obs: &mut dyn Observer,
+) -> Result<Spectrum, Failure> {
     match &sys.dynamics {
         Dynamics::Lorenz(s) => flow_spectrum(s, 0.0, x, c, i, obs),
         Dynamics::Rossler(s) => flow_spectrum(s, 0.0, x, c, i, obs),

@@ -11,4 +11,5 @@ pub mod preset;
 pub mod reproduce;
 pub mod shell;
 pub mod simulate;
+pub mod sweep;
 pub mod trim;

@@ -4,7 +4,10 @@
 //! that coinciding or grey-printed lines stay apart, numeric or category x axes, error
 //! bars, and outliers clipped at the edge with their value.
 
+mod heatmap;
 mod layout;
+
+pub use heatmap::{HeatPanel, Heatmap, write_heatmap};
 
 use layout::{LOG_DECADES, category_tick, coincident, emptiest_corner, keep, tick, y_range};
 

@@ -1,0 +1,104 @@
+//! Sweep points on a system (`compute = "lyap"`): keys under `lyap.` set the run
+//! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`; the system's defaults
+//! otherwise), every other key is a parameter of the system. Systems are loaded here, where
+//! `lyap` loads them.
+
+use crate::systems::{self, LoadedSystem};
+use anyhow::Result;
+use tetherlyap_model::scenario::overrides::Override;
+use tetherlyap_model::sweep::Compute;
+use tetherlyap_numerics::expr::SystemKind;
+use tetherlyap_numerics::integrate::step_within;
+use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig};
+
+/// The run settings a sweep key may set.
+const SETTINGS: [&str; 4] = ["lyap.time", "lyap.transient", "lyap.dt", "lyap.tau"];
+
+/// A system's spectrum at each point.
+pub struct LyapCompute {
+    spec: String,
+    dim: usize,
+}
+
+impl LyapCompute {
+    /// The computation for system `spec` (built-in name or file path), checked on `first`
+    /// (the first point's overrides).
+    pub fn new(spec: &str, first: &[Override]) -> Result<Self> {
+        let c = Self {
+            spec: spec.to_string(),
+            dim: systems::load(spec, &[])?.vars.len(),
+        };
+        c.split(first).map_err(anyhow::Error::msg)?;
+        Ok(c)
+    }
+
+    /// The system with the parameters among `overrides`, and the run settings.
+    fn split(&self, overrides: &[Override]) -> Result<(LoadedSystem, Vec<(String, f64)>), String> {
+        let mut params = Vec::new();
+        let mut settings = Vec::new();
+        for o in overrides {
+            let v = match &o.value {
+                toml::Value::Float(v) => *v,
+                toml::Value::Integer(v) => *v as f64,
+                other => return Err(format!("{}: expected a number, got {other}", o.key)),
+            };
+            if o.key.starts_with("lyap.") {
+                if !SETTINGS.contains(&o.key.as_str()) {
+                    return Err(format!(
+                        "{}: unknown run setting (known: {})",
+                        o.key,
+                        SETTINGS.join(", ")
+                    ));
+                }
+                settings.push((o.key.clone(), v));
+            } else {
+                params.push((o.key.clone(), v));
+            }
+        }
+        let sys = systems::load(&self.spec, &params).map_err(|e| format!("{e:#}"))?;
+        Ok((sys, settings))
+    }
+}
+
+impl Compute for LyapCompute {
+    fn columns(&self) -> Vec<String> {
+        let mut c: Vec<String> = (1..=self.dim).map(|i| format!("lambda{i}")).collect();
+        c.push("sum".into());
+        c
+    }
+
+    fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String> {
+        let (sys, settings) = self.split(overrides)?;
+        let d = sys.defaults;
+        let get = |k: &str, or: f64| {
+            settings
+                .iter()
+                .find(|(n, _)| n == k)
+                .map_or(or, |(_, v)| *v)
+        };
+        let cfg = SpectrumConfig {
+            transient: get("lyap.transient", d.transient),
+            time: get("lyap.time", d.time),
+            tau: get("lyap.tau", d.tau),
+            ..Default::default()
+        };
+        let dt = get("lyap.dt", d.dt);
+        if !(dt > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0) {
+            return Err("lyap.dt, lyap.time and lyap.tau must be positive".into());
+        }
+        let integ = if sys.kind == SystemKind::Flow {
+            // As `lyap` does: equal steps ending on every re-orthonormalisation.
+            let intervals = (cfg.time / cfg.tau).round().max(1.0);
+            IntegratorConfig::Rk4 {
+                dt: step_within(dt, cfg.time / intervals),
+            }
+        } else {
+            IntegratorConfig::Rk4 { dt }
+        };
+        let s = crate::commands::lyap::spectrum_of(&sys, &cfg, &integ, &sys.x0, &mut ())
+            .map_err(|f| f.error.to_string())?;
+        let mut q = s.exponents.clone();
+        q.push(s.sum);
+        Ok(q)
+    }
+}

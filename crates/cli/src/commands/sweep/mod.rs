@@ -1,0 +1,321 @@
+//! `tetherlyap sweep`: a grid of points (the model's `sweep`), run on every core or as one
+//! shard of N, resumable; `sweep merge` joins shards, `sweep slurm` writes (and submits) a
+//! Slurm job array. Each point is the model's `sweep::evaluate`, so that a local run, the
+//! shards and the cluster give the same numbers.
+
+mod lyap_compute;
+mod plot;
+mod results;
+mod slurm;
+mod store;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+use store::{Appender, Meta};
+use tetherlyap_model::sweep::{BaseSource, Compute, ScenarioCompute, Status, Sweep, evaluate};
+
+/// `tetherlyap sweep`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    command: Option<SweepCommand>,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+#[derive(Debug, Subcommand)]
+enum SweepCommand {
+    /// Write a Slurm job-array script for the sweep (and submit it with --submit).
+    Slurm(slurm::SlurmArgs),
+    /// Join a sweep folder's shards into results.csv, results.json and the plot.
+    Merge(MergeArgs),
+}
+
+/// Running a sweep (all points, or one shard).
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Sweep file (TOML): a [base] and [[axis]] tables (README, "Stability maps").
+    file: Option<PathBuf>,
+    /// Output folder [default: the sweep file's name without .toml].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Run only the points with index ≡ K (mod N), into DIR/shards/K.csv.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Discard the folder's rows from an earlier run (also of another sweep file).
+    #[arg(long)]
+    restart: bool,
+    /// Print a JSON summary (counts and timing).
+    #[arg(long)]
+    json: bool,
+}
+
+/// `tetherlyap sweep merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The sweep folder (holding sweep.json and the shards).
+    dir: PathBuf,
+    /// Print a JSON summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `sweep` and its subcommands.
+pub fn run(a: &SweepArgs, quiet: bool) -> Result<()> {
+    match &a.command {
+        Some(SweepCommand::Slurm(s)) => slurm::run(s),
+        Some(SweepCommand::Merge(m)) => merge(m),
+        None => run_points(&a.run, quiet),
+    }
+}
+
+/// A checked sweep, what its points compute, and its folder's metadata.
+pub(crate) struct Loaded {
+    pub sweep: Sweep,
+    pub compute: Box<dyn Compute>,
+    pub meta: Meta,
+    pub dir: PathBuf,
+}
+
+/// Reads the sweep file and sets up its computation; `out` or the default folder.
+pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
+    let sweep = Sweep::read(file)?;
+    let compute: Box<dyn Compute> = match &sweep.base {
+        BaseSource::System { spec, .. } => Box::new(
+            lyap_compute::LyapCompute::new(spec, &sweep.overrides(0))
+                .with_context(|| format!("{}: base", file.display()))?,
+        ),
+        _ => Box::new(ScenarioCompute::new(&sweep)?),
+    };
+    let meta = Meta::new(&sweep, compute.columns(), file);
+    let dir = match out {
+        Some(d) => d.to_path_buf(),
+        None => {
+            let stem = file
+                .file_stem()
+                .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
+            file.with_file_name(stem)
+        }
+    };
+    if dir.is_file() {
+        bail!("--out {}: is a file, not a folder", dir.display());
+    }
+    Ok(Loaded {
+        sweep,
+        compute,
+        meta,
+        dir,
+    })
+}
+
+/// `K/N` as (K, N).
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let parsed = s
+        .split_once('/')
+        .and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((k, n)) if n >= 1 && k < n => Ok((k, n)),
+        _ => bail!("--shard {s}: expected K/N with 0 ≤ K < N, e.g. --shard 0/4"),
+    }
+}
+
+fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
+    let Some(file) = &a.file else {
+        bail!("give a sweep file: tetherlyap sweep SWEEP.toml (or `sweep slurm`, `sweep merge`)");
+    };
+    let start = Instant::now();
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let l = load(file, a.out.as_deref())?;
+    let (meta, dir) = (&l.meta, &l.dir);
+    let target = match shard {
+        Some((k, _)) => dir.join("shards").join(format!("{k}.csv")),
+        None => dir.join("rows.csv"),
+    };
+    store::prepare(dir, meta, a.restart)?;
+    if a.restart && target.exists() {
+        std::fs::remove_file(&target)
+            .with_context(|| format!("cannot remove {}", target.display()))?;
+    }
+    if let Some((_, n)) = shard {
+        let layout = dir.join("shards").join("layout.json");
+        std::fs::create_dir_all(dir.join("shards"))?;
+        std::fs::write(&layout, json!({ "shards": n }).to_string())?;
+    }
+    let done = if target.exists() {
+        store::read_rows(meta, std::slice::from_ref(&target))?
+    } else {
+        Default::default()
+    };
+    let pending: Vec<usize> = (0..l.sweep.len())
+        .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_model::sweep::shard_of(*i, n) == k))
+        .filter(|i| !done.contains_key(i))
+        .collect();
+    let writer = Mutex::new(Appender::open(&target, meta)?);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let threads = pool.current_num_threads();
+    let bar = progress(pending.len(), quiet || a.json);
+    let failed = Mutex::new(0usize);
+    let compute_start = Instant::now();
+    let written: Result<()> = pool.install(|| {
+        pending.par_iter().try_for_each(|&i| {
+            let row = evaluate(&l.sweep, l.compute.as_ref(), i);
+            if row.status == Status::Failed {
+                *failed.lock().expect("no panic holds the lock") += 1;
+            }
+            writer.lock().expect("no panic holds the lock").push(&row)?;
+            bar.inc(1);
+            Ok(())
+        })
+    });
+    bar.finish_and_clear();
+    written?;
+    let compute_s = compute_start.elapsed().as_secs_f64();
+    let failed_now = *failed.lock().expect("no panic holds the lock");
+    let merged = match shard {
+        None => Some(results::merge(dir, meta)?),
+        Some(_) => None,
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+    let rate = if compute_s > 0.0 {
+        pending.len() as f64 / compute_s
+    } else {
+        0.0
+    };
+    if a.json {
+        println!(
+            "{}",
+            crate::json_out::versioned(json!({
+                "out": dir.display().to_string(),
+                "hash": meta.hash,
+                "points": meta.points,
+                "shard": shard.map(|(k, n)| json!({"k": k, "n": n})),
+                "computed": pending.len(),
+                "resumed": done.len(),
+                "failed_now": failed_now,
+                "failed": merged.as_ref().map(|m| m.failed.len()),
+                "missing": merged.as_ref().map(|m| m.missing.len()),
+                "threads": threads,
+                "points_per_s": rate,
+                "compute_s": compute_s,
+                "wall_s": wall_s,
+            }))
+        );
+        return Ok(());
+    }
+    let what = match shard {
+        Some((k, n)) => format!("shard {k}/{n}: "),
+        None => String::new(),
+    };
+    println!(
+        "{what}{} points computed, {} already done, {failed_now} failed now, on {threads} thread(s) in {} s ({} points/s)",
+        pending.len(),
+        done.len(),
+        crate::human::num((compute_s * 1000.0).round() / 1000.0),
+        crate::human::num((rate * 100.0).round() / 100.0),
+    );
+    match merged {
+        Some(m) => report(dir, meta, &m),
+        None => println!(
+            "wrote {}; join the shards with `tetherlyap sweep merge {}`",
+            target.display(),
+            dir.display()
+        ),
+    }
+    Ok(())
+}
+
+/// Prints what a merge wrote and which points failed.
+fn report(dir: &Path, meta: &Meta, m: &results::Merged) {
+    println!(
+        "wrote {}/results.csv, results.json and {}.svg/.png ({} of {} points)",
+        dir.display(),
+        plot::quantity(meta),
+        m.finished,
+        meta.points
+    );
+    if !m.failed.is_empty() {
+        eprintln!(
+            "{} point(s) failed (the error column says why): {}",
+            m.failed.len(),
+            results::ranges(&m.failed.iter().map(|f| f.0).collect::<Vec<_>>())
+        );
+        for (i, e) in m.failed.iter().take(3) {
+            eprintln!("  point {i}: {e}");
+        }
+    }
+}
+
+fn merge(a: &MergeArgs) -> Result<()> {
+    let meta = store::read_meta(&a.dir)?;
+    let m = results::merge(&a.dir, &meta)?;
+    let shards: Option<usize> = std::fs::read_to_string(a.dir.join("shards").join("layout.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["shards"].as_u64())
+        .map(|n| n as usize);
+    if a.json {
+        println!(
+            "{}",
+            crate::json_out::versioned(json!({
+                "out": a.dir.display().to_string(),
+                "hash": meta.hash,
+                "points": meta.points,
+                "finished": m.finished,
+                "missing": m.missing,
+                "failed": m.failed.iter().map(|f| f.0).collect::<Vec<_>>(),
+            }))
+        );
+    } else {
+        report(&a.dir, &meta, &m);
+    }
+    if !m.missing.is_empty() {
+        let rerun = match shards {
+            Some(n) => {
+                let mut ks: Vec<usize> = m.missing.iter().map(|i| i % n).collect();
+                ks.dedup();
+                ks.sort();
+                ks.dedup();
+                let list: Vec<String> = ks.iter().map(|k| format!("--shard {k}/{n}")).collect();
+                format!("; rerun {}", list.join(", "))
+            }
+            None => String::new(),
+        };
+        bail!(
+            "{}: {} of {} points missing: {}{rerun}",
+            a.dir.display(),
+            m.missing.len(),
+            meta.points,
+            results::ranges(&m.missing)
+        );
+    }
+    Ok(())
+}
+
+/// A bar with the count and an ETA, on a terminal unless quiet.
+fn progress(n: usize, quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::new(n as u64);
+    if quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    } else {
+        bar.set_style(
+            ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} points, eta {eta}")
+                .expect("static template")
+                .progress_chars("=> "),
+        );
+    }
+    bar
+}

@@ -1,0 +1,210 @@
+//! The sweep's figure, by the number of (non-replicate) dimensions: one — the quantity
+//! against the parameter (mean ± 1 s.e. over replicate seeds); two — a heatmap; three —
+//! small multiples, one heatmap per value of the first. Failed points are drawn as such.
+
+use super::store::Meta;
+use crate::plot::{Figure, HeatPanel, Heatmap, Panel, Series, write_figure, write_heatmap};
+use anyhow::Result;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The quantity a sweep's figure shows.
+pub fn quantity(meta: &Meta) -> &str {
+    let want = match meta.compute.as_str() {
+        "trim" => "rpm",
+        "simulate" => "max_tension",
+        _ => "lambda1",
+    };
+    meta.columns
+        .iter()
+        .find(|c| *c == want)
+        .or(meta.columns.first())
+        .map_or("lambda1", String::as_str)
+}
+
+/// Its label with the unit.
+fn label(q: &str) -> String {
+    match q {
+        "lambda1" => "λ1 (largest exponent, 1/s)".into(),
+        "rpm" => "hover rotor speed (rpm)".into(),
+        "max_tension" => "largest cable tension (N)".into(),
+        other => other.to_string(),
+    }
+}
+
+/// The colour bar's label.
+fn short(q: &str) -> String {
+    match q {
+        "lambda1" => "λ1 (1/s)".into(),
+        "max_tension" => "tension (N)".into(),
+        other => other.to_string(),
+    }
+}
+
+/// Writes `DIR/QUANTITY.svg` and `.png`, if the grid has one to three dimensions.
+pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) -> Result<()> {
+    let q = quantity(meta);
+    let Some(col) = meta.columns.iter().position(|c| c == q) else {
+        return Ok(());
+    };
+    let col = 1 + meta.axes.len() + 2 + col;
+    let len = |d: &Vec<usize>| meta.axis_values[d[0]].len();
+    let shown: Vec<usize> = (0..meta.dims.len())
+        .filter(|&k| !meta.replicates[meta.dims[k][0]])
+        .collect();
+    if shown.is_empty() || shown.len() > 3 {
+        return Ok(());
+    }
+    // Per cell of the shown dimensions: the values over the replicates, and failures.
+    let mut cells: BTreeMap<Vec<usize>, (Vec<f64>, usize)> = BTreeMap::new();
+    for (index, rec) in rows {
+        let mut rest = *index;
+        let mut c = vec![0; meta.dims.len()];
+        for (k, d) in meta.dims.iter().enumerate().rev() {
+            c[k] = rest % len(d);
+            rest /= len(d);
+        }
+        let key: Vec<usize> = shown.iter().map(|&k| c[k]).collect();
+        let e = cells.entry(key).or_default();
+        match rec[col].parse::<f64>() {
+            Ok(v) if &rec[1 + meta.axes.len()] == "ok" && v.is_finite() => e.0.push(v),
+            _ => e.1 += 1,
+        }
+    }
+    let name = |k: usize| {
+        meta.dims[k]
+            .iter()
+            .map(|&a| meta.axes[a].as_str())
+            .collect::<Vec<_>>()
+            .join(" = ")
+    };
+    let ticks = |k: usize| -> Vec<String> {
+        (0..len(&meta.dims[k]))
+            .map(|i| {
+                meta.dims[k]
+                    .iter()
+                    .map(|&a| meta.axis_values[a][i].as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .collect()
+    };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let replicated = shown.len() < meta.dims.len();
+    let what = if replicated {
+        format!("{}, mean over the replicates", label(q))
+    } else {
+        label(q)
+    };
+    let failed_note = if cells.values().any(|c| c.0.is_empty()) {
+        " (grey ×: failed or not computed)"
+    } else {
+        ""
+    };
+    let title = format!("Sweep: {what}{failed_note}");
+    for ext in ["svg", "png"] {
+        let path = dir.join(format!("{q}.{ext}"));
+        if shown.len() == 1 {
+            let k = shown[0];
+            let t = ticks(k);
+            let numeric: Option<Vec<f64>> = t.iter().map(|s| s.parse().ok()).collect();
+            let x = |i: usize| numeric.as_ref().map_or((i + 1) as f64, |n| n[i]);
+            let (mut ok, mut errors, mut failed) = (Vec::new(), Vec::new(), Vec::new());
+            for (key, (v, f)) in &cells {
+                if !v.is_empty() {
+                    ok.push((x(key[0]), mean(v)));
+                    let n = v.len() as f64;
+                    let m = mean(v);
+                    let sd = (v.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0))
+                        .sqrt();
+                    errors.push(if v.len() > 1 { sd / n.sqrt() } else { 0.0 });
+                }
+                if *f > 0 {
+                    failed.push(x(key[0]));
+                }
+            }
+            let low = ok.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let low = if low.is_finite() { low } else { 0.0 };
+            let mut series = vec![Series {
+                markers: true,
+                label: if replicated {
+                    format!("{q} (±1 s.e. over the replicates)")
+                } else {
+                    q.to_string()
+                },
+                points: ok,
+                errors: if replicated { errors } else { Vec::new() },
+                color: None,
+            }];
+            if !failed.is_empty() {
+                series.push(Series {
+                    markers: true,
+                    label: format!(
+                        "failed ({} points), drawn at the lowest value",
+                        failed.len()
+                    ),
+                    points: failed.into_iter().map(|x| (x, low)).collect(),
+                    errors: Vec::new(),
+                    color: Some(1),
+                });
+            }
+            write_figure(
+                &path,
+                &Figure {
+                    title: &title,
+                    x_label: &name(k),
+                    log_x: false,
+                    categories: if numeric.is_some() {
+                        Vec::new()
+                    } else {
+                        t.clone()
+                    },
+                    panels: vec![Panel {
+                        y_label: label(q),
+                        series,
+                        band: None,
+                    }],
+                },
+            )?;
+            continue;
+        }
+        // Two or three: heatmaps of the last two shown dimensions.
+        let (kp, ky, kx) = match shown.as_slice() {
+            [y, x] => (None, *y, *x),
+            [p, y, x] => (Some(*p), *y, *x),
+            _ => unreachable!("one to three dimensions"),
+        };
+        let (nx, ny) = (len(&meta.dims[kx]), len(&meta.dims[ky]));
+        let np = kp.map_or(1, |p| len(&meta.dims[p]));
+        let panels = (0..np)
+            .map(|ip| HeatPanel {
+                title: kp.map_or(String::new(), |p| format!("{} = {}", name(p), ticks(p)[ip])),
+                values: (0..ny * nx)
+                    .map(|c| {
+                        let (iy, ix) = (c / nx, c % nx);
+                        let key: Vec<usize> = match kp {
+                            Some(_) => vec![ip, iy, ix],
+                            None => vec![iy, ix],
+                        };
+                        cells
+                            .get(&key)
+                            .and_then(|(v, _)| (!v.is_empty()).then(|| mean(v)))
+                    })
+                    .collect(),
+            })
+            .collect();
+        write_heatmap(
+            &path,
+            &Heatmap {
+                title: &title,
+                x_label: &name(kx),
+                y_label: &name(ky),
+                x_ticks: ticks(kx),
+                y_ticks: ticks(ky),
+                value_label: &short(q),
+                panels,
+            },
+        )?;
+    }
+    Ok(())
+}
