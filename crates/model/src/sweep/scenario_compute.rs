@@ -11,9 +11,6 @@ use crate::scenario::{Scenario, ScenarioFile};
 use crate::simulate::{Event, simulate};
 use crate::trim::{equilibrium_altitude, hover_rpm};
 
-/// Where sweep overrides come from, in messages.
-const ORIGIN: &str = "sweep";
-
 /// A scenario computation for sweep points.
 #[derive(Debug, Clone)]
 pub struct ScenarioCompute {
@@ -21,6 +18,8 @@ pub struct ScenarioCompute {
     source_name: String,
     kind: ComputeKind,
     delta_gamma: Option<(String, String)>,
+    /// Where the overrides come from (the sweep file), in messages.
+    origin: String,
 }
 
 impl ScenarioCompute {
@@ -42,7 +41,7 @@ impl ScenarioCompute {
             }
             BaseSource::System { .. } => {
                 return Err(SweepError::new(
-                    "sweep",
+                    &sweep.source_name,
                     "base.system",
                     "a system is computed by `lyap`, not on a scenario",
                 ));
@@ -53,9 +52,10 @@ impl ScenarioCompute {
             source_name,
             kind: sweep.compute,
             delta_gamma: sweep.delta_gamma.clone(),
+            origin: sweep.source_name.clone(),
         };
         c.scenario(&sweep.overrides(0))
-            .map_err(|e| SweepError::new("sweep", "base", e))?;
+            .map_err(|e| SweepError::new(&sweep.source_name, "first point", e))?;
         Ok(c)
     }
 
@@ -92,7 +92,7 @@ impl ScenarioCompute {
             settings.push((o.key.clone(), v));
         }
         let rest: Vec<Override> = rest.into_iter().cloned().collect();
-        let s = ScenarioFile::from_table_with(self.table.clone(), &self.source_name, &rest, ORIGIN)
+        let s = ScenarioFile::from_table_with(self.table.clone(), &self.source_name, &rest, &self.origin)
             .and_then(|f| f.build(&self.source_name))
             .map_err(|e| e.to_string())?;
         Ok((s, settings))

@@ -114,6 +114,8 @@ pub struct Sweep {
     pub dims: Vec<Vec<usize>>,
     /// Hash of the sweep file, its base file and the tool version (16 hex digits).
     pub hash: String,
+    /// The sweep file's path (or name), for messages.
+    pub source_name: String,
 }
 
 impl Sweep {
@@ -239,6 +241,7 @@ impl Sweep {
             axes,
             dims,
             hash: format!("{:016x}", h.0),
+            source_name: source_name.to_string(),
         })
     }
 

@@ -96,7 +96,7 @@ pub fn line(meta: &Meta, row: &Row) -> Result<Vec<u8>> {
     rec.push(meta.hash.clone());
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(&rec)?;
-    Ok(w.into_inner().context("CSV buffer")?)
+    w.into_inner().context("CSV buffer")
 }
 
 /// Writes `meta` into `dir/sweep.json`, or checks that the one there is the same sweep
