@@ -92,9 +92,14 @@ impl ScenarioCompute {
             settings.push((o.key.clone(), v));
         }
         let rest: Vec<Override> = rest.into_iter().cloned().collect();
-        let s = ScenarioFile::from_table_with(self.table.clone(), &self.source_name, &rest, &self.origin)
-            .and_then(|f| f.build(&self.source_name))
-            .map_err(|e| e.to_string())?;
+        let s = ScenarioFile::from_table_with(
+            self.table.clone(),
+            &self.source_name,
+            &rest,
+            &self.origin,
+        )
+        .and_then(|f| f.build(&self.source_name))
+        .map_err(|e| e.to_string())?;
         Ok((s, settings))
     }
 

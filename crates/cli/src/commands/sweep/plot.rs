@@ -22,9 +22,12 @@ pub fn quantity(meta: &Meta) -> &str {
         .map_or("lambda1", String::as_str)
 }
 
-/// Its label with the unit.
-fn label(q: &str) -> String {
+/// Its label with the unit (a system's exponents are per its time unit or iteration).
+fn label(q: &str, compute: &str) -> String {
     match q {
+        "lambda1" if compute == "lyap" => {
+            "λ1 (largest exponent, per time unit or iteration)".into()
+        }
         "lambda1" => "λ1 (largest exponent, 1/s)".into(),
         "rpm" => "hover rotor speed (rpm)".into(),
         "max_tension" => "largest cable tension (N)".into(),
@@ -33,8 +36,9 @@ fn label(q: &str) -> String {
 }
 
 /// The colour bar's label.
-fn short(q: &str) -> String {
+fn short(q: &str, compute: &str) -> String {
     match q {
+        "lambda1" if compute == "lyap" => "λ1".into(),
         "lambda1" => "λ1 (1/s)".into(),
         "max_tension" => "tension (N)".into(),
         other => other.to_string(),
@@ -74,7 +78,10 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
     let name = |k: usize| {
         meta.dims[k]
             .iter()
-            .map(|&a| meta.axes[a].as_str())
+            .map(|&a| match meta.units.get(a).filter(|u| !u.is_empty()) {
+                Some(u) => format!("{} ({u})", meta.axes[a]),
+                None => meta.axes[a].clone(),
+            })
             .collect::<Vec<_>>()
             .join(" = ")
     };
@@ -92,9 +99,9 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let replicated = shown.len() < meta.dims.len();
     let what = if replicated {
-        format!("{}, mean over the replicates", label(q))
+        format!("{}, mean over the replicates", label(q, &meta.compute))
     } else {
-        label(q)
+        label(q, &meta.compute)
     };
     let failed_note = if cells.values().any(|c| c.0.is_empty()) {
         " (grey ×: failed or not computed)"
@@ -160,7 +167,7 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
                         t.clone()
                     },
                     panels: vec![Panel {
-                        y_label: label(q),
+                        y_label: label(q, &meta.compute),
                         series,
                         band: None,
                     }],
@@ -201,7 +208,7 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
                 y_label: &name(ky),
                 x_ticks: ticks(kx),
                 y_ticks: ticks(ky),
-                value_label: &short(q),
+                value_label: &short(q, &meta.compute),
                 panels,
             },
         )?;

@@ -27,6 +27,9 @@ pub struct Meta {
     pub dims: Vec<Vec<usize>>,
     /// Which axes are replicate seeds.
     pub replicates: Vec<bool>,
+    /// Each axis' unit, when the key is a scenario key with one (else empty).
+    #[serde(default)]
+    pub units: Vec<String>,
     /// Quantity columns.
     pub columns: Vec<String>,
     /// What each point computes.
@@ -49,6 +52,7 @@ impl Meta {
                 .collect(),
             dims: sweep.dims.clone(),
             replicates: sweep.axes.iter().map(|a| a.replicates).collect(),
+            units: sweep.axes.iter().map(|a| unit(&a.key)).collect(),
             columns,
             compute: format!("{:?}", sweep.compute).to_lowercase(),
             sweep_file: sweep_file.display().to_string(),
@@ -64,6 +68,18 @@ impl Meta {
         h.extend(["wall_s".into(), "hash".into()]);
         h
     }
+}
+
+/// The unit of a scenario key (`wind.steady[0]` as `wind.steady`), empty if none.
+fn unit(key: &str) -> String {
+    let bare = key.split('[').next().unwrap_or(key);
+    tetherlyap_model::scenario::commented::KEYS
+        .iter()
+        .find(|(k, ..)| *k == bare)
+        .map(|(_, u, _)| *u)
+        .filter(|u| !u.is_empty() && *u != "–")
+        .unwrap_or("")
+        .to_string()
 }
 
 /// An axis value as a CSV cell: numbers in their shortest exact form, strings bare.
