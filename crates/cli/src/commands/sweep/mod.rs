@@ -42,7 +42,7 @@ enum SweepCommand {
 /// Running a sweep (all points, or one shard).
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Sweep file (TOML): a [base] and [[axis]] tables (README, "Stability maps").
+    /// Sweep file (TOML): a `[base]` table and `[[axis]]` tables (README, "Stability maps").
     file: Option<PathBuf>,
     /// Output folder [default: the sweep file's name without .toml].
     #[arg(long, value_name = "DIR")]
