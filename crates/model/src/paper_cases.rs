@@ -3,13 +3,11 @@
 //! (every case is analysed independently and sequentially inside).
 
 use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
-use crate::scenario::{
-    ConstantTensionFile, PhaseFile, RotorsFile, Scenario, ScenarioError, ScenarioFile, TetherFile,
-};
+use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::simulate::SimError;
+use crate::sweep::{PointError, ScenarioCompute, Sweep, SweepError};
 use crate::tether::TetherError;
 use crate::trim::TrimError;
-use crate::trim::{equilibrium_altitude, hover_rpm};
 use rayon::prelude::*;
 
 /// Which paper figure a case belongs to.
@@ -86,16 +84,6 @@ pub struct CaseResult {
     pub wall_s: f64,
 }
 
-/// A change to the paper preset (typed, as a library user makes one).
-type Change = fn(&mut ScenarioFile, f64);
-
-/// The paper preset with `change` applied for the swept `value`.
-fn paper_with(change: Change, value: f64) -> ScenarioFile {
-    let mut f = ScenarioFile::paper();
-    change(&mut f, value);
-    f
-}
-
 /// A hover at `(0, 0, z0)` from rest with the given schedule, analysed over one `phase`
 /// from `from` to the end of the run.
 fn hover(
@@ -106,21 +94,8 @@ fn hover(
     phase: &str,
     from: f64,
 ) -> Result<Scenario, ScenarioError> {
-    f.rotors = Some(RotorsFile {
-        schedule: rows
-            .iter()
-            .map(|(t, w)| vec![*t, w[0], w[1], w[2], w[3]])
-            .collect(),
-    });
-    f.controller = None;
-    f.initial.state = vec![0.0, 0.0, z0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     f.sim.duration = duration;
-    f.phase = vec![PhaseFile {
-        name: phase.into(),
-        start: from,
-        end: duration,
-    }];
-    f.build("preset paper")
+    crate::scenario::hover::open_loop_hover(f, rows, z0, phase, from, "preset paper")
 }
 
 /// Horizons of a run.
@@ -158,24 +133,29 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         scenario: Ok(base.clone()),
     });
     // Fig. 12: a winch holding a constant tension; the hover re-trimmed for each tension.
-    for &t in h.tensions {
-        let extra: Change = |f, t| {
-            let cable = *f.tether.cable().expect("the paper preset has a cable");
-            f.tether = TetherFile::ConstantTension(ConstantTensionFile { cable, tension: t });
-            f.vehicle.rpm_max = 40000.0;
-        };
-        let s = paper_with(extra, t).build("preset paper")?;
-        let scenario = hover_rpm(&s.model, 100.0)
-            .map_err(CaseError::from)
-            .and_then(|p| {
-                Ok(hover(
-                    paper_with(extra, t),
-                    &[(0.0, [p.rpm; 4])],
-                    100.0,
-                    h.hover,
-                    "hover",
-                    0.0,
-                )?)
+    // A sweep like any other (`sweep::evaluate`'s scenarios), so that there is one way.
+    let values = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (tensions, compute) = paper_sweep(&format!(
+        r#"set = {{ "tether.model" = "constant-tension", "vehicle.rpm_max" = 40000.0, "sim.duration" = {:?}, "analyze.hover_altitude" = 100.0 }}
+[[axis]]
+key = "tether.tension"
+values = [{}]"#,
+        h.hover,
+        values(h.tensions)
+    ))?;
+    for (i, &t) in h.tensions.iter().enumerate() {
+        let scenario = compute
+            .scenario_at(&tensions.overrides(i))
+            .map(|(s, _)| s)
+            .map_err(|e| match e {
+                PointError::Trim { error, .. } => CaseError::Trim(error),
+                PointError::Scenario(e) => CaseError::Scenario(e),
+                PointError::Setting(m) => CaseError::Scenario(setting_error(m)),
             });
         cases.push(Case {
             id: format!("tension_{t}"),
@@ -203,20 +183,23 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
     }
     // Fig. 14 (Case 3): propeller radius at 10,800 rpm, other parameters unchanged: each
     // radius hovers at its own open-loop equilibrium altitude, if it has one.
-    for r in [0.226, 0.200, 0.165] {
-        let extra: Change = |f, r| f.vehicle.rotor_radius = r;
-        let s = paper_with(extra, r).build("preset paper")?;
-        let scenario = equilibrium_altitude(&s.model, rpm0)
-            .map_err(|error| CaseError::NoEquilibrium { radius: r, error })
-            .and_then(|p| {
-                Ok(hover(
-                    paper_with(extra, r),
-                    &[(0.0, [rpm0; 4])],
-                    p.altitude,
-                    h.hover,
-                    "hover",
-                    0.0,
-                )?)
+    let radii = [0.226, 0.200, 0.165];
+    let (sweep, compute) = paper_sweep(&format!(
+        r#"set = {{ "sim.duration" = {:?}, "analyze.hover_rpm" = {rpm0:?} }}
+[[axis]]
+key = "vehicle.rotor_radius"
+values = [{}]"#,
+        h.hover,
+        values(&radii)
+    ))?;
+    for (i, &r) in radii.iter().enumerate() {
+        let scenario = compute
+            .scenario_at(&sweep.overrides(i))
+            .map(|(s, _)| s)
+            .map_err(|e| match e {
+                PointError::Trim { error, .. } => CaseError::NoEquilibrium { radius: r, error },
+                PointError::Scenario(e) => CaseError::Scenario(e),
+                PointError::Setting(m) => CaseError::Scenario(setting_error(m)),
             });
         cases.push(Case {
             id: format!("radius_{r}"),
@@ -269,6 +252,30 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         }
     }
     Ok(cases)
+}
+
+/// A sweep of the paper preset (`compute = "analyze"`) with `rest` after its `[base]`
+/// line `preset`, and its computation.
+fn paper_sweep(rest: &str) -> Result<(Sweep, ScenarioCompute), ScenarioError> {
+    let text = format!("[base]\npreset = \"paper\"\ncompute = \"analyze\"\n{rest}\n");
+    let as_scenario = |e: SweepError| ScenarioError {
+        source_name: "preset paper".into(),
+        key: e.key,
+        message: e.message,
+    };
+    let sweep =
+        Sweep::from_toml(&text, "preset paper", std::path::Path::new("")).map_err(as_scenario)?;
+    let compute = ScenarioCompute::new(&sweep).map_err(as_scenario)?;
+    Ok((sweep, compute))
+}
+
+/// A computation setting's message as a scenario error.
+fn setting_error(message: String) -> ScenarioError {
+    ScenarioError {
+        source_name: "preset paper".into(),
+        key: "sweep".into(),
+        message,
+    }
 }
 
 /// The "optimized propeller speed" of Case 4: the rotor speed that cancels the net

@@ -3,6 +3,7 @@
 
 mod commands;
 pub mod commented;
+pub mod hover;
 pub mod overrides;
 pub mod preset;
 mod schema;

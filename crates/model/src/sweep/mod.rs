@@ -14,7 +14,7 @@
 mod scenario_compute;
 mod spec;
 
-pub use scenario_compute::ScenarioCompute;
+pub use scenario_compute::{PointError, ScenarioCompute};
 pub use spec::{Axis, BaseSource, ComputeKind, Sweep};
 
 use crate::scenario::overrides::Override;

@@ -1,15 +1,39 @@
 //! Sweep points on a scenario: `analyze` (the airborne window's spectrum, channel
 //! exponents and optionally a Δγ), `trim` or `simulate`. Keys under `analyze.` or `trim.`
 //! set the computation (`analyze.tau`, `trim.altitude`, `trim.rpm`); every other key is a
-//! scenario override.
+//! scenario override. `analyze.hover_altitude = H` flies each point as an open-loop hover
+//! re-trimmed for its own model: the rotors at the speed that holds H, from rest at H, the
+//! whole run as the phase `hover`; `analyze.hover_rpm = N` hovers at the equilibrium
+//! altitude of rotor speed N (the paper's Figs. 12 and 14).
+
+/// Why a point's scenario cannot be built.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum PointError {
+    /// An override or the scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// No hover trim for `analyze.hover_altitude` or `analyze.hover_rpm`.
+    #[error("{setting}: {error}")]
+    Trim {
+        /// The setting that asked for the trim.
+        setting: &'static str,
+        /// Why there is none.
+        error: TrimError,
+    },
+    /// A setting of the computation is wrong.
+    #[error("{0}")]
+    Setting(String),
+}
 
 use super::{BaseSource, Compute, ComputeKind, Sweep, SweepError};
 use crate::analysis::{AnalysisSettings, DeltaGamma, analyze};
 use crate::quadrotor::CHANNEL_NAMES;
+use crate::scenario::ScenarioError;
+use crate::scenario::hover::open_loop_hover;
 use crate::scenario::overrides::Override;
 use crate::scenario::{Scenario, ScenarioFile};
 use crate::simulate::{Event, simulate};
-use crate::trim::{equilibrium_altitude, hover_rpm};
+use crate::trim::{TrimError, equilibrium_altitude, hover_rpm};
 
 /// A scenario computation for sweep points.
 #[derive(Debug, Clone)]
@@ -59,21 +83,26 @@ impl ScenarioCompute {
         Ok(c)
     }
 
-    /// The scenario with the scenario overrides among `overrides`, and the computation's own
-    /// settings (`analyze.*`, `trim.*`) by key.
-    fn split(&self, overrides: &[Override]) -> Result<(Scenario, Vec<(String, f64)>), String> {
+    /// The scenario file with the scenario overrides among `overrides`, and the
+    /// computation's own settings (`analyze.*`, `trim.*`) by key.
+    fn split(
+        &self,
+        overrides: &[Override],
+    ) -> Result<(ScenarioFile, Vec<(String, f64)>), PointError> {
         let (own, rest): (Vec<&Override>, Vec<&Override>) = overrides
             .iter()
             .partition(|o| o.key.starts_with("analyze.") || o.key.starts_with("trim."));
         let mut settings = Vec::new();
         for o in own {
             let allowed: &[&str] = match self.kind {
-                ComputeKind::Analyze => &["analyze.tau"],
+                ComputeKind::Analyze => {
+                    &["analyze.tau", "analyze.hover_altitude", "analyze.hover_rpm"]
+                }
                 ComputeKind::Trim => &["trim.altitude", "trim.rpm"],
                 _ => &[],
             };
             if !allowed.contains(&o.key.as_str()) {
-                return Err(format!(
+                return Err(PointError::Setting(format!(
                     "{}: unknown setting for compute = \"{}\" (known: {})",
                     o.key,
                     kind_name(self.kind),
@@ -82,29 +111,82 @@ impl ScenarioCompute {
                     } else {
                         allowed.join(", ")
                     }
-                ));
+                )));
             }
             let v = match &o.value {
                 toml::Value::Float(v) => *v,
                 toml::Value::Integer(v) => *v as f64,
-                other => return Err(format!("{}: expected a number, got {other}", o.key)),
+                other => {
+                    return Err(PointError::Setting(format!(
+                        "{}: expected a number, got {other}",
+                        o.key
+                    )));
+                }
             };
             settings.push((o.key.clone(), v));
         }
         let rest: Vec<Override> = rest.into_iter().cloned().collect();
-        let s = ScenarioFile::from_table_with(
+        let f = ScenarioFile::from_table_with(
             self.table.clone(),
             &self.source_name,
             &rest,
             &self.origin,
-        )
-        .and_then(|f| f.build(&self.source_name))
-        .map_err(|e| e.to_string())?;
+        )?;
+        Ok((f, settings))
+    }
+
+    /// The scenario of a point with `overrides` (a hover re-trimmed for the point's own
+    /// model with `analyze.hover_altitude` or `analyze.hover_rpm`), and the settings.
+    pub fn scenario_at(
+        &self,
+        overrides: &[Override],
+    ) -> Result<(Scenario, Vec<(String, f64)>), PointError> {
+        let (f, settings) = self.split(overrides)?;
+        let setting = |k: &str| settings.iter().find(|(n, _)| n == k).map(|(_, v)| *v);
+        let s = f.build(&self.source_name)?;
+        let s = match (
+            setting("analyze.hover_altitude"),
+            setting("analyze.hover_rpm"),
+        ) {
+            (None, None) => s,
+            (Some(h), None) => {
+                let p = hover_rpm(&s.model, h).map_err(|error| PointError::Trim {
+                    setting: "analyze.hover_altitude",
+                    error,
+                })?;
+                open_loop_hover(f, &[(0.0, [p.rpm; 4])], h, "hover", 0.0, &self.source_name)?
+            }
+            (None, Some(n)) => {
+                let p = equilibrium_altitude(&s.model, n).map_err(|error| PointError::Trim {
+                    setting: "analyze.hover_rpm",
+                    error,
+                })?;
+                open_loop_hover(
+                    f,
+                    &[(0.0, [n; 4])],
+                    p.altitude,
+                    "hover",
+                    0.0,
+                    &self.source_name,
+                )?
+            }
+            (Some(_), Some(_)) => {
+                return Err(PointError::Setting(
+                    "give analyze.hover_altitude or analyze.hover_rpm, not both".into(),
+                ));
+            }
+        };
         Ok((s, settings))
     }
 
+    /// Checks a point's overrides and settings (a failed trim is the point's result, not
+    /// a bad sweep).
     fn scenario(&self, overrides: &[Override]) -> Result<(), String> {
-        let (_, settings) = self.split(overrides)?;
+        let settings = match self.scenario_at(overrides) {
+            Ok((_, settings)) => settings,
+            Err(PointError::Trim { .. }) => return Ok(()),
+            Err(e) => return Err(e.to_string()),
+        };
         if self.kind == ComputeKind::Trim {
             let n = settings
                 .iter()
@@ -164,7 +246,7 @@ impl Compute for ScenarioCompute {
     }
 
     fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String> {
-        let (s, settings) = self.split(overrides)?;
+        let (s, settings) = self.scenario_at(overrides).map_err(|e| e.to_string())?;
         let setting = |k: &str| settings.iter().find(|(n, _)| n == k).map(|(_, v)| *v);
         match self.kind {
             ComputeKind::Analyze => {

@@ -176,3 +176,35 @@ fn shards_partition_the_points() {
         assert!(seen.iter().all(|&c| c == 1), "{n}");
     }
 }
+
+#[test]
+fn a_hover_sweep_point_is_re_trimmed_for_its_own_model() {
+    let s = sweep(
+        r#"
+[base]
+preset = "paper"
+compute = "analyze"
+set = { "tether.model" = "constant-tension", "sim.duration" = 20.0, "analyze.hover_altitude" = 80.0 }
+[[axis]]
+key = "tether.tension"
+values = [15.0, 20.0]
+"#,
+    )
+    .unwrap();
+    let c = ScenarioCompute::new(&s).unwrap();
+    let rpm = |i: usize| {
+        let (sc, _) = c.scenario_at(&s.overrides(i)).unwrap();
+        assert_eq!(sc.x0[2], 80.0);
+        assert_eq!(sc.phases.len(), 1);
+        assert_eq!(
+            (sc.phases[0].name.as_str(), sc.phases[0].end),
+            ("hover", 20.0)
+        );
+        let direct = crate::trim::hover_rpm(&sc.model, 80.0).unwrap().rpm;
+        (sc.model.outputs(0.0, &sc.x0).unwrap().rpm, direct)
+    };
+    let (a, da) = rpm(0);
+    let (b, db) = rpm(1);
+    assert!(a.iter().all(|w| (w - da).abs() < 1e-9) && b.iter().all(|w| (w - db).abs() < 1e-9));
+    assert!(db > da, "more pull needs more thrust: {da} {db}");
+}
