@@ -7,6 +7,10 @@ use crate::scenario::overrides::Override;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+/// Most points of one sweep (and values of one axis): larger grids are refused before
+/// anything is allocated.
+pub const MAX_POINTS: usize = 10_000_000;
+
 /// What each point computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -223,6 +227,18 @@ impl Sweep {
             }
             axes.push(axis);
         }
+        let mut total: usize = 1;
+        for d in &dims {
+            total = total
+                .checked_mul(axes[d[0]].values.len())
+                .filter(|t| *t <= MAX_POINTS)
+                .ok_or_else(|| {
+                    err(
+                        "axis",
+                        format!("the grid has more than {MAX_POINTS} points: split it into several sweeps"),
+                    )
+                })?;
+        }
         let mut h = Fnv::new();
         h.write(env!("CARGO_PKG_VERSION").as_bytes());
         h.write(text.as_bytes());
@@ -324,6 +340,12 @@ fn axis(
         if r.n == 0 || !r.start.is_finite() || !r.stop.is_finite() {
             return Err(format!("{name}: needs finite start and stop and n ≥ 1"));
         }
+        if r.n > MAX_POINTS {
+            return Err(format!(
+                "{name}: n = {} is more than {MAX_POINTS} values",
+                r.n
+            ));
+        }
         if log && (r.start <= 0.0 || r.stop <= 0.0) {
             return Err("logspace: start and stop are the values (as numpy's geomspace) and must be positive".into());
         }
@@ -351,6 +373,9 @@ fn axis(
         (_, Some(r), ..) => range(r, false)?,
         (_, _, Some(r), _) => range(r, true)?,
         (.., Some(0)) => return Err("seeds: needs n ≥ 1".into()),
+        (.., Some(n)) if n > MAX_POINTS => {
+            return Err(format!("seeds: n = {n} is more than {MAX_POINTS}"));
+        }
         (.., Some(n)) => (1..=n as i64).map(toml::Value::Integer).collect(),
         _ => unreachable!("exactly one is given"),
     };
