@@ -149,14 +149,7 @@ values = [{}]"#,
         values(h.tensions)
     ))?;
     for (i, &t) in h.tensions.iter().enumerate() {
-        let scenario = compute
-            .scenario_at(&tensions.overrides(i))
-            .map(|(s, _)| s)
-            .map_err(|e| match e {
-                PointError::Trim { error, .. } => CaseError::Trim(error),
-                PointError::Scenario(e) => CaseError::Scenario(e),
-                PointError::Setting(m) => CaseError::Scenario(setting_error(m)),
-            });
+        let scenario = point(&tensions, &compute, i).map_err(|e| case_error(e, CaseError::Trim));
         cases.push(Case {
             id: format!("tension_{t}"),
             figure: Figure::Tension,
@@ -165,20 +158,30 @@ values = [{}]"#,
             scenario,
         });
     }
-    // Fig. 13 (Case 2): Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 reduced after 2 s of hover.
-    for w in [5800.0, 7800.0, 9800.0] {
-        let rows = [
-            (0.0, [rpm0; 4]),
-            (2.0, [rpm0; 4]),
-            (3.0, [w, rpm0, w, rpm0]),
-        ];
+    // Fig. 13 (Case 2): Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 reduced after 2 s of hover: a sweep
+    // over the schedule's last row.
+    let slow = [5800.0, 7800.0, 9800.0];
+    let rows: Vec<String> = slow
+        .iter()
+        .map(|w| format!("[3.0, {w:?}, {rpm0:?}, {w:?}, {rpm0:?}]"))
+        .collect();
+    let (sweep, compute) = paper_sweep(&format!(
+        r#"{}, "rotors.schedule" = [[0.0, {r}, {r}, {r}, {r}], [2.0, {r}, {r}, {r}, {r}], [3.0, {r}, {r}, {r}, {r}]], "phase" = [{{ name = "yawing", start = 3.0, end = {:?} }}] }}
+[[axis]]
+key = "rotors.schedule[2]"
+values = [{}]"#,
+        hover_set(h.hover),
+        h.hover,
+        rows.join(", "),
+        r = format!("{rpm0:?}"),
+    ))?;
+    for (i, &w) in slow.iter().enumerate() {
         cases.push(Case {
             id: format!("yaw_{w}"),
             figure: Figure::Yaw,
             label: format!("Case 2: Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 = {w} rpm"),
             value: w,
-            scenario: hover(ScenarioFile::paper(), &rows, 100.0, h.hover, "yawing", 3.0)
-                .map_err(CaseError::from),
+            scenario: point(&sweep, &compute, i).map_err(|e| case_error(e, CaseError::Trim)),
         });
     }
     // Fig. 14 (Case 3): propeller radius at 10,800 rpm, other parameters unchanged: each
@@ -193,14 +196,8 @@ values = [{}]"#,
         values(&radii)
     ))?;
     for (i, &r) in radii.iter().enumerate() {
-        let scenario = compute
-            .scenario_at(&sweep.overrides(i))
-            .map(|(s, _)| s)
-            .map_err(|e| match e {
-                PointError::Trim { error, .. } => CaseError::NoEquilibrium { radius: r, error },
-                PointError::Scenario(e) => CaseError::Scenario(e),
-                PointError::Setting(m) => CaseError::Scenario(setting_error(m)),
-            });
+        let scenario = point(&sweep, &compute, i)
+            .map_err(|e| case_error(e, |error| CaseError::NoEquilibrium { radius: r, error }));
         cases.push(Case {
             id: format!("radius_{r}"),
             figure: Figure::Radius,
@@ -210,24 +207,33 @@ values = [{}]"#,
         });
     }
     // Fig. 15 (Case 4): wind V = 0.2 and 6 m/s on both horizontal axes or vertically, at
-    // 10,800 rpm, and 6 m/s with the rotor speed re-trimmed.
+    // 10,800 rpm (a sweep over the wind), and 6 m/s with the rotor speed re-trimmed from
+    // where the untrimmed flight ends.
     for (fig, dir) in [
         (Figure::WindHorizontal, [1.0, 1.0, 0.0]),
         (Figure::WindVertical, [0.0, 0.0, 1.0]),
     ] {
-        for (v, retrim) in [(0.2, false), (6.0, false), (6.0, true)] {
-            let mut windy = ScenarioFile::paper();
-            windy.wind.steady = [dir[0] * v, dir[1] * v, dir[2] * v];
-            let mut scenario = hover(
-                windy.clone(),
-                &[(0.0, [rpm0; 4])],
-                100.0,
-                h.hover,
-                "hover",
-                0.0,
-            )
-            .map_err(CaseError::from);
+        let speeds = [0.2, 6.0];
+        let winds: Vec<String> = speeds
+            .iter()
+            .map(|v| format!("[{:?}, {:?}, {:?}]", dir[0] * v, dir[1] * v, dir[2] * v))
+            .collect();
+        let (sweep, compute) = paper_sweep(&format!(
+            r#"{}, "rotors.schedule" = [[0.0, {r}, {r}, {r}, {r}]], "phase" = [{{ name = "hover", start = 0.0, end = {:?} }}] }}
+[[axis]]
+key = "wind.steady"
+values = [{}]"#,
+            hover_set(h.hover),
+            h.hover,
+            winds.join(", "),
+            r = format!("{rpm0:?}"),
+        ))?;
+        for (i, v, retrim) in [(0, 0.2, false), (1, 6.0, false), (1, 6.0, true)] {
+            let mut scenario =
+                point(&sweep, &compute, i).map_err(|e| case_error(e, CaseError::Trim));
             if retrim {
+                let mut windy = ScenarioFile::paper();
+                windy.wind.steady = [dir[0] * v, dir[1] * v, dir[2] * v];
                 scenario = scenario.and_then(|s| retrimmed(&s, windy, h.hover));
             }
             let kind = if fig == Figure::WindHorizontal {
@@ -267,6 +273,27 @@ fn paper_sweep(rest: &str) -> Result<(Sweep, ScenarioCompute), ScenarioError> {
         Sweep::from_toml(&text, "preset paper", std::path::Path::new("")).map_err(as_scenario)?;
     let compute = ScenarioCompute::new(&sweep).map_err(as_scenario)?;
     Ok((sweep, compute))
+}
+
+/// The start of a `set` table for an open-loop hover from rest at 100 m lasting `duration`.
+fn hover_set(duration: f64) -> String {
+    format!(
+        r#"set = {{ "sim.duration" = {duration:?}, "initial.state" = [0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"#
+    )
+}
+
+/// Point `i`'s scenario.
+fn point(sweep: &Sweep, compute: &ScenarioCompute, i: usize) -> Result<Scenario, PointError> {
+    compute.scenario_at(&sweep.overrides(i)).map(|(s, _)| s)
+}
+
+/// A point's error as a case's, a trim failure by `trim`.
+fn case_error(e: PointError, trim: impl FnOnce(TrimError) -> CaseError) -> CaseError {
+    match e {
+        PointError::Trim { error, .. } => trim(error),
+        PointError::Scenario(e) => CaseError::Scenario(e),
+        PointError::Setting(m) => CaseError::Scenario(setting_error(m)),
+    }
 }
 
 /// A computation setting's message as a scenario error.
