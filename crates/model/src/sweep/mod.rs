@@ -99,9 +99,25 @@ pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
             vec![f64::NAN; n],
         )
     } else {
-        match compute.run(&sweep.overrides(index)) {
-            Ok(q) => (Status::Ok, String::new(), q),
-            Err(e) => (Status::Failed, e, vec![f64::NAN; n]),
+        // A panic is a defect, but it fails this point only, not the sweep's other points.
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            compute.run(&sweep.overrides(index))
+        }));
+        match run {
+            Ok(Ok(q)) => (Status::Ok, String::new(), q),
+            Ok(Err(e)) => (Status::Failed, e, vec![f64::NAN; n]),
+            Err(p) => {
+                let what = p
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| p.downcast_ref::<String>().cloned())
+                    .unwrap_or_default();
+                (
+                    Status::Failed,
+                    format!("internal error (a defect: please report it): {what}"),
+                    vec![f64::NAN; n],
+                )
+            }
         }
     };
     Row {

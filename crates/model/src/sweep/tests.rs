@@ -216,3 +216,24 @@ values = [15.0, 20.0]
     assert!(a.iter().all(|w| (w - da).abs() < 1e-9) && b.iter().all(|w| (w - db).abs() < 1e-9));
     assert!(db > da, "more pull needs more thrust: {da} {db}");
 }
+
+#[test]
+fn a_panicking_point_fails_alone() {
+    struct Boom;
+    impl Compute for Boom {
+        fn columns(&self) -> Vec<String> {
+            vec!["q".into()]
+        }
+        fn run(&self, o: &[Override]) -> Result<Vec<f64>, String> {
+            if o.last().is_some_and(|o| o.value.as_float() == Some(2.0)) {
+                panic!("boom");
+            }
+            Ok(vec![1.0])
+        }
+    }
+    let s = sweep(GRID).unwrap();
+    let rows: Vec<Row> = (0..6).map(|i| evaluate(&s, &Boom, i)).collect();
+    assert_eq!(rows[2].status, Status::Failed);
+    assert!(rows[2].error.contains("boom"), "{}", rows[2].error);
+    assert_eq!(rows[1].status, Status::Ok);
+}
