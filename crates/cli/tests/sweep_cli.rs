@@ -109,6 +109,30 @@ fn shards_merge_to_the_local_result_and_failures_are_rows() {
         ok(&["sweep", "merge", dir.to_str().unwrap()]);
         assert_eq!(table(&dir), want, "{n} shards");
     }
+    // Another quantity's figure, and a quantity the sweep has not.
+    let text = ok(&[
+        "sweep",
+        "plot",
+        local.to_str().unwrap(),
+        "--quantity",
+        "thrust",
+    ]);
+    assert!(
+        text.contains("thrust.svg") && local.join("thrust.png").exists(),
+        "{text}"
+    );
+    let out = run(&[
+        "sweep",
+        "plot",
+        local.to_str().unwrap(),
+        "--quantity",
+        "lambda9",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("rpm, thrust"),
+        "{err}"
+    );
     // A missing shard is named, with the command to rerun it.
     let dir = d.join("partial");
     ok(&["sweep", f, "--out", dir.to_str().unwrap(), "--shard", "0/3"]);

@@ -37,6 +37,19 @@ enum SweepCommand {
     Slurm(slurm::SlurmArgs),
     /// Join a sweep folder's shards into results.csv, results.json and the plot.
     Merge(MergeArgs),
+    /// Plot another quantity of a sweep folder (e.g. gamma_z, sum, max_tension).
+    Plot(PlotArgs),
+}
+
+/// `tetherlyap sweep plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// The sweep folder.
+    dir: PathBuf,
+    /// The quantity (a column of results.csv) [default: lambda1; rpm for trim,
+    /// max_tension for simulate].
+    #[arg(long, value_name = "Q")]
+    quantity: Option<String>,
 }
 
 /// Running a sweep (all points, or one shard).
@@ -76,6 +89,7 @@ pub fn run(a: &SweepArgs, quiet: bool) -> Result<()> {
     match &a.command {
         Some(SweepCommand::Slurm(s)) => slurm::run(s),
         Some(SweepCommand::Merge(m)) => merge(m),
+        Some(SweepCommand::Plot(p)) => plot_quantity(p),
         None => run_points(&a.run, quiet),
     }
 }
@@ -300,6 +314,26 @@ fn merge(a: &MergeArgs) -> Result<()> {
             m.missing.len(),
             meta.points,
             results::ranges(&m.missing)
+        );
+    }
+    Ok(())
+}
+
+fn plot_quantity(a: &PlotArgs) -> Result<()> {
+    let meta = store::read_meta(&a.dir)?;
+    let rows = store::read_rows(&meta, &store::row_files(&a.dir))?;
+    let q = a.quantity.as_deref().unwrap_or(plot::quantity(&meta));
+    if plot::plot(&a.dir, &meta, &rows, q)? {
+        println!(
+            "wrote {}/{q}.svg and {q}.png ({} of {} points)",
+            a.dir.display(),
+            rows.len(),
+            meta.points
+        );
+    } else {
+        let shown = meta.dims.iter().filter(|d| !meta.replicates[d[0]]).count();
+        println!(
+            "no figure: the sweep has {shown} dimensions besides replicates (one to three can be drawn)"
         );
     }
     Ok(())

@@ -45,11 +45,19 @@ fn short(q: &str, compute: &str) -> String {
     }
 }
 
-/// Writes `DIR/QUANTITY.svg` and `.png`, if the grid has one to three dimensions.
-pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) -> Result<()> {
-    let q = quantity(meta);
+/// Writes `DIR/Q.svg` and `.png` of quantity `q`, if the grid has one to three
+/// (non-replicate) dimensions; returns whether it did.
+pub fn plot(
+    dir: &Path,
+    meta: &Meta,
+    rows: &BTreeMap<usize, csv::StringRecord>,
+    q: &str,
+) -> Result<bool> {
     let Some(col) = meta.columns.iter().position(|c| c == q) else {
-        return Ok(());
+        anyhow::bail!(
+            "no quantity `{q}` in this sweep (its quantities: {})",
+            meta.columns.join(", ")
+        );
     };
     let col = 1 + meta.axes.len() + 2 + col;
     let len = |d: &Vec<usize>| meta.axis_values[d[0]].len();
@@ -57,7 +65,7 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
         .filter(|&k| !meta.replicates[meta.dims[k][0]])
         .collect();
     if shown.is_empty() || shown.len() > 3 {
-        return Ok(());
+        return Ok(false);
     }
     // Per cell of the shown dimensions: the values over the replicates, and failures.
     let mut cells: BTreeMap<Vec<usize>, (Vec<f64>, usize)> = BTreeMap::new();
@@ -213,5 +221,5 @@ pub fn plot(dir: &Path, meta: &Meta, rows: &BTreeMap<usize, csv::StringRecord>) 
             },
         )?;
     }
-    Ok(())
+    Ok(true)
 }

@@ -73,7 +73,7 @@ pub fn merge(dir: &Path, meta: &Meta) -> Result<Merged> {
         dir.join("results.json"),
         serde_json::to_string_pretty(&doc)?,
     )?;
-    super::plot::plot(dir, meta, &rows)?;
+    super::plot::plot(dir, meta, &rows, super::plot::quantity(meta))?;
     Ok(Merged {
         finished: rows.len(),
         missing,
