@@ -295,7 +295,7 @@ where
         .disable_mesh()
         .disable_x_axis()
         .y_labels(6)
-        .y_label_formatter(&|v: &f64| crate::human::num(round3(*v)))
+        .y_label_formatter(&|v: &f64| super::layout::tick(*v, (s.hi - s.lo) / 6.0))
         .label_style(("sans-serif", 12))
         .draw()
         .map_err(err)?;

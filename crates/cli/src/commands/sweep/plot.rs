@@ -31,7 +31,22 @@ fn label(q: &str, compute: &str) -> String {
         "lambda1" => "λ1 (largest exponent, 1/s)".into(),
         "rpm" => "hover rotor speed (rpm)".into(),
         "max_tension" => "largest cable tension (N)".into(),
-        other => other.to_string(),
+        "sum" if compute != "lyap" => "sum of the exponents (1/s)".into(),
+        other => match (other.strip_prefix("gamma_"), other.strip_prefix("dgamma_")) {
+            (Some(k), _) => format!("channel exponent γ({}) (1/s)", symbol(k)),
+            (_, Some(k)) => format!("Δγ({}) (%)", symbol(k)),
+            _ => other.to_string(),
+        },
+    }
+}
+
+/// A channel's symbol: `phi` as φ.
+fn symbol(k: &str) -> &str {
+    match k {
+        "phi" => "φ",
+        "theta" => "θ",
+        "psi" => "ψ",
+        other => other,
     }
 }
 
@@ -41,7 +56,11 @@ fn short(q: &str, compute: &str) -> String {
         "lambda1" if compute == "lyap" => "λ1".into(),
         "lambda1" => "λ1 (1/s)".into(),
         "max_tension" => "tension (N)".into(),
-        other => other.to_string(),
+        other => match (other.strip_prefix("gamma_"), other.strip_prefix("dgamma_")) {
+            (Some(k), _) => format!("γ({}) (1/s)", symbol(k)),
+            (_, Some(k)) => format!("Δγ({}) (%)", symbol(k)),
+            _ => other.to_string(),
+        },
     }
 }
 
@@ -116,7 +135,18 @@ pub fn plot(
     } else {
         ""
     };
-    let title = format!("Sweep: {what}{failed_note}");
+    let signs = |neg: bool| {
+        cells
+            .values()
+            .flat_map(|c| &c.0)
+            .any(|v| (*v < 0.0) == neg && *v != 0.0)
+    };
+    let zero_note = if shown.len() > 1 && signs(true) && signs(false) {
+        " (black line: the change of sign)"
+    } else {
+        ""
+    };
+    let title = format!("Sweep: {what}{failed_note}{zero_note}");
     for ext in ["svg", "png"] {
         let path = dir.join(format!("{q}.{ext}"));
         if shown.len() == 1 {
