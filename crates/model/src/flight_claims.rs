@@ -115,6 +115,7 @@ fn falling(points: &[[f64; 6]]) -> usize {
 pub fn yaw_sweep(settings: &AnalysisSettings) -> Result<YawSweep, crate::Error> {
     let runs: Vec<Result<FlightComparison, crate::Error>> = YAW_SWEEP
         .par_iter()
+        .with_max_len(1)
         .map(|psi| {
             let s = yaw_test(*psi).build("preset paper-flight")?;
             Ok(compare_flight(&s, settings)?)

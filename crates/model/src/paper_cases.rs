@@ -337,6 +337,8 @@ pub fn run_cases(
 ) -> Vec<CaseResult> {
     cases
         .into_par_iter()
+        // One case per task: cases cost seconds, and a long leaf would idle the others.
+        .with_max_len(1)
         .map(|case| {
             let start = std::time::Instant::now();
             let analysis = match &case.scenario {

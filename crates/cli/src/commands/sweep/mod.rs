@@ -185,7 +185,8 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     let failed = Mutex::new(0usize);
     let compute_start = Instant::now();
     let written: Result<()> = pool.install(|| {
-        pending.par_iter().try_for_each(|&i| {
+        // One point per task: points cost seconds, and a long leaf would idle the others.
+        pending.par_iter().with_max_len(1).try_for_each(|&i| {
             let row = evaluate(&l.sweep, l.compute.as_ref(), i);
             if row.status == Status::Failed {
                 *failed.lock().expect("no panic holds the lock") += 1;
