@@ -33,7 +33,15 @@ fn every_json_output_has_a_schema_version() {
         "bench.csv",
         "rpm,thrust,torque\n1000,1.0,0.01\n2000,4.1,0.04\n3000,8.9,0.09\n4000,16.2,0.16\n",
     );
-    let runs: [&[&str]; 9] = [
+    let sweep = write(
+        "sweep.toml",
+        "[base]\nsystem = \"logistic\"\ncompute = \"lyap\"\nset = { \"lyap.time\" = 1000 }\n[[axis]]\nkey = \"r\"\nvalues = [3.9, 4.0]\n",
+    );
+    let sweep_out = common::scratch("schema").join("sweep_out");
+    let sweep_out = sweep_out.to_str().unwrap();
+    let runs: [&[&str]; 11] = [
+        &["sweep", &sweep, "--out", sweep_out, "--json"],
+        &["sweep", "merge", sweep_out, "--json"],
         &["lyap", "lorenz", "--time", "10", "--json"],
         &["trim", "--altitude", "100", "--json"],
         &["simulate", "--set", "sim.duration=5", "--json"],
@@ -74,6 +82,11 @@ fn every_json_output_has_a_schema_version() {
         let v = common::json(args);
         assert_eq!(v["schema_version"], 1, "{args:?}");
     }
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(std::path::Path::new(sweep_out).join("results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(results["schema_version"], 1);
 }
 
 /// The JSON outputs are the model's records (issue 11): every field of the library's
