@@ -15,7 +15,7 @@ mod scenario_compute;
 mod spec;
 
 pub use scenario_compute::{PointError, ScenarioCompute};
-pub use spec::{Axis, BaseSource, ComputeKind, Sweep};
+pub use spec::{Axis, BaseSource, ComputeKind, MAX_POINTS, MAX_VALUES, Sweep};
 
 use crate::scenario::overrides::Override;
 use std::time::Instant;

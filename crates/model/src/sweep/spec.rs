@@ -7,9 +7,11 @@ use crate::scenario::overrides::Override;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-/// Most points of one sweep (and values of one axis): larger grids are refused before
-/// anything is allocated.
+/// Most points of one sweep: larger grids are refused before they are allocated.
 pub const MAX_POINTS: usize = 10_000_000;
+
+/// Most values of one axis.
+pub const MAX_VALUES: usize = 1_000_000;
 
 /// What each point computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -199,6 +201,7 @@ impl Sweep {
         flatten("", b.set, &mut fixed);
         let mut axes = Vec::new();
         let mut dims: Vec<Vec<usize>> = Vec::new();
+        let mut total: usize = 1;
         for (i, a) in file.axis.into_iter().enumerate() {
             let at = format!("axis[{i}]");
             let axis =
@@ -223,21 +226,19 @@ impl Sweep {
                 }
                 last.push(axes.len());
             } else {
+                // Checked as the grid grows, so that no large grid is ever built.
+                total = total
+                    .checked_mul(axis.values.len())
+                    .filter(|t| *t <= MAX_POINTS)
+                    .ok_or_else(|| {
+                        err(
+                            &at,
+                            format!("the grid has more than {MAX_POINTS} points: split it into several sweeps"),
+                        )
+                    })?;
                 dims.push(vec![axes.len()]);
             }
             axes.push(axis);
-        }
-        let mut total: usize = 1;
-        for d in &dims {
-            total = total
-                .checked_mul(axes[d[0]].values.len())
-                .filter(|t| *t <= MAX_POINTS)
-                .ok_or_else(|| {
-                    err(
-                        "axis",
-                        format!("the grid has more than {MAX_POINTS} points: split it into several sweeps"),
-                    )
-                })?;
         }
         let mut h = Fnv::new();
         h.write(env!("CARGO_PKG_VERSION").as_bytes());
@@ -340,9 +341,9 @@ fn axis(
         if r.n == 0 || !r.start.is_finite() || !r.stop.is_finite() {
             return Err(format!("{name}: needs finite start and stop and n ≥ 1"));
         }
-        if r.n > MAX_POINTS {
+        if r.n > MAX_VALUES {
             return Err(format!(
-                "{name}: n = {} is more than {MAX_POINTS} values",
+                "{name}: n = {} is more than {MAX_VALUES} values",
                 r.n
             ));
         }
@@ -369,12 +370,15 @@ fn axis(
     };
     let values = match (values, linspace, logspace, seeds) {
         (Some(v), ..) if v.is_empty() => return Err("values: empty list".into()),
+        (Some(v), ..) if v.len() > MAX_VALUES => {
+            return Err(format!("values: {} is more than {MAX_VALUES}", v.len()));
+        }
         (Some(v), ..) => v,
         (_, Some(r), ..) => range(r, false)?,
         (_, _, Some(r), _) => range(r, true)?,
         (.., Some(0)) => return Err("seeds: needs n ≥ 1".into()),
-        (.., Some(n)) if n > MAX_POINTS => {
-            return Err(format!("seeds: n = {n} is more than {MAX_POINTS}"));
+        (.., Some(n)) if n > MAX_VALUES => {
+            return Err(format!("seeds: n = {n} is more than {MAX_VALUES}"));
         }
         (.., Some(n)) => (1..=n as i64).map(toml::Value::Integer).collect(),
         _ => unreachable!("exactly one is given"),

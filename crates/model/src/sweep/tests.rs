@@ -104,7 +104,7 @@ fn bad_sweep_files_name_the_key() {
         ),
         (
             "[base]\npreset = \"paper\"\ncompute = \"trim\"\n[[axis]]\nkey = \"a\"\nlinspace = { start = 0.0, stop = 1.0, n = 100000000000 }\n",
-            "more than 10000000 values",
+            "more than 1000000 values",
         ),
         (
             "[base]\npreset = \"paper\"\ncompute = \"trim\"\n[[axis]]\nkey = \"a\"\nseeds = 5000\n[[axis]]\nkey = \"b\"\nseeds = 5000\n",
