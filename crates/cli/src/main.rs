@@ -9,7 +9,6 @@ mod plot;
 mod progress;
 mod report;
 mod scenario_arg;
-mod systems;
 mod table;
 
 use clap::{Parser, Subcommand};

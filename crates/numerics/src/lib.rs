@@ -54,6 +54,7 @@ pub mod reference_systems;
 pub mod scalar;
 pub mod series;
 pub mod system;
+pub mod system_file;
 
 pub use engine::{
     Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum,

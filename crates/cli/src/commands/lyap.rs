@@ -3,7 +3,6 @@
 use crate::output_path::check_file;
 use crate::plot::{Figure, Panel, Series, write_figure};
 use crate::progress::Progress;
-use crate::systems::{self, Dynamics, LoadedSystem, parse_set};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -11,9 +10,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_numerics::expr::SystemKind;
 use tetherlyap_numerics::integrate::{step_within, steps_within};
+use tetherlyap_numerics::system_file::{self as systems, LoadedSystem, SystemLoadError};
 use tetherlyap_numerics::{
-    Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
-    flow_spectrum, map_max_exponent, map_spectrum,
+    Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig,
 };
 
 /// Integrators offered on the command line.
@@ -172,40 +171,31 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
 }
 
 fn spectrum(sys: &LoadedSystem, p: &Plan, obs: &mut dyn Observer) -> Result<Spectrum, Failure> {
-    spectrum_of(sys, &p.cfg, &p.integ, &p.x0, obs)
-}
-
-/// The spectrum of `sys` from `x` with settings `c` and integrator `i` (flows).
-pub(crate) fn spectrum_of(
-    sys: &LoadedSystem,
-    c: &SpectrumConfig,
-    i: &IntegratorConfig,
-    x: &[f64],
-    obs: &mut dyn Observer,
-) -> Result<Spectrum, Failure> {
-    match &sys.dynamics {
-        Dynamics::Lorenz(s) => flow_spectrum(s, 0.0, x, c, i, obs),
-        Dynamics::Rossler(s) => flow_spectrum(s, 0.0, x, c, i, obs),
-        Dynamics::Henon(s) => map_spectrum(s, 0, x, c, obs),
-        Dynamics::Logistic(s) => map_spectrum(s, 0, x, c, obs),
-        Dynamics::User(s) if sys.kind == SystemKind::Flow => flow_spectrum(s, 0.0, x, c, i, obs),
-        Dynamics::User(s) => map_spectrum(s, 0, x, c, obs),
-    }
+    sys.spectrum(&p.cfg, &p.integ, &p.x0, obs)
 }
 
 fn two_trajectory(sys: &LoadedSystem, p: &Plan) -> Result<MaxExponent, Failure> {
-    let (c, i, x) = (&p.cfg, &p.integ, p.x0.as_slice());
-    let obs = &mut ();
-    match &sys.dynamics {
-        Dynamics::Lorenz(s) => flow_max_exponent(s, 0.0, x, c, i, obs),
-        Dynamics::Rossler(s) => flow_max_exponent(s, 0.0, x, c, i, obs),
-        Dynamics::Henon(s) => map_max_exponent(s, 0, x, c, obs),
-        Dynamics::Logistic(s) => map_max_exponent(s, 0, x, c, obs),
-        Dynamics::User(s) if sys.kind == SystemKind::Flow => {
-            flow_max_exponent(s, 0.0, x, c, i, obs)
-        }
-        Dynamics::User(s) => map_max_exponent(s, 0, x, c, obs),
-    }
+    sys.max_exponent(&p.cfg, &p.integ, &p.x0, &mut ())
+}
+
+/// Loads `spec` with `--set` parameters; an unknown parameter is named as the flag.
+pub(crate) fn load_system(spec: &str, sets: &[(String, f64)]) -> anyhow::Result<LoadedSystem> {
+    systems::load(spec, sets).map_err(|e| match &e {
+        SystemLoadError::UnknownParameter { name, .. } => anyhow::anyhow!("--set {name}: {e}"),
+        _ => e.into(),
+    })
+}
+
+/// Parses `NAME=VALUE` with a numeric value.
+pub fn parse_set(s: &str) -> std::result::Result<(String, f64), String> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected NAME=VALUE"))?;
+    let value: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: `{v}` is not a number"))?;
+    Ok((k.trim().to_string(), value))
 }
 
 fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
@@ -224,7 +214,7 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
 
 /// Runs `lyap`.
 pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
-    let sys = systems::load(&a.system, &a.set)?;
+    let sys = load_system(&a.system, &a.set)?;
     let p = plan(a, &sys)?;
     if let Some(path) = &a.history {
         check_file(path, &["csv"], "--history")?;

@@ -6,14 +6,16 @@
 //! - [`Sweep`] (in `spec`): the sweep file, checked; points are numbered row-major over
 //!   the axes in file order (the last axis fastest), zipped axes moving together.
 //! - [`Compute`]: what a point computes, as named quantities. [`ScenarioCompute`] runs
-//!   `analyze`, `trim` or `simulate` on a scenario; the Lyapunov spectrum of a system is
-//!   computed where systems are loaded (the command line's `lyap`).
+//!   `analyze`, `trim` or `simulate` on a scenario, [`LyapCompute`] the Lyapunov spectrum
+//!   of a system; [`compute_for`] picks the one a sweep names.
 //! - [`Row`]: one point's result, `ok` with its quantities or `failed` with the error.
 //! - [`shard_of`]: which of N shards runs a point (index mod N).
 
+mod lyap_compute;
 mod scenario_compute;
 mod spec;
 
+pub use lyap_compute::LyapCompute;
 pub use scenario_compute::{PointError, ScenarioCompute};
 pub use spec::{Axis, BaseSource, ComputeKind, MAX_POINTS, MAX_VALUES, Sweep};
 
@@ -33,7 +35,7 @@ pub struct SweepError {
 }
 
 impl SweepError {
-    fn new(source_name: &str, key: &str, message: impl Into<String>) -> Self {
+    pub(crate) fn new(source_name: &str, key: &str, message: impl Into<String>) -> Self {
         Self {
             source_name: source_name.into(),
             key: key.into(),
@@ -132,6 +134,14 @@ pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
         quantities,
         wall_s: start.elapsed().as_secs_f64(),
     }
+}
+
+/// The computation a sweep names (`base.compute`), checked on its first point.
+pub fn compute_for(sweep: &Sweep) -> Result<Box<dyn Compute>, SweepError> {
+    Ok(match sweep.base {
+        BaseSource::System { .. } => Box::new(LyapCompute::new(sweep)?),
+        _ => Box::new(ScenarioCompute::new(sweep)?),
+    })
 }
 
 /// The shard (of `shards`) that runs point `index`: `index mod shards`, so that every

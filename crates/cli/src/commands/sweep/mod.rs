@@ -3,7 +3,6 @@
 //! Slurm job array. Each point is the model's `sweep::evaluate`, so that a local run, the
 //! shards and the cluster give the same numbers.
 
-mod lyap_compute;
 mod plot;
 mod results;
 mod slurm;
@@ -19,7 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 use store::{Appender, Meta};
-use tetherlyap_model::sweep::{BaseSource, Compute, ScenarioCompute, Status, Sweep, evaluate};
+use tetherlyap_model::sweep::{Compute, Status, Sweep, evaluate};
 
 /// `tetherlyap sweep`.
 #[derive(Debug, Args)]
@@ -105,13 +104,7 @@ pub(crate) struct Loaded {
 /// Reads the sweep file and sets up its computation; `out` or the default folder.
 pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
     let sweep = Sweep::read(file)?;
-    let compute: Box<dyn Compute> = match &sweep.base {
-        BaseSource::System { spec, .. } => Box::new(
-            lyap_compute::LyapCompute::new(spec, &sweep.overrides(0))
-                .with_context(|| format!("{}: base", file.display()))?,
-        ),
-        _ => Box::new(ScenarioCompute::new(&sweep)?),
-    };
+    let compute = tetherlyap_model::sweep::compute_for(&sweep)?;
     let meta = Meta::new(&sweep, compute.columns(), file);
     let dir = match out {
         Some(d) => d.to_path_buf(),

@@ -1,14 +1,14 @@
 //! Sweep points on a system (`compute = "lyap"`): keys under `lyap.` set the run
 //! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`; the system's defaults
-//! otherwise), every other key is a parameter of the system. Systems are loaded here, where
-//! `lyap` loads them.
+//! otherwise), every other key is a parameter of the system (a built-in or a TOML file,
+//! loaded as `tetherlyap lyap` loads it, with RK4 steps ending on every
+//! re-orthonormalisation as there).
 
-use crate::systems::{self, LoadedSystem};
-use anyhow::Result;
-use tetherlyap_model::scenario::overrides::Override;
-use tetherlyap_model::sweep::Compute;
+use super::{Compute, SweepError};
+use crate::scenario::overrides::Override;
 use tetherlyap_numerics::expr::SystemKind;
 use tetherlyap_numerics::integrate::step_within;
+use tetherlyap_numerics::system_file::{self as systems, LoadedSystem};
 use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig};
 
 /// The run settings a sweep key may set.
@@ -21,14 +21,25 @@ pub struct LyapCompute {
 }
 
 impl LyapCompute {
-    /// The computation for system `spec` (built-in name or file path), checked on `first`
-    /// (the first point's overrides).
-    pub fn new(spec: &str, first: &[Override]) -> Result<Self> {
+    /// The computation of `sweep`'s system, checked on its first point.
+    pub fn new(sweep: &super::Sweep) -> Result<Self, SweepError> {
+        let super::BaseSource::System { spec, .. } = &sweep.base else {
+            return Err(SweepError::new(
+                &sweep.source_name,
+                "base",
+                "compute = \"lyap\" needs base.system",
+            ));
+        };
+        let err = |m: String| SweepError::new(&sweep.source_name, "base.system", m);
         let c = Self {
             spec: spec.to_string(),
-            dim: systems::load(spec, &[])?.vars.len(),
+            dim: systems::load(spec, &[])
+                .map_err(|e| err(e.to_string()))?
+                .vars
+                .len(),
         };
-        c.split(first).map_err(anyhow::Error::msg)?;
+        c.split(&sweep.overrides(0))
+            .map_err(|m| SweepError::new(&sweep.source_name, "first point", m))?;
         Ok(c)
     }
 
@@ -55,7 +66,7 @@ impl LyapCompute {
                 params.push((o.key.clone(), v));
             }
         }
-        let sys = systems::load(&self.spec, &params).map_err(|e| format!("{e:#}"))?;
+        let sys = systems::load(&self.spec, &params).map_err(|e| e.to_string())?;
         Ok((sys, settings))
     }
 }
@@ -95,7 +106,8 @@ impl Compute for LyapCompute {
         } else {
             IntegratorConfig::Rk4 { dt }
         };
-        let s = crate::commands::lyap::spectrum_of(&sys, &cfg, &integ, &sys.x0, &mut ())
+        let s = sys
+            .spectrum(&cfg, &integ, &sys.x0, &mut ())
             .map_err(|f| f.error.to_string())?;
         let mut q = s.exponents.clone();
         q.push(s.sum);

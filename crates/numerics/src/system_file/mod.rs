@@ -1,12 +1,57 @@
-//! The systems `lyap` can run: built-ins by name, or a TOML file of equations.
+//! Systems by name or file: the built-ins (Lorenz, Rössler, Hénon, logistic) or a TOML file
+//! of equations (README, "User-defined systems"), with parameter overrides, run settings
+//! they suggest, and their spectrum. The command line's `lyap`, the sweeps over a system
+//! and the Python bindings load systems here.
 
 mod file;
 
 pub use file::load_file;
 
-use anyhow::{Result, bail};
-use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
-use tetherlyap_numerics::reference_systems::{Henon, Logistic, Lorenz, Rossler};
+use crate::expr::{ExprSystem, SystemKind};
+use crate::reference_systems::{Henon, Logistic, Lorenz, Rossler};
+use crate::{
+    Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
+    flow_spectrum, map_max_exponent, map_spectrum,
+};
+
+/// Why a system cannot be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SystemLoadError {
+    /// Neither a built-in name nor an existing file.
+    #[error("`{spec}` is neither a built-in system ({}) nor an existing file", BUILTINS.join(", "))]
+    Unknown {
+        /// What was asked for.
+        spec: String,
+    },
+    /// The file cannot be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+    /// The file is not a valid system: where (`FILE:LINE:COL` or `FILE`) and what.
+    #[error("{at}: {message}")]
+    Invalid {
+        /// File, line and column, as far as known.
+        at: String,
+        /// What is wrong, with the key.
+        message: String,
+    },
+    /// A parameter override names no parameter of the system.
+    #[error("{system} has no parameter `{name}` (parameters: {known})")]
+    UnknownParameter {
+        /// The parameter asked for.
+        name: String,
+        /// The system (name or file).
+        system: String,
+        /// Its parameters.
+        known: String,
+    },
+}
+
+type Result<T> = std::result::Result<T, SystemLoadError>;
 
 /// Run settings a system suggests when the command line gives none.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,7 +122,7 @@ fn names(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
-/// Loads a built-in by name, or else a TOML file, applying `--set NAME=VALUE` overrides.
+/// Loads a built-in by name, or else a TOML file, with parameters `sets` (name, value).
 pub fn load(spec: &str, sets: &[(String, f64)]) -> Result<LoadedSystem> {
     let mut sys = match spec {
         "lorenz" => LoadedSystem {
@@ -119,21 +164,18 @@ pub fn load(spec: &str, sets: &[(String, f64)]) -> Result<LoadedSystem> {
         },
         path => {
             if !std::path::Path::new(path).exists() {
-                bail!(
-                    "`{path}` is neither a built-in system ({}) nor an existing file",
-                    BUILTINS.join(", ")
-                );
+                return Err(SystemLoadError::Unknown { spec: path.into() });
             }
             return load_file(std::path::Path::new(path), sets);
         }
     };
     for (name, value) in sets {
-        set_builtin(&mut sys.dynamics, name, *value)?;
+        set_builtin(&mut sys.dynamics, spec, name, *value)?;
     }
     Ok(sys)
 }
 
-fn set_builtin(d: &mut Dynamics, name: &str, v: f64) -> Result<()> {
+fn set_builtin(d: &mut Dynamics, system: &str, name: &str, v: f64) -> Result<()> {
     let (slot, known): (Option<&mut f64>, &str) = match d {
         Dynamics::Lorenz(s) => (
             match name {
@@ -175,18 +217,53 @@ fn set_builtin(d: &mut Dynamics, name: &str, v: f64) -> Result<()> {
             *p = v;
             Ok(())
         }
-        None => bail!("--set {name}: unknown parameter (this system has: {known})"),
+        None => Err(SystemLoadError::UnknownParameter {
+            name: name.into(),
+            system: system.into(),
+            known: known.into(),
+        }),
     }
 }
 
-/// Parses `NAME=VALUE` with a numeric value.
-pub fn parse_set(s: &str) -> std::result::Result<(String, f64), String> {
-    let (k, v) = s
-        .split_once('=')
-        .ok_or_else(|| format!("`{s}`: expected NAME=VALUE"))?;
-    let value: f64 = v
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}`: `{v}` is not a number"))?;
-    Ok((k.trim().to_string(), value))
+impl LoadedSystem {
+    /// The Lyapunov spectrum from `x0` with settings `c` (`integ` for a flow; a map is
+    /// iterated).
+    pub fn spectrum(
+        &self,
+        c: &SpectrumConfig,
+        integ: &IntegratorConfig,
+        x0: &[f64],
+        obs: &mut dyn Observer,
+    ) -> std::result::Result<Spectrum, Failure> {
+        match &self.dynamics {
+            Dynamics::Lorenz(s) => flow_spectrum(s, 0.0, x0, c, integ, obs),
+            Dynamics::Rossler(s) => flow_spectrum(s, 0.0, x0, c, integ, obs),
+            Dynamics::Henon(s) => map_spectrum(s, 0, x0, c, obs),
+            Dynamics::Logistic(s) => map_spectrum(s, 0, x0, c, obs),
+            Dynamics::User(s) if self.kind == SystemKind::Flow => {
+                flow_spectrum(s, 0.0, x0, c, integ, obs)
+            }
+            Dynamics::User(s) => map_spectrum(s, 0, x0, c, obs),
+        }
+    }
+
+    /// The maximal exponent by the two-trajectory method (an independent check).
+    pub fn max_exponent(
+        &self,
+        c: &SpectrumConfig,
+        integ: &IntegratorConfig,
+        x0: &[f64],
+        obs: &mut dyn Observer,
+    ) -> std::result::Result<MaxExponent, Failure> {
+        match &self.dynamics {
+            Dynamics::Lorenz(s) => flow_max_exponent(s, 0.0, x0, c, integ, obs),
+            Dynamics::Rossler(s) => flow_max_exponent(s, 0.0, x0, c, integ, obs),
+            Dynamics::Henon(s) => map_max_exponent(s, 0, x0, c, obs),
+            Dynamics::Logistic(s) => map_max_exponent(s, 0, x0, c, obs),
+            Dynamics::User(s) if self.kind == SystemKind::Flow => {
+                flow_max_exponent(s, 0.0, x0, c, integ, obs)
+            }
+            Dynamics::User(s) => map_max_exponent(s, 0, x0, c, obs),
+        }
+    }
 }

@@ -1,13 +1,19 @@
 //! User-defined systems in TOML: the schema and the loader, with errors that name the file,
 //! the key, the line and the column.
 
-use super::{Defaults, Dynamics, LoadedSystem};
-use anyhow::{Context, Result, anyhow, bail};
+use super::{Defaults, Dynamics, LoadedSystem, Result, SystemLoadError};
+use crate::expr::{ExprSystem, SystemError, SystemKind};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
-use tetherlyap_numerics::expr::{ExprSystem, SystemError, SystemKind};
 use toml::Spanned;
+
+fn invalid(at: impl Into<String>, message: impl Into<String>) -> SystemLoadError {
+    SystemLoadError::Invalid {
+        at: at.into(),
+        message: message.into(),
+    }
+}
 
 /// The file format (see README "User-defined systems").
 #[derive(Debug, Deserialize)]
@@ -112,8 +118,12 @@ fn literal_offset(raw: &str, index: usize) -> usize {
 /// Loads and compiles a system file; `sets` override parameters.
 pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
-    let file: SystemFile = toml::from_str(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| SystemLoadError::Io {
+        path: shown.to_string(),
+        message: e.to_string(),
+    })?;
+    let file: SystemFile =
+        toml::from_str(&text).map_err(|e| invalid(shown.to_string(), e.to_string()))?;
     let at = |offset: usize| {
         let (l, c) = line_col(&text, offset);
         format!("{shown}:{l}:{c}")
@@ -124,41 +134,47 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
         let value = match v.get_ref() {
             toml::Value::Float(f) => *f,
             toml::Value::Integer(i) => *i as f64,
-            other => bail!(
-                "{}: params.{name}: expected a number, got {}",
-                at(v.span().start),
-                other.type_str()
-            ),
+            other => {
+                return Err(invalid(
+                    at(v.span().start),
+                    format!("params.{name}: expected a number, got {}", other.type_str()),
+                ));
+            }
         };
         params.push((name.clone(), value));
     }
     for (name, value) in sets {
         match params.iter_mut().find(|(p, _)| p == name) {
             Some((_, v)) => *v = *value,
-            None => bail!(
-                "--set {name}: {shown} has no parameter `{name}` (parameters: {})",
-                if params.is_empty() {
-                    "none".to_string()
-                } else {
-                    params
-                        .iter()
-                        .map(|(p, _)| p.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                }
-            ),
+            None => {
+                return Err(SystemLoadError::UnknownParameter {
+                    name: name.clone(),
+                    system: shown.to_string(),
+                    known: if params.is_empty() {
+                        "none".to_string()
+                    } else {
+                        params
+                            .iter()
+                            .map(|(p, _)| p.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                });
+            }
         }
     }
 
     let x0 = file.x0.get_ref().clone();
     if x0.len() != file.vars.len() {
-        bail!(
-            "{}: x0: expected {} values (one per variable: {}), got {}",
+        return Err(invalid(
             at(file.x0.span().start),
-            file.vars.len(),
-            file.vars.join(", "),
-            x0.len()
-        );
+            format!(
+                "x0: expected {} values (one per variable: {}), got {}",
+                file.vars.len(),
+                file.vars.join(", "),
+                x0.len()
+            ),
+        ));
     }
     let kind = match file.kind {
         Kind::Flow => SystemKind::Flow,
@@ -175,13 +191,15 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
                 let span = rhs[variable].span();
                 let raw = &text[span.clone()];
                 let offset = literal_offset(raw, error.column.saturating_sub(1));
-                anyhow!("{}: rhs.{variable}: {error}", at(span.start + offset))
+                invalid(at(span.start + offset), format!("rhs.{variable}: {error}"))
             }
             SystemError::ExtraEquation { name, .. } => {
-                anyhow!("{}: rhs.{name}: {e}", at(rhs[name].span().start))
+                invalid(at(rhs[name].span().start), format!("rhs.{name}: {e}"))
             }
-            SystemError::MissingEquation(_) => anyhow!("{}: rhs: {e}", at(file.rhs.span().start)),
-            _ => anyhow!("{shown}: vars/params: {e}"),
+            SystemError::MissingEquation(_) => {
+                invalid(at(file.rhs.span().start), format!("rhs: {e}"))
+            }
+            _ => invalid(shown.to_string(), format!("vars/params: {e}")),
         })?;
     let base = match kind {
         SystemKind::Flow => Defaults::FLOW,
