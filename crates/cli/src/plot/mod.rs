@@ -537,4 +537,58 @@ mod tests {
         );
         std::fs::remove_dir_all(&dir).ok();
     }
+
+    #[test]
+    fn heatmap_labels_lie_inside_and_read_cleanly() {
+        let dir = std::env::temp_dir().join(format!("tetherlyap-heat-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("heat.svg");
+        let h = Heatmap {
+            title: "heat",
+            x_label: "wind (m/s)",
+            y_label: "tension (N)",
+            x_ticks: ["0", "1.5", "3"].map(String::from).to_vec(),
+            y_ticks: ["15", "20"].map(String::from).to_vec(),
+            value_label: "λ1 (1/s)",
+            panels: vec![HeatPanel {
+                title: String::new(),
+                values: vec![
+                    Some(-0.3),
+                    Some(-0.1),
+                    None,
+                    Some(0.2),
+                    Some(0.25),
+                    Some(0.31),
+                ],
+            }],
+        };
+        write_heatmap(&path, &h).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let t = texts(&svg);
+        for (x, y, s) in &t {
+            assert!(
+                (0.0..=1000.0).contains(x) && (0.0..=480.0).contains(y),
+                "`{s}` at ({x}, {y}) outside the view"
+            );
+            assert!(s != "-0" && !s.contains("e-1"), "label `{s}`");
+        }
+        for want in ["0", "1.5", "3", "15", "20", "λ1 (1/s)", "-0.3", "0.31"] {
+            assert!(
+                t.iter().any(|(_, _, s)| s == want),
+                "`{want}` missing: {t:?}"
+            );
+        }
+        // The values change sign: the colour bar is centred on 0.
+        assert!(t.iter().any(|(_, _, s)| s == "0"));
+        // A grid whose panels do not match the ticks is refused, not drawn.
+        let bad = Heatmap {
+            panels: vec![HeatPanel {
+                title: String::new(),
+                values: vec![Some(1.0)],
+            }],
+            ..h
+        };
+        assert!(write_heatmap(&dir.join("bad.svg"), &bad).is_err());
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
