@@ -109,6 +109,26 @@ fn shards_merge_to_the_local_result_and_failures_are_rows() {
         ok(&["sweep", "merge", dir.to_str().unwrap()]);
         assert_eq!(table(&dir), want, "{n} shards");
     }
+    // A shard of another sweep file (another hash) is refused by the merge, by name.
+    let other = write(&d, "other.toml", &TRIM.replace("60.0", "61.0"));
+    let odir = d.join("other");
+    ok(&[
+        "sweep",
+        other.to_str().unwrap(),
+        "--out",
+        odir.to_str().unwrap(),
+        "--shard",
+        "0/2",
+    ]);
+    let mixed = d.join("sharded2");
+    std::fs::copy(odir.join("shards/0.csv"), mixed.join("shards/9.csv")).unwrap();
+    let out = run(&["sweep", "merge", mixed.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("9.csv") && err.contains("another sweep"),
+        "{err}"
+    );
+    std::fs::remove_file(mixed.join("shards/9.csv")).unwrap();
     // Another quantity's figure, and a quantity the sweep has not.
     let text = ok(&[
         "sweep",
