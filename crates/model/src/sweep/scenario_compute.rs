@@ -1,7 +1,8 @@
 //! Sweep points on a scenario: `analyze` (the airborne window's spectrum, channel
 //! exponents and optionally a Δγ), `trim` or `simulate`. Keys under `analyze.` or `trim.`
 //! set the computation (`analyze.tau`, `trim.altitude`, `trim.rpm`); every other key is a
-//! scenario override. `analyze.hover_altitude = H` flies each point as an open-loop hover
+//! scenario override. `lambda1`, `sum` and the channels are those of the airborne flight,
+//! or of the phase named by `base.window`. `analyze.hover_altitude = H` flies each point as an open-loop hover
 //! re-trimmed for its own model: the rotors at the speed that holds H, from rest at H, the
 //! whole run as the phase `hover`; `analyze.hover_rpm = N` hovers at the equilibrium
 //! altitude of rotor speed N (the paper's Figs. 12 and 14).
@@ -42,6 +43,8 @@ pub struct ScenarioCompute {
     source_name: String,
     kind: ComputeKind,
     delta_gamma: Option<(String, String)>,
+    /// The phase whose spectrum is reported (`None`: the airborne flight).
+    window: Option<String>,
     /// Where the overrides come from (the sweep file), in messages.
     origin: String,
 }
@@ -76,6 +79,7 @@ impl ScenarioCompute {
             source_name,
             kind: sweep.compute,
             delta_gamma: sweep.delta_gamma.clone(),
+            window: sweep.window.clone(),
             origin: sweep.source_name.clone(),
         };
         c.scenario(&sweep.overrides(0))
@@ -253,11 +257,19 @@ impl Compute for ScenarioCompute {
                 let tau = setting("analyze.tau").unwrap_or(AnalysisSettings::default().tau);
                 let an =
                     analyze(&s, &AnalysisSettings { tau }, &mut ()).map_err(|e| e.to_string())?;
-                let sp = an
-                    .flight
-                    .spectrum
-                    .as_ref()
-                    .ok_or("the airborne window has no spectrum")?;
+                let window = match &self.window {
+                    None => &an.flight,
+                    Some(name) => an.phases.iter().find(|w| w.name == *name).ok_or_else(|| {
+                        let names: Vec<&str> = an.phases.iter().map(|w| w.name.as_str()).collect();
+                        format!(
+                            "base.window: no phase `{name}` (phases: {})",
+                            names.join(", ")
+                        )
+                    })?,
+                };
+                let sp = window.spectrum.as_ref().ok_or_else(|| {
+                    format!("window `{}` has no airborne part: no spectrum", window.name)
+                })?;
                 let mut q = vec![sp.exponents[0], sp.sum];
                 q.extend(sp.unsorted.iter().take(6));
                 let max_tension = an.trajectory.summary(&s.model, s.sim.dt).max_tension;

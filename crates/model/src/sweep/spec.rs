@@ -38,6 +38,7 @@ struct BaseFile {
     #[serde(default)]
     set: toml::Table,
     delta_gamma: Option<Vec<String>>,
+    window: Option<String>,
 }
 
 /// A `linspace` or `logspace` range.
@@ -114,6 +115,8 @@ pub struct Sweep {
     pub fixed: Vec<Override>,
     /// Two phase names whose Δγ `analyze` reports, if given.
     pub delta_gamma: Option<(String, String)>,
+    /// The phase whose spectrum `analyze` reports (`None`: the whole airborne flight).
+    pub window: Option<String>,
     /// The axes in file order.
     pub axes: Vec<Axis>,
     /// Groups of zipped axes (indices into `axes`), each one dimension of the grid.
@@ -197,6 +200,12 @@ impl Sweep {
                 ));
             }
         };
+        if b.window.is_some() && b.compute != ComputeKind::Analyze {
+            return Err(err(
+                "base.window",
+                "applies to compute = \"analyze\"".into(),
+            ));
+        }
         let mut fixed = Vec::new();
         flatten("", b.set, &mut fixed);
         let mut axes = Vec::new();
@@ -255,6 +264,7 @@ impl Sweep {
             compute: b.compute,
             fixed,
             delta_gamma,
+            window: b.window,
             axes,
             dims,
             hash: format!("{:016x}", h.0),

@@ -237,3 +237,40 @@ fn a_panicking_point_fails_alone() {
     assert!(rows[2].error.contains("boom"), "{}", rows[2].error);
     assert_eq!(rows[1].status, Status::Ok);
 }
+
+#[test]
+fn the_window_is_a_named_phase_of_the_flight() {
+    let text = r#"
+[base]
+preset = "paper-flight"
+compute = "analyze"
+window = "hover"
+set = { "sim.duration" = 30.0, "phase" = [{ name = "hover", start = 22.0, end = 30.0 }] }
+[[axis]]
+key = "tether.density"
+values = [2000.0]
+"#;
+    let s = sweep(text).unwrap();
+    let c = ScenarioCompute::new(&s).unwrap();
+    let row = evaluate(&s, &c, 0);
+    assert_eq!(row.status, Status::Ok, "{}", row.error);
+    let (sc, _) = c.scenario_at(&s.overrides(0)).unwrap();
+    let an = crate::analysis::analyze(&sc, &Default::default(), &mut ()).unwrap();
+    let hover = an.phases[0].spectrum.as_ref().unwrap();
+    assert_eq!(row.quantities[0], hover.exponents[0]);
+    assert_ne!(
+        row.quantities[0],
+        an.flight.spectrum.as_ref().unwrap().exponents[0]
+    );
+    let s = sweep(&text.replace("window = \"hover\"", "window = \"cruise\"")).unwrap();
+    let row = evaluate(&s, &ScenarioCompute::new(&s).unwrap(), 0);
+    assert!(
+        row.error.contains("no phase `cruise` (phases: hover)"),
+        "{}",
+        row.error
+    );
+    let e = sweep(&text.replace("compute = \"analyze\"", "compute = \"trim\""))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("base.window"), "{e}");
+}

@@ -146,7 +146,11 @@ pub fn plot(
     } else {
         ""
     };
-    let title = format!("Sweep: {what}{failed_note}{zero_note}");
+    let of = match &meta.window {
+        Some(w) if meta.compute == "analyze" => format!(" of the phase `{w}`"),
+        _ => String::new(),
+    };
+    let title = format!("Sweep: {what}{of}{failed_note}{zero_note}");
     for ext in ["svg", "png"] {
         let path = dir.join(format!("{q}.{ext}"));
         if shown.len() == 1 {

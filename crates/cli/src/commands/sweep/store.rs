@@ -36,6 +36,9 @@ pub struct Meta {
     pub compute: String,
     /// The sweep file it came from.
     pub sweep_file: String,
+    /// The phase whose spectrum `analyze` reports (`None`: the airborne flight).
+    #[serde(default)]
+    pub window: Option<String>,
 }
 
 impl Meta {
@@ -56,6 +59,7 @@ impl Meta {
             columns,
             compute: format!("{:?}", sweep.compute).to_lowercase(),
             sweep_file: sweep_file.display().to_string(),
+            window: sweep.window.clone(),
         }
     }
 
