@@ -23,6 +23,15 @@ impl Override {
             value: value.into(),
         }
     }
+
+    /// The value as a number (an integer is taken as a float); the message names the key.
+    pub fn number(&self) -> Result<f64, String> {
+        match &self.value {
+            toml::Value::Float(v) => Ok(*v),
+            toml::Value::Integer(v) => Ok(*v as f64),
+            other => Err(format!("{}: expected a number, got {other}", self.key)),
+        }
+    }
 }
 
 /// Sets `value` at the dotted `key` of `table`; the message says what is wrong otherwise.

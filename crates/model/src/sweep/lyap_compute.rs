@@ -48,11 +48,7 @@ impl LyapCompute {
         let mut params = Vec::new();
         let mut settings = Vec::new();
         for o in overrides {
-            let v = match &o.value {
-                toml::Value::Float(v) => *v,
-                toml::Value::Integer(v) => *v as f64,
-                other => return Err(format!("{}: expected a number, got {other}", o.key)),
-            };
+            let v = o.number()?;
             if o.key.starts_with("lyap.") {
                 if !SETTINGS.contains(&o.key.as_str()) {
                     return Err(format!(

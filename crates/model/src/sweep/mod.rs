@@ -93,12 +93,13 @@ pub struct Row {
 /// a sweep calls.
 pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
     let start = Instant::now();
-    let n = compute.columns().len();
+    // NaN quantities for a failed point (the columns are only counted then).
+    let none = || vec![f64::NAN; compute.columns().len()];
     let (status, error, quantities) = if index >= sweep.len() {
         (
             Status::Failed,
             format!("no point {index}: the sweep has {}", sweep.len()),
-            vec![f64::NAN; n],
+            none(),
         )
     } else {
         // A panic is a defect, but it fails this point only, not the sweep's other points.
@@ -107,7 +108,7 @@ pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
         }));
         match run {
             Ok(Ok(q)) => (Status::Ok, String::new(), q),
-            Ok(Err(e)) => (Status::Failed, e, vec![f64::NAN; n]),
+            Ok(Err(e)) => (Status::Failed, e, none()),
             Err(p) => {
                 let what = p
                     .downcast_ref::<&str>()
@@ -117,7 +118,7 @@ pub fn evaluate(sweep: &Sweep, compute: &dyn Compute, index: usize) -> Row {
                 (
                     Status::Failed,
                     format!("internal error (a defect: please report it): {what}"),
-                    vec![f64::NAN; n],
+                    none(),
                 )
             }
         }

@@ -27,7 +27,7 @@ pub enum PointError {
 }
 
 use super::{BaseSource, Compute, ComputeKind, Sweep, SweepError};
-use crate::analysis::{AnalysisSettings, DeltaGamma, analyze};
+use crate::analysis::{Analysis, AnalysisSettings, DeltaGamma, WindowResult, analyze};
 use crate::quadrotor::CHANNEL_NAMES;
 use crate::scenario::ScenarioError;
 use crate::scenario::hover::open_loop_hover;
@@ -117,16 +117,7 @@ impl ScenarioCompute {
                     }
                 )));
             }
-            let v = match &o.value {
-                toml::Value::Float(v) => *v,
-                toml::Value::Integer(v) => *v as f64,
-                other => {
-                    return Err(PointError::Setting(format!(
-                        "{}: expected a number, got {other}",
-                        o.key
-                    )));
-                }
-            };
+            let v = o.number().map_err(PointError::Setting)?;
             settings.push((o.key.clone(), v));
         }
         let rest: Vec<Override> = rest.into_iter().cloned().collect();
@@ -207,6 +198,14 @@ impl ScenarioCompute {
     }
 }
 
+/// The analysed phase `name`; the message names the sweep `key` that asked and the phases.
+fn phase<'a>(an: &'a Analysis, name: &str, key: &str) -> Result<&'a WindowResult, String> {
+    an.phases.iter().find(|w| w.name == name).ok_or_else(|| {
+        let names: Vec<&str> = an.phases.iter().map(|w| w.name.as_str()).collect();
+        format!("{key}: no phase `{name}` (phases: {})", names.join(", "))
+    })
+}
+
 fn kind_name(k: ComputeKind) -> &'static str {
     match k {
         ComputeKind::Analyze => "analyze",
@@ -259,13 +258,7 @@ impl Compute for ScenarioCompute {
                     analyze(&s, &AnalysisSettings { tau }, &mut ()).map_err(|e| e.to_string())?;
                 let window = match &self.window {
                     None => &an.flight,
-                    Some(name) => an.phases.iter().find(|w| w.name == *name).ok_or_else(|| {
-                        let names: Vec<&str> = an.phases.iter().map(|w| w.name.as_str()).collect();
-                        format!(
-                            "base.window: no phase `{name}` (phases: {})",
-                            names.join(", ")
-                        )
-                    })?,
+                    Some(name) => phase(&an, name, "base.window")?,
                 };
                 let sp = window.spectrum.as_ref().ok_or_else(|| {
                     format!("window `{}` has no airborne part: no spectrum", window.name)
@@ -275,17 +268,8 @@ impl Compute for ScenarioCompute {
                 let max_tension = an.trajectory.summary(&s.model, s.sim.dt).max_tension;
                 q.extend([an.airborne.0, an.airborne.1, max_tension]);
                 if let Some((a, b)) = &self.delta_gamma {
-                    let find = |name: &str| {
-                        an.phases.iter().find(|w| w.name == *name).ok_or_else(|| {
-                            let names: Vec<&str> =
-                                an.phases.iter().map(|w| w.name.as_str()).collect();
-                            format!(
-                                "base.delta_gamma: no phase `{name}` (phases: {})",
-                                names.join(", ")
-                            )
-                        })
-                    };
-                    let d = DeltaGamma::between(find(a)?, find(b)?)
+                    let key = "base.delta_gamma";
+                    let d = DeltaGamma::between(phase(&an, a, key)?, phase(&an, b, key)?)
                         .ok_or_else(|| format!("Δγ({a}, {b}): a phase has no airborne part"))?;
                     q.extend(CHANNEL_NAMES.iter().map(|k| d.channels_percent[*k]));
                 }

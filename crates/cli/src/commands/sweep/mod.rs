@@ -16,6 +16,7 @@ use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use store::{Appender, Meta};
 use tetherlyap_model::sweep::{Compute, Status, Sweep, evaluate};
@@ -175,14 +176,14 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         .context("cannot start the worker threads")?;
     let threads = pool.current_num_threads();
     let bar = progress(pending.len(), quiet || a.json);
-    let failed = Mutex::new(0usize);
+    let failed = AtomicUsize::new(0);
     let compute_start = Instant::now();
     let written: Result<()> = pool.install(|| {
         // One point per task: points cost seconds, and a long leaf would idle the others.
         pending.par_iter().with_max_len(1).try_for_each(|&i| {
             let row = evaluate(&l.sweep, l.compute.as_ref(), i);
             if row.status == Status::Failed {
-                *failed.lock().expect("no panic holds the lock") += 1;
+                failed.fetch_add(1, Ordering::Relaxed);
             }
             writer.lock().expect("no panic holds the lock").push(&row)?;
             bar.inc(1);
@@ -192,7 +193,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     bar.finish_and_clear();
     written?;
     let compute_s = compute_start.elapsed().as_secs_f64();
-    let failed_now = *failed.lock().expect("no panic holds the lock");
+    let failed_now = failed.into_inner();
     let merged = match shard {
         None => Some(results::merge(dir, meta)?),
         Some(_) => None,
@@ -294,7 +295,6 @@ fn merge(a: &MergeArgs) -> Result<()> {
         let rerun = match shards {
             Some(n) => {
                 let mut ks: Vec<usize> = m.missing.iter().map(|i| i % n).collect();
-                ks.dedup();
                 ks.sort();
                 ks.dedup();
                 let list: Vec<String> = ks.iter().map(|k| format!("--shard {k}/{n}")).collect();

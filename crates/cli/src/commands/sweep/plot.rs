@@ -32,22 +32,25 @@ fn label(q: &str, compute: &str) -> String {
         "rpm" => "hover rotor speed (rpm)".into(),
         "max_tension" => "largest cable tension (N)".into(),
         "sum" if compute != "lyap" => "sum of the exponents (1/s)".into(),
-        other => match (other.strip_prefix("gamma_"), other.strip_prefix("dgamma_")) {
-            (Some(k), _) => format!("channel exponent γ({}) (1/s)", symbol(k)),
-            (_, Some(k)) => format!("Δγ({}) (%)", symbol(k)),
-            _ => other.to_string(),
+        other => match channel(other) {
+            Some(c) if other.starts_with("gamma_") => format!("channel exponent {c}"),
+            Some(c) => c,
+            None => other.to_string(),
         },
     }
 }
 
-/// A channel's symbol: `phi` as φ.
-fn symbol(k: &str) -> &str {
-    match k {
-        "phi" => "φ",
-        "theta" => "θ",
-        "psi" => "ψ",
-        other => other,
+/// `gamma_phi` as "γ(φ) (1/s)", `dgamma_phi` as "Δγ(φ) (%)", with the model's symbols.
+fn channel(q: &str) -> Option<String> {
+    let symbol = |k: &str| {
+        let names = tetherlyap_model::quadrotor::CHANNEL_NAMES;
+        let i = names.iter().position(|n| *n == k)?;
+        Some(tetherlyap_model::quadrotor::CHANNEL_SYMBOLS[i])
+    };
+    if let Some(k) = q.strip_prefix("gamma_") {
+        return Some(format!("γ({}) (1/s)", symbol(k)?));
     }
+    Some(format!("Δγ({}) (%)", symbol(q.strip_prefix("dgamma_")?)?))
 }
 
 /// The colour bar's label.
@@ -56,11 +59,7 @@ fn short(q: &str, compute: &str) -> String {
         "lambda1" if compute == "lyap" => "λ1".into(),
         "lambda1" => "λ1 (1/s)".into(),
         "max_tension" => "tension (N)".into(),
-        other => match (other.strip_prefix("gamma_"), other.strip_prefix("dgamma_")) {
-            (Some(k), _) => format!("γ({}) (1/s)", symbol(k)),
-            (_, Some(k)) => format!("Δγ({}) (%)", symbol(k)),
-            _ => other.to_string(),
-        },
+        other => channel(other).unwrap_or_else(|| other.to_string()),
     }
 }
 
