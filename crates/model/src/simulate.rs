@@ -272,6 +272,10 @@ pub fn simulate(
         }
         if i % 256 == 0 {
             obs.progress(t1, settings.duration);
+            if obs.interrupted() {
+                let error = NumericalError::Interrupted { done: t1 };
+                return Err(fail(error.into(), traj));
+            }
         }
     }
     Ok(traj)

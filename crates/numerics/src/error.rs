@@ -173,6 +173,12 @@ pub enum NumericalError {
         /// The smallest accepted.
         min: f64,
     },
+    /// The caller asked the run to stop ([`crate::Observer::interrupted`]).
+    #[error("interrupted after {done} units of work (time or iterations, transient included)")]
+    Interrupted {
+        /// Work finished when it stopped.
+        done: f64,
+    },
     /// A run beyond the step limit ([`crate::limits`]; its own message).
     #[error("invalid configuration: {0}")]
     WorkLimit(String),

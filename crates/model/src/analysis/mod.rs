@@ -123,6 +123,12 @@ pub enum AnalysisError {
     /// Bad settings.
     #[error("{0}")]
     Settings(NumericalError),
+    /// The caller asked the analysis to stop (the windows finished are kept).
+    #[error("interrupted after {windows} window(s)")]
+    Interrupted {
+        /// Windows finished.
+        windows: usize,
+    },
 }
 
 /// The airborne interval: from the first lift-off (or 0 if the flight starts in the air)
@@ -230,6 +236,12 @@ pub fn analyze_keeping(
                 done += r.end - r.start;
                 obs.progress(done, total);
                 results.push(r);
+                if obs.interrupted() {
+                    window_error = Some(AnalysisError::Interrupted {
+                        windows: results.len(),
+                    });
+                    break;
+                }
             }
             Err(failed) => {
                 let (error, r) = *failed;

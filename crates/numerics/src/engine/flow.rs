@@ -82,7 +82,7 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
                 )?;
                 reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r)?;
                 stepper.invalidate();
-                throttle.tick(t - t0, obs);
+                throttle.tick(t - t0, obs)?;
             }
         } else {
             let mut state = StateOnly::new(sys);
@@ -131,7 +131,9 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
         stepper.invalidate();
         trace_integral += trace_here;
         acc.add(dtau, &ln_r);
-        throttle.tick(cfg.transient + (t - start), obs);
+        if let Err(e) = throttle.tick(cfg.transient + (t - start), obs) {
+            return Err(fail(e, acc, trace_integral, steps, t, &y));
+        }
     }
     obs.progress(total, total);
     Ok(finish(

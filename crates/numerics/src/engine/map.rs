@@ -87,7 +87,7 @@ pub fn map_spectrum<M: Map + ?Sized>(
         if cfg.align_during_transient && ((i + 1) % tau == 0 || i + 1 == transient) {
             super::flow::reorthonormalise(&mut qr, it as f64, n, &mut y, &mut r, &mut ln_r)?;
         }
-        throttle.tick((i + 1) as f64, obs);
+        throttle.tick((i + 1) as f64, obs)?;
     }
     if !cfg.align_during_transient {
         y[n..].copy_from_slice(&cfg.frame(n, k));
@@ -131,7 +131,22 @@ pub fn map_spectrum<M: Map + ?Sized>(
         det_sum += det_here;
         done += len;
         acc.add(len as f64, &ln_r);
-        throttle.tick((transient + done) as f64, obs);
+        if let Err(error) = throttle.tick((transient + done) as f64, obs) {
+            let partial = Box::new(finish(
+                acc,
+                n,
+                k,
+                det_sum,
+                done,
+                transient,
+                it as f64,
+                &y[..n],
+            ));
+            return Err(Failure {
+                error,
+                partial: Some(partial),
+            });
+        }
     }
     obs.progress(total, total);
     Ok(finish(

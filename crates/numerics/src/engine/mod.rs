@@ -144,6 +144,11 @@ impl SpectrumConfig {
 pub trait Observer {
     /// `done` of `total` units of work (time or iterations, transient included) are finished.
     fn progress(&mut self, _done: f64, _total: f64) {}
+    /// Whether the caller asks the run to stop (asked right after each progress report;
+    /// the run then ends with [`NumericalError::Interrupted`], keeping what it finished).
+    fn interrupted(&mut self) -> bool {
+        false
+    }
 }
 
 impl Observer for () {}
@@ -251,10 +256,14 @@ impl Throttle {
         }
     }
     #[inline]
-    pub(crate) fn tick(&mut self, done: f64, obs: &mut dyn Observer) {
+    pub(crate) fn tick(&mut self, done: f64, obs: &mut dyn Observer) -> Result<(), NumericalError> {
         if done >= self.next {
             obs.progress(done.min(self.total), self.total);
             self.next = done + self.step;
+            if obs.interrupted() {
+                return Err(NumericalError::Interrupted { done });
+            }
         }
+        Ok(())
     }
 }

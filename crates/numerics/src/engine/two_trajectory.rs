@@ -100,7 +100,7 @@ pub fn flow_max_exponent<S: crate::system::Flow + ?Sized>(
         let l = renormalise(a, b, d0);
         stepper.invalidate();
         acc.add(dtau, &[l]);
-        throttle.tick(cfg.transient + (t - start), obs);
+        throttle.tick(cfg.transient + (t - start), obs)?;
     }
     obs.progress(total, total);
     Ok(summarise(acc, steps))
@@ -150,7 +150,7 @@ pub fn map_max_exponent<M: Map + ?Sized>(
         done += len;
         let l = renormalise(&a, &mut b, d0);
         acc.add(len as f64, &[l]);
-        throttle.tick((transient + done) as f64, obs);
+        throttle.tick((transient + done) as f64, obs)?;
     }
     obs.progress(total, total);
     Ok(summarise(acc, done))

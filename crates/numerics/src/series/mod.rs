@@ -11,6 +11,7 @@ mod embedding;
 mod groups;
 mod kantz;
 mod neighbours;
+pub mod nolds;
 mod periodicity;
 mod rosenstein;
 

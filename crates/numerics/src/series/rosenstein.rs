@@ -109,7 +109,9 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
     let e = Embedding::new(x, s.dim, s.lag)?;
     let k_len = s.trajectory_len.max(2);
     let count = e.count();
-    if count <= k_len + 2 * s.theiler + 2 {
+    // As nolds: at least 2w + 2 points with a whole curve ahead, so that each has a
+    // candidate outside its Theiler window.
+    if count + 1 < k_len + 2 * s.theiler + 2 {
         return Err(SeriesError::TooShortForCurve {
             points: count,
             steps: k_len,
