@@ -7,7 +7,8 @@ use super::neighbours::chebyshev_neighbours;
 use crate::linalg::{Householder, tangent_product};
 
 /// How the fitted maps are chained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Chain {
     /// Along the orbit: the map at `i` is followed by the map at `i + m` (Eckmann et al.);
     /// the `m` interleaved orbits are averaged.
@@ -18,7 +19,8 @@ pub enum Chain {
 }
 
 /// Where neighbours are searched (Chebyshev distance, as in nolds).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Search {
     /// In the delay vectors of the fit, `(x_i, x_{i+m}, …)` (`matrix_dim` coordinates).
     Delay,
@@ -28,7 +30,7 @@ pub enum Search {
 }
 
 /// Settings of Eckmann's method.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EckmannSettings {
     /// Number of exponents `d` (the dimension of the fitted maps).
     pub matrix_dim: usize,

@@ -8,6 +8,7 @@ mod auto;
 mod cao;
 mod eckmann;
 mod embedding;
+mod estimate;
 mod groups;
 mod kantz;
 mod neighbours;
@@ -24,6 +25,9 @@ pub use eckmann::{Chain, EckmannResult, EckmannSettings, Search, eckmann};
 pub use embedding::{
     Embedding, false_nearest_fraction, lag_from_autocorrelation, lag_from_mutual_information,
     mean_period, mutual_information,
+};
+pub use estimate::{
+    EckmannEstimate, Estimate, EstimateRequest, Method, eckmann_settings, estimate,
 };
 pub use kantz::kantz;
 pub use neighbours::{nearest_brute, nearest_kdtree};
@@ -191,6 +195,16 @@ pub enum SeriesError {
         value: f64,
         /// Number of samples.
         n: usize,
+    },
+    /// A setting out of its range.
+    #[error("{name} = {value}: expected {expected}")]
+    BadSetting {
+        /// The setting (as the Python keyword names it).
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// What is accepted.
+        expected: &'static str,
     },
     /// A sample is NaN or infinite.
     #[error("sample {index} is {value}: the series must be finite")]

@@ -1,44 +1,25 @@
 //! `lyap-series --method eckmann`: the spectrum from local linear maps, its settings
 //! automatic (Cao's dimension, a step of one lag over d − 1) or nolds's.
 
-use super::{Choice, LyapSeriesArgs, header_lines};
+use super::{LyapSeriesArgs, header_lines};
 use crate::plot::{Figure, Panel, Series, write_figure};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde_json::json;
 use std::time::Instant;
-use tetherlyap_numerics::series::{EckmannSettings, eckmann};
+use tetherlyap_numerics::series::{EckmannEstimate, Estimate};
 
 /// Runs the Eckmann branch of `lyap-series`.
 pub(super) fn run(
     a: &LyapSeriesArgs,
     x: &[f64],
-    dt: f64,
     dropped: usize,
-    c: &Choice,
+    est: &Estimate,
+    e: &EckmannEstimate,
     start: Instant,
 ) -> Result<()> {
+    let (c, dt) = (&est.choice, est.dt);
     let s = &c.settings;
-    // Without --matrix-dim or --emb-dim: Cao's dimension, else the false-neighbour
-    // criterion without the margin that the maximal-exponent methods add (spurious
-    // exponents come with every extra dimension).
-    let d = a
-        .matrix_dim
-        .or(a.emb_dim)
-        .unwrap_or_else(|| c.eckmann_dim());
-    let mut settings = if a.nolds {
-        let emb = a
-            .emb_dim
-            .context("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim")?;
-        EckmannSettings::nolds(emb, a.matrix_dim.unwrap_or(4), a.min_nb, s.theiler)?
-    } else if a.lag.is_some() {
-        EckmannSettings::new(d, s.lag, s.theiler)
-    } else {
-        EckmannSettings::automatic(d, s.lag, s.theiler)
-    };
-    if let Some(k) = a.min_nb {
-        settings.min_nb = k;
-    }
-    let r = eckmann(x, &settings).with_context(|| a.file.display().to_string())?;
+    let (settings, r) = (&e.settings, &e.result);
     let exponents: Vec<f64> = r.per_sample.iter().map(|v| v / dt).collect();
     let wall_s = start.elapsed().as_secs_f64();
     if let Some(p) = &a.plot {

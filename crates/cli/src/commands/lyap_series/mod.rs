@@ -11,8 +11,8 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
-    AutoChoice, AutoRequest, CAO_SAMPLES, Cao, DimCriterion, LagCriterion, check_series,
-    choose_embedding, kantz, rosenstein,
+    self, AutoChoice, AutoRequest, CAO_SAMPLES, Cao, DimCriterion, Divergence, EstimateRequest,
+    LagCriterion, RosensteinSettings, check_series, estimate,
 };
 
 mod eckmann;
@@ -216,31 +216,36 @@ fn read_series(a: &LyapSeriesArgs) -> Result<(Vec<f64>, f64, usize)> {
 /// The embedding choices and the diagnostics computed for them.
 pub(super) type Choice = AutoChoice;
 
-/// The settings by the library's one policy ([`choose_embedding`]), from the flags given.
-fn choose(a: &LyapSeriesArgs, x: &[f64]) -> Result<Choice> {
-    let eckmann_needs_cao =
-        a.method == Method::Eckmann && a.matrix_dim.is_none() && a.emb_dim.is_none();
-    let req = AutoRequest {
-        dim: a.emb_dim,
-        lag: a.lag,
-        theiler: a.theiler,
-        trajectory_len: a.trajectory_len,
-        dim_criterion: match a.dim_method {
-            DimMethod::Fnn => DimCriterion::FalseNeighbours,
-            DimMethod::Cao => DimCriterion::Cao,
+/// The library's request for the flags given (its one policy chooses the rest).
+fn request(a: &LyapSeriesArgs) -> Result<EstimateRequest> {
+    Ok(EstimateRequest {
+        method: match a.method {
+            Method::Rosenstein => series::Method::Rosenstein,
+            Method::Kantz => series::Method::Kantz,
+            Method::Eckmann => series::Method::Eckmann,
         },
-        lag_criterion: match a.lag_method {
-            LagMethod::Acf => LagCriterion::Autocorrelation,
-            LagMethod::Ami => LagCriterion::MutualInformation,
+        auto: AutoRequest {
+            dim: a.emb_dim,
+            lag: a.lag,
+            theiler: a.theiler,
+            trajectory_len: a.trajectory_len,
+            dim_criterion: match a.dim_method {
+                DimMethod::Fnn => DimCriterion::FalseNeighbours,
+                DimMethod::Cao => DimCriterion::Cao,
+            },
+            lag_criterion: match a.lag_method {
+                LagMethod::Acf => LagCriterion::Autocorrelation,
+                LagMethod::Ami => LagCriterion::MutualInformation,
+            },
+            cao: false,
+            diagnostics: a.diagnostics,
         },
-        cao: eckmann_needs_cao,
-        diagnostics: a.diagnostics,
-    };
-    let mut auto = choose_embedding(x, &req).with_context(|| a.file.display().to_string())?;
-    if let Some(r) = &a.fit_range {
-        auto.settings.fit_range = Some(parse_range(r)?);
-    }
-    Ok(auto)
+        eps: a.eps,
+        fit_range: a.fit_range.as_deref().map(parse_range).transpose()?,
+        matrix_dim: a.matrix_dim,
+        min_nb: a.min_nb,
+        nolds: a.nolds,
+    })
 }
 
 fn cao_json(c: &Option<Cao>) -> Value {
@@ -321,23 +326,21 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             x.len()
         );
     }
-    let choice = choose(a, &x)?;
-    if a.method == Method::Eckmann {
-        return eckmann::run(a, &x, dt, dropped, &choice, start);
+    if a.nolds && a.method == Method::Eckmann && a.emb_dim.is_none() {
+        bail!("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim");
+    }
+    let est = estimate(&x, dt, &request(a)?).with_context(|| a.file.display().to_string())?;
+    let choice = &est.choice;
+    if let Some(e) = &est.eckmann {
+        return eckmann::run(a, &x, dropped, &est, e, start);
     }
     let settings = choice.settings;
-    let auto = &choice;
-    let (d, eps) = match a.method {
-        Method::Kantz => {
-            let (d, e) =
-                kantz(&x, &settings, a.eps).with_context(|| a.file.display().to_string())?;
-            (d, Some(e))
-        }
-        _ => (
-            rosenstein(&x, &settings).with_context(|| a.file.display().to_string())?,
-            None,
-        ),
-    };
+    let auto = choice;
+    let d = est
+        .divergence
+        .as_ref()
+        .expect("Rosenstein and Kantz give a curve");
+    let eps = est.eps;
     let method = if eps.is_some() { "kantz" } else { "rosenstein" };
     let wall_s = start.elapsed().as_secs_f64();
     if let Some(p) = &a.curve {
@@ -354,60 +357,11 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         w.flush()?;
     }
     if let Some(p) = &a.plot {
-        // Against time along the divergence (s), so that the slope reads in the text's 1/s.
-        let curve = d
-            .curve
-            .iter()
-            .enumerate()
-            .map(|(k, v)| (k as f64 * dt, *v))
-            .collect();
-        let fit = (d.fit_range.0..d.fit_range.1)
-            .map(|k| (k as f64 * dt, d.intercept + d.per_sample * k as f64))
-            .collect();
-        let name = if eps.is_some() { "Kantz" } else { "Rosenstein" };
-        write_figure(
-            p,
-            &Figure {
-                title: &format!(
-                    "{name} divergence: {} (m = {}, lag = {}, Theiler = {} samples)",
-                    a.column, settings.dim, settings.lag, settings.theiler
-                ),
-                x_label: "time along the divergence, k·dt (s)",
-                log_x: false,
-                categories: Vec::new(),
-                panels: vec![Panel {
-                    y_label: "⟨ln d⟩".into(),
-                    series: vec![
-                        Series {
-                            markers: false,
-                            errors: Vec::new(),
-                            color: None,
-                            label: "divergence".into(),
-                            points: curve,
-                        },
-                        Series {
-                            markers: false,
-                            errors: Vec::new(),
-                            color: None,
-                            label: format!(
-                                "fit on steps {}:{}: λ = {:.4} 1/s ({:.4} per sample), R² {:.4}",
-                                d.fit_range.0,
-                                d.fit_range.1,
-                                d.per_sample / dt,
-                                d.per_sample,
-                                d.r2
-                            ),
-                            points: fit,
-                        },
-                    ],
-                    band: None,
-                }],
-            },
-        )?;
+        plot_divergence(p, a, &settings, d, dt, eps.is_some())?;
     }
-    let lyapunov = d.per_sample / dt;
+    let lyapunov = est.lyapunov;
     // A periodic series' slope is its phase drift over the fit range, not chaos.
-    let periodic = tetherlyap_numerics::series::periodicity(&x);
+    let periodic = est.periodicity;
     if periodic.periodic {
         eprintln!(
             "warning: {}: `{}` looks periodic ({:.0} % of its power in spectral lines, period {:.1} samples): the slope measures the phase drift, not chaos",
@@ -424,7 +378,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
                 // The settings run, then the divergence curve and its fit (which replaces
                 // a requested fit range with the one used).
                 &settings,
-                &d,
+                d,
                 &json!({
                     "method": method, "eps": eps, "lyapunov": lyapunov, "dt": dt,
                     "lag_acf": choice.lag_acf, "lag_ami": choice.lag_ami, "samples": x.len(),
@@ -435,7 +389,7 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             ]))
         );
     } else {
-        println!("{}", header_lines(a, x.len(), dt, &choice));
+        println!("{}", header_lines(a, x.len(), dt, choice));
         match auto.mean_period {
             Some(p) => println!(
                 "Theiler       {} samples (mean period {p:.1} samples)",
@@ -457,4 +411,65 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
         println!("wall time     {wall_s:.3} s");
     }
     Ok(())
+}
+
+/// The divergence curve and its fit against time along the divergence (s), so that the
+/// slope reads in the text's 1/s.
+fn plot_divergence(
+    p: &std::path::Path,
+    a: &LyapSeriesArgs,
+    settings: &RosensteinSettings,
+    d: &Divergence,
+    dt: f64,
+    kantz: bool,
+) -> Result<()> {
+    let curve = d
+        .curve
+        .iter()
+        .enumerate()
+        .map(|(k, v)| (k as f64 * dt, *v))
+        .collect();
+    let fit = (d.fit_range.0..d.fit_range.1)
+        .map(|k| (k as f64 * dt, d.intercept + d.per_sample * k as f64))
+        .collect();
+    let name = if kantz { "Kantz" } else { "Rosenstein" };
+    write_figure(
+        p,
+        &Figure {
+            title: &format!(
+                "{name} divergence: {} (m = {}, lag = {}, Theiler = {} samples)",
+                a.column, settings.dim, settings.lag, settings.theiler
+            ),
+            x_label: "time along the divergence, k·dt (s)",
+            log_x: false,
+            categories: Vec::new(),
+            panels: vec![Panel {
+                y_label: "⟨ln d⟩".into(),
+                series: vec![
+                    Series {
+                        markers: false,
+                        errors: Vec::new(),
+                        color: None,
+                        label: "divergence".into(),
+                        points: curve,
+                    },
+                    Series {
+                        markers: false,
+                        errors: Vec::new(),
+                        color: None,
+                        label: format!(
+                            "fit on steps {}:{}: λ = {:.4} 1/s ({:.4} per sample), R² {:.4}",
+                            d.fit_range.0,
+                            d.fit_range.1,
+                            d.per_sample / dt,
+                            d.per_sample,
+                            d.r2
+                        ),
+                        points: fit,
+                    },
+                ],
+                band: None,
+            }],
+        },
+    )
 }
