@@ -46,7 +46,53 @@ pub struct Trajectory {
     pub ground_margin: Option<f64>,
 }
 
+/// Columns of a trajectory table (the CLI's `trajectory.csv`, the Python `simulate`): time
+/// (s), the 12 rigid-body states (m, rad, m/s, rad/s), rotor speeds (rpm), the cable's
+/// tension and its horizontal part at the drone (N) and its length (m), the wind (m/s),
+/// and whether the vehicle rests on the ground (0 or 1).
+pub const TRAJECTORY_COLUMNS: [&str; 24] = [
+    "t",
+    "x",
+    "y",
+    "z",
+    "phi",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
+    "rpm1",
+    "rpm2",
+    "rpm3",
+    "rpm4",
+    "tension",
+    "tension_horizontal",
+    "cable_length",
+    "wind_x",
+    "wind_y",
+    "wind_z",
+    "on_ground",
+];
+
 impl Trajectory {
+    /// Row `i`, column `k` of [`TRAJECTORY_COLUMNS`].
+    pub fn value(&self, i: usize, k: usize) -> f64 {
+        let o = &self.outputs[i];
+        match k {
+            0 => self.t[i],
+            1..=12 => self.states[i][k - 1],
+            13..=16 => o.rpm[k - 13],
+            17 => o.tether.tension,
+            18 => o.tether.horizontal,
+            19 => o.tether.length,
+            20..=22 => o.wind[k - 20],
+            _ => f64::from(u8::from(self.on_ground[i])),
+        }
+    }
+
     /// Whether the vehicle started on the ground and never left it.
     pub fn never_lifted_off(&self) -> bool {
         self.on_ground.first() == Some(&true)

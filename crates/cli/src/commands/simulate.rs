@@ -52,8 +52,8 @@ pub fn write_flight_log(path: &Path, model: &Quadrotor, traj: &Trajectory) -> Re
     Ok(())
 }
 
-/// The CSV header (the first 23 columns are fixed; more may follow).
-pub const HEADER: &str = "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rpm1,rpm2,rpm3,rpm4,tension,tension_horizontal,cable_length,wind_x,wind_y,wind_z,on_ground";
+/// The CSV header's columns.
+pub use tetherlyap_model::simulate::TRAJECTORY_COLUMNS;
 
 /// Writes a trajectory as CSV.
 pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
@@ -61,7 +61,7 @@ pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
-    writeln!(w, "{HEADER}")?;
+    writeln!(w, "{}", TRAJECTORY_COLUMNS.join(","))?;
     for i in 0..traj.t.len() {
         let x = &traj.states[i];
         let o = &traj.outputs[i];

@@ -117,15 +117,20 @@ fn literal_offset(raw: &str, index: usize) -> usize {
 
 /// Loads and compiles a system file; `sets` override parameters.
 pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
-    let shown = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| SystemLoadError::Io {
-        path: shown.to_string(),
+        path: path.display().to_string(),
         message: e.to_string(),
     })?;
+    load_text(&text, &path.display().to_string(), sets)
+}
+
+/// Compiles a system from the text of a system file; `shown` (a path, or `<string>`) is
+/// named in every error, with line and column.
+pub fn load_text(text: &str, shown: &str, sets: &[(String, f64)]) -> Result<LoadedSystem> {
     let file: SystemFile =
-        toml::from_str(&text).map_err(|e| invalid(shown.to_string(), e.to_string()))?;
+        toml::from_str(text).map_err(|e| invalid(shown.to_string(), e.to_string()))?;
     let at = |offset: usize| {
-        let (l, c) = line_col(&text, offset);
+        let (l, c) = line_col(text, offset);
         format!("{shown}:{l}:{c}")
     };
 
@@ -213,7 +218,9 @@ pub fn load_file(path: &Path, sets: &[(String, f64)]) -> Result<LoadedSystem> {
         tau: d.tau.unwrap_or(base.tau),
     };
     let name = file.name.clone().unwrap_or_else(|| {
-        path.file_stem()
+        Path::new(shown)
+            .file_stem()
+            .filter(|_| !shown.starts_with('<'))
             .map_or("system".into(), |s| s.to_string_lossy().into_owned())
     });
     Ok(LoadedSystem {

@@ -5,7 +5,7 @@
 
 mod file;
 
-pub use file::load_file;
+pub use file::{load_file, load_text};
 
 use crate::expr::{ExprSystem, SystemKind};
 use crate::reference_systems::{Henon, Logistic, Lorenz, Rossler};
