@@ -1,0 +1,35 @@
+//! `tetherlyap._core`: the Python extension, thin conversions over the numerics and model
+//! crates (numpy arrays in, plain dicts and numpy arrays out, the library's errors as the
+//! exceptions of `tetherlyap.errors`). The GIL is released during every computation, and
+//! long runs stop on Ctrl-C. The public, documented API is the `tetherlyap` package
+//! around it.
+
+use pyo3::prelude::*;
+
+mod errors;
+mod flight;
+mod interrupt;
+mod scenario;
+mod series;
+mod sweep;
+mod systems;
+
+/// The extension module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(series::nolds_lyap_r, m)?)?;
+    m.add_function(wrap_pyfunction!(series::nolds_lyap_e, m)?)?;
+    m.add_function(wrap_pyfunction!(series::lyap_series, m)?)?;
+    m.add_function(wrap_pyfunction!(systems::lyapunov_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(systems::max_exponent, m)?)?;
+    m.add_class::<scenario::Scenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::trim, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::read_ulog, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::log_from_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::log_stability, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,351 @@
+//! The tethered model: a scenario (a preset or TOML, with overrides checked as the CLI's
+//! `--set`), its simulation as numpy columns, its stability analysis and its trim.
+
+use crate::errors::{obj, plain, raise, simulation};
+use crate::interrupt::Signals;
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use pythonize::pythonize;
+use tetherlyap_model::analysis::{AnalysisError, AnalysisSettings, analyze_keeping};
+use tetherlyap_model::scenario::overrides::Override;
+use tetherlyap_model::scenario::{Scenario as Built, ScenarioError};
+use tetherlyap_model::simulate::{TRAJECTORY_COLUMNS, Trajectory, simulate as run_sim};
+use tetherlyap_model::trim::{equilibrium_altitude, hover_rpm};
+
+/// Where overrides come from, in messages.
+const ORIGIN: &str = "Scenario.set";
+
+/// Where a scenario's text comes from.
+#[derive(Clone)]
+enum Base {
+    Preset(String),
+    Toml { text: String, source: String },
+}
+
+/// A scenario: a preset or a TOML scenario file, with overrides at dotted keys.
+#[pyclass(module = "tetherlyap._core", from_py_object)]
+#[derive(Clone)]
+pub struct Scenario {
+    base: Base,
+    overrides: Vec<Override>,
+}
+
+fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
+    raise(
+        py,
+        "ScenarioError",
+        e.to_string(),
+        &[
+            ("key", obj(py, e.key.clone())),
+            ("source", obj(py, e.source_name.clone())),
+        ],
+    )
+}
+
+/// A Python value as a TOML value (bool, int, float, str, or a list of them).
+fn toml_value(py: Python<'_>, key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(b) = v.extract::<bool>() {
+        return Ok(toml::Value::Boolean(b));
+    }
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
+    if let Ok(f) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(toml::Value::String(s));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, item) in d.iter() {
+            let k: String = k.extract()?;
+            let sub = format!("{key}.{k}");
+            t.insert(k, toml_value(py, &sub, &item)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    if let Ok(items) = v.try_iter() {
+        let mut out = Vec::new();
+        for item in items {
+            out.push(toml_value(py, key, &item?)?);
+        }
+        return Ok(toml::Value::Array(out));
+    }
+    Err(plain(
+        py,
+        "ScenarioError",
+        format!(
+            "{key}: cannot use a value of type {} (expected a number, bool, string, or a list or dict of them)",
+            v.get_type().name()?
+        ),
+    ))
+}
+
+impl Scenario {
+    /// Checks and builds the scenario.
+    pub fn build(&self) -> Result<Built, ScenarioError> {
+        match &self.base {
+            Base::Preset(name) => Built::preset_with(name, &self.overrides, ORIGIN),
+            Base::Toml { text, source } => {
+                Built::from_toml_with(text, source, &self.overrides, ORIGIN)
+            }
+        }
+    }
+
+    fn built(&self, py: Python<'_>) -> PyResult<Built> {
+        self.build().map_err(|e| scenario_error(py, e))
+    }
+}
+
+#[pymethods]
+impl Scenario {
+    /// The paper's Case 1 (the `paper` preset).
+    #[staticmethod]
+    fn paper(py: Python<'_>) -> PyResult<Self> {
+        Self::preset(py, "paper")
+    }
+
+    /// A built-in preset by name (`paper`, `paper-flight`).
+    #[staticmethod]
+    fn preset(py: Python<'_>, name: &str) -> PyResult<Self> {
+        let s = Self {
+            base: Base::Preset(name.to_string()),
+            overrides: Vec::new(),
+        };
+        s.built(py)?;
+        Ok(s)
+    }
+
+    /// A scenario from TOML text; `source` is named in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, source = "<string>"))]
+    fn from_toml_text(py: Python<'_>, text: &str, source: &str) -> PyResult<Self> {
+        let s = Self {
+            base: Base::Toml {
+                text: text.to_string(),
+                source: source.to_string(),
+            },
+            overrides: Vec::new(),
+        };
+        s.built(py)?;
+        Ok(s)
+    }
+
+    /// Sets `value` at the dotted `key` (checked at once, as a scenario file's value).
+    fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = toml_value(py, key, value)?;
+        self.overrides.push(Override::new(key, v));
+        if let Err(e) = self.build() {
+            self.overrides.pop();
+            return Err(scenario_error(py, e));
+        }
+        Ok(())
+    }
+
+    /// The scenario, overrides applied, as TOML text (a loadable scenario file).
+    fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        let file = match &self.base {
+            Base::Preset(name) => tetherlyap_model::scenario::ScenarioFile::preset(name),
+            Base::Toml { text, source } => {
+                tetherlyap_model::scenario::ScenarioFile::from_toml(text, source)
+            }
+        }
+        .map_err(|e| scenario_error(py, e))?;
+        let table = tetherlyap_model::scenario::ScenarioFile::from_table_with(
+            file.to_table(),
+            &self.source(),
+            &self.overrides,
+            ORIGIN,
+        )
+        .map_err(|e| scenario_error(py, e))?;
+        Ok(table.to_toml())
+    }
+
+    /// Where the scenario came from (`preset NAME` or the file).
+    #[getter]
+    fn source(&self) -> String {
+        match &self.base {
+            Base::Preset(n) => format!("preset {n}"),
+            Base::Toml { source, .. } => source.clone(),
+        }
+    }
+
+    /// The overrides set, as `(key, value)` pairs.
+    #[getter]
+    fn overrides(&self, py: Python<'_>) -> PyResult<Vec<(String, Py<PyAny>)>> {
+        self.overrides
+            .iter()
+            .map(|o| {
+                let v = pythonize(py, &o.value).map_err(|e| plain(py, "Error", e))?;
+                Ok((o.key.clone(), v.unbind()))
+            })
+            .collect()
+    }
+
+    /// Names of the phases, with start and end (s).
+    #[getter]
+    fn phases(&self, py: Python<'_>) -> PyResult<Vec<(String, f64, f64)>> {
+        Ok(self
+            .built(py)?
+            .phases
+            .iter()
+            .map(|p| (p.name.clone(), p.start, p.end))
+            .collect())
+    }
+
+    fn __repr__(&self) -> String {
+        let sets: Vec<String> = self
+            .overrides
+            .iter()
+            .map(|o| format!("{} = {}", o.key, o.value))
+            .collect();
+        format!("Scenario({}; {})", self.source(), sets.join(", "))
+    }
+}
+
+/// A trajectory as numpy columns (the CLI's `trajectory.csv`), events and summary.
+fn trajectory<'py>(py: Python<'py>, t: &Trajectory, s: &Built) -> PyResult<Bound<'py, PyDict>> {
+    let cols = PyDict::new(py);
+    for (k, name) in TRAJECTORY_COLUMNS.iter().enumerate() {
+        let col: Vec<f64> = (0..t.t.len()).map(|i| t.value(i, k)).collect();
+        cols.set_item(*name, col.into_pyarray(py))?;
+    }
+    let on_ground: Vec<bool> = t.on_ground.clone();
+    cols.set_item("on_ground", on_ground.into_pyarray(py))?;
+    let d = PyDict::new(py);
+    d.set_item("columns", cols)?;
+    d.set_item(
+        "events",
+        pythonize(py, &t.events).map_err(|e| plain(py, "Error", e))?,
+    )?;
+    let summary = t.summary(&s.model, s.sim.dt);
+    d.set_item(
+        "summary",
+        pythonize(py, &summary).map_err(|e| plain(py, "Error", e))?,
+    )?;
+    d.set_item("source", &s.source_name)?;
+    d.set_item("notes", PyList::new(py, &s.notes)?)?;
+    Ok(d)
+}
+
+/// Simulates a scenario: columns as numpy arrays, events, summary.
+#[pyfunction]
+pub fn simulate<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'py, PyDict>> {
+    let s = scenario.built(py)?;
+    // A scenario is Send, not Sync (its tether caches its last solve): moved in and out.
+    let (s, r, mut signals) = py.detach(move || {
+        let mut signals = Signals::default();
+        let r = run_sim(&s.model, &s.x0, &s.sim, &mut signals);
+        (s, r, signals)
+    });
+    if let Some(e) = signals.take() {
+        return Err(e);
+    }
+    match r {
+        Ok(t) => trajectory(py, &t, &s),
+        Err(f) => {
+            let partial = trajectory(py, &f.partial, &s)?;
+            Err(simulation(py, &f.error, Some(partial.into_any().unbind())))
+        }
+    }
+}
+
+/// The stability analysis of a scenario: spectra of the airborne flight and each phase.
+#[pyfunction]
+#[pyo3(signature = (scenario, tau = 0.1))]
+pub fn analyze<'py>(py: Python<'py>, scenario: &Scenario, tau: f64) -> PyResult<Bound<'py, PyAny>> {
+    let s = scenario.built(py)?;
+    let settings = AnalysisSettings { tau };
+    let (s, r, mut signals) = py.detach(move || {
+        let mut signals = Signals::default();
+        let r = analyze_keeping(&s, &settings, &mut signals);
+        (s, r, signals)
+    });
+    if let Some(e) = signals.take() {
+        return Err(e);
+    }
+    let record = |a: &tetherlyap_model::analysis::Analysis| -> PyResult<Bound<'py, PyAny>> {
+        let d = pythonize(py, a).map_err(|e| plain(py, "Error", e))?;
+        // Each window's convergence history (the CLI's history CSVs): `t` from the
+        // window's start (s), `values` the running channel exponents.
+        let history = |w: &tetherlyap_model::analysis::WindowResult| -> PyResult<Py<PyAny>> {
+            Ok(match &w.spectrum {
+                Some(sp) => pythonize(py, &sp.history)
+                    .map_err(|e| plain(py, "Error", e))?
+                    .unbind(),
+                None => py.None(),
+            })
+        };
+        d.set_item("history", history(&a.flight)?)?;
+        let phases = d.get_item("phases")?;
+        for (i, w) in a.phases.iter().enumerate() {
+            phases.get_item(i)?.set_item("history", history(w)?)?;
+        }
+        d.set_item("trajectory", trajectory(py, &a.trajectory, &s)?)?;
+        d.set_item("scenario", &s.source_name)?;
+        Ok(d)
+    };
+    match r {
+        Ok(a) => record(&a),
+        Err(f) => {
+            let partial = f
+                .partial
+                .as_deref()
+                .map(record)
+                .transpose()?
+                .map(Bound::unbind);
+            Err(match &f.error {
+                AnalysisError::Simulation(e) => simulation(py, e, partial),
+                AnalysisError::Lyapunov { failure, window } => {
+                    let err = crate::errors::numerical(py, &failure.error, partial);
+                    let msg = format!("window `{window}`: {}", failure.error);
+                    let _ = err.value(py).setattr("window", window);
+                    let _ = err.value(py).setattr("args", (msg,));
+                    err
+                }
+                AnalysisError::Settings(e) => crate::errors::numerical(py, e, partial),
+                other => {
+                    let mut attrs = Vec::new();
+                    if let Some(p) = partial {
+                        attrs.push(("partial", p));
+                    }
+                    raise(py, "AnalysisError", other.to_string(), &attrs)
+                }
+            })
+        }
+    }
+}
+
+/// The vertical trim above the winch: the hover rotor speed at `altitude` (m), or the
+/// equilibrium altitude at `rpm`.
+#[pyfunction]
+#[pyo3(signature = (scenario, altitude = None, rpm = None))]
+pub fn trim<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    altitude: Option<f64>,
+    rpm: Option<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let s = scenario.built(py)?;
+    let p = match (altitude, rpm) {
+        (Some(h), None) => hover_rpm(&s.model, h),
+        (None, Some(n)) => equilibrium_altitude(&s.model, n),
+        _ => {
+            return Err(plain(
+                py,
+                "SettingsError",
+                "trim: give exactly one of altitude (m) or rpm",
+            ));
+        }
+    }
+    .map_err(|e| plain(py, "TrimError", e))?;
+    let d = pythonize(py, &p).map_err(|e| plain(py, "Error", e))?;
+    d.set_item("tether", s.model.tether.name())?;
+    d.set_item(
+        "cable_unstretched",
+        obj(py, s.model.tether.unstretched_length()),
+    )?;
+    Ok(d)
+}

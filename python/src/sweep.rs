@@ -1,0 +1,87 @@
+//! Stability maps: every point of a sweep file through `tetherlyap_model::sweep::evaluate`,
+//! the function the CLI, its shards and Slurm tasks call, on local threads. Points are
+//! computed in batches with a signal check between them, so Ctrl-C stops the map.
+
+use crate::errors::{plain, raise};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use pythonize::pythonize;
+use rayon::prelude::*;
+use std::path::Path;
+use tetherlyap_model::sweep::{Row, Sweep, SweepError, compute_for, evaluate};
+
+fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
+    raise(
+        py,
+        "SweepError",
+        e.to_string(),
+        &[
+            ("key", crate::errors::obj(py, e.key.clone())),
+            ("source", crate::errors::obj(py, e.source_name.clone())),
+        ],
+    )
+}
+
+/// Computes every point of a sweep (a file's path, or its text with relative paths taken
+/// from `directory`) on `threads` threads (`None`: all cores).
+#[pyfunction]
+#[pyo3(signature = (sweep, directory, threads = None))]
+pub fn run_sweep<'py>(
+    py: Python<'py>,
+    sweep: &str,
+    directory: std::path::PathBuf,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = if sweep.contains('\n') {
+        Sweep::from_toml(sweep, "<string>", &directory)
+    } else {
+        Sweep::read(Path::new(sweep))
+    }
+    .map_err(|e| sweep_error(py, e))?;
+    let compute = compute_for(&s).map_err(|e| sweep_error(py, e))?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(plain(
+                py,
+                "SettingsError",
+                "threads = 0: expected at least 1",
+            ));
+        }
+        builder = builder.num_threads(n);
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
+    let batch = 4 * pool.current_num_threads();
+    let mut rows: Vec<Row> = Vec::with_capacity(s.len());
+    let mut start = 0;
+    while start < s.len() {
+        let end = (start + batch).min(s.len());
+        let (sw, c) = (&s, compute.as_ref());
+        let done: Vec<Row> = py.detach(|| {
+            pool.install(|| {
+                (start..end)
+                    .into_par_iter()
+                    .with_max_len(1)
+                    .map(|i| evaluate(sw, c, i))
+                    .collect()
+            })
+        });
+        rows.extend(done);
+        py.check_signals()?;
+        start = end;
+    }
+    let d = PyDict::new(py);
+    let axes: Vec<String> = s.axes.iter().map(|a| a.key.clone()).collect();
+    d.set_item("axes", axes)?;
+    d.set_item("columns", compute.columns())?;
+    d.set_item(
+        "rows",
+        pythonize(py, &rows).map_err(|e| plain(py, "Error", e))?,
+    )?;
+    d.set_item("source", &s.source_name)?;
+    d.set_item("hash", &s.hash)?;
+    d.set_item("points", s.len())?;
+    Ok(d)
+}

@@ -1,0 +1,210 @@
+//! Lyapunov spectra of built-in systems and TOML system files (paths or text), and the
+//! two-trajectory check, over `tetherlyap_numerics::system_file`.
+
+use crate::errors::{numerical, obj, plain};
+use crate::interrupt::Signals;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use pythonize::pythonize;
+use tetherlyap_numerics::expr::SystemKind;
+use tetherlyap_numerics::system_file::{LoadedSystem, load, load_text};
+use tetherlyap_numerics::{Failure, IntegratorConfig, SpectrumConfig};
+
+/// A built-in name, a path, or the text of a system file (anything with a newline).
+fn load_system(py: Python<'_>, system: &str, params: Vec<(String, f64)>) -> PyResult<LoadedSystem> {
+    let r = if system.contains('\n') {
+        load_text(system, "<string>", &params)
+    } else {
+        load(system, &params)
+    };
+    r.map_err(|e| plain(py, "SystemFileError", e))
+}
+
+/// Run settings: the system's defaults where not given.
+#[derive(Clone, Copy)]
+pub struct Run {
+    time: Option<f64>,
+    transient: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+    exponents: Option<usize>,
+    batches: usize,
+    integrator: Integrator,
+}
+
+#[derive(Clone, Copy)]
+enum Integrator {
+    Rk4,
+    Dopri5 { rtol: f64, atol: f64 },
+}
+
+fn plan(
+    py: Python<'_>,
+    sys: &LoadedSystem,
+    r: &Run,
+    x0: Option<Vec<f64>>,
+) -> PyResult<(SpectrumConfig, IntegratorConfig, Vec<f64>)> {
+    let d = sys.defaults;
+    let cfg = SpectrumConfig {
+        transient: r.transient.unwrap_or(d.transient),
+        time: r.time.unwrap_or(d.time),
+        tau: r.tau.unwrap_or(d.tau),
+        exponents: r.exponents,
+        batches: r.batches,
+        ..Default::default()
+    };
+    let integ = match r.integrator {
+        Integrator::Rk4 => IntegratorConfig::Rk4 {
+            dt: r.dt.unwrap_or(d.dt),
+        },
+        Integrator::Dopri5 { rtol, atol } => IntegratorConfig::Dopri5 {
+            rtol,
+            atol,
+            h_max: f64::INFINITY,
+        },
+    };
+    if let Integrator::Dopri5 { .. } = r.integrator
+        && sys.kind == SystemKind::Map
+    {
+        return Err(plain(
+            py,
+            "SettingsError",
+            "integrator = \"dopri5\": a map is iterated, not integrated",
+        ));
+    }
+    let x0 = x0.unwrap_or_else(|| sys.x0.clone());
+    Ok((cfg, integ, x0))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_settings(
+    py: Python<'_>,
+    time: Option<f64>,
+    transient: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+    exponents: Option<usize>,
+    batches: usize,
+    integrator: &str,
+    rtol: f64,
+    atol: f64,
+) -> PyResult<Run> {
+    let integrator = match integrator {
+        "rk4" => Integrator::Rk4,
+        "dopri5" => Integrator::Dopri5 { rtol, atol },
+        other => {
+            return Err(plain(
+                py,
+                "SettingsError",
+                format!("integrator = {other:?}: expected \"rk4\" or \"dopri5\""),
+            ));
+        }
+    };
+    Ok(Run {
+        time,
+        transient,
+        dt,
+        tau,
+        exponents,
+        batches,
+        integrator,
+    })
+}
+
+fn failure(py: Python<'_>, f: Failure) -> PyErr {
+    let partial = f
+        .partial
+        .and_then(|p| pythonize(py, &*p).ok().map(|b| b.unbind()));
+    numerical(py, &f.error, partial)
+}
+
+/// The Lyapunov spectrum of a system by the discrete QR method.
+#[pyfunction]
+#[pyo3(signature = (system, params, x0, time, transient, dt, tau, exponents, batches,
+    integrator, rtol, atol))]
+#[allow(clippy::too_many_arguments)]
+pub fn lyapunov_spectrum<'py>(
+    py: Python<'py>,
+    system: &str,
+    params: Vec<(String, f64)>,
+    x0: Option<Vec<f64>>,
+    time: Option<f64>,
+    transient: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+    exponents: Option<usize>,
+    batches: usize,
+    integrator: &str,
+    rtol: f64,
+    atol: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sys = load_system(py, system, params)?;
+    let run = run_settings(
+        py, time, transient, dt, tau, exponents, batches, integrator, rtol, atol,
+    )?;
+    let (cfg, integ, x0) = plan(py, &sys, &run, x0)?;
+    let mut signals = Signals::default();
+    let r = py.detach(|| sys.spectrum(&cfg, &integ, &x0, &mut signals));
+    if let Some(e) = signals.take() {
+        return Err(e);
+    }
+    let s = r.map_err(|f| failure(py, f))?;
+    let d = pythonize(py, &s).map_err(|e| plain(py, "Error", e))?;
+    // The convergence history (the CLI's --history CSV).
+    d.set_item(
+        "history",
+        pythonize(py, &s.history).map_err(|e| plain(py, "Error", e))?,
+    )?;
+    d.set_item("system", &sys.name)?;
+    d.set_item("vars", &sys.vars)?;
+    d.set_item("x0", x0)?;
+    d.set_item("time", cfg.time)?;
+    d.set_item("transient", cfg.transient)?;
+    d.set_item("tau", cfg.tau)?;
+    Ok(d)
+}
+
+/// The maximal exponent by the two-trajectory method (an independent check of the
+/// spectrum's first exponent).
+#[pyfunction]
+#[pyo3(signature = (system, params, x0, time, transient, dt, tau, batches, integrator,
+    rtol, atol))]
+#[allow(clippy::too_many_arguments)]
+pub fn max_exponent<'py>(
+    py: Python<'py>,
+    system: &str,
+    params: Vec<(String, f64)>,
+    x0: Option<Vec<f64>>,
+    time: Option<f64>,
+    transient: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+    batches: usize,
+    integrator: &str,
+    rtol: f64,
+    atol: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sys = load_system(py, system, params)?;
+    let run = run_settings(
+        py, time, transient, dt, tau, None, batches, integrator, rtol, atol,
+    )?;
+    let (cfg, integ, x0) = plan(py, &sys, &run, x0)?;
+    let mut signals = Signals::default();
+    let r = py.detach(|| sys.max_exponent(&cfg, &integ, &x0, &mut signals));
+    if let Some(e) = signals.take() {
+        return Err(e);
+    }
+    let m = r.map_err(|f| failure(py, f))?;
+    let d = PyDict::new(py);
+    d.set_item("system", &sys.name)?;
+    d.set_item("value", m.value)?;
+    d.set_item("stderr", m.stderr)?;
+    d.set_item("time", m.time)?;
+    d.set_item("steps", m.steps)?;
+    d.set_item(
+        "history",
+        pythonize(py, &m.history).map_err(|e| plain(py, "Error", e))?,
+    )?;
+    d.set_item("x0", obj(py, x0))?;
+    Ok(d.into_any())
+}

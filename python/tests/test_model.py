@@ -1,0 +1,121 @@
+"""The tethered model from Python against the CLI on the same scenario: simulate, analyze,
+trim; scenarios from presets, files and text, overrides checked at once; failures with
+time, state and what was finished."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+import tetherlyap as tl
+
+
+def short(duration=20.0):
+    return tl.Scenario.paper().set("sim.duration", duration)
+
+
+def test_simulate_equals_the_cli_s_trajectory(cli, tmp_path):
+    out = tmp_path / "traj.csv"
+    cli("simulate", "--set", "sim.duration=20", "--set", "wind.steady=[2,1,0]", "--out", out, "--json")
+    sim = tl.simulate(short().set("wind.steady", [2, 1, 0]))
+    rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    assert len(rows) == len(sim["t"])
+    for name in rows[0]:
+        col = np.array([float(r[name]) for r in rows])
+        np.testing.assert_allclose(sim[name], col, rtol=1e-12, atol=1e-12, err_msg=name)
+    assert sim.summary.never_lifted_off is False
+    assert [e["event"] for e in sim.events] == ["lift-off"]
+
+
+def test_simulation_columns_are_float64_arrays_and_a_frame():
+    sim = tl.simulate(short(16.0))
+    z = sim["z"]
+    assert isinstance(z, np.ndarray) and z.dtype == np.float64 and z.flags.c_contiguous
+    assert sim["on_ground"].dtype == np.bool_
+    # Up from the ground: it rests until lift-off, then climbs.
+    assert z[0] == 0.0 and z[-1] > 0.0
+    pd = pytest.importorskip("pandas")
+    df = tl.simulate(short(16.0), as_frame=True)
+    assert isinstance(df, pd.DataFrame) and df.index.name == "t" and "tension" in df
+
+
+def test_analyze_equals_the_cli(cli):
+    j = cli("analyze", "--set", "sim.duration=20", "--json")
+    a = tl.analyze(short())
+    np.testing.assert_allclose(a.spectrum, j["spectrum"], rtol=1e-12, atol=1e-14)
+    for k, v in j["channels"].items():
+        assert a.channels[k] == pytest.approx(v, rel=1e-12, abs=1e-14)
+    assert a.airborne.end_reason == j["airborne"]["end_reason"]
+    # Sum of exponents = mean trace of the Jacobian along the flight.
+    assert a.sum == pytest.approx(a.mean_trace, abs=1e-6)
+    assert isinstance(a.trajectory, tl.Simulation)
+
+
+def test_trim_equals_the_cli(cli):
+    j = cli("trim", "--altitude", "20", "--json")
+    p = tl.trim("paper", altitude=20)
+    for k in ("rpm", "thrust", "tension", "cable_length", "tether_pull"):
+        assert p[k] == pytest.approx(j[k], rel=1e-14), k
+    back = tl.trim("paper", rpm=p.rpm)
+    assert back.altitude == pytest.approx(20.0, rel=1e-6)
+    with pytest.raises(tl.SettingsError, match="exactly one"):
+        tl.trim("paper")
+    with pytest.raises(tl.TrimError, match="outside the rotor limits"):
+        tl.trim("paper", rpm=1e6)
+
+
+def test_scenarios_from_files_and_text_round_trip(tmp_path):
+    s = short().set("wind.steady", np.array([1.0, 0.0, 0.0])).set("tether.model", "paper-catenary")
+    text = s.to_toml()
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    a, b = tl.simulate(s), tl.simulate(tl.Scenario.from_toml(p))
+    c = tl.simulate(tl.Scenario.from_toml(text))
+    np.testing.assert_array_equal(a["x"], b["x"])
+    np.testing.assert_array_equal(a["x"], c["x"])
+    assert tl.Scenario.from_toml(p).source == str(p)
+    assert ("wind.steady", [1.0, 0.0, 0.0]) in s.overrides
+
+
+def test_bad_overrides_name_the_key_and_leave_the_scenario_unchanged():
+    s = tl.Scenario.paper()
+    with pytest.raises(tl.ScenarioError) as e:
+        s.set("wind.stedy", [1, 0, 0])
+    assert "wind.stedy" in str(e.value) and e.value.key
+    with pytest.raises(tl.ScenarioError, match="sim.duration"):
+        s.set("sim.duration", -5)
+    with pytest.raises(tl.ScenarioError, match="sim.duration"):
+        s.set("sim.duration", {"a": 1})
+    with pytest.raises(tl.ScenarioError, match="type object"):
+        s.set("sim.duration", object())
+    assert s.overrides == []
+    with pytest.raises(tl.ScenarioError, match="unknown preset"):
+        tl.Scenario.preset("papr")
+    with pytest.raises(tl.ScenarioError, match=r"toml|line"):
+        tl.Scenario.from_toml("[sim\nduration = 1\n")
+    with pytest.raises(tl.ScenarioError, match="cannot read"):
+        tl.Scenario.from_toml("no/such/file.toml")
+
+
+def test_a_failing_flight_keeps_what_finished():
+    # A pitch flip: the rear pair far faster than the front (the CLI's test of the same).
+    s = tl.Scenario.paper().set(
+        "rotors.schedule", [[0, 0, 0, 0, 0], [5, 11000, 11000, 11000, 11000], [8, 11500, 11500, 10500, 10500]]
+    ).set("sim.duration", 30).set("phase", [])
+    with pytest.raises(tl.NumericalError, match="Euler angles singular") as e:
+        tl.simulate(s)
+    assert e.value.t > 5 and len(e.value.state) >= 12
+    part = e.value.partial
+    assert isinstance(part, tl.Simulation) and 0 < len(part["t"]) and part["t"][-1] <= e.value.t
+    with pytest.raises(tl.NumericalError) as e:
+        tl.analyze(s)
+    assert e.value.partial is not None and len(e.value.partial.spectrum) == 12
+
+
+def test_a_flight_that_never_lifts_off():
+    s = short(5.0).set("rotors.schedule", [[0, 1000, 1000, 1000, 1000]])
+    sim = tl.simulate(s)
+    assert sim.summary.never_lifted_off and np.all(sim["z"] == 0)
+    with pytest.raises(tl.AnalysisError, match="never leaves the ground"):
+        tl.analyze(s)
