@@ -20,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(series::nolds_lyap_r, m)?)?;
     m.add_function(wrap_pyfunction!(series::nolds_lyap_e, m)?)?;
+    m.add_function(wrap_pyfunction!(series::kernel_seconds_lyap_r, m)?)?;
     m.add_function(wrap_pyfunction!(series::lyap_series, m)?)?;
     m.add_function(wrap_pyfunction!(systems::lyapunov_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(systems::max_exponent, m)?)?;

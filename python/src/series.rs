@@ -59,6 +59,38 @@ pub fn nolds_lyap_r<'py>(
     out(py, &r)
 }
 
+/// Seconds per call of the Rust kernel behind `nolds_lyap_r`, timed inside Rust over
+/// `repeats` calls on `data` (for the call-overhead benchmark, benches/peers/python_bindings.py).
+#[pyfunction]
+#[pyo3(signature = (data, emb_dim, lag, min_tsep, trajectory_len, repeats))]
+pub fn kernel_seconds_lyap_r(
+    py: Python<'_>,
+    data: PyReadonlyArray1<'_, f64>,
+    emb_dim: usize,
+    lag: Option<usize>,
+    min_tsep: Option<usize>,
+    trajectory_len: usize,
+    repeats: usize,
+) -> PyResult<f64> {
+    let x = slice(py, &data)?;
+    let s = NoldsR {
+        emb_dim,
+        lag,
+        min_tsep,
+        trajectory_len,
+        ..NoldsR::default()
+    };
+    let n = repeats.max(1);
+    py.detach(|| {
+        let start = std::time::Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(lyap_r(std::hint::black_box(x), &s))?;
+        }
+        Ok(start.elapsed().as_secs_f64() / n as f64)
+    })
+    .map_err(|e| series_error(py, e))
+}
+
 /// nolds's `lyap_e` (exponents per sample, before dividing by `tau`).
 #[pyfunction]
 #[pyo3(signature = (data, emb_dim, matrix_dim, min_nb, min_tsep))]

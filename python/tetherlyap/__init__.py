@@ -6,7 +6,8 @@ out. Computations release the GIL; Ctrl-C stops a long run with ``KeyboardInterr
 errors are :mod:`tetherlyap.errors` exceptions with the CLI's messages.
 
 - Time series: :func:`lyap_series` (Rosenstein, Kantz, Eckmann with automatic settings),
-  and :mod:`tetherlyap.nolds`, a drop-in for nolds 0.6's ``lyap_r`` and ``lyap_e``.
+  and :mod:`tetherlyap.nolds`, a drop-in for nolds 0.6's ``lyap_r`` and ``lyap_e`` (also
+  here as :func:`lyap_r` and :func:`lyap_e`).
 - Systems: :func:`lyapunov_spectrum` and :func:`max_exponent` for the built-ins
   (``lorenz``, ``rossler``, ``henon``, ``logistic``) and TOML system files or text.
 - The tethered model: :class:`Scenario`, :func:`simulate`, :func:`analyze`, :func:`trim`.
@@ -22,6 +23,7 @@ import numpy as np
 from . import _core, errors, nolds
 from ._input import as_series
 from ._records import Record, convert, record
+from .nolds import lyap_e, lyap_r
 from .errors import (
     AnalysisError,
     Error,
@@ -50,6 +52,8 @@ __all__ = [
     "FlightStability",
     "SweepResult",
     "Scenario",
+    "lyap_r",
+    "lyap_e",
     "lyap_series",
     "lyapunov_spectrum",
     "max_exponent",
@@ -213,7 +217,7 @@ def lyap_series(
     a = as_series(x)
     r = _core.lyap_series(
         a, float(dt), method, emb_dim, lag, theiler, trajectory_len, dim_method, lag_method,
-        eps, tuple(fit_range) if fit_range is not None else None, matrix_dim, min_nb,
+        eps, (int(fit_range[0]), int(fit_range[1])) if fit_range is not None else None, matrix_dim, min_nb,
         bool(nolds), bool(diagnostics),
     )
     c = r["choice"]
@@ -464,8 +468,9 @@ def analyze(scenario: Union[Scenario, str] = "paper", *, tau: float = 0.1) -> An
     try:
         return _analysis(_core.analyze(_scenario(scenario), float(tau)))
     except Error as e:
-        if isinstance(getattr(e, "partial", None), dict):
-            e.partial = _analysis(e.partial)
+        partial = getattr(e, "partial", None)
+        if isinstance(partial, dict):
+            setattr(e, "partial", _analysis(partial))
         raise
 
 
@@ -511,7 +516,7 @@ def read_flight_log(
     if len(columns) != 6:
         raise SettingsError(f"columns: expected 6 names (x, y, z, phi, theta, psi), got {len(columns)}")
     try:
-        table = np.genfromtxt(p, delimiter=",", names=True, dtype=np.float64, encoding="utf-8")
+        table: Any = np.genfromtxt(p, delimiter=",", names=True, dtype=np.float64, encoding="utf-8")
     except OSError as e:
         raise LogError(f"cannot read {p}: {e}", offset=None) from None
     except ValueError as e:
