@@ -162,3 +162,21 @@ def test_too_short_for_a_curve_raises_value_error_as_nolds():
         nolds.lyap_r(x, emb_dim=10, lag=1, min_tsep=20, fit="poly")
     with pytest.raises(ValueError):
         tn.lyap_r(x, emb_dim=10, lag=1, min_tsep=20, fit="poly")
+
+
+def test_nolds_s_other_measures_come_from_nolds():
+    assert tn.sampen is nolds.sampen and tn.dfa is nolds.dfa
+    with pytest.raises(AttributeError):
+        tn.not_a_measure_anywhere
+
+
+def test_bad_settings_are_named():
+    x = logistic(800)
+    with pytest.raises(tetherlyap.SettingsError, match="emb_dim = -1"):
+        tn.lyap_r(x, emb_dim=-1)
+    with pytest.raises(tetherlyap.SettingsError, match="lag = 2.5"):
+        tn.lyap_r(x, lag=2.5)
+    with pytest.raises(tetherlyap.SettingsError, match="trajectory_len = 0"):
+        tn.lyap_r(x, trajectory_len=0)
+    with pytest.raises(ValueError, match="matrix_dim = 1"):
+        tn.lyap_e(x, emb_dim=1, matrix_dim=1)

@@ -73,7 +73,7 @@ def test_bad_settings_name_the_setting(lorenz3000):
         tl.lyap_series(lorenz3000, dt=0.0)
     with pytest.raises(tl.SeriesError, match="theiler"):
         tl.lyap_series(lorenz3000, theiler=2000)
-    with pytest.raises(tl.SeriesError, match="trajectory_len"):
+    with pytest.raises(tl.SettingsError, match="trajectory_len"):
         tl.lyap_series(lorenz3000, trajectory_len=1)
     with pytest.raises(tl.SeriesError, match="radius"):
         tl.lyap_series(lorenz3000, method="kantz", eps=-1.0)
@@ -83,8 +83,10 @@ def test_bad_settings_name_the_setting(lorenz3000):
         tl.lyap_series(np.zeros(1000))
     with pytest.raises(tl.SeriesError, match="empty"):
         tl.lyap_series([])
-    with pytest.raises(TypeError):
+    with pytest.raises(tl.SettingsError, match="emb_dim = 'four'"):
         tl.lyap_series(lorenz3000, emb_dim="four")
+    with pytest.raises(tl.SettingsError, match=r"fit_range\[1\] = 1"):
+        tl.lyap_series(lorenz3000, fit_range=(0, 1))
 
 
 def test_a_periodic_series_is_flagged():

@@ -21,7 +21,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _core, errors, nolds
-from ._input import as_series
+from ._input import as_series, count
 from ._records import Record, convert, record
 from .nolds import lyap_e, lyap_r
 from .errors import (
@@ -215,9 +215,13 @@ def lyap_series(
       A :class:`SeriesResult` with every chosen setting and the divergence curve.
     """
     a = as_series(x)
+    if fit_range is not None:
+        fit_range = (count("fit_range[0]", fit_range[0], 0), count("fit_range[1]", fit_range[1], 2))
     r = _core.lyap_series(
-        a, float(dt), method, emb_dim, lag, theiler, trajectory_len, dim_method, lag_method,
-        eps, (int(fit_range[0]), int(fit_range[1])) if fit_range is not None else None, matrix_dim, min_nb,
+        a, float(dt), method, count("emb_dim", emb_dim, 1, True), count("lag", lag, 1, True),
+        count("theiler", theiler, 0, True), count("trajectory_len", trajectory_len, 2, True),
+        dim_method, lag_method, None if eps is None else float(eps), fit_range,
+        count("matrix_dim", matrix_dim, 1, True), count("min_nb", min_nb, 1, True),
         bool(nolds), bool(diagnostics),
     )
     c = r["choice"]

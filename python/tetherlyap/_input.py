@@ -4,9 +4,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SeriesError
+from .errors import SeriesError, SettingsError
 
-__all__ = ["as_series"]
+__all__ = ["as_series", "count"]
 
 
 def as_series(data: Any, name: str = "data") -> np.ndarray:
@@ -30,3 +30,15 @@ def as_series(data: Any, name: str = "data") -> np.ndarray:
     if a.size == 0:
         raise SeriesError(f"{name}: the series is empty")
     return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def count(name: str, value: Any, minimum: int, optional: bool = False) -> Any:
+    """A whole-number setting (samples, a dimension) of at least ``minimum``, named in the
+    message otherwise; ``None`` passes when ``optional``."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise SettingsError(f"{name} = {value!r}: expected a whole number ≥ {minimum}")
+    if value < minimum:
+        raise SettingsError(f"{name} = {value}: expected a whole number ≥ {minimum}")
+    return int(value)

@@ -16,6 +16,9 @@ Differences: a series that is constant, contains NaN or infinities, or is empty 
 :class:`tetherlyap.errors.SeriesError` (a ``ValueError``) instead of returning NaN or
 failing inside numpy; a divergence curve with a step at which every pair has distance 0
 raises instead of being left out of the fit.
+
+nolds's other measures (``sampen``, ``dfa``, ``hurst_rs``, ``corr_dim``, …) are nolds's own,
+looked up in nolds when it is installed.
 """
 
 import warnings
@@ -24,7 +27,7 @@ from typing import Any, Optional, Tuple, Union
 import numpy as np
 
 from . import _core
-from ._input import as_series
+from ._input import as_series, count
 
 __all__ = ["lyap_r", "lyap_e", "lyap_r_len", "lyap_e_len"]
 
@@ -115,7 +118,13 @@ def lyap_r(
     """
     x = as_series(data)
     r = _core.nolds_lyap_r(
-        x, int(emb_dim), lag, min_tsep, int(min_neighbors), int(trajectory_len), int(fit_offset)
+        x,
+        count("emb_dim", emb_dim, 1),
+        count("lag", lag, 1, optional=True),
+        count("min_tsep", min_tsep, 0, optional=True),
+        count("min_neighbors", min_neighbors, 0),
+        count("trajectory_len", trajectory_len, 2),
+        count("fit_offset", fit_offset, 0),
     )
     for w in r["warnings"]:
         warnings.warn(w, RuntimeWarning, stacklevel=2)
@@ -163,6 +172,10 @@ def lyap_e(
             "tetherlyap.nolds.lyap_e does not keep the per-point exponents behind nolds's "
             "debug_plot/debug_data; use tetherlyap.lyap_series(x, dt, method='eckmann', nolds=True)"
         )
+    count("emb_dim", emb_dim, 1)
+    count("matrix_dim", matrix_dim, 2)
+    count("min_nb", min_nb, 1, optional=True)
+    count("min_tsep", min_tsep, 0)
     if (emb_dim - 1) % (matrix_dim - 1) != 0:
         raise ValueError("emb_dim - 1 must be divisible by matrix_dim - 1!")
     x = as_series(data)
@@ -194,3 +207,19 @@ def _plot_reg(xvals: np.ndarray, yvals: np.ndarray, poly: np.ndarray, fname: Opt
     else:
         plt.savefig(fname)
     plt.close()
+
+
+def __getattr__(name: str) -> Any:
+    """nolds's other measures (``sampen``, ``hurst_rs``, ``dfa``, ``corr_dim``, …) come from
+    nolds itself when it is installed, so that ``import tetherlyap.nolds as nolds`` keeps
+    such code running."""
+    if name.startswith("__"):
+        raise AttributeError(name)
+    try:
+        import nolds as _nolds
+    except ImportError:
+        raise AttributeError(
+            f"tetherlyap.nolds provides lyap_r, lyap_e, lyap_r_len and lyap_e_len; nolds's "
+            f"{name!r} needs nolds itself (pip install nolds)"
+        ) from None
+    return getattr(_nolds, name)
