@@ -12,6 +12,12 @@
 //!   [`flow_max_exponent`] and [`map_max_exponent`] (two trajectories), with convergence
 //!   history, batch-means standard errors, the `trace J` check and the Kaplan–Yorke
 //!   dimension on every run.
+//!   An [`Observer`] sees the progress and can stop a run ([`Observer::interrupted`]: the
+//!   Python bindings' Ctrl-C), which ends with [`NumericalError::Interrupted`] and keeps the
+//!   intervals finished.
+//! - [`series`] estimates exponents from a measured scalar series (Rosenstein, Kantz,
+//!   Eckmann; [`series::estimate`] chooses the settings and runs one), with nolds 0.6's
+//!   own rules in [`series::nolds`].
 //! - [`expr`] compiles user-written equations (`"sigma * (y - x)"`) into a compact program
 //!   that is itself a system.
 //! - [`reference_systems`] holds problems with published spectra; every method is tested
