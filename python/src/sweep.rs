@@ -53,7 +53,8 @@ pub fn run_sweep<'py>(
     let pool = builder
         .build()
         .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
-    let batch = 4 * pool.current_num_threads();
+    // Two points per thread per batch: Ctrl-C waits for at most the batch in progress.
+    let batch = 2 * pool.current_num_threads();
     let mut rows: Vec<Row> = Vec::with_capacity(s.len());
     let mut start = 0;
     while start < s.len() {

@@ -115,3 +115,18 @@ def test_sweep_errors_name_the_key(tmp_path):
         tl.sweep(str(tmp_path / "none.toml"))
     with pytest.raises(tl.SettingsError, match="threads"):
         tl.sweep(SWEEP, threads=0)
+
+
+def test_ctrl_c_stops_a_sweep_between_batches():
+    import _thread
+    import threading
+
+    # Each point about 0.5 s: a batch (two points per thread) ends within about a second.
+    long = SWEEP.replace('"lyap.time" = 2000', '"lyap.time" = 1500000').replace("n = 21", "n = 400")
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            tl.sweep(long, threads=2)  # about 100 s of work without the interrupt
+    finally:
+        timer.cancel()

@@ -119,3 +119,17 @@ def test_a_flight_that_never_lifts_off():
     assert sim.summary.never_lifted_off and np.all(sim["z"] == 0)
     with pytest.raises(tl.AnalysisError, match="never leaves the ground"):
         tl.analyze(s)
+
+
+def test_ctrl_c_stops_a_long_simulation():
+    import _thread
+    import threading
+
+    s = tl.Scenario.paper().set("sim.duration", 20000.0).set("phase", [])
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            tl.simulate(s)  # about a minute without the interrupt
+    finally:
+        timer.cancel()
