@@ -118,6 +118,36 @@ fn failure(py: Python<'_>, f: Failure) -> PyErr {
     numerical(py, &f.error, partial)
 }
 
+/// A loaded system, its run settings, initial state and result.
+type Planned<T> = (LoadedSystem, SpectrumConfig, Vec<f64>, T);
+
+/// Loads the system, plans the run, and runs `f` without the GIL, interruptible.
+fn compute<T: Send>(
+    py: Python<'_>,
+    system: &str,
+    params: Vec<(String, f64)>,
+    run: &Run,
+    x0: Option<Vec<f64>>,
+    f: impl FnOnce(
+        &LoadedSystem,
+        &SpectrumConfig,
+        &IntegratorConfig,
+        &[f64],
+        &mut Signals,
+    ) -> Result<T, Failure>
+    + Send,
+) -> PyResult<Planned<T>> {
+    let sys = load_system(py, system, params)?;
+    let (cfg, integ, x0) = plan(py, &sys, run, x0)?;
+    let mut signals = Signals::default();
+    let r = py.detach(|| f(&sys, &cfg, &integ, &x0, &mut signals));
+    if let Some(e) = signals.take() {
+        return Err(e);
+    }
+    let v = r.map_err(|f| failure(py, f))?;
+    Ok((sys, cfg, x0, v))
+}
+
 /// The Lyapunov spectrum of a system by the discrete QR method.
 #[pyfunction]
 #[pyo3(signature = (system, params, x0, time, transient, dt, tau, exponents, batches,
@@ -138,17 +168,12 @@ pub fn lyapunov_spectrum<'py>(
     rtol: f64,
     atol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let sys = load_system(py, system, params)?;
     let run = run_settings(
         py, time, transient, dt, tau, exponents, batches, integrator, rtol, atol,
     )?;
-    let (cfg, integ, x0) = plan(py, &sys, &run, x0)?;
-    let mut signals = Signals::default();
-    let r = py.detach(|| sys.spectrum(&cfg, &integ, &x0, &mut signals));
-    if let Some(e) = signals.take() {
-        return Err(e);
-    }
-    let s = r.map_err(|f| failure(py, f))?;
+    let (sys, cfg, x0, s) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
+        sys.spectrum(c, i, x0, obs)
+    })?;
     let d = pythonize(py, &s).map_err(|e| plain(py, "Error", e))?;
     // The convergence history (the CLI's --history CSV).
     d.set_item(
@@ -184,17 +209,12 @@ pub fn max_exponent<'py>(
     rtol: f64,
     atol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let sys = load_system(py, system, params)?;
     let run = run_settings(
         py, time, transient, dt, tau, None, batches, integrator, rtol, atol,
     )?;
-    let (cfg, integ, x0) = plan(py, &sys, &run, x0)?;
-    let mut signals = Signals::default();
-    let r = py.detach(|| sys.max_exponent(&cfg, &integ, &x0, &mut signals));
-    if let Some(e) = signals.take() {
-        return Err(e);
-    }
-    let m = r.map_err(|f| failure(py, f))?;
+    let (sys, _, x0, m) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
+        sys.max_exponent(c, i, x0, obs)
+    })?;
     let d = PyDict::new(py);
     d.set_item("system", &sys.name)?;
     d.set_item("value", m.value)?;

@@ -95,6 +95,22 @@ pub fn map_spectrum<M: Map + ?Sized>(
     let mut acc = Accumulator::new(k, intervals, cfg.batches, cfg.history_points);
     let mut det_sum = 0.0;
     let mut done = 0u64;
+    // A failure keeps the intervals finished, if any.
+    let fail = |error, acc: Accumulator, det_sum, done, it: u64, y: &[f64]| Failure {
+        error,
+        partial: (acc.intervals_done() > 0).then(|| {
+            Box::new(finish(
+                acc,
+                n,
+                k,
+                det_sum,
+                done,
+                transient,
+                it as f64,
+                &y[..n],
+            ))
+        }),
+    };
     for _ in 0..intervals {
         let len = tau.min(iterations - done);
         let mut failed = None;
@@ -114,38 +130,13 @@ pub fn map_spectrum<M: Map + ?Sized>(
             None => super::flow::reorthonormalise(&mut qr, it as f64, n, &mut y, &mut r, &mut ln_r),
         };
         if let Err(error) = step_result {
-            let partial = (acc.intervals_done() > 0).then(|| {
-                Box::new(finish(
-                    acc,
-                    n,
-                    k,
-                    det_sum,
-                    done,
-                    transient,
-                    it as f64,
-                    &y[..n],
-                ))
-            });
-            return Err(Failure { error, partial });
+            return Err(fail(error, acc, det_sum, done, it, &y));
         }
         det_sum += det_here;
         done += len;
         acc.add(len as f64, &ln_r);
         if let Err(error) = throttle.tick((transient + done) as f64, obs) {
-            let partial = Box::new(finish(
-                acc,
-                n,
-                k,
-                det_sum,
-                done,
-                transient,
-                it as f64,
-                &y[..n],
-            ));
-            return Err(Failure {
-                error,
-                partial: Some(partial),
-            });
+            return Err(fail(error, acc, det_sum, done, it, &y));
         }
     }
     obs.progress(total, total);
