@@ -254,10 +254,23 @@ pub fn simulate<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'py
 
 /// The stability analysis of a scenario: spectra of the airborne flight and each phase.
 #[pyfunction]
-#[pyo3(signature = (scenario, tau = 0.1))]
-pub fn analyze<'py>(py: Python<'py>, scenario: &Scenario, tau: f64) -> PyResult<Bound<'py, PyAny>> {
+#[pyo3(signature = (scenario, tau = 0.1, exponents = None, tangents = "auto"))]
+pub fn analyze<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    tau: f64,
+    exponents: Option<usize>,
+    tangents: &str,
+) -> PyResult<Bound<'py, PyAny>> {
     let s = scenario.built(py)?;
-    let settings = AnalysisSettings { tau };
+    let tangents = tangents
+        .parse()
+        .map_err(|e: String| raise(py, "SettingsError", e, &[]))?;
+    let settings = AnalysisSettings {
+        tau,
+        exponents,
+        tangents,
+    };
     let (s, r, mut signals) = py.detach(move || {
         let mut signals = Signals::default();
         let r = analyze_keeping(&s, &settings, &mut signals);

@@ -456,13 +456,24 @@ def _analysis(d: Dict[str, Any]) -> Analysis:
     return Analysis(fields)
 
 
-def analyze(scenario: Union[Scenario, str] = "paper", *, tau: float = 0.1) -> Analysis:
+def analyze(
+    scenario: Union[Scenario, str] = "paper",
+    *,
+    tau: float = 0.1,
+    exponents: Optional[int] = None,
+    tangents: str = "auto",
+) -> Analysis:
     """Simulates a scenario and computes the Lyapunov spectrum of its airborne flight and
     of each phase, with the paper's per-channel exponents and Δγ, as ``tetherlyap analyze``.
 
     Args:
       scenario: a :class:`Scenario`, a preset name or a scenario file.
       tau: re-orthonormalisation interval (s).
+      exponents: only the ``K`` largest exponents (default: all); the channel exponents
+        are then the first ``K``, the same numbers the full analysis gives.
+      tangents: ``"auto"`` (the Jacobian for the full spectrum, directional derivatives
+        for fewer exponents), ``"jacobian"`` (tracks ``mean_trace``) or ``"directional"``
+        (matrix-free; ``mean_trace`` is ``None``).
 
     Returns:
       An :class:`Analysis`. A failure raises :class:`NumericalError` (or
@@ -470,7 +481,8 @@ def analyze(scenario: Union[Scenario, str] = "paper", *, tau: float = 0.1) -> An
       the windows finished.
     """
     try:
-        return _analysis(_core.analyze(_scenario(scenario), float(tau)))
+        k = count("exponents", exponents, 1, True)
+        return _analysis(_core.analyze(_scenario(scenario), float(tau), k, str(tangents)))
     except Error as e:
         partial = getattr(e, "partial", None)
         if isinstance(partial, dict):

@@ -9,7 +9,14 @@ use tetherlyap_model::scenario::ScenarioFile;
 fn main() -> Result<(), tetherlyap_model::Error> {
     let scenario = ScenarioFile::paper().build("example analyze_spectrum")?;
     // Re-orthonormalise every 0.1 s, as the paper's analysis does.
-    let an = analyze(&scenario, &AnalysisSettings { tau: 0.1 }, &mut ())?;
+    let an = analyze(
+        &scenario,
+        &AnalysisSettings {
+            tau: 0.1,
+            ..Default::default()
+        },
+        &mut (),
+    )?;
     println!(
         "airborne {:.2}–{:.2} s ({})",
         an.airborne.0,
@@ -30,7 +37,11 @@ fn main() -> Result<(), tetherlyap_model::Error> {
             .map(|(k, v)| format!("{k} {v:.4}"))
             .collect();
         println!("  channels       {}", channels.join(", "));
-        println!("  sum {:.6} = mean trace of J {:.6}", s.sum, s.mean_trace);
+        println!(
+            "  sum {:.6} = mean trace of J {:.6}",
+            s.sum,
+            s.mean_trace.unwrap()
+        );
     }
     Ok(())
 }

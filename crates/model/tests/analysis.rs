@@ -9,6 +9,7 @@ use tetherlyap_model::analysis::{AnalysisSettings, analyze};
 use tetherlyap_model::scenario::{Scenario, ScenarioFile, TetherFile};
 use tetherlyap_model::trim::hover_rpm;
 use tetherlyap_numerics::jacobian::jacobian;
+use tetherlyap_numerics::{Flow, Tangents};
 
 /// Hovering at the trim of 100 m (the paper preset changed by `extra`) for `duration` s.
 fn hover(extra: fn(&mut ScenarioFile), duration: f64) -> Scenario {
@@ -30,7 +31,15 @@ fn hover(extra: fn(&mut ScenarioFile), duration: f64) -> Scenario {
 fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
     let t = 1000.0;
     let s = hover(|_| {}, t);
-    let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
+    let a = analyze(
+        &s,
+        &AnalysisSettings {
+            tau: 0.5,
+            ..Default::default()
+        },
+        &mut (),
+    )
+    .unwrap();
     let spec = a.flight.spectrum.as_ref().unwrap();
     // The linearisation at the equilibrium.
     let j = jacobian(&s.model, 0.0, &s.x0).unwrap();
@@ -45,15 +54,15 @@ fn hover_exponents_are_the_real_parts_of_the_eigenvalues() {
     }
     let trace: f64 = (0..12).map(|i| j[i * 12 + i]).sum();
     assert!(
-        (spec.mean_trace - trace).abs() < 1e-9,
+        (spec.mean_trace.unwrap() - trace).abs() < 1e-9,
         "{} vs {trace}",
-        spec.mean_trace
+        spec.mean_trace.unwrap()
     );
     assert!(
-        (spec.sum - spec.mean_trace).abs() < 1e-6,
+        (spec.sum - spec.mean_trace.unwrap()).abs() < 1e-6,
         "{} vs {}",
         spec.sum,
-        spec.mean_trace
+        spec.mean_trace.unwrap()
     );
 }
 
@@ -66,7 +75,15 @@ fn free_rigid_body_hover_exponents_vanish_with_the_horizon() {
     let mut largest = Vec::new();
     for t in [50.0, 500.0] {
         let s = hover(free, t);
-        let a = analyze(&s, &AnalysisSettings { tau: 0.5 }, &mut ()).unwrap();
+        let a = analyze(
+            &s,
+            &AnalysisSettings {
+                tau: 0.5,
+                ..Default::default()
+            },
+            &mut (),
+        )
+        .unwrap();
         let spec = a.flight.spectrum.unwrap();
         let m = spec.exponents.iter().map(|l| l.abs()).fold(0.0, f64::max);
         eprintln!("T = {t}: max |λ| = {m}");
@@ -92,11 +109,85 @@ fn case_1_is_analysed_per_phase_after_lift_off() {
         let spec = w.spectrum.as_ref().unwrap();
         assert_eq!(spec.exponents.len(), 12);
         assert!(
-            (spec.sum - spec.mean_trace).abs() < 1e-4,
+            (spec.sum - spec.mean_trace.unwrap()).abs() < 1e-4,
             "{}: {} vs {}",
             w.name,
             spec.sum,
-            spec.mean_trace
+            spec.mean_trace.unwrap()
         );
+    }
+}
+
+#[test]
+fn fewer_exponents_by_directional_tangents_are_the_full_analysis_leading_channels() {
+    // Case 1 on a lumped-mass cable (3 nodes: 30 states), the first 3 s after lift-off.
+    let s = support::paper(|f| {
+        f.tether = support::lumped_mass(120.0, 1e5, 3);
+        f.sim.duration = 18.5;
+        f.phase.clear();
+    });
+    let n = s.model.dim();
+    assert_eq!(n, 30);
+    let run = |exponents, tangents| {
+        let settings = AnalysisSettings {
+            exponents,
+            tangents,
+            ..Default::default()
+        };
+        analyze(&s, &settings, &mut ())
+            .unwrap()
+            .flight
+            .spectrum
+            .unwrap()
+    };
+    let full = run(None, Tangents::Auto);
+    assert_eq!(full.tangents, Tangents::Jacobian);
+    let twelve = run(Some(12), Tangents::Auto);
+    assert_eq!(
+        (twelve.tangents, twelve.mean_trace),
+        (Tangents::Directional, None)
+    );
+    let one = run(Some(1), Tangents::Jacobian);
+    assert!(one.mean_trace.is_some() && one.residual.is_none());
+    let all_directional = run(None, Tangents::Directional);
+    // Gram–Schmidt is sequential: column j sees only columns 1..j, so the first K channel
+    // exponents do not depend on how many more columns are carried. The state is the same
+    // and J·Q only rounds differently.
+    let same = |a: &[f64], b: &[f64], what: &str| {
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-8 * y.abs().max(1.0),
+                "{what}: channel {i}: {x} vs {y}"
+            );
+        }
+    };
+    assert_eq!(twelve.unsorted.len(), 12);
+    same(&twelve.unsorted, &full.unsorted[..12], "K = 12");
+    same(&one.unsorted, &full.unsorted[..1], "K = 1");
+    assert_eq!(all_directional.unsorted.len(), n);
+    same(
+        &all_directional.unsorted,
+        &full.unsorted,
+        "directional, K = n",
+    );
+    // The full Jacobian run keeps the sum rule.
+    let r = full.residual.unwrap();
+    assert!(
+        r.abs() < 0.1 * full.sum.abs(),
+        "residual {r}, sum {}",
+        full.sum
+    );
+}
+
+#[test]
+fn an_exponent_count_outside_one_to_n_is_a_settings_error() {
+    let s = Scenario::paper().unwrap();
+    for k in [0, 13] {
+        let settings = AnalysisSettings {
+            exponents: Some(k),
+            ..Default::default()
+        };
+        let e = analyze(&s, &settings, &mut ()).unwrap_err().to_string();
+        assert!(e.contains(&k.to_string()) && e.contains("12"), "{e}");
     }
 }

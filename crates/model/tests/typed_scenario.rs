@@ -141,7 +141,10 @@ fn results_serialise() {
     let s = f.build("typed").unwrap();
     let an = tetherlyap_model::analysis::analyze(
         &s,
-        &tetherlyap_model::analysis::AnalysisSettings { tau: 0.1 },
+        &tetherlyap_model::analysis::AnalysisSettings {
+            tau: 0.1,
+            ..Default::default()
+        },
         &mut (),
     )
     .unwrap();

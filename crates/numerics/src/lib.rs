@@ -43,7 +43,7 @@
 //! let s = flow_spectrum(&Damped, 0.0, &[1.0, 0.0], &cfg, &IntegratorConfig::Rk4 { dt: 0.01 }, &mut ())
 //!     .unwrap();
 //! assert!((s.exponents[0] + 0.1).abs() < 2e-3 && (s.exponents[1] + 0.1).abs() < 2e-3);
-//! assert!((s.sum - s.mean_trace).abs() < 1e-6); // sum of exponents = mean trace J = -0.2
+//! assert!((s.sum - s.mean_trace.unwrap()).abs() < 1e-6); // sum of exponents = mean trace J = -0.2
 //! ```
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
@@ -63,8 +63,8 @@ pub mod system;
 pub mod system_file;
 
 pub use engine::{
-    Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum,
-    map_max_exponent, map_spectrum,
+    Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, Tangents, flow_max_exponent,
+    flow_spectrum, map_max_exponent, map_spectrum,
 };
 pub use error::{NumericalError, RhsError};
 pub use integrate::IntegratorConfig;

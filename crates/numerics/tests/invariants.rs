@@ -48,7 +48,11 @@ fn non_autonomous_linear_flow() {
             "{integ:?}: {:?}",
             s.exponents
         );
-        assert!((s.mean_trace + 0.3).abs() < 1e-6, "{}", s.mean_trace);
+        assert!(
+            (s.mean_trace.unwrap() + 0.3).abs() < 1e-6,
+            "{}",
+            s.mean_trace.unwrap()
+        );
     }
 }
 
@@ -89,7 +93,7 @@ fn hamiltonian_spectrum_comes_in_pairs() {
     assert!((l[1] + l[2]).abs() < 2e-3, "{l:?}");
     // Volume preservation: trace J = 0 and the sum vanishes.
     assert!(
-        s.mean_trace.abs() < 1e-12 && s.sum.abs() < 1e-4,
+        s.mean_trace.unwrap().abs() < 1e-12 && s.sum.abs() < 1e-4,
         "{}",
         s.sum
     );

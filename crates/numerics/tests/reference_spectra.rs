@@ -2,8 +2,8 @@
 
 use tetherlyap_numerics::reference_systems::{Henon, Linear, Logistic, Lorenz, Rossler};
 use tetherlyap_numerics::{
-    IntegratorConfig, Spectrum, SpectrumConfig, flow_max_exponent, flow_spectrum, map_max_exponent,
-    map_spectrum,
+    IntegratorConfig, Spectrum, SpectrumConfig, Tangents, flow_max_exponent, flow_spectrum,
+    map_max_exponent, map_spectrum,
 };
 
 fn close(what: &str, got: f64, want: f64, tol: f64) {
@@ -16,7 +16,7 @@ fn close(what: &str, got: f64, want: f64, tol: f64) {
 /// A reference flow: its spectrum from a given integrator, and what it must be.
 struct Reference {
     name: &'static str,
-    run: fn(&IntegratorConfig) -> Spectrum,
+    run: fn(&IntegratorConfig, Tangents) -> Spectrum,
     /// Exponents (published or closed-form) and tolerances.
     want: &'static [(f64, f64)],
     /// The sum of the exponents (`= mean trace of the Jacobian`) and its tolerance.
@@ -45,11 +45,12 @@ fn linear() -> Linear {
 const REFERENCES: &[Reference] = &[
     Reference {
         name: "Lorenz",
-        run: |integ| {
+        run: |integ, tangents| {
             let cfg = SpectrumConfig {
                 transient: 100.0,
                 time: 2e4,
                 tau: 0.1,
+                tangents,
                 ..Default::default()
             };
             flow_spectrum(&Lorenz::default(), 0.0, &[1.0; 3], &cfg, integ, &mut ()).unwrap()
@@ -60,11 +61,12 @@ const REFERENCES: &[Reference] = &[
     },
     Reference {
         name: "Rössler",
-        run: |integ| {
+        run: |integ, tangents| {
             let cfg = SpectrumConfig {
                 transient: 1000.0,
                 time: 1e5,
                 tau: 1.0,
+                tangents,
                 ..Default::default()
             };
             flow_spectrum(
@@ -83,12 +85,13 @@ const REFERENCES: &[Reference] = &[
     },
     Reference {
         name: "linear",
-        run: |integ| {
+        run: |integ, tangents| {
             let cfg = SpectrumConfig {
                 transient: 10.0,
                 time: 2000.0,
                 tau: 0.5,
                 escape_radius: f64::INFINITY,
+                tangents,
                 ..Default::default()
             };
             flow_spectrum(&linear(), 0.0, &[1e-3; 4], &cfg, integ, &mut ()).unwrap()
@@ -99,15 +102,48 @@ const REFERENCES: &[Reference] = &[
     },
 ];
 
-/// Runs every reference problem with `integ`.
+/// Runs every reference problem with `integ`, with the tangents propagated both ways: the
+/// Jacobian (the sum rule checked against `trace J`) and directional derivatives. With a
+/// fixed step the two give the same exponents to rounding (the state is the same, `J·Q`
+/// only rounds differently); an adaptive step's error control sees the tangents, so there
+/// the rounding moves the steps and the directional run is checked against the published
+/// values on its own.
 fn passes_every_reference(integ: IntegratorConfig) {
     for r in REFERENCES {
-        let s = (r.run)(&integ);
+        let s = (r.run)(&integ, Tangents::Jacobian);
         eprintln!(
-            "{} {integ:?}: {:?} se {:?} sum {} tr {} steps {}",
+            "{} {integ:?}: {:?} se {:?} sum {} tr {:?} steps {}",
             r.name, s.exponents, s.stderr, s.sum, s.mean_trace, s.steps
         );
         let what = |q: &str| format!("{} with {integ:?}: {q}", r.name);
+        assert_eq!(s.tangents, Tangents::Jacobian);
+        // Adaptive runs of the chaotic references take millions of steps (~10 s each):
+        // their directional run is left to the fixed step, where it must agree to rounding.
+        let fixed = integ.fixed_steps(1.0).is_some();
+        if fixed || r.name == "linear" {
+            let d = (r.run)(&integ, Tangents::Directional);
+            assert_eq!(d.tangents, Tangents::Directional);
+            assert_eq!(
+                (d.mean_trace, d.residual),
+                (None, None),
+                "{}",
+                what("trace")
+            );
+            if fixed {
+                assert_eq!(d.steps, s.steps, "{}", what("directional steps"));
+                for (a, b) in d.exponents.iter().zip(&s.exponents) {
+                    close(
+                        &what("directional = Jacobian"),
+                        *a,
+                        *b,
+                        1e-9 * b.abs().max(1.0),
+                    );
+                }
+            }
+            for (i, (got, (want, tol))) in d.exponents.iter().zip(r.want).enumerate() {
+                close(&what(&format!("directional λ{}", i + 1)), *got, *want, *tol);
+            }
+        }
         assert_eq!(s.exponents.len(), r.want.len(), "{}", what("count"));
         for (i, (got, (want, tol))) in s.exponents.iter().zip(r.want).enumerate() {
             close(&what(&format!("λ{}", i + 1)), *got, *want, *tol);
@@ -152,7 +188,12 @@ fn lorenz_details() {
     let integ = IntegratorConfig::Rk4 { dt: 0.01 };
     let s = flow_spectrum(&Lorenz::default(), 0.0, &[1.0; 3], &cfg, &integ, &mut ()).unwrap();
     // The trace of the Lorenz Jacobian is constant: the quadrature must give it exactly.
-    close("mean trace", s.mean_trace, -(10.0 + 1.0 + 8.0 / 3.0), 1e-9);
+    close(
+        "mean trace",
+        s.mean_trace.unwrap(),
+        -(10.0 + 1.0 + 8.0 / 3.0),
+        1e-9,
+    );
     close("Kaplan–Yorke", s.kaplan_yorke.unwrap(), 2.0621, 0.002);
     assert!(s.stderr.iter().all(|e| *e > 0.0 && *e < 0.01));
 }
@@ -168,12 +209,15 @@ fn henon() {
     let s = map_spectrum(&Henon::default(), 0, &[0.1, 0.1], &cfg, &mut ()).unwrap();
     eprintln!(
         "{:?} se {:?} sum {} tr {}",
-        s.exponents, s.stderr, s.sum, s.mean_trace
+        s.exponents,
+        s.stderr,
+        s.sum,
+        s.mean_trace.unwrap()
     );
     close("λ1", s.exponents[0], 0.41922, 1e-3);
     close("λ2", s.exponents[1], -1.62319, 1e-3);
     close("sum", s.sum, 0.3f64.ln(), 1e-9);
-    close("mean ln|det|", s.mean_trace, 0.3f64.ln(), 1e-9);
+    close("mean ln|det|", s.mean_trace.unwrap(), 0.3f64.ln(), 1e-9);
 }
 
 #[test]
@@ -221,6 +265,12 @@ fn partial_spectrum_matches_the_leading_exponents() {
     );
     assert_eq!(one.residual, None);
     assert_eq!(one.kaplan_yorke, None);
+    // Fewer exponents than variables: directional tangents, no Jacobian, no trace.
+    assert_eq!(
+        (one.tangents, one.mean_trace),
+        (Tangents::Directional, None)
+    );
+    assert_eq!(all.tangents, Tangents::Jacobian);
 }
 
 #[test]

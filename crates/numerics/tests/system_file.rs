@@ -28,7 +28,7 @@ fn the_lorenz_file_runs_the_built_in_lorenz() {
         assert!((x - y).abs() < 1e-9, "{x} vs {y}");
     }
     // The sum rule holds whatever loaded it: −(σ + 1 + β).
-    assert!((a.mean_trace + 10.0 + 1.0 + 8.0 / 3.0).abs() < 1e-9);
+    assert!((a.mean_trace.unwrap() + 10.0 + 1.0 + 8.0 / 3.0).abs() < 1e-9);
 }
 
 #[test]

@@ -26,6 +26,16 @@ pub struct AnalyzeArgs {
     /// Re-orthonormalisation interval (s).
     #[arg(long, default_value_t = 0.1, value_name = "T")]
     tau: f64,
+    /// Compute only the K largest exponents (default: all, one per state variable). The
+    /// channel exponents are then the first K (x, y, z, φ, θ, ψ, … in state order), the
+    /// same numbers the full analysis gives for them.
+    #[arg(long, value_name = "K")]
+    exponents: Option<usize>,
+    /// How tangent vectors are propagated: `auto` (the Jacobian for a full spectrum,
+    /// directional derivatives for fewer exponents), `jacobian` (tracks trace J: the sum
+    /// rule's residual), or `directional` (matrix-free, cost linear in the state size).
+    #[arg(long, default_value = "auto", value_name = "MODE")]
+    tangents: tetherlyap_numerics::Tangents,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -74,7 +84,14 @@ fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
 /// each window against the time since that window's start.
 pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Result<()> {
     let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
-    let panels = (0..6)
+    // With fewer exponents than channels (`--exponents K`, K < 6) only K channels exist.
+    let count = windows
+        .iter()
+        .filter_map(|w| w.spectrum.as_ref().map(|s| s.unsorted.len()))
+        .min()
+        .unwrap_or(6)
+        .min(6);
+    let panels = (0..count)
         .map(|k| Panel {
             y_label: format!("γ({}) (1/s)", names[k]),
             series: windows
@@ -126,7 +143,12 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     let s = a.scenario.load_quietly()?;
     let mut progress = Progress::new("analyze", quiet || a.json);
     let start = Instant::now();
-    let result = analyze_keeping(&s, &AnalysisSettings { tau: a.tau }, &mut progress);
+    let settings = AnalysisSettings {
+        tau: a.tau,
+        exponents: a.exponents,
+        tangents: a.tangents,
+    };
+    let result = analyze_keeping(&s, &settings, &mut progress);
     progress.finish();
     // A failure midway keeps what finished: it is printed and written, marked incomplete,
     // and the command still exits with the error.
@@ -205,12 +227,21 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
                 .collect::<Vec<_>>()
                 .join(" ")
         );
-        println!(
-            "  sum {:.6}, mean trace J {:.6}, residual {:.2e}",
-            sp.sum,
-            sp.mean_trace,
-            sp.residual.unwrap_or(f64::NAN)
-        );
+        match (sp.mean_trace, sp.residual) {
+            (Some(m), Some(r)) => {
+                println!("  sum {:.6}, mean trace J {m:.6}, residual {r:.2e}", sp.sum)
+            }
+            (Some(m), None) => println!(
+                "  sum {:.6} of {} exponents, mean trace J {m:.6}",
+                sp.sum,
+                sp.exponents.len()
+            ),
+            (None, _) => println!(
+                "  sum {:.6} of {} exponents (directional tangents: trace J not tracked)",
+                sp.sum,
+                sp.exponents.len()
+            ),
+        }
     }
     if an.phases.len() >= 2 {
         println!();

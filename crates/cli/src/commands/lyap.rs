@@ -321,12 +321,12 @@ fn print_table(
     } else {
         "mean trace J "
     };
-    match s.residual {
-        Some(r) => println!("{label} {:.6}   (sum - mean = {r:.2e})", s.mean_trace),
-        None => println!(
-            "{label} {:.6}   (partial spectrum: no residual)",
-            s.mean_trace
-        ),
+    match (s.mean_trace, s.residual) {
+        (Some(m), Some(r)) => println!("{label} {m:.6}   (sum - mean = {r:.2e})"),
+        (Some(m), None) => println!("{label} {m:.6}   (partial spectrum: no residual)"),
+        (None, _) => {
+            println!("{label} not tracked (directional tangents form no Jacobian: no residual)")
+        }
     }
     match s.kaplan_yorke {
         Some(d) => println!("Kaplan–Yorke  {d:.4}"),

@@ -16,7 +16,7 @@ pub use record::{CHANNEL_NOTE, DeltaGamma};
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
-    Failure, Flow, IntegratorConfig, NumericalError, Observer, Spectrum, SpectrumConfig,
+    Failure, Flow, IntegratorConfig, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents,
     flow_spectrum,
 };
 
@@ -25,11 +25,42 @@ use tetherlyap_numerics::{
 pub struct AnalysisSettings {
     /// Re-orthonormalisation interval (s).
     pub tau: f64,
+    /// How many of the largest exponents (`None`: all, one per state variable). The
+    /// channel exponents are the Gram–Schmidt exponents of the first `K` unit vectors, so
+    /// with `K < n` they are exactly the first `K` of the full analysis (to rounding), and
+    /// only those channels exist.
+    pub exponents: Option<usize>,
+    /// How the tangent vectors are propagated ([`Tangents::Auto`]: the Jacobian for the
+    /// full spectrum, directional derivatives for `K < n`).
+    pub tangents: Tangents,
 }
 
 impl Default for AnalysisSettings {
     fn default() -> Self {
-        Self { tau: 0.1 }
+        Self {
+            tau: 0.1,
+            exponents: None,
+            tangents: Tangents::Auto,
+        }
+    }
+}
+
+impl AnalysisSettings {
+    /// Checks the settings against a model of dimension `n`.
+    pub fn validate(&self, n: usize) -> Result<(), NumericalError> {
+        if let Some(k) = self.exponents
+            && (k == 0 || k > n)
+        {
+            return Err(NumericalError::ExponentCount { k, n });
+        }
+        if !(self.tau > 0.0 && self.tau.is_finite()) {
+            return Err(NumericalError::Setting {
+                name: "tau",
+                expected: "positive and finite",
+                value: self.tau,
+            });
+        }
+        Ok(())
     }
 }
 
@@ -186,6 +217,12 @@ pub fn analyze_keeping(
     settings: &AnalysisSettings,
     obs: &mut dyn Observer,
 ) -> Result<Analysis, AnalysisFailure> {
+    if let Err(e) = settings.validate(scenario.model.dim()) {
+        return Err(AnalysisFailure {
+            error: AnalysisError::Settings(e),
+            partial: None,
+        });
+    }
     let (traj, sim_error) = match simulate(&scenario.model, &scenario.x0, &scenario.sim, &mut ()) {
         Ok(t) => (t, None),
         Err(f) => (f.partial, Some(f.error)),
@@ -331,7 +368,8 @@ fn analyze_window(
         transient: 0.0,
         time: e - s,
         tau: settings.tau,
-        exponents: None,
+        exponents: settings.exponents,
+        tangents: settings.tangents,
         align_during_transient: false,
         escape_radius: 1e9,
         ..Default::default()
@@ -341,6 +379,12 @@ fn analyze_window(
     };
     let n = scenario.model.dim();
     debug_assert_eq!(traj.states[i].len(), n);
+    let k = settings.exponents.unwrap_or(n);
+    notes.push(format!(
+        "{k} of {n} exponents, {} tangents, RK4 at dt = {} s",
+        settings.tangents.resolve(k, n).as_str(),
+        scenario.sim.dt
+    ));
     let spectrum = match flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ()) {
         Ok(sp) => sp,
         Err(mut failure) => {

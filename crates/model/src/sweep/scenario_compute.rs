@@ -254,8 +254,15 @@ impl Compute for ScenarioCompute {
         match self.kind {
             ComputeKind::Analyze => {
                 let tau = setting("analyze.tau").unwrap_or(AnalysisSettings::default().tau);
-                let an =
-                    analyze(&s, &AnalysisSettings { tau }, &mut ()).map_err(|e| e.to_string())?;
+                let an = analyze(
+                    &s,
+                    &AnalysisSettings {
+                        tau,
+                        ..Default::default()
+                    },
+                    &mut (),
+                )
+                .map_err(|e| e.to_string())?;
                 let window = match &self.window {
                     None => &an.flight,
                     Some(name) => phase(&an, name, "base.window")?,

@@ -3,7 +3,7 @@
 use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, StateDump};
-use crate::integrate::{IntegratorConfig, StateOnly, Stepper, WithTangent};
+use crate::integrate::{IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent};
 use crate::linalg::Householder;
 use crate::system::Flow;
 
@@ -37,8 +37,10 @@ pub(crate) fn reorthonormalise(
 /// The state and `k` tangent vectors are integrated together (the Jacobian, exact by
 /// automatic differentiation, is evaluated at every stage); every `tau` the frame is
 /// re-orthonormalised by Householder QR with a positive diagonal and `ln R_jj` is
-/// accumulated. `trace J` is integrated by the same quadrature, so `sum - mean_trace`
-/// measures the integration error of the variational equation.
+/// accumulated. With the Jacobian formed ([`Tangents::Jacobian`]) `trace J` is integrated
+/// by the same quadrature, so `sum - mean_trace` measures the integration error of the
+/// variational equation; with directional derivatives no matrix is formed and the cost
+/// per step is `⌈k/4⌉` right-hand-side passes.
 pub fn flow_spectrum<S: Flow + ?Sized>(
     sys: &S,
     t0: f64,
@@ -60,7 +62,8 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
     y[..n].copy_from_slice(x0);
     y[n..].copy_from_slice(&cfg.frame(n, k));
     let mut t = t0;
-    let mut tangent = WithTangent::new(sys, k);
+    let mode = cfg.tangents.resolve(k, n);
+    let mut tangent = WithTangent::new(sys, k, mode);
     let mut stepper = integrator.build();
     let mut discard = 0.0;
     let mut transient_steps = 0;
@@ -108,8 +111,20 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
     let mut steps = 0;
     let fail = |error: NumericalError, acc: Accumulator, trace: f64, steps, t, y: &[f64]| Failure {
         error,
-        partial: (acc.intervals_done() > 0)
-            .then(|| Box::new(finish(acc, n, k, trace, steps, transient_steps, t, &y[..n]))),
+        partial: (acc.intervals_done() > 0).then(|| {
+            let trace = mode.tracks_trace().then_some(trace);
+            Box::new(finish(
+                acc,
+                n,
+                k,
+                trace,
+                mode,
+                steps,
+                transient_steps,
+                t,
+                &y[..n],
+            ))
+        }),
     };
     for i in 1..=intervals {
         let t_end = start + i as f64 * dtau;
@@ -140,7 +155,8 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
         acc,
         n,
         k,
-        trace_integral,
+        mode.tracks_trace().then_some(trace_integral),
+        mode,
         steps,
         transient_steps,
         t,
@@ -154,7 +170,8 @@ pub(crate) fn finish(
     acc: Accumulator,
     n: usize,
     k: usize,
-    trace_integral: f64,
+    trace_integral: Option<f64>,
+    tangents: Tangents,
     steps: u64,
     transient_steps: u64,
     t: f64,
@@ -164,11 +181,12 @@ pub(crate) fn finish(
     let (exponents, stderr) = sort_desc(&unsorted, &se);
     let sum: f64 = exponents.iter().sum();
     let time = acc.elapsed();
-    let mean_trace = trace_integral / time;
+    let mean_trace = trace_integral.map(|tr| tr / time);
     let intervals = acc.intervals_done();
     Spectrum {
         kaplan_yorke: kaplan_yorke(&exponents, k == n),
-        residual: (k == n).then_some(sum - mean_trace),
+        residual: mean_trace.filter(|_| k == n).map(|m| sum - m),
+        tangents,
         exponents,
         unsorted,
         stderr,

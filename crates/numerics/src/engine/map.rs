@@ -4,6 +4,7 @@ use super::accumulate::Accumulator;
 use super::flow::finish;
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, check_state, system_failure};
+use crate::integrate::Tangents;
 use crate::jacobian::JacobianWorkspace;
 use crate::linalg::{Householder, ln_abs_det, tangent_product};
 use crate::system::{AsFunction, Map};
@@ -103,7 +104,8 @@ pub fn map_spectrum<M: Map + ?Sized>(
                 acc,
                 n,
                 k,
-                det_sum,
+                Some(det_sum),
+                Tangents::Jacobian,
                 done,
                 transient,
                 it as f64,
@@ -144,7 +146,8 @@ pub fn map_spectrum<M: Map + ?Sized>(
         acc,
         n,
         k,
-        det_sum,
+        Some(det_sum),
+        Tangents::Jacobian,
         done,
         transient,
         it as f64,

@@ -17,6 +17,7 @@ pub use map::map_spectrum;
 pub use two_trajectory::{flow_max_exponent, map_max_exponent};
 
 use crate::error::NumericalError;
+pub use crate::integrate::Tangents;
 
 /// Settings of a spectrum run. Times are in the system's time units; for a map every time
 /// counts iterations.
@@ -46,6 +47,10 @@ pub struct SpectrumConfig {
     /// Initial separation of the two-trajectory method, relative to `max(1, |x|)`
     /// (default 1e-8).
     pub separation: f64,
+    /// How a flow's tangent vectors are propagated (default [`Tangents::Auto`]: the
+    /// Jacobian for a full spectrum, directional derivatives for fewer exponents). Maps
+    /// always use the Jacobian.
+    pub tangents: Tangents,
 }
 
 impl Default for SpectrumConfig {
@@ -61,6 +66,7 @@ impl Default for SpectrumConfig {
             align_during_transient: true,
             initial_frame: None,
             separation: 1e-8,
+            tangents: Tangents::Auto,
         }
     }
 }
@@ -167,10 +173,13 @@ pub struct Spectrum {
     /// Sum of the computed exponents.
     pub sum: f64,
     /// Time average of `trace J` along the same trajectory (for a map: the mean of
-    /// `ln |det Dg|`). Equals `sum` for a full spectrum.
-    pub mean_trace: f64,
-    /// `sum - mean_trace`, for a full spectrum (`k = n`) only.
+    /// `ln |det Dg|`; 1/time unit). Equals `sum` for a full spectrum. `None` when the
+    /// tangents were propagated by directional derivatives, which never form `J`.
+    pub mean_trace: Option<f64>,
+    /// `sum - mean_trace`, for a full spectrum (`k = n`) with `trace J` tracked only.
     pub residual: Option<f64>,
+    /// How the tangent vectors were propagated (resolved: `jacobian` or `directional`).
+    pub tangents: Tangents,
     /// Kaplan–Yorke (Lyapunov) dimension, when the computed exponents determine it.
     pub kaplan_yorke: Option<f64>,
     /// Length of the accumulation window actually covered.

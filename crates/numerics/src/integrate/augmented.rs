@@ -2,7 +2,7 @@
 //! pair of trajectories.
 
 use crate::error::RhsError;
-use crate::jacobian::JacobianWorkspace;
+use crate::jacobian::{JacobianWorkspace, LANES, Lane};
 use crate::linalg::tangent_product;
 use crate::system::Flow;
 
@@ -47,26 +47,97 @@ impl<S: Flow + ?Sized> Augmented for StateOnly<'_, S> {
     }
 }
 
+/// How the tangent vectors are propagated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Tangents {
+    /// The Jacobian when the whole frame is wanted (`k = n`), directional derivatives when
+    /// fewer exponents are (`k < n`).
+    #[default]
+    Auto,
+    /// Form the `n × n` Jacobian at every stage (`⌈n/4⌉` dual passes) and multiply it into
+    /// the frame; tracks `trace J` exactly (the sum rule's other side).
+    Jacobian,
+    /// Matrix-free: seed the dual numbers with the tangent vectors themselves, so that one
+    /// pass gives `J q` for four of them (`⌈k/4⌉` passes of `O(n)`, no matrix); `trace J`
+    /// is not tracked.
+    Directional,
+}
+
+impl Tangents {
+    /// The mode used for `k` of `n` tangent vectors (`Auto` resolved).
+    pub fn resolve(self, k: usize, n: usize) -> Tangents {
+        match self {
+            Tangents::Auto if k < n => Tangents::Directional,
+            Tangents::Auto => Tangents::Jacobian,
+            m => m,
+        }
+    }
+
+    /// Whether `trace J` is tracked in this (resolved) mode.
+    pub fn tracks_trace(self) -> bool {
+        self == Tangents::Jacobian
+    }
+
+    /// As written in settings (`auto`, `jacobian`, `directional`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Tangents::Auto => "auto",
+            Tangents::Jacobian => "jacobian",
+            Tangents::Directional => "directional",
+        }
+    }
+}
+
+impl std::str::FromStr for Tangents {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(Tangents::Auto),
+            "jacobian" => Ok(Tangents::Jacobian),
+            "directional" => Ok(Tangents::Directional),
+            _ => Err(format!(
+                "unknown tangent propagation `{s}`: expected auto, jacobian or directional"
+            )),
+        }
+    }
+}
+
+/// Scratch of one propagation mode (allocated once).
+enum TangentScratch {
+    Jacobian {
+        jac: Vec<f64>,
+        ws: JacobianWorkspace,
+    },
+    Directional {
+        xd: Vec<Lane>,
+        fd: Vec<Lane>,
+    },
+}
+
 /// The state with `k` tangent vectors: `y = [x, q_1, …, q_k]`, `dq_j/dt = J(x, t) q_j`.
 pub struct WithTangent<'a, S: Flow + ?Sized> {
     sys: &'a S,
     n: usize,
     k: usize,
-    jac: Vec<f64>,
-    ws: JacobianWorkspace,
+    scratch: TangentScratch,
 }
 
 impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
-    /// Wraps a flow with `k` tangent vectors.
-    pub fn new(sys: &'a S, k: usize) -> Self {
+    /// Wraps a flow with `k` tangent vectors propagated as `mode` says (resolved for `k`).
+    pub fn new(sys: &'a S, k: usize, mode: Tangents) -> Self {
         let n = sys.dim();
-        Self {
-            sys,
-            n,
-            k,
-            jac: vec![0.0; n * n],
-            ws: JacobianWorkspace::new(n),
-        }
+        let scratch = match mode.resolve(k, n) {
+            Tangents::Directional => TangentScratch::Directional {
+                xd: vec![Lane::from(0.0); n],
+                fd: vec![Lane::from(0.0); n],
+            },
+            _ => TangentScratch::Jacobian {
+                jac: vec![0.0; n * n],
+                ws: JacobianWorkspace::new(n),
+            },
+        };
+        Self { sys, n, k, scratch }
     }
 }
 
@@ -82,10 +153,64 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
         let n = self.n;
         let (x, q) = y.split_at(n);
         let (dx, dq) = dy.split_at_mut(n);
-        let trace = self.ws.eval(self.sys, t, x, dx, &mut self.jac)?;
-        tangent_product(n, &self.jac, q, dq);
-        Ok(trace)
+        match &mut self.scratch {
+            TangentScratch::Jacobian { jac, ws } => {
+                let trace = ws.eval(self.sys, t, x, dx, jac)?;
+                tangent_product(n, jac, q, dq);
+                Ok(trace)
+            }
+            TangentScratch::Directional { xd, fd } => {
+                directional(self.sys, t, x, q, dx, dq, xd, fd)?;
+                Ok(0.0)
+            }
+        }
     }
+}
+
+/// `dx = f(t, x)` and `dq_j = J q_j` for the column-major frame `q` (`n × k`), by
+/// `⌈k/LANES⌉` dual passes seeded with the frame's columns.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn directional<S: Flow + ?Sized>(
+    sys: &S,
+    t: f64,
+    x: &[f64],
+    q: &[f64],
+    dx: &mut [f64],
+    dq: &mut [f64],
+    xd: &mut [Lane],
+    fd: &mut [Lane],
+) -> Result<(), RhsError> {
+    let n = x.len();
+    let k = q.len() / n.max(1);
+    for c in 0..k.div_ceil(LANES) {
+        let c0 = c * LANES;
+        let width = LANES.min(k - c0);
+        let cols = &q[c0 * n..(c0 + width) * n];
+        for (i, (l, &xi)) in xd.iter_mut().zip(x).enumerate() {
+            l.re = xi;
+            for (lane, d) in l.du.iter_mut().enumerate() {
+                *d = if lane < width {
+                    cols[lane * n + i]
+                } else {
+                    0.0
+                };
+            }
+        }
+        sys.rhs(t, xd, fd)?;
+        if c == 0 {
+            for (v, f) in dx.iter_mut().zip(fd.iter()) {
+                *v = f.re;
+            }
+        }
+        let out = &mut dq[c0 * n..(c0 + width) * n];
+        for (i, f) in fd.iter().enumerate() {
+            for lane in 0..width {
+                out[lane * n + i] = f.du[lane];
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Two copies of the state, `y = [x, x']`, for the two-trajectory method.

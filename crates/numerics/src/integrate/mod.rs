@@ -9,7 +9,7 @@ mod augmented;
 mod dopri5;
 mod rk4;
 
-pub use augmented::{Augmented, Pair, StateOnly, WithTangent};
+pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
 pub use rk4::{Rk4, step_within, steps_within};
 

@@ -156,7 +156,10 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     // The outputs are written into a sibling folder and moved into place when complete,
     // so that an interrupted run never leaves old and new files mixed.
     let staged = Staged::check(&a.out, "--out")?;
-    let settings = AnalysisSettings { tau: 0.1 };
+    let settings = AnalysisSettings {
+        tau: 0.1,
+        ..Default::default()
+    };
     let cases = paper_cases(horizons)?;
     let n = cases.len();
     let threads = a
