@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
 use tetherlyap_numerics::reference_systems::Lorenz;
-use tetherlyap_numerics::{Flow, IntegratorConfig, SpectrumConfig, flow_spectrum};
+use tetherlyap_numerics::{Flow, IntegratorConfig, SpectrumConfig, Tangents, flow_spectrum};
 
 fn lorenz_text() -> ExprSystem {
     ExprSystem::new(
@@ -28,10 +28,15 @@ fn lorenz_text() -> ExprSystem {
 }
 
 fn run<S: Flow>(sys: &S, integ: &IntegratorConfig) -> f64 {
+    run_with(sys, integ, Tangents::Auto)
+}
+
+fn run_with<S: Flow>(sys: &S, integ: &IntegratorConfig, tangents: Tangents) -> f64 {
     let cfg = SpectrumConfig {
         transient: 100.0,
         time: 1e4,
         tau: 0.1,
+        tangents,
         ..Default::default()
     };
     flow_spectrum(sys, 0.0, &[1.0, 1.0, 1.0], &cfg, integ, &mut ())
@@ -51,6 +56,9 @@ fn bench(c: &mut Criterion) {
     let text = lorenz_text();
     g.bench_function("rk4_dt0.01/builtin", |b| {
         b.iter(|| run(black_box(&Lorenz::default()), &rk4))
+    });
+    g.bench_function("rk4_dt0.01/builtin_directional", |b| {
+        b.iter(|| run_with(black_box(&Lorenz::default()), &rk4, Tangents::Directional))
     });
     g.bench_function("rk4_dt0.01/toml_expressions", |b| {
         b.iter(|| run(black_box(&text), &rk4))

@@ -59,6 +59,11 @@ pub struct LyapArgs {
     /// Number of exponents to compute (default: all).
     #[arg(long, value_name = "K")]
     pub exponents: Option<usize>,
+    /// How a flow's tangent vectors are propagated: `auto` (the Jacobian for a full
+    /// spectrum, directional derivatives for fewer exponents), `jacobian` (tracks trace J:
+    /// the sum rule's residual), or `directional` (matrix-free). Maps use the Jacobian.
+    #[arg(long, default_value = "auto", value_name = "MODE")]
+    pub tangents: tetherlyap_numerics::Tangents,
     /// Integrator for flows.
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorKind,
@@ -124,6 +129,7 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
         tau: a.tau.unwrap_or(d.tau),
         exponents: a.exponents,
         batches: a.batches,
+        tangents: a.tangents,
         ..Default::default()
     };
     let mut dt_requested = None;
@@ -206,8 +212,14 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
             format!("Dopri5 rtol = {rtol:e}, atol = {atol:e}")
         }
     };
+    let n = sys.vars.len();
+    let k = p.cfg.exponents.unwrap_or(n);
+    let tangents = match sys.kind {
+        SystemKind::Map => "jacobian",
+        _ => p.cfg.tangents.resolve(k, n).as_str(),
+    };
     format!(
-        "QR (Benettin), {integ}, tau = {}, transient {}, window {}",
+        "QR (Benettin), {integ}, tau = {}, transient {}, window {}, {k} of {n} exponents, {tangents} tangents",
         p.cfg.tau, p.cfg.transient, p.cfg.time
     )
 }

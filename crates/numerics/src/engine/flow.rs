@@ -3,7 +3,9 @@
 use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, StateDump};
-use crate::integrate::{IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent};
+use crate::integrate::{
+    Augmented, FixedTangent, IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent,
+};
 use crate::linalg::Householder;
 use crate::system::Flow;
 
@@ -53,6 +55,38 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
     let k = cfg.validate(n, x0)?;
     integrator.validate()?;
     integrator.check_work(cfg.transient + cfg.time)?;
+    let mode = cfg.tangents.resolve(k, n);
+    // A small system with a full frame runs in stack arrays of constant length.
+    macro_rules! fixed {
+        ($($dim:literal)*) => {
+            match n {
+                $($dim if k == n => {
+                    let tangent = FixedTangent::<S, $dim>::new(sys, mode);
+                    return run(sys, tangent, mode, t0, x0, cfg, integrator, obs);
+                })*
+                _ => {}
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    let tangent = WithTangent::new(sys, k, mode);
+    run(sys, tangent, mode, t0, x0, cfg, integrator, obs)
+}
+
+/// The executor's loop over any tangent system (checked settings).
+#[allow(clippy::too_many_arguments)]
+fn run<S: Flow + ?Sized, A: Augmented>(
+    sys: &S,
+    mut tangent: A,
+    mode: Tangents,
+    t0: f64,
+    x0: &[f64],
+    cfg: &SpectrumConfig,
+    integrator: &IntegratorConfig,
+    obs: &mut dyn Observer,
+) -> Result<Spectrum, Failure> {
+    let n = sys.dim();
+    let k = tangent.len() / n - 1;
     let total = cfg.transient + cfg.time;
     let mut throttle = Throttle::new(total);
     let mut qr = Householder::new(n, k);
@@ -62,8 +96,6 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
     y[..n].copy_from_slice(x0);
     y[n..].copy_from_slice(&cfg.frame(n, k));
     let mut t = t0;
-    let mode = cfg.tangents.resolve(k, n);
-    let mut tangent = WithTangent::new(sys, k, mode);
     let mut stepper = integrator.build();
     let mut discard = 0.0;
     let mut transient_steps = 0;

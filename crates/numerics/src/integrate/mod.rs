@@ -7,10 +7,12 @@
 
 mod augmented;
 mod dopri5;
+mod fixed;
 mod rk4;
 
 pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
+pub use fixed::{FIXED_MAX, FixedTangent};
 pub use rk4::{Rk4, step_within, steps_within};
 
 use crate::error::NumericalError;

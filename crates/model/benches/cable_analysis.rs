@@ -1,0 +1,60 @@
+//! Cost of a stability analysis on a lumped-mass cable against its node count: Case 1 for
+//! 20 s (about 4.5 s airborne, analysed twice: the flight and the takeoff phase), with the
+//! 12 largest exponents by directional tangents (cost linear in the state size) and with
+//! the full spectrum by the Jacobian (cubic).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use tetherlyap_model::analysis::{AnalysisSettings, analyze};
+use tetherlyap_model::scenario::{LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile, TetherFile};
+use tetherlyap_numerics::Tangents;
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("analyze_lumped_mass_20s");
+    g.sample_size(10);
+    for nodes in [5, 10, 20, 40] {
+        let mut f = ScenarioFile::paper();
+        let cable = *f.tether.cable().unwrap();
+        f.tether = TetherFile::LumpedMass(LumpedMassFile {
+            cable,
+            length: 120.0,
+            stiffness: 1e5,
+            nodes,
+            damping_ratio: LUMPED_DAMPING_RATIO,
+        });
+        f.sim.duration = 20.0;
+        let s = f.build("bench").unwrap();
+        let k12 = AnalysisSettings {
+            exponents: Some(12),
+            ..Default::default()
+        };
+        g.bench_function(format!("k12_directional/N{nodes}"), |b| {
+            b.iter(|| {
+                analyze(&s, &k12, &mut ())
+                    .unwrap()
+                    .flight
+                    .spectrum
+                    .unwrap()
+                    .sum
+            })
+        });
+        if nodes <= 10 {
+            let full = AnalysisSettings {
+                tangents: Tangents::Jacobian,
+                ..Default::default()
+            };
+            g.bench_function(format!("full_jacobian/N{nodes}"), |b| {
+                b.iter(|| {
+                    analyze(&s, &full, &mut ())
+                        .unwrap()
+                        .flight
+                        .spectrum
+                        .unwrap()
+                        .sum
+                })
+            });
+        }
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
