@@ -5,7 +5,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
-use tetherlyap_model::scenario::{LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile, TetherFile};
+use tetherlyap_model::scenario::{
+    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile,
+    TetherFile,
+};
 use tetherlyap_numerics::Tangents;
 
 fn bench(c: &mut Criterion) {
@@ -20,6 +23,8 @@ fn bench(c: &mut Criterion) {
             stiffness: 1e5,
             nodes,
             damping_ratio: LUMPED_DAMPING_RATIO,
+            cd_normal: CABLE_CD_NORMAL,
+            cd_tangential: CABLE_CD_TANGENTIAL,
         });
         f.sim.duration = 20.0;
         let s = f.build("bench").unwrap();

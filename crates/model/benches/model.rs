@@ -5,8 +5,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tetherlyap_model::scenario::{
-    ConstantTensionFile, FixedLengthFile, LUMPED_DAMPING_RATIO, LumpedMassFile, Scenario,
-    ScenarioFile, TetherFile,
+    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, ConstantTensionFile, FixedLengthFile,
+    LUMPED_DAMPING_RATIO, LumpedMassFile, Scenario, ScenarioFile, TetherFile,
 };
 use tetherlyap_model::simulate::simulate;
 use tetherlyap_numerics::Flow;
@@ -56,6 +56,8 @@ fn bench(c: &mut Criterion) {
             stiffness: 2e5,
             nodes,
             damping_ratio: LUMPED_DAMPING_RATIO,
+            cd_normal: CABLE_CD_NORMAL,
+            cd_tangential: CABLE_CD_TANGENTIAL,
         })
     };
     let mut g = c.benchmark_group("model");

@@ -87,6 +87,8 @@ fn tether_models_are_variants_with_their_own_keys() {
             stiffness: 2e5,
             nodes: 8,
             damping_ratio: 0.3,
+            cd_normal: 1.1,
+            cd_tangential: 0.01,
         }),
     ];
     for t in variants {
@@ -166,4 +168,36 @@ fn results_serialise() {
         serde_json::to_value(an.airborne_end).unwrap(),
         "end of simulation"
     );
+}
+
+#[test]
+fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
+    let mut f = ScenarioFile::paper();
+    let cable = *f.tether.cable().unwrap();
+    f.tether = TetherFile::FixedLength(tetherlyap_model::scenario::FixedLengthFile {
+        cable,
+        length: 120.0,
+        stiffness: 2e5,
+    });
+    let text = f.to_toml().replace(
+        "model = \"fixed-length\"",
+        "model = \"fixed-length\"\ncd_normal = 1.0",
+    );
+    let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
+    assert_eq!(e.key, "tether.cd_normal", "{e}");
+    assert!(e.message.contains("does not apply"), "{e}");
+    let text = text
+        .replace("model = \"fixed-length\"", "model = \"lumped-mass\"\nnodes = 3")
+        .replace("cd_normal = 1.0", "cd_tangential = -0.1");
+    let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
+    assert_eq!(e.key, "tether.cd_tangential", "{e}");
+    // Defaults when absent.
+    let text = text.replace("cd_tangential = -0.1\n", "");
+    let s = Scenario::from_toml(&text, "cable.toml").unwrap();
+    match &s.model.tether {
+        tetherlyap_model::tether::Tether::LumpedMass(lm) => {
+            assert_eq!((lm.cd_normal, lm.cd_tangential), (1.2, 0.008));
+        }
+        other => panic!("{other:?}"),
+    }
 }

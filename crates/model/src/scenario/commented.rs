@@ -58,6 +58,16 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "–",
         "damping ratio of a segment's axial mode",
     ),
+    (
+        "tether.cd_normal",
+        "–",
+        "drag coefficient normal to the cable (on D l)",
+    ),
+    (
+        "tether.cd_tangential",
+        "–",
+        "drag coefficient along the cable (on π D l)",
+    ),
     ("wind.steady", "m/s", "steady wind in E"),
     (
         "wind.k",
@@ -235,7 +245,8 @@ const TETHER_HINT: &str = "\
 # model = \"paper-catenary\"       density, section_area (the paper's eq. 17–20)
 # model = \"constant-tension\"     + tension (N) held by the winch at the drone
 # model = \"fixed-length\"         + length (m), stiffness EA (N): the elastic catenary
-# model = \"lumped-mass\"          + length, stiffness, nodes, damping_ratio (default 0.3)
+# model = \"lumped-mass\"          + length, stiffness, nodes, damping_ratio (default 0.3),
+#                                  cd_normal (1.2), cd_tangential (0.008)
 ";
 
 /// A value split for printing: a table of rows (`[[…], […]]`) one row per line.

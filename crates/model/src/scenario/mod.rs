@@ -9,9 +9,10 @@ pub mod preset;
 mod schema;
 
 pub use schema::{
-    CableFile, ConstantTensionFile, ControllerFile, DrydenFile, FixedLengthFile, GustFile,
-    InitialFile, LUMPED_DAMPING_RATIO, LumpedMassFile, PhaseFile, RotorsFile, ScenarioFile,
-    SensorsFile, SimFile, TetherFile, TetherKeyError, WindFile,
+    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, CableFile, ConstantTensionFile, ControllerFile,
+    DrydenFile, FixedLengthFile, GustFile, InitialFile, LUMPED_DAMPING_RATIO, LumpedMassFile,
+    PhaseFile, RotorsFile, ScenarioFile, SensorsFile, SimFile, TetherFile, TetherKeyError,
+    WindFile,
 };
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
@@ -421,6 +422,8 @@ fn build_tether(
                 stiffness: c.positive("tether.stiffness", t.stiffness)?,
                 nodes: t.nodes,
                 damping_ratio: c.non_negative("tether.damping_ratio", t.damping_ratio)?,
+                cd_normal: c.non_negative("tether.cd_normal", t.cd_normal)?,
+                cd_tangential: c.non_negative("tether.cd_tangential", t.cd_tangential)?,
                 gravity: g,
                 air_density: env.air_density,
                 diameter: (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt(),

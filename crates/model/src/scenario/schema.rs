@@ -120,10 +120,20 @@ pub struct LumpedMassFile {
     pub nodes: usize,
     /// Damping ratio of a segment's axial mode (default 0.3).
     pub damping_ratio: f64,
+    /// Drag coefficient normal to the cable, on the projected area `D l` (default 1.2).
+    pub cd_normal: f64,
+    /// Drag coefficient along the cable, on the wetted area `π D l` (default 0.008).
+    pub cd_tangential: f64,
 }
 
 /// Default damping ratio of a lumped-mass segment.
 pub const LUMPED_DAMPING_RATIO: f64 = 0.3;
+
+/// Default normal drag coefficient of a cable (a cylinder in cross-flow).
+pub const CABLE_CD_NORMAL: f64 = 1.2;
+
+/// Default tangential (skin-friction) drag coefficient of a cable.
+pub const CABLE_CD_TANGENTIAL: f64 = 0.008;
 
 /// `[tether]` as written, every key optional: what the file says before the model's
 /// variant is chosen (the serde layer only; its errors name the key and the model).
@@ -138,6 +148,8 @@ struct TetherTable {
     stiffness: Option<f64>,
     nodes: Option<usize>,
     damping_ratio: Option<f64>,
+    cd_normal: Option<f64>,
+    cd_tangential: Option<f64>,
 }
 
 /// A `[tether]` table that names no model or mixes two models' keys: the dotted key and
@@ -176,7 +188,7 @@ impl TryFrom<TetherTable> for TetherFile {
         let optional: &[&str] = match model {
             // The cable's material may stay in the file when the cable is switched off.
             "none" => &["density", "section_area"],
-            "lumped-mass" => &["nodes", "damping_ratio"],
+            "lumped-mass" => &["nodes", "damping_ratio", "cd_normal", "cd_tangential"],
             _ => &[],
         };
         let keys = [
@@ -187,6 +199,8 @@ impl TryFrom<TetherTable> for TetherFile {
             ("stiffness", t.stiffness.is_some()),
             ("nodes", t.nodes.is_some()),
             ("damping_ratio", t.damping_ratio.is_some()),
+            ("cd_normal", t.cd_normal.is_some()),
+            ("cd_tangential", t.cd_tangential.is_some()),
         ];
         for (key, present) in keys {
             if !present && required.contains(&key) {
@@ -235,6 +249,8 @@ impl TryFrom<TetherTable> for TetherFile {
                 stiffness: num(t.stiffness),
                 nodes: t.nodes.unwrap_or_default(),
                 damping_ratio: t.damping_ratio.unwrap_or(LUMPED_DAMPING_RATIO),
+                cd_normal: t.cd_normal.unwrap_or(CABLE_CD_NORMAL),
+                cd_tangential: t.cd_tangential.unwrap_or(CABLE_CD_TANGENTIAL),
             }),
         })
     }

@@ -4,9 +4,13 @@
 //!
 //! Segment `j` joins node `j − 1` to node `j` (node 0 the winch, node `N + 1` the drone),
 //! rest length `l_s = L0/(N + 1)`; its tension is `EA (ℓ − l_s)/l_s + c ℓ̇` when stretched
-//! and zero when slack (a cable does not push). Each node carries `ρ s L0/(N + 1)`; drag is
-//! `½ ρ_a C_d D l_s |v_rel| v_rel` (isotropic, `C_d = 1.2`, `D` the cable diameter); below
-//! `z = 0` a node meets a ground spring-damper (with ground contact; no friction). The
+//! and zero when slack (a cable does not push). Each node carries `ρ s L0/(N + 1)`. Drag
+//! acts at the nodes on the air-relative velocity `v_rel = v − w` (wind included), split
+//! along the node's tangent `q` (the mean of its two segments' directions, as MoorDyn
+//! does) into a normal part `−½ ρ_a C_dn D l_s |v_n| v_n` on the projected area and a
+//! tangential part `−½ ρ_a C_dt π D l_s |v_t| v_t` on the wetted area (`D` the cable
+//! diameter; `C_dn = 1.2`, `C_dt = 0.008` by default); below `z = 0` a node meets a ground
+//! spring-damper, a seabed-like contact (with ground contact; no friction). The
 //! drone carries the top segment's pull and the weight of the half segment next to it;
 //! the reported tension at the drone is the magnitude of that force. Its static
 //! equilibrium (Newton on the node forces, ground springs included, from the elastic
@@ -14,9 +18,6 @@
 
 use super::{FixedLength, TetherLoad};
 use tetherlyap_numerics::Scalar;
-
-/// Drag coefficient of a cylinder in cross-flow.
-const CABLE_CD: f64 = 1.2;
 
 /// Lumped-mass tether.
 #[derive(Debug, Clone)]
@@ -31,6 +32,10 @@ pub struct LumpedMass {
     pub nodes: usize,
     /// Damping ratio of one segment's axial mode.
     pub damping_ratio: f64,
+    /// Drag coefficient normal to the cable, on the projected area `D l_s`.
+    pub cd_normal: f64,
+    /// Drag coefficient along the cable, on the wetted area `π D l_s`.
+    pub cd_tangential: f64,
     /// Gravitational acceleration (m/s²).
     pub gravity: f64,
     /// Air density (kg/m³).
@@ -129,7 +134,11 @@ impl LumpedMass {
             }
         };
         let m = self.node_mass();
-        let drag = 0.5 * self.air_density * CABLE_CD * self.diameter * self.segment();
+        let half_rho_d_l = 0.5 * self.air_density * self.diameter * self.segment();
+        let (drag_n, drag_t) = (
+            half_rho_d_l * self.cd_normal,
+            half_rho_d_l * self.cd_tangential * std::f64::consts::PI,
+        );
         let k_ground = m * GROUND_RATE;
         let c_ground = 2.0 * (k_ground * m).sqrt();
         // Segment 1 (winch → node 1) pulls node 1 back.
@@ -139,10 +148,10 @@ impl LumpedMass {
             let v = vel(i);
             let p = pos(i);
             let rel = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];
-            let speed = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2] + 1e-18).sqrt();
+            let drag = node_drag(tangent(pos(i - 1), pos(i + 1)), rel, drag_n, drag_t);
             let o = 3 * (i - 1);
             for k in 0..3 {
-                let mut f = above[k] - below[k] - rel[k] * speed * drag;
+                let mut f = above[k] - below[k] - drag[k];
                 if k == 2 {
                     f -= T::from(m * self.gravity);
                     if self.ground && p[2].re() < 0.0 {
@@ -552,6 +561,37 @@ impl StaticScratch {
     }
 }
 
+/// The cable's unit tangent at a node: the direction from its lower to its upper
+/// neighbour (the mean of its two segments' directions, for equal segments).
+#[inline]
+fn tangent<T: Scalar>(lower: [T; 3], upper: [T; 3]) -> [T; 3] {
+    let d = [
+        upper[0] - lower[0],
+        upper[1] - lower[1],
+        upper[2] - lower[2],
+    ];
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + 1e-18).sqrt();
+    [d[0] / l, d[1] / l, d[2] / l]
+}
+
+/// The drag force opposing a node's air-relative velocity `rel` (N): normal part
+/// `drag_n |v_n| v_n`, tangential part `drag_t |v_t| v_t` along the unit tangent `q`
+/// (`drag_n = ½ ρ C_dn D l`, `drag_t = ½ ρ C_dt π D l`).
+#[inline]
+fn node_drag<T: Scalar>(q: [T; 3], rel: [T; 3], drag_n: f64, drag_t: f64) -> [T; 3] {
+    let along = rel[0] * q[0] + rel[1] * q[1] + rel[2] * q[2];
+    let vt = [q[0] * along, q[1] * along, q[2] * along];
+    let vn = [rel[0] - vt[0], rel[1] - vt[1], rel[2] - vt[2]];
+    let speed_n = (vn[0] * vn[0] + vn[1] * vn[1] + vn[2] * vn[2] + 1e-18).sqrt();
+    let speed_t = (along * along + 1e-18).sqrt();
+    let (kn, kt) = (speed_n * drag_n, speed_t * drag_t);
+    [
+        vn[0] * kn + vt[0] * kt,
+        vn[1] * kn + vt[1] * kt,
+        vn[2] * kn + vt[2] * kt,
+    ]
+}
+
 fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     std::array::from_fn(|r| std::array::from_fn(|c| (0..3).map(|k| a[r][k] * b[k][c]).sum()))
 }
@@ -577,6 +617,7 @@ fn invert(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     fn tether(n: usize) -> LumpedMass {
         LumpedMass {
@@ -585,6 +626,8 @@ mod tests {
             stiffness: 2e4,
             nodes: n,
             damping_ratio: 0.3,
+            cd_normal: 1.2,
+            cd_tangential: 0.008,
             gravity: 9.81,
             air_density: 1.225,
             diameter: 3e-3,
@@ -705,5 +748,63 @@ mod tests {
         let top = lm.drone_load(drone, vel, &nodes);
         assert_eq!(full.force, top.force);
         assert_eq!(full.tension, top.tension);
+    }
+
+    #[test]
+    fn drag_splits_into_normal_and_tangential_parts() {
+        let q = [0.6, 0.0, 0.8];
+        let (dn, dt) = (0.5 * 1.225 * 1.2 * 3e-3 * 10.0, 0.5 * 1.225 * 0.008 * PI * 3e-3 * 10.0);
+        // Along the cable: only the tangential coefficient, on the wetted area.
+        let f = node_drag(q, [1.2, 0.0, 1.6], dn, dt);
+        let v2 = 4.0;
+        for k in 0..3 {
+            assert!((f[k] - dt * v2 * q[k]).abs() < 1e-12, "{f:?}");
+        }
+        // Across it: only the normal one, on the projected area.
+        let f = node_drag(q, [0.0, 3.0, 0.0], dn, dt);
+        assert!((f[1] - dn * 9.0).abs() < 1e-12 && f[0].abs() < 1e-15 && f[2].abs() < 1e-15);
+        // Both: the two quadratic laws on the two components, added.
+        let rel = [2.0, 1.0, 0.5];
+        let along: f64 = rel.iter().zip(&q).map(|(a, b)| a * b).sum();
+        let vn: Vec<f64> = (0..3).map(|k| rel[k] - along * q[k]).collect();
+        let sn = vn.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let f = node_drag(q, rel, dn, dt);
+        for k in 0..3 {
+            let want = dn * sn * vn[k] + dt * along.abs() * along * q[k];
+            assert!((f[k] - want).abs() < 1e-12, "{k}: {} vs {want}", f[k]);
+        }
+    }
+
+    #[test]
+    fn wind_across_a_resting_cable_pulls_each_node_by_the_normal_drag() {
+        // A straight, unstretched vertical chain at rest (no tension), wind along x.
+        let lm = LumpedMass {
+            ground: false,
+            ..tether(3)
+        };
+        let ls = lm.segment();
+        let drone = [0.0, 0.0, 4.0 * ls];
+        let mut nodes = vec![0.0; 18];
+        for i in 0..3 {
+            nodes[3 * i + 2] = (i + 1) as f64 * ls;
+        }
+        let (mut calm, mut windy) = (vec![0.0; 18], vec![0.0; 18]);
+        lm.dynamics(drone, [0.0; 3], &nodes, [0.0; 3], &mut calm);
+        let w = 7.0;
+        lm.dynamics(drone, [0.0; 3], &nodes, [w, 0.0, 0.0], &mut windy);
+        let want = 0.5 * lm.air_density * lm.cd_normal * lm.diameter * ls * w * w / lm.node_mass();
+        for i in 0..3 {
+            let a = 9 + 3 * i;
+            assert!((windy[a] - calm[a] - want).abs() < 1e-9 * want, "{} vs {want}", windy[a]);
+            assert!((windy[a + 2] - calm[a + 2]).abs() < 1e-12);
+        }
+        // The same wind along the cable: the tangential law, 0.008π/1.2 of it.
+        let mut along = vec![0.0; 18];
+        lm.dynamics(drone, [0.0; 3], &nodes, [0.0, 0.0, w], &mut along);
+        let want_t = want * lm.cd_tangential * PI / lm.cd_normal;
+        for i in 0..3 {
+            let a = 9 + 3 * i + 2;
+            assert!((along[a] - calm[a] - want_t).abs() < 1e-9 * want_t, "{}", along[a]);
+        }
     }
 }

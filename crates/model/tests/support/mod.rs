@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use tetherlyap_model::scenario::{
-    CableFile, ConstantTensionFile, FixedLengthFile, LUMPED_DAMPING_RATIO, LumpedMassFile,
-    RotorsFile, Scenario, ScenarioFile, TetherFile,
+    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, CableFile, ConstantTensionFile, FixedLengthFile,
+    LUMPED_DAMPING_RATIO, LumpedMassFile, RotorsFile, Scenario, ScenarioFile, TetherFile,
 };
 
 /// The `paper` preset changed by `change`, checked and built.
@@ -51,6 +51,8 @@ pub fn lumped_mass(length: f64, stiffness: f64, nodes: usize) -> TetherFile {
         stiffness,
         nodes,
         damping_ratio: LUMPED_DAMPING_RATIO,
+        cd_normal: CABLE_CD_NORMAL,
+        cd_tangential: CABLE_CD_TANGENTIAL,
     })
 }
 
