@@ -52,6 +52,26 @@ def test_analyze_equals_the_cli(cli):
     assert isinstance(a.trajectory, tl.Simulation)
 
 
+def test_fewer_exponents_are_the_full_analysis_leading_channels(cli):
+    j = cli("analyze", "--set", "sim.duration=20", "--exponents", "3", "--json")
+    a = tl.analyze(short(), exponents=3)
+    full = tl.analyze(short())
+    np.testing.assert_allclose(a.spectrum, j["spectrum"], rtol=1e-12, atol=1e-14)
+    assert sorted(a.channels) == ["x", "y", "z"] and j["tangents"] == "directional"
+    np.testing.assert_allclose(a.channels_all, full.channels_all[:3], rtol=1e-9, atol=1e-12)
+    # Directional tangents never form the Jacobian: no trace, no residual.
+    assert a.mean_trace is None and a.residual is None
+    assert "3 of 12 exponents, directional tangents" in a.note
+    jac = tl.analyze(short(), exponents=3, tangents="jacobian")
+    assert jac.mean_trace is not None and jac.residual is None
+    with pytest.raises(tl.SettingsError, match="exponents"):
+        tl.analyze(short(), exponents=0)
+    with pytest.raises(tl.SettingsError, match="auto, jacobian or directional"):
+        tl.analyze(short(), tangents="sparse")
+    with pytest.raises(tl.NumericalError, match="13"):
+        tl.analyze(short(), exponents=13)
+
+
 def test_trim_equals_the_cli(cli):
     j = cli("trim", "--altitude", "20", "--json")
     p = tl.trim("paper", altitude=20)

@@ -9,12 +9,14 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
+/// What the tests import besides the package. scikit-learn (nolds's RANSAC fit) is left
+/// out: with scipy it is the largest download by far, for one test that skips without it
+/// (`pip install scikit-learn` into the venv runs it).
 const PEERS: &[&str] = &[
     "pytest",
     "nolds==0.6.2",
     "numpy",
     "matplotlib",
-    "scikit-learn",
     "pandas",
     "mypy",
 ];

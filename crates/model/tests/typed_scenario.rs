@@ -187,7 +187,10 @@ fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
     assert_eq!(e.key, "tether.cd_normal", "{e}");
     assert!(e.message.contains("does not apply"), "{e}");
     let text = text
-        .replace("model = \"fixed-length\"", "model = \"lumped-mass\"\nnodes = 3")
+        .replace(
+            "model = \"fixed-length\"",
+            "model = \"lumped-mass\"\nnodes = 3",
+        )
         .replace("cd_normal = 1.0", "cd_tangential = -0.1");
     let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
     assert_eq!(e.key, "tether.cd_tangential", "{e}");

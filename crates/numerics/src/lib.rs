@@ -7,7 +7,10 @@
 //!   its right-hand side written once, generic over [`Scalar`]. The engine evaluates it in
 //!   `f64` and in dual numbers, so Jacobians are exact ([`jacobian`]).
 //! - [`integrate`] has the steppers for a state with its tangent vectors: fixed-step RK4 and
-//!   adaptive Dormand–Prince 5(4), whose error control covers the tangent vectors.
+//!   adaptive Dormand–Prince 5(4), whose error control covers the tangent vectors. The
+//!   tangents move by the Jacobian or matrix-free by directional derivatives
+//!   ([`Tangents`]: `⌈k/4⌉` dual passes, no `n × n` matrix); a small system (`n ≤ 16`)
+//!   with a full frame steps in stack arrays of constant length.
 //! - [`engine`] owns the loop: [`flow_spectrum`] and [`map_spectrum`] (discrete QR method),
 //!   [`flow_max_exponent`] and [`map_max_exponent`] (two trajectories), with convergence
 //!   history, batch-means standard errors, the `trace J` check and the Kaplan–Yorke

@@ -753,7 +753,10 @@ mod tests {
     #[test]
     fn drag_splits_into_normal_and_tangential_parts() {
         let q = [0.6, 0.0, 0.8];
-        let (dn, dt) = (0.5 * 1.225 * 1.2 * 3e-3 * 10.0, 0.5 * 1.225 * 0.008 * PI * 3e-3 * 10.0);
+        let (dn, dt) = (
+            0.5 * 1.225 * 1.2 * 3e-3 * 10.0,
+            0.5 * 1.225 * 0.008 * PI * 3e-3 * 10.0,
+        );
         // Along the cable: only the tangential coefficient, on the wetted area.
         let f = node_drag(q, [1.2, 0.0, 1.6], dn, dt);
         let v2 = 4.0;
@@ -795,7 +798,11 @@ mod tests {
         let want = 0.5 * lm.air_density * lm.cd_normal * lm.diameter * ls * w * w / lm.node_mass();
         for i in 0..3 {
             let a = 9 + 3 * i;
-            assert!((windy[a] - calm[a] - want).abs() < 1e-9 * want, "{} vs {want}", windy[a]);
+            assert!(
+                (windy[a] - calm[a] - want).abs() < 1e-9 * want,
+                "{} vs {want}",
+                windy[a]
+            );
             assert!((windy[a + 2] - calm[a + 2]).abs() < 1e-12);
         }
         // The same wind along the cable: the tangential law, 0.008π/1.2 of it.
@@ -804,7 +811,11 @@ mod tests {
         let want_t = want * lm.cd_tangential * PI / lm.cd_normal;
         for i in 0..3 {
             let a = 9 + 3 * i + 2;
-            assert!((along[a] - calm[a] - want_t).abs() < 1e-9 * want_t, "{}", along[a]);
+            assert!(
+                (along[a] - calm[a] - want_t).abs() < 1e-9 * want_t,
+                "{}",
+                along[a]
+            );
         }
     }
 }

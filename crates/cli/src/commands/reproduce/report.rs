@@ -123,7 +123,7 @@ pub(super) fn build_report(
         command.join(" ")
     )));
     r.push(Block::Para(format!(
-        "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
+        "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), the full spectrum (every exponent, one per state) with the tangent frame moved by the exact AD Jacobian, RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
         if quick { "quick (smoke-test)" } else { "full" },
         h.hover,
         results.len()
