@@ -9,6 +9,7 @@
 
 mod catenary;
 mod constant_tension;
+pub mod driven;
 mod fixed_length;
 mod lumped_mass;
 mod paper;
