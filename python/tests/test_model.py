@@ -68,7 +68,7 @@ def test_fewer_exponents_are_the_full_analysis_leading_channels(cli):
         tl.analyze(short(), exponents=0)
     with pytest.raises(tl.SettingsError, match="auto, jacobian or directional"):
         tl.analyze(short(), tangents="sparse")
-    with pytest.raises(tl.NumericalError, match="13"):
+    with pytest.raises(tl.SettingsError, match="between 1 and 12, got 13"):
         tl.analyze(short(), exponents=13)
 
 

@@ -1,0 +1,94 @@
+"""MoorDyn 2.7.2's static cable for each case on stdin (JSON list), as JSON on stdout.
+
+Each case: unstretched length L (m), segments, weight per metre (N/m), EA (N), diameter
+(m), gravity (m/s^2) and the top end (E, m; the winch at the origin, the ground at z = 0).
+MoorDyn puts the seabed at z = -depth: every z is shifted by `depth`. Its fluid density
+is set negligible (the cable hangs in air: no buoyancy). Its seabed is given our ground's
+contact: a critically damped 20 Hz spring per unit node mass (kbot, cbot are per unit of
+the projected area D l). The top end is a coupled point
+held still; MoorDyn's initial-condition solve (dynamic relaxation) gives the static shape.
+"""
+
+import json
+import math
+import os
+import sys
+import tempfile
+
+import moordyn
+
+DEPTH = 500.0
+
+TEMPLATE = """--------------------- MoorDyn Input File ------------------------------------
+tetherlyap comparison: one cable from a fixed anchor to a coupled top end
+----------------------- LINE TYPES ------------------------------------------
+TypeName   Diam    Mass/m     EA      BA/-zeta  EI      Cd    Ca    CdAx   CaAx
+(name)     (m)     (kg/m)     (N)     (N-s/-)   (N-m^2) (-)   (-)   (-)    (-)
+cable      {d}     {mass}     {ea}    -0.3      0       1.2   0.0   0.008  0.0
+---------------------- POINTS --------------------------------
+ID    Attachment  X       Y     Z      Mass   Volume  CdA    Ca
+(#)   (-)         (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
+1     Fixed       0       0     {z0}   0      0       0      0
+2     Coupled     {x}     {y}   {z}    0      0       0      0
+---------------------- LINES --------------------------------------
+ID    LineType   AttachA  AttachB  UnstrLen  NumSegs  Outputs
+(#)   (name)     (#)      (#)      (m)       (-)      (-)
+1     cable      1        2        {length}  {segments}  -
+---------------------- OPTIONS -----------------------------------------
+0             writeLog
+0.0005        dtM
+{g}           g
+1e-9          rho
+{depth}       WtrDpth
+{kbot}         kbot
+{cbot}         cbot
+1.0           dtIC
+{tmax}        TmaxIC
+1e-7          threshIC
+------------------------- need this line -------------------------------------
+"""
+
+
+def seabed(case):
+    """kbot (Pa/m) and cbot (Pa s/m) of our ground: m (2π·20)² and 2 m (2π·20) per node."""
+    mass_per_area = case["weight"] / case["gravity"] / case["diameter"]
+    omega = 2.0 * math.pi * 20.0
+    return {"kbot": mass_per_area * omega**2, "cbot": 2.0 * mass_per_area * omega}
+
+
+def solve(case, folder):
+    top = case["top"]
+    path = os.path.join(folder, "line.txt")
+    with open(path, "w") as f:
+        f.write(TEMPLATE.format(
+            d=case["diameter"], mass=case["weight"] / case["gravity"], ea=case["ea"],
+            z0=-DEPTH, x=top[0], y=top[1], z=top[2] - DEPTH, length=case["length"],
+            segments=case["segments"], g=case["gravity"], depth=DEPTH, tmax=case["tmax"],
+            **seabed(case)))
+    system = moordyn.Create(path)
+    moordyn.Init(system, [top[0], top[1], top[2] - DEPTH], [0.0, 0.0, 0.0])
+    force = moordyn.GetPointForce(moordyn.GetPoint(system, 2))
+    line = moordyn.GetLine(system, 1)
+    z = [moordyn.GetLineNodePos(line, i)[2] + DEPTH
+         for i in range(moordyn.GetLineNumberNodes(line))]
+    moordyn.Close(system)
+    return {"force": list(force), "z": z}
+
+
+def main():
+    cases = json.load(sys.stdin)
+    # MoorDyn's library prints its progress on file descriptor 1: send that to stderr and
+    # keep stdout for the JSON.
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        with tempfile.TemporaryDirectory() as folder:
+            results = [solve(c, folder) for c in cases]
+    finally:
+        os.dup2(saved, 1)
+    print(json.dumps(results))
+
+
+if __name__ == "__main__":
+    main()
