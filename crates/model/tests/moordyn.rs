@@ -139,27 +139,7 @@ fn static_shapes_match_moordyn() {
             })
         })
         .collect();
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/moordyn/static_shapes.py");
-    let mut child = Command::new(&py)
-        .arg(&script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the venv's python starts");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(serde_json::to_string(&input).unwrap().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(
-        out.status.success(),
-        "MoorDyn script failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let results: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+    let results: Vec<serde_json::Value> = run_script(&py, "static_shapes.py", &input.into());
     for (c, r) in cases.iter().zip(&results) {
         let f: Vec<f64> = serde_json::from_value(r["force"].clone()).unwrap();
         let z: Vec<f64> = serde_json::from_value(r["z"].clone()).unwrap();
@@ -213,9 +193,16 @@ fn static_shapes_match_moordyn() {
     }
 }
 
-/// MoorDyn's tension history for a driven top end (`dynamics.py`).
-fn moordyn_history(py: &PathBuf, case: serde_json::Value) -> Vec<[f64; 2]> {
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/moordyn/dynamics.py");
+/// Runs one of `tests/moordyn/`'s scripts with `input` (JSON) on stdin and parses its JSON
+/// stdout; a failing script fails the test with its stderr.
+fn run_script<T: serde::de::DeserializeOwned>(
+    py: &PathBuf,
+    script: &str,
+    input: &serde_json::Value,
+) -> T {
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/moordyn")
+        .join(script);
     let mut child = Command::new(py)
         .arg(&script)
         .stdin(Stdio::piped())
@@ -227,7 +214,7 @@ fn moordyn_history(py: &PathBuf, case: serde_json::Value) -> Vec<[f64; 2]> {
         .stdin
         .take()
         .unwrap()
-        .write_all(case.to_string().as_bytes())
+        .write_all(input.to_string().as_bytes())
         .unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(
@@ -238,11 +225,11 @@ fn moordyn_history(py: &PathBuf, case: serde_json::Value) -> Vec<[f64; 2]> {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-/// The dynamic comparison the issue asks for (tension history within 2 % RMS) does not
-/// hold yet: on the 0.5 Hz, 2 m oscillation the histories track each other (same phase,
-/// same swing) but differ by 7 % RMS, mostly in the axial ringing after each reversal —
-/// most likely the two codes' axial damping (MoorDyn's `BA/-zeta`) is not the same
-/// quantity as our `damping_ratio`. Run with `cargo test -- --ignored` to see the numbers.
+/// MoorDyn's tension history for a driven top end (`dynamics.py`).
+fn moordyn_history(py: &PathBuf, case: serde_json::Value) -> Vec<[f64; 2]> {
+    run_script(py, "dynamics.py", &case)
+}
+
 #[test]
 #[ignore = "known gap: 7 % RMS against MoorDyn's tension history (axial damping definitions differ)"]
 fn tension_histories_match_moordyn() {
