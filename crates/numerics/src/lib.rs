@@ -9,8 +9,8 @@
 //! - [`integrate`] has the steppers for a state with its tangent vectors: fixed-step RK4 and
 //!   adaptive Dormand–Prince 5(4), whose error control covers the tangent vectors. The
 //!   tangents move by the Jacobian or matrix-free by directional derivatives
-//!   ([`Tangents`]: `⌈k/4⌉` dual passes, no `n × n` matrix); a small system (`n ≤ 16`)
-//!   with a full frame steps in stack arrays of constant length.
+//!   ([`Tangents`]: `⌈k/4⌉` dual passes, no `n × n` matrix); a small system (`n` of 3,
+//!   4 or 12) with a full frame steps in stack arrays of constant length.
 //! - [`engine`] owns the loop: [`flow_spectrum`] and [`map_spectrum`] (discrete QR method),
 //!   [`flow_max_exponent`] and [`map_max_exponent`] (two trajectories), with convergence
 //!   history, batch-means standard errors, the `trace J` check and the Kaplan–Yorke

@@ -68,7 +68,7 @@ pub fn flow_spectrum<S: Flow + ?Sized>(
             }
         };
     }
-    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    crate::integrate::with_fixed_dims!(fixed);
     let tangent = WithTangent::new(sys, k, mode);
     run(sys, tangent, mode, t0, x0, cfg, integrator, obs)
 }

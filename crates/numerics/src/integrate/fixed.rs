@@ -1,14 +1,31 @@
-//! The small-system path: a state of `N ≤ 16` variables with a full frame of `N` tangent
-//! vectors, in stack arrays of constant length, so that the steppers' loops, the dual
-//! pass and the frame product have compile-time bounds and touch no heap.
+//! The small-system path: a state of `N` variables (`N` in [`FIXED_DIMS`]) with a full
+//! frame of `N` tangent vectors, in stack arrays of constant length, so that the steppers'
+//! loops, the dual pass and the frame product have compile-time bounds and touch no heap.
 
 use super::{Augmented, Tangents};
 use crate::error::RhsError;
 use crate::scalar::Jet;
 use crate::system::Flow;
 
-/// Largest dimension that takes the fixed-size path.
-pub const FIXED_MAX: usize = 16;
+/// Calls the macro `$m` with the fixed dimensions: the one place they are listed.
+macro_rules! with_fixed_dims {
+    ($m:ident) => {
+        $m!(3 4 12)
+    };
+}
+pub(crate) use with_fixed_dims;
+
+macro_rules! dims_array {
+    ($($dim:literal)*) => {
+        [$($dim),*]
+    };
+}
+
+/// The dimensions that take the fixed-size path: 3 (Lorenz, Rössler and most textbook
+/// flows), 4 (hyperchaotic flows) and 12 (the rigid-body vehicle). Each size is compiled
+/// for every system, so only sizes that are run often are listed (`engine::flow` matches
+/// on these).
+pub const FIXED_DIMS: &[usize] = &with_fixed_dims!(dims_array);
 
 /// The state with a full frame of `N` tangent vectors, `y = [x, q_1, …, q_N]`, evaluated
 /// in one dual pass of `Jet<N>`: seeded with unit vectors (the Jacobian, then `J·Q` and

@@ -12,7 +12,8 @@ mod rk4;
 
 pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
-pub use fixed::{FIXED_MAX, FixedTangent};
+pub(crate) use fixed::with_fixed_dims;
+pub use fixed::{FIXED_DIMS, FixedTangent};
 pub use rk4::{Rk4, step_within, steps_within};
 
 use crate::error::NumericalError;
