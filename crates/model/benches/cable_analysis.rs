@@ -25,6 +25,7 @@ fn bench(c: &mut Criterion) {
             damping_ratio: LUMPED_DAMPING_RATIO,
             cd_normal: CABLE_CD_NORMAL,
             cd_tangential: CABLE_CD_TANGENTIAL,
+            slack_damping: false,
         });
         f.sim.duration = 20.0;
         let s = f.build("bench").unwrap();

@@ -58,6 +58,7 @@ fn bench(c: &mut Criterion) {
             damping_ratio: LUMPED_DAMPING_RATIO,
             cd_normal: CABLE_CD_NORMAL,
             cd_tangential: CABLE_CD_TANGENTIAL,
+            slack_damping: false,
         })
     };
     let mut g = c.benchmark_group("model");

@@ -190,12 +190,16 @@ impl Quadrotor {
 
     /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it, or
     /// why the tether cannot be solved there.
-    pub fn tether_load(&self, _t: f64, x: &[f64]) -> Result<TetherLoad<f64>, TetherError> {
+    pub fn tether_load(&self, t: f64, x: &[f64]) -> Result<TetherLoad<f64>, TetherError> {
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let vel = mul(&r1, [x[6], x[7], x[8]]);
         let (off, n) = (self.tether_offset(), self.tether.states());
-        self.tether
-            .load_in_state([x[0], x[1], x[2]], vel, &x[off..off + n])
+        self.tether.load_in_state(
+            [x[0], x[1], x[2]],
+            vel,
+            &x[off..off + n],
+            self.wind.velocity(t),
+        )
     }
 
     /// Reported quantities at `(t, x)`, or why the tether cannot be solved there.

@@ -2,7 +2,10 @@
 //! mooring code, from PyPI's `moordyn`): static shapes with the top end held at several
 //! positions and lengths — taut, slack, and partly on the ground — at the same segment
 //! count (our N nodes are MoorDyn's N + 1 segments). Tension at the top end and its
-//! horizontal part within 0.5 %; the same nodes on the ground.
+//! horizontal part within 0.5 %; the same nodes on the ground. Then the dynamics: the top
+//! end drawn out on a ramp and moved in a 0.5 Hz, 2 m oscillation, the tension histories
+//! within 2 % RMS (with MoorDyn's convention for a slack segment's damper, and bounded
+//! with ours).
 //!
 //! The test installs `moordyn==2.7.2` into a virtual environment under `target/`. Without
 //! Python ≥ 3.9 (with venv) or PyPI it says so and is skipped, except under CI=true, where
@@ -13,7 +16,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use tetherlyap_model::scenario::{CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL};
 use tetherlyap_model::tether::LumpedMass;
-use tetherlyap_model::tether::driven::drive_end;
+use tetherlyap_model::tether::driven::{DrivenSample, drive_end};
 
 fn ci() -> bool {
     std::env::var("CI").as_deref() == Ok("true")
@@ -75,6 +78,8 @@ const WEIGHT: f64 = 0.14;
 const EA: f64 = 2e4;
 const DIAMETER: f64 = 3e-3;
 const G: f64 = 9.81;
+/// Our axial damping ratio (the scripts give MoorDyn the same damper, `BA = -2ζ`).
+const DAMPING: f64 = 0.3;
 
 fn cable(c: &Case) -> LumpedMass {
     LumpedMass {
@@ -82,9 +87,10 @@ fn cable(c: &Case) -> LumpedMass {
         length: c.length,
         stiffness: EA,
         nodes: c.nodes,
-        damping_ratio: 0.3,
+        damping_ratio: DAMPING,
         cd_normal: CABLE_CD_NORMAL,
         cd_tangential: CABLE_CD_TANGENTIAL,
+        slack_damping: false,
         gravity: G,
         air_density: 1.225,
         diameter: DIAMETER,
@@ -135,7 +141,8 @@ fn static_shapes_match_moordyn() {
         .map(|c| {
             serde_json::json!({
                 "length": c.length, "segments": c.nodes + 1, "weight": WEIGHT, "ea": EA,
-                "diameter": DIAMETER, "gravity": G, "top": c.top, "tmax": 200.0,
+                "diameter": DIAMETER, "gravity": G, "damping_ratio": DAMPING, "top": c.top,
+                "tmax": 200.0,
             })
         })
         .collect();
@@ -149,7 +156,7 @@ fn static_shapes_match_moordyn() {
         );
         let lm = cable(c);
         let nodes = lm.initial_nodes(c.top);
-        let ours = lm.drone_load(c.top, [0.0; 3], &nodes);
+        let ours = lm.drone_load(c.top, [0.0; 3], &nodes, [0.0; 3]);
         let ls = lm.segment();
         let grounded_ours = (0..c.nodes)
             .filter(|i| nodes[3 * i + 2] < 0.01 * ls)
@@ -230,8 +237,34 @@ fn moordyn_history(py: &PathBuf, case: serde_json::Value) -> Vec<[f64; 2]> {
     run_script(py, "dynamics.py", &case)
 }
 
+/// Ours against MoorDyn on the two paths: RMS difference over RMS tension, one pair per
+/// output sample.
+fn rms_gap(ours: &[DrivenSample], md: &[[f64; 2]], name: &str) -> f64 {
+    let pairs: Vec<(f64, f64)> = md
+        .iter()
+        .map(|[t, f]| {
+            let i = (t / 0.1).round() as usize;
+            assert!((ours[i].t - t).abs() < 1e-9);
+            (ours[i].tension, *f)
+        })
+        .collect();
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let (s, n) = v.fold((0.0, 0), |(s, n), x| (s + x * x, n + 1));
+        (s / n as f64).sqrt()
+    };
+    let diff = rms(&mut pairs.iter().map(|(a, b)| a - b));
+    let size = rms(&mut pairs.iter().map(|(_, b)| *b));
+    eprintln!(
+        "{name}: RMS difference {diff:.4} N of RMS tension {size:.4} N ({:.2} %)",
+        100.0 * diff / size
+    );
+    for (k, (a, b)) in pairs.iter().enumerate().step_by(20) {
+        eprintln!("  t = {:.1}: {a:.4} vs {b:.4}", (k + 1) as f64 * 0.1);
+    }
+    diff / size
+}
+
 #[test]
-#[ignore = "known gap: 7 % RMS against MoorDyn's tension history (axial damping definitions differ)"]
 fn tension_histories_match_moordyn() {
     let py = match moordyn_python() {
         Ok(p) => p,
@@ -242,9 +275,8 @@ fn tension_histories_match_moordyn() {
         length: 120.0,
         nodes: 10,
         top: [60.0, 0.0, 80.0],
-        what: "slack",
+        what: "slack, touching down at the winch",
     };
-    let lm = cable(&c);
     let top = c.top;
     let oscillation = move |t: f64| {
         let w = 2.0 * PI * 0.5;
@@ -266,45 +298,35 @@ fn tension_histories_match_moordyn() {
         )
     };
     let t_end = 20.0;
-    for (name, ours) in [
-        (
-            "oscillation",
-            drive_end(&lm, &oscillation, [0.0; 3], t_end, 1e-3, 0.1).unwrap(),
-        ),
-        (
-            "ramp",
-            drive_end(&lm, &ramp, [0.0; 3], t_end, 1e-3, 0.1).unwrap(),
-        ),
-    ] {
+    // MoorDyn's damper acts in slack segments too and may push; ours, by default, not.
+    let moordyn_like = LumpedMass {
+        slack_damping: true,
+        ..cable(&c)
+    };
+    let ours_default = cable(&c);
+    for name in ["oscillation", "ramp"] {
+        let run = |lm: &LumpedMass| {
+            match name {
+                "ramp" => drive_end(lm, &ramp, [0.0; 3], t_end, 1e-3, 0.1),
+                _ => drive_end(lm, &oscillation, [0.0; 3], t_end, 1e-3, 0.1),
+            }
+            .unwrap()
+        };
+        // The coupling step 1 ms: MoorDyn moves the point linearly over a step, and at
+        // 10 ms that alone shifts the tension by 3 %.
         let md = moordyn_history(
             &py,
             serde_json::json!({
                 "length": c.length, "segments": c.nodes + 1, "weight": WEIGHT, "ea": EA,
-                "diameter": DIAMETER, "gravity": G, "top": c.top, "tmax": 200.0,
-                "path": name, "t_end": t_end, "dt": 0.01, "every": 10,
+                "diameter": DIAMETER, "gravity": G, "damping_ratio": DAMPING, "top": c.top,
+                "tmax": 200.0, "path": name, "t_end": t_end, "dt": 0.001, "every": 100,
             }),
         );
-        let pairs: Vec<(f64, f64)> = md
-            .iter()
-            .map(|[t, f]| {
-                let i = (t / 0.1).round() as usize;
-                assert!((ours[i].t - t).abs() < 1e-9);
-                (ours[i].tension, *f)
-            })
-            .collect();
-        let rms = |v: &mut dyn Iterator<Item = f64>| {
-            let (s, n) = v.fold((0.0, 0), |(s, n), x| (s + x * x, n + 1));
-            (s / n as f64).sqrt()
-        };
-        let diff = rms(&mut pairs.iter().map(|(a, b)| a - b));
-        let size = rms(&mut pairs.iter().map(|(_, b)| *b));
-        eprintln!(
-            "{name}: RMS difference {diff:.4} N of RMS tension {size:.4} N ({:.2} %)",
-            100.0 * diff / size
-        );
-        for (k, (a, b)) in pairs.iter().enumerate().step_by(10) {
-            eprintln!("  t = {:.1}: {a:.4} vs {b:.4}", (k + 1) as f64 * 0.1);
-        }
-        assert!(diff < 0.02 * size, "{name}");
+        let same = rms_gap(&run(&moordyn_like), &md, &format!("{name}, slack damping"));
+        assert!(same < 0.02, "{name}: {:.2} % RMS", 100.0 * same);
+        // With our default the segments near the touchdown point, slack in turn, carry no
+        // damper force: on the oscillation that is a few per cent; it must stay bounded.
+        let default = rms_gap(&run(&ours_default), &md, &format!("{name}, default"));
+        assert!(default < 0.08, "{name}: {:.2} % RMS", 100.0 * default);
     }
 }

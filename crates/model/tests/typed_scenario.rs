@@ -89,6 +89,7 @@ fn tether_models_are_variants_with_their_own_keys() {
             damping_ratio: 0.3,
             cd_normal: 1.1,
             cd_tangential: 0.01,
+            slack_damping: true,
         }),
     ];
     for t in variants {

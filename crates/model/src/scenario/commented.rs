@@ -68,6 +68,11 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "–",
         "drag coefficient along the cable (on π D l)",
     ),
+    (
+        "tether.slack_damping",
+        "",
+        "axial damper also in slack segments, may push (MoorDyn's convention)",
+    ),
     ("wind.steady", "m/s", "steady wind in E"),
     (
         "wind.k",
@@ -246,7 +251,8 @@ const TETHER_HINT: &str = "\
 # model = \"constant-tension\"     + tension (N) held by the winch at the drone
 # model = \"fixed-length\"         + length (m), stiffness EA (N): the elastic catenary
 # model = \"lumped-mass\"          + length, stiffness, nodes, damping_ratio (default 0.3),
-#                                  cd_normal (1.2), cd_tangential (0.008)
+#                                  cd_normal (1.2), cd_tangential (0.008),
+#                                  slack_damping (false; true is MoorDyn's convention)
 ";
 
 /// A value split for printing: a table of rows (`[[…], […]]`) one row per line.

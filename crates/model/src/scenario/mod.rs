@@ -424,6 +424,7 @@ fn build_tether(
                 damping_ratio: c.non_negative("tether.damping_ratio", t.damping_ratio)?,
                 cd_normal: c.non_negative("tether.cd_normal", t.cd_normal)?,
                 cd_tangential: c.non_negative("tether.cd_tangential", t.cd_tangential)?,
+                slack_damping: t.slack_damping,
                 gravity: g,
                 air_density: env.air_density,
                 diameter: (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt(),

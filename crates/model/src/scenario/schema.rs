@@ -124,6 +124,9 @@ pub struct LumpedMassFile {
     pub cd_normal: f64,
     /// Drag coefficient along the cable, on the wetted area `π D l` (default 0.008).
     pub cd_tangential: f64,
+    /// Whether the axial damper also acts in a slack segment and may push (MoorDyn's
+    /// convention; default false: a slack segment carries no force, none ever pushes).
+    pub slack_damping: bool,
 }
 
 /// Default damping ratio of a lumped-mass segment.
@@ -150,6 +153,7 @@ struct TetherTable {
     damping_ratio: Option<f64>,
     cd_normal: Option<f64>,
     cd_tangential: Option<f64>,
+    slack_damping: Option<bool>,
 }
 
 /// A `[tether]` table that names no model or mixes two models' keys: the dotted key and
@@ -188,7 +192,13 @@ impl TryFrom<TetherTable> for TetherFile {
         let optional: &[&str] = match model {
             // The cable's material may stay in the file when the cable is switched off.
             "none" => &["density", "section_area"],
-            "lumped-mass" => &["nodes", "damping_ratio", "cd_normal", "cd_tangential"],
+            "lumped-mass" => &[
+                "nodes",
+                "damping_ratio",
+                "cd_normal",
+                "cd_tangential",
+                "slack_damping",
+            ],
             _ => &[],
         };
         let keys = [
@@ -201,6 +211,7 @@ impl TryFrom<TetherTable> for TetherFile {
             ("damping_ratio", t.damping_ratio.is_some()),
             ("cd_normal", t.cd_normal.is_some()),
             ("cd_tangential", t.cd_tangential.is_some()),
+            ("slack_damping", t.slack_damping.is_some()),
         ];
         for (key, present) in keys {
             if !present && required.contains(&key) {
@@ -251,6 +262,7 @@ impl TryFrom<TetherTable> for TetherFile {
                 damping_ratio: t.damping_ratio.unwrap_or(LUMPED_DAMPING_RATIO),
                 cd_normal: t.cd_normal.unwrap_or(CABLE_CD_NORMAL),
                 cd_tangential: t.cd_tangential.unwrap_or(CABLE_CD_TANGENTIAL),
+                slack_damping: t.slack_damping.unwrap_or(false),
             }),
         })
     }

@@ -79,19 +79,25 @@ pub fn drive_end<P: EndPath>(
     let rows = (t_end / output_dt).round().max(1.0) as usize;
     let mut out = Vec::with_capacity(rows + 1);
     let mut t = 0.0;
-    out.push(sample(cable, path, t, &x));
+    out.push(sample(cable, path, wind, t, &x));
     let mut ignored = 0.0;
     for i in 1..=rows {
         let t_next = i as f64 * t_end / rows as f64;
         rk4.advance(&mut state, &mut t, &mut x, t_next, &mut ignored, 1e9)?;
-        out.push(sample(cable, path, t, &x));
+        out.push(sample(cable, path, wind, t, &x));
     }
     Ok(out)
 }
 
-fn sample<P: EndPath>(cable: &LumpedMass, path: &P, t: f64, x: &[f64]) -> DrivenSample {
+fn sample<P: EndPath>(
+    cable: &LumpedMass,
+    path: &P,
+    wind: [f64; 3],
+    t: f64,
+    x: &[f64],
+) -> DrivenSample {
     let (p, v) = path.at(t);
-    let load = cable.drone_load(p, v, x);
+    let load = cable.drone_load(p, v, x, wind);
     let ls = cable.segment();
     let low = (0..cable.nodes)
         .filter(|i| x[3 * i + 2] < 0.01 * ls)
@@ -118,6 +124,7 @@ mod tests {
             damping_ratio: 0.3,
             cd_normal: 1.2,
             cd_tangential: 0.008,
+            slack_damping: false,
             gravity: 9.81,
             air_density: 1.225,
             diameter: 3e-3,

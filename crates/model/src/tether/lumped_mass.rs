@@ -36,6 +36,10 @@ pub struct LumpedMass {
     pub cd_normal: f64,
     /// Drag coefficient along the cable, on the wetted area `π D l_s`.
     pub cd_tangential: f64,
+    /// Whether the axial damper also acts in a slack segment, where the segment may then
+    /// push (MoorDyn's convention); otherwise a slack segment carries no force and a
+    /// segment's force (spring plus damper) never pushes.
+    pub slack_damping: bool,
     /// Gravitational acceleration (m/s²).
     pub gravity: f64,
     /// Air density (kg/m³).
@@ -86,14 +90,20 @@ impl LumpedMass {
         let ls = self.segment();
         let dp = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let l = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2] + 1e-18).sqrt();
-        if l.re() <= ls {
-            let z = T::from(0.0);
+        let z = T::from(0.0);
+        let taut = l.re() > ls;
+        if !taut && !self.slack_damping {
             return ([z; 3], z);
         }
         let e = [dp[0] / l, dp[1] / l, dp[2] / l];
         let rate = (vb[0] - va[0]) * e[0] + (vb[1] - va[1]) * e[1] + (vb[2] - va[2]) * e[2];
-        let t = (l - ls) * self.spring() + rate * self.damper();
-        let t = if t.re() > 0.0 { t } else { T::from(0.0) };
+        let elastic = if taut { (l - ls) * self.spring() } else { z };
+        let t = elastic + rate * self.damper();
+        let t = if self.slack_damping || t.re() > 0.0 {
+            t
+        } else {
+            z
+        };
         ([e[0] * t, e[1] * t, e[2] * t], t)
     }
 
@@ -164,15 +174,39 @@ impl LumpedMass {
             below = above;
         }
         // `below` is now the top segment's pull on the last node, towards the drone.
-        self.load_from_top(below)
+        self.load_from_top(below, pos(n), drone, drone_vel, wind)
     }
 
-    /// The load on the drone from the top segment's pull `top` on the last node: the drone
-    /// feels the opposite, plus the weight of the half segment next to it (the consistent
-    /// lumping: each end carries half a segment; the winch's is irrelevant).
-    fn load_from_top<T: Scalar>(&self, top: [T; 3]) -> TetherLoad<T> {
+    /// The load on the drone from the top segment's pull `top` on the last node (at
+    /// `last`): the drone feels the opposite, plus the weight and the air drag of the half
+    /// segment next to it (the consistent lumping: each end carries half a segment, drag
+    /// taken along the top segment; the winch's half is irrelevant).
+    fn load_from_top<T: Scalar>(
+        &self,
+        top: [T; 3],
+        last: [T; 3],
+        drone: [T; 3],
+        drone_vel: [T; 3],
+        wind: [f64; 3],
+    ) -> TetherLoad<T> {
         let m = self.node_mass();
-        let force = [-top[0], -top[1], -top[2] - 0.5 * m * self.gravity];
+        let half = 0.25 * self.air_density * self.diameter * self.segment();
+        let rel = [
+            drone_vel[0] - wind[0],
+            drone_vel[1] - wind[1],
+            drone_vel[2] - wind[2],
+        ];
+        let drag = node_drag(
+            tangent(last, drone),
+            rel,
+            half * self.cd_normal,
+            half * self.cd_tangential * std::f64::consts::PI,
+        );
+        let force = [
+            -top[0] - drag[0],
+            -top[1] - drag[1],
+            -top[2] - drag[2] - 0.5 * m * self.gravity,
+        ];
         let horizontal = (force[0] * force[0] + force[1] * force[1] + 1e-30).sqrt();
         TetherLoad {
             force,
@@ -183,19 +217,20 @@ impl LumpedMass {
     }
 
     /// The load on the drone (as [`LumpedMass::dynamics`] returns it) from the top segment
-    /// alone: no node derivatives, no allocation.
+    /// alone, in the wind `wind` (E, m/s): no node derivatives, no allocation.
     pub fn drone_load(
         &self,
         drone: [f64; 3],
         drone_vel: [f64; 3],
         nodes: &[f64],
+        wind: [f64; 3],
     ) -> TetherLoad<f64> {
         let n = self.nodes;
         let (p, v) = (3 * (n - 1), 3 * n + 3 * (n - 1));
         let last = [nodes[p], nodes[p + 1], nodes[p + 2]];
         let last_vel = [nodes[v], nodes[v + 1], nodes[v + 2]];
         let (top, _) = self.segment_force(last, drone, last_vel, drone_vel);
-        self.load_from_top(top)
+        self.load_from_top(top, last, drone, drone_vel, wind)
     }
 
     /// Static node positions for the drone at `drone` (E, m) and the drone-end load
@@ -628,11 +663,38 @@ mod tests {
             damping_ratio: 0.3,
             cd_normal: 1.2,
             cd_tangential: 0.008,
+            slack_damping: false,
             gravity: 9.81,
             air_density: 1.225,
             diameter: 3e-3,
             ground: true,
         }
+    }
+
+    #[test]
+    fn a_slack_segment_pushes_only_with_slack_damping() {
+        let lm = tether(4);
+        let ls = lm.segment();
+        let c = 2.0 * 0.3 * (lm.stiffness / ls * lm.node_mass()).sqrt();
+        // Slack (90 % of the rest length) and closing at 2 m/s along the segment.
+        let (a, b) = ([0.0; 3], [0.0, 0.0, 0.9 * ls]);
+        let (va, vb) = ([0.0; 3], [0.0, 0.0, -2.0]);
+        let (f, t) = lm.segment_force(a, b, va, vb);
+        assert_eq!((f, t), ([0.0; 3], 0.0));
+        let md = LumpedMass {
+            slack_damping: true,
+            ..tether(4)
+        };
+        let (f, t) = md.segment_force(a, b, va, vb);
+        assert!((t - c * -2.0).abs() < 1e-12, "{t} vs {}", -2.0 * c);
+        assert!((f[2] - t).abs() < 1e-12 && f[0] == 0.0 && f[1] == 0.0);
+        // Stretched 1 % and closing fast: the default clamps at zero, MoorDyn's pushes.
+        let b = [0.0, 0.0, 1.01 * ls];
+        let vb = [0.0, 0.0, -50.0];
+        let want = lm.stiffness * 0.01 - 50.0 * c;
+        assert!(want < 0.0);
+        assert_eq!(lm.segment_force(a, b, va, vb).1, 0.0);
+        assert!((md.segment_force(a, b, va, vb).1 - want).abs() < 1e-9);
     }
 
     #[test]
@@ -745,7 +807,7 @@ mod tests {
         let (drone, vel) = ([30.5, -20.2, 80.3], [1.0, -0.5, 0.2]);
         let mut dn = vec![0.0; lm.states()];
         let full = lm.dynamics(drone, vel, &nodes, [2.0, 0.0, 0.0], &mut dn);
-        let top = lm.drone_load(drone, vel, &nodes);
+        let top = lm.drone_load(drone, vel, &nodes, [2.0, 0.0, 0.0]);
         assert_eq!(full.force, top.force);
         assert_eq!(full.tension, top.tension);
     }

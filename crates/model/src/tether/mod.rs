@@ -107,16 +107,17 @@ impl Tether {
     }
 
     /// The load on the drone at `drone` (E, m) moving at `drone_vel` (E, m/s) with the
-    /// tether's own states `states` (see [`Tether::states`]), exactly as [`Tether::rhs`]
-    /// sees it, without the state derivatives.
+    /// tether's own states `states` (see [`Tether::states`]) in the wind `wind` (E, m/s),
+    /// exactly as [`Tether::rhs`] sees it, without the state derivatives.
     pub fn load_in_state(
         &self,
         drone: [f64; 3],
         drone_vel: [f64; 3],
         states: &[f64],
+        wind: [f64; 3],
     ) -> Result<TetherLoad<f64>, TetherError> {
         match self {
-            Tether::LumpedMass(c) => Ok(c.drone_load(drone, drone_vel, states)),
+            Tether::LumpedMass(c) => Ok(c.drone_load(drone, drone_vel, states, wind)),
             other => other.load(drone),
         }
     }

@@ -29,16 +29,7 @@ def path_at(kind, top, t):
 
 def run(case, folder):
     top = case["top"]
-    path = os.path.join(folder, "line.txt")
-    displaced = 1.225 * math.pi / 4.0 * case["diameter"] ** 2
-    text = ss.TEMPLATE.format(
-        d=case["diameter"], mass=case["weight"] / case["gravity"] + displaced, ea=case["ea"],
-        z0=-ss.DEPTH, x=top[0], y=top[1], z=top[2] - ss.DEPTH, length=case["length"],
-        segments=case["segments"], g=case["gravity"], depth=ss.DEPTH, tmax=case["tmax"],
-        **ss.seabed(case))
-    with open(path, "w") as f:
-        f.write(text.replace("1e-9          rho", "1.225         rho"))
-    system = moordyn.Create(path)
+    system = moordyn.Create(ss.write_input(case, folder, rho=1.225))
     shift = lambda p: [p[0], p[1], p[2] - ss.DEPTH]
     x, v = path_at(case["path"], top, 0.0)
     moordyn.Init(system, shift(x), v)
@@ -46,7 +37,9 @@ def run(case, folder):
     t, dt, out = 0.0, case["dt"], []
     steps = int(round(case["t_end"] / dt))
     for i in range(1, steps + 1):
-        x, v = path_at(case["path"], top, i * dt)
+        # MoorDyn moves a coupled point over a step as r + v (t' - t) from the position and
+        # velocity it is given: those at the step's start.
+        x, v = path_at(case["path"], top, t)
         moordyn.Step(system, shift(x), v, t, dt)
         t = i * dt
         if i % case["every"] == 0:

@@ -1,12 +1,15 @@
 """MoorDyn 2.7.2's static cable for each case on stdin (JSON list), as JSON on stdout.
 
 Each case: unstretched length L (m), segments, weight per metre (N/m), EA (N), diameter
-(m), gravity (m/s^2) and the top end (E, m; the winch at the origin, the ground at z = 0).
+(m), gravity (m/s^2), our segment damping ratio and the top end (E, m; the winch at the
+origin, the ground at z = 0).
 MoorDyn puts the seabed at z = -depth: every z is shifted by `depth`. Its fluid density
 is set negligible (the cable hangs in air: no buoyancy). Its seabed is given our ground's
 contact: a critically damped 20 Hz spring per unit node mass (kbot, cbot are per unit of
-the projected area D l). The top end is a coupled point
-held still; MoorDyn's initial-condition solve (dynamic relaxation) gives the static shape.
+the projected area D l). Our axial damping ratio zeta sets a segment's damper to
+2 zeta sqrt(k m) = 2 zeta sqrt(EA w) (k = EA/l, m = w l, w the mass per metre); MoorDyn's
+BA = -zeta_md gives zeta_md sqrt(EA w), so BA = -2 zeta is the same damper. The top end
+is a coupled point held still; MoorDyn's initial-condition solve (dynamic relaxation) gives the static shape.
 """
 
 import json
@@ -24,7 +27,7 @@ tetherlyap comparison: one cable from a fixed anchor to a coupled top end
 ----------------------- LINE TYPES ------------------------------------------
 TypeName   Diam    Mass/m     EA      BA/-zeta  EI      Cd    Ca    CdAx   CaAx
 (name)     (m)     (kg/m)     (N)     (N-s/-)   (N-m^2) (-)   (-)   (-)    (-)
-cable      {d}     {mass}     {ea}    -0.3      0       1.2   0.0   0.008  0.0
+cable      {d}     {mass}     {ea}    {ba}      0       1.2   0.0   0.008  0.0
 ---------------------- POINTS --------------------------------
 ID    Attachment  X       Y     Z      Mass   Volume  CdA    Ca
 (#)   (-)         (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
@@ -36,9 +39,9 @@ ID    LineType   AttachA  AttachB  UnstrLen  NumSegs  Outputs
 1     cable      1        2        {length}  {segments}  -
 ---------------------- OPTIONS -----------------------------------------
 0             writeLog
-0.0005        dtM
+{dtm}        dtM
 {g}           g
-1e-9          rho
+{rho}         rho
 {depth}       WtrDpth
 {kbot}         kbot
 {cbot}         cbot
@@ -56,16 +59,26 @@ def seabed(case):
     return {"kbot": mass_per_area * omega**2, "cbot": 2.0 * mass_per_area * omega}
 
 
-def solve(case, folder):
+def write_input(case, folder, rho=1e-9):
+    """MoorDyn's input file for `case` in `folder`, with fluid density `rho` (kg/m^3); the
+    cable's mass is raised by the fluid it displaces so that its net weight is the given
+    one. Returns the file's path."""
     top = case["top"]
     path = os.path.join(folder, "line.txt")
+    displaced = rho * math.pi / 4.0 * case["diameter"] ** 2
     with open(path, "w") as f:
         f.write(TEMPLATE.format(
-            d=case["diameter"], mass=case["weight"] / case["gravity"], ea=case["ea"],
-            z0=-DEPTH, x=top[0], y=top[1], z=top[2] - DEPTH, length=case["length"],
-            segments=case["segments"], g=case["gravity"], depth=DEPTH, tmax=case["tmax"],
+            d=case["diameter"], mass=case["weight"] / case["gravity"] + displaced,
+            ea=case["ea"], ba=-2.0 * case["damping_ratio"], rho=rho, z0=-DEPTH, x=top[0],
+            y=top[1], z=top[2] - DEPTH, length=case["length"], segments=case["segments"],
+            g=case["gravity"], depth=DEPTH, tmax=case["tmax"], dtm=case.get("dtm", 5e-4),
             **seabed(case)))
-    system = moordyn.Create(path)
+    return path
+
+
+def solve(case, folder):
+    top = case["top"]
+    system = moordyn.Create(write_input(case, folder))
     moordyn.Init(system, [top[0], top[1], top[2] - DEPTH], [0.0, 0.0, 0.0])
     force = moordyn.GetPointForce(moordyn.GetPoint(system, 2))
     line = moordyn.GetLine(system, 1)

@@ -53,6 +53,7 @@ pub fn lumped_mass(length: f64, stiffness: f64, nodes: usize) -> TetherFile {
         damping_ratio: LUMPED_DAMPING_RATIO,
         cd_normal: CABLE_CD_NORMAL,
         cd_tangential: CABLE_CD_TANGENTIAL,
+        slack_damping: false,
     })
 }
 
