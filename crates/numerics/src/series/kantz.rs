@@ -5,7 +5,7 @@
 use super::SeriesError;
 use super::embedding::Embedding;
 use super::groups::Groups;
-use super::neighbours::nearest_kdtree;
+use super::neighbours::{nearest_kdtree, padded, tree_size};
 use super::rosenstein::{Divergence, RosensteinSettings, choose_fit_range, line_fit};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
@@ -17,18 +17,16 @@ pub const MAX_NEIGHBOURS: usize = 256;
 /// outside the Theiler window, nearest first, at most [`MAX_NEIGHBOURS`].
 fn within<const K: usize>(
     points: &[f64],
+    dim: usize,
     usable: usize,
     eps2: f64,
     theiler: usize,
     f: &mut dyn FnMut(usize, &[usize]),
 ) {
-    let pts: Vec<[f64; K]> = points[..usable * K]
-        .chunks_exact(K)
-        .map(|c| c.try_into().unwrap())
-        .collect();
+    let pts: Vec<[f64; K]> = padded(&points[..usable * dim], dim);
     let groups = Groups::new(&pts);
     let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique) else {
-        return brute(points, K, usable, eps2, theiler, f);
+        return brute(points, dim, usable, eps2, theiler, f);
     };
     let (mut cand, mut hood) = (Vec::new(), Vec::new());
     for (i, p) in pts.iter().enumerate() {
@@ -144,15 +142,11 @@ pub fn kantz(
             }
         }
     };
-    macro_rules! dispatch {
-        ($($k:literal)*) => {
-            match m {
-                $($k => within::<$k>(&e.points, usable, eps * eps, s.theiler, &mut accumulate),)*
-                _ => brute(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate),
-            }
-        };
-    }
-    dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    tree_size!(
+        m,
+        K => within::<K>(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate),
+        _ => brute(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate)
+    );
     if refs == 0 {
         return Err(SeriesError::NoneWithinRadius { eps });
     }
@@ -195,22 +189,19 @@ mod tests {
                 }
             })
             .collect();
-        for dim in [1, 3] {
+        // 5 is padded to the tree of 6.
+        for dim in [1, 3, 5] {
             let e = Embedding::new(&x, dim, 1).unwrap();
             let usable = e.count() - 5;
             let (mut a, mut b) = (Vec::new(), Vec::new());
             let eps2 = 0.01;
-            macro_rules! run {
-                ($k:literal) => {
-                    within::<$k>(&e.points, usable, eps2, 4, &mut |i, h| {
-                        a.push((i, h.to_vec()))
-                    })
-                };
-            }
-            match dim {
-                1 => run!(1),
-                _ => run!(3),
-            }
+            tree_size!(
+                dim,
+                K => within::<K>(&e.points, dim, usable, eps2, 4, &mut |i, h| {
+                    a.push((i, h.to_vec()))
+                }),
+                _ => unreachable!()
+            );
             brute(&e.points, dim, usable, eps2, 4, &mut |i, h| {
                 b.push((i, h.to_vec()))
             });

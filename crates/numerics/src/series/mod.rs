@@ -30,7 +30,7 @@ pub use estimate::{
     EckmannEstimate, Estimate, EstimateRequest, Method, eckmann_settings, estimate,
 };
 pub use kantz::kantz;
-pub use neighbours::{nearest_brute, nearest_kdtree};
+pub use neighbours::{TREE_DIMS, nearest_brute, nearest_kdtree};
 pub use periodicity::{MIN_CYCLES, PERIODIC_LINE_SHARE, Periodicity, periodicity};
 pub use rosenstein::{Divergence, RosensteinSettings, rosenstein};
 

@@ -1,6 +1,10 @@
 //! Nearest neighbours in an embedding, excluding temporal neighbours `|i − j| ≤ w` (the
 //! Theiler window). A k-d tree for dimensions up to 16 (brute force above), and a
 //! brute-force oracle for tests; k nearest in the Chebyshev distance (Eckmann, Cao).
+//!
+//! The tree is compiled for the sizes in [`TREE_DIMS`] only (each size is a separate copy
+//! of the tree's code); a dimension between two of them is padded with zero coordinates
+//! to the next, which leaves every distance, so every answer, exactly as it was.
 
 use super::SeriesError;
 use super::groups::Groups;
@@ -29,22 +33,82 @@ pub fn nearest_brute(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<(
         .collect()
 }
 
+/// The dimensions the k-d tree is compiled for; others up to 16 are padded to the next.
+pub const TREE_DIMS: [usize; 9] = [1, 2, 3, 4, 6, 8, 10, 12, 16];
+
+/// Runs `$body` with the const `$k` set to the tree size for dimension `$dim` (the next
+/// of [`TREE_DIMS`]), or `$other` above 16.
+macro_rules! tree_size {
+    ($dim:expr, $k:ident => $body:expr, _ => $other:expr) => {
+        match $dim {
+            1 => {
+                const $k: usize = 1;
+                $body
+            }
+            2 => {
+                const $k: usize = 2;
+                $body
+            }
+            3 => {
+                const $k: usize = 3;
+                $body
+            }
+            4 => {
+                const $k: usize = 4;
+                $body
+            }
+            5 | 6 => {
+                const $k: usize = 6;
+                $body
+            }
+            7 | 8 => {
+                const $k: usize = 8;
+                $body
+            }
+            9 | 10 => {
+                const $k: usize = 10;
+                $body
+            }
+            11 | 12 => {
+                const $k: usize = 12;
+                $body
+            }
+            13..=16 => {
+                const $k: usize = 16;
+                $body
+            }
+            _ => $other,
+        }
+    };
+}
+pub(crate) use tree_size;
+
+/// Flat points of dimension `dim` as `[f64; K]` (`K ≥ dim`), zero-padded.
+pub(crate) fn padded<const K: usize>(points: &[f64], dim: usize) -> Vec<[f64; K]> {
+    debug_assert!(dim <= K);
+    points
+        .chunks_exact(dim)
+        .map(|c| {
+            let mut p = [0.0; K];
+            p[..dim].copy_from_slice(c);
+            p
+        })
+        .collect()
+}
+
 fn dist2<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
-fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, f64)>> {
-    let pts: Vec<[f64; K]> = points
-        .chunks_exact(K)
-        .map(|c| c.try_into().unwrap())
-        .collect();
+fn kdtree<const K: usize>(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<(usize, f64)>> {
+    let pts: Vec<[f64; K]> = padded(points, dim);
     let n = pts.len();
     // The tree holds each distinct vector once; a group answers with its smallest member
     // outside the window, which is the brute-force tie-break (nearest, then lowest index).
     let groups = Groups::new(&pts);
     let gn = groups.unique.len();
     let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique) else {
-        return nearest_brute(points, K, theiler);
+        return nearest_brute(points, dim, theiler);
     };
     let best_of = |i: usize, found: &mut dyn Iterator<Item = (f64, usize)>| {
         found
@@ -108,15 +172,7 @@ fn kdtree<const K: usize>(points: &[f64], theiler: usize) -> Vec<Option<(usize, 
 
 /// As [`nearest_brute`], with a k-d tree (dimensions 1–16).
 pub fn nearest_kdtree(points: &[f64], dim: usize, theiler: usize) -> Vec<Option<(usize, f64)>> {
-    macro_rules! dispatch {
-        ($($k:literal)*) => {
-            match dim {
-                $($k => kdtree::<$k>(points, theiler),)*
-                _ => nearest_brute(points, dim, theiler),
-            }
-        };
-    }
-    dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    tree_size!(dim, K => kdtree::<K>(points, dim, theiler), _ => nearest_brute(points, dim, theiler))
 }
 
 /// The most neighbours a Chebyshev list holds (unless `min_nb` is larger): where more are
@@ -247,20 +303,12 @@ pub(crate) fn chebyshev_neighbours(
     min_nb: usize,
     theiler: usize,
 ) -> Result<Vec<Vec<usize>>, SeriesError> {
-    macro_rules! dispatch {
-        ($($k:literal)*) => {
-            match dim {
-                $($k => {
-                    let pts: Vec<[f64; $k]> = (0..count)
-                        .map(|i| std::array::from_fn(|c| x[i + c * lag]))
-                        .collect();
-                    chebyshev_lists::<$k>(&pts, min_nb, theiler)
-                })*
-                _ => Err(SeriesError::TooManyDimensions { dim }),
-            }
-        };
-    }
-    dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    tree_size!(dim, K => {
+        let pts: Vec<[f64; K]> = (0..count)
+            .map(|i| std::array::from_fn(|c| if c < dim { x[i + c * lag] } else { 0.0 }))
+            .collect();
+        chebyshev_lists::<K>(&pts, min_nb, theiler)
+    }, _ => Err(SeriesError::TooManyDimensions { dim }))
 }
 
 #[cfg(test)]
@@ -268,8 +316,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn each_dimension_takes_the_next_listed_tree() {
+        for d in 1..=16usize {
+            let k = tree_size!(d, K => K, _ => 0);
+            assert_eq!(k, *TREE_DIMS.iter().find(|&&t| t >= d).unwrap(), "dim {d}");
+        }
+        assert_eq!(tree_size!(17usize, K => K, _ => 0), 0);
+    }
+
+    #[test]
     fn kdtree_matches_brute_force() {
-        for dim in [1, 2, 3, 5, 9] {
+        for dim in [1, 2, 3, 5, 9, 13] {
             let pts = crate::reference_systems::white_noise(300 * dim, 3 + dim as u64);
             for w in [0, 3, 40] {
                 let a = nearest_brute(&pts, dim, w);
