@@ -99,6 +99,16 @@ pub enum NumericalError {
         /// The state at that time.
         state: StateDump,
     },
+    /// The implicit stepper's Newton iteration did not converge, or its matrix was singular.
+    #[error("the implicit step from t = {t} failed: {reason} (try a smaller dt); state = {state}")]
+    ImplicitStep {
+        /// Time at the start of the failed step.
+        t: f64,
+        /// What failed (Newton residual and iterations, or the singular column).
+        reason: String,
+        /// The state at the start of the failed step (the last good one).
+        state: StateDump,
+    },
     /// The adaptive integrator could not meet its tolerance.
     #[error(
         "step size underflow at t = {t}: h = {h:e} cannot meet the tolerances; state = {state}"

@@ -70,6 +70,6 @@ pub use engine::{
     flow_spectrum, map_max_exponent, map_spectrum,
 };
 pub use error::{NumericalError, RhsError};
-pub use integrate::IntegratorConfig;
+pub use integrate::{FixedStep, IntegratorConfig};
 pub use scalar::{Jet, Scalar};
 pub use system::{Flow, Map};

@@ -1,5 +1,6 @@
 //! Small dense kernels on column-major buffers, allocation-free: the tangent product
-//! `J·Q`, Householder QR with a positive diagonal, and `ln |det A|`.
+//! `J·Q`, Householder QR with a positive diagonal, `ln |det A|`, and an LU factorisation
+//! (row-major, for the implicit stepper's Newton matrix).
 
 /// The tangent product `out = J · Q`: `J` row-major `n × n` (as
 /// [`JacobianWorkspace`](crate::jacobian::JacobianWorkspace) writes it), `Q` and `out`
@@ -171,6 +172,89 @@ pub fn ln_abs_det(n: usize, a: &mut [f64]) -> f64 {
     acc
 }
 
+/// LU factorisation with partial pivoting of a row-major `n × n` matrix, in place and
+/// reused: `factor` once, then `solve` any number of right-hand sides.
+#[derive(Debug, Clone, Default)]
+pub struct Lu {
+    n: usize,
+    a: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl Lu {
+    /// An empty factorisation (sized on the first `factor`).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Factors the row-major `n × n` matrix `m` (copied); `Err(j)` if column `j` has no
+    /// non-zero pivot (the matrix is singular to working precision).
+    pub fn factor(&mut self, n: usize, m: &[f64]) -> Result<(), usize> {
+        if self.n != n || self.a.len() != n * n {
+            self.n = n;
+            self.a = vec![0.0; n * n];
+            self.piv = vec![0; n];
+        }
+        let a = &mut self.a;
+        a.copy_from_slice(&m[..n * n]);
+        for j in 0..n {
+            let mut p = j;
+            let mut best = a[j * n + j].abs();
+            for i in (j + 1)..n {
+                let v = a[i * n + j].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if !(best > 0.0 && best.is_finite()) {
+                return Err(j);
+            }
+            self.piv[j] = p;
+            if p != j {
+                for c in 0..n {
+                    a.swap(j * n + c, p * n + c);
+                }
+            }
+            let inv = 1.0 / a[j * n + j];
+            let (top, rest) = a.split_at_mut((j + 1) * n);
+            let pivot_row = &top[j * n..(j + 1) * n];
+            for row in rest.chunks_exact_mut(n) {
+                let l = row[j] * inv;
+                row[j] = l;
+                if l != 0.0 {
+                    for (r, u) in row[j + 1..].iter_mut().zip(&pivot_row[j + 1..]) {
+                        *r -= l * u;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `M x = b` in place (`b` becomes `x`) with the last factorisation.
+    pub fn solve(&self, b: &mut [f64]) {
+        let (n, a) = (self.n, &self.a);
+        for j in 0..n {
+            b.swap(j, self.piv[j]);
+        }
+        for i in 0..n {
+            let row = &a[i * n..i * n + i];
+            let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
+            b[i] -= s;
+        }
+        for i in (0..n).rev() {
+            let row = &a[i * n..(i + 1) * n];
+            let s: f64 = row[i + 1..]
+                .iter()
+                .zip(&b[i + 1..n])
+                .map(|(u, x)| u * x)
+                .sum();
+            b[i] = (b[i] - s) / row[i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -265,5 +349,33 @@ mod tests {
                 assert!((x - y).abs() < 1e-13);
             }
         }
+    }
+
+    #[test]
+    fn lu_solves_against_the_product() {
+        // A fixed non-symmetric matrix that needs pivoting (zero leading entry).
+        let n = 5;
+        let m: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                if i == 0 && j == 0 {
+                    0.0
+                } else {
+                    ((i * 7 + j * 3) % 11) as f64 - 4.0 + if i == j { 9.0 } else { 0.0 }
+                }
+            })
+            .collect();
+        let x: Vec<f64> = (0..n).map(|i| 1.0 - 0.3 * i as f64).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
+            .collect();
+        let mut lu = Lu::new();
+        lu.factor(n, &m).unwrap();
+        lu.solve(&mut b);
+        for (u, v) in b.iter().zip(&x) {
+            assert!((u - v).abs() < 1e-12, "{u} vs {v}");
+        }
+        let singular = vec![1.0, 2.0, 2.0, 4.0];
+        assert_eq!(lu.factor(2, &singular), Err(1));
     }
 }

@@ -109,6 +109,13 @@ const REFERENCES: &[Reference] = &[
 /// the rounding moves the steps and the directional run is checked against the published
 /// values on its own.
 fn passes_every_reference(integ: IntegratorConfig) {
+    passes_with_sum_slack(integ, 0.0);
+}
+
+/// As [`passes_every_reference`], the sum rule's tolerances widened to `slack`: the
+/// implicit scheme's tangent is its discrete step's derivative, whose `ln |det|` differs
+/// from `∫ trace J` by the scheme's own error (`O(h²)`).
+fn passes_with_sum_slack(integ: IntegratorConfig, slack: f64) {
     for r in REFERENCES {
         let s = (r.run)(&integ, Tangents::Jacobian);
         eprintln!(
@@ -119,8 +126,11 @@ fn passes_every_reference(integ: IntegratorConfig) {
         assert_eq!(s.tangents, Tangents::Jacobian);
         // Adaptive runs of the chaotic references take millions of steps (~10 s each):
         // their directional run is left to the fixed step, where it must agree to rounding.
+        // The implicit stepper forms the Jacobian in either mode: there the directional
+        // run is the same computation, checked on the linear flow alone.
+        let implicit = matches!(integ, IntegratorConfig::Sdirk2 { .. });
         let fixed = integ.fixed_steps(1.0).is_some();
-        if fixed || r.name == "linear" {
+        if (fixed && !implicit) || r.name == "linear" {
             let d = (r.run)(&integ, Tangents::Directional);
             assert_eq!(d.tangents, Tangents::Directional);
             assert_eq!(
@@ -148,12 +158,12 @@ fn passes_every_reference(integ: IntegratorConfig) {
         for (i, (got, (want, tol))) in s.exponents.iter().zip(r.want).enumerate() {
             close(&what(&format!("λ{}", i + 1)), *got, *want, *tol);
         }
-        close(&what("sum"), s.sum, r.sum.0, r.sum.1);
+        close(&what("sum"), s.sum, r.sum.0, r.sum.1.max(slack));
         close(
             &what("sum − mean trace"),
             s.residual.unwrap(),
             0.0,
-            r.residual,
+            r.residual.max(slack),
         );
         assert!(
             s.stderr.iter().all(|e| e.is_finite() && *e >= 0.0),
@@ -175,6 +185,13 @@ fn dopri5_passes_every_reference() {
         atol: 1e-12,
         h_max: f64::INFINITY,
     });
+}
+
+/// The implicit stepper: second order, so a finer step than RK4's for the same exponent
+/// tolerances; its sum rule holds to its discretisation error (4e-3 on Lorenz at this h).
+#[test]
+fn sdirk2_passes_every_reference() {
+    passes_with_sum_slack(IntegratorConfig::Sdirk2 { dt: 0.005 }, 6e-3);
 }
 
 #[test]

@@ -19,17 +19,36 @@ pub trait Augmented {
     /// Writes `F(t, y)` into `dy`; returns `trace J` at the state (0 when not tracked), or
     /// the system's error.
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError>;
+    /// `f(t, x)` of the leading state alone (its `state_len` values), without the tangent
+    /// vectors: what an implicit stepper iterates on. Whatever follows the state in `y`
+    /// is tangent vectors, `dq/dt = ∂f/∂x · q`.
+    fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError>;
+    /// `f(t, x)` and its row-major Jacobian `∂f/∂x` (`state_len²` values) for the leading
+    /// state; returns the Jacobian's trace.
+    fn state_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<f64, RhsError>;
+}
+
+/// The Jacobian scratch an implicit stepper asks for, made on first use.
+pub(crate) fn workspace(ws: &mut Option<JacobianWorkspace>, n: usize) -> &mut JacobianWorkspace {
+    ws.get_or_insert_with(|| JacobianWorkspace::new(n))
 }
 
 /// The state of a [`Flow`] alone: `y = x`.
 pub struct StateOnly<'a, S: Flow + ?Sized> {
     sys: &'a S,
+    ws: Option<JacobianWorkspace>,
 }
 
 impl<'a, S: Flow + ?Sized> StateOnly<'a, S> {
     /// Wraps a flow.
     pub fn new(sys: &'a S) -> Self {
-        Self { sys }
+        Self { sys, ws: None }
     }
 }
 
@@ -44,6 +63,18 @@ impl<S: Flow + ?Sized> Augmented for StateOnly<'_, S> {
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
         self.sys.rhs(t, y, dy)?;
         Ok(0.0)
+    }
+    fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<f64, RhsError> {
+        workspace(&mut self.ws, x.len()).eval(self.sys, t, x, f, jac)
     }
 }
 
@@ -121,6 +152,7 @@ pub struct WithTangent<'a, S: Flow + ?Sized> {
     n: usize,
     k: usize,
     scratch: TangentScratch,
+    ws: Option<JacobianWorkspace>,
 }
 
 impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
@@ -137,7 +169,13 @@ impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
                 ws: JacobianWorkspace::new(n),
             },
         };
-        Self { sys, n, k, scratch }
+        Self {
+            sys,
+            n,
+            k,
+            scratch,
+            ws: None,
+        }
     }
 }
 
@@ -164,6 +202,18 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                 Ok(0.0)
             }
         }
+    }
+    fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<f64, RhsError> {
+        workspace(&mut self.ws, self.n).eval(self.sys, t, x, f, jac)
     }
 }
 
@@ -216,12 +266,18 @@ fn directional<S: Flow + ?Sized>(
 /// Two copies of the state, `y = [x, x']`, for the two-trajectory method.
 pub struct Pair<'a, S: Flow + ?Sized> {
     sys: &'a S,
+    ws: Option<JacobianWorkspace>,
+    block: Vec<f64>,
 }
 
 impl<'a, S: Flow + ?Sized> Pair<'a, S> {
     /// Wraps a flow.
     pub fn new(sys: &'a S) -> Self {
-        Self { sys }
+        Self {
+            sys,
+            ws: None,
+            block: Vec::new(),
+        }
     }
 }
 
@@ -240,5 +296,36 @@ impl<S: Flow + ?Sized> Augmented for Pair<'_, S> {
         self.sys.rhs(t, a, da)?;
         self.sys.rhs(t, b, db)?;
         Ok(0.0)
+    }
+    fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
+        self.eval(t, x, f).map(|_| ())
+    }
+    /// Block-diagonal: each copy's Jacobian.
+    fn state_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<f64, RhsError> {
+        let n = self.sys.dim();
+        super::ensure_len(&mut self.block, n * n);
+        jac[..4 * n * n].fill(0.0);
+        let mut trace = 0.0;
+        for copy in 0..2 {
+            let o = copy * n;
+            trace += workspace(&mut self.ws, n).eval(
+                self.sys,
+                t,
+                &x[o..o + n],
+                &mut f[o..o + n],
+                &mut self.block,
+            )?;
+            for i in 0..n {
+                let row = (o + i) * 2 * n + o;
+                jac[row..row + n].copy_from_slice(&self.block[i * n..(i + 1) * n]);
+            }
+        }
+        Ok(trace)
     }
 }

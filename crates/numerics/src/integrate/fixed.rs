@@ -2,8 +2,10 @@
 //! frame of `N` tangent vectors, in stack arrays of constant length, so that the steppers'
 //! loops, the dual pass and the frame product have compile-time bounds and touch no heap.
 
+use super::augmented::workspace;
 use super::{Augmented, Tangents};
 use crate::error::RhsError;
+use crate::jacobian::JacobianWorkspace;
 use crate::scalar::Jet;
 use crate::system::Flow;
 
@@ -33,6 +35,7 @@ pub const FIXED_DIMS: &[usize] = &with_fixed_dims!(dims_array);
 pub struct FixedTangent<'a, S: Flow + ?Sized, const N: usize> {
     sys: &'a S,
     jacobian: bool,
+    ws: Option<JacobianWorkspace>,
 }
 
 impl<'a, S: Flow + ?Sized, const N: usize> FixedTangent<'a, S, N> {
@@ -43,6 +46,7 @@ impl<'a, S: Flow + ?Sized, const N: usize> FixedTangent<'a, S, N> {
         Self {
             sys,
             jacobian: mode == Tangents::Jacobian,
+            ws: None,
         }
     }
 }
@@ -100,6 +104,18 @@ impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
             }
         }
         Ok(trace)
+    }
+    fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<f64, RhsError> {
+        workspace(&mut self.ws, N).eval(self.sys, t, x, f, jac)
     }
 }
 

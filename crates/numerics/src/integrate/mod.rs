@@ -9,12 +9,14 @@ mod augmented;
 mod dopri5;
 mod fixed;
 mod rk4;
+mod sdirk2;
 
 pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
 pub(crate) use fixed::with_fixed_dims;
 pub use fixed::{FIXED_DIMS, FixedTangent};
 pub use rk4::{Rk4, step_within, steps_within};
+pub use sdirk2::Sdirk2;
 
 use crate::error::NumericalError;
 
@@ -35,6 +37,67 @@ pub enum IntegratorConfig {
         /// Largest step allowed (time units); `f64::INFINITY` for none.
         h_max: f64,
     },
+    /// Fixed-step two-stage L-stable SDIRK of order 2 (implicit: for stiff systems), the
+    /// tangent vectors carried exactly through its discrete step.
+    Sdirk2 {
+        /// Step size (time units); the last step before a stop time is shortened to land on it.
+        dt: f64,
+    },
+}
+
+/// A fixed-step integrator chosen by name: with a step it is an [`IntegratorConfig`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FixedStep {
+    /// Explicit classical RK4 (non-stiff systems; the default).
+    #[default]
+    Rk4,
+    /// Implicit L-stable SDIRK2 (stiff systems: a cable of many nodes).
+    Sdirk2,
+}
+
+impl FixedStep {
+    /// The integrator with step `dt` (time units).
+    pub fn with_dt(self, dt: f64) -> IntegratorConfig {
+        match self {
+            FixedStep::Rk4 => IntegratorConfig::Rk4 { dt },
+            FixedStep::Sdirk2 => IntegratorConfig::Sdirk2 { dt },
+        }
+    }
+
+    /// As written in settings (`rk4`, `sdirk2`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FixedStep::Rk4 => "rk4",
+            FixedStep::Sdirk2 => "sdirk2",
+        }
+    }
+
+    /// As printed in reports (`RK4`, `SDIRK2`).
+    pub fn label(self) -> &'static str {
+        match self {
+            FixedStep::Rk4 => "RK4",
+            FixedStep::Sdirk2 => "SDIRK2",
+        }
+    }
+
+    /// Whether this is the default (RK4): left out when a scenario is written.
+    pub fn is_default(&self) -> bool {
+        *self == FixedStep::Rk4
+    }
+}
+
+impl std::str::FromStr for FixedStep {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "rk4" => Ok(FixedStep::Rk4),
+            "sdirk2" => Ok(FixedStep::Sdirk2),
+            _ => Err(format!(
+                "unknown fixed-step integrator `{s}`: expected rk4 or sdirk2"
+            )),
+        }
+    }
 }
 
 /// Tightest relative tolerance accepted by the adaptive integrator.
@@ -45,7 +108,7 @@ impl IntegratorConfig {
     /// for an adaptive one (its count depends on the solution).
     pub fn fixed_steps(&self, span: f64) -> Option<f64> {
         match *self {
-            IntegratorConfig::Rk4 { dt } => Some(span / dt),
+            IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt } => Some(span / dt),
             IntegratorConfig::Dopri5 { .. } => None,
         }
     }
@@ -54,15 +117,17 @@ impl IntegratorConfig {
     /// ([`crate::limits`]).
     pub fn check_work(&self, span: f64) -> Result<(), NumericalError> {
         match (self.fixed_steps(span), self) {
-            (Some(steps), IntegratorConfig::Rk4 { dt }) => crate::limits::check_steps(
-                steps,
-                &format!(
-                    "integrating {} time units at dt = {}",
-                    crate::limits::show(span),
-                    crate::limits::show(*dt)
-                ),
-            )
-            .map_err(NumericalError::WorkLimit),
+            (Some(steps), IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt }) => {
+                crate::limits::check_steps(
+                    steps,
+                    &format!(
+                        "integrating {} time units at dt = {}",
+                        crate::limits::show(span),
+                        crate::limits::show(*dt)
+                    ),
+                )
+                .map_err(NumericalError::WorkLimit)
+            }
             _ => Ok(()),
         }
     }
@@ -70,7 +135,9 @@ impl IntegratorConfig {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), NumericalError> {
         match *self {
-            IntegratorConfig::Rk4 { dt } if !(dt > 0.0 && dt.is_finite()) => {
+            IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt }
+                if !(dt > 0.0 && dt.is_finite()) =>
+            {
                 Err(NumericalError::Setting {
                     name: "dt",
                     expected: "positive and finite",
@@ -118,6 +185,7 @@ impl IntegratorConfig {
             IntegratorConfig::Dopri5 { rtol, atol, h_max } => {
                 AnyStepper::Dopri5(Dopri5::new(rtol, atol, h_max))
             }
+            IntegratorConfig::Sdirk2 { dt } => AnyStepper::Sdirk2(Sdirk2::new(dt)),
         }
     }
 }
@@ -150,6 +218,8 @@ pub enum AnyStepper {
     Rk4(Rk4),
     /// Adaptive Dormand–Prince 5(4).
     Dopri5(Dopri5),
+    /// Fixed-step implicit SDIRK2.
+    Sdirk2(Sdirk2),
 }
 
 impl Stepper for AnyStepper {
@@ -165,12 +235,14 @@ impl Stepper for AnyStepper {
         match self {
             AnyStepper::Rk4(s) => s.advance(sys, t, y, t_end, trace_integral, escape),
             AnyStepper::Dopri5(s) => s.advance(sys, t, y, t_end, trace_integral, escape),
+            AnyStepper::Sdirk2(s) => s.advance(sys, t, y, t_end, trace_integral, escape),
         }
     }
     fn invalidate(&mut self) {
         match self {
             AnyStepper::Rk4(s) => s.invalidate(),
             AnyStepper::Dopri5(s) => s.invalidate(),
+            AnyStepper::Sdirk2(s) => s.invalidate(),
         }
     }
 }
