@@ -35,6 +35,7 @@ pub struct Run {
 #[derive(Clone, Copy)]
 enum Integrator {
     Rk4,
+    Sdirk2,
     Dopri5 { rtol: f64, atol: f64 },
 }
 
@@ -55,6 +56,9 @@ fn plan(
     };
     let integ = match r.integrator {
         Integrator::Rk4 => IntegratorConfig::Rk4 {
+            dt: r.dt.unwrap_or(d.dt),
+        },
+        Integrator::Sdirk2 => IntegratorConfig::Sdirk2 {
             dt: r.dt.unwrap_or(d.dt),
         },
         Integrator::Dopri5 { rtol, atol } => IntegratorConfig::Dopri5 {
@@ -91,12 +95,13 @@ fn run_settings(
 ) -> PyResult<Run> {
     let integrator = match integrator {
         "rk4" => Integrator::Rk4,
+        "sdirk2" => Integrator::Sdirk2,
         "dopri5" => Integrator::Dopri5 { rtol, atol },
         other => {
             return Err(plain(
                 py,
                 "SettingsError",
-                format!("integrator = {other:?}: expected \"rk4\" or \"dopri5\""),
+                format!("integrator = {other:?}: expected \"rk4\", \"sdirk2\" or \"dopri5\""),
             ));
         }
     };

@@ -290,11 +290,12 @@ def lyapunov_spectrum(
       x0: initial state (default: the system's).
       time: accumulation window (time units, or iterations for a map; default: the system's).
       transient: time before accumulation (default: the system's).
-      dt: RK4 step (default: the system's).
+      dt: the fixed step of RK4 or SDIRK2 (default: the system's).
       tau: re-orthonormalisation interval (default: the system's).
       exponents: how many (default: all).
       batches: batches for the batch-means standard errors.
-      integrator: ``"rk4"`` or ``"dopri5"`` (adaptive; ``rtol``, ``atol``).
+      integrator: ``"rk4"``, ``"sdirk2"`` (implicit, L-stable: stiff systems) or
+        ``"dopri5"`` (adaptive; ``rtol``, ``atol``).
 
     Returns:
       A :class:`Spectrum`. A failure raises :class:`NumericalError` with ``.t``,

@@ -18,6 +18,10 @@ pub struct ScenarioArgs {
     /// `--set wind.steady=[6,6,0] --set tether.model='"none"'`.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
     pub set: Vec<(String, String)>,
+    /// The fixed-step integrator at `sim.dt` (overrides `sim.integrator`): `rk4` or
+    /// `sdirk2` (implicit, L-stable: keeps a lumped-mass cable of many nodes stable).
+    #[arg(long, value_name = "NAME")]
+    pub integrator: Option<tetherlyap_numerics::FixedStep>,
 }
 
 fn parse_set(s: &str) -> Result<(String, String), String> {
@@ -40,12 +44,16 @@ impl ScenarioArgs {
 
     /// Loads and checks the scenario.
     pub fn load_quietly(&self) -> Result<Scenario> {
+        let mut sets = self.set.clone();
+        if let Some(i) = self.integrator {
+            sets.push(("sim.integrator".into(), format!("\"{}\"", i.as_str())));
+        }
         Ok(match &self.scenario {
-            None => crate::overrides::preset(&self.preset, &self.set)?,
+            None => crate::overrides::preset(&self.preset, &sets)?,
             Some(p) => {
                 let text = std::fs::read_to_string(p)
                     .with_context(|| format!("cannot read scenario {}", p.display()))?;
-                crate::overrides::from_toml(&text, &p.display().to_string(), &self.set)?
+                crate::overrides::from_toml(&text, &p.display().to_string(), &sets)?
             }
         })
     }

@@ -117,3 +117,49 @@ fn delta_gamma_of_two_numbers_as_json_and_its_misuse() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--phase"));
 }
+
+#[test]
+fn the_integrator_is_chosen_and_reported() {
+    // A short flight of Case 1 (lift-off near 12 s): the window's note and the record say
+    // which integrator the exponents came from; both agree to its second order here.
+    let spectrum = |integrator: &str| {
+        let out = run(&[
+            "analyze",
+            "--json",
+            "--set",
+            "sim.duration=20",
+            "--exponents",
+            "6",
+            "--integrator",
+            integrator,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let note = v["note"].as_str().unwrap().to_string();
+        let label = if integrator == "sdirk2" {
+            "SDIRK2"
+        } else {
+            "RK4"
+        };
+        assert!(note.contains(&format!("{label} at dt = 0.002 s")), "{note}");
+        let s: Vec<f64> = v["spectrum"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        s
+    };
+    let (a, b) = (spectrum("rk4"), spectrum("sdirk2"));
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 0.02 * x.abs().max(1.0), "{x} vs {y}");
+    }
+    let out = run(&["analyze", "--integrator", "euler"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("expected rk4 or sdirk2"), "{err}");
+}

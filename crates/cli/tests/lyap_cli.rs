@@ -285,3 +285,26 @@ fn blow_up_is_an_error_with_time_and_state_and_keeps_what_finished() {
     assert_eq!(v["complete"], Value::Bool(false));
     assert!(v["time"].as_f64().unwrap() > 0.5);
 }
+
+#[test]
+fn sdirk2_is_offered_and_named() {
+    let v = json(&[
+        "lyap",
+        "lorenz",
+        "--time",
+        "500",
+        "--integrator",
+        "sdirk2",
+        "--dt",
+        "0.005",
+    ]);
+    let method = v["method"].as_str().unwrap();
+    assert!(method.contains("SDIRK2 dt = 0.005"), "{method}");
+    assert_eq!(v["dt"], 0.005);
+    let l1 = v["exponents"][0].as_f64().unwrap();
+    assert!((l1 - 0.906).abs() < 0.05, "{l1}");
+    let out = run(&["lyap", "lorenz", "--integrator", "euler"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("sdirk2"), "{err}");
+}

@@ -1,7 +1,8 @@
 //! Cost of a stability analysis on a lumped-mass cable against its node count: Case 1 for
 //! 20 s (about 4.5 s airborne, analysed twice: the flight and the takeoff phase), with the
 //! 12 largest exponents by directional tangents (cost linear in the state size) and with
-//! the full spectrum by the Jacobian (cubic).
+//! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (whose
+//! dense LU makes each step cubic in the state size).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
@@ -9,7 +10,7 @@ use tetherlyap_model::scenario::{
     CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile,
     TetherFile,
 };
-use tetherlyap_numerics::Tangents;
+use tetherlyap_numerics::{FixedStep, Tangents};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("analyze_lumped_mass_20s");
@@ -43,6 +44,21 @@ fn bench(c: &mut Criterion) {
                     .sum
             })
         });
+        if nodes <= 20 {
+            let mut f = f.clone();
+            f.sim.integrator = FixedStep::Sdirk2;
+            let s = f.build("bench").unwrap();
+            g.bench_function(format!("k12_sdirk2/N{nodes}"), |b| {
+                b.iter(|| {
+                    analyze(&s, &k12, &mut ())
+                        .unwrap()
+                        .flight
+                        .spectrum
+                        .unwrap()
+                        .sum
+                })
+            });
+        }
         if nodes <= 10 {
             let full = AnalysisSettings {
                 tangents: Tangents::Jacobian,

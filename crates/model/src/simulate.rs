@@ -3,18 +3,20 @@
 
 use crate::quadrotor::{Outputs, Quadrotor};
 use crate::tether::TetherError;
-use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
-use tetherlyap_numerics::{Flow, NumericalError, Observer};
+use tetherlyap_numerics::integrate::{StateOnly, Stepper};
+use tetherlyap_numerics::{FixedStep, Flow, NumericalError, Observer};
 
 /// Step and output settings (the scenario's `[sim]` table).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimSettings {
     /// Simulated time (s).
     pub duration: f64,
-    /// RK4 step (s).
+    /// Integration step (s).
     pub dt: f64,
     /// Interval between output rows (s), a whole multiple of `dt`.
     pub output_dt: f64,
+    /// The fixed-step integrator (RK4, or SDIRK2 for a stiff cable).
+    pub integrator: FixedStep,
 }
 
 /// A contact event (serialised as `{"event": "lift-off", "t": …}`).
@@ -260,7 +262,7 @@ pub fn simulate(
     if let Err(e) = record(&mut traj, 0.0, &x, on_ground) {
         return Err(fail(e, traj));
     }
-    let mut stepper = Rk4::new(settings.dt);
+    let mut stepper = settings.integrator.with_dt(settings.dt).build();
     let mut sys = StateOnly::new(model);
     let mut discard = 0.0;
     for i in 0..steps {

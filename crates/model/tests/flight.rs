@@ -75,5 +75,28 @@ fn case_1_takes_off_hovers_and_lands() {
         duration: 1.0,
         dt: 0.1,
         output_dt: 0.1,
+        integrator: Default::default(),
     };
+}
+
+#[test]
+fn sdirk2_flies_the_rk4_flight_to_its_second_order() {
+    // The take-off of Case 1 (lift-off, climb): two integrators of the same equations.
+    // SDIRK2's error at h = 2 ms is O(h²); the two stay within millimetres.
+    let run = |integrator| {
+        let s = support::paper(|f| {
+            f.sim.duration = 25.0;
+            f.sim.integrator = integrator;
+        });
+        simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap()
+    };
+    let a = run(tetherlyap_numerics::FixedStep::Rk4);
+    let b = run(tetherlyap_numerics::FixedStep::Sdirk2);
+    assert_eq!(a.t.len(), b.t.len());
+    assert!(a.states.last().unwrap()[2] > 5.0, "it flies");
+    for (x, y) in a.states.iter().zip(&b.states) {
+        for (u, v) in x.iter().zip(y) {
+            assert!((u - v).abs() < 5e-3 * u.abs().max(1.0), "{u} vs {v}");
+        }
+    }
 }

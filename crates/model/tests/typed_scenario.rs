@@ -205,3 +205,47 @@ fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn slack_damping_is_a_lumped_mass_key() {
+    let mut f = ScenarioFile::paper();
+    let cable = *f.tether.cable().unwrap();
+    f.tether = TetherFile::FixedLength(tetherlyap_model::scenario::FixedLengthFile {
+        cable,
+        length: 120.0,
+        stiffness: 2e5,
+    });
+    let text = f.to_toml().replace(
+        "model = \"fixed-length\"",
+        "model = \"fixed-length\"\nslack_damping = true",
+    );
+    let e = Scenario::from_toml(&text, "cable.toml").unwrap_err();
+    assert_eq!(e.key, "tether.slack_damping", "{e}");
+    let text = text.replace(
+        "model = \"fixed-length\"",
+        "model = \"lumped-mass\"\nnodes = 3",
+    );
+    let s = Scenario::from_toml(&text, "cable.toml").unwrap();
+    match &s.model.tether {
+        tetherlyap_model::tether::Tether::LumpedMass(lm) => assert!(lm.slack_damping),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_integrator_is_a_sim_key_checked_by_name() {
+    use tetherlyap_numerics::FixedStep;
+    let text = ScenarioFile::paper().to_toml();
+    // The default is left out of a written scenario, and parsed back as RK4.
+    assert!(!text.contains("integrator"), "{text}");
+    let s = Scenario::from_toml(&text, "a.toml").unwrap();
+    assert_eq!(s.sim.integrator, FixedStep::Rk4);
+    let with = text.replace("[sim]\n", "[sim]\nintegrator = \"sdirk2\"\n");
+    assert_ne!(with, text);
+    let s = Scenario::from_toml(&with, "a.toml").unwrap();
+    assert_eq!(s.sim.integrator, FixedStep::Sdirk2);
+    let bad = text.replace("[sim]\n", "[sim]\nintegrator = \"euler\"\n");
+    let e = Scenario::from_toml(&bad, "a.toml").unwrap_err();
+    assert!(e.to_string().contains("integrator"), "{e}");
+    assert!(e.to_string().contains("sdirk2"), "{e}");
+}

@@ -22,6 +22,8 @@ pub enum IntegratorKind {
     Rk4,
     /// Adaptive Dormand–Prince 5(4) (tolerances --rtol, --atol).
     Dopri5,
+    /// Fixed-step implicit, L-stable SDIRK of order 2 (step --dt), for stiff systems.
+    Sdirk2,
 }
 
 /// Arguments of `lyap`.
@@ -134,7 +136,7 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
     };
     let mut dt_requested = None;
     let integ = match a.integrator {
-        IntegratorKind::Rk4 if !is_map => {
+        IntegratorKind::Rk4 | IntegratorKind::Sdirk2 if !is_map => {
             // The engine takes equal steps that end on every re-orthonormalisation: report
             // the step it takes.
             let asked = a.dt.unwrap_or(d.dt);
@@ -157,9 +159,14 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
                 );
                 dt_requested = Some(asked);
             }
-            IntegratorConfig::Rk4 { dt: used }
+            if a.integrator == IntegratorKind::Sdirk2 {
+                IntegratorConfig::Sdirk2 { dt: used }
+            } else {
+                IntegratorConfig::Rk4 { dt: used }
+            }
         }
-        IntegratorKind::Rk4 => IntegratorConfig::Rk4 {
+        // A map is iterated: the integrator does not apply.
+        IntegratorKind::Rk4 | IntegratorKind::Sdirk2 => IntegratorConfig::Rk4 {
             dt: a.dt.unwrap_or(d.dt),
         },
         IntegratorKind::Dopri5 => IntegratorConfig::Dopri5 {
@@ -208,6 +215,9 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
     let integ = match (sys.kind, p.integ) {
         (SystemKind::Map, _) => "iterated".to_string(),
         (_, IntegratorConfig::Rk4 { dt }) => format!("RK4 dt = {}", crate::human::num(dt)),
+        (_, IntegratorConfig::Sdirk2 { dt }) => {
+            format!("SDIRK2 dt = {}", crate::human::num(dt))
+        }
         (_, IntegratorConfig::Dopri5 { rtol, atol, .. }) => {
             format!("Dopri5 rtol = {rtol:e}, atol = {atol:e}")
         }
@@ -275,7 +285,9 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         v["tau"] = json!(p.cfg.tau);
         v["complete"] = json!(failure.is_none());
         v["wall_s"] = json!(wall_s);
-        if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt }) = (sys.kind, p.integ) {
+        if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt }) =
+            (sys.kind, p.integ)
+        {
             v["dt"] = json!(dt);
         }
         if let Some(asked) = p.dt_requested {

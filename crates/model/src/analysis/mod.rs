@@ -16,8 +16,7 @@ pub use record::{CHANNEL_NOTE, DeltaGamma};
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
-    Failure, Flow, IntegratorConfig, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents,
-    flow_spectrum,
+    Failure, Flow, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents, flow_spectrum,
 };
 
 /// Settings of an analysis.
@@ -374,15 +373,14 @@ fn analyze_window(
         escape_radius: 1e9,
         ..Default::default()
     };
-    let integ = IntegratorConfig::Rk4 {
-        dt: scenario.sim.dt,
-    };
+    let integ = scenario.sim.integrator.with_dt(scenario.sim.dt);
     let n = scenario.model.dim();
     debug_assert_eq!(traj.states[i].len(), n);
     let k = settings.exponents.unwrap_or(n);
     notes.push(format!(
-        "{k} of {n} exponents, {} tangents, RK4 at dt = {} s",
+        "{k} of {n} exponents, {} tangents, {} at dt = {} s",
         settings.tangents.resolve(k, n).as_str(),
+        scenario.sim.integrator.label(),
         scenario.sim.dt
     ));
     let spectrum = match flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ()) {

@@ -171,7 +171,12 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "[x y z φ θ ψ u v w p q r] (m, rad, m/s, rad/s)",
     ),
     ("sim.duration", "s", "simulated time"),
-    ("sim.dt", "s", "RK4 step"),
+    ("sim.dt", "s", "integration step"),
+    (
+        "sim.integrator",
+        "",
+        "rk4 (default) or sdirk2 (implicit, for a stiff cable)",
+    ),
     ("sim.output_dt", "s", "output interval (a multiple of dt)"),
     ("phase.name", "", "a named window of the flight"),
     ("phase.start", "s", ""),

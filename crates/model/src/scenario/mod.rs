@@ -264,6 +264,7 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
         duration: c.positive("sim.duration", s.duration)?,
         dt: c.positive("sim.dt", s.dt)?,
         output_dt: c.positive("sim.output_dt", s.output_dt)?,
+        integrator: s.integrator,
     };
     if sim.dt > sim.duration {
         return Err(c.fail(

@@ -106,6 +106,7 @@ pub fn paper() -> ScenarioFile {
             duration: 140.0,
             dt: 0.002,
             output_dt: 0.05,
+            integrator: Default::default(),
         },
         phase: vec![
             phase("takeoff", 0.0, 60.0),
@@ -164,6 +165,7 @@ pub fn paper_flight() -> ScenarioFile {
             duration: 120.0,
             dt: 0.002,
             output_dt: 0.02,
+            integrator: Default::default(),
         },
         phase: vec![
             phase("takeoff", 0.0, 20.0),

@@ -2,6 +2,7 @@
 
 use crate::vehicle::{Environment, Vehicle};
 use serde::{Deserialize, Serialize};
+use tetherlyap_numerics::FixedStep;
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -419,10 +420,13 @@ pub struct InitialFile {
 pub struct SimFile {
     /// Simulated time (s).
     pub duration: f64,
-    /// RK4 step (s).
+    /// Integration step (s).
     pub dt: f64,
     /// Output interval (s), a multiple of `dt`.
     pub output_dt: f64,
+    /// The fixed-step integrator (`rk4`, the default, or `sdirk2` for a stiff cable).
+    #[serde(default, skip_serializing_if = "FixedStep::is_default")]
+    pub integrator: FixedStep,
 }
 
 /// `[[phase]]`.
