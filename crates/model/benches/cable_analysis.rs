@@ -6,11 +6,22 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
+use tetherlyap_model::scenario::Scenario;
 use tetherlyap_model::scenario::{
     CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile,
     TetherFile,
 };
 use tetherlyap_numerics::{FixedStep, Tangents};
+
+/// The analysis, reduced to one number so that nothing is optimised away.
+fn flight_sum(s: &Scenario, settings: &AnalysisSettings) -> f64 {
+    analyze(s, settings, &mut ())
+        .unwrap()
+        .flight
+        .spectrum
+        .unwrap()
+        .sum
+}
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("analyze_lumped_mass_20s");
@@ -35,28 +46,14 @@ fn bench(c: &mut Criterion) {
             ..Default::default()
         };
         g.bench_function(format!("k12_directional/N{nodes}"), |b| {
-            b.iter(|| {
-                analyze(&s, &k12, &mut ())
-                    .unwrap()
-                    .flight
-                    .spectrum
-                    .unwrap()
-                    .sum
-            })
+            b.iter(|| flight_sum(&s, &k12))
         });
         if nodes <= 20 {
             let mut f = f.clone();
             f.sim.integrator = FixedStep::Sdirk2;
             let s = f.build("bench").unwrap();
             g.bench_function(format!("k12_sdirk2/N{nodes}"), |b| {
-                b.iter(|| {
-                    analyze(&s, &k12, &mut ())
-                        .unwrap()
-                        .flight
-                        .spectrum
-                        .unwrap()
-                        .sum
-                })
+                b.iter(|| flight_sum(&s, &k12))
             });
         }
         if nodes <= 10 {
@@ -65,14 +62,7 @@ fn bench(c: &mut Criterion) {
                 ..Default::default()
             };
             g.bench_function(format!("full_jacobian/N{nodes}"), |b| {
-                b.iter(|| {
-                    analyze(&s, &full, &mut ())
-                        .unwrap()
-                        .flight
-                        .spectrum
-                        .unwrap()
-                        .sum
-                })
+                b.iter(|| flight_sum(&s, &full))
             });
         }
     }

@@ -171,8 +171,9 @@ fn results_serialise() {
     );
 }
 
-#[test]
-fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
+/// The paper preset with a fixed-length cable, as TOML: the base for a lumped-mass key
+/// written into the wrong model.
+fn fixed_length_toml() -> String {
     let mut f = ScenarioFile::paper();
     let cable = *f.tether.cable().unwrap();
     f.tether = TetherFile::FixedLength(tetherlyap_model::scenario::FixedLengthFile {
@@ -180,7 +181,12 @@ fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
         length: 120.0,
         stiffness: 2e5,
     });
-    let text = f.to_toml().replace(
+    f.to_toml()
+}
+
+#[test]
+fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
+    let text = fixed_length_toml().replace(
         "model = \"fixed-length\"",
         "model = \"fixed-length\"\ncd_normal = 1.0",
     );
@@ -208,14 +214,7 @@ fn cable_drag_coefficients_are_lumped_mass_keys_checked_by_name() {
 
 #[test]
 fn slack_damping_is_a_lumped_mass_key() {
-    let mut f = ScenarioFile::paper();
-    let cable = *f.tether.cable().unwrap();
-    f.tether = TetherFile::FixedLength(tetherlyap_model::scenario::FixedLengthFile {
-        cable,
-        length: 120.0,
-        stiffness: 2e5,
-    });
-    let text = f.to_toml().replace(
+    let text = fixed_length_toml().replace(
         "model = \"fixed-length\"",
         "model = \"fixed-length\"\nslack_damping = true",
     );

@@ -51,7 +51,7 @@ pub struct LyapArgs {
     /// for a flow (rossler 1e5), 1e6 iterations for a map; a file's `[defaults]` table].
     #[arg(long, value_name = "T")]
     pub time: Option<f64>,
-    /// RK4 step (time units; flows only) [default: 0.01; a file's `[defaults]` table].
+    /// RK4 or SDIRK2 step (time units; flows only) [default: 0.01; a file's `[defaults]` table].
     #[arg(long, value_name = "H")]
     pub dt: Option<f64>,
     /// Re-orthonormalisation interval (time units; iterations for a map) [default: 0.1

@@ -436,4 +436,49 @@ mod tests {
         let ratio = err(0.002) / err(0.001);
         assert!((3.6..4.4).contains(&ratio), "error ratio {ratio}");
     }
+
+    /// `dx/dt = −1000 sign(x)`: near 0 the stage equation has no solution (the root jumps
+    /// across zero), so Newton cannot converge at any sub-step.
+    struct Relay;
+    impl crate::system::Flow for Relay {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs<T: crate::scalar::Scalar>(
+            &self,
+            _t: f64,
+            x: &[T],
+            d: &mut [T],
+        ) -> Result<(), crate::error::RhsError> {
+            d[0] = T::from(if x[0].re() > 0.0 { -1e3 } else { 1e3 });
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_step_newton_cannot_solve_is_an_error_with_time_and_state() {
+        let mut x = vec![1e-3];
+        let (mut t, mut tr) = (0.25, 0.0);
+        let e = Sdirk2::new(0.01)
+            .advance(
+                &mut StateOnly::new(&Relay),
+                &mut t,
+                &mut x,
+                0.5,
+                &mut tr,
+                1e9,
+            )
+            .unwrap_err();
+        match &e {
+            NumericalError::ImplicitStep { t, reason, state } => {
+                assert_eq!(*t, 0.25);
+                assert_eq!(state.0, vec![1e-3]);
+                assert!(reason.contains("Newton did not converge"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(e.to_string().contains("try a smaller dt"), "{e}");
+        // Nothing was written: the state is the last good one.
+        assert_eq!((t, x[0]), (0.25, 1e-3));
+    }
 }
