@@ -9,9 +9,7 @@ the given one. stdout: [[t, |F|], ...], the force the line puts on the top end.
 
 import json
 import math
-import os
 import sys
-import tempfile
 
 import moordyn
 
@@ -51,14 +49,7 @@ def run(case, folder):
 
 def main():
     case = json.load(sys.stdin)
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        with tempfile.TemporaryDirectory() as folder:
-            out = run(case, folder)
-    finally:
-        os.dup2(saved, 1)
+    out = ss.in_scratch(lambda folder: run(case, folder))
     print(json.dumps(out))
 
 

@@ -88,18 +88,22 @@ def solve(case, folder):
     return {"force": list(force), "z": z}
 
 
-def main():
-    cases = json.load(sys.stdin)
-    # MoorDyn's library prints its progress on file descriptor 1: send that to stderr and
-    # keep stdout for the JSON.
+def in_scratch(work):
+    """`work(folder)` in a scratch folder, with file descriptor 1 sent to stderr: MoorDyn's
+    library prints its progress there, and stdout is kept for the JSON."""
     sys.stdout.flush()
     saved = os.dup(1)
     os.dup2(2, 1)
     try:
         with tempfile.TemporaryDirectory() as folder:
-            results = [solve(c, folder) for c in cases]
+            return work(folder)
     finally:
         os.dup2(saved, 1)
+
+
+def main():
+    cases = json.load(sys.stdin)
+    results = in_scratch(lambda folder: [solve(c, folder) for c in cases])
     print(json.dumps(results))
 
 

@@ -71,11 +71,21 @@ impl Sdirk2 {
     }
 }
 
-/// `m = I − hg · jac` (row-major `n × n`).
-fn newton_matrix(n: usize, hg: f64, jac: &[f64], m: &mut [f64]) {
+/// Factors `I − hg · jac` (row-major `n × n`, built in the scratch `m`) into `lu`; a
+/// singular matrix is an error of the step from `(ti, x)`.
+fn factor_newton(
+    lu: &mut Lu,
+    m: &mut [f64],
+    hg: f64,
+    jac: &[f64],
+    ti: f64,
+    x: &[f64],
+) -> Result<(), NumericalError> {
+    let n = x.len();
     for (k, (mk, jk)) in m.iter_mut().zip(jac).enumerate() {
         *mk = if k % (n + 1) == 0 { 1.0 } else { 0.0 } - hg * jk;
     }
+    lu.factor(n, m).map_err(|c| singular(ti, x, c))
 }
 
 fn singular(t: f64, x: &[f64], column: usize) -> NumericalError {
@@ -183,10 +193,7 @@ impl Sdirk2 {
         if self.newton_hg != hg {
             sys.state_jacobian(ti, x, &mut self.f, &mut self.jac)
                 .map_err(fail)?;
-            newton_matrix(n, hg, &self.jac, &mut self.m);
-            self.newton
-                .factor(n, &self.m)
-                .map_err(|c| singular(ti, x, c))?;
+            factor_newton(&mut self.newton, &mut self.m, hg, &self.jac, ti, x)?;
             self.newton_hg = hg;
         }
         // Stage 1: Y₁ = x + hγ f(t + γh, Y₁), from the explicit predictor with the last
@@ -214,14 +221,8 @@ impl Sdirk2 {
             let tr2 = sys
                 .state_jacobian(ti + h, &self.y2, &mut self.f, &mut self.jac)
                 .map_err(fail)?;
-            newton_matrix(n, hg, &self.j1, &mut self.m);
-            self.lu1
-                .factor(n, &self.m)
-                .map_err(|c| singular(ti, x, c))?;
-            newton_matrix(n, hg, &self.jac, &mut self.m);
-            self.lu2
-                .factor(n, &self.m)
-                .map_err(|c| singular(ti, x, c))?;
+            factor_newton(&mut self.lu1, &mut self.m, hg, &self.j1, ti, x)?;
+            factor_newton(&mut self.lu2, &mut self.m, hg, &self.jac, ti, x)?;
             // dY₁ = M₁⁻¹ q, then q ← M₂⁻¹ (q + h(1 − γ) J₁ dY₁).
             self.dy1.copy_from_slice(q);
             for c in self.dy1.chunks_exact_mut(n) {
@@ -303,10 +304,7 @@ impl Sdirk2 {
             let yv = if first { &self.y1 } else { &self.y2 };
             sys.state_jacobian(tc, yv, &mut self.f, &mut self.jac)
                 .map_err(|e| system_failure(ti, x, e))?;
-            newton_matrix(n, hg, &self.jac, &mut self.m);
-            self.newton
-                .factor(n, &self.m)
-                .map_err(|c| singular(ti, x, c))?;
+            factor_newton(&mut self.newton, &mut self.m, hg, &self.jac, ti, x)?;
             last = f64::INFINITY;
         }
         unreachable!("the loop returns on its second attempt")
