@@ -11,6 +11,9 @@
 //!   tangents move by the Jacobian or matrix-free by directional derivatives
 //!   ([`Tangents`]: `⌈k/4⌉` dual passes, no `n × n` matrix); a small system (`n` of 3,
 //!   4 or 12) with a full frame steps in stack arrays of constant length.
+//! - [`sparse`]: a system that declares which Jacobian entries can be non-zero
+//!   ([`Flow::sparsity`], with a banding order) gets coloured Jacobians and band LUs in
+//!   the implicit SDIRK2, whose cost is then linear in the state size.
 //! - [`engine`] owns the loop: [`flow_spectrum`] and [`map_spectrum`] (discrete QR method),
 //!   [`flow_max_exponent`] and [`map_max_exponent`] (two trajectories), with convergence
 //!   history, batch-means standard errors, the `trace J` check and the Kaplan–Yorke
@@ -62,6 +65,7 @@ pub mod linalg;
 pub mod reference_systems;
 pub mod scalar;
 pub mod series;
+pub mod sparse;
 pub mod system;
 pub mod system_file;
 

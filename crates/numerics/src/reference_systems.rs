@@ -155,6 +155,15 @@ impl Flow for Linear {
         }
         Ok(())
     }
+    /// The non-zeros of `A`, in the states' own order.
+    fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
+        let n = self.n;
+        let rows: Vec<Vec<usize>> = (0..n)
+            .map(|i| (0..n).filter(|&j| self.a[i * n + j] != 0.0).collect())
+            .collect();
+        let pattern = crate::sparse::Pattern::from_rows(&rows).expect("columns are below n");
+        Some(crate::sparse::Sparsity::natural(pattern))
+    }
 }
 
 /// `n` independent samples uniform on [0, 1) from a 64-bit LCG with `seed`: the noise

@@ -5,6 +5,7 @@
 
 use crate::error::RhsError;
 use crate::scalar::Scalar;
+use crate::sparse::Sparsity;
 
 /// A continuous-time system `dx/dt = f(x, t)` of dimension [`Flow::dim`].
 pub trait Flow {
@@ -14,6 +15,14 @@ pub trait Flow {
     /// system that can fail (a solve inside it) returns its error; the engine stops with
     /// [`NumericalError::System`](crate::NumericalError::System), the time and the state.
     fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError>;
+    /// Which entries of `∂f/∂x` can be non-zero, at any state and time, with an order of
+    /// the states in which the matrix is banded; `None` (the default) for dense. The
+    /// implicit stepper then forms the Jacobian in coloured passes and factors its Newton
+    /// matrix as a band. Every non-zero must be in the pattern: the stepper checks this
+    /// at its first state, and a system's tests should check it at many.
+    fn sparsity(&self) -> Option<Sparsity> {
+        None
+    }
 }
 
 /// A discrete-time system `x_{n+1} = g(x_n, n)` of dimension [`Map::dim`].

@@ -4,6 +4,7 @@
 use crate::error::RhsError;
 use crate::jacobian::{JacobianWorkspace, LANES, Lane};
 use crate::linalg::tangent_product;
+use crate::sparse::Sparsity;
 use crate::system::Flow;
 
 /// A first-order system `dy/dt = F(t, y)` on a flat vector, as the steppers see it.
@@ -32,6 +33,12 @@ pub trait Augmented {
         f: &mut [f64],
         jac: &mut [f64],
     ) -> Result<f64, RhsError>;
+    /// `f(t, x)` of the leading state in dual numbers (for a coloured Jacobian).
+    fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError>;
+    /// The leading state's Jacobian sparsity, if the system declares one.
+    fn state_sparsity(&self) -> Option<Sparsity> {
+        None
+    }
 }
 
 /// The Jacobian scratch an implicit stepper asks for, made on first use.
@@ -66,6 +73,12 @@ impl<S: Flow + ?Sized> Augmented for StateOnly<'_, S> {
     }
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
         self.sys.rhs(t, x, f)
+    }
+    fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_sparsity(&self) -> Option<Sparsity> {
+        self.sys.sparsity()
     }
     fn state_jacobian(
         &mut self,
@@ -206,6 +219,12 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
         self.sys.rhs(t, x, f)
     }
+    fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_sparsity(&self) -> Option<Sparsity> {
+        self.sys.sparsity()
+    }
     fn state_jacobian(
         &mut self,
         t: f64,
@@ -299,6 +318,13 @@ impl<S: Flow + ?Sized> Augmented for Pair<'_, S> {
     }
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
         self.eval(t, x, f).map(|_| ())
+    }
+    fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError> {
+        let n = self.sys.dim();
+        let (a, b) = x.split_at(n);
+        let (fa, fb) = f.split_at_mut(n);
+        self.sys.rhs(t, a, fa)?;
+        self.sys.rhs(t, b, fb)
     }
     /// Block-diagonal: each copy's Jacobian.
     fn state_jacobian(

@@ -5,7 +5,7 @@
 use super::augmented::workspace;
 use super::{Augmented, Tangents};
 use crate::error::RhsError;
-use crate::jacobian::JacobianWorkspace;
+use crate::jacobian::{JacobianWorkspace, Lane};
 use crate::scalar::Jet;
 use crate::system::Flow;
 
@@ -106,6 +106,9 @@ impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
         Ok(trace)
     }
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
+        self.sys.rhs(t, x, f)
+    }
+    fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError> {
         self.sys.rhs(t, x, f)
     }
     fn state_jacobian(

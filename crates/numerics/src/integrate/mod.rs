@@ -8,6 +8,7 @@
 mod augmented;
 mod dopri5;
 mod fixed;
+mod newton_matrix;
 mod rk4;
 mod sdirk2;
 
