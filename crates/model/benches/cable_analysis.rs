@@ -1,16 +1,13 @@
 //! Cost of a stability analysis on a lumped-mass cable against its node count: Case 1 for
 //! 20 s (about 4.5 s airborne, analysed twice: the flight and the takeoff phase), with the
 //! 12 largest exponents by directional tangents (cost linear in the state size) and with
-//! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (whose
-//! dense LU makes each step cubic in the state size).
+//! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (its
+//! Newton matrices factored as a band: linear in the state size too).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
 use tetherlyap_model::scenario::Scenario;
-use tetherlyap_model::scenario::{
-    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, LUMPED_DAMPING_RATIO, LumpedMassFile, ScenarioFile,
-    TetherFile,
-};
+use tetherlyap_model::scenario::{LumpedMassFile, ScenarioFile, TetherFile};
 use tetherlyap_numerics::{FixedStep, Tangents};
 
 /// The analysis, reduced to one number so that nothing is optimised away.
@@ -29,16 +26,7 @@ fn bench(c: &mut Criterion) {
     for nodes in [5, 10, 20, 40] {
         let mut f = ScenarioFile::paper();
         let cable = *f.tether.cable().unwrap();
-        f.tether = TetherFile::LumpedMass(LumpedMassFile {
-            cable,
-            length: 120.0,
-            stiffness: 1e5,
-            nodes,
-            damping_ratio: LUMPED_DAMPING_RATIO,
-            cd_normal: CABLE_CD_NORMAL,
-            cd_tangential: CABLE_CD_TANGENTIAL,
-            slack_damping: false,
-        });
+        f.tether = TetherFile::LumpedMass(LumpedMassFile::new(cable, 120.0, 1e5, nodes));
         f.sim.duration = 20.0;
         let s = f.build("bench").unwrap();
         let k12 = AnalysisSettings {
@@ -48,7 +36,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("k12_directional/N{nodes}"), |b| {
             b.iter(|| flight_sum(&s, &k12))
         });
-        if nodes <= 20 {
+        {
             let mut f = f.clone();
             f.sim.integrator = FixedStep::Sdirk2;
             let s = f.build("bench").unwrap();

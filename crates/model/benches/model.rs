@@ -5,8 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tetherlyap_model::scenario::{
-    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, ConstantTensionFile, FixedLengthFile,
-    LUMPED_DAMPING_RATIO, LumpedMassFile, Scenario, ScenarioFile, TetherFile,
+    ConstantTensionFile, FixedLengthFile, LumpedMassFile, Scenario, ScenarioFile, TetherFile,
 };
 use tetherlyap_model::simulate::simulate;
 use tetherlyap_numerics::Flow;
@@ -50,16 +49,7 @@ fn bench(c: &mut Criterion) {
         ),
     ];
     let lumped = |length: f64, nodes: usize| {
-        TetherFile::LumpedMass(LumpedMassFile {
-            cable: cab,
-            length,
-            stiffness: 2e5,
-            nodes,
-            damping_ratio: LUMPED_DAMPING_RATIO,
-            cd_normal: CABLE_CD_NORMAL,
-            cd_tangential: CABLE_CD_TANGENTIAL,
-            slack_damping: false,
-        })
+        TetherFile::LumpedMass(LumpedMassFile::new(cab, length, 2e5, nodes))
     };
     let mut g = c.benchmark_group("model");
     for (name, tether) in &variants {

@@ -130,6 +130,23 @@ pub struct LumpedMassFile {
     pub slack_damping: bool,
 }
 
+impl LumpedMassFile {
+    /// A chain of `nodes` point masses of `cable`, `length` (m) and `stiffness` (N), with
+    /// the default damping ratio and drag coefficients, slack segments carrying nothing.
+    pub fn new(cable: CableFile, length: f64, stiffness: f64, nodes: usize) -> Self {
+        Self {
+            cable,
+            length,
+            stiffness,
+            nodes,
+            damping_ratio: LUMPED_DAMPING_RATIO,
+            cd_normal: CABLE_CD_NORMAL,
+            cd_tangential: CABLE_CD_TANGENTIAL,
+            slack_damping: false,
+        }
+    }
+}
+
 /// Default damping ratio of a lumped-mass segment.
 pub const LUMPED_DAMPING_RATIO: f64 = 0.3;
 

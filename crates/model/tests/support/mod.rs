@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use tetherlyap_model::scenario::{
-    CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, CableFile, ConstantTensionFile, FixedLengthFile,
-    LUMPED_DAMPING_RATIO, LumpedMassFile, RotorsFile, Scenario, ScenarioFile, TetherFile,
+    CableFile, ConstantTensionFile, FixedLengthFile, LumpedMassFile, RotorsFile, Scenario,
+    ScenarioFile, TetherFile,
 };
 
 /// The `paper` preset changed by `change`, checked and built.
@@ -45,16 +45,7 @@ pub fn fixed_length(length: f64, stiffness: f64) -> TetherFile {
 
 /// A chain of `nodes` point masses, `length` (m), `stiffness` (N).
 pub fn lumped_mass(length: f64, stiffness: f64, nodes: usize) -> TetherFile {
-    TetherFile::LumpedMass(LumpedMassFile {
-        cable: cable(),
-        length,
-        stiffness,
-        nodes,
-        damping_ratio: LUMPED_DAMPING_RATIO,
-        cd_normal: CABLE_CD_NORMAL,
-        cd_tangential: CABLE_CD_TANGENTIAL,
-        slack_damping: false,
-    })
+    TetherFile::LumpedMass(LumpedMassFile::new(cable(), length, stiffness, nodes))
 }
 
 /// An open-loop schedule of rows `[t (s), rpm1, rpm2, rpm3, rpm4]`.
