@@ -60,6 +60,7 @@ pub mod rotors;
 pub mod scenario;
 pub mod schedule;
 pub mod simulate;
+pub mod sparsity;
 pub mod sweep;
 pub mod tether;
 pub mod trim;

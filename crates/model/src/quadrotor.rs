@@ -292,4 +292,9 @@ impl Flow for Quadrotor {
         ds[off..off + n].copy_from_slice(&dc[..n]);
         Ok(())
     }
+
+    /// Banded with a lumped-mass cable ([`crate::sparsity`]), dense otherwise.
+    fn sparsity(&self) -> Option<tetherlyap_numerics::sparse::Sparsity> {
+        crate::sparsity::of(self)
+    }
 }
