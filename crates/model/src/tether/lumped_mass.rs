@@ -3,8 +3,10 @@
 //! nodes. It adds `6N` states (node positions and velocities in E) after the vehicle's.
 //!
 //! Segment `j` joins node `j − 1` to node `j` (node 0 the winch, node `N + 1` the drone),
-//! rest length `l_s = L0/(N + 1)`; its tension is `EA (ℓ − l_s)/l_s + c ℓ̇` when stretched
-//! and zero when slack (a cable does not push). Each node carries `ρ s L0/(N + 1)`. Drag
+//! rest length `l_s = L0/(N + 1)`; its tension is `k δ + clamp(c ℓ̇, −k δ, 100 k δ)` when
+//! stretched by `δ = ℓ − l_s` (`k = EA/l_s`: never a push, and the damper's pull at most
+//! a hundred times the spring's, so the tension is continuous where a segment turns taut,
+//! as an implicit step needs), and zero when slack (a cable does not push). Each node carries `ρ s L0/(N + 1)`. Drag
 //! acts at the nodes on the air-relative velocity `v_rel = v − w` (wind included), split
 //! along the node's tangent `q` (the mean of its two segments' directions, as MoorDyn
 //! does) into a normal part `−½ ρ_a C_dn D l_s |v_n| v_n` on the projected area and a
@@ -98,11 +100,21 @@ impl LumpedMass {
         let e = [dp[0] / l, dp[1] / l, dp[2] / l];
         let rate = (vb[0] - va[0]) * e[0] + (vb[1] - va[1]) * e[1] + (vb[2] - va[2]) * e[2];
         let elastic = if taut { (l - ls) * self.spring() } else { z };
-        let t = elastic + rate * self.damper();
-        let t = if self.slack_damping || t.re() > 0.0 {
-            t
+        let damping = rate * self.damper();
+        let t = if self.slack_damping {
+            elastic + damping
         } else {
-            z
+            // Never a push, and a pull at most DAMPER_CAP times the spring's: the tension
+            // goes to zero continuously (Lipschitz) as the segment turns slack.
+            let cap = elastic * DAMPER_CAP;
+            let d = if damping.re() < -elastic.re() {
+                -elastic
+            } else if damping.re() > cap.re() {
+                cap
+            } else {
+                damping
+            };
+            elastic + d
         };
         ([e[0] * t, e[1] * t, e[2] * t], t)
     }
@@ -165,7 +177,7 @@ impl LumpedMass {
                 if k == 2 {
                     f -= T::from(m * self.gravity);
                     if self.ground && p[2].re() < 0.0 {
-                        f += -p[2] * k_ground - v[2] * c_ground;
+                        f += ground_reaction(-p[2], v[2], k_ground, c_ground);
                     }
                 }
                 dn[o + k] = v[k];
@@ -597,6 +609,32 @@ impl StaticScratch {
 }
 
 /// The cable's unit tangent at a node: the direction from its lower to its upper
+/// The largest pull of a segment's damper, relative to its spring's: it bites only where
+/// a barely taut segment snaps taut fast, and keeps the tension continuous there (a
+/// damper switched on at `ℓ = l_s` makes the tension jump, and an implicit step then has
+/// no solution as the cable is picked up).
+const DAMPER_CAP: f64 = 100.0;
+
+/// Depth (m) over which the ground's damping fades in below `z = 0`.
+const GROUND_RAMP: f64 = 5e-4;
+
+/// The ground's upward push (N) on a node `depth` (m) below `z = 0` moving up at `vz`
+/// (m/s): the spring `k depth` and the damper `−c vz`, the damper faded in over the first
+/// [`GROUND_RAMP`] of depth, the sum never pulling. So the force is continuous in the
+/// state (a damper switched on at `z = 0` would jump there, and an implicit step could
+/// then find no solution as a node lifts off); a resting node (`vz = 0`) feels the
+/// spring alone.
+#[inline]
+fn ground_reaction<T: Scalar>(depth: T, vz: T, k: f64, c: f64) -> T {
+    let fade = if depth.re() < GROUND_RAMP {
+        depth / GROUND_RAMP
+    } else {
+        T::from(1.0)
+    };
+    let f = depth * k - vz * c * fade;
+    if f.re() > 0.0 { f } else { T::from(0.0) }
+}
+
 /// neighbour (the mean of its two segments' directions, for equal segments).
 #[inline]
 fn tangent<T: Scalar>(lower: [T; 3], upper: [T; 3]) -> [T; 3] {
@@ -672,6 +710,27 @@ mod tests {
     }
 
     #[test]
+    fn the_ground_reaction_is_continuous_and_never_pulls() {
+        let (k, c) = (1.0e3, 50.0);
+        // Continuous at the surface whatever the velocity, and in depth across the ramp.
+        for vz in [-2.0, 0.0, 2.0] {
+            assert_eq!(ground_reaction(0.0, vz, k, c), 0.0);
+            let below = ground_reaction(1e-12, vz, k, c);
+            assert!(below.abs() < 1e-6, "{below}");
+            let (a, b) = (
+                ground_reaction(GROUND_RAMP * (1.0 - 1e-9), vz, k, c),
+                ground_reaction(GROUND_RAMP * (1.0 + 1e-9), vz, k, c),
+            );
+            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+        }
+        // Full spring-damper deeper down; at rest the spring alone.
+        assert_eq!(ground_reaction(0.01, -1.0, k, c), 0.01 * k + c);
+        assert_eq!(ground_reaction(0.01, 0.0, k, c), 0.01 * k);
+        // Rising fast out of the ground: the damper would pull, the ground does not.
+        assert_eq!(ground_reaction(0.01, 5.0, k, c), 0.0);
+    }
+
+    #[test]
     fn a_slack_segment_pushes_only_with_slack_damping() {
         let lm = tether(4);
         let ls = lm.segment();
@@ -681,6 +740,19 @@ mod tests {
         let (va, vb) = ([0.0; 3], [0.0, 0.0, -2.0]);
         let (f, t) = lm.segment_force(a, b, va, vb);
         assert_eq!((f, t), ([0.0; 3], 0.0));
+        // Slack and opening: nothing either. Turning taut while opening, the tension is
+        // continuous (the damper's pull is capped at DAMPER_CAP times the spring's), and
+        // the full damper acts once the spring is enough.
+        let opening = [0.0, 0.0, 2.0];
+        assert_eq!(lm.segment_force(a, b, va, opening).1, 0.0);
+        let at = |r: f64| lm.segment_force(a, [0.0, 0.0, r * ls], va, opening).1;
+        let k = lm.stiffness / ls;
+        assert!(at(1.0 - 1e-12) == 0.0);
+        assert!(at(1.0 + 1e-12) <= (1.0 + DAMPER_CAP) * k * 1e-12 * ls * 1.0001);
+        let stretch = 0.2 * c / k;
+        let want = k * stretch + 2.0 * c;
+        let got = at(1.0 + stretch / ls);
+        assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
         let md = LumpedMass {
             slack_damping: true,
             ..tether(4)
