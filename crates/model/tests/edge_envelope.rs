@@ -11,7 +11,10 @@
 //! 7. the lumped-mass tension converged like 1/N (the drone's half segment left out);
 //! 8. fixed-length and the lumped-mass start put the cable under ground;
 //! 9. fixed-length reported the unstretched length as the cable length;
-//! 12. Dryden's `u` lay along east whatever the mean wind.
+//! 12. Dryden's `u` lay along east whatever the mean wind;
+//! 13. SDIRK2 stopped as a cable of many nodes was picked up off the ground (the segment
+//!     damper's force jumped where a segment turned taut, the ground's where a node
+//!     lifted off: a stage equation with no solution).
 //!
 //! Items 10 (lyap's step) and 11 (phase detection) are tested in the CLI and the
 //! flight-log module.
@@ -519,5 +522,30 @@ fn dryden_turbulence_is_laid_along_the_mean_wind() {
     for t in [1.0, 7.3, 40.0] {
         let (a, b) = (d.velocity(t), east.velocity(t));
         assert!((a[0] + b[1]).abs() < 1e-12 && (a[1] - b[0]).abs() < 1e-12 && a[2] == b[2]);
+    }
+}
+
+// ---- 13. A cable of many nodes picked up off the ground -------------------------------
+
+#[test]
+fn sdirk2_picks_a_long_cable_up_off_the_ground() {
+    // Case 1 lifts off at 15 s; by 27 s (N = 40) and 19 s (N = 80) nodes have lifted off
+    // and segments turned taut, each of which stopped Newton before.
+    for (nodes, seconds) in [(40, 27.0), (80, 19.0)] {
+        let s = support::paper(|f| {
+            f.tether = support::lumped_mass(120.0, 1e5, nodes);
+            f.sim.integrator = tetherlyap_numerics::FixedStep::Sdirk2;
+            f.sim.duration = seconds;
+        });
+        let traj = simulate(&s.model, &s.x0, &s.sim, &mut ())
+            .unwrap_or_else(|f| panic!("N = {nodes}: {}", f.error));
+        let off = s.model.tether_offset();
+        let last = traj.states.last().unwrap();
+        let lifted = (0..nodes).filter(|i| last[off + 3 * i + 2] > 0.0).count();
+        assert!(last[2] > 5.0, "N = {nodes}: the drone is at {} m", last[2]);
+        assert!(
+            lifted > 5 && lifted < nodes,
+            "N = {nodes}: {lifted} nodes off the ground"
+        );
     }
 }
