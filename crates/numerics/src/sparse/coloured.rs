@@ -9,7 +9,8 @@ use crate::jacobian::{LANES, Lane};
 /// Reusable scratch for the Jacobian on one [`Pattern`] (allocated once).
 #[derive(Debug, Clone)]
 pub struct ColouredJacobian {
-    pattern: Pattern,
+    /// Storage index of each row's diagonal entry (for the trace).
+    diag: Vec<usize>,
     /// Inputs of each pass, seeded once (each evaluation writes only the real parts).
     passes: Vec<Vec<Lane>>,
     /// For each pass, the entries it yields: (storage index, row, lane).
@@ -44,7 +45,7 @@ impl ColouredJacobian {
             }
         }
         Self {
-            pattern: pattern.clone(),
+            diag: (0..n).map(|i| pattern.diagonal(i)).collect(),
             passes,
             yields,
             fd: vec![Lane::from(0.0); n],
@@ -80,7 +81,7 @@ impl ColouredJacobian {
                 }
             }
         }
-        Ok((0..x.len()).map(|i| values[self.pattern.diagonal(i)]).sum())
+        Ok(self.diag.iter().map(|&k| values[k]).sum())
     }
 }
 
