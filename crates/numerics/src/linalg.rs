@@ -70,67 +70,79 @@ impl Householder {
     /// writes the diagonal of `R` into `r_diag`, made non-negative by flipping the sign of
     /// the matching column of `Q` (so `Q` equals what Gram–Schmidt gives).
     pub fn factor(&mut self, a: &mut [f64], r_diag: &mut [f64]) {
-        let (n, k) = (self.n, self.k);
-        debug_assert_eq!(a.len(), n * k);
-        // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n].
-        for j in 0..k {
-            let (left, right) = a.split_at_mut((j + 1) * n);
-            let col = &mut left[j * n + j..];
-            let alpha = col[0];
-            let tail: f64 = col[1..].iter().map(|v| v * v).sum();
-            let norm = (alpha * alpha + tail).sqrt();
-            if norm == 0.0 || !norm.is_finite() {
-                r_diag[j] = norm;
-                col.fill(0.0);
-                continue;
-            }
-            let sign = if alpha >= 0.0 { 1.0 } else { -1.0 };
-            col[0] = alpha + sign * norm;
-            let vtv = col[0] * col[0] + tail;
-            let beta = 2.0 / vtv;
-            r_diag[j] = -sign * norm;
-            for c in 0..(k - j - 1) {
-                let other = &mut right[c * n + j..(c + 1) * n];
-                let w: f64 = col.iter().zip(other.iter()).map(|(v, o)| v * o).sum();
-                let f = beta * w;
-                for (o, v) in other.iter_mut().zip(col.iter()) {
-                    *o -= f * v;
-                }
+        // The small square frames are factored by the same code with constant bounds,
+        // which the compiler unrolls (the arithmetic, and so every bit, is the same).
+        let q = &mut self.q;
+        match (self.n, self.k) {
+            (3, 3) => factor_into(3, 3, q, a, r_diag),
+            (4, 4) => factor_into(4, 4, q, a, r_diag),
+            (n, k) => factor_into(n, k, q, a, r_diag),
+        }
+    }
+}
+
+/// [`Householder::factor`] with the sizes as arguments and `q` its scratch.
+#[inline(always)]
+fn factor_into(n: usize, k: usize, q: &mut [f64], a: &mut [f64], r_diag: &mut [f64]) {
+    debug_assert_eq!(a.len(), n * k);
+    // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n].
+    for j in 0..k {
+        let (left, right) = a.split_at_mut((j + 1) * n);
+        let col = &mut left[j * n + j..];
+        let alpha = col[0];
+        let tail: f64 = col[1..].iter().map(|v| v * v).sum();
+        let norm = (alpha * alpha + tail).sqrt();
+        if norm == 0.0 || !norm.is_finite() {
+            r_diag[j] = norm;
+            col.fill(0.0);
+            continue;
+        }
+        let sign = if alpha >= 0.0 { 1.0 } else { -1.0 };
+        col[0] = alpha + sign * norm;
+        let vtv = col[0] * col[0] + tail;
+        let beta = 2.0 / vtv;
+        r_diag[j] = -sign * norm;
+        for c in 0..(k - j - 1) {
+            let other = &mut right[c * n + j..(c + 1) * n];
+            let w: f64 = col.iter().zip(other.iter()).map(|(v, o)| v * o).sum();
+            let f = beta * w;
+            for (o, v) in other.iter_mut().zip(col.iter()) {
+                *o -= f * v;
             }
         }
-        // Thin Q = H_0 ... H_{k-1} [I; 0], accumulated backwards.
-        self.q.fill(0.0);
-        for j in 0..k {
-            self.q[j * n + j] = 1.0;
+    }
+    // Thin Q = H_0 ... H_{k-1} [I; 0], accumulated backwards.
+    q.fill(0.0);
+    for j in 0..k {
+        q[j * n + j] = 1.0;
+    }
+    for j in (0..k).rev() {
+        let v = &a[j * n + j..(j + 1) * n];
+        let vtv: f64 = v.iter().map(|x| x * x).sum();
+        if vtv == 0.0 {
+            continue;
         }
-        for j in (0..k).rev() {
-            let v = &a[j * n + j..(j + 1) * n];
-            let vtv: f64 = v.iter().map(|x| x * x).sum();
-            if vtv == 0.0 {
-                continue;
-            }
-            let beta = 2.0 / vtv;
-            for c in j..k {
-                let qc = &mut self.q[c * n + j..(c + 1) * n];
-                let w: f64 = v.iter().zip(qc.iter()).map(|(a, b)| a * b).sum();
-                let f = beta * w;
-                for (q, vv) in qc.iter_mut().zip(v) {
-                    *q -= f * vv;
-                }
+        let beta = 2.0 / vtv;
+        for c in j..k {
+            let qc = &mut q[c * n + j..(c + 1) * n];
+            let w: f64 = v.iter().zip(qc.iter()).map(|(a, b)| a * b).sum();
+            let f = beta * w;
+            for (q, vv) in qc.iter_mut().zip(v) {
+                *q -= f * vv;
             }
         }
-        for j in 0..k {
-            let qc = &self.q[j * n..(j + 1) * n];
-            let out = &mut a[j * n..(j + 1) * n];
-            if r_diag[j] < 0.0 {
-                r_diag[j] = -r_diag[j];
-                for (o, q) in out.iter_mut().zip(qc) {
-                    *o = -q;
-                }
-            } else {
-                for (o, q) in out.iter_mut().zip(qc) {
-                    *o = *q;
-                }
+    }
+    for j in 0..k {
+        let qc = &q[j * n..(j + 1) * n];
+        let out = &mut a[j * n..(j + 1) * n];
+        if r_diag[j] < 0.0 {
+            r_diag[j] = -r_diag[j];
+            for (o, q) in out.iter_mut().zip(qc) {
+                *o = -q;
+            }
+        } else {
+            for (o, q) in out.iter_mut().zip(qc) {
+                *o = *q;
             }
         }
     }

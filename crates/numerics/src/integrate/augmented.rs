@@ -1,7 +1,8 @@
 //! The flat systems the steppers integrate: state only, state plus tangent vectors, and a
 //! pair of trajectories.
 
-use crate::error::RhsError;
+use super::Rk4Span;
+use crate::error::{NumericalError, RhsError};
 use crate::jacobian::{JacobianWorkspace, LANES, Lane};
 use crate::linalg::tangent_product;
 use crate::sparse::Sparsity;
@@ -37,6 +38,17 @@ pub trait Augmented {
     fn state_lanes(&mut self, t: f64, x: &[Lane], f: &mut [Lane]) -> Result<(), RhsError>;
     /// The leading state's Jacobian sparsity, if the system declares one.
     fn state_sparsity(&self) -> Option<Sparsity> {
+        None
+    }
+    /// Takes `run.steps` classical RK4 steps of `y` in place on a path of the system's own
+    /// (stack arrays of constant length), with the generic loop's arithmetic in its order,
+    /// so the numbers are the same; `None` (the default) leaves them to [`super::Rk4`].
+    fn rk4_steps(
+        &mut self,
+        _run: &Rk4Span,
+        _y: &mut [f64],
+        _trace_integral: &mut f64,
+    ) -> Option<Result<(), NumericalError>> {
         None
     }
 }

@@ -3,8 +3,8 @@
 //! loops, the dual pass and the frame product have compile-time bounds and touch no heap.
 
 use super::augmented::workspace;
-use super::{Augmented, Tangents};
-use crate::error::RhsError;
+use super::{Augmented, Rk4Span, Tangents};
+use crate::error::{NumericalError, RhsError, check_state, system_failure};
 use crate::jacobian::{JacobianWorkspace, Lane};
 use crate::scalar::Jet;
 use crate::system::Flow;
@@ -51,6 +51,142 @@ impl<'a, S: Flow + ?Sized, const N: usize> FixedTangent<'a, S, N> {
     }
 }
 
+/// A point of the augmented system: the state and its frame, column `j` of the frame
+/// being `q[j]`.
+#[derive(Clone, Copy)]
+struct Point<const N: usize> {
+    x: [f64; N],
+    q: [[f64; N]; N],
+}
+
+impl<const N: usize> Point<N> {
+    const ZERO: Self = Self {
+        x: [0.0; N],
+        q: [[0.0; N]; N],
+    };
+
+    /// Reads `y = [x, q_1, …, q_N]`.
+    #[inline(always)]
+    fn load(y: &[f64]) -> Self {
+        let mut p = Self::ZERO;
+        p.x.copy_from_slice(&y[..N]);
+        for (j, c) in p.q.iter_mut().enumerate() {
+            c.copy_from_slice(&y[N * (1 + j)..N * (2 + j)]);
+        }
+        p
+    }
+
+    /// Writes `y = [x, q_1, …, q_N]`.
+    #[inline(always)]
+    fn store(&self, y: &mut [f64]) {
+        y[..N].copy_from_slice(&self.x);
+        for (j, c) in self.q.iter().enumerate() {
+            y[N * (1 + j)..N * (2 + j)].copy_from_slice(c);
+        }
+    }
+
+    /// Every component `v` becomes `g(v, o)` with `o` the matching one of `other`.
+    #[inline(always)]
+    fn update(&mut self, other: &Self, g: impl Fn(f64, f64) -> f64) {
+        for (v, o) in self.x.iter_mut().zip(&other.x) {
+            *v = g(*v, *o);
+        }
+        for (c, oc) in self.q.iter_mut().zip(&other.q) {
+            for (v, o) in c.iter_mut().zip(oc) {
+                *v = g(*v, *o);
+            }
+        }
+    }
+}
+
+impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
+    /// The augmented field at `p` into `d`; returns `trace J` (0 for directional tangents).
+    #[inline(always)]
+    fn field(&self, t: f64, p: &Point<N>, d: &mut Point<N>) -> Result<f64, RhsError> {
+        let mut xd = [Jet::<N>::from(0.0); N];
+        for i in 0..N {
+            xd[i].re = p.x[i];
+            if self.jacobian {
+                xd[i].du[i] = 1.0;
+            } else {
+                for j in 0..N {
+                    xd[i].du[j] = p.q[j][i];
+                }
+            }
+        }
+        let mut fd = [Jet::<N>::from(0.0); N];
+        self.sys.rhs(t, &xd, &mut fd)?;
+        for i in 0..N {
+            d.x[i] = fd[i].re;
+        }
+        if !self.jacobian {
+            for j in 0..N {
+                for i in 0..N {
+                    d.q[j][i] = fd[i].du[j];
+                }
+            }
+            return Ok(0.0);
+        }
+        // fd[i].du[l] = dF_i/dx_l: (J·Q)_{ij} = Σ_l J_il Q_lj.
+        let mut trace = 0.0;
+        for i in 0..N {
+            trace += fd[i].du[i];
+        }
+        for j in 0..N {
+            for i in 0..N {
+                let mut s = 0.0;
+                for l in 0..N {
+                    s += fd[i].du[l] * p.q[j][l];
+                }
+                d.q[j][i] = s;
+            }
+        }
+        Ok(trace)
+    }
+
+    /// RK4 on stack points: [`super::Rk4`]'s loop, component for component.
+    fn rk4(&self, run: &Rk4Span, y: &mut [f64], trace: &mut f64) -> Result<(), NumericalError> {
+        let mut p = Point::<N>::load(y);
+        let (h, hh, h6) = (run.h, 0.5 * run.h, run.h / 6.0);
+        let (mut k1, mut k2, mut k3, mut k4) = (Point::ZERO, Point::ZERO, Point::ZERO, Point::ZERO);
+        let mut ys;
+        for i in 0..run.steps {
+            let ti = run.t0 + i as f64 * h;
+            // A failure inside the system stops with the state at the start of the step.
+            let fail = |e, x: &[f64; N]| system_failure(ti, x, e);
+            let tr1 = self.field(ti, &p, &mut k1).map_err(|e| fail(e, &p.x))?;
+            ys = p;
+            ys.update(&k1, |y, k| y + hh * k);
+            let tr2 = self
+                .field(ti + hh, &ys, &mut k2)
+                .map_err(|e| fail(e, &p.x))?;
+            ys = p;
+            ys.update(&k2, |y, k| y + hh * k);
+            k1.update(&k2, |a, k| a + 2.0 * k); // k1 now accumulates the weighted sum
+            let tr3 = self
+                .field(ti + hh, &ys, &mut k3)
+                .map_err(|e| fail(e, &p.x))?;
+            ys = p;
+            ys.update(&k3, |y, k| y + h * k);
+            k1.update(&k3, |a, k| a + 2.0 * k);
+            let tr4 = self
+                .field(ti + h, &ys, &mut k4)
+                .map_err(|e| fail(e, &p.x))?;
+            k1.update(&k4, |a, k| a + k);
+            p.update(&k1, |y, k| y + h6 * k);
+            *trace += h6 * (tr1 + 2.0 * (tr2 + tr3) + tr4);
+            let tn = if i + 1 == run.steps {
+                run.t_end
+            } else {
+                ti + h
+            };
+            check_state(tn, &p.x, run.escape)?;
+        }
+        p.store(y);
+        Ok(())
+    }
+}
+
 impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
     #[inline(always)]
     fn len(&self) -> usize {
@@ -62,48 +198,18 @@ impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
     }
     #[inline(always)]
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
-        let (x, q) = y[..N * (1 + N)].split_at(N);
-        let (dx, dq) = dy[..N * (1 + N)].split_at_mut(N);
-        let mut xd = [Jet::<N>::from(0.0); N];
-        for i in 0..N {
-            xd[i].re = x[i];
-            if self.jacobian {
-                xd[i].du[i] = 1.0;
-            } else {
-                for j in 0..N {
-                    xd[i].du[j] = q[j * N + i];
-                }
-            }
-        }
-        let mut fd = [Jet::<N>::from(0.0); N];
-        self.sys.rhs(t, &xd, &mut fd)?;
-        for i in 0..N {
-            dx[i] = fd[i].re;
-        }
-        if !self.jacobian {
-            for j in 0..N {
-                for i in 0..N {
-                    dq[j * N + i] = fd[i].du[j];
-                }
-            }
-            return Ok(0.0);
-        }
-        // fd[i].du[l] = dF_i/dx_l: (J·Q)_{ij} = Σ_l J_il Q_lj.
-        let mut trace = 0.0;
-        for i in 0..N {
-            trace += fd[i].du[i];
-        }
-        for j in 0..N {
-            let col = &q[j * N..j * N + N];
-            for i in 0..N {
-                let mut s = 0.0;
-                for l in 0..N {
-                    s += fd[i].du[l] * col[l];
-                }
-                dq[j * N + i] = s;
-            }
-        }
+        let mut d = Point::ZERO;
+        let trace = self.field(t, &Point::load(y), &mut d)?;
+        d.store(dy);
         Ok(trace)
+    }
+    fn rk4_steps(
+        &mut self,
+        run: &Rk4Span,
+        y: &mut [f64],
+        trace_integral: &mut f64,
+    ) -> Option<Result<(), NumericalError>> {
+        Some(self.rk4(run, y, trace_integral))
     }
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
         self.sys.rhs(t, x, f)

@@ -16,7 +16,7 @@ pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
 pub(crate) use fixed::with_fixed_dims;
 pub use fixed::{FIXED_DIMS, FixedTangent};
-pub use rk4::{Rk4, step_within, steps_within};
+pub use rk4::{Rk4, Rk4Span, step_within, steps_within};
 pub use sdirk2::Sdirk2;
 
 use crate::error::NumericalError;

@@ -15,6 +15,22 @@ pub fn steps_within(dt: f64, span: f64) -> u64 {
     ((span / dt) - 1e-9).ceil().max(1.0) as u64
 }
 
+/// A run of equal RK4 steps, as [`Rk4`] hands it to a system with its own fixed-size path
+/// ([`Augmented::rk4_steps`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Rk4Span {
+    /// Start time (time units).
+    pub t0: f64,
+    /// Step (time units).
+    pub h: f64,
+    /// Number of steps.
+    pub steps: u64,
+    /// End time, `t0 + steps·h` up to rounding (time units): where the last step lands.
+    pub t_end: f64,
+    /// Escape radius the state is checked against after every step.
+    pub escape: f64,
+}
+
 /// Fixed-step RK4; scratch is sized on first use and reused.
 #[derive(Debug, Clone)]
 pub struct Rk4 {
@@ -56,6 +72,44 @@ impl Stepper for Rk4 {
         escape: f64,
     ) -> Result<u64, NumericalError> {
         let len = sys.len();
+        let span = t_end - *t;
+        if span <= 0.0 {
+            return Ok(0);
+        }
+        // Equal steps that land exactly on t_end.
+        let steps = steps_within(self.dt, span);
+        let h = span / steps as f64;
+        let state_len = sys.state_len();
+        let y = &mut y[..len];
+        let run = Rk4Span {
+            t0: *t,
+            h,
+            steps,
+            t_end,
+            escape,
+        };
+        match sys.rk4_steps(&run, y, trace_integral) {
+            Some(done) => done?,
+            None => self.steps(sys, &run, y, trace_integral)?,
+        }
+        check_augmented(t_end, y, state_len, escape)?;
+        *t = t_end;
+        Ok(steps)
+    }
+
+    fn invalidate(&mut self) {}
+}
+
+impl Rk4 {
+    /// The generic loop: `run.steps` steps on the flat vector `y`.
+    fn steps<A: Augmented>(
+        &mut self,
+        sys: &mut A,
+        run: &Rk4Span,
+        y: &mut [f64],
+        trace_integral: &mut f64,
+    ) -> Result<(), NumericalError> {
+        let len = y.len();
         for b in [
             &mut self.k1,
             &mut self.k2,
@@ -65,17 +119,9 @@ impl Stepper for Rk4 {
         ] {
             ensure_len(b, len);
         }
-        let span = t_end - *t;
-        if span <= 0.0 {
-            return Ok(0);
-        }
-        // Equal steps that land exactly on t_end.
-        let steps = steps_within(self.dt, span);
-        let h = span / steps as f64;
-        let t0 = *t;
-        let (hh, h6) = (0.5 * h, h / 6.0);
         let state_len = sys.state_len();
-        let y = &mut y[..len];
+        let (t0, h, steps, t_end, escape) = (run.t0, run.h, run.steps, run.t_end, run.escape);
+        let (hh, h6) = (0.5 * h, h / 6.0);
         let (k1, k2, k3) = (
             &mut self.k1[..len],
             &mut self.k2[..len],
@@ -109,10 +155,6 @@ impl Stepper for Rk4 {
             let tn = if i + 1 == steps { t_end } else { ti + h };
             crate::error::check_state(tn, &y[..state_len], escape)?;
         }
-        check_augmented(t_end, y, state_len, escape)?;
-        *t = t_end;
-        Ok(steps)
+        Ok(())
     }
-
-    fn invalidate(&mut self) {}
 }
