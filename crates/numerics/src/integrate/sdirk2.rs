@@ -15,7 +15,9 @@ use crate::error::{NumericalError, StateDump, system_failure};
 
 /// The diagonal coefficient `γ = 1 − 1/√2`.
 const GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
-/// Newton stops when its update is below this relative to `1 + max |Y|`.
+/// Newton stops when its update, or the part of it still to go as estimated from the
+/// observed rate of convergence θ (`θ/(1 − θ)` times the update), is below this relative
+/// to `1 + max |Y|`.
 const NEWTON_TOL: f64 = 1e-11;
 /// Newton iterations on one matrix before it is rebuilt at the current iterate.
 const NEWTON_ITER: usize = 10;
@@ -310,7 +312,7 @@ impl Sdirk2 {
 impl Sdirk2 {
     /// Solves stage `Y = a + hγ f(tc, Y)` (into `y1` for the first stage, `y2` for the
     /// second) by simplified Newton on the current matrix, rebuilding it at the iterate
-    /// once if the iteration stalls or diverges (then it returns `true`). `ti`, `x`: the
+    /// once if the iteration stalls or diverges (θ ≥ 1; then it returns `true`). `ti`, `x`: the
     /// step's start, for errors.
     fn newton<A: Augmented>(
         &mut self,
@@ -325,6 +327,8 @@ impl Sdirk2 {
         let hg = self.newton_hg;
         let mut last = f64::INFINITY;
         for attempt in 0..2 {
+            // The previous update's size, relative to `1 + max |Y|`.
+            let mut previous = f64::NAN;
             for _ in 0..NEWTON_ITER {
                 let yv = if first { &mut self.y1 } else { &mut self.y2 };
                 sys.state_rhs(tc, yv, &mut self.f)
@@ -339,16 +343,21 @@ impl Sdirk2 {
                     step = step.max(self.r[j].abs());
                     size = size.max(yv[j].abs());
                 }
-                if !step.is_finite() {
-                    break;
-                }
-                if step <= NEWTON_TOL * (1.0 + size) {
-                    return Ok(attempt == 1);
-                }
-                if step > last {
+                let update = step / (1.0 + size);
+                if !update.is_finite() {
                     break;
                 }
                 last = step;
+                // Linear convergence at the rate θ leaves θ/(1 − θ) of the last update
+                // still to go: stop when that, or the update itself, is below tolerance.
+                let theta = update / previous; // NaN after the first update: no rate yet
+                if theta >= 1.0 {
+                    break;
+                }
+                if update <= NEWTON_TOL || theta / (1.0 - theta) * update <= NEWTON_TOL {
+                    return Ok(attempt == 1);
+                }
+                previous = update;
             }
             if attempt == 1 {
                 return Err(NumericalError::ImplicitStep {

@@ -2,8 +2,10 @@
 //! against the dense one, and the errors.
 use super::*;
 use crate::engine::{SpectrumConfig, flow_spectrum};
+use crate::error::RhsError;
 use crate::integrate::{IntegratorConfig, StateOnly, Tangents, WithTangent};
 use crate::reference_systems::{Linear, Lorenz};
+use crate::system::Flow;
 
 /// The stability function of the scheme, `R(z) = (1 + (1 − 2γ) z)/(1 − γ z)²`.
 fn r(z: f64) -> f64 {
@@ -89,6 +91,44 @@ fn the_tangent_is_the_derivative_of_the_discrete_step() {
     for (u, v) in y[..3].iter().zip(flow(x0)) {
         assert!((u - v).abs() < 1e-9);
     }
+}
+
+/// `dy/dt = −y²`, whose stage equations `hγ Y² + Y − a = 0` have closed-form roots.
+struct Riccati;
+
+impl Flow for Riccati {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs<T: crate::scalar::Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) -> Result<(), RhsError> {
+        d[0] = -(x[0] * x[0]);
+        Ok(())
+    }
+}
+
+#[test]
+fn newton_converges_the_stages_to_their_closed_form_roots() {
+    // A long step (hγx ≈ 0.3) on a nonlinear flow: Newton, on the matrix of the step's
+    // start, converges linearly and stops on its rate estimate; the step must still be
+    // the exact root of both stage equations.
+    let (x0, h) = (10.0, 0.1);
+    let hg = h * GAMMA;
+    let root = |a: f64| (-1.0 + (1.0 + 4.0 * hg * a).sqrt()) / (2.0 * hg);
+    let y1 = root(x0);
+    let want = root(x0 - (h - hg) * y1 * y1);
+    let mut x = vec![x0];
+    let (mut t, mut tr) = (0.0, 0.0);
+    Sdirk2::new(h)
+        .advance(
+            &mut StateOnly::new(&Riccati),
+            &mut t,
+            &mut x,
+            h,
+            &mut tr,
+            1e9,
+        )
+        .unwrap();
+    assert!((x[0] - want).abs() < 1e-10, "{} vs {want}", x[0]);
 }
 
 #[test]

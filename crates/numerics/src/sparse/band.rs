@@ -151,7 +151,7 @@ impl BandLu {
             let cmax = (i + l + u).min(n - 1);
             let d = self.at(i, i);
             let row = &self.band[d + 1..d + 1 + (cmax - i)];
-            let s: f64 = row.iter().zip(&x[i + 1..=cmax]).map(|(a, b)| a * b).sum();
+            let s = dot(row, &x[i + 1..=cmax]);
             x[i] = (x[i] - s) / self.band[d];
         }
         for (xa, &s) in x.iter().zip(&self.order) {
@@ -221,6 +221,25 @@ impl BandLu {
         }
         self.x = x;
     }
+}
+
+/// `a · b` (equal lengths) in four interleaved partial sums: independent additions, so
+/// the back substitution is not bound by the latency of one long chain.
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (ac, ar) = a.as_chunks::<4>();
+    let (bc, br) = b.as_chunks::<4>();
+    let mut acc = [0.0; 4];
+    for (x, y) in ac.iter().zip(bc) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ar.iter().zip(br) {
+        s += x * y;
+    }
+    s
 }
 
 #[cfg(test)]
