@@ -19,6 +19,12 @@ const GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
 /// observed rate of convergence θ (`θ/(1 − θ)` times the update), is below this relative
 /// to `1 + max |Y|`.
 const NEWTON_TOL: f64 = 1e-11;
+/// A Newton matrix made for `hγ` serves a step whose `hγ` differs by at most this,
+/// relatively (equal steps that differ in their last bits, as `t1 − t0` gives them).
+const HG_SLACK: f64 = 1e-9;
+/// A stage that converged at a rate slower than this has the matrix rebuilt at the
+/// next step's start (without tangents the matrix is otherwise kept from step to step).
+const THETA_REFRESH: f64 = 0.3;
 /// Newton iterations on one matrix before it is rebuilt at the current iterate.
 const NEWTON_ITER: usize = 10;
 
@@ -246,7 +252,7 @@ impl Sdirk2 {
         let k = q.len() / n.max(1);
         let hg = h * GAMMA;
         let fail = |e| system_failure(ti, x, e);
-        if self.newton_hg != hg {
+        if !(self.newton_hg > 0.0 && (self.newton_hg - hg).abs() <= HG_SLACK * hg) {
             lin.algebra
                 .jacobian(sys, ti, x, &mut self.f, &mut self.jac)
                 .map_err(fail)?;
@@ -259,7 +265,7 @@ impl Sdirk2 {
         for j in 0..n {
             self.y1[j] = x[j] + hg * self.f[j];
         }
-        self.newton(lin, sys, ti, ti + hg, x, true)?;
+        self.newton(lin, sys, ti, ti + hg, hg, x, true)?;
         let tr1 = if k > 0 {
             lin.algebra
                 .jacobian(sys, ti + hg, &self.y1, &mut self.f1, &mut self.j1)
@@ -279,7 +285,7 @@ impl Sdirk2 {
             factor_newton(&lin.algebra, &mut lin.lu1, hg, &self.j1, ti, x)?;
             std::mem::swap(&mut lin.newton, &mut lin.lu1);
         }
-        let rebuilt = self.newton(lin, sys, ti, ti + h, x, false)?;
+        let rebuilt = self.newton(lin, sys, ti, ti + h, hg, x, false)?;
         if k > 0 {
             let tr2 = lin
                 .algebra
@@ -314,17 +320,18 @@ impl Sdirk2 {
     /// second) by simplified Newton on the current matrix, rebuilding it at the iterate
     /// once if the iteration stalls or diverges (θ ≥ 1; then it returns `true`). `ti`, `x`: the
     /// step's start, for errors.
+    #[allow(clippy::too_many_arguments)]
     fn newton<A: Augmented>(
         &mut self,
         lin: &mut Linear,
         sys: &mut A,
         ti: f64,
         tc: f64,
+        hg: f64,
         x: &[f64],
         first: bool,
     ) -> Result<bool, NumericalError> {
         let n = x.len();
-        let hg = self.newton_hg;
         let mut last = f64::INFINITY;
         for attempt in 0..2 {
             // The previous update's size, relative to `1 + max |Y|`.
@@ -355,6 +362,9 @@ impl Sdirk2 {
                     break;
                 }
                 if update <= NEWTON_TOL || theta / (1.0 - theta) * update <= NEWTON_TOL {
+                    if theta > THETA_REFRESH {
+                        self.newton_hg = 0.0; // slow: a fresh matrix at the next step
+                    }
                     return Ok(attempt == 1);
                 }
                 previous = update;
@@ -380,6 +390,7 @@ impl Sdirk2 {
                 .jacobian(sys, tc, yv, &mut self.f, &mut self.jac)
                 .map_err(|e| system_failure(ti, x, e))?;
             factor_newton(&lin.algebra, &mut lin.newton, hg, &self.jac, ti, x)?;
+            self.newton_hg = hg;
             last = f64::INFINITY;
         }
         unreachable!("the loop returns on its second attempt")
