@@ -46,6 +46,8 @@ pub struct Sdirk2 {
     linear: Option<Box<Linear>>,
     /// The `hγ` the Newton matrix was built for (0: none).
     newton_hg: f64,
+    /// A stage of the last step converged slower than [`THETA_REFRESH`].
+    slow: bool,
     jac: Vec<f64>,
     j1: Vec<f64>,
     f: Vec<f64>,
@@ -65,6 +67,7 @@ impl Sdirk2 {
             dt,
             linear: None,
             newton_hg: 0.0,
+            slow: false,
             jac: Vec::new(),
             j1: Vec::new(),
             f: Vec::new(),
@@ -252,6 +255,11 @@ impl Sdirk2 {
         let k = q.len() / n.max(1);
         let hg = h * GAMMA;
         let fail = |e| system_failure(ti, x, e);
+        // Without tangents the matrix is kept until a stage converges slowly; with them,
+        // each step ends with a fresh one (M₂).
+        if std::mem::take(&mut self.slow) && k == 0 {
+            self.newton_hg = 0.0;
+        }
         if !(self.newton_hg > 0.0 && (self.newton_hg - hg).abs() <= HG_SLACK * hg) {
             lin.algebra
                 .jacobian(sys, ti, x, &mut self.f, &mut self.jac)
@@ -362,9 +370,7 @@ impl Sdirk2 {
                     break;
                 }
                 if update <= NEWTON_TOL || theta / (1.0 - theta) * update <= NEWTON_TOL {
-                    if theta > THETA_REFRESH {
-                        self.newton_hg = 0.0; // slow: a fresh matrix at the next step
-                    }
+                    self.slow |= theta > THETA_REFRESH;
                     return Ok(attempt == 1);
                 }
                 previous = update;
