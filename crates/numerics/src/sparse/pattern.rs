@@ -110,20 +110,36 @@ impl Pattern {
 
     /// `out = J · Q` for `J` given by its `values` on this pattern and `Q`, `out`
     /// column-major `n × k`.
+    ///
+    /// A row is taken against up to four columns of `Q` at once: their sums
+    /// are independent, so they do not wait on each other's additions, and each is formed
+    /// in the row's order, exactly as one column at a time would form it.
     pub fn product(&self, values: &[f64], q: &[f64], out: &mut [f64]) {
         let n = self.dim();
-        for (qc, oc) in q.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
-            for (i, o) in oc.iter_mut().enumerate() {
+        if n == 0 {
+            return;
+        }
+        let k = q.len() / n;
+        for c0 in (0..k).step_by(PRODUCT_COLUMNS) {
+            let w = (k - c0).min(PRODUCT_COLUMNS);
+            for i in 0..n {
                 let r = self.row_range(i);
-                *o = self.cols[r.clone()]
-                    .iter()
-                    .zip(&values[r])
-                    .map(|(&j, v)| v * qc[j])
-                    .sum();
+                let mut acc = [-0.0f64; PRODUCT_COLUMNS];
+                for (&j, v) in self.cols[r.clone()].iter().zip(&values[r]) {
+                    for (c, a) in acc[..w].iter_mut().enumerate() {
+                        *a += v * q[(c0 + c) * n + j];
+                    }
+                }
+                for (c, a) in acc[..w].iter().enumerate() {
+                    out[(c0 + c) * n + i] = *a;
+                }
             }
         }
     }
 }
+
+/// How many columns [`Pattern::product`] carries through a row together.
+const PRODUCT_COLUMNS: usize = 4;
 
 /// A Jacobian pattern together with an order of the states (`order[a]` is the state at
 /// position `a`) in which the matrix is banded.
@@ -270,5 +286,43 @@ mod tests {
         let mut out = [0.0; 6];
         p.product(&v, &q, &mut out);
         assert_eq!(out, [2.0, 0.0, -6.0, 2.0, 14.0, 12.0]);
+    }
+
+    #[test]
+    fn the_product_is_the_dense_one_for_any_number_of_columns() {
+        // Widths around the columns carried together: fewer, as many, one more, several.
+        let n = 23;
+        let noise = crate::reference_systems::white_noise(n * n + n * 9, 5);
+        let rows: Vec<Vec<usize>> = (0..n)
+            .map(|i| (0..n).filter(|j| noise[i * n + j] < 0.3).collect())
+            .collect();
+        let p = Pattern::from_rows(&rows).unwrap();
+        let values: Vec<f64> = (0..p.nnz()).map(|e| noise[e] - 0.5).collect();
+        let mut dense = vec![0.0; n * n];
+        for i in 0..n {
+            for (e, &j) in p.row_range(i).zip(p.row(i)) {
+                dense[i * n + j] = values[e];
+            }
+        }
+        for k in [
+            1,
+            PRODUCT_COLUMNS,
+            PRODUCT_COLUMNS + 1,
+            2 * PRODUCT_COLUMNS + 1,
+        ] {
+            let q: Vec<f64> = noise[n * n..n * n + n * k].to_vec();
+            let mut out = vec![f64::NAN; n * k];
+            p.product(&values, &q, &mut out);
+            for c in 0..k {
+                for i in 0..n {
+                    let want: f64 = (0..n).map(|j| dense[i * n + j] * q[c * n + j]).sum();
+                    let got = out[c * n + i];
+                    assert!(
+                        (got - want).abs() < 1e-13,
+                        "k {k}, ({i}, {c}): {got} vs {want}"
+                    );
+                }
+            }
+        }
     }
 }
