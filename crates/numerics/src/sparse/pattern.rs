@@ -122,12 +122,15 @@ impl Pattern {
         let k = q.len() / n;
         for c0 in (0..k).step_by(PRODUCT_COLUMNS) {
             let w = (k - c0).min(PRODUCT_COLUMNS);
+            // The chunk's columns, padded with the last one (its sums are dropped).
+            let cols: [&[f64]; PRODUCT_COLUMNS] =
+                std::array::from_fn(|c| &q[(c0 + c.min(w - 1)) * n..][..n]);
             for i in 0..n {
                 let r = self.row_range(i);
                 let mut acc = [-0.0f64; PRODUCT_COLUMNS];
                 for (&j, v) in self.cols[r.clone()].iter().zip(&values[r]) {
-                    for (c, a) in acc[..w].iter_mut().enumerate() {
-                        *a += v * q[(c0 + c) * n + j];
+                    for (a, col) in acc.iter_mut().zip(&cols) {
+                        *a += v * col[j];
                     }
                 }
                 for (c, a) in acc[..w].iter().enumerate() {
