@@ -5,7 +5,9 @@
 //! `i − 1 … i + 1`; the last node's also on the drone's position and velocity (the body's
 //! first nine states); the body's accelerations on the last node; the vehicle's states
 //! on one another. With 12 vehicle states the bandwidths are 14 below and 11 above the
-//! diagonal, whatever the number of nodes.
+//! diagonal, whatever the number of nodes. The nodes' positions are second-order states
+//! (`ṙ = v`), so the Newton matrix reduces to the velocities and the vehicle, block
+//! tridiagonal with a 3 × 3 block per node.
 
 use crate::quadrotor::Quadrotor;
 use crate::tether::Tether;
@@ -40,8 +42,8 @@ pub fn of(model: &Quadrotor) -> Option<Sparsity> {
         rows[r].extend(pos(nodes - 1).chain(vel(nodes - 1)));
     }
     for i in 0..nodes {
-        for r in pos(i) {
-            rows[r].extend(vel(i));
+        for (r, v) in pos(i).zip(vel(i)) {
+            rows[r].push(v);
         }
         let near = i.saturating_sub(1)..(i + 2).min(nodes);
         for r in vel(i) {
@@ -58,7 +60,12 @@ pub fn of(model: &Quadrotor) -> Option<Sparsity> {
         .flat_map(|i| pos(i).chain(vel(i)))
         .chain(vehicle)
         .collect();
-    Some(Sparsity::new(pattern, order).expect("the order lists every state once"))
+    let second_order = (0..nodes).flat_map(|i| pos(i).zip(vel(i))).collect();
+    Some(
+        Sparsity::new(pattern, order)
+            .and_then(|s| s.with_second_order(second_order))
+            .expect("the order lists every state once, and ṙ = v"),
+    )
 }
 
 #[cfg(test)]
@@ -102,6 +109,9 @@ mod tests {
                     }
                 }
                 let jac = jacobian(model, *t, &x).unwrap();
+                for &(p, v) in &sp.second_order {
+                    assert_eq!((jac[p * n + p], jac[p * n + v]), (0.0, 1.0), "ṙ = v at {p}");
+                }
                 for i in 0..n {
                     for j in 0..n {
                         if jac[i * n + j] != 0.0 {
@@ -138,5 +148,58 @@ mod tests {
         assert!(vehicle > 16, "{vehicle} vehicle states");
         let band = lag.model.sparsity().unwrap().bandwidths();
         assert_eq!(band, (vehicle - 1, vehicle - 1));
+    }
+
+    /// The model declaring its pattern but not its second-order states (the band path).
+    struct BandOnly<'a>(&'a Quadrotor);
+    impl Flow for BandOnly<'_> {
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn rhs<T: tetherlyap_numerics::Scalar>(
+            &self,
+            t: f64,
+            x: &[T],
+            d: &mut [T],
+        ) -> Result<(), tetherlyap_numerics::RhsError> {
+            self.0.rhs(t, x, d)
+        }
+        fn sparsity(&self) -> Option<Sparsity> {
+            let s = self.0.sparsity()?;
+            Sparsity::new(s.pattern, s.order).ok()
+        }
+    }
+
+    #[test]
+    fn the_reduced_newton_matrix_gives_the_band_paths_spectrum() {
+        use tetherlyap_numerics::engine::{SpectrumConfig, flow_spectrum};
+        use tetherlyap_numerics::integrate::IntegratorConfig;
+        // The cable hanging in the wind from a hovering drone, partly on the ground.
+        let s = with_cable(ScenarioFile::paper(), 20, 0.0, 1.0);
+        let sp = s.model.sparsity().unwrap();
+        assert_eq!(sp.second_order.len(), 60);
+        let reduced = tetherlyap_numerics::sparse::ReducedLu::new(&sp);
+        assert_eq!(reduced.reduced_dim(), s.model.dim() - 60);
+        // One 3 × 3 block per node (the first split 1 + 5 by the search), the vehicle's
+        // nine kinematic states, then the rest of the vehicle.
+        let mut want = vec![1, 5];
+        want.extend([3; 18]);
+        want.extend([9, s.model.dim() - 60 - 69]);
+        assert_eq!(reduced.block_sizes(), want);
+        let cfg = SpectrumConfig {
+            transient: 0.0,
+            time: 0.4,
+            tau: 0.02,
+            exponents: Some(8),
+            ..Default::default()
+        };
+        let integ = IntegratorConfig::Sdirk2 { dt: 0.002 };
+        let x0 = &s.x0;
+        let a = flow_spectrum(&s.model, 0.0, x0, &cfg, &integ, &mut ()).unwrap();
+        let b = flow_spectrum(&BandOnly(&s.model), 0.0, x0, &cfg, &integ, &mut ()).unwrap();
+        for (x, y) in a.exponents.iter().zip(&b.exponents) {
+            assert!((x - y).abs() < 1e-6 * y.abs().max(1.0), "{x} vs {y}");
+        }
+        assert!((a.sum - b.sum).abs() < 1e-8 * b.sum.abs().max(1.0));
     }
 }

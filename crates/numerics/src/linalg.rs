@@ -207,41 +207,8 @@ impl Lu {
             self.a = vec![0.0; n * n];
             self.piv = vec![0; n];
         }
-        let a = &mut self.a;
-        a.copy_from_slice(&m[..n * n]);
-        for j in 0..n {
-            let mut p = j;
-            let mut best = a[j * n + j].abs();
-            for i in (j + 1)..n {
-                let v = a[i * n + j].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if !(best > 0.0 && best.is_finite()) {
-                return Err(j);
-            }
-            self.piv[j] = p;
-            if p != j {
-                for c in 0..n {
-                    a.swap(j * n + c, p * n + c);
-                }
-            }
-            let inv = 1.0 / a[j * n + j];
-            let (top, rest) = a.split_at_mut((j + 1) * n);
-            let pivot_row = &top[j * n..(j + 1) * n];
-            for row in rest.chunks_exact_mut(n) {
-                let l = row[j] * inv;
-                row[j] = l;
-                if l != 0.0 {
-                    for (r, u) in row[j + 1..].iter_mut().zip(&pivot_row[j + 1..]) {
-                        *r -= l * u;
-                    }
-                }
-            }
-        }
-        Ok(())
+        self.a.copy_from_slice(&m[..n * n]);
+        lu_in_place(n, &mut self.a, &mut self.piv)
     }
 
     /// Solves `M x = b` in place (`b` becomes `x`) with the last factorisation.
@@ -264,6 +231,92 @@ impl Lu {
                 .sum();
             b[i] = (b[i] - s) / row[i];
         }
+    }
+}
+
+/// LU with partial pivoting of the row-major `n × n` matrix `a` in place (the
+/// multipliers below the diagonal, `U` on and above it; `piv[j]` the row swapped with `j`
+/// at step `j`); `Err(j)` if column `j` has no non-zero finite pivot.
+pub(crate) fn lu_in_place(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<(), usize> {
+    for j in 0..n {
+        let mut p = j;
+        let mut best = a[j * n + j].abs();
+        for i in (j + 1)..n {
+            let v = a[i * n + j].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 0.0 && best.is_finite()) {
+            return Err(j);
+        }
+        piv[j] = p;
+        if p != j {
+            for c in 0..n {
+                a.swap(j * n + c, p * n + c);
+            }
+        }
+        let inv = 1.0 / a[j * n + j];
+        let (top, rest) = a[..n * n].split_at_mut((j + 1) * n);
+        let pivot_row = &top[j * n..(j + 1) * n];
+        for row in rest.chunks_exact_mut(n) {
+            let l = row[j] * inv;
+            row[j] = l;
+            if l != 0.0 {
+                for (r, u) in row[j + 1..].iter_mut().zip(&pivot_row[j + 1..]) {
+                    *r -= l * u;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves `M X = B` in place for `k` right-hand sides, `B` row-major `n × k` (row `i`
+/// holds the `i`-th component of every vector), with `M` factored by [`lu_in_place`]:
+/// each operation is a `k`-long update.
+pub(crate) fn lu_solve_rows(n: usize, a: &[f64], piv: &[usize], b: &mut [f64], k: usize) {
+    match n {
+        1 => solve_rows_body(1, a, piv, b, k),
+        2 => solve_rows_body(2, a, piv, b, k),
+        3 => solve_rows_body(3, a, piv, b, k),
+        _ => solve_rows_body(n, a, piv, b, k),
+    }
+}
+
+/// [`lu_solve_rows`]' body, inlined with the sizes the caller knows (so a 3 × 3 block
+/// unrolls).
+#[inline(always)]
+fn solve_rows_body(n: usize, a: &[f64], piv: &[usize], b: &mut [f64], k: usize) {
+    for (j, &p) in piv[..n].iter().enumerate() {
+        if p != j {
+            for c in 0..k {
+                b.swap(j * k + c, p * k + c);
+            }
+        }
+    }
+    for i in 1..n {
+        let (head, tail) = b.split_at_mut(i * k);
+        let bi = &mut tail[..k];
+        for (j, bj) in head.chunks_exact(k).enumerate() {
+            let l = a[i * n + j];
+            if l != 0.0 {
+                bi.iter_mut().zip(bj).for_each(|(v, w)| *v -= l * w);
+            }
+        }
+    }
+    for i in (0..n).rev() {
+        let (head, tail) = b[..n * k].split_at_mut((i + 1) * k);
+        let bi = &mut head[i * k..];
+        for (j, bj) in tail.chunks_exact(k).enumerate() {
+            let u = a[i * n + i + 1 + j];
+            if u != 0.0 {
+                bi.iter_mut().zip(bj).for_each(|(v, w)| *v -= u * w);
+            }
+        }
+        let inv = 1.0 / a[i * n + i];
+        bi.iter_mut().for_each(|v| *v *= inv);
     }
 }
 

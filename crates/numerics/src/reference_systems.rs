@@ -155,14 +155,26 @@ impl Flow for Linear {
         }
         Ok(())
     }
-    /// The non-zeros of `A`, in the states' own order.
+    /// The non-zeros of `A`, in the states' own order; a row that is a unit vector
+    /// `e_v` (`ẋᵢ = x_v`) declares `i` a second-order state unless `v` is one itself.
     fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
         let n = self.n;
         let rows: Vec<Vec<usize>> = (0..n)
             .map(|i| (0..n).filter(|&j| self.a[i * n + j] != 0.0).collect())
             .collect();
+        let unit = |i: usize| match rows[i][..] {
+            [v] if v != i && self.a[i * n + v] == 1.0 => Some(v),
+            _ => None,
+        };
+        let pairs = (0..n)
+            .filter_map(|i| unit(i).map(|v| (i, v)))
+            .filter(|&(_, v)| unit(v).is_none())
+            .collect();
         let pattern = crate::sparse::Pattern::from_rows(&rows).expect("columns are below n");
-        Some(crate::sparse::Sparsity::natural(pattern))
+        crate::sparse::Sparsity::natural(pattern)
+            .with_second_order(pairs)
+            .map_err(|e| unreachable!("unit rows make valid pairs: {e}"))
+            .ok()
     }
 }
 

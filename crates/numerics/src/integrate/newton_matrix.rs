@@ -1,13 +1,14 @@
-//! The linear algebra of an implicit step: the Jacobian `J` of the state, the Newton
-//! matrix `I − c J` factored, and the product `J Q`. Dense (`n²` values, `⌈n/4⌉` dual
+//! The linear algebra of an implicit step: the Jacobian `J` of the state and the Newton
+//! matrix `I − c J` factored. Dense (`n²` values, `⌈n/4⌉` dual
 //! passes, an `n³/3` LU), or, for a system that declares its [`Sparsity`] where a band
 //! pays, sparse: the pattern's values by coloured passes and a band LU in the system's
-//! banding order.
+//! banding order, or, for a system with second-order states where it is cheaper, the
+//! block-tridiagonal LU of the matrix reduced to the other states.
 
 use super::Augmented;
 use crate::error::{NumericalError, RhsError, StateDump};
-use crate::linalg::{Lu, tangent_product};
-use crate::sparse::{BandLu, ColouredJacobian, Sparsity};
+use crate::linalg::Lu;
+use crate::sparse::{BandLu, ColouredJacobian, ReducedLu, Sparsity};
 
 /// Dense or banded-sparse algebra for one system.
 #[derive(Debug, Clone)]
@@ -17,11 +18,21 @@ pub(crate) enum NewtonAlgebra {
         /// State dimension.
         n: usize,
     },
-    /// Jacobian values on a pattern and a band LU.
+    /// Jacobian values on a pattern and a band LU, or the reduced one.
     Band {
         sparsity: Box<Sparsity>,
         coloured: Box<ColouredJacobian>,
+        /// Factor the matrix reduced to the non-position states ([`ReducedLu`]).
+        reduce: bool,
     },
+}
+
+/// Whether `sparsity` names second-order states and the reduced factorisation beats a
+/// dense LU (`n³/3`) by at least a factor of four, as [`Sparsity::band_pays`] asks of a
+/// band.
+fn reduced_pays(sparsity: &Sparsity) -> bool {
+    let n = sparsity.pattern.dim();
+    !sparsity.second_order.is_empty() && 12 * ReducedLu::new(sparsity).factor_cost() < n * n * n
 }
 
 /// A factored Newton matrix.
@@ -29,6 +40,7 @@ pub(crate) enum NewtonAlgebra {
 pub(crate) enum Factor {
     Dense { lu: Lu, m: Vec<f64> },
     Band(Box<BandLu>),
+    Reduced(Box<ReducedLu>),
 }
 
 impl Factor {
@@ -37,6 +49,7 @@ impl Factor {
         match self {
             Factor::Dense { lu, .. } => lu.solve(b),
             Factor::Band(lu) => lu.solve(b),
+            Factor::Reduced(lu) => lu.solve(b),
         }
     }
 
@@ -45,6 +58,7 @@ impl Factor {
         match self {
             Factor::Dense { lu, .. } => b.chunks_exact_mut(n).for_each(|c| lu.solve(c)),
             Factor::Band(lu) => lu.solve_many(b, b.len() / n.max(1)),
+            Factor::Reduced(lu) => lu.solve_many(b, b.len() / n.max(1)),
         }
     }
 }
@@ -59,7 +73,10 @@ impl NewtonAlgebra {
         x: &[f64],
     ) -> Result<Self, NumericalError> {
         let n = x.len();
-        let Some(sparsity) = sys.state_sparsity().filter(Sparsity::band_pays) else {
+        let Some(sparsity) = sys
+            .state_sparsity()
+            .filter(|s| s.band_pays() || reduced_pays(s))
+        else {
             return Ok(NewtonAlgebra::Dense { n });
         };
         let bad = |reason: String| NumericalError::ImplicitStep {
@@ -86,11 +103,33 @@ impl NewtonAlgebra {
                 }
             }
         }
+        for &(p, v) in &sparsity.second_order {
+            let (d, e) = (jac[p * n + p], jac[p * n + v]);
+            if d != 0.0 || e != 1.0 {
+                return Err(bad(format!(
+                    "the system declares ẋ{p} = x{v}, but ∂f{p}/∂x{p} = {d:e} and ∂f{p}/∂x{v} = {e:e}"
+                )));
+            }
+        }
         let coloured = Box::new(ColouredJacobian::new(&sparsity.pattern));
+        let reduce = reduced_pays(&sparsity) && {
+            let (l, u) = sparsity.bandwidths();
+            ReducedLu::new(&sparsity).factor_cost() < n * l.max(1) * (l + u + 1)
+        };
         Ok(NewtonAlgebra::Band {
             sparsity: Box::new(sparsity),
             coloured,
+            reduce,
         })
+    }
+
+    /// The linear algebra in use: `"dense"`, `"band"` or `"reduced"`.
+    pub(crate) fn name(&self) -> &'static str {
+        match self {
+            NewtonAlgebra::Dense { .. } => "dense",
+            NewtonAlgebra::Band { reduce: false, .. } => "band",
+            NewtonAlgebra::Band { reduce: true, .. } => "reduced",
+        }
     }
 
     /// State dimension.
@@ -116,7 +155,14 @@ impl NewtonAlgebra {
                 lu: Lu::new(),
                 m: vec![0.0; n * n],
             },
-            NewtonAlgebra::Band { sparsity, .. } => Factor::Band(Box::new(BandLu::new(sparsity))),
+            NewtonAlgebra::Band {
+                sparsity,
+                reduce: false,
+                ..
+            } => Factor::Band(Box::new(BandLu::new(sparsity))),
+            NewtonAlgebra::Band { sparsity, .. } => {
+                Factor::Reduced(Box::new(ReducedLu::new(sparsity)))
+            }
         }
     }
 
@@ -150,15 +196,10 @@ impl NewtonAlgebra {
             (NewtonAlgebra::Band { sparsity, .. }, Factor::Band(lu)) => {
                 lu.factor_shifted(&sparsity.pattern, jac, c)
             }
+            (NewtonAlgebra::Band { sparsity, .. }, Factor::Reduced(lu)) => {
+                lu.factor_shifted(&sparsity.pattern, jac, c)
+            }
             _ => unreachable!("a factorisation is made by its own algebra"),
-        }
-    }
-
-    /// `out = J Q` (`Q`, `out` column-major `n × k`).
-    pub(crate) fn product(&self, jac: &[f64], q: &[f64], out: &mut [f64]) {
-        match self {
-            NewtonAlgebra::Dense { n } => tangent_product(*n, jac, q, out),
-            NewtonAlgebra::Band { sparsity, .. } => sparsity.pattern.product(jac, q, out),
         }
     }
 }

@@ -6,8 +6,9 @@
 //!
 //! `dY₁ = (I − hγ J(Y₁))⁻¹ dx`,  `dY₂ = (I − hγ J(Y₂))⁻¹ (dx + h(1 − γ) J(Y₁) dY₁)`,
 //!
-//! each stage's factorisation reused for all `k` vectors, and `∫ trace J` is taken by the
-//! scheme's own weights `(1 − γ, γ)`.
+//! each stage's factorisation reused for all `k` vectors (`hγ J(Y₁) dY₁ = dY₁ − dx`, so
+//! no product by a Jacobian), and `∫ trace J` is taken by the scheme's own weights
+//! `(1 − γ, γ)`.
 
 use super::newton_matrix::{Factor, NewtonAlgebra};
 use super::{Augmented, Stepper, check_augmented, ensure_len, steps_within};
@@ -57,7 +58,6 @@ pub struct Sdirk2 {
     y2: Vec<f64>,
     r: Vec<f64>,
     dy1: Vec<f64>,
-    tmp: Vec<f64>,
 }
 
 impl Sdirk2 {
@@ -77,7 +77,6 @@ impl Sdirk2 {
             y2: Vec::new(),
             r: Vec::new(),
             dy1: Vec::new(),
-            tmp: Vec::new(),
         }
     }
 
@@ -92,6 +91,12 @@ impl Sdirk2 {
         self.linear
             .as_ref()
             .is_some_and(|l| matches!(l.algebra, NewtonAlgebra::Band { .. }))
+    }
+
+    /// The Newton matrices' linear algebra (after the first step): `"dense"`, `"band"`,
+    /// or `"reduced"` (to the non-position states, block tridiagonal).
+    pub fn linear_algebra(&self) -> Option<&'static str> {
+        self.linear.as_ref().map(|l| l.algebra.name())
     }
 
     /// Chooses the algebra for `sys` at its first state (again if the dimension changed).
@@ -169,7 +174,6 @@ impl Stepper for Sdirk2 {
             ensure_len(b, n);
         }
         ensure_len(&mut self.dy1, n * k);
-        ensure_len(&mut self.tmp, n * k);
         let span = t_end - *t;
         if span <= 0.0 {
             return Ok(0);
@@ -306,12 +310,14 @@ impl Sdirk2 {
                 std::mem::swap(&mut lin.newton, &mut lin.lu1);
             }
             factor_newton(&lin.algebra, &mut lin.lu2, hg, &self.jac, ti, x)?;
-            // dY₁ = M₁⁻¹ q, then q ← M₂⁻¹ (q + h(1 − γ) J₁ dY₁).
+            // dY₁ = M₁⁻¹ q, then q ← M₂⁻¹ (q + h(1 − γ) J₁ dY₁), where M₁ dY₁ = q gives
+            // hγ J₁ dY₁ = dY₁ − q exactly: q + β (dY₁ − q), β = (1 − γ)/γ, with no
+            // product by J₁ (its rounding, ε|q|β, is that of the sum itself).
             self.dy1.copy_from_slice(q);
             lin.lu1.solve_columns(&mut self.dy1, n);
-            lin.algebra.product(&self.j1, &self.dy1, &mut self.tmp);
-            for (v, w) in q.iter_mut().zip(&self.tmp) {
-                *v += (h - hg) * w;
+            let beta = (h - hg) / hg;
+            for (v, w) in q.iter_mut().zip(&self.dy1) {
+                *v += beta * (w - *v);
             }
             lin.lu2.solve_columns(q, n);
             *trace_integral += (h - hg) * tr1 + hg * tr2;

@@ -198,6 +198,26 @@ impl crate::system::Flow for Dense<'_> {
     }
 }
 
+/// The same flow declaring its pattern but not its second-order states: the band path.
+struct BandOnly<'a>(&'a Linear);
+impl crate::system::Flow for BandOnly<'_> {
+    fn dim(&self) -> usize {
+        self.0.n
+    }
+    fn rhs<T: crate::scalar::Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        d: &mut [T],
+    ) -> Result<(), crate::error::RhsError> {
+        self.0.rhs(t, x, d)
+    }
+    fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
+        let full = self.0.sparsity()?;
+        Some(crate::sparse::Sparsity::natural(full.pattern))
+    }
+}
+
 #[test]
 fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     // 20 masses, frequencies up to 2000 rad/s: RK4 at h = 0.005 is unstable (hω = 10).
@@ -214,13 +234,16 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     };
     let integ = IntegratorConfig::Sdirk2 { dt: h };
     let x0: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64).sin()).collect();
-    let band = flow_spectrum(&sys, 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
+    let reduced = flow_spectrum(&sys, 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
+    let band = flow_spectrum(&BandOnly(&sys), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
     let dense = flow_spectrum(&Dense(&sys), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
     // The same numbers up to rounding, which the contracted directions of the frame
     // amplify by about e^{(λ₁ − λₖ) τ} (hence the short τ).
-    assert!((band.sum - dense.sum).abs() < 1e-9 * dense.sum.abs());
-    for (b, d) in band.exponents.iter().zip(&dense.exponents) {
-        assert!((b - d).abs() < 1e-6 * d.abs().max(1.0), "{b} vs {d}");
+    for other in [&band, &reduced] {
+        assert!((other.sum - dense.sum).abs() < 1e-9 * dense.sum.abs());
+        for (b, d) in other.exponents.iter().zip(&dense.exponents) {
+            assert!((b - d).abs() < 1e-6 * d.abs().max(1.0), "{b} vs {d}");
+        }
     }
     // Σ λ = ln |det R(hA)| / h = Σ ln |R(hλᵢ)| / h over the eigenvalues of A, in
     // closed form whatever the frame (every step multiplies volumes by det R(hA)).
@@ -234,7 +257,8 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
         })
         .sum();
     assert!(
-        (band.sum - want).abs() < 1e-8 * want.abs(),
+        (reduced.sum - want).abs() < 1e-8 * want.abs()
+            && (band.sum - want).abs() < 1e-8 * want.abs(),
         "{} vs {want}",
         band.sum
     );
@@ -244,6 +268,19 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     stepper
         .advance(&mut StateOnly::new(&sys), &mut t, &mut y, h, &mut tr, 1e9)
         .unwrap();
+    assert_eq!(stepper.linear_algebra(), Some("reduced"));
+    let mut band_stepper = Sdirk2::new(h);
+    band_stepper
+        .advance(
+            &mut StateOnly::new(&BandOnly(&sys)),
+            &mut t,
+            &mut y,
+            2.0 * h,
+            &mut tr,
+            1e9,
+        )
+        .unwrap();
+    assert_eq!(band_stepper.linear_algebra(), Some("band"));
     assert!(stepper.is_banded());
     let mut dense_stepper = Sdirk2::new(h);
     dense_stepper

@@ -152,6 +152,10 @@ pub struct Sparsity {
     pub pattern: Pattern,
     /// The banding order: a permutation of `0..n`.
     pub order: Vec<usize>,
+    /// Second-order states `(p, v)`: `ṗ = x_v` exactly (row `p` of the Jacobian is the
+    /// unit vector `e_v` everywhere), so the Newton matrix can be reduced to the other
+    /// states ([`ReducedLu`](super::ReducedLu)). Empty: none declared.
+    pub second_order: Vec<(usize, usize)>,
 }
 
 impl Sparsity {
@@ -173,13 +177,51 @@ impl Sparsity {
                 ));
             }
         }
-        Ok(Self { pattern, order })
+        Ok(Self {
+            pattern,
+            order,
+            second_order: Vec::new(),
+        })
+    }
+
+    /// The same sparsity with the second-order states `pairs` (`(p, v)`: `ṗ = x_v`); an
+    /// error if a state is out of range, a position is named twice or is itself a
+    /// velocity, or the pattern lets `ṗ` depend on anything but `x_v`.
+    pub fn with_second_order(mut self, pairs: Vec<(usize, usize)>) -> Result<Self, String> {
+        let n = self.pattern.dim();
+        let mut is_position = vec![false; n];
+        for &(p, v) in &pairs {
+            if p >= n || v >= n || p == v {
+                return Err(format!(
+                    "the second-order pair ({p}, {v}) is not two distinct states of 0..{n}"
+                ));
+            }
+            if std::mem::replace(&mut is_position[p], true) {
+                return Err(format!("state {p} is named as a position twice"));
+            }
+            if let Some(&j) = self.pattern.row(p).iter().find(|&&j| j != p && j != v) {
+                return Err(format!(
+                    "state {p} is declared ẋ{p} = x{v}, but the pattern lets it depend on x{j}"
+                ));
+            }
+        }
+        if let Some(&(p, v)) = pairs.iter().find(|&&(_, v)| is_position[v]) {
+            return Err(format!(
+                "the velocity x{v} of position x{p} is itself declared a position"
+            ));
+        }
+        self.second_order = pairs;
+        Ok(self)
     }
 
     /// The pattern in the states' own order.
     pub fn natural(pattern: Pattern) -> Self {
         let order = (0..pattern.dim()).collect();
-        Self { pattern, order }
+        Self {
+            pattern,
+            order,
+            second_order: Vec::new(),
+        }
     }
 
     /// Lower and upper bandwidths of the matrix in the banding order.
