@@ -276,6 +276,7 @@ pub(crate) fn lu_in_place(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<
 /// Solves `M X = B` in place for `k` right-hand sides, `B` row-major `n × k` (row `i`
 /// holds the `i`-th component of every vector), with `M` factored by [`lu_in_place`]:
 /// each operation is a `k`-long update.
+#[inline(always)]
 pub(crate) fn lu_solve_rows(n: usize, a: &[f64], piv: &[usize], b: &mut [f64], k: usize) {
     match n {
         1 => solve_rows_body(1, a, piv, b, k),

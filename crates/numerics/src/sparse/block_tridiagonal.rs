@@ -23,6 +23,7 @@ pub struct BlockTridiagonal {
     low: Vec<f64>,
     /// `U_I`, and after `factor`, `D'_I⁻¹ U_I`.
     up: Vec<f64>,
+
     /// Pivots of each row, local to its block.
     piv: Vec<usize>,
 }
@@ -54,6 +55,7 @@ impl BlockTridiagonal {
             low_at,
             up_at,
             diag: vec![0.0; nd],
+
             low: vec![0.0; nl],
             up: vec![0.0; nu],
         }
@@ -110,7 +112,7 @@ impl BlockTridiagonal {
         }
     }
 
-    /// Sets every entry to zero.
+    /// Sets every entry to zero (before filling and factoring again).
     pub fn clear(&mut self) {
         self.diag.fill(0.0);
         self.low.fill(0.0);
@@ -134,25 +136,29 @@ impl BlockTridiagonal {
         for i in 0..nb {
             let s = self.size(i);
             let next = if i + 1 < nb { self.size(i + 1) } else { 0 };
-            let d = &mut self.diag[self.diag_at[i]..self.diag_at[i] + s * s];
+            let at = self.diag_at[i];
+            let d = &mut self.diag[at..at + s * s];
             if i > 0 {
                 // D_I −= L_I W_{I−1}, W_{I−1} = D'_{I−1}⁻¹ U_{I−1} (p × s).
                 let p = self.start[i] - self.start[i - 1];
                 let l = &self.low[self.low_at[i]..self.low_at[i] + s * p];
                 let w = &self.up[self.up_at[i - 1]..self.up_at[i - 1] + p * s];
-                for (dr, lr) in d.chunks_exact_mut(s).zip(l.chunks_exact(p)) {
-                    for (&lq, wq) in lr.iter().zip(w.chunks_exact(s)) {
-                        if lq != 0.0 {
-                            dr.iter_mut().zip(wq).for_each(|(x, y)| *x -= lq * y);
-                        }
-                    }
+                if (s, p) == (3, 3) {
+                    sub_product(l, 3, w, d, 3);
+                } else {
+                    sub_product(l, p, w, d, s);
                 }
             }
             let (r0, r1) = (self.start[i], self.start[i + 1]);
-            lu_in_place(s, d, &mut self.piv[r0..r1]).map_err(|j| r0 + j)?;
+            let piv = &mut self.piv[r0..r1];
+            lu_in_place(s, d, piv).map_err(|j| r0 + j)?;
             if i + 1 < nb {
                 let u = &mut self.up[self.up_at[i]..self.up_at[i] + s * next];
-                lu_solve_rows(s, d, &self.piv[r0..r1], u, next);
+                if (s, next) == (3, 3) {
+                    lu_solve_rows(3, d, piv, u, 3);
+                } else {
+                    lu_solve_rows(s, d, piv, u, next);
+                }
             }
         }
         Ok(())
@@ -161,58 +167,44 @@ impl BlockTridiagonal {
     /// Solves for `k` right-hand sides in place after `factor`, `x` row-major `dim × k`
     /// (row `a` holds the `a`-th component of every vector).
     pub fn solve_rows(&self, x: &mut [f64], k: usize) {
+        if k == 1 {
+            self.solve_body(x, 1);
+        } else {
+            self.solve_body(x, k);
+        }
+    }
+
+    /// [`BlockTridiagonal::solve_rows`]' body, inlined with the sizes the caller knows
+    /// (one vector; 3 × 3 blocks, a cable node's, unrolled).
+    #[inline(always)]
+    fn solve_body(&self, x: &mut [f64], k: usize) {
         let nb = self.blocks();
         for i in 0..nb {
             let (r0, r1, s) = (self.start[i], self.start[i + 1], self.size(i));
             let (head, tail) = x.split_at_mut(r0 * k);
             let xi = &mut tail[..s * k];
-            if i > 0 {
-                let p = r0 - self.start[i - 1];
-                let l = &self.low[self.low_at[i]..self.low_at[i] + s * p];
-                let prev = &head[(r0 - p) * k..];
-                sub_product(l, p, prev, xi, k);
-            }
             let d = &self.diag[self.diag_at[i]..self.diag_at[i] + s * s];
-            lu_solve_rows(s, d, &self.piv[r0..r1], xi, k);
+            let piv = &self.piv[r0..r1];
+            let p = if i > 0 { r0 - self.start[i - 1] } else { 0 };
+            let l = &self.low[self.low_at[i]..self.low_at[i] + s * p];
+            let prev = &head[(r0 - p) * k..];
+            if (s, p) == (3, 3) {
+                sub_product(l, 3, prev, xi, k);
+                lu_solve_rows(3, d, piv, xi, k);
+            } else {
+                sub_product(l, p, prev, xi, k);
+                lu_solve_rows(s, d, piv, xi, k);
+            }
         }
         for i in (0..nb.saturating_sub(1)).rev() {
             let (r0, r1, s) = (self.start[i], self.start[i + 1], self.size(i));
             let next = self.size(i + 1);
             let (head, tail) = x.split_at_mut(r1 * k);
             let w = &self.up[self.up_at[i]..self.up_at[i] + s * next];
-            sub_product(w, next, &tail[..next * k], &mut head[r0 * k..], k);
-        }
-    }
-}
-
-impl BlockTridiagonal {
-    /// Solves for one right-hand side in place after `factor` (the `k = 1` case of
-    /// [`BlockTridiagonal::solve_rows`], with dot products).
-    pub fn solve_vector(&self, x: &mut [f64]) {
-        let nb = self.blocks();
-        for i in 0..nb {
-            let (r0, r1, s) = (self.start[i], self.start[i + 1], self.size(i));
-            let (head, tail) = x.split_at_mut(r0);
-            let xi = &mut tail[..s];
-            if i > 0 {
-                let p = r0 - self.start[i - 1];
-                let l = &self.low[self.low_at[i]..self.low_at[i] + s * p];
-                let prev = &head[r0 - p..];
-                for (v, lr) in xi.iter_mut().zip(l.chunks_exact(p)) {
-                    *v -= lr.iter().zip(prev).map(|(a, b)| a * b).sum::<f64>();
-                }
-            }
-            let d = &self.diag[self.diag_at[i]..self.diag_at[i] + s * s];
-            lu_solve_rows(s, d, &self.piv[r0..r1], xi, 1);
-        }
-        for i in (0..nb.saturating_sub(1)).rev() {
-            let (r0, r1, s) = (self.start[i], self.start[i + 1], self.size(i));
-            let next = self.size(i + 1);
-            let (head, tail) = x.split_at_mut(r1);
-            let w = &self.up[self.up_at[i]..self.up_at[i] + s * next];
-            let after = &tail[..next];
-            for (v, wr) in head[r0..].iter_mut().zip(w.chunks_exact(next)) {
-                *v -= wr.iter().zip(after).map(|(a, b)| a * b).sum::<f64>();
+            if (s, next) == (3, 3) {
+                sub_product(w, 3, &tail[..3 * k], &mut head[r0 * k..], k);
+            } else {
+                sub_product(w, next, &tail[..next * k], &mut head[r0 * k..], k);
             }
         }
     }
@@ -221,11 +213,12 @@ impl BlockTridiagonal {
 /// `y −= A x` for `A` row-major with `p` columns and `x`, `y` row-major with `k` columns.
 #[inline(always)]
 fn sub_product(a: &[f64], p: usize, x: &[f64], y: &mut [f64], k: usize) {
+    if p == 0 {
+        return;
+    }
     for (yr, ar) in y.chunks_exact_mut(k).zip(a.chunks_exact(p)) {
         for (&aq, xq) in ar.iter().zip(x.chunks_exact(k)) {
-            if aq != 0.0 {
-                yr.iter_mut().zip(xq).for_each(|(v, w)| *v -= aq * w);
-            }
+            yr.iter_mut().zip(xq).for_each(|(v, w)| *v -= aq * w);
         }
     }
 }

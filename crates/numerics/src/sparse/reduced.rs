@@ -31,8 +31,10 @@ pub struct ReducedLu {
     square: Vec<(usize, Entry)>,
     /// The reduced diagonal (the identity).
     ones: Vec<Entry>,
-    /// `J_RP` for the right-hand side: (reduced row, position, storage index of `J`).
-    coupling: Vec<(usize, usize, usize)>,
+    /// `J_RP` for the right-hand side, by reduced rows (`coupling_start`, one more than
+    /// rows): each entry's position and storage index in `J`.
+    coupling_start: Vec<usize>,
+    coupling: Vec<(usize, usize)>,
     /// `c J` at the coupling's entries, and `c`, from the last factorisation.
     coupling_values: Vec<f64>,
     c: f64,
@@ -76,15 +78,17 @@ impl ReducedLu {
                 .expect("breadth-first levels couple only neighbouring blocks")
         };
         let (mut linear, mut square, mut coupling) = (Vec::new(), Vec::new(), Vec::new());
+        let mut coupling_start = vec![0];
         for &r in &reduced {
             for (k, &j) in pattern.row_range(r).zip(pattern.row(r)) {
                 if velocity[j] == NONE {
                     linear.push((k, place(r, j)));
                 } else {
                     square.push((k, place(r, velocity[j])));
-                    coupling.push((position[r], j, k));
+                    coupling.push((j, k));
                 }
             }
+            coupling_start.push(coupling.len());
         }
         Self {
             n,
@@ -98,6 +102,7 @@ impl ReducedLu {
             pairs: sparsity.second_order.clone(),
             linear,
             square,
+            coupling_start,
             coupling,
             c: 0.0,
             blocks,
@@ -142,7 +147,7 @@ impl ReducedLu {
         for &(k, e) in &self.square {
             m.add(e, -c2 * values[k]);
         }
-        for (w, &(_, _, k)) in self.coupling_values.iter_mut().zip(&self.coupling) {
+        for (w, &(_, k)) in self.coupling_values.iter_mut().zip(&self.coupling) {
             *w = c * values[k];
         }
         self.c = c;
@@ -152,12 +157,23 @@ impl ReducedLu {
     /// Solves `(I − c J) x = b` in place (`b` becomes `x`), in the system's state order.
     pub fn solve(&mut self, b: &mut [f64]) {
         let mut x = std::mem::take(&mut self.x);
-        x.clear();
-        x.extend(self.reduced.iter().map(|&s| b[s]));
-        for (&(a, p, _), &w) in self.coupling.iter().zip(&self.coupling_values) {
-            x[a] += w * b[p];
+        x.resize(self.reduced.len(), 0.0);
+        let (start, coupling, w) = (&self.coupling_start, &self.coupling, &self.coupling_values);
+        for (a, (xa, &s)) in x.iter_mut().zip(&self.reduced).enumerate() {
+            let (mut u, mut v) = (b[s], 0.0);
+            let (e0, e1) = (start[a], start[a + 1]);
+            let (cs, ws) = (&coupling[e0..e1], &w[e0..e1]);
+            let (pairs, rest) = (cs.len() / 2, cs.len() % 2);
+            for j in 0..pairs {
+                u += ws[2 * j] * b[cs[2 * j].0];
+                v += ws[2 * j + 1] * b[cs[2 * j + 1].0];
+            }
+            if rest == 1 {
+                u += ws[cs.len() - 1] * b[cs[cs.len() - 1].0];
+            }
+            *xa = u + v;
         }
-        self.blocks.solve_vector(&mut x);
+        self.blocks.solve_rows(&mut x, 1);
         for (&v, &s) in x.iter().zip(&self.reduced) {
             b[s] = v;
         }
@@ -188,9 +204,15 @@ impl ReducedLu {
         for (xa, &s) in x.chunks_exact_mut(k).zip(&self.reduced) {
             xa.copy_from_slice(&rows[s * k..(s + 1) * k]);
         }
-        for (&(a, p, _), &w) in self.coupling.iter().zip(&self.coupling_values) {
-            let (xa, bp) = (&mut x[a * k..(a + 1) * k], &rows[p * k..(p + 1) * k]);
-            xa.iter_mut().zip(bp).for_each(|(u, v)| *u += w * v);
+        for (a, xa) in x.chunks_exact_mut(k).enumerate() {
+            let e = self.coupling_start[a]..self.coupling_start[a + 1];
+            for (&(p, _), &w) in self.coupling[e.clone()]
+                .iter()
+                .zip(&self.coupling_values[e])
+            {
+                let bp = &rows[p * k..(p + 1) * k];
+                xa.iter_mut().zip(bp).for_each(|(u, v)| *u += w * v);
+            }
         }
         self.blocks.solve_rows(&mut x, k);
         for (xa, &s) in x.chunks_exact(k).zip(&self.reduced) {
