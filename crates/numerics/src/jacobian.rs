@@ -97,7 +97,7 @@ fn copy_small(dst: &mut [f64], src: &[f64; LANES]) {
         3 => dst.copy_from_slice(&src[..3]),
         2 => dst.copy_from_slice(&src[..2]),
         1 => dst[0] = src[0],
-        _ => {}
+        n => dst.copy_from_slice(&src[..n]),
     }
 }
 
