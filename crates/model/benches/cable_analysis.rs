@@ -2,7 +2,9 @@
 //! 20 s (about 4.5 s airborne, analysed twice: the flight and the takeoff phase), with the
 //! 12 largest exponents by directional tangents (cost linear in the state size) and with
 //! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (its
-//! Newton matrices factored as a band: linear in the state size too).
+//! Newton matrices reduced to the nodes' velocities and factored block-tridiagonally:
+//! linear in the state size too). Then issue 15's aim: Case 1 for 100 s at N = 40, K = 12,
+//! SDIRK2 (about 170 s of tangents: the flight window and three phases).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
@@ -54,6 +56,20 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    g.finish();
+    let mut g = c.benchmark_group("analyze_lumped_mass_100s");
+    g.sample_size(10);
+    let mut f = ScenarioFile::paper();
+    let cable = *f.tether.cable().unwrap();
+    f.tether = TetherFile::LumpedMass(LumpedMassFile::new(cable, 120.0, 1e5, 40));
+    f.sim.duration = 100.0;
+    f.sim.integrator = FixedStep::Sdirk2;
+    let s = f.build("bench").unwrap();
+    let k12 = AnalysisSettings {
+        exponents: Some(12),
+        ..Default::default()
+    };
+    g.bench_function("k12_sdirk2/N40", |b| b.iter(|| flight_sum(&s, &k12)));
 }
 
 criterion_group!(benches, bench);

@@ -1,7 +1,8 @@
 //! Alexander's two-stage SDIRK (`γ = 1 − 1/√2`): second order, L-stable and stiffly
 //! accurate, with a fixed step, for stiff systems (a lumped-mass cable at the rigid body's
-//! step). Each stage solves `Y = a + hγ f(t + c h, Y)` by Newton's method on a dense LU of
-//! `I − hγ J`, `J` exact by automatic differentiation. The tangent vectors go through the
+//! step). Each stage solves `Y = a + hγ f(t + c h, Y)` by Newton's method on an LU of
+//! `I − hγ J` (dense, banded or reduced: `newton_matrix.rs`), `J` exact by automatic
+//! differentiation. The tangent vectors go through the
 //! same discrete step exactly, as the derivative of the converged stages,
 //!
 //! `dY₁ = (I − hγ J(Y₁))⁻¹ dx`,  `dY₂ = (I − hγ J(Y₂))⁻¹ (dx + h(1 − γ) J(Y₁) dY₁)`,
@@ -85,8 +86,8 @@ impl Sdirk2 {
         self.dt
     }
 
-    /// Whether the Newton matrices are factored as a band (after the first step of a
-    /// system that declares a sparsity where a band pays).
+    /// Whether the Newton matrices are factored sparsely, as a band or reduced (after the
+    /// first step of a system that declares a sparsity where that pays).
     pub fn is_banded(&self) -> bool {
         self.linear
             .as_ref()

@@ -340,6 +340,54 @@ fn a_declared_pattern_that_misses_a_non_zero_is_an_error() {
     assert!(e.to_string().contains("misses ∂f3/∂x30"), "{e}");
 }
 
+/// A chain that declares `ẋ₂ᵢ = x₂ᵢ₊₁` but has `ẋ₀ = 2 x₁`.
+struct FalseVelocity;
+impl crate::system::Flow for FalseVelocity {
+    fn dim(&self) -> usize {
+        40
+    }
+    fn rhs<T: crate::scalar::Scalar>(
+        &self,
+        _t: f64,
+        x: &[T],
+        d: &mut [T],
+    ) -> Result<(), crate::error::RhsError> {
+        for i in 0..20 {
+            d[2 * i] = x[2 * i + 1];
+            d[2 * i + 1] = -x[2 * i] - x[2 * i + 1];
+        }
+        d[0] = x[1] * 2.0;
+        Ok(())
+    }
+    fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
+        let rows: Vec<Vec<usize>> = (0..40)
+            .map(|i| if i % 2 == 0 { vec![i + 1] } else { vec![i - 1] })
+            .collect();
+        let pairs = (0..20).map(|i| (2 * i, 2 * i + 1)).collect();
+        crate::sparse::Sparsity::natural(crate::sparse::Pattern::from_rows(&rows).unwrap())
+            .with_second_order(pairs)
+            .ok()
+    }
+}
+
+#[test]
+fn a_declared_velocity_that_is_not_one_is_an_error() {
+    let mut x = vec![1.0; 40];
+    let (mut t, mut tr) = (0.0, 0.0);
+    let e = Sdirk2::new(0.01)
+        .advance(
+            &mut StateOnly::new(&FalseVelocity),
+            &mut t,
+            &mut x,
+            0.1,
+            &mut tr,
+            1e9,
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("declares ẋ0 = x1"), "{e}");
+    assert!(e.to_string().contains("= 2e0"), "{e}");
+}
+
 /// `dx/dt = −1000 sign(x)`: near 0 the stage equation has no solution (the root jumps
 /// across zero), so Newton cannot converge at any sub-step.
 struct Relay;

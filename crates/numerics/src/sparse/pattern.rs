@@ -257,6 +257,28 @@ impl Sparsity {
 mod tests {
     use super::*;
 
+    #[test]
+    fn second_order_states_that_cannot_be_are_refused() {
+        // 0 → 1, 2 → 3 (ẋ₀ = x₁, ẋ₂ = x₃), row 1 and 3 on everything.
+        let rows = vec![vec![1], vec![0, 1, 2, 3], vec![3], vec![0, 1, 2, 3]];
+        let s = Sparsity::natural(Pattern::from_rows(&rows).unwrap());
+        assert!(s.clone().with_second_order(vec![(0, 1), (2, 3)]).is_ok());
+        let refuse = |pairs: Vec<(usize, usize)>, says: &str| {
+            let e = s.clone().with_second_order(pairs).unwrap_err();
+            assert!(e.contains(says), "{e}");
+        };
+        refuse(vec![(0, 4)], "not two distinct states");
+        refuse(vec![(1, 1)], "not two distinct states");
+        refuse(vec![(0, 1), (0, 1)], "named as a position twice");
+        refuse(vec![(1, 0)], "depend on x2");
+        refuse(vec![(0, 2), (2, 3)], "depend on x1");
+        // ẋ₀ = x₁ with x₁ itself a position (row 1 depends on 0 alone in this pattern).
+        let chain = vec![vec![1], vec![2], Vec::new()];
+        let s = Sparsity::natural(Pattern::from_rows(&chain).unwrap());
+        let e = s.with_second_order(vec![(0, 1), (1, 2)]).unwrap_err();
+        assert!(e.contains("itself declared a position"), "{e}");
+    }
+
     fn tridiagonal(n: usize) -> Pattern {
         let rows: Vec<Vec<usize>> = (0..n)
             .map(|i| {
