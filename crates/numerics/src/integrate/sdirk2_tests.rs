@@ -182,25 +182,10 @@ fn stiff_chain(m: usize) -> Linear {
     Linear { n, a }
 }
 
-/// The same flow without its declared sparsity: the dense path.
-struct Dense<'a>(&'a Linear);
-impl crate::system::Flow for Dense<'_> {
-    fn dim(&self) -> usize {
-        self.0.n
-    }
-    fn rhs<T: crate::scalar::Scalar>(
-        &self,
-        t: f64,
-        x: &[T],
-        d: &mut [T],
-    ) -> Result<(), crate::error::RhsError> {
-        self.0.rhs(t, x, d)
-    }
-}
-
-/// The same flow declaring its pattern but not its second-order states: the band path.
-struct BandOnly<'a>(&'a Linear);
-impl crate::system::Flow for BandOnly<'_> {
+/// The same flow declaring less: no sparsity (the dense path), or its pattern without its
+/// second-order states (the band path).
+struct Declaring<'a>(&'a Linear, &'static str);
+impl crate::system::Flow for Declaring<'_> {
     fn dim(&self) -> usize {
         self.0.n
     }
@@ -214,7 +199,7 @@ impl crate::system::Flow for BandOnly<'_> {
     }
     fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
         let full = self.0.sparsity()?;
-        Some(crate::sparse::Sparsity::natural(full.pattern))
+        (self.1 == "band").then(|| crate::sparse::Sparsity::natural(full.pattern))
     }
 }
 
@@ -235,8 +220,8 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     let integ = IntegratorConfig::Sdirk2 { dt: h };
     let x0: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64).sin()).collect();
     let reduced = flow_spectrum(&sys, 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
-    let band = flow_spectrum(&BandOnly(&sys), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
-    let dense = flow_spectrum(&Dense(&sys), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
+    let band = flow_spectrum(&Declaring(&sys, "band"), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
+    let dense = flow_spectrum(&Declaring(&sys, "dense"), 0.0, &x0, &cfg, &integ, &mut ()).unwrap();
     // The same numbers up to rounding, which the contracted directions of the frame
     // amplify by about e^{(λ₁ − λₖ) τ} (hence the short τ).
     for other in [&band, &reduced] {
@@ -272,7 +257,7 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     let mut band_stepper = Sdirk2::new(h);
     band_stepper
         .advance(
-            &mut StateOnly::new(&BandOnly(&sys)),
+            &mut StateOnly::new(&Declaring(&sys, "band")),
             &mut t,
             &mut y,
             2.0 * h,
@@ -285,7 +270,7 @@ fn the_band_path_is_the_dense_one_and_keeps_the_closed_form_sum() {
     let mut dense_stepper = Sdirk2::new(h);
     dense_stepper
         .advance(
-            &mut StateOnly::new(&Dense(&sys)),
+            &mut StateOnly::new(&Declaring(&sys, "dense")),
             &mut t,
             &mut y,
             2.0 * h,
@@ -323,20 +308,17 @@ impl crate::system::Flow for Liar {
     }
 }
 
+/// The error of SDIRK2 (h = 0.01) advancing `sys` from `x0` over `[t0, t1]`.
+fn sdirk2_error<S: crate::system::Flow>(sys: &S, x0: Vec<f64>, t0: f64, t1: f64) -> NumericalError {
+    let (mut x, mut t, mut tr) = (x0, t0, 0.0);
+    Sdirk2::new(0.01)
+        .advance(&mut StateOnly::new(sys), &mut t, &mut x, t1, &mut tr, 1e9)
+        .unwrap_err()
+}
+
 #[test]
 fn a_declared_pattern_that_misses_a_non_zero_is_an_error() {
-    let mut x = vec![1.0; 40];
-    let (mut t, mut tr) = (0.0, 0.0);
-    let e = Sdirk2::new(0.01)
-        .advance(
-            &mut StateOnly::new(&Liar),
-            &mut t,
-            &mut x,
-            0.1,
-            &mut tr,
-            1e9,
-        )
-        .unwrap_err();
+    let e = sdirk2_error(&Liar, vec![1.0; 40], 0.0, 0.1);
     assert!(e.to_string().contains("misses ∂f3/∂x30"), "{e}");
 }
 
@@ -372,18 +354,7 @@ impl crate::system::Flow for FalseVelocity {
 
 #[test]
 fn a_declared_velocity_that_is_not_one_is_an_error() {
-    let mut x = vec![1.0; 40];
-    let (mut t, mut tr) = (0.0, 0.0);
-    let e = Sdirk2::new(0.01)
-        .advance(
-            &mut StateOnly::new(&FalseVelocity),
-            &mut t,
-            &mut x,
-            0.1,
-            &mut tr,
-            1e9,
-        )
-        .unwrap_err();
+    let e = sdirk2_error(&FalseVelocity, vec![1.0; 40], 0.0, 0.1);
     assert!(e.to_string().contains("declares ẋ0 = x1"), "{e}");
     assert!(e.to_string().contains("= 2e0"), "{e}");
 }
