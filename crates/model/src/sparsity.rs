@@ -150,7 +150,8 @@ mod tests {
         assert_eq!(band, (vehicle - 1, vehicle - 1));
     }
 
-    /// The model declaring its pattern but not its second-order states (the band path).
+    /// The model declaring its pattern but not its second-order states: the band path, or
+    /// the dense one where a band does not pay (the 26-state vehicle of the flight tests).
     struct BandOnly<'a>(&'a Quadrotor);
     impl Flow for BandOnly<'_> {
         fn dim(&self) -> usize {
@@ -194,12 +195,26 @@ mod tests {
             ..Default::default()
         };
         let integ = IntegratorConfig::Sdirk2 { dt: 0.002 };
-        let x0 = &s.x0;
-        let a = flow_spectrum(&s.model, 0.0, x0, &cfg, &integ, &mut ()).unwrap();
-        let b = flow_spectrum(&BandOnly(&s.model), 0.0, x0, &cfg, &integ, &mut ()).unwrap();
-        for (x, y) in a.exponents.iter().zip(&b.exponents) {
-            assert!((x - y).abs() < 1e-6 * y.abs().max(1.0), "{x} vs {y}");
+        // And in flight under the cascade PID with motor lag (a 26-state vehicle block),
+        // from a state 3 s into the flight tests.
+        let flight = with_cable(crate::scenario::preset::paper_flight(), 10, 0.03, 3.0);
+        let traj = simulate(&flight.model, &flight.x0, &flight.sim, &mut ()).unwrap();
+        let (t3, x3) = (*traj.t.last().unwrap(), traj.states.last().unwrap().clone());
+        for (model, t0, x0) in [(&s.model, 0.0, s.x0.clone()), (&flight.model, t3, x3)] {
+            use tetherlyap_numerics::integrate::Stepper;
+            let mut stepper = tetherlyap_numerics::integrate::Sdirk2::new(0.002);
+            let (mut t, mut x, mut tr) = (t0, x0.clone(), 0.0);
+            let mut sys = tetherlyap_numerics::integrate::StateOnly::new(model);
+            stepper
+                .advance(&mut sys, &mut t, &mut x, t0 + 0.002, &mut tr, 1e9)
+                .unwrap();
+            assert_eq!(stepper.linear_algebra(), Some("reduced"));
+            let a = flow_spectrum(model, t0, &x0, &cfg, &integ, &mut ()).unwrap();
+            let b = flow_spectrum(&BandOnly(model), t0, &x0, &cfg, &integ, &mut ()).unwrap();
+            for (x, y) in a.exponents.iter().zip(&b.exponents) {
+                assert!((x - y).abs() < 1e-6 * y.abs().max(1.0), "{x} vs {y}");
+            }
+            assert!((a.sum - b.sum).abs() < 1e-8 * b.sum.abs().max(1.0));
         }
-        assert!((a.sum - b.sum).abs() < 1e-8 * b.sum.abs().max(1.0));
     }
 }
