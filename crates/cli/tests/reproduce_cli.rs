@@ -69,6 +69,11 @@ fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
     for c in ["(1)", "(2)", "(3)", "(4)", "(5)"] {
         assert!(md.contains(c), "conclusion {c} not evaluated");
     }
+    // The method is read from the cases' scenarios and the settings, not written in.
+    assert!(
+        md.contains("the full spectrum (every exponent, one per state) with the tangent frame moved by the exact AD Jacobian, RK4 at dt = 0.002 s, QR every 0.1 s"),
+        "method sentence"
+    );
     let html = std::fs::read_to_string(one.join("report.html")).unwrap();
     assert!(
         html.contains("data:image/png;base64,"),

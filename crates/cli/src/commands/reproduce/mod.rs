@@ -301,7 +301,9 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     }
     t3.flush()?;
 
-    let mut report = build_report(&results, &t3_rows, horizons, a.quick, threads, compute_s);
+    let mut report = build_report(
+        &results, &settings, &t3_rows, horizons, a.quick, threads, compute_s,
+    );
     let flight_start = Instant::now();
     let flight = pool.install(|| flight::flight_section(dir, &mut report, &settings))?;
     bar.inc(1);

@@ -4,6 +4,7 @@
 use super::group;
 use crate::commands::analyze::CHANNEL_NOTE;
 use crate::report::{Block, Report};
+use tetherlyap_model::analysis::AnalysisSettings;
 use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons};
 use tetherlyap_model::paper_claims::{Verdict, evaluate_claims, main_window};
 
@@ -98,8 +99,45 @@ fn case_section(
     }
 }
 
+/// How the cases were computed, read from their scenarios and the analysis settings:
+/// which exponents, which tangents, which integrators at which steps, the QR interval.
+fn method(results: &[CaseResult], settings: &AnalysisSettings) -> String {
+    let mut steppers: Vec<String> = Vec::new();
+    let mut tangents: Vec<&str> = Vec::new();
+    for s in results.iter().filter_map(|r| r.case.scenario.as_ref().ok()) {
+        let step = format!("{} at dt = {} s", s.sim.integrator.label(), s.sim.dt);
+        if !steppers.contains(&step) {
+            steppers.push(step);
+        }
+        let n = tetherlyap_numerics::Flow::dim(&s.model);
+        let mode = settings
+            .tangents
+            .resolve(settings.exponents.unwrap_or(n), n);
+        let how = if mode.tracks_trace() {
+            "the tangent frame moved by the exact AD Jacobian"
+        } else {
+            "the tangent frame moved by directional AD derivatives (no Jacobian formed)"
+        };
+        if !tangents.contains(&how) {
+            tangents.push(how);
+        }
+    }
+    let exponents = match settings.exponents {
+        None => "the full spectrum (every exponent, one per state)".to_string(),
+        Some(k) => format!("the {k} largest exponents"),
+    };
+    format!(
+        "{exponents} with {}, {}, QR every {} s",
+        tangents.join(" or "),
+        steppers.join(" or "),
+        settings.tau
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
 pub(super) fn build_report(
     results: &[CaseResult],
+    settings: &AnalysisSettings,
     t3: &[Vec<String>],
     h: Horizons,
     quick: bool,
@@ -123,9 +161,10 @@ pub(super) fn build_report(
         command.join(" ")
     )));
     r.push(Block::Para(format!(
-        "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), the full spectrum (every exponent, one per state) with the tangent frame moved by the exact AD Jacobian, RK4 at the scenario's step, QR every 0.1 s, {} cases on {threads} thread(s) in {compute_s:.1} s.",
+        "Every simulation case of the paper (section 5.2; docs/model.md §10) run on the corrected model of docs/model.md with the `paper` preset (parameters marked paper / assumed / derived: `tetherlyap preset paper`). Run: {} horizons ({} s per hover case; Case 1 is its 140 s flight), {}, {} cases on {threads} thread(s) in {compute_s:.1} s.",
         if quick { "quick (smoke-test)" } else { "full" },
         h.hover,
+        method(results, settings),
         results.len()
     )));
     r.push(Block::Para(format!(
