@@ -275,21 +275,10 @@ pub(crate) fn lu_in_place(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<
 
 /// Solves `M X = B` in place for `k` right-hand sides, `B` row-major `n × k` (row `i`
 /// holds the `i`-th component of every vector), with `M` factored by [`lu_in_place`]:
-/// each operation is a `k`-long update.
+/// each operation is a `k`-long update. Inlined, so a caller that passes constant sizes
+/// (a 3 × 3 block) gets the loops unrolled.
 #[inline(always)]
 pub(crate) fn lu_solve_rows(n: usize, a: &[f64], piv: &[usize], b: &mut [f64], k: usize) {
-    match n {
-        1 => solve_rows_body(1, a, piv, b, k),
-        2 => solve_rows_body(2, a, piv, b, k),
-        3 => solve_rows_body(3, a, piv, b, k),
-        _ => solve_rows_body(n, a, piv, b, k),
-    }
-}
-
-/// [`lu_solve_rows`]' body, inlined with the sizes the caller knows (so a 3 × 3 block
-/// unrolls).
-#[inline(always)]
-fn solve_rows_body(n: usize, a: &[f64], piv: &[usize], b: &mut [f64], k: usize) {
     for (j, &p) in piv[..n].iter().enumerate() {
         if p != j {
             for c in 0..k {

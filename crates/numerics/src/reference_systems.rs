@@ -171,10 +171,8 @@ impl Flow for Linear {
             .filter(|&(_, v)| unit(v).is_none())
             .collect();
         let pattern = crate::sparse::Pattern::from_rows(&rows).expect("columns are below n");
-        crate::sparse::Sparsity::natural(pattern)
-            .with_second_order(pairs)
-            .map_err(|e| unreachable!("unit rows make valid pairs: {e}"))
-            .ok()
+        let sparsity = crate::sparse::Sparsity::natural(pattern).with_second_order(pairs);
+        Some(sparsity.expect("unit rows whose velocity is no position make valid pairs"))
     }
 }
 

@@ -27,12 +27,17 @@ pub(crate) enum NewtonAlgebra {
     },
 }
 
-/// Whether `sparsity` names second-order states and the reduced factorisation beats a
-/// dense LU (`n³/3`) by at least a factor of four, as [`Sparsity::band_pays`] asks of a
-/// band.
+/// Whether `sparsity` names second-order states and the reduced factorisation is both
+/// cheaper than its band LU (`n l (l + u)`) and beats a dense LU (`n³/3`) by at least a
+/// factor of four, as [`Sparsity::band_pays`] asks of a band.
 fn reduced_pays(sparsity: &Sparsity) -> bool {
+    if sparsity.second_order.is_empty() {
+        return false;
+    }
     let n = sparsity.pattern.dim();
-    !sparsity.second_order.is_empty() && 12 * ReducedLu::new(sparsity).factor_cost() < n * n * n
+    let (l, u) = sparsity.bandwidths();
+    let cost = ReducedLu::new(sparsity).factor_cost();
+    cost < n * l.max(1) * (l + u + 1) && 12 * cost < n * n * n
 }
 
 /// A factored Newton matrix.
@@ -73,10 +78,10 @@ impl NewtonAlgebra {
         x: &[f64],
     ) -> Result<Self, NumericalError> {
         let n = x.len();
-        let Some(sparsity) = sys
-            .state_sparsity()
-            .filter(|s| s.band_pays() || reduced_pays(s))
-        else {
+        let Some((sparsity, reduce)) = sys.state_sparsity().and_then(|s| {
+            let reduce = reduced_pays(&s);
+            (reduce || s.band_pays()).then_some((s, reduce))
+        }) else {
             return Ok(NewtonAlgebra::Dense { n });
         };
         let bad = |reason: String| NumericalError::ImplicitStep {
@@ -112,10 +117,6 @@ impl NewtonAlgebra {
             }
         }
         let coloured = Box::new(ColouredJacobian::new(&sparsity.pattern));
-        let reduce = reduced_pays(&sparsity) && {
-            let (l, u) = sparsity.bandwidths();
-            ReducedLu::new(&sparsity).factor_cost() < n * l.max(1) * (l + u + 1)
-        };
         Ok(NewtonAlgebra::Band {
             sparsity: Box::new(sparsity),
             coloured,

@@ -89,9 +89,7 @@ impl Sdirk2 {
     /// Whether the Newton matrices are factored sparsely, as a band or reduced (after the
     /// first step of a system that declares a sparsity where that pays).
     pub fn is_banded(&self) -> bool {
-        self.linear
-            .as_ref()
-            .is_some_and(|l| matches!(l.algebra, NewtonAlgebra::Band { .. }))
+        self.linear_algebra().is_some_and(|a| a != "dense")
     }
 
     /// The Newton matrices' linear algebra (after the first step): `"dense"`, `"band"`,
