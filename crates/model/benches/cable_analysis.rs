@@ -1,10 +1,10 @@
 //! Cost of a stability analysis on a lumped-mass cable against its node count: Case 1 for
-//! 20 s (about 4.5 s airborne, analysed twice: the flight and the takeoff phase), with the
+//! 20 s (about 4.9 s airborne: the flight and the takeoff phase, one run sharing a frame), with the
 //! 12 largest exponents by directional tangents (cost linear in the state size) and with
 //! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (its
 //! Newton matrices reduced to the nodes' velocities and factored block-tridiagonally:
 //! linear in the state size too). Then issue 15's aim: Case 1 for 100 s at N = 40, K = 12,
-//! SDIRK2 (about 170 s of tangents: the flight window and three phases).
+//! SDIRK2 (85 s airborne: the flight window and its three phases, one run along one path).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};

@@ -1,6 +1,7 @@
 //! Stability analysis checks: at the hover equilibrium the exponents are the real parts of
 //! the linearisation's eigenvalues and their sum is the mean trace; a free rigid body's
-//! exponents go to zero with the horizon; Case 1 is analysed per phase.
+//! exponents go to zero with the horizon; Case 1 is analysed per phase, its phases along the
+//! flight window's own path.
 
 mod support;
 
@@ -119,6 +120,48 @@ fn case_1_is_analysed_per_phase_after_lift_off() {
 }
 
 #[test]
+fn case_1s_phases_tile_its_flight_along_one_path() {
+    // The phases are computed along the flight window's own path: where they tile it,
+    // their time-weighted mean traces add up to the flight's (the same integrals of
+    // trace J over the same steps) and so do their sums of exponents (each ln |det| of the
+    // same discrete tangent maps), to rounding: 1e-15 here, where phases re-integrated
+    // from the simulated trajectory's rows missed by 7e-11.
+    let s = Scenario::paper().unwrap();
+    let a = analyze(&s, &AnalysisSettings::default(), &mut ()).unwrap();
+    let span = |w: &tetherlyap_model::analysis::WindowResult| w.end - w.start;
+    assert!((a.phases[0].start - a.flight.start).abs() < 1e-9);
+    for pair in a.phases.windows(2) {
+        assert!(
+            (pair[0].end - pair[1].start).abs() < 1e-9,
+            "{} {}",
+            pair[0].end,
+            pair[1].start
+        );
+    }
+    assert!((a.phases.last().unwrap().end - a.flight.end).abs() < 1e-9);
+    let flight = a.flight.spectrum.as_ref().unwrap();
+    let weighted = |f: fn(&tetherlyap_numerics::Spectrum) -> f64| -> f64 {
+        a.phases
+            .iter()
+            .map(|p| span(p) * f(p.spectrum.as_ref().unwrap()))
+            .sum()
+    };
+    let whole = span(&a.flight);
+    let trace = weighted(|s| s.mean_trace.unwrap());
+    assert!(
+        (trace - whole * flight.mean_trace.unwrap()).abs() < 1e-13 * trace.abs(),
+        "{trace} vs {}",
+        whole * flight.mean_trace.unwrap()
+    );
+    let sum = weighted(|s| s.sum);
+    assert!(
+        (sum - whole * flight.sum).abs() < 1e-13 * sum.abs(),
+        "{sum} vs {}",
+        whole * flight.sum
+    );
+}
+
+#[test]
 fn fewer_exponents_by_directional_tangents_are_the_full_analysis_leading_channels() {
     // Case 1 on a lumped-mass cable (3 nodes: 30 states), the first 3 s after lift-off.
     let s = support::paper(|f| {
@@ -190,4 +233,69 @@ fn an_exponent_count_outside_one_to_n_is_a_settings_error() {
         let e = analyze(&s, &settings, &mut ()).unwrap_err().to_string();
         assert!(e.contains(&k.to_string()) && e.contains("12"), "{e}");
     }
+}
+
+/// Asks the run to stop once `fraction` of it is done.
+struct StopAt(f64);
+
+impl tetherlyap_numerics::Observer for StopAt {
+    fn progress(&mut self, done: f64, total: f64) {
+        if done >= self.0 * total {
+            self.0 = -1.0;
+        }
+    }
+    fn interrupted(&mut self) -> bool {
+        self.0 < 0.0
+    }
+}
+
+#[test]
+fn an_interrupted_analysis_keeps_the_finished_phases_and_the_flight_so_far() {
+    let s = Scenario::paper().unwrap();
+    let f = tetherlyap_model::analysis::analyze_keeping(
+        &s,
+        &AnalysisSettings::default(),
+        &mut StopAt(0.5),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            f.error,
+            tetherlyap_model::analysis::AnalysisError::Interrupted { .. }
+        ),
+        "{}",
+        f.error
+    );
+    let a = f.partial.expect("what was finished");
+    let flight = a.flight.spectrum.as_ref().expect("the flight so far");
+    assert!(a.flight.note.contains("incomplete"), "{}", a.flight.note);
+    let reached = a.flight.start + flight.time;
+    assert!(
+        reached < a.airborne.1 && reached > a.airborne.0,
+        "{reached}"
+    );
+    let mut incomplete = 0;
+    for p in &a.phases {
+        match &p.spectrum {
+            Some(_) if p.note.contains("incomplete") => {
+                incomplete += 1;
+                assert!((p.end - reached).abs() < 1e-9, "{}: {}", p.name, p.end);
+            }
+            Some(sp) => {
+                assert!(p.end <= reached + 1e-9, "{}", p.name);
+                assert!((sp.time - (p.end - p.start)).abs() < 1e-9);
+            }
+            None => {
+                assert!(p.start >= reached - 1e-9, "{}", p.name);
+                assert!(
+                    p.note.contains("the run stopped at"),
+                    "{}: {}",
+                    p.name,
+                    p.note
+                );
+            }
+        }
+    }
+    assert_eq!(incomplete, 1, "the phase running when the run stopped");
+    assert!(a.phases[0].spectrum.is_some() && a.phases.last().unwrap().spectrum.is_none());
 }

@@ -1,14 +1,18 @@
 //! Stability of a flight: Lyapunov spectra along a scenario's trajectory, for the whole
 //! airborne flight and per named phase, with the paper's channel exponents and its Δγ.
 //!
-//! Each window is analysed as a finite-time problem: from the simulated state at the
-//! window's start, with the identity as initial tangent frame and no transient, the state
-//! and the full tangent frame are integrated with RK4 at the scenario's step, and
-//! re-orthonormalised every `tau`. The sorted exponents are the finite-time spectrum; the
-//! same numbers in Gram–Schmidt order, labelled by state, are the paper's channel exponents
-//! (docs/model.md §8): basis-dependent, finite-time quantities, not properties of the channels.
-//! Ground contact is non-smooth: every window is clipped to the airborne part of the
-//! flight (after lift-off, before touchdown), and the clipping is reported.
+//! Each window is a finite-time problem: identity initial frame at the window's start, no
+//! transient, re-orthonormalised every `tau`. All windows are computed in one run
+//! ([`tetherlyap_numerics::flow_windows`]): the state is integrated once, from the
+//! simulated state at lift-off, at the scenario's integrator and step, and each window start
+//! adds its own tangent frame. So every window sees the same path (a phase's sum of
+//! exponents is the mean trace of `J` over its part of the flight window's path), and a
+//! scenario's phases cost their tangent vectors, not another integration. The sorted
+//! exponents are the finite-time spectrum; the same numbers in Gram–Schmidt order, labelled
+//! by state, are the paper's channel exponents (docs/model.md §8): basis-dependent,
+//! finite-time quantities, not properties of the channels. Ground contact is non-smooth:
+//! every window is clipped to the airborne part of the flight (after lift-off, before
+//! touchdown), and the clipping is reported.
 
 pub mod record;
 pub use record::{CHANNEL_NOTE, DeltaGamma};
@@ -16,7 +20,8 @@ pub use record::{CHANNEL_NOTE, DeltaGamma};
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
-    Failure, Flow, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents, flow_spectrum,
+    Failure, Flow, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents, Window,
+    flow_windows,
 };
 
 /// Settings of an analysis.
@@ -244,60 +249,27 @@ pub fn analyze_keeping(
         (_, e) => e,
     };
     let airborne = (lift_off, stop);
-    let mut windows = vec![("flight".to_string(), airborne.0, airborne.1)];
-    windows.extend(
+    let mut requested = vec![("flight".to_string(), airborne.0, airborne.1)];
+    requested.extend(
         scenario
             .phases
             .iter()
             .map(|p| (p.name.clone(), p.start, p.end)),
     );
-    let total: f64 = windows
-        .iter()
-        .map(|w| (w.2.min(airborne.1) - w.1.max(airborne.0)).max(0.0))
-        .sum();
-    let mut done = 0.0;
-    let mut results = Vec::new();
-    let mut window_error = None;
-    for (name, start, end) in windows {
-        match analyze_window(
-            scenario,
-            settings,
-            &traj,
-            (airborne, airborne_end),
-            &name,
-            start,
-            end,
-        ) {
-            Ok(r) => {
-                done += r.end - r.start;
-                obs.progress(done, total);
-                results.push(r);
-                if obs.interrupted() {
-                    window_error = Some(AnalysisError::Interrupted {
-                        windows: results.len(),
-                    });
-                    break;
-                }
-            }
-            Err(failed) => {
-                let (error, r) = *failed;
-                results.extend(r);
-                window_error = Some(error);
-                break;
-            }
-        }
-    }
+    let mut windows: Vec<Planned> = requested
+        .into_iter()
+        .map(|(name, start, end)| Planned::clipped(name, start, end, airborne, airborne_end))
+        .collect();
+    let (results, window_error) = run_windows(scenario, settings, &traj, &mut windows, obs);
     let error = window_error.or(sim_error.map(AnalysisError::Simulation));
-    if results.is_empty() {
-        return Err(fail(error.expect("a window failed"), None));
-    }
-    let flight = results.remove(0);
+    let mut results = results.into_iter();
+    let flight = results.next().expect("the flight window");
     let analysis = Analysis {
         trajectory: traj,
         airborne,
         airborne_end,
         flight,
-        phases: results,
+        phases: results.collect(),
     };
     match error {
         None => Ok(analysis),
@@ -305,67 +277,115 @@ pub fn analyze_keeping(
     }
 }
 
-fn analyze_window(
+/// A window clipped to the airborne flight, before its run.
+struct Planned {
+    name: String,
+    requested: (f64, f64),
+    start: f64,
+    end: f64,
+    notes: Vec<String>,
+}
+
+impl Planned {
+    fn clipped(
+        name: String,
+        start: f64,
+        end: f64,
+        airborne: (f64, f64),
+        airborne_end: AirborneEnd,
+    ) -> Self {
+        let mut notes = Vec::new();
+        let (s, e) = (start.max(airborne.0), end.min(airborne.1));
+        if s > start {
+            notes.push(format!(
+                "starts at lift-off ({:.3} s), not {start} s: ground contact excluded",
+                airborne.0
+            ));
+        }
+        if e < end {
+            notes.push(match airborne_end {
+                AirborneEnd::Touchdown => format!(
+                    "ends at touchdown ({:.3} s), not {end} s: ground contact excluded",
+                    airborne.1
+                ),
+                AirborneEnd::EndOfSimulation => format!(
+                    "ends at the end of the simulation ({:.3} s), not {end} s",
+                    airborne.1
+                ),
+                AirborneEnd::SimulationFailed => format!(
+                    "ends where the simulation failed ({:.3} s), not {end} s",
+                    airborne.1
+                ),
+            });
+        }
+        Self {
+            name,
+            requested: (start, end),
+            start: s,
+            end: e,
+            notes,
+        }
+    }
+
+    fn result(&self, end: f64, spectrum: Option<Spectrum>) -> WindowResult {
+        WindowResult {
+            name: self.name.clone(),
+            requested: self.requested,
+            start: self.start,
+            end,
+            note: self.notes.join("; "),
+            spectrum,
+        }
+    }
+}
+
+/// All windows in one run along the trajectory from the flight's first state (the
+/// windows' results in order, and the error that stopped the run).
+fn run_windows(
     scenario: &Scenario,
     settings: &AnalysisSettings,
     traj: &Trajectory,
-    (airborne, airborne_end): ((f64, f64), AirborneEnd),
-    name: &str,
-    start: f64,
-    end: f64,
-) -> Result<WindowResult, Box<(AnalysisError, Option<WindowResult>)>> {
-    let mut notes = Vec::new();
-    let (mut s, e) = (start.max(airborne.0), end.min(airborne.1));
-    if s > start {
-        notes.push(format!(
-            "starts at lift-off ({:.3} s), not {start} s: ground contact excluded",
-            airborne.0
-        ));
-    }
-    if e < end {
-        notes.push(match airborne_end {
-            AirborneEnd::Touchdown => format!(
-                "ends at touchdown ({:.3} s), not {end} s: ground contact excluded",
-                airborne.1
-            ),
-            AirborneEnd::EndOfSimulation => format!(
-                "ends at the end of the simulation ({:.3} s), not {end} s",
-                airborne.1
-            ),
-            AirborneEnd::SimulationFailed => format!(
-                "ends where the simulation failed ({:.3} s), not {end} s",
-                airborne.1
-            ),
-        });
-    }
-    // The state at the window's start: the first output row at or after it.
-    let row = traj.t.iter().position(|&t| t >= s - 1e-9);
-    let usable = row.filter(|&i| traj.t[i] < e - settings.tau);
-    let Some(i) = usable else {
-        notes.push("no airborne time in this window: no exponents".into());
-        return Ok(WindowResult {
-            name: name.to_string(),
-            requested: (start, end),
-            start: s,
-            end: e.max(s),
-            note: notes.join("; "),
-            spectrum: None,
-        });
-    };
-    if traj.t[i] > s + 1e-9 {
-        notes.push(format!(
-            "state taken at the next output row, {:.3} s",
-            traj.t[i]
-        ));
-    }
-    s = traj.t[i];
-    notes.push(
-        "finite-time exponents from the window's start: identity initial frame, no transient"
-            .into(),
+    windows: &mut [Planned],
+    obs: &mut dyn Observer,
+) -> (Vec<WindowResult>, Option<AnalysisError>) {
+    // The run starts at the first output row at or after lift-off.
+    let flight = &windows[0];
+    let row = traj.t.iter().position(|&t| t >= flight.start - 1e-9);
+    let t0 = row.map(|i| traj.t[i]).unwrap_or(f64::INFINITY);
+    let n = scenario.model.dim();
+    let k = settings.exponents.unwrap_or(n);
+    let method = format!(
+        "{k} of {n} exponents, {} tangents, {} at dt = {} s",
+        settings.tangents.resolve(k, n).as_str(),
+        scenario.sim.integrator.label(),
+        scenario.sim.dt
     );
+    let mut run = Vec::new();
+    for (w, p) in windows.iter_mut().enumerate() {
+        if t0 > p.start + 1e-9 && t0 < p.end {
+            p.notes
+                .push(format!("state taken at the next output row, {t0:.3} s"));
+        }
+        p.start = p.start.max(t0.min(p.end));
+        if p.start < p.end - settings.tau {
+            p.notes.push(
+                "finite-time exponents from the window's start: identity initial frame, no transient"
+                    .into(),
+            );
+            p.notes.push(method.clone());
+            run.push(w);
+        } else {
+            p.notes
+                .push("no airborne time in this window: no exponents".into());
+        }
+    }
+    let empty = |p: &Planned| p.result(p.end.max(p.start), None);
+    let Some(i) = row.filter(|_| !run.is_empty()) else {
+        return (windows.iter().map(empty).collect(), None);
+    };
+    debug_assert_eq!(traj.states[i].len(), n);
     let cfg = SpectrumConfig {
         transient: 0.0,
-        time: e - s,
         tau: settings.tau,
         exponents: settings.exponents,
         tangents: settings.tangents,
@@ -373,50 +393,72 @@ fn analyze_window(
         escape_radius: 1e9,
         ..Default::default()
     };
+    let spans: Vec<Window> = run
+        .iter()
+        .map(|&w| Window {
+            start: windows[w].start,
+            end: windows[w].end,
+        })
+        .collect();
     let integ = scenario.sim.integrator.with_dt(scenario.sim.dt);
-    let n = scenario.model.dim();
-    debug_assert_eq!(traj.states[i].len(), n);
-    let k = settings.exponents.unwrap_or(n);
-    notes.push(format!(
-        "{k} of {n} exponents, {} tangents, {} at dt = {} s",
-        settings.tangents.resolve(k, n).as_str(),
-        scenario.sim.integrator.label(),
-        scenario.sim.dt
-    ));
-    let spectrum = match flow_spectrum(&scenario.model, s, &traj.states[i], &cfg, &integ, &mut ()) {
-        Ok(sp) => sp,
-        Err(mut failure) => {
-            let partial = failure.partial.take();
-            let kept = partial.map(|sp| {
-                notes.push(format!(
-                    "incomplete: stopped at {:.3} s ({})",
-                    s + sp.time,
-                    failure.error
-                ));
-                WindowResult {
-                    name: name.to_string(),
-                    requested: (start, end),
-                    start: s,
-                    end: s + sp.time,
-                    note: notes.join("; "),
-                    spectrum: Some(*sp),
-                }
-            });
-            let error = AnalysisError::Lyapunov {
-                window: name.to_string(),
-                failure,
-            };
-            return Err(Box::new((error, kept)));
+    let outcome = flow_windows(
+        &scenario.model,
+        t0,
+        &traj.states[i],
+        &spans,
+        &cfg,
+        &integ,
+        obs,
+    );
+    let mut results: Vec<WindowResult> = windows.iter().map(empty).collect();
+    match outcome {
+        Ok(spectra) => {
+            for (&w, sp) in run.iter().zip(spectra) {
+                results[w] = windows[w].result(windows[w].end, Some(sp));
+            }
+            (results, None)
         }
-    };
-    Ok(WindowResult {
-        name: name.to_string(),
-        requested: (start, end),
-        start: s,
-        end: e,
-        note: notes.join("; "),
-        spectrum: Some(spectrum),
-    })
+        Err(failure) => {
+            let mut running = Vec::new();
+            let mut complete = 0;
+            for (&w, sp) in run.iter().zip(failure.spectra) {
+                let p = &mut windows[w];
+                let stopped = format!("{:.3} s ({})", failure.reached, failure.error);
+                results[w] = match sp {
+                    Some((sp, true)) => {
+                        complete += 1;
+                        p.result(p.end, Some(sp))
+                    }
+                    Some((sp, false)) => {
+                        running.push(p.name.clone());
+                        p.notes.push(format!("incomplete: stopped at {stopped}"));
+                        p.result(p.start + sp.time, Some(sp))
+                    }
+                    None => {
+                        if failure.reached > p.start {
+                            running.push(p.name.clone());
+                        }
+                        p.notes
+                            .push(format!("no exponents: the run stopped at {stopped}"));
+                        p.result(p.start, None)
+                    }
+                };
+            }
+            let error = match failure.error {
+                NumericalError::Interrupted { .. } => {
+                    AnalysisError::Interrupted { windows: complete }
+                }
+                error => AnalysisError::Lyapunov {
+                    window: running.join(", "),
+                    failure: Failure {
+                        error,
+                        partial: None,
+                    },
+                },
+            };
+            (results, Some(error))
+        }
+    }
 }
 
 /// The paper's eq. 30: `Δγ = (γ_i − γ_j) / |γ_i + γ_j| × 100 %` (NaN when `γ_i = −γ_j`).

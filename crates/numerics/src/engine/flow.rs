@@ -19,6 +19,18 @@ pub(crate) fn reorthonormalise(
     ln_r: &mut [f64],
 ) -> Result<(), NumericalError> {
     let (x, q) = y.split_at_mut(n);
+    reorthonormalise_frame(qr, t, x, q, r, ln_r)
+}
+
+/// Re-orthonormalises the frame `q` (of the state `x`) and writes `ln R_jj`.
+pub(crate) fn reorthonormalise_frame(
+    qr: &mut Householder,
+    t: f64,
+    x: &[f64],
+    q: &mut [f64],
+    r: &mut [f64],
+    ln_r: &mut [f64],
+) -> Result<(), NumericalError> {
     qr.factor(q, r);
     for (j, (&rj, l)) in r.iter().zip(ln_r.iter_mut()).enumerate() {
         if !(rj > 0.0 && rj.is_finite()) {

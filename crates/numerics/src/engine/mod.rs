@@ -10,11 +10,13 @@ mod accumulate;
 mod flow;
 mod map;
 mod two_trajectory;
+mod windows;
 
 pub use accumulate::{History, kaplan_yorke};
 pub use flow::flow_spectrum;
 pub use map::map_spectrum;
 pub use two_trajectory::{flow_max_exponent, map_max_exponent};
+pub use windows::{Window, WindowsFailure, flow_windows};
 
 use crate::error::NumericalError;
 pub use crate::integrate::Tangents;

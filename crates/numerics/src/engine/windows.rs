@@ -1,0 +1,312 @@
+//! Finite-time spectra of several windows along one trajectory: the state is integrated
+//! once, and each window start carries its own tangent frame.
+//!
+//! The accumulated `Σ ln R_jj` of the discrete QR method does not depend on how often the
+//! frame is re-orthonormalised (the diagonal of a product of upper-triangular factors is
+//! the product of their diagonals), so every frame is re-orthonormalised at the union of
+//! the windows' own QR times, and each window's exponents are those of a run of its own
+//! along the same trajectory. Windows that start together share one frame.
+
+use super::accumulate::Accumulator;
+use super::flow::{finish, reorthonormalise_frame};
+use super::{Observer, Spectrum, SpectrumConfig, Throttle};
+use crate::error::NumericalError;
+use crate::integrate::{IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent};
+use crate::linalg::Householder;
+use crate::system::Flow;
+
+/// A window of a [`flow_windows`] run, `start < end` (time units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Start (time units), at or after the run's start.
+    pub start: f64,
+    /// End (time units), at least one `tau` after the start.
+    pub end: f64,
+}
+
+/// A [`flow_windows`] run that stopped early, with what it finished.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowsFailure {
+    /// Why it stopped.
+    pub error: NumericalError,
+    /// Time the trajectory reached (time units).
+    pub reached: f64,
+    /// Per window: `Some((spectrum, complete))` for a window that ended before the failure
+    /// (`complete`) or had finished at least one interval (partial, over those); `None`
+    /// for one not started or without a finished interval.
+    pub spectra: Vec<Option<(Spectrum, bool)>>,
+}
+
+/// Two QR times closer than this fraction of the shortest interval are one.
+const MERGE: f64 = 1e-6;
+
+/// The windows' QR times, merged and sorted.
+struct Schedule {
+    /// Event times: every window's start and QR times (time units).
+    times: Vec<f64>,
+    /// The window whose own time each event is (the first in the list where several
+    /// merged, so that the first window steps exactly as a run of its own).
+    owner: Vec<usize>,
+    /// Each window's first and last event.
+    bounds: Vec<(usize, usize)>,
+    /// Each window's own QR interval (time units).
+    dtau: Vec<f64>,
+}
+
+impl Schedule {
+    fn new(windows: &[Window], tau: f64) -> Self {
+        let mut times = Vec::new();
+        let mut dtau = Vec::new();
+        for (w, win) in windows.iter().enumerate() {
+            let m = ((win.end - win.start) / tau).round().max(1.0) as u64;
+            let d = (win.end - win.start) / m as f64;
+            dtau.push(d);
+            times.push((win.start, w));
+            times.extend((1..=m).map(|i| (win.start + i as f64 * d, w)));
+        }
+        times.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let tol = MERGE * dtau.iter().copied().fold(f64::INFINITY, f64::min);
+        let (mut events, mut owner) = (Vec::<f64>::new(), Vec::<usize>::new());
+        let mut cluster_start = f64::NEG_INFINITY;
+        for (t, w) in times {
+            match (events.last_mut(), owner.last_mut()) {
+                (Some(e), Some(o)) if t - cluster_start <= tol => {
+                    if w < *o {
+                        (*e, *o) = (t, w);
+                    }
+                }
+                _ => {
+                    cluster_start = t;
+                    events.push(t);
+                    owner.push(w);
+                }
+            }
+        }
+        let index = |t: f64| {
+            let i = events.partition_point(|&e| e < t - tol);
+            debug_assert!((events[i] - t).abs() <= tol);
+            i
+        };
+        let bounds = windows
+            .iter()
+            .map(|w| (index(w.start), index(w.end)))
+            .collect();
+        Self {
+            times: events,
+            owner,
+            bounds,
+            dtau,
+        }
+    }
+
+    /// The length of window `w`'s interval ending at event `j` (its own `dtau` between
+    /// two of its own times, so that a window alone accumulates as a run of its own).
+    fn interval(&self, w: usize, j: usize) -> f64 {
+        if self.owner[j] == w && self.owner[j - 1] == w {
+            self.dtau[w]
+        } else {
+            self.times[j] - self.times[j - 1]
+        }
+    }
+}
+
+/// One frame: the windows that start at its event share it.
+struct Group {
+    start: usize,
+    end: usize,
+    windows: Vec<usize>,
+}
+
+/// A window being accumulated.
+struct Running {
+    acc: Accumulator,
+    trace: f64,
+    steps: u64,
+}
+
+/// The first `k` exponents over each window, along one trajectory from `(t0, x0)`.
+///
+/// As [`super::flow_spectrum`] with no transient and the initial frame at each window's
+/// start (`cfg.transient`, `cfg.time` and `cfg.align_during_transient` are not used): each
+/// window's frame sees the same state path, so its spectrum is that of a run of its own
+/// from the trajectory's state at its start, and windows that tile another window carry
+/// its sum of exponents between them (Liouville: both are the mean trace of `J` along the
+/// same path). The integrator's steps end at every window's QR times.
+pub fn flow_windows<S: Flow + ?Sized>(
+    sys: &S,
+    t0: f64,
+    x0: &[f64],
+    windows: &[Window],
+    cfg: &SpectrumConfig,
+    integrator: &IntegratorConfig,
+    obs: &mut dyn Observer,
+) -> Result<Vec<Spectrum>, WindowsFailure> {
+    if windows.is_empty() {
+        return Ok(Vec::new());
+    }
+    let early = |error| WindowsFailure {
+        error,
+        reached: t0,
+        spectra: vec![None; windows.len()],
+    };
+    let n = sys.dim();
+    let last = windows.iter().map(|w| w.end).fold(t0, f64::max);
+    let check = SpectrumConfig {
+        transient: 0.0,
+        time: last - t0,
+        ..cfg.clone()
+    };
+    let k = check.validate(n, x0).map_err(early)?;
+    integrator.validate().map_err(early)?;
+    integrator.check_work(last - t0).map_err(early)?;
+    for w in windows {
+        if !(w.start >= t0 && w.start.is_finite()) {
+            return Err(early(NumericalError::Setting {
+                name: "window start",
+                expected: "finite and at or after the run's start",
+                value: w.start,
+            }));
+        }
+        if !(w.end - w.start >= cfg.tau && w.end.is_finite()) {
+            return Err(early(NumericalError::TimeTooShort {
+                time: w.end - w.start,
+                tau: cfg.tau,
+            }));
+        }
+    }
+    let mode = cfg.tangents.resolve(k, n);
+    let plan = Schedule::new(windows, cfg.tau);
+    let (events, bounds) = (&plan.times, &plan.bounds);
+    let mut groups: Vec<Group> = Vec::new();
+    for (w, &(s, e)) in bounds.iter().enumerate() {
+        match groups.iter_mut().find(|g| g.start == s) {
+            Some(g) => {
+                g.end = g.end.max(e);
+                g.windows.push(w);
+            }
+            None => groups.push(Group {
+                start: s,
+                end: e,
+                windows: vec![w],
+            }),
+        }
+    }
+    groups.sort_by_key(|g| g.start);
+    let intervals = |w: usize| (bounds[w].1 - bounds[w].0) as u64;
+
+    let frame = cfg.frame(n, k);
+    let mut qr = Householder::new(n, k);
+    let (mut r, mut ln_r) = (vec![0.0; k], vec![0.0; k]);
+    let mut y = x0.to_vec();
+    let mut active: Vec<usize> = Vec::new();
+    let mut running: Vec<Option<Running>> = (0..windows.len()).map(|_| None).collect();
+    let mut done: Vec<Option<(Spectrum, bool)>> = vec![None; windows.len()];
+    let mut stepper = integrator.build();
+    let mut throttle = Throttle::new(last - t0);
+    let mut tangent: Option<WithTangent<S>> = None;
+    let mut state = StateOnly::new(sys);
+    let mut t = t0;
+    let finish_running = |run: Running, mode: Tangents, t: f64, x: &[f64]| {
+        let trace = mode.tracks_trace().then_some(run.trace);
+        finish(run.acc, n, k, trace, mode, run.steps, 0, t, x)
+    };
+
+    for (j, &event) in events.iter().enumerate() {
+        if j > 0 {
+            let mut trace_here = 0.0;
+            let advanced = match tangent.as_mut() {
+                Some(a) => {
+                    stepper.advance(a, &mut t, &mut y, event, &mut trace_here, cfg.escape_radius)
+                }
+                None => stepper.advance(
+                    &mut state,
+                    &mut t,
+                    &mut y,
+                    event,
+                    &mut trace_here,
+                    cfg.escape_radius,
+                ),
+            };
+            let mut outcome = advanced.map(|steps| {
+                for &g in &active {
+                    for &w in &groups[g].windows {
+                        if let Some(run) = running[w].as_mut() {
+                            run.steps += steps;
+                            run.trace += trace_here;
+                        }
+                    }
+                }
+            });
+            for (slot, &g) in active.iter().enumerate() {
+                if outcome.is_err() {
+                    break;
+                }
+                let (x, frames) = y.split_at_mut(n);
+                let q = &mut frames[slot * n * k..(slot + 1) * n * k];
+                outcome = reorthonormalise_frame(&mut qr, t, x, q, &mut r, &mut ln_r);
+                if outcome.is_err() {
+                    break;
+                }
+                for &w in &groups[g].windows {
+                    if bounds[w].1 < j {
+                        continue;
+                    }
+                    let mut run = running[w].take().expect("a running window");
+                    run.acc.add(plan.interval(w, j), &ln_r);
+                    if bounds[w].1 == j {
+                        done[w] = Some((finish_running(run, mode, t, x), true));
+                    } else {
+                        running[w] = Some(run);
+                    }
+                }
+            }
+            if let Err(error) = outcome.and_then(|_| throttle.tick(t - t0, obs)) {
+                for (w, run) in running.iter_mut().enumerate() {
+                    if let Some(run) = run.take().filter(|r| r.acc.intervals_done() > 0) {
+                        done[w] = Some((finish_running(run, mode, t, &y[..n]), false));
+                    }
+                }
+                return Err(WindowsFailure {
+                    error,
+                    reached: t,
+                    spectra: done,
+                });
+            }
+            stepper.invalidate();
+        }
+        // Frames end with their last window and begin at their groups' start.
+        let before = active.len();
+        let mut slot = 0;
+        active.retain(|&g| {
+            let keep = groups[g].end > j;
+            if !keep {
+                y.drain(n + slot * n * k..n + (slot + 1) * n * k);
+            } else {
+                slot += 1;
+            }
+            keep
+        });
+        let mut changed = active.len() != before;
+        for (g, group) in groups.iter().enumerate().filter(|(_, g)| g.start == j) {
+            active.push(g);
+            y.extend_from_slice(&frame);
+            for &w in &group.windows {
+                running[w] = Some(Running {
+                    acc: Accumulator::new(k, intervals(w), cfg.batches, cfg.history_points),
+                    trace: 0.0,
+                    steps: 0,
+                });
+            }
+            changed = true;
+        }
+        if changed {
+            tangent = (!active.is_empty()).then(|| WithTangent::new(sys, k * active.len(), mode));
+            stepper.invalidate();
+        }
+    }
+    obs.progress(last - t0, last - t0);
+    Ok(done
+        .into_iter()
+        .map(|d| d.expect("every window ends at an event").0)
+        .collect())
+}
