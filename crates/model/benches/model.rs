@@ -108,6 +108,43 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    // A 40-node cable (252 states): the right-hand side, and its Jacobian in the coloured
+    // dual passes SDIRK2 forms it by (what a tangent step of issue 15's aim spends most on).
+    let s = scenario(|f| {
+        f.tether = lumped(120.0, 40);
+        f.initial.state = vec![
+            20.0, -10.0, 95.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05,
+        ];
+    });
+    let n = s.x0.len();
+    let mut dx = vec![0.0; n];
+    g.bench_function("rhs/lumped-mass-40", |b| {
+        b.iter(|| {
+            s.model
+                .rhs(black_box(10.0), black_box(&s.x0), &mut dx)
+                .unwrap();
+            dx[8]
+        })
+    });
+    let pattern = s
+        .model
+        .sparsity()
+        .expect("the cable declares its pattern")
+        .pattern;
+    let mut coloured = tetherlyap_numerics::sparse::ColouredJacobian::new(&pattern);
+    let mut values = vec![0.0; pattern.nnz()];
+    g.bench_function("coloured_jacobian/lumped-mass-40", |b| {
+        b.iter(|| {
+            coloured
+                .eval(
+                    |x, f| s.model.rhs(10.0, x, f),
+                    black_box(&s.x0),
+                    &mut dx,
+                    &mut values,
+                )
+                .unwrap()
+        })
+    });
     // The closed loop: paper-flight (cable, Dryden, sensor noise, cascade PID): 15 states.
     let s = Scenario::preset("paper-flight").unwrap();
     let mut xc = x.to_vec();

@@ -10,8 +10,11 @@ use crate::error::RhsError;
 use crate::scalar::Jet;
 use crate::system::VectorFunction;
 
-/// Directional derivatives carried per pass.
-pub const LANES: usize = 4;
+/// Directional derivatives carried per pass. Eight, not four: a 40-node cable's coloured
+/// Jacobian (21 colours) takes 3 passes instead of 6, and its cost fell by a fifth
+/// (`model/benches/model.rs`, `coloured_jacobian/lumped-mass-40`: 55 → 45 µs); a lane's
+/// arithmetic is its own, so the derivatives do not depend on the count.
+pub const LANES: usize = 8;
 
 /// The dual number of one pass: a value and [`LANES`] derivatives.
 pub type Lane = Jet<LANES>;

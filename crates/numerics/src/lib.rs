@@ -9,7 +9,7 @@
 //! - [`integrate`] has the steppers for a state with its tangent vectors: fixed-step RK4 and
 //!   adaptive Dormand–Prince 5(4), whose error control covers the tangent vectors. The
 //!   tangents move by the Jacobian or matrix-free by directional derivatives
-//!   ([`Tangents`]: `⌈k/4⌉` dual passes, no `n × n` matrix); a small system (`n` of 3,
+//!   ([`Tangents`]: `⌈k/8⌉` dual passes, no `n × n` matrix); a small system (`n` of 3,
 //!   4 or 12) with a full frame steps in stack arrays of constant length.
 //! - [`sparse`]: a system that declares which Jacobian entries can be non-zero
 //!   ([`Flow::sparsity`], with a banding order) gets coloured Jacobians and band LUs in

@@ -54,7 +54,7 @@ pub(crate) fn reorthonormalise_frame(
 /// accumulated. With the Jacobian formed ([`Tangents::Jacobian`]) `trace J` is integrated
 /// by the same quadrature, so `sum - mean_trace` measures the integration error of the
 /// variational equation; with directional derivatives no matrix is formed and the cost
-/// per step is `⌈k/4⌉` right-hand-side passes.
+/// per step is `⌈k/8⌉` right-hand-side passes.
 pub fn flow_spectrum<S: Flow + ?Sized>(
     sys: &S,
     t0: f64,

@@ -111,11 +111,11 @@ pub enum Tangents {
     /// fewer exponents are (`k < n`).
     #[default]
     Auto,
-    /// Form the `n × n` Jacobian at every stage (`⌈n/4⌉` dual passes) and multiply it into
+    /// Form the `n × n` Jacobian at every stage (`⌈n/8⌉` dual passes) and multiply it into
     /// the frame; tracks `trace J` exactly (the sum rule's other side).
     Jacobian,
     /// Matrix-free: seed the dual numbers with the tangent vectors themselves, so that one
-    /// pass gives `J q` for four of them (`⌈k/4⌉` passes of `O(n)`, no matrix); `trace J`
+    /// pass gives `J q` for eight of them (`⌈k/8⌉` passes of `O(n)`, no matrix); `trace J`
     /// is not tracked.
     Directional,
 }

@@ -1,5 +1,5 @@
 //! The linear algebra of an implicit step: the Jacobian `J` of the state and the Newton
-//! matrix `I − c J` factored. Dense (`n²` values, `⌈n/4⌉` dual
+//! matrix `I − c J` factored. Dense (`n²` values, `⌈n/8⌉` dual
 //! passes, an `n³/3` LU), or, for a system that declares its [`Sparsity`] where a band
 //! pays, sparse: the pattern's values by coloured passes and a band LU in the system's
 //! banding order, or, for a system with second-order states where it is cheaper, the
