@@ -36,6 +36,8 @@ pub fn numerical_fields(e: &NumericalError) -> (Option<f64>, Option<Vec<f64>>) {
         | NumericalError::NonFinite { t, state, .. }
         | NumericalError::Escaped { t, state, .. }
         | NumericalError::TangentDegenerate { t, state, .. }
+        | NumericalError::ImplicitStep { t, state, .. }
+        | NumericalError::Declaration { t, state, .. }
         | NumericalError::StepSizeUnderflow { t, state, .. } => (Some(*t), Some(state.0.clone())),
         _ => (None, None),
     }

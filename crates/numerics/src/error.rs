@@ -109,6 +109,19 @@ pub enum NumericalError {
         /// The state at the start of the failed step (the last good one).
         state: StateDump,
     },
+    /// The system's declared Jacobian structure (its sparsity or its second-order states)
+    /// does not hold: a defect of the system, not of the step size.
+    #[error(
+        "the system's declared Jacobian structure does not hold at t = {t}: {reason}; state = {state}"
+    )]
+    Declaration {
+        /// Time at which it was checked.
+        t: f64,
+        /// What does not hold.
+        reason: String,
+        /// The state it was checked at.
+        state: StateDump,
+    },
     /// The adaptive integrator could not meet its tolerance.
     #[error(
         "step size underflow at t = {t}: h = {h:e} cannot meet the tolerances; state = {state}"

@@ -84,7 +84,7 @@ impl NewtonAlgebra {
         }) else {
             return Ok(NewtonAlgebra::Dense { n });
         };
-        let bad = |reason: String| NumericalError::ImplicitStep {
+        let bad = |reason: String| NumericalError::Declaration {
             t,
             reason,
             state: StateDump(x.to_vec()),

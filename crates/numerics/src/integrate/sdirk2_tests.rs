@@ -357,6 +357,9 @@ fn a_declared_velocity_that_is_not_one_is_an_error() {
     let e = sdirk2_error(&FalseVelocity, vec![1.0; 40], 0.0, 0.1);
     assert!(e.to_string().contains("declares ẋ0 = x1"), "{e}");
     assert!(e.to_string().contains("= 2e0"), "{e}");
+    // A defect of the system's declaration, not of the step: no advice about dt.
+    assert!(matches!(e, NumericalError::Declaration { .. }), "{e}");
+    assert!(!e.to_string().contains("smaller dt"), "{e}");
 }
 
 /// `dx/dt = −1000 sign(x)`: near 0 the stage equation has no solution (the root jumps
