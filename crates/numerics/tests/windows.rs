@@ -4,8 +4,8 @@
 
 use tetherlyap_numerics::reference_systems::{Linear, Lorenz};
 use tetherlyap_numerics::{
-    Flow, IntegratorConfig, NumericalError, Observer, RhsError, Scalar, SpectrumConfig, Window,
-    flow_spectrum, flow_windows,
+    Flow, IntegratorConfig, NumericalError, Observer, RhsError, Scalar, Spectrum, SpectrumConfig,
+    Window, WindowsFailure, flow_spectrum, flow_windows,
 };
 
 fn cfg(k: Option<usize>) -> SpectrumConfig {
@@ -16,6 +16,17 @@ fn cfg(k: Option<usize>) -> SpectrumConfig {
         align_during_transient: false,
         ..Default::default()
     }
+}
+
+/// The windows of a Lorenz run from `x0` with `k` exponents.
+fn lorenz(
+    windows: &[Window],
+    x0: [f64; 3],
+    k: Option<usize>,
+    integ: IntegratorConfig,
+    obs: &mut dyn Observer,
+) -> Result<Vec<Spectrum>, WindowsFailure> {
+    flow_windows(&Lorenz::default(), 0.0, &x0, windows, &cfg(k), &integ, obs)
 }
 
 fn w(start: f64, end: f64) -> Window {
@@ -78,20 +89,10 @@ fn windows_that_tile_a_window_carry_its_sum_of_exponents() {
     // Lorenz: trace J = −(σ + 1 + β) everywhere, so each window's sum is −41/3 to the
     // integration error; and the tiles' time-weighted sums add up to the whole window's
     // (each is ln |det| of the same discrete tangent maps) to rounding.
-    let sys = Lorenz::default();
     let windows = [w(0.0, 200.0), w(0.0, 80.0), w(80.0, 200.0)];
     let integ = IntegratorConfig::Rk4 { dt: 0.005 };
     let on_attractor = [-4.9, -3.7, 24.7];
-    let s = flow_windows(
-        &sys,
-        0.0,
-        &on_attractor,
-        &windows,
-        &cfg(None),
-        &integ,
-        &mut (),
-    )
-    .unwrap();
+    let s = lorenz(&windows, on_attractor, None, integ, &mut ()).unwrap();
     for sp in &s {
         assert!((sp.sum + 41.0 / 3.0).abs() < 1e-4, "{}", sp.sum);
         assert!(sp.residual.unwrap().abs() < 1e-4);
@@ -117,7 +118,7 @@ fn a_window_is_a_run_of_its_own_from_the_trajectorys_state_at_its_start() {
     let x0 = [1.0, 1.0, 1.0];
     for k in [Some(2), None] {
         let windows = [w(0.0, 12.0), w(0.0, 5.0), w(5.0, 12.0)];
-        let s = flow_windows(&sys, 0.0, &x0, &windows, &cfg(k), &integ, &mut ()).unwrap();
+        let s = lorenz(&windows, x0, k, integ, &mut ()).unwrap();
         // The first window steps as a run of its own: the same numbers, bit for bit.
         let alone = |t0: f64, x: &[f64], time: f64| {
             let c = SpectrumConfig { time, ..cfg(k) };
@@ -149,19 +150,9 @@ fn a_window_is_a_run_of_its_own_from_the_trajectorys_state_at_its_start() {
 
 #[test]
 fn a_gap_between_windows_moves_the_state_alone() {
-    let sys = Lorenz::default();
     let integ = IntegratorConfig::Rk4 { dt: 0.005 };
     let windows = [w(0.0, 2.0), w(5.0, 7.0)];
-    let s = flow_windows(
-        &sys,
-        0.0,
-        &[1.0, 1.0, 1.0],
-        &windows,
-        &cfg(None),
-        &integ,
-        &mut (),
-    )
-    .unwrap();
+    let s = lorenz(&windows, [1.0, 1.0, 1.0], None, integ, &mut ()).unwrap();
     assert_eq!(s.len(), 2);
     for sp in &s {
         assert!((sp.sum + 41.0 / 3.0).abs() < 1e-4, "{}", sp.sum);
@@ -242,20 +233,10 @@ impl Observer for StopAfter {
 
 #[test]
 fn an_interruption_keeps_what_was_finished() {
-    let sys = Lorenz::default();
     let integ = IntegratorConfig::Rk4 { dt: 0.01 };
     let windows = [w(0.0, 10.0), w(0.0, 1.0), w(9.0, 10.0)];
     let mut obs = StopAfter(30);
-    let f = flow_windows(
-        &sys,
-        0.0,
-        &[1.0, 1.0, 1.0],
-        &windows,
-        &cfg(None),
-        &integ,
-        &mut obs,
-    )
-    .unwrap_err();
+    let f = lorenz(&windows, [1.0, 1.0, 1.0], None, integ, &mut obs).unwrap_err();
     assert!(
         matches!(f.error, NumericalError::Interrupted { .. }),
         "{}",
