@@ -11,7 +11,7 @@ use super::accumulate::Accumulator;
 use super::flow::{finish, reorthonormalise_frame};
 use super::{Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::NumericalError;
-use crate::integrate::{IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent};
+use crate::integrate::{IntegratorConfig, StateOnly, Stepper, WithTangent};
 use crate::linalg::Householder;
 use crate::system::Flow;
 
@@ -206,7 +206,8 @@ pub fn flow_windows<S: Flow + ?Sized>(
     let mut tangent: Option<WithTangent<S>> = None;
     let mut state = StateOnly::new(sys);
     let mut t = t0;
-    let finish_running = |run: Running, mode: Tangents, t: f64, x: &[f64]| {
+    let mut next_group = 0;
+    let finish_running = |run: Running, t: f64, x: &[f64]| {
         let trace = mode.tracks_trace().then_some(run.trace);
         finish(run.acc, n, k, trace, mode, run.steps, 0, t, x)
     };
@@ -254,7 +255,7 @@ pub fn flow_windows<S: Flow + ?Sized>(
                     let mut run = running[w].take().expect("a running window");
                     run.acc.add(plan.interval(w, j), &ln_r);
                     if bounds[w].1 == j {
-                        done[w] = Some((finish_running(run, mode, t, x), true));
+                        done[w] = Some((finish_running(run, t, x), true));
                     } else {
                         running[w] = Some(run);
                     }
@@ -263,7 +264,7 @@ pub fn flow_windows<S: Flow + ?Sized>(
             if let Err(error) = outcome.and_then(|_| throttle.tick(t - t0, obs)) {
                 for (w, run) in running.iter_mut().enumerate() {
                     if let Some(run) = run.take().filter(|r| r.acc.intervals_done() > 0) {
-                        done[w] = Some((finish_running(run, mode, t, &y[..n]), false));
+                        done[w] = Some((finish_running(run, t, &y[..n]), false));
                     }
                 }
                 return Err(WindowsFailure {
@@ -287,16 +288,18 @@ pub fn flow_windows<S: Flow + ?Sized>(
             keep
         });
         let mut changed = active.len() != before;
-        for (g, group) in groups.iter().enumerate().filter(|(_, g)| g.start == j) {
-            active.push(g);
+        // Groups are sorted by start: those starting here are the next ones.
+        while groups.get(next_group).is_some_and(|g| g.start == j) {
+            active.push(next_group);
             y.extend_from_slice(&frame);
-            for &w in &group.windows {
+            for &w in &groups[next_group].windows {
                 running[w] = Some(Running {
                     acc: Accumulator::new(k, intervals(w), cfg.batches, cfg.history_points),
                     trace: 0.0,
                     steps: 0,
                 });
             }
+            next_group += 1;
             changed = true;
         }
         if changed {
