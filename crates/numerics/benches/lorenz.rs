@@ -6,6 +6,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
+use tetherlyap_numerics::linalg::Householder;
 use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::{Flow, IntegratorConfig, SpectrumConfig, Tangents, flow_spectrum};
 
@@ -69,5 +70,19 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// One re-orthonormalisation of a 3 × 3 frame (the Lorenz run takes 10⁵ of them).
+fn qr(c: &mut Criterion) {
+    let mut qr = Householder::new(3, 3);
+    let frame = [1.3, -0.2, 0.7, 0.4, 2.1, -0.9, -0.5, 0.8, 0.3];
+    let (mut a, mut r) = ([0.0; 9], [0.0; 3]);
+    c.bench_function("householder_3x3", |b| {
+        b.iter(|| {
+            a = black_box(frame);
+            qr.factor(&mut a, &mut r);
+            r[0]
+        })
+    });
+}
+
+criterion_group!(benches, bench, qr);
 criterion_main!(benches);

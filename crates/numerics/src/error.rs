@@ -217,7 +217,20 @@ pub(crate) fn system_failure(t: f64, x: &[f64], error: RhsError) -> NumericalErr
 }
 
 /// Checks that a state is finite and inside the escape radius.
+#[inline]
 pub(crate) fn check_state(t: f64, x: &[f64], radius: f64) -> Result<(), NumericalError> {
+    // One comparison per component on the path taken every step (NaN and ±∞ fail it).
+    let bound = radius.min(f64::MAX);
+    if x.iter().all(|v| v.abs() <= bound) {
+        return Ok(());
+    }
+    state_failure(t, x, radius)
+}
+
+/// [`check_state`]'s error: the first component that is not finite or is outside.
+#[cold]
+#[inline(never)]
+fn state_failure(t: f64, x: &[f64], radius: f64) -> Result<(), NumericalError> {
     for (i, &v) in x.iter().enumerate() {
         if !v.is_finite() {
             return Err(NumericalError::NonFinite {

@@ -53,6 +53,7 @@ pub struct Householder {
     n: usize,
     k: usize,
     q: Vec<f64>,
+    beta: Vec<f64>,
 }
 
 impl Householder {
@@ -63,6 +64,7 @@ impl Householder {
             n,
             k,
             q: vec![0.0; n * k],
+            beta: vec![0.0; k],
         }
     }
 
@@ -72,24 +74,39 @@ impl Householder {
     pub fn factor(&mut self, a: &mut [f64], r_diag: &mut [f64]) {
         // The small square frames are factored by the same code with constant bounds,
         // which the compiler unrolls (the arithmetic, and so every bit, is the same).
-        let q = &mut self.q;
+        let (q, beta) = (&mut self.q, &mut self.beta);
         match (self.n, self.k) {
-            (3, 3) => factor_into(3, 3, q, a, r_diag),
-            (4, 4) => factor_into(4, 4, q, a, r_diag),
-            (n, k) => factor_into(n, k, q, a, r_diag),
+            (3, 3) => factor_into(3, 3, q, beta, a, r_diag),
+            (4, 4) => factor_into(4, 4, q, beta, a, r_diag),
+            (n, k) => factor_into(n, k, q, beta, a, r_diag),
         }
     }
 }
 
-/// [`Householder::factor`] with the sizes as arguments and `q` its scratch.
+/// [`Householder::factor`] with the sizes as arguments, `q` and `beta` its scratch.
 #[inline(always)]
-fn factor_into(n: usize, k: usize, q: &mut [f64], a: &mut [f64], r_diag: &mut [f64]) {
+fn factor_into(
+    n: usize,
+    k: usize,
+    q: &mut [f64],
+    beta: &mut [f64],
+    a: &mut [f64],
+    r_diag: &mut [f64],
+) {
     debug_assert_eq!(a.len(), n * k);
-    // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n].
+    // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n], its
+    // 2/vᵀv in beta[j] (0: no reflector).
     for j in 0..k {
         let (left, right) = a.split_at_mut((j + 1) * n);
         let col = &mut left[j * n + j..];
         let alpha = col[0];
+        beta[j] = 0.0;
+        if j + 1 == n {
+            // The last row of a square matrix: R's corner is the entry itself (the sign is
+            // made positive below), with no reflector.
+            r_diag[j] = alpha;
+            continue;
+        }
         let tail: f64 = col[1..].iter().map(|v| v * v).sum();
         let norm = (alpha * alpha + tail).sqrt();
         if norm == 0.0 || !norm.is_finite() {
@@ -100,12 +117,12 @@ fn factor_into(n: usize, k: usize, q: &mut [f64], a: &mut [f64], r_diag: &mut [f
         let sign = if alpha >= 0.0 { 1.0 } else { -1.0 };
         col[0] = alpha + sign * norm;
         let vtv = col[0] * col[0] + tail;
-        let beta = 2.0 / vtv;
+        beta[j] = 2.0 / vtv;
         r_diag[j] = -sign * norm;
         for c in 0..(k - j - 1) {
             let other = &mut right[c * n + j..(c + 1) * n];
             let w: f64 = col.iter().zip(other.iter()).map(|(v, o)| v * o).sum();
-            let f = beta * w;
+            let f = beta[j] * w;
             for (o, v) in other.iter_mut().zip(col.iter()) {
                 *o -= f * v;
             }
@@ -118,15 +135,13 @@ fn factor_into(n: usize, k: usize, q: &mut [f64], a: &mut [f64], r_diag: &mut [f
     }
     for j in (0..k).rev() {
         let v = &a[j * n + j..(j + 1) * n];
-        let vtv: f64 = v.iter().map(|x| x * x).sum();
-        if vtv == 0.0 {
+        if beta[j] == 0.0 {
             continue;
         }
-        let beta = 2.0 / vtv;
         for c in j..k {
             let qc = &mut q[c * n + j..(c + 1) * n];
             let w: f64 = v.iter().zip(qc.iter()).map(|(a, b)| a * b).sum();
-            let f = beta * w;
+            let f = beta[j] * w;
             for (q, vv) in qc.iter_mut().zip(v) {
                 *q -= f * vv;
             }

@@ -56,6 +56,66 @@ fn non_autonomous_linear_flow() {
     }
 }
 
+/// `ẋ = −x³`, `ẏ = y cos t`, `ż = x − z`: trace J = −3x² + cos t − 1 changes with the
+/// state and the time, and along `x(t) = x₀/√(1 + 2x₀²t)` its integral is closed,
+/// `∫₀ᵀ trace J dt = −(3/2) ln(1 + 2x₀²T) + sin T − T` — which is also `ln det Φ(T)`
+/// (Liouville), so `T·Σλ` must equal it too. Three states: RK4 takes the fixed-size path.
+struct Drift;
+
+impl Flow for Drift {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError> {
+        dx[0] = -(x[0] * x[0] * x[0]);
+        dx[1] = x[1] * t.cos();
+        dx[2] = x[0] - x[2];
+        Ok(())
+    }
+}
+
+#[test]
+fn the_trace_integral_is_the_closed_form_for_every_number_of_steps_between_qrs() {
+    let (x0, time) = (1.0, 4.2);
+    let exact = -1.5 * (1.0 + 2.0 * x0 * x0 * time).ln() + time.sin() - time;
+    // The errors of T·mean_trace and T·Σλ with m RK4 steps of dt per QR interval.
+    let errors = |m: u32, dt: f64| {
+        let cfg = SpectrumConfig {
+            transient: 0.0,
+            time,
+            tau: dt * f64::from(m),
+            escape_radius: f64::INFINITY,
+            ..Default::default()
+        };
+        let integ = IntegratorConfig::Rk4 { dt };
+        let s = flow_spectrum(&Drift, 0.0, &[x0, 1.0, 1.0], &cfg, &integ, &mut ()).unwrap();
+        assert_eq!(
+            s.steps,
+            (time / dt).round() as u64,
+            "{m} steps per interval"
+        );
+        (
+            s.mean_trace.unwrap() * s.time - exact,
+            s.sum * s.time - exact,
+        )
+    };
+    // 1 step per QR interval (RK4's own weights on the trace), 2 and 4 (Simpson's rule over
+    // the step points), 3, 5 and 7 (with the 3/8 rule on the last three), 10.
+    for m in [1, 2, 3, 4, 5, 7, 10] {
+        let (trace, sum) = errors(m, 0.01);
+        // Simpson's rule at the step misses by about 1e-8 here, a second-order rule by 1e-4.
+        assert!(trace.abs() < 5e-8, "m = {m}: trace off by {trace:e}");
+        assert!(sum.abs() < 5e-9, "m = {m}: sum off by {sum:e}");
+        // Fourth order: half the step, a sixteenth of the error.
+        let (half, _) = errors(m, 0.005);
+        let ratio = trace / half;
+        assert!(
+            (12.0..20.0).contains(&ratio),
+            "m = {m}: error ratio {ratio}"
+        );
+    }
+}
+
 #[test]
 fn hamiltonian_spectrum_comes_in_pairs() {
     // Hénon–Heiles at energy 1/8 (chaotic sea).

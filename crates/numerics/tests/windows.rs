@@ -126,7 +126,15 @@ fn a_window_is_a_run_of_its_own_from_the_trajectorys_state_at_its_start() {
         };
         let first = alone(0.0, &x0, 12.0);
         assert_eq!(s[0].final_state, first.final_state);
-        assert_eq!(s[0].exponents, first.exponents);
+        if k.is_some() {
+            assert_eq!(s[0].exponents, first.exponents);
+        } else {
+            // A lone full frame of 3 takes the fixed-size path, whose frame arithmetic
+            // (directional stages) rounds differently: the same to rounding.
+            for (a, b) in s[0].exponents.iter().zip(&first.exponents) {
+                assert!((a - b).abs() < 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+            }
+        }
         // A window sharing the first one's start and frame: the same numbers, its time
         // summed from the shared QR times.
         let short = alone(0.0, &x0, 5.0);
@@ -209,6 +217,14 @@ fn a_failure_midway_keeps_the_finished_windows_and_the_running_ones_so_far() {
             (whole.exponents[1] + 1.0).abs() < 1e-6,
             "{:?}",
             whole.exponents
+        );
+        // It ends where its last interval did, state and time together (x = t).
+        assert_eq!(whole.final_time, f.reached);
+        assert!(
+            (whole.final_state[0] - whole.final_time).abs() < 1e-9,
+            "{:?} at {}",
+            whole.final_state,
+            whole.final_time
         );
         let (short, done) = f.spectra[1].clone().expect("complete");
         assert!(done && (short.time - 0.5).abs() < 1e-12);

@@ -48,8 +48,8 @@ pub(crate) fn reorthonormalise_frame(
 
 /// The first `k` Lyapunov exponents of a flow from `(t0, x0)` by the discrete QR method.
 ///
-/// The state and `k` tangent vectors are integrated together (the Jacobian, exact by
-/// automatic differentiation, is evaluated at every stage); every `tau` the frame is
+/// The state and `k` tangent vectors are integrated together (by the exact Jacobian or
+/// directional derivatives, both by automatic differentiation); every `tau` the frame is
 /// re-orthonormalised by Householder QR with a positive diagonal and `ln R_jj` is
 /// accumulated. With the Jacobian formed ([`Tangents::Jacobian`]) `trace J` is integrated
 /// by the same quadrature, so `sum - mean_trace` measures the integration error of the
@@ -153,21 +153,14 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     let mut acc = Accumulator::new(k, intervals, cfg.batches, cfg.history_points);
     let mut trace_integral = 0.0;
     let mut steps = 0;
-    let fail = |error: NumericalError, acc: Accumulator, trace: f64, steps, t, y: &[f64]| Failure {
+    // The time and state of the last QR, where a failed interval's partial result ends (a
+    // stepper that fails midway may leave `t` or `y` past it).
+    let (mut t_done, mut x_done) = (t, y[..n].to_vec());
+    let fail = |error: NumericalError, acc: Accumulator, trace: f64, steps, t, x: &[f64]| Failure {
         error,
         partial: (acc.intervals_done() > 0).then(|| {
             let trace = mode.tracks_trace().then_some(trace);
-            Box::new(finish(
-                acc,
-                n,
-                k,
-                trace,
-                mode,
-                steps,
-                transient_steps,
-                t,
-                &y[..n],
-            ))
+            Box::new(finish(acc, n, k, trace, mode, steps, transient_steps, t, x))
         }),
     };
     for i in 1..=intervals {
@@ -182,16 +175,18 @@ fn run<S: Flow + ?Sized, A: Augmented>(
             cfg.escape_radius,
         ) {
             Ok(s) => steps += s,
-            Err(e) => return Err(fail(e, acc, trace_integral, steps, t, &y)),
+            Err(e) => return Err(fail(e, acc, trace_integral, steps, t_done, &x_done)),
         }
+        t_done = t;
+        x_done.copy_from_slice(&y[..n]);
         if let Err(e) = reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r) {
-            return Err(fail(e, acc, trace_integral, steps, t, &y));
+            return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
         }
         stepper.invalidate();
         trace_integral += trace_here;
         acc.add(dtau, &ln_r);
         if let Err(e) = throttle.tick(cfg.transient + (t - start), obs) {
-            return Err(fail(e, acc, trace_integral, steps, t, &y));
+            return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
         }
     }
     obs.progress(total, total);

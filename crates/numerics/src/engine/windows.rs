@@ -206,6 +206,9 @@ pub fn flow_windows<S: Flow + ?Sized>(
     let mut tangent: Option<WithTangent<S>> = None;
     let mut state = StateOnly::new(sys);
     let mut t = t0;
+    // The time and state of the last event reached (a stepper that fails midway may leave
+    // `t` or `y` past it).
+    let (mut t_done, mut x_done) = (t0, x0.to_vec());
     let mut next_group = 0;
     let finish_running = |run: Running, t: f64, x: &[f64]| {
         let trace = mode.tracks_trace().then_some(run.trace);
@@ -228,6 +231,10 @@ pub fn flow_windows<S: Flow + ?Sized>(
                     cfg.escape_radius,
                 ),
             };
+            if advanced.is_ok() {
+                t_done = t;
+                x_done.copy_from_slice(&y[..n]);
+            }
             let mut outcome = advanced.map(|steps| {
                 for &g in &active {
                     for &w in &groups[g].windows {
@@ -264,12 +271,12 @@ pub fn flow_windows<S: Flow + ?Sized>(
             if let Err(error) = outcome.and_then(|_| throttle.tick(t - t0, obs)) {
                 for (w, run) in running.iter_mut().enumerate() {
                     if let Some(run) = run.take().filter(|r| r.acc.intervals_done() > 0) {
-                        done[w] = Some((finish_running(run, t, &y[..n]), false));
+                        done[w] = Some((finish_running(run, t_done, &x_done), false));
                     }
                 }
                 return Err(WindowsFailure {
                     error,
-                    reached: t,
+                    reached: t_done,
                     spectra: done,
                 });
             }

@@ -41,8 +41,10 @@ pub trait Augmented {
         None
     }
     /// Takes `run.steps` classical RK4 steps of `y` in place on a path of the system's own
-    /// (stack arrays of constant length), with the generic loop's arithmetic in its order,
-    /// so the numbers are the same; `None` (the default) leaves them to [`super::Rk4`].
+    /// (stack arrays of constant length), with the generic loop's arithmetic on the state
+    /// in its order (the same state to the last bit; tangents and trace may be evaluated
+    /// otherwise, to the same order); `y` holds the last completed step if a step fails.
+    /// `None` (the default) leaves them to [`super::Rk4`].
     fn rk4_steps(
         &mut self,
         _run: &Rk4Span,
@@ -112,7 +114,9 @@ pub enum Tangents {
     #[default]
     Auto,
     /// Form the `n × n` Jacobian at every stage (`⌈n/8⌉` dual passes) and multiply it into
-    /// the frame; tracks `trace J` exactly (the sum rule's other side).
+    /// the frame; tracks `trace J` (the sum rule's other side). RK4 on the fixed-size path
+    /// forms it at the step points only, the other stages directional, and integrates the
+    /// trace by Simpson's rule over the step points ([`super::FixedTangent`]).
     Jacobian,
     /// Matrix-free: seed the dual numbers with the tangent vectors themselves, so that one
     /// pass gives `J q` for eight of them (`⌈k/8⌉` passes of `O(n)`, no matrix); `trace J`

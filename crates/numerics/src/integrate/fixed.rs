@@ -31,7 +31,9 @@ pub const FIXED_DIMS: &[usize] = &with_fixed_dims!(dims_array);
 
 /// The state with a full frame of `N` tangent vectors, `y = [x, q_1, …, q_N]`, evaluated
 /// in one dual pass of `Jet<N>`: seeded with unit vectors (the Jacobian, then `J·Q` and
-/// `trace J`) or with the frame's columns (`J·Q` directly, no trace).
+/// `trace J`) or with the frame's columns (`J·Q` directly, no trace). Its RK4 steps with
+/// [`Tangents::Jacobian`] seed unit vectors at the step points only and integrate the trace
+/// by Simpson's rule over them (docs/model.md §8).
 pub struct FixedTangent<'a, S: Flow + ?Sized, const N: usize> {
     sys: &'a S,
     jacobian: bool,
@@ -100,13 +102,15 @@ impl<const N: usize> Point<N> {
 }
 
 impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
-    /// The augmented field at `p` into `d`; returns `trace J` (0 for directional tangents).
+    /// The augmented field at `p` into `d`: with `jac` the Jacobian is formed (unit seeds),
+    /// multiplied into the frame and its trace returned; without, the dual numbers are
+    /// seeded with the frame's columns (`J·Q` directly) and 0 is returned.
     #[inline(always)]
-    fn field(&self, t: f64, p: &Point<N>, d: &mut Point<N>) -> Result<f64, RhsError> {
+    fn field(&self, jac: bool, t: f64, p: &Point<N>, d: &mut Point<N>) -> Result<f64, RhsError> {
         let mut xd = [Jet::<N>::from(0.0); N];
         for i in 0..N {
             xd[i].re = p.x[i];
-            if self.jacobian {
+            if jac {
                 xd[i].du[i] = 1.0;
             } else {
                 for j in 0..N {
@@ -119,7 +123,7 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
         for i in 0..N {
             d.x[i] = fd[i].re;
         }
-        if !self.jacobian {
+        if !jac {
             for j in 0..N {
                 for i in 0..N {
                     d.q[j][i] = fd[i].du[j];
@@ -144,37 +148,83 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
         Ok(trace)
     }
 
-    /// RK4 on stack points: [`super::Rk4`]'s loop, component for component.
+    /// `trace J` at `(t, x)` alone (one dual pass with unit seeds).
+    #[inline(always)]
+    fn trace_at(&self, t: f64, x: &[f64; N]) -> Result<f64, RhsError> {
+        let mut xd = [Jet::<N>::from(0.0); N];
+        for i in 0..N {
+            xd[i].re = x[i];
+            xd[i].du[i] = 1.0;
+        }
+        let mut fd = [Jet::<N>::from(0.0); N];
+        self.sys.rhs(t, &xd, &mut fd)?;
+        Ok((0..N).map(|i| fd[i].du[i]).sum())
+    }
+
+    /// RK4 on stack points; `y` holds the last completed step, also when a step fails.
     fn rk4(&self, run: &Rk4Span, y: &mut [f64], trace: &mut f64) -> Result<(), NumericalError> {
         let mut p = Point::<N>::load(y);
+        let out = match (self.jacobian, run.steps) {
+            // Two steps or more: the Jacobian at the step points only, for Simpson's rule.
+            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, &mut p, trace),
+            (true, _) => self.rk4_loop::<EVERY_STAGE>(run, &mut p, trace),
+            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, &mut p, trace),
+        };
+        p.store(y);
+        out
+    }
+
+    /// [`super::Rk4`]'s loop, component for component, with the stages' tangents and the
+    /// trace quadrature set by `TRACE`: [`DIRECTIONAL`] (no trace), [`EVERY_STAGE`] (the
+    /// Jacobian at every stage, RK4's own weights on the trace) or [`STEP_POINTS`] (the
+    /// Jacobian at the first stage of every step, the step point, and directional
+    /// derivatives at the other three; `∫ trace J dt` by [`simpson_weight`] over the step
+    /// points, with one more trace at the span's end).
+    // Each mode is its own function: one loop's registers and code, not three inlined.
+    #[inline(never)]
+    fn rk4_loop<const TRACE: u8>(
+        &self,
+        run: &Rk4Span,
+        p: &mut Point<N>,
+        trace: &mut f64,
+    ) -> Result<(), NumericalError> {
         let (h, hh, h6) = (run.h, 0.5 * run.h, run.h / 6.0);
         let (mut k1, mut k2, mut k3, mut k4) = (Point::ZERO, Point::ZERO, Point::ZERO, Point::ZERO);
         let mut ys;
+        // Σ wᵢ trace(tᵢ) over the step points (STEP_POINTS).
+        let mut weighted = 0.0;
         for i in 0..run.steps {
             let ti = run.t0 + i as f64 * h;
             // A failure inside the system stops with the state at the start of the step.
             let fail = |e, x: &[f64; N]| system_failure(ti, x, e);
-            let tr1 = self.field(ti, &p, &mut k1).map_err(|e| fail(e, &p.x))?;
-            ys = p;
+            let x0 = p.x;
+            let tr1 = self
+                .field(TRACE != DIRECTIONAL, ti, p, &mut k1)
+                .map_err(|e| fail(e, &x0))?;
+            ys = *p;
             ys.update(&k1, |y, k| y + hh * k);
             let tr2 = self
-                .field(ti + hh, &ys, &mut k2)
-                .map_err(|e| fail(e, &p.x))?;
-            ys = p;
+                .field(TRACE == EVERY_STAGE, ti + hh, &ys, &mut k2)
+                .map_err(|e| fail(e, &x0))?;
+            ys = *p;
             ys.update(&k2, |y, k| y + hh * k);
             k1.update(&k2, |a, k| a + 2.0 * k); // k1 now accumulates the weighted sum
             let tr3 = self
-                .field(ti + hh, &ys, &mut k3)
-                .map_err(|e| fail(e, &p.x))?;
-            ys = p;
+                .field(TRACE == EVERY_STAGE, ti + hh, &ys, &mut k3)
+                .map_err(|e| fail(e, &x0))?;
+            ys = *p;
             ys.update(&k3, |y, k| y + h * k);
             k1.update(&k3, |a, k| a + 2.0 * k);
             let tr4 = self
-                .field(ti + h, &ys, &mut k4)
-                .map_err(|e| fail(e, &p.x))?;
+                .field(TRACE == EVERY_STAGE, ti + h, &ys, &mut k4)
+                .map_err(|e| fail(e, &x0))?;
             k1.update(&k4, |a, k| a + k);
             p.update(&k1, |y, k| y + h6 * k);
-            *trace += h6 * (tr1 + 2.0 * (tr2 + tr3) + tr4);
+            match TRACE {
+                EVERY_STAGE => *trace += h6 * (tr1 + 2.0 * (tr2 + tr3) + tr4),
+                STEP_POINTS => weighted += simpson_weight(i, run.steps) * tr1,
+                _ => {}
+            }
             let tn = if i + 1 == run.steps {
                 run.t_end
             } else {
@@ -182,9 +232,47 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
             };
             check_state(tn, &p.x, run.escape)?;
         }
-        p.store(y);
+        if TRACE == STEP_POINTS {
+            let m = run.steps;
+            let last = self
+                .trace_at(run.t_end, &p.x)
+                .map_err(|e| system_failure(run.t_end, &p.x, e))?;
+            *trace += h * (weighted + simpson_weight(m, m) * last);
+        }
         Ok(())
     }
+}
+
+/// [`FixedTangent::rk4_loop`]'s stages: directional tangents, no trace.
+const DIRECTIONAL: u8 = 0;
+/// The Jacobian at every stage; the trace by RK4's weights.
+const EVERY_STAGE: u8 = 1;
+/// The Jacobian at the step points; the trace by Simpson's rule over them.
+const STEP_POINTS: u8 = 2;
+
+/// The weight (in units of the step) of step point `i` of `m ≥ 2` equal steps in the
+/// composite rule that integrates to fourth order from the step points alone: Simpson's
+/// 1/3 rule over pairs of steps, and for odd `m` Simpson's 3/8 rule over the last three.
+fn simpson_weight(i: u64, m: u64) -> f64 {
+    /// Composite Simpson over `s` (even, ≥ 0) steps.
+    fn pairs(i: u64, s: u64) -> f64 {
+        match i {
+            _ if s == 0 || i > s => 0.0,
+            _ if i == 0 || i == s => 1.0 / 3.0,
+            _ if i % 2 == 1 => 4.0 / 3.0,
+            _ => 2.0 / 3.0,
+        }
+    }
+    if m.is_multiple_of(2) {
+        return pairs(i, m);
+    }
+    let s = m - 3;
+    let tail = match i.checked_sub(s) {
+        Some(0) | Some(3) => 3.0 / 8.0,
+        Some(1) | Some(2) => 9.0 / 8.0,
+        _ => 0.0,
+    };
+    pairs(i, s) + tail
 }
 
 impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
@@ -199,7 +287,7 @@ impl<S: Flow + ?Sized, const N: usize> Augmented for FixedTangent<'_, S, N> {
     #[inline(always)]
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<f64, RhsError> {
         let mut d = Point::ZERO;
-        let trace = self.field(t, &Point::load(y), &mut d)?;
+        let trace = self.field(self.jacobian, t, &Point::load(y), &mut d)?;
         d.store(dy);
         Ok(trace)
     }
@@ -265,6 +353,49 @@ mod tests {
             .eval(0.3, &y, &mut a)
             .unwrap();
         assert!((t - trace).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_step_point_weights_integrate_cubics_exactly() {
+        // ∫₀ᵐ t^d dt = m^(d+1)/(d+1) for d ≤ 3 from the values at 0, 1, …, m.
+        for m in 2..=13u64 {
+            for d in 0..=3 {
+                let sum: f64 = (0..=m)
+                    .map(|i| simpson_weight(i, m) * (i as f64).powi(d))
+                    .sum();
+                let exact = (m as f64).powi(d + 1) / (d + 1) as f64;
+                assert!(
+                    (sum - exact).abs() < 1e-12 * exact,
+                    "m = {m}, degree {d}: {sum} vs {exact}"
+                );
+            }
+        }
+    }
+
+    /// A span of steps on the fixed path: the state to the last bit of the general loop's
+    /// (the same arithmetic), the frame to rounding (its stages are directional), the
+    /// trace integral to the quadratures' difference (Lorenz's trace is constant: none).
+    #[test]
+    fn a_span_of_fixed_steps_matches_the_general_loop() {
+        use crate::integrate::{Rk4, Stepper};
+        let sys = Lorenz::default();
+        let mut y = vec![1.5, -2.0, 20.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let mut z = y.clone();
+        let (mut ta, mut tb, mut tra, mut trb) = (0.0, 0.0, 0.0, 0.0);
+        let mut fixed = FixedTangent::<Lorenz, 3>::new(&sys, Tangents::Jacobian);
+        let mut general = WithTangent::new(&sys, 3, Tangents::Jacobian);
+        Rk4::new(0.01)
+            .advance(&mut fixed, &mut ta, &mut y, 0.1, &mut tra, 1e9)
+            .unwrap();
+        Rk4::new(0.01)
+            .advance(&mut general, &mut tb, &mut z, 0.1, &mut trb, 1e9)
+            .unwrap();
+        assert_eq!(y[..3], z[..3]);
+        for (a, b) in y[3..].iter().zip(&z[3..]) {
+            assert!((a - b).abs() < 1e-13 * b.abs().max(1.0), "{a} vs {b}");
+        }
+        let exact = -(10.0 + 1.0 + 8.0 / 3.0) * 0.1;
+        assert!((tra - exact).abs() < 1e-14 && (trb - exact).abs() < 1e-14);
     }
 
     #[test]
