@@ -53,8 +53,9 @@ impl<'a, S: Flow + ?Sized, const N: usize> FixedTangent<'a, S, N> {
     }
 }
 
-/// A point of the augmented system: the state and its frame, column `j` of the frame
-/// being `q[j]`.
+/// A point of the augmented system: the state and its frame by rows, `q[i][j]` being
+/// component `i` of tangent vector `j` — so a row is the derivative part of the dual
+/// number of state `i`, seeded and read without a transpose.
 #[derive(Clone, Copy)]
 struct Point<const N: usize> {
     x: [f64; N],
@@ -72,8 +73,10 @@ impl<const N: usize> Point<N> {
     fn load(y: &[f64]) -> Self {
         let mut p = Self::ZERO;
         p.x.copy_from_slice(&y[..N]);
-        for (j, c) in p.q.iter_mut().enumerate() {
-            c.copy_from_slice(&y[N * (1 + j)..N * (2 + j)]);
+        for (i, row) in p.q.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = y[N * (1 + j) + i];
+            }
         }
         p
     }
@@ -82,8 +85,10 @@ impl<const N: usize> Point<N> {
     #[inline(always)]
     fn store(&self, y: &mut [f64]) {
         y[..N].copy_from_slice(&self.x);
-        for (j, c) in self.q.iter().enumerate() {
-            y[N * (1 + j)..N * (2 + j)].copy_from_slice(c);
+        for (i, row) in self.q.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                y[N * (1 + j) + i] = *v;
+            }
         }
     }
 
@@ -113,9 +118,7 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
             if jac {
                 xd[i].du[i] = 1.0;
             } else {
-                for j in 0..N {
-                    xd[i].du[j] = p.q[j][i];
-                }
+                xd[i].du = p.q[i];
             }
         }
         let mut fd = [Jet::<N>::from(0.0); N];
@@ -124,26 +127,26 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
             d.x[i] = fd[i].re;
         }
         if !jac {
-            for j in 0..N {
-                for i in 0..N {
-                    d.q[j][i] = fd[i].du[j];
-                }
+            for i in 0..N {
+                d.q[i] = fd[i].du;
             }
             return Ok(0.0);
         }
-        // fd[i].du[l] = dF_i/dx_l: (J·Q)_{ij} = Σ_l J_il Q_lj.
+        // fd[i].du[l] = dF_i/dx_l: row i of J·Q is Σ_l J_il (row l of Q), summed over l in
+        // order as a dot product would.
         let mut trace = 0.0;
         for i in 0..N {
             trace += fd[i].du[i];
         }
-        for j in 0..N {
-            for i in 0..N {
-                let mut s = 0.0;
-                for l in 0..N {
-                    s += fd[i].du[l] * p.q[j][l];
+        for i in 0..N {
+            let mut row = [0.0; N];
+            for l in 0..N {
+                let a = fd[i].du[l];
+                for j in 0..N {
+                    row[j] += a * p.q[l][j];
                 }
-                d.q[j][i] = s;
             }
+            d.q[i] = row;
         }
         Ok(trace)
     }
@@ -163,12 +166,12 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
 
     /// RK4 on stack points; `y` holds the last completed step, also when a step fails.
     fn rk4(&self, run: &Rk4Span, y: &mut [f64], trace: &mut f64) -> Result<(), NumericalError> {
-        let mut p = Point::<N>::load(y);
-        let out = match (self.jacobian, run.steps) {
+        let p = Point::<N>::load(y);
+        let (p, out) = match (self.jacobian, run.steps) {
             // Two steps or more: the Jacobian at the step points only, for Simpson's rule.
-            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, &mut p, trace),
-            (true, _) => self.rk4_loop::<EVERY_STAGE>(run, &mut p, trace),
-            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, &mut p, trace),
+            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, p, trace),
+            (true, _) => self.rk4_loop::<EVERY_STAGE>(run, p, trace),
+            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, p, trace),
         };
         p.store(y);
         out
@@ -183,6 +186,18 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
     // Each mode is its own function: one loop's registers and code, not three inlined.
     #[inline(never)]
     fn rk4_loop<const TRACE: u8>(
+        &self,
+        run: &Rk4Span,
+        mut p: Point<N>,
+        trace: &mut f64,
+    ) -> (Point<N>, Result<(), NumericalError>) {
+        let out = self.rk4_span::<TRACE>(run, &mut p, trace);
+        (p, out)
+    }
+
+    /// [`Self::rk4_loop`]'s body, on the caller's point.
+    #[inline(always)]
+    fn rk4_span<const TRACE: u8>(
         &self,
         run: &Rk4Span,
         p: &mut Point<N>,

@@ -12,7 +12,16 @@ pub fn step_within(dt: f64, span: f64) -> f64 {
 
 /// The number of RK4 steps over `span` for a nominal step `dt` (see [`step_within`]).
 pub fn steps_within(dt: f64, span: f64) -> u64 {
-    ((span / dt) - 1e-9).ceil().max(1.0) as u64
+    // ⌈x⌉ by truncation: `f64::ceil` is a library call on baseline x86-64, once per QR
+    // interval (`as` saturates, and takes NaN to 0).
+    let x = (span / dt) - 1e-9;
+    let whole = x as u64;
+    let up = if (whole as f64) < x {
+        whole.saturating_add(1)
+    } else {
+        whole
+    };
+    up.max(1)
 }
 
 /// A run of equal RK4 steps, as [`Rk4`] hands it to a system with its own fixed-size path
@@ -156,5 +165,34 @@ impl Rk4 {
             crate::error::check_state(tn, &y[..state_len], escape)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::steps_within;
+
+    #[test]
+    fn the_step_count_is_the_ceiling() {
+        let reference = |dt: f64, span: f64| ((span / dt) - 1e-9).ceil().max(1.0) as u64;
+        let cases = [
+            (0.01, 0.1),
+            (0.01, 0.1 + 1e-12),
+            (0.01, 0.099),
+            (0.3, 1.0),
+            (0.25, 1.0),
+            (2.0, 1.0),
+            (1e-300, 1.0),
+            (0.01, -1.0),
+            (0.01, f64::NAN),
+            (1e-3, 123.456_789),
+        ];
+        for (dt, span) in cases {
+            assert_eq!(steps_within(dt, span), reference(dt, span), "{dt} {span}");
+        }
+        for i in 1..2000 {
+            let span = i as f64 * 0.0137;
+            assert_eq!(steps_within(0.01, span), reference(0.01, span), "{span}");
+        }
     }
 }
