@@ -4,7 +4,8 @@
 //! the full spectrum by the Jacobian (cubic); with RK4 and with the implicit SDIRK2 (its
 //! Newton matrices reduced to the nodes' velocities and factored block-tridiagonally:
 //! linear in the state size too). Then issue 15's aim: Case 1 for 100 s at N = 40, K = 12,
-//! SDIRK2 (85 s airborne: the flight window and its three phases, one run along one path).
+//! SDIRK2 (85 s airborne: the flight window and its three phases, one run along one path),
+//! and the full spectrum at N = 10 with its sum rule to 1e-4 (RK4 at 0.25 ms).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
@@ -70,6 +71,21 @@ fn bench(c: &mut Criterion) {
         ..Default::default()
     };
     g.bench_function("k12_sdirk2/N40", |b| b.iter(|| flight_sum(&s, &k12)));
+    g.finish();
+    // The full spectrum at N = 10 with the sum rule to 1e-4: RK4 at 0.25 ms over the first
+    // 2 s of flight (residual 2.1e-5; `tests/analysis.rs` asserts it).
+    let mut g = c.benchmark_group("analyze_lumped_mass_17s");
+    g.sample_size(10);
+    let mut f = ScenarioFile::paper();
+    f.tether = TetherFile::LumpedMass(LumpedMassFile::new(cable, 120.0, 1e5, 10));
+    f.sim.duration = 17.0;
+    f.sim.dt = 2.5e-4;
+    f.phase.clear();
+    let s = f.build("bench").unwrap();
+    g.bench_function("full_rk4_dt0.25ms/N10", |b| {
+        b.iter(|| flight_sum(&s, &AnalysisSettings::default()))
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -299,3 +299,36 @@ fn an_interrupted_analysis_keeps_the_finished_phases_and_the_flight_so_far() {
     assert_eq!(incomplete, 1, "the phase running when the run stopped");
     assert!(a.phases[0].spectrum.is_some() && a.phases.last().unwrap().spectrum.is_none());
 }
+
+#[test]
+fn a_ten_node_cable_keeps_the_sum_rule_to_1e_4_at_rk4s_fourth_order() {
+    // Issue 15's aim: the full spectrum of Case 1 with a 10-node cable (72 states; the sum
+    // is about −2500/s, from the stiff axial modes) with a residual below 1e-4. Over the
+    // first 2 s of flight the residual falls sixteenfold per halved step (RK4's order),
+    // to 3.4e-4 at 0.5 ms and 2.1e-5 at 0.25 ms (9 s on one core: the bench
+    // `analyze_lumped_mass_17s`).
+    let residual = |dt: f64| {
+        let s = support::paper(|f| {
+            f.tether = support::lumped_mass(120.0, 1e5, 10);
+            f.sim.duration = 17.0;
+            f.sim.dt = dt;
+            f.phase.clear();
+        });
+        assert_eq!(s.model.dim(), 72);
+        let flight = analyze(&s, &AnalysisSettings::default(), &mut ())
+            .unwrap()
+            .flight
+            .spectrum
+            .unwrap();
+        assert_eq!(flight.tangents, Tangents::Jacobian);
+        assert!(flight.sum < -2000.0, "{}", flight.sum);
+        flight.residual.unwrap()
+    };
+    let (coarse, fine) = (residual(5e-4), residual(2.5e-4));
+    assert!(fine.abs() < 1e-4, "residual {fine:e} at 0.25 ms");
+    let ratio = coarse / fine;
+    assert!(
+        (10.0..25.0).contains(&ratio),
+        "{coarse:e} / {fine:e} = {ratio}"
+    );
+}
