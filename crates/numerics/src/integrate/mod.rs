@@ -1,8 +1,8 @@
 //! Integrators for a state together with its tangent vectors.
 //!
 //! Every stepper integrates a flat first-order system ([`Augmented`]): the state alone, the
-//! state with `k` tangent vectors (the variational equation `dQ/dt = J(x, t) Q`, with the
-//! Jacobian evaluated at every stage), or two copies of the state (the two-trajectory
+//! state with `k` tangent vectors (the variational equation `dQ/dt = J(x, t) Q`, with `J·Q`
+//! exact at every stage, from the Jacobian or from directional derivatives), or two copies of the state (the two-trajectory
 //! method). Steppers implement one small trait, [`Stepper`]; the engine owns the loop.
 
 mod augmented;
