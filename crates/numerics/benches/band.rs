@@ -108,10 +108,10 @@ fn cable(c: &mut Criterion) {
         b.iter(|| band.factor_shifted(p, black_box(&values), shift))
     });
     g.bench_function("reduced_factor", |b| {
-        b.iter(|| reduced.factor_shifted(p, black_box(&values), shift))
+        b.iter(|| reduced.factor_shifted(black_box(&values), shift))
     });
     band.factor_shifted(p, &values, shift).unwrap();
-    reduced.factor_shifted(p, &values, shift).unwrap();
+    reduced.factor_shifted(&values, shift).unwrap();
     let mut x = q[..n].to_vec();
     g.bench_function("band_solve_1", |b| b.iter(|| band.solve(black_box(&mut x))));
     g.bench_function("reduced_solve_1", |b| {

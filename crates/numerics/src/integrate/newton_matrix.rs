@@ -197,9 +197,7 @@ impl NewtonAlgebra {
             (NewtonAlgebra::Band { sparsity, .. }, Factor::Band(lu)) => {
                 lu.factor_shifted(&sparsity.pattern, jac, c)
             }
-            (NewtonAlgebra::Band { sparsity, .. }, Factor::Reduced(lu)) => {
-                lu.factor_shifted(&sparsity.pattern, jac, c)
-            }
+            (NewtonAlgebra::Band { .. }, Factor::Reduced(lu)) => lu.factor_shifted(jac, c),
             _ => unreachable!("a factorisation is made by its own algebra"),
         }
     }

@@ -10,8 +10,8 @@
 //! (node after node, 3 × 3 blocks), where the full matrix is banded with the widest
 //! coupling (the vehicle's) setting the band everywhere.
 
+use super::Sparsity;
 use super::block_tridiagonal::{BlockTridiagonal, Entry};
-use super::{Pattern, Sparsity};
 
 /// Not a position (in [`ReducedLu`]'s map from states to velocities).
 const NONE: usize = usize::MAX;
@@ -126,15 +126,10 @@ impl ReducedLu {
         self.blocks.factor_cost() + self.linear.len() + self.square.len()
     }
 
-    /// Factors `I − c J`, `J` given by its `values` on `pattern` (the one of the
-    /// [`Sparsity`] this was made for; the positions' rows are taken to be `e_v`);
-    /// `Err(s)` if the pivot of state `s` is zero or not finite.
-    pub fn factor_shifted(
-        &mut self,
-        _pattern: &Pattern,
-        values: &[f64],
-        c: f64,
-    ) -> Result<(), usize> {
+    /// Factors `I − c J`, `J` given by its `values` on the pattern of the [`Sparsity`] this
+    /// was made for (the positions' rows are taken to be `e_v`); `Err(s)` if the pivot of
+    /// state `s` is zero or not finite.
+    pub fn factor_shifted(&mut self, values: &[f64], c: f64) -> Result<(), usize> {
         let m = &mut self.blocks;
         m.clear();
         for &e in &self.ones {
@@ -278,7 +273,7 @@ fn levels(
 mod tests {
     use super::*;
     use crate::reference_systems::white_noise;
-    use crate::sparse::BandLu;
+    use crate::sparse::{BandLu, Pattern};
 
     /// A chain of `m` nodes (position, velocity: 2 states each, states `2i`, `2i + 1`)
     /// coupled to neighbours, with a 3-state "vehicle" at the end coupled to the last
@@ -331,9 +326,7 @@ mod tests {
         assert!(reduced.block_sizes().iter().all(|&s| s <= 3));
         let mut band = BandLu::new(&sparsity);
         for c in [1e-3, 0.3, 2.0] {
-            reduced
-                .factor_shifted(&sparsity.pattern, &values, c)
-                .unwrap();
+            reduced.factor_shifted(&values, c).unwrap();
             band.factor_shifted(&sparsity.pattern, &values, c).unwrap();
             for k in [1, 4, 7] {
                 let b = white_noise(n * k, 9 + k as u64);
