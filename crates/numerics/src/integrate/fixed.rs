@@ -112,17 +112,7 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
     /// seeded with the frame's columns (`J·Q` directly) and 0 is returned.
     #[inline(always)]
     fn field(&self, jac: bool, t: f64, p: &Point<N>, d: &mut Point<N>) -> Result<f64, RhsError> {
-        let mut xd = [Jet::<N>::from(0.0); N];
-        for i in 0..N {
-            xd[i].re = p.x[i];
-            if jac {
-                xd[i].du[i] = 1.0;
-            } else {
-                xd[i].du = p.q[i];
-            }
-        }
-        let mut fd = [Jet::<N>::from(0.0); N];
-        self.sys.rhs(t, &xd, &mut fd)?;
+        let fd = self.pass(t, &p.x, (!jac).then_some(&p.q))?;
         for i in 0..N {
             d.x[i] = fd[i].re;
         }
@@ -151,27 +141,43 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
         Ok(trace)
     }
 
-    /// `trace J` at `(t, x)` alone (one dual pass with unit seeds).
+    /// One dual pass at `(t, x)`, seeded with the frame's rows or, without one, with unit
+    /// vectors (the Jacobian).
     #[inline(always)]
-    fn trace_at(&self, t: f64, x: &[f64; N]) -> Result<f64, RhsError> {
+    fn pass(
+        &self,
+        t: f64,
+        x: &[f64; N],
+        rows: Option<&[[f64; N]; N]>,
+    ) -> Result<[Jet<N>; N], RhsError> {
         let mut xd = [Jet::<N>::from(0.0); N];
         for i in 0..N {
             xd[i].re = x[i];
-            xd[i].du[i] = 1.0;
+            match rows {
+                Some(q) => xd[i].du = q[i],
+                None => xd[i].du[i] = 1.0,
+            }
         }
         let mut fd = [Jet::<N>::from(0.0); N];
         self.sys.rhs(t, &xd, &mut fd)?;
+        Ok(fd)
+    }
+
+    /// `trace J` at `(t, x)` alone (one dual pass with unit seeds).
+    #[inline(always)]
+    fn trace_at(&self, t: f64, x: &[f64; N]) -> Result<f64, RhsError> {
+        let fd = self.pass(t, x, None)?;
         Ok((0..N).map(|i| fd[i].du[i]).sum())
     }
 
     /// RK4 on stack points; `y` holds the last completed step, also when a step fails.
     fn rk4(&self, run: &Rk4Span, y: &mut [f64], trace: &mut f64) -> Result<(), NumericalError> {
-        let p = Point::<N>::load(y);
-        let (p, out) = match (self.jacobian, run.steps) {
+        let mut p = Point::<N>::load(y);
+        let out = match (self.jacobian, run.steps) {
             // Two steps or more: the Jacobian at the step points only, for Simpson's rule.
-            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, p, trace),
-            (true, _) => self.rk4_loop::<EVERY_STAGE>(run, p, trace),
-            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, p, trace),
+            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, &mut p, trace),
+            (true, _) => self.rk4_loop::<EVERY_STAGE>(run, &mut p, trace),
+            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, &mut p, trace),
         };
         p.store(y);
         out
@@ -186,18 +192,6 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
     // Each mode is its own function: one loop's registers and code, not three inlined.
     #[inline(never)]
     fn rk4_loop<const TRACE: u8>(
-        &self,
-        run: &Rk4Span,
-        mut p: Point<N>,
-        trace: &mut f64,
-    ) -> (Point<N>, Result<(), NumericalError>) {
-        let out = self.rk4_span::<TRACE>(run, &mut p, trace);
-        (p, out)
-    }
-
-    /// [`Self::rk4_loop`]'s body, on the caller's point.
-    #[inline(always)]
-    fn rk4_span<const TRACE: u8>(
         &self,
         run: &Rk4Span,
         p: &mut Point<N>,
