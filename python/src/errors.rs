@@ -85,3 +85,25 @@ pub fn simulation(py: Python<'_>, e: &SimError, partial: Option<Py<PyAny>>) -> P
 pub fn plain(py: Python<'_>, class: &str, e: impl std::fmt::Display) -> PyErr {
     raise(py, class, e.to_string(), &[])
 }
+
+/// Runs a binding's body so that no Rust panic crosses into Python: a panic (a bug of
+/// ours) becomes `tetherlyap.errors.InternalError` with its message and location, which
+/// `except Exception` catches, instead of pyo3's `PanicException` (a `BaseException`).
+pub fn guard<T>(py: Python<'_>, body: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)) {
+        Ok(result) => result,
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".into());
+            Err(raise(
+                py,
+                "InternalError",
+                format!("internal error (a bug of tetherlyap; please report it): {what}"),
+                &[],
+            ))
+        }
+    }
+}

@@ -44,68 +44,70 @@ pub fn read_ulog<'py>(
     max_gap: Option<f64>,
     allow_truncated: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let shown = path.display().to_string();
-    for (name, v) in [("dt", dt), ("max_gap", max_gap)] {
-        if let Some(v) = v
-            && !(v > 0.0 && v.is_finite())
-        {
-            return Err(plain(
-                py,
-                "SettingsError",
-                format!("{name} = {v}: expected a positive time in seconds"),
-            ));
+    crate::errors::guard(py, || {
+        let shown = path.display().to_string();
+        for (name, v) in [("dt", dt), ("max_gap", max_gap)] {
+            if let Some(v) = v
+                && !(v > 0.0 && v.is_finite())
+            {
+                return Err(plain(
+                    py,
+                    "SettingsError",
+                    format!("{name} = {v}: expected a positive time in seconds"),
+                ));
+            }
         }
-    }
-    let f = py
-        .detach(|| ulog::read(&path))
-        .map_err(|e| ulog_error(py, &e))?;
-    if !allow_truncated {
-        if let Some(d) = f.skipped.first() {
-            return Err(raise(
+        let f = py
+            .detach(|| ulog::read(&path))
+            .map_err(|e| ulog_error(py, &e))?;
+        if !allow_truncated {
+            if let Some(d) = f.skipped.first() {
+                return Err(raise(
+                    py,
+                    "LogError",
+                    format!(
+                        "{shown}: {} damaged record(s), the first: {}; allow_truncated=True skips them and reads on",
+                        f.skipped.len(),
+                        d.what
+                    ),
+                    &[("offset", obj(py, d.offset))],
+                ));
+            }
+            if let Some(d) = &f.damage {
+                return Err(raise(
+                    py,
+                    "LogError",
+                    format!(
+                        "{shown}: {} ({} of {} bytes read); allow_truncated=True uses the data before it",
+                        d.what, d.offset, f.bytes
+                    ),
+                    &[("offset", obj(py, d.offset))],
+                ));
+            }
+        }
+        let (log, origin) = FlightLog::from_ulog(&f, dt, max_gap).map_err(|e| {
+            raise(
                 py,
                 "LogError",
-                format!(
-                    "{shown}: {} damaged record(s), the first: {}; allow_truncated=True skips them and reads on",
-                    f.skipped.len(),
-                    d.what
-                ),
-                &[("offset", obj(py, d.offset))],
-            ));
-        }
-        if let Some(d) = &f.damage {
-            return Err(raise(
-                py,
-                "LogError",
-                format!(
-                    "{shown}: {} ({} of {} bytes read); allow_truncated=True uses the data before it",
-                    d.what, d.offset, f.bytes
-                ),
-                &[("offset", obj(py, d.offset))],
-            ));
-        }
-    }
-    let (log, origin) = FlightLog::from_ulog(&f, dt, max_gap).map_err(|e| {
-        raise(
-            py,
-            "LogError",
-            format!("{shown}: {e}"),
-            &[("offset", py.None())],
-        )
-    })?;
-    let d = log_dict(py, &log)?;
-    d.set_item("source", shown)?;
-    d.set_item("time_origin", origin)?;
-    let damage = |x: &ulog::Damage| -> PyResult<Bound<'py, PyDict>> {
-        let e = PyDict::new(py);
-        e.set_item("offset", x.offset)?;
-        e.set_item("what", &x.what)?;
-        Ok(e)
-    };
-    d.set_item("damage", f.damage.as_ref().map(damage).transpose()?)?;
-    let skipped = f.skipped.iter().map(damage).collect::<PyResult<Vec<_>>>()?;
-    d.set_item("skipped", PyList::new(py, skipped)?)?;
-    d.set_item("non_finite_dropped", f.non_finite)?;
-    Ok(d)
+                format!("{shown}: {e}"),
+                &[("offset", py.None())],
+            )
+        })?;
+        let d = log_dict(py, &log)?;
+        d.set_item("source", shown)?;
+        d.set_item("time_origin", origin)?;
+        let damage = |x: &ulog::Damage| -> PyResult<Bound<'py, PyDict>> {
+            let e = PyDict::new(py);
+            e.set_item("offset", x.offset)?;
+            e.set_item("what", &x.what)?;
+            Ok(e)
+        };
+        d.set_item("damage", f.damage.as_ref().map(damage).transpose()?)?;
+        let skipped = f.skipped.iter().map(damage).collect::<PyResult<Vec<_>>>()?;
+        d.set_item("skipped", PyList::new(py, skipped)?)?;
+        d.set_item("non_finite_dropped", f.non_finite)?;
+        Ok(d)
+    })
 }
 
 /// Logged columns (`t` and x, y, z, φ, θ, ψ) onto an even grid (`dt`: resample).
@@ -118,21 +120,23 @@ pub fn log_from_columns<'py>(
     dt: Option<f64>,
     max_gap: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let t = t.as_slice().map_err(|e| plain(py, "LogError", e))?;
-    let cols = channels
-        .iter()
-        .map(|c| c.as_slice().map_err(|e| plain(py, "LogError", e)))
-        .collect::<PyResult<Vec<_>>>()?;
-    let Ok(cols) = <[&[f64]; 6]>::try_from(cols) else {
-        return Err(plain(
-            py,
-            "LogError",
-            "expected six channels: x, y, z, phi, theta, psi",
-        ));
-    };
-    let log = FlightLog::from_columns(t, cols, dt, max_gap)
-        .map_err(|e| raise(py, "LogError", e.to_string(), &[("offset", py.None())]))?;
-    log_dict(py, &log)
+    crate::errors::guard(py, || {
+        let t = t.as_slice().map_err(|e| plain(py, "LogError", e))?;
+        let cols = channels
+            .iter()
+            .map(|c| c.as_slice().map_err(|e| plain(py, "LogError", e)))
+            .collect::<PyResult<Vec<_>>>()?;
+        let Ok(cols) = <[&[f64]; 6]>::try_from(cols) else {
+            return Err(plain(
+                py,
+                "LogError",
+                "expected six channels: x, y, z, phi, theta, psi",
+            ));
+        };
+        let log = FlightLog::from_columns(t, cols, dt, max_gap)
+            .map_err(|e| raise(py, "LogError", e.to_string(), &[("offset", py.None())]))?;
+        log_dict(py, &log)
+    })
 }
 
 /// Per-phase, per-channel stability of an evenly sampled log: `phases` as
@@ -146,84 +150,88 @@ pub fn log_stability<'py>(
     phases: Vec<(String, f64, f64)>,
     detect: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let t = t.as_slice().map_err(|e| plain(py, "LogError", e))?.to_vec();
-    let cols = channels
-        .iter()
-        .map(|c| {
-            c.as_slice()
-                .map(<[f64]>::to_vec)
-                .map_err(|e| plain(py, "LogError", e))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let Ok(channels) = <[Vec<f64>; 6]>::try_from(cols) else {
-        return Err(plain(
-            py,
-            "LogError",
-            "expected six channels: x, y, z, phi, theta, psi",
-        ));
-    };
-    if t.len() < 10 || channels.iter().any(|c| c.len() != t.len()) {
-        return Err(plain(
-            py,
-            "LogError",
-            format!(
-                "expected at least 10 samples, with every channel as long as t ({})",
-                t.len()
-            ),
-        ));
-    }
-    let log = FlightLog { t, channels };
-    let (t0, t1) = (log.t[0], log.t[log.t.len() - 1]);
-    let mut list: Vec<(String, f64, f64)> = phases;
-    let mut detection = None;
-    if detect {
-        match detect_phases(&log.t, &log.channels[2]) {
-            Ok(found) => list.extend(found.into_iter().map(|p| (p.name, p.start, p.end))),
-            Err(why) => detection = Some(why.to_string()),
-        }
-    }
-    if list.is_empty() {
-        list.push(("all".into(), t0, t1));
-    }
-    for (name, a, b) in &list {
-        let n = log.window(*a, *b).len();
-        if b.is_nan() || a.is_nan() || b <= a || n < 10 {
+    crate::errors::guard(py, || {
+        let t = t.as_slice().map_err(|e| plain(py, "LogError", e))?.to_vec();
+        let cols = channels
+            .iter()
+            .map(|c| {
+                c.as_slice()
+                    .map(<[f64]>::to_vec)
+                    .map_err(|e| plain(py, "LogError", e))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let Ok(channels) = <[Vec<f64>; 6]>::try_from(cols) else {
             return Err(plain(
                 py,
-                "SettingsError",
+                "LogError",
+                "expected six channels: x, y, z, phi, theta, psi",
+            ));
+        };
+        if t.len() < 10 || channels.iter().any(|c| c.len() != t.len()) {
+            return Err(plain(
+                py,
+                "LogError",
                 format!(
-                    "phase {name} = ({a}, {b}): {n} samples of the log ({t0:.3}–{t1:.3} s) fall in it; at least 10 are needed"
+                    "expected at least 10 samples, with every channel as long as t ({})",
+                    t.len()
                 ),
             ));
         }
-    }
-    let results = py.detach(|| {
-        list.iter()
-            .map(|(_, a, b)| {
-                let w = log.window(*a, *b);
-                std::array::from_fn::<_, 6, _>(|c| channel_stability(&log.channels[c][w.clone()]))
-            })
-            .collect::<Vec<_>>()
-    });
-    let dt = log.dt();
-    let out = PyDict::new(py);
-    let phase_list = PyList::empty(py);
-    for ((name, a, b), r) in list.iter().zip(&results) {
-        let p = PyDict::new(py);
-        p.set_item("name", name)?;
-        p.set_item("start", a)?;
-        p.set_item("end", b)?;
-        let ch = PyDict::new(py);
-        for (key, c) in CHANNELS.iter().zip(r) {
-            let v = pythonize(py, c).map_err(|e| plain(py, "Error", e))?;
-            v.set_item("lyapunov", obj(py, c.lyapunov(dt)))?;
-            ch.set_item(*key, v)?;
+        let log = FlightLog { t, channels };
+        let (t0, t1) = (log.t[0], log.t[log.t.len() - 1]);
+        let mut list: Vec<(String, f64, f64)> = phases;
+        let mut detection = None;
+        if detect {
+            match detect_phases(&log.t, &log.channels[2]) {
+                Ok(found) => list.extend(found.into_iter().map(|p| (p.name, p.start, p.end))),
+                Err(why) => detection = Some(why.to_string()),
+            }
         }
-        p.set_item("channels", ch)?;
-        phase_list.append(p)?;
-    }
-    out.set_item("phases", phase_list)?;
-    out.set_item("dt", dt)?;
-    out.set_item("phase_detection_failed", detection)?;
-    Ok(out)
+        if list.is_empty() {
+            list.push(("all".into(), t0, t1));
+        }
+        for (name, a, b) in &list {
+            let n = log.window(*a, *b).len();
+            if b.is_nan() || a.is_nan() || b <= a || n < 10 {
+                return Err(plain(
+                    py,
+                    "SettingsError",
+                    format!(
+                        "phase {name} = ({a}, {b}): {n} samples of the log ({t0:.3}–{t1:.3} s) fall in it; at least 10 are needed"
+                    ),
+                ));
+            }
+        }
+        let results = py.detach(|| {
+            list.iter()
+                .map(|(_, a, b)| {
+                    let w = log.window(*a, *b);
+                    std::array::from_fn::<_, 6, _>(|c| {
+                        channel_stability(&log.channels[c][w.clone()])
+                    })
+                })
+                .collect::<Vec<_>>()
+        });
+        let dt = log.dt();
+        let out = PyDict::new(py);
+        let phase_list = PyList::empty(py);
+        for ((name, a, b), r) in list.iter().zip(&results) {
+            let p = PyDict::new(py);
+            p.set_item("name", name)?;
+            p.set_item("start", a)?;
+            p.set_item("end", b)?;
+            let ch = PyDict::new(py);
+            for (key, c) in CHANNELS.iter().zip(r) {
+                let v = pythonize(py, c).map_err(|e| plain(py, "Error", e))?;
+                v.set_item("lyapunov", obj(py, c.lyapunov(dt)))?;
+                ch.set_item(*key, v)?;
+            }
+            p.set_item("channels", ch)?;
+            phase_list.append(p)?;
+        }
+        out.set_item("phases", phase_list)?;
+        out.set_item("dt", dt)?;
+        out.set_item("phase_detection_failed", detection)?;
+        Ok(out)
+    })
 }

@@ -32,5 +32,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight::log_from_columns, m)?)?;
     m.add_function(wrap_pyfunction!(flight::log_stability, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(panic_through_the_guard, m)?)?;
     Ok(())
+}
+
+/// Panics inside the guard every binding runs in: the test that no panic reaches Python
+/// as pyo3's `PanicException` (it must arrive as `tetherlyap.errors.InternalError`).
+#[pyfunction]
+fn panic_through_the_guard(py: Python<'_>) -> PyResult<()> {
+    errors::guard(py, || panic!("a deliberate panic (the guard's test)"))
 }

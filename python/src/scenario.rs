@@ -104,63 +104,71 @@ impl Scenario {
     /// The paper's Case 1 (the `paper` preset).
     #[staticmethod]
     fn paper(py: Python<'_>) -> PyResult<Self> {
-        Self::preset(py, "paper")
+        crate::errors::guard(py, || Self::preset(py, "paper"))
     }
 
     /// A built-in preset by name (`paper`, `paper-flight`).
     #[staticmethod]
     fn preset(py: Python<'_>, name: &str) -> PyResult<Self> {
-        let s = Self {
-            base: Base::Preset(name.to_string()),
-            overrides: Vec::new(),
-        };
-        s.built(py)?;
-        Ok(s)
+        crate::errors::guard(py, || {
+            let s = Self {
+                base: Base::Preset(name.to_string()),
+                overrides: Vec::new(),
+            };
+            s.built(py)?;
+            Ok(s)
+        })
     }
 
     /// A scenario from TOML text; `source` is named in errors.
     #[staticmethod]
     #[pyo3(signature = (text, source = "<string>"))]
     fn from_toml_text(py: Python<'_>, text: &str, source: &str) -> PyResult<Self> {
-        let s = Self {
-            base: Base::Toml {
-                text: text.to_string(),
-                source: source.to_string(),
-            },
-            overrides: Vec::new(),
-        };
-        s.built(py)?;
-        Ok(s)
+        crate::errors::guard(py, || {
+            let s = Self {
+                base: Base::Toml {
+                    text: text.to_string(),
+                    source: source.to_string(),
+                },
+                overrides: Vec::new(),
+            };
+            s.built(py)?;
+            Ok(s)
+        })
     }
 
     /// Sets `value` at the dotted `key` (checked at once, as a scenario file's value).
     fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let v = toml_value(py, key, value)?;
-        self.overrides.push(Override::new(key, v));
-        if let Err(e) = self.build() {
-            self.overrides.pop();
-            return Err(scenario_error(py, e));
-        }
-        Ok(())
+        crate::errors::guard(py, || {
+            let v = toml_value(py, key, value)?;
+            self.overrides.push(Override::new(key, v));
+            if let Err(e) = self.build() {
+                self.overrides.pop();
+                return Err(scenario_error(py, e));
+            }
+            Ok(())
+        })
     }
 
     /// The scenario, overrides applied, as TOML text (a loadable scenario file).
     fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
-        let file = match &self.base {
-            Base::Preset(name) => tetherlyap_model::scenario::ScenarioFile::preset(name),
-            Base::Toml { text, source } => {
-                tetherlyap_model::scenario::ScenarioFile::from_toml(text, source)
+        crate::errors::guard(py, || {
+            let file = match &self.base {
+                Base::Preset(name) => tetherlyap_model::scenario::ScenarioFile::preset(name),
+                Base::Toml { text, source } => {
+                    tetherlyap_model::scenario::ScenarioFile::from_toml(text, source)
+                }
             }
-        }
-        .map_err(|e| scenario_error(py, e))?;
-        let table = tetherlyap_model::scenario::ScenarioFile::from_table_with(
-            file.to_table(),
-            &self.source(),
-            &self.overrides,
-            ORIGIN,
-        )
-        .map_err(|e| scenario_error(py, e))?;
-        Ok(table.to_toml())
+            .map_err(|e| scenario_error(py, e))?;
+            let table = tetherlyap_model::scenario::ScenarioFile::from_table_with(
+                file.to_table(),
+                &self.source(),
+                &self.overrides,
+                ORIGIN,
+            )
+            .map_err(|e| scenario_error(py, e))?;
+            Ok(table.to_toml())
+        })
     }
 
     /// Where the scenario came from (`preset NAME` or the file).
@@ -175,24 +183,28 @@ impl Scenario {
     /// The overrides set, as `(key, value)` pairs.
     #[getter]
     fn overrides(&self, py: Python<'_>) -> PyResult<Vec<(String, Py<PyAny>)>> {
-        self.overrides
-            .iter()
-            .map(|o| {
-                let v = pythonize(py, &o.value).map_err(|e| plain(py, "Error", e))?;
-                Ok((o.key.clone(), v.unbind()))
-            })
-            .collect()
+        crate::errors::guard(py, || {
+            self.overrides
+                .iter()
+                .map(|o| {
+                    let v = pythonize(py, &o.value).map_err(|e| plain(py, "Error", e))?;
+                    Ok((o.key.clone(), v.unbind()))
+                })
+                .collect()
+        })
     }
 
     /// Names of the phases, with start and end (s).
     #[getter]
     fn phases(&self, py: Python<'_>) -> PyResult<Vec<(String, f64, f64)>> {
-        Ok(self
-            .built(py)?
-            .phases
-            .iter()
-            .map(|p| (p.name.clone(), p.start, p.end))
-            .collect())
+        crate::errors::guard(py, || {
+            Ok(self
+                .built(py)?
+                .phases
+                .iter()
+                .map(|p| (p.name.clone(), p.start, p.end))
+                .collect())
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -233,23 +245,25 @@ fn trajectory<'py>(py: Python<'py>, t: &Trajectory, s: &Built) -> PyResult<Bound
 /// Simulates a scenario: columns as numpy arrays, events, summary.
 #[pyfunction]
 pub fn simulate<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'py, PyDict>> {
-    let s = scenario.built(py)?;
-    // A scenario is Send, not Sync (its tether caches its last solve): moved in and out.
-    let (s, r, mut signals) = py.detach(move || {
-        let mut signals = Signals::default();
-        let r = run_sim(&s.model, &s.x0, &s.sim, &mut signals);
-        (s, r, signals)
-    });
-    if let Some(e) = signals.take() {
-        return Err(e);
-    }
-    match r {
-        Ok(t) => trajectory(py, &t, &s),
-        Err(f) => {
-            let partial = trajectory(py, &f.partial, &s)?;
-            Err(simulation(py, &f.error, Some(partial.into_any().unbind())))
+    crate::errors::guard(py, || {
+        let s = scenario.built(py)?;
+        // A scenario is Send, not Sync (its tether caches its last solve): moved in and out.
+        let (s, r, mut signals) = py.detach(move || {
+            let mut signals = Signals::default();
+            let r = run_sim(&s.model, &s.x0, &s.sim, &mut signals);
+            (s, r, signals)
+        });
+        if let Some(e) = signals.take() {
+            return Err(e);
         }
-    }
+        match r {
+            Ok(t) => trajectory(py, &t, &s),
+            Err(f) => {
+                let partial = trajectory(py, &f.partial, &s)?;
+                Err(simulation(py, &f.error, Some(partial.into_any().unbind())))
+            }
+        }
+    })
 }
 
 /// The stability analysis of a scenario: spectra of the airborne flight and each phase.
@@ -262,73 +276,76 @@ pub fn analyze<'py>(
     exponents: Option<usize>,
     tangents: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = scenario.built(py)?;
-    let tangents = tangents
-        .parse()
-        .map_err(|e: String| raise(py, "SettingsError", e, &[]))?;
-    let settings = AnalysisSettings {
-        tau,
-        exponents,
-        tangents,
-    };
-    let (s, r, mut signals) = py.detach(move || {
-        let mut signals = Signals::default();
-        let r = analyze_keeping(&s, &settings, &mut signals);
-        (s, r, signals)
-    });
-    if let Some(e) = signals.take() {
-        return Err(e);
-    }
-    let record = |a: &tetherlyap_model::analysis::Analysis| -> PyResult<Bound<'py, PyAny>> {
-        let d = pythonize(py, a).map_err(|e| plain(py, "Error", e))?;
-        // Each window's convergence history (the CLI's history CSVs): `t` from the
-        // window's start (s), `values` the running channel exponents.
-        let history = |w: &tetherlyap_model::analysis::WindowResult| -> PyResult<Py<PyAny>> {
-            Ok(match &w.spectrum {
-                Some(sp) => pythonize(py, &sp.history)
-                    .map_err(|e| plain(py, "Error", e))?
-                    .unbind(),
-                None => py.None(),
-            })
+    crate::errors::guard(py, || {
+        let s = scenario.built(py)?;
+        let tangents = tangents
+            .parse()
+            .map_err(|e: String| raise(py, "SettingsError", e, &[]))?;
+        let settings = AnalysisSettings {
+            tau,
+            exponents,
+            tangents,
+            ..Default::default()
         };
-        d.set_item("history", history(&a.flight)?)?;
-        let phases = d.get_item("phases")?;
-        for (i, w) in a.phases.iter().enumerate() {
-            phases.get_item(i)?.set_item("history", history(w)?)?;
+        let (s, r, mut signals) = py.detach(move || {
+            let mut signals = Signals::default();
+            let r = analyze_keeping(&s, &settings, &mut signals);
+            (s, r, signals)
+        });
+        if let Some(e) = signals.take() {
+            return Err(e);
         }
-        d.set_item("trajectory", trajectory(py, &a.trajectory, &s)?)?;
-        d.set_item("scenario", &s.source_name)?;
-        Ok(d)
-    };
-    match r {
-        Ok(a) => record(&a),
-        Err(f) => {
-            let partial = f
-                .partial
-                .as_deref()
-                .map(record)
-                .transpose()?
-                .map(Bound::unbind);
-            Err(match &f.error {
-                AnalysisError::Simulation(e) => simulation(py, e, partial),
-                AnalysisError::Lyapunov { failure, window } => {
-                    let err = crate::errors::numerical(py, &failure.error, partial);
-                    let msg = format!("window `{window}`: {}", failure.error);
-                    let _ = err.value(py).setattr("window", window);
-                    let _ = err.value(py).setattr("args", (msg,));
-                    err
-                }
-                AnalysisError::Settings(e) => crate::errors::numerical(py, e, partial),
-                other => {
-                    let mut attrs = Vec::new();
-                    if let Some(p) = partial {
-                        attrs.push(("partial", p));
+        let record = |a: &tetherlyap_model::analysis::Analysis| -> PyResult<Bound<'py, PyAny>> {
+            let d = pythonize(py, a).map_err(|e| plain(py, "Error", e))?;
+            // Each window's convergence history (the CLI's history CSVs): `t` from the
+            // window's start (s), `values` the running channel exponents.
+            let history = |w: &tetherlyap_model::analysis::WindowResult| -> PyResult<Py<PyAny>> {
+                Ok(match w.channel_spectrum() {
+                    Some(sp) => pythonize(py, &sp.history)
+                        .map_err(|e| plain(py, "Error", e))?
+                        .unbind(),
+                    None => py.None(),
+                })
+            };
+            d.set_item("history", history(&a.flight)?)?;
+            let phases = d.get_item("phases")?;
+            for (i, w) in a.phases.iter().enumerate() {
+                phases.get_item(i)?.set_item("history", history(w)?)?;
+            }
+            d.set_item("trajectory", trajectory(py, &a.trajectory, &s)?)?;
+            d.set_item("scenario", &s.source_name)?;
+            Ok(d)
+        };
+        match r {
+            Ok(a) => record(&a),
+            Err(f) => {
+                let partial = f
+                    .partial
+                    .as_deref()
+                    .map(record)
+                    .transpose()?
+                    .map(Bound::unbind);
+                Err(match &f.error {
+                    AnalysisError::Simulation(e) => simulation(py, e, partial),
+                    AnalysisError::Lyapunov { failure, window } => {
+                        let err = crate::errors::numerical(py, &failure.error, partial);
+                        let msg = format!("window `{window}`: {}", failure.error);
+                        let _ = err.value(py).setattr("window", window);
+                        let _ = err.value(py).setattr("args", (msg,));
+                        err
                     }
-                    raise(py, "AnalysisError", other.to_string(), &attrs)
-                }
-            })
+                    AnalysisError::Settings(e) => crate::errors::numerical(py, e, partial),
+                    other => {
+                        let mut attrs = Vec::new();
+                        if let Some(p) = partial {
+                            attrs.push(("partial", p));
+                        }
+                        raise(py, "AnalysisError", other.to_string(), &attrs)
+                    }
+                })
+            }
         }
-    }
+    })
 }
 
 /// The vertical trim above the winch: the hover rotor speed at `altitude` (m), or the
@@ -341,24 +358,26 @@ pub fn trim<'py>(
     altitude: Option<f64>,
     rpm: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = scenario.built(py)?;
-    let p = match (altitude, rpm) {
-        (Some(h), None) => hover_rpm(&s.model, h),
-        (None, Some(n)) => equilibrium_altitude(&s.model, n),
-        _ => {
-            return Err(plain(
-                py,
-                "SettingsError",
-                "trim: give exactly one of altitude (m) or rpm",
-            ));
+    crate::errors::guard(py, || {
+        let s = scenario.built(py)?;
+        let p = match (altitude, rpm) {
+            (Some(h), None) => hover_rpm(&s.model, h),
+            (None, Some(n)) => equilibrium_altitude(&s.model, n),
+            _ => {
+                return Err(plain(
+                    py,
+                    "SettingsError",
+                    "trim: give exactly one of altitude (m) or rpm",
+                ));
+            }
         }
-    }
-    .map_err(|e| plain(py, "TrimError", e))?;
-    let d = pythonize(py, &p).map_err(|e| plain(py, "Error", e))?;
-    d.set_item("tether", s.model.tether.name())?;
-    d.set_item(
-        "cable_unstretched",
-        obj(py, s.model.tether.unstretched_length()),
-    )?;
-    Ok(d)
+        .map_err(|e| plain(py, "TrimError", e))?;
+        let d = pythonize(py, &p).map_err(|e| plain(py, "Error", e))?;
+        d.set_item("tether", s.model.tether.name())?;
+        d.set_item(
+            "cable_unstretched",
+            obj(py, s.model.tether.unstretched_length()),
+        )?;
+        Ok(d)
+    })
 }

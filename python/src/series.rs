@@ -44,19 +44,21 @@ pub fn nolds_lyap_r<'py>(
     trajectory_len: usize,
     fit_offset: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let x = slice(py, &data)?;
-    let s = NoldsR {
-        emb_dim,
-        lag,
-        min_tsep,
-        min_neighbors,
-        trajectory_len,
-        fit_offset,
-    };
-    let r = py
-        .detach(|| lyap_r(x, &s))
-        .map_err(|e| series_error(py, e))?;
-    out(py, &r)
+    crate::errors::guard(py, || {
+        let x = slice(py, &data)?;
+        let s = NoldsR {
+            emb_dim,
+            lag,
+            min_tsep,
+            min_neighbors,
+            trajectory_len,
+            fit_offset,
+        };
+        let r = py
+            .detach(|| lyap_r(x, &s))
+            .map_err(|e| series_error(py, e))?;
+        out(py, &r)
+    })
 }
 
 /// Seconds per call of the Rust kernel behind `nolds_lyap_r`, timed inside Rust over
@@ -72,23 +74,25 @@ pub fn kernel_seconds_lyap_r(
     trajectory_len: usize,
     repeats: usize,
 ) -> PyResult<f64> {
-    let x = slice(py, &data)?;
-    let s = NoldsR {
-        emb_dim,
-        lag,
-        min_tsep,
-        trajectory_len,
-        ..NoldsR::default()
-    };
-    let n = repeats.max(1);
-    py.detach(|| {
-        let start = std::time::Instant::now();
-        for _ in 0..n {
-            std::hint::black_box(lyap_r(std::hint::black_box(x), &s))?;
-        }
-        Ok(start.elapsed().as_secs_f64() / n as f64)
+    crate::errors::guard(py, || {
+        let x = slice(py, &data)?;
+        let s = NoldsR {
+            emb_dim,
+            lag,
+            min_tsep,
+            trajectory_len,
+            ..NoldsR::default()
+        };
+        let n = repeats.max(1);
+        py.detach(|| {
+            let start = std::time::Instant::now();
+            for _ in 0..n {
+                std::hint::black_box(lyap_r(std::hint::black_box(x), &s))?;
+            }
+            Ok(start.elapsed().as_secs_f64() / n as f64)
+        })
+        .map_err(|e| series_error(py, e))
     })
-    .map_err(|e| series_error(py, e))
 }
 
 /// nolds's `lyap_e` (exponents per sample, before dividing by `tau`).
@@ -102,15 +106,17 @@ pub fn nolds_lyap_e<'py>(
     min_nb: Option<usize>,
     min_tsep: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let x = slice(py, &data)?;
-    let s = EckmannSettings::nolds(emb_dim, matrix_dim, min_nb, min_tsep)
-        .map_err(|e| series_error(py, e))?;
-    let r = py
-        .detach(|| eckmann(x, &s))
-        .map_err(|e| series_error(py, e))?;
-    let d = pythonize(py, &r).map_err(|e| plain(py, "Error", e))?;
-    d.set_item("settings", out(py, &s)?)?;
-    Ok(d)
+    crate::errors::guard(py, || {
+        let x = slice(py, &data)?;
+        let s = EckmannSettings::nolds(emb_dim, matrix_dim, min_nb, min_tsep)
+            .map_err(|e| series_error(py, e))?;
+        let r = py
+            .detach(|| eckmann(x, &s))
+            .map_err(|e| series_error(py, e))?;
+        let d = pythonize(py, &r).map_err(|e| plain(py, "Error", e))?;
+        d.set_item("settings", out(py, &s)?)?;
+        Ok(d)
+    })
 }
 
 fn choice<T: Copy>(py: Python<'_>, name: &str, value: &str, known: &[(&str, T)]) -> PyResult<T> {
@@ -152,50 +158,52 @@ pub fn lyap_series<'py>(
     nolds: bool,
     diagnostics: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let x = slice(py, &data)?;
-    let method = Method::from_name(method).ok_or_else(|| {
-        plain(
-            py,
-            "SettingsError",
-            format!("method = {method:?}: expected one of rosenstein, kantz, eckmann"),
-        )
-    })?;
-    let req = EstimateRequest {
-        method,
-        auto: AutoRequest {
-            dim: emb_dim,
-            lag,
-            theiler,
-            trajectory_len,
-            dim_criterion: choice(
+    crate::errors::guard(py, || {
+        let x = slice(py, &data)?;
+        let method = Method::from_name(method).ok_or_else(|| {
+            plain(
                 py,
-                "dim_method",
-                dim_method,
-                &[
-                    ("fnn", DimCriterion::FalseNeighbours),
-                    ("cao", DimCriterion::Cao),
-                ],
-            )?,
-            lag_criterion: choice(
-                py,
-                "lag_method",
-                lag_method,
-                &[
-                    ("acf", LagCriterion::Autocorrelation),
-                    ("ami", LagCriterion::MutualInformation),
-                ],
-            )?,
-            cao: false,
-            diagnostics,
-        },
-        eps,
-        fit_range,
-        matrix_dim,
-        min_nb,
-        nolds,
-    };
-    let r = py
-        .detach(|| estimate(x, dt, &req))
-        .map_err(|e| series_error(py, e))?;
-    out(py, &r)
+                "SettingsError",
+                format!("method = {method:?}: expected one of rosenstein, kantz, eckmann"),
+            )
+        })?;
+        let req = EstimateRequest {
+            method,
+            auto: AutoRequest {
+                dim: emb_dim,
+                lag,
+                theiler,
+                trajectory_len,
+                dim_criterion: choice(
+                    py,
+                    "dim_method",
+                    dim_method,
+                    &[
+                        ("fnn", DimCriterion::FalseNeighbours),
+                        ("cao", DimCriterion::Cao),
+                    ],
+                )?,
+                lag_criterion: choice(
+                    py,
+                    "lag_method",
+                    lag_method,
+                    &[
+                        ("acf", LagCriterion::Autocorrelation),
+                        ("ami", LagCriterion::MutualInformation),
+                    ],
+                )?,
+                cao: false,
+                diagnostics,
+            },
+            eps,
+            fit_range,
+            matrix_dim,
+            min_nb,
+            nolds,
+        };
+        let r = py
+            .detach(|| estimate(x, dt, &req))
+            .map_err(|e| series_error(py, e))?;
+        out(py, &r)
+    })
 }

@@ -32,57 +32,59 @@ pub fn run_sweep<'py>(
     directory: std::path::PathBuf,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = if sweep.contains('\n') {
-        Sweep::from_toml(sweep, "<string>", &directory)
-    } else {
-        Sweep::read(Path::new(sweep))
-    }
-    .map_err(|e| sweep_error(py, e))?;
-    let compute = compute_for(&s).map_err(|e| sweep_error(py, e))?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(plain(
-                py,
-                "SettingsError",
-                "threads = 0: expected at least 1",
-            ));
+    crate::errors::guard(py, || {
+        let s = if sweep.contains('\n') {
+            Sweep::from_toml(sweep, "<string>", &directory)
+        } else {
+            Sweep::read(Path::new(sweep))
         }
-        builder = builder.num_threads(n);
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
-    // Two points per thread per batch: Ctrl-C waits for at most the batch in progress.
-    let batch = 2 * pool.current_num_threads();
-    let mut rows: Vec<Row> = Vec::with_capacity(s.len());
-    let mut start = 0;
-    while start < s.len() {
-        let end = (start + batch).min(s.len());
-        let (sw, c) = (&s, compute.as_ref());
-        let done: Vec<Row> = py.detach(|| {
-            pool.install(|| {
-                (start..end)
-                    .into_par_iter()
-                    .with_max_len(1)
-                    .map(|i| evaluate(sw, c, i))
-                    .collect()
-            })
-        });
-        rows.extend(done);
-        py.check_signals()?;
-        start = end;
-    }
-    let d = PyDict::new(py);
-    let axes: Vec<String> = s.axes.iter().map(|a| a.key.clone()).collect();
-    d.set_item("axes", axes)?;
-    d.set_item("columns", compute.columns())?;
-    d.set_item(
-        "rows",
-        pythonize(py, &rows).map_err(|e| plain(py, "Error", e))?,
-    )?;
-    d.set_item("source", &s.source_name)?;
-    d.set_item("hash", &s.hash)?;
-    d.set_item("points", s.len())?;
-    Ok(d)
+        .map_err(|e| sweep_error(py, e))?;
+        let compute = compute_for(&s).map_err(|e| sweep_error(py, e))?;
+        let mut builder = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = threads {
+            if n == 0 {
+                return Err(plain(
+                    py,
+                    "SettingsError",
+                    "threads = 0: expected at least 1",
+                ));
+            }
+            builder = builder.num_threads(n);
+        }
+        let pool = builder
+            .build()
+            .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
+        // Two points per thread per batch: Ctrl-C waits for at most the batch in progress.
+        let batch = 2 * pool.current_num_threads();
+        let mut rows: Vec<Row> = Vec::with_capacity(s.len());
+        let mut start = 0;
+        while start < s.len() {
+            let end = (start + batch).min(s.len());
+            let (sw, c) = (&s, compute.as_ref());
+            let done: Vec<Row> = py.detach(|| {
+                pool.install(|| {
+                    (start..end)
+                        .into_par_iter()
+                        .with_max_len(1)
+                        .map(|i| evaluate(sw, c, i))
+                        .collect()
+                })
+            });
+            rows.extend(done);
+            py.check_signals()?;
+            start = end;
+        }
+        let d = PyDict::new(py);
+        let axes: Vec<String> = s.axes.iter().map(|a| a.key.clone()).collect();
+        d.set_item("axes", axes)?;
+        d.set_item("columns", compute.columns())?;
+        d.set_item(
+            "rows",
+            pythonize(py, &rows).map_err(|e| plain(py, "Error", e))?,
+        )?;
+        d.set_item("source", &s.source_name)?;
+        d.set_item("hash", &s.hash)?;
+        d.set_item("points", s.len())?;
+        Ok(d)
+    })
 }

@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 use pythonize::pythonize;
 use tetherlyap_numerics::expr::SystemKind;
 use tetherlyap_numerics::system_file::{LoadedSystem, load, load_text};
-use tetherlyap_numerics::{Failure, IntegratorConfig, SpectrumConfig};
+use tetherlyap_numerics::{Failure, InitialFrame, IntegratorConfig, SpectrumConfig};
 
 /// A built-in name, a path, or the text of a system file (anything with a newline).
 fn load_system(py: Python<'_>, system: &str, params: Vec<(String, f64)>) -> PyResult<LoadedSystem> {
@@ -21,8 +21,9 @@ fn load_system(py: Python<'_>, system: &str, params: Vec<(String, f64)>) -> PyRe
 }
 
 /// Run settings: the system's defaults where not given.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 pub struct Run {
+    frame: InitialFrame,
     time: Option<f64>,
     transient: Option<f64>,
     dt: Option<f64>,
@@ -52,6 +53,7 @@ fn plan(
         tau: r.tau.unwrap_or(d.tau),
         exponents: r.exponents,
         batches: r.batches,
+        initial_frame: r.frame.clone(),
         ..Default::default()
     };
     let integ = match r.integrator {
@@ -92,7 +94,20 @@ fn run_settings(
     integrator: &str,
     rtol: f64,
     atol: f64,
+    frame: (&str, u64),
 ) -> PyResult<Run> {
+    let frame = match frame {
+        ("auto", seed) => InitialFrame::Auto { seed },
+        ("identity", _) => InitialFrame::Identity,
+        ("random", seed) => InitialFrame::Random { seed },
+        (other, _) => {
+            return Err(plain(
+                py,
+                "SettingsError",
+                format!("frame = {other:?}: expected \"auto\", \"identity\" or \"random\""),
+            ));
+        }
+    };
     let integrator = match integrator {
         "rk4" => Integrator::Rk4,
         "sdirk2" => Integrator::Sdirk2,
@@ -106,6 +121,7 @@ fn run_settings(
         }
     };
     Ok(Run {
+        frame,
         time,
         transient,
         dt,
@@ -156,7 +172,7 @@ fn compute<T: Send>(
 /// The Lyapunov spectrum of a system by the discrete QR method.
 #[pyfunction]
 #[pyo3(signature = (system, params, x0, time, transient, dt, tau, exponents, batches,
-    integrator, rtol, atol))]
+    integrator, rtol, atol, frame = "auto", frame_seed = 1))]
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov_spectrum<'py>(
     py: Python<'py>,
@@ -172,26 +188,40 @@ pub fn lyapunov_spectrum<'py>(
     integrator: &str,
     rtol: f64,
     atol: f64,
+    frame: &str,
+    frame_seed: u64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let run = run_settings(
-        py, time, transient, dt, tau, exponents, batches, integrator, rtol, atol,
-    )?;
-    let (sys, cfg, x0, s) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
-        sys.spectrum(c, i, x0, obs)
-    })?;
-    let d = pythonize(py, &s).map_err(|e| plain(py, "Error", e))?;
-    // The convergence history (the CLI's --history CSV).
-    d.set_item(
-        "history",
-        pythonize(py, &s.history).map_err(|e| plain(py, "Error", e))?,
-    )?;
-    d.set_item("system", &sys.name)?;
-    d.set_item("vars", &sys.vars)?;
-    d.set_item("x0", x0)?;
-    d.set_item("time", cfg.time)?;
-    d.set_item("transient", cfg.transient)?;
-    d.set_item("tau", cfg.tau)?;
-    Ok(d)
+    crate::errors::guard(py, || {
+        let run = run_settings(
+            py,
+            time,
+            transient,
+            dt,
+            tau,
+            exponents,
+            batches,
+            integrator,
+            rtol,
+            atol,
+            (frame, frame_seed),
+        )?;
+        let (sys, cfg, x0, s) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
+            sys.spectrum(c, i, x0, obs)
+        })?;
+        let d = pythonize(py, &s).map_err(|e| plain(py, "Error", e))?;
+        // The convergence history (the CLI's --history CSV).
+        d.set_item(
+            "history",
+            pythonize(py, &s.history).map_err(|e| plain(py, "Error", e))?,
+        )?;
+        d.set_item("system", &sys.name)?;
+        d.set_item("vars", &sys.vars)?;
+        d.set_item("x0", x0)?;
+        d.set_item("time", cfg.time)?;
+        d.set_item("transient", cfg.transient)?;
+        d.set_item("tau", cfg.tau)?;
+        Ok(d)
+    })
 }
 
 /// The maximal exponent by the two-trajectory method (an independent check of the
@@ -214,22 +244,34 @@ pub fn max_exponent<'py>(
     rtol: f64,
     atol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let run = run_settings(
-        py, time, transient, dt, tau, None, batches, integrator, rtol, atol,
-    )?;
-    let (sys, _, x0, m) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
-        sys.max_exponent(c, i, x0, obs)
-    })?;
-    let d = PyDict::new(py);
-    d.set_item("system", &sys.name)?;
-    d.set_item("value", m.value)?;
-    d.set_item("stderr", m.stderr)?;
-    d.set_item("time", m.time)?;
-    d.set_item("steps", m.steps)?;
-    d.set_item(
-        "history",
-        pythonize(py, &m.history).map_err(|e| plain(py, "Error", e))?,
-    )?;
-    d.set_item("x0", obj(py, x0))?;
-    Ok(d.into_any())
+    crate::errors::guard(py, || {
+        let run = run_settings(
+            py,
+            time,
+            transient,
+            dt,
+            tau,
+            None,
+            batches,
+            integrator,
+            rtol,
+            atol,
+            ("auto", tetherlyap_numerics::engine::DEFAULT_FRAME_SEED),
+        )?;
+        let (sys, _, x0, m) = compute(py, system, params, &run, x0, |sys, c, i, x0, obs| {
+            sys.max_exponent(c, i, x0, obs)
+        })?;
+        let d = PyDict::new(py);
+        d.set_item("system", &sys.name)?;
+        d.set_item("value", m.value)?;
+        d.set_item("stderr", m.stderr)?;
+        d.set_item("time", m.time)?;
+        d.set_item("steps", m.steps)?;
+        d.set_item(
+            "history",
+            pythonize(py, &m.history).map_err(|e| plain(py, "Error", e))?,
+        )?;
+        d.set_item("x0", obj(py, x0))?;
+        Ok(d.into_any())
+    })
 }

@@ -153,3 +153,41 @@ def test_ctrl_c_stops_a_long_simulation():
             tl.simulate(s)  # about a minute without the interrupt
     finally:
         timer.cancel()
+
+
+def test_item_1_fewer_than_six_exponents_give_that_many_channels_and_no_panic():
+    for k in (1, 2, 3, 5):
+        a = tl.analyze(short(), exponents=k)
+        assert len(a.spectrum) == k and len(a.channels) == k
+        assert sorted(a.channels) == sorted(["x", "y", "z", "phi", "theta"][:k])
+        assert a.frame == "random (seed 1)"
+        for d in a.delta_gamma:
+            assert len(d.channels_percent) == k and len(d.spectrum_percent) == k
+
+
+def test_item_1_a_panic_arrives_as_an_internal_error_that_except_exception_catches():
+    from tetherlyap import _core
+
+    with pytest.raises(tl.InternalError, match="deliberate panic"):
+        _core.panic_through_the_guard()
+    try:
+        _core.panic_through_the_guard()
+    except Exception as e:  # noqa: BLE001 - the point: Exception catches it
+        assert isinstance(e, tl.errors.Error)
+
+
+def test_item_2_a_partial_spectrum_gives_the_largest_exponents_and_says_which_frame(cli):
+    # A system whose largest exponent sits in its last coordinate.
+    text = 'name = "decoupled"\nkind = "flow"\nvars = ["a", "b"]\nx0 = [1.0, 1.0]\n[rhs]\na = "-a"\nb = "0.5 * b"\n'
+
+    one = tl.lyapunov_spectrum(text, time=40.0, transient=10.0, tau=0.5, exponents=1)
+    assert one.frame == "random (seed 1)"
+    assert one.exponents[0] == pytest.approx(0.5, abs=1e-6)
+    first = tl.lyapunov_spectrum(text, time=40.0, transient=10.0, tau=0.5, exponents=1, frame="identity")
+    assert first.frame == "identity" and first.exponents[0] == pytest.approx(-1.0, abs=1e-6)
+    j = cli("lyap", "lorenz", "--exponents", "1", "--time", "1000", "--json")
+    py = tl.lyapunov_spectrum("lorenz", time=1000.0, exponents=1)
+    assert j["frame"] == py.frame == "random (seed 1)"
+    assert py.exponents[0] == pytest.approx(j["exponents"][0], rel=1e-12)
+    with pytest.raises(tl.SettingsError, match="frame"):
+        tl.lyapunov_spectrum("lorenz", exponents=1, frame="diagonal")

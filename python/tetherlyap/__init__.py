@@ -27,6 +27,7 @@ from .nolds import lyap_e, lyap_r
 from .errors import (
     AnalysisError,
     Error,
+    InternalError,
     Interrupted,
     LogError,
     NumericalError,
@@ -76,6 +77,7 @@ __all__ = [
     "AnalysisError",
     "NumericalError",
     "Interrupted",
+    "InternalError",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -279,6 +281,8 @@ def lyapunov_spectrum(
     integrator: str = "rk4",
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    frame: str = "auto",
+    frame_seed: int = 1,
 ) -> Spectrum:
     """The Lyapunov spectrum by tangent-space integration with QR re-orthonormalisation,
     as ``tetherlyap lyap``.
@@ -296,6 +300,10 @@ def lyapunov_spectrum(
       batches: batches for the batch-means standard errors.
       integrator: ``"rk4"``, ``"sdirk2"`` (implicit, L-stable: stiff systems) or
         ``"dopri5"`` (adaptive; ``rtol``, ``atol``).
+      frame: the initial tangent frame: ``"auto"`` (the identity for a full spectrum, a
+        random orthonormal frame of seed ``frame_seed`` for fewer exponents, so that no
+        invariant coordinate subspace hides the largest ones), ``"identity"`` or
+        ``"random"``. The result's ``frame`` says which was used.
 
     Returns:
       A :class:`Spectrum`. A failure raises :class:`NumericalError` with ``.t``,
@@ -304,7 +312,7 @@ def lyapunov_spectrum(
     s, p = _system_args(system, params)
     r = _core.lyapunov_spectrum(
         s, p, _floats(x0, "x0"), time, transient, dt, tau, exponents, int(batches), integrator,
-        float(rtol), float(atol),
+        float(rtol), float(atol), str(frame), count("frame_seed", frame_seed, 0),
     )
     return record(Spectrum, r)
 

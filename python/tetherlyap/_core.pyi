@@ -66,6 +66,8 @@ def lyapunov_spectrum(
     integrator: str,
     rtol: float,
     atol: float,
+    frame: str = "auto",
+    frame_seed: int = 1,
 ) -> Dict[str, Any]:
     """The library's Spectrum with history, system, vars, x0, time, transient, tau."""
 
@@ -131,3 +133,6 @@ def log_stability(
 
 def run_sweep(sweep: str, directory: Union[str, PathLike[str]], threads: Optional[int] = None) -> Dict[str, Any]:
     """{axes, columns, rows, source, hash, points}."""
+
+def panic_through_the_guard() -> None:
+    """Panics inside the bindings' guard: raises ``tetherlyap.errors.InternalError``."""

@@ -18,6 +18,7 @@ __all__ = [
     "AnalysisError",
     "NumericalError",
     "Interrupted",
+    "InternalError",
 ]
 
 
@@ -85,3 +86,11 @@ class NumericalError(Error, ArithmeticError):
 
 class Interrupted(Error):
     """A run stopped on request (raised only by callers' own observers)."""
+
+
+class InternalError(Error):
+    """A bug of tetherlyap: a Rust panic caught at the boundary (its message and place).
+
+    Please report it. Unlike pyo3's ``PanicException`` (a ``BaseException``), it is caught
+    by ``except Exception``.
+    """

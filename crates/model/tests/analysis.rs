@@ -177,25 +177,28 @@ fn fewer_exponents_by_directional_tangents_are_the_full_analysis_leading_channel
             tangents,
             ..Default::default()
         };
-        analyze(&s, &settings, &mut ())
-            .unwrap()
-            .flight
-            .spectrum
-            .unwrap()
+        analyze(&s, &settings, &mut ()).unwrap().flight
     };
     let full = run(None, Tangents::Auto);
-    assert_eq!(full.tangents, Tangents::Jacobian);
+    let full_spectrum = full.spectrum.as_ref().unwrap();
+    assert_eq!(full_spectrum.tangents, Tangents::Jacobian);
+    assert!(
+        full.channel_run.is_none(),
+        "a full spectrum is its own channel run"
+    );
     let twelve = run(Some(12), Tangents::Auto);
+    let twelve_spectrum = twelve.spectrum.as_ref().unwrap();
     assert_eq!(
-        (twelve.tangents, twelve.mean_trace),
+        (twelve_spectrum.tangents, twelve_spectrum.mean_trace),
         (Tangents::Directional, None)
     );
     let one = run(Some(1), Tangents::Jacobian);
-    assert!(one.mean_trace.is_some() && one.residual.is_none());
+    let one_spectrum = one.spectrum.as_ref().unwrap();
+    assert!(one_spectrum.mean_trace.is_some() && one_spectrum.residual.is_none());
     let all_directional = run(None, Tangents::Directional);
     // Gram–Schmidt is sequential: column j sees only columns 1..j, so the first K channel
-    // exponents do not depend on how many more columns are carried. The state is the same
-    // and J·Q only rounds differently.
+    // exponents (the identity frame's) do not depend on how many more columns are carried.
+    // The state is the same and J·Q only rounds differently.
     let same = |a: &[f64], b: &[f64], what: &str| {
         for (i, (x, y)) in a.iter().zip(b).enumerate() {
             assert!(
@@ -204,21 +207,22 @@ fn fewer_exponents_by_directional_tangents_are_the_full_analysis_leading_channel
             );
         }
     };
-    assert_eq!(twelve.unsorted.len(), 12);
-    same(&twelve.unsorted, &full.unsorted[..12], "K = 12");
-    same(&one.unsorted, &full.unsorted[..1], "K = 1");
-    assert_eq!(all_directional.unsorted.len(), n);
+    let channels = full.channels().unwrap();
+    assert_eq!(twelve.channels().unwrap().len(), 12);
+    same(twelve.channels().unwrap(), &channels[..12], "K = 12");
+    same(one.channels().unwrap(), &channels[..1], "K = 1");
+    assert_eq!(all_directional.channels().unwrap().len(), n);
     same(
-        &all_directional.unsorted,
-        &full.unsorted,
+        all_directional.channels().unwrap(),
+        channels,
         "directional, K = n",
     );
     // The full Jacobian run keeps the sum rule.
-    let r = full.residual.unwrap();
+    let r = full_spectrum.residual.unwrap();
     assert!(
-        r.abs() < 0.1 * full.sum.abs(),
+        r.abs() < 0.1 * full_spectrum.sum.abs(),
         "residual {r}, sum {}",
-        full.sum
+        full_spectrum.sum
     );
 }
 

@@ -70,8 +70,9 @@ pub mod system;
 pub mod system_file;
 
 pub use engine::{
-    Failure, MaxExponent, Observer, Spectrum, SpectrumConfig, Tangents, Window, WindowsFailure,
-    flow_max_exponent, flow_spectrum, flow_windows, map_max_exponent, map_spectrum,
+    Failure, FrameUsed, InitialFrame, MaxExponent, Observer, Spectrum, SpectrumConfig, Tangents,
+    Window, WindowsFailure, flow_max_exponent, flow_spectrum, flow_windows, map_max_exponent,
+    map_spectrum,
 };
 pub use error::{NumericalError, RhsError};
 pub use integrate::{FixedStep, IntegratorConfig};

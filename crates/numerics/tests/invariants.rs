@@ -4,7 +4,7 @@
 
 use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
 use tetherlyap_numerics::{
-    Flow, IntegratorConfig, RhsError, Scalar, SpectrumConfig, flow_spectrum,
+    Flow, InitialFrame, IntegratorConfig, RhsError, Scalar, SpectrumConfig, flow_spectrum,
 };
 
 /// `dx/dt = (a + b cos t) x`: λ = a exactly (the mean of the coefficient), and trace J is
@@ -199,7 +199,7 @@ fn channel_exponents_follow_the_state_order_from_the_identity_frame() {
         &[1.0, 1.0, 1.0],
         &SpectrumConfig {
             align_during_transient: true,
-            initial_frame: Some(vec![1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0]),
+            initial_frame: InitialFrame::Given(vec![1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0]),
             ..cfg
         },
         &IntegratorConfig::Rk4 { dt: 0.01 },

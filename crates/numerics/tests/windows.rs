@@ -30,7 +30,7 @@ fn lorenz(
 }
 
 fn w(start: f64, end: f64) -> Window {
-    Window { start, end }
+    Window::new(start, end)
 }
 
 const INTEGRATORS: [IntegratorConfig; 3] = [

@@ -65,7 +65,9 @@ pub fn analysis_json(source: &str, a: &Analysis, wall_s: f64) -> Value {
 /// Writes a window's convergence history: `t` (s since the window's start) and the running
 /// channel exponents.
 fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
-    let Some(s) = &w.spectrum else { return Ok(()) };
+    let Some(s) = w.channel_spectrum() else {
+        return Ok(());
+    };
     let mut out =
         csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut header = vec!["t".to_string()];
@@ -87,7 +89,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
     // With fewer exponents than channels (`--exponents K`, K < 6) only K channels exist.
     let count = windows
         .iter()
-        .filter_map(|w| w.spectrum.as_ref().map(|s| s.unsorted.len()))
+        .filter_map(|w| w.channels().map(|c| c.len()))
         .min()
         .unwrap_or(6)
         .min(6);
@@ -97,7 +99,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
             series: windows
                 .iter()
                 .filter_map(|w| {
-                    let s = w.spectrum.as_ref()?;
+                    let s = w.channel_spectrum()?;
                     Some(Series {
                         markers: false,
                         errors: Vec::new(),
@@ -147,6 +149,7 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         tau: a.tau,
         exponents: a.exponents,
         tangents: a.tangents,
+        ..Default::default()
     };
     let result = analyze_keeping(&s, &settings, &mut progress);
     progress.finish();
@@ -222,7 +225,7 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
             "  channels    {}",
             channel_names()
                 .iter()
-                .zip(&sp.unsorted)
+                .zip(w.channels().unwrap_or_default())
                 .map(|(k, x)| format!("{k}={x:.5}"))
                 .collect::<Vec<_>>()
                 .join(" ")
@@ -248,6 +251,7 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         for d in an.delta_gammas() {
             let parts: Vec<String> = channel_names()
                 .iter()
+                .filter(|k| d.channels_percent.contains_key(**k))
                 .map(|k| match d.channels_percent.get(*k) {
                     Some(x) if x.is_finite() => format!("{k} {x:.1}%"),
                     _ => format!("{k} — (0/0)"),

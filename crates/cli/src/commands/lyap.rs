@@ -12,7 +12,7 @@ use tetherlyap_numerics::expr::SystemKind;
 use tetherlyap_numerics::integrate::{step_within, steps_within};
 use tetherlyap_numerics::system_file::{self as systems, LoadedSystem, SystemLoadError};
 use tetherlyap_numerics::{
-    Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig,
+    Failure, InitialFrame, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig,
 };
 
 /// Integrators offered on the command line.
@@ -24,6 +24,28 @@ pub enum IntegratorKind {
     Dopri5,
     /// Fixed-step implicit, L-stable SDIRK of order 2 (step --dt), for stiff systems.
     Sdirk2,
+}
+
+/// Initial frames offered on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FrameKind {
+    /// The identity for a full spectrum, a random frame for fewer exponents.
+    Auto,
+    /// The first K unit vectors.
+    Identity,
+    /// A random orthonormal frame (seed --frame-seed).
+    Random,
+}
+
+impl FrameKind {
+    /// The engine's choice, with `seed` for a random frame.
+    pub fn initial(self, seed: u64) -> InitialFrame {
+        match self {
+            FrameKind::Identity => InitialFrame::Identity,
+            FrameKind::Random => InitialFrame::Random { seed },
+            FrameKind::Auto => InitialFrame::Auto { seed },
+        }
+    }
 }
 
 /// Arguments of `lyap`.
@@ -66,6 +88,14 @@ pub struct LyapArgs {
     /// the sum rule's residual), or `directional` (matrix-free). Maps use the Jacobian.
     #[arg(long, default_value = "auto", value_name = "MODE")]
     pub tangents: tetherlyap_numerics::Tangents,
+    /// Initial tangent frame: `auto` (the identity for a full spectrum, a seeded random
+    /// orthonormal frame for fewer exponents, whose first unit vectors may lie in invariant
+    /// subspaces), `identity` or `random`.
+    #[arg(long, value_enum, default_value = "auto", value_name = "FRAME")]
+    pub frame: FrameKind,
+    /// Seed of the random frame.
+    #[arg(long, default_value_t = tetherlyap_numerics::engine::DEFAULT_FRAME_SEED, value_name = "S")]
+    pub frame_seed: u64,
     /// Integrator for flows.
     #[arg(long, value_enum, default_value = "rk4")]
     pub integrator: IntegratorKind,
@@ -132,6 +162,7 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
         exponents: a.exponents,
         batches: a.batches,
         tangents: a.tangents,
+        initial_frame: a.frame.initial(a.frame_seed),
         ..Default::default()
     };
     let mut dt_requested = None;
@@ -229,8 +260,11 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
         _ => p.cfg.tangents.resolve(k, n).as_str(),
     };
     format!(
-        "QR (Benettin), {integ}, tau = {}, transient {}, window {}, {k} of {n} exponents, {tangents} tangents",
-        p.cfg.tau, p.cfg.transient, p.cfg.time
+        "QR (Benettin), {integ}, tau = {}, transient {}, window {}, {k} of {n} exponents, {tangents} tangents, {} initial frame",
+        p.cfg.tau,
+        p.cfg.transient,
+        p.cfg.time,
+        p.cfg.initial_frame.resolve(n, k).label()
     )
 }
 

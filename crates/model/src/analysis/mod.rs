@@ -2,7 +2,12 @@
 //! airborne flight and per named phase, with the paper's channel exponents and its Δγ.
 //!
 //! Each window is a finite-time problem: identity initial frame at the window's start, no
-//! transient, re-orthonormalised every `tau`. All windows are computed in one run
+//! transient, re-orthonormalised every `tau`. With fewer exponents than states (`K < n`)
+//! the identity's first `K` vectors may lie in invariant coordinate subspaces (a symmetric
+//! vehicle's x and y, a decoupled cable) and miss the largest exponents: the spectrum is
+//! then taken from a seeded random orthonormal frame, started at the run's start (lift-off)
+//! and so aligned before every later window, while the channel exponents keep the identity
+//! frame's first `K` vectors from each window's start. All windows are computed in one run
 //! ([`tetherlyap_numerics::flow_windows`]): the state is integrated once, from the
 //! simulated state at lift-off, at the scenario's integrator and step, and each window start
 //! adds its own tangent frame. So every window sees the same path (a phase's sum of
@@ -20,8 +25,8 @@ pub use record::{CHANNEL_NOTE, DeltaGamma};
 use crate::scenario::Scenario;
 use crate::simulate::{Event, SimError, Trajectory, simulate};
 use tetherlyap_numerics::{
-    Failure, Flow, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents, Window,
-    flow_windows,
+    Failure, Flow, InitialFrame, NumericalError, Observer, Spectrum, SpectrumConfig, Tangents,
+    Window, flow_windows,
 };
 
 /// Settings of an analysis.
@@ -37,6 +42,8 @@ pub struct AnalysisSettings {
     /// How the tangent vectors are propagated ([`Tangents::Auto`]: the Jacobian for the
     /// full spectrum, directional derivatives for `K < n`).
     pub tangents: Tangents,
+    /// Seed of the random frame of a partial spectrum (`K < n`).
+    pub frame_seed: u64,
 }
 
 impl Default for AnalysisSettings {
@@ -45,6 +52,7 @@ impl Default for AnalysisSettings {
             tau: 0.1,
             exponents: None,
             tangents: Tangents::Auto,
+            frame_seed: tetherlyap_numerics::engine::DEFAULT_FRAME_SEED,
         }
     }
 }
@@ -83,12 +91,22 @@ pub struct WindowResult {
     pub note: String,
     /// The finite-time spectrum, or `None` when nothing of the window is airborne.
     pub spectrum: Option<Spectrum>,
+    /// With `K < n`: the identity frame's run over the window, whose Gram–Schmidt
+    /// exponents are the channel exponents (`None`: they are the spectrum's own run's).
+    pub channel_run: Option<Spectrum>,
 }
 
 impl WindowResult {
-    /// Channel exponents: Gram–Schmidt order, labelled by state (1/s).
+    /// The run whose Gram–Schmidt exponents are the channel exponents (identity frame from
+    /// the window's start): the spectrum's own for a full spectrum.
+    pub fn channel_spectrum(&self) -> Option<&Spectrum> {
+        self.channel_run.as_ref().or(self.spectrum.as_ref())
+    }
+
+    /// Channel exponents: Gram–Schmidt order from the identity frame, labelled by state
+    /// (1/s; `K` of them).
     pub fn channels(&self) -> Option<&[f64]> {
-        self.spectrum.as_ref().map(|s| s.unsorted.as_slice())
+        self.channel_spectrum().map(|s| s.unsorted.as_slice())
     }
 }
 
@@ -327,7 +345,12 @@ impl Planned {
         }
     }
 
-    fn result(&self, end: f64, spectrum: Option<Spectrum>) -> WindowResult {
+    fn result(
+        &self,
+        end: f64,
+        spectrum: Option<Spectrum>,
+        channel_run: Option<Spectrum>,
+    ) -> WindowResult {
         WindowResult {
             name: self.name.clone(),
             requested: self.requested,
@@ -335,6 +358,7 @@ impl Planned {
             end,
             note: self.notes.join("; "),
             spectrum,
+            channel_run,
         }
     }
 }
@@ -360,6 +384,10 @@ fn run_windows(
         scenario.sim.integrator.label(),
         scenario.sim.dt
     );
+    let partial = k < n;
+    let random = InitialFrame::Random {
+        seed: settings.frame_seed,
+    };
     let mut run = Vec::new();
     for (w, p) in windows.iter_mut().enumerate() {
         if t0 > p.start + 1e-9 && t0 < p.end {
@@ -368,10 +396,25 @@ fn run_windows(
         }
         p.start = p.start.max(t0.min(p.end));
         if p.start < p.end - settings.tau {
-            p.notes.push(
-                "finite-time exponents from the window's start: identity initial frame, no transient"
-                    .into(),
-            );
+            if !partial {
+                p.notes.push(
+                    "finite-time exponents from the window's start: identity initial frame, no transient"
+                        .into(),
+                );
+            } else {
+                let aligned = if p.start > t0 + 1e-9 {
+                    format!(
+                        "aligned from {t0:.3} s ({:.3} s before the window)",
+                        p.start - t0
+                    )
+                } else {
+                    "not aligned (the run starts with the window)".into()
+                };
+                p.notes.push(format!(
+                    "spectrum from a {} orthonormal frame {aligned}, accumulated over the window; channel exponents from the identity frame at the window's start, no transient",
+                    random.resolve(n, k).label()
+                ));
+            }
             p.notes.push(method.clone());
             run.push(w);
         } else {
@@ -379,7 +422,7 @@ fn run_windows(
                 .push("no airborne time in this window: no exponents".into());
         }
     }
-    let empty = |p: &Planned| p.result(p.end.max(p.start), None);
+    let empty = |p: &Planned| p.result(p.end.max(p.start), None, None);
     let Some(i) = row.filter(|_| !run.is_empty()) else {
         return (windows.iter().map(empty).collect(), None);
     };
@@ -390,14 +433,19 @@ fn run_windows(
         exponents: settings.exponents,
         tangents: settings.tangents,
         align_during_transient: false,
+        initial_frame: InitialFrame::Identity,
         escape_radius: 1e9,
         ..Default::default()
     };
+    // Per analysed window: its identity-frame run, and with K < n its random-frame run.
+    let per = if partial { 2 } else { 1 };
     let spans: Vec<Window> = run
         .iter()
-        .map(|&w| Window {
-            start: windows[w].start,
-            end: windows[w].end,
+        .flat_map(|&w| {
+            let identity = Window::new(windows[w].start, windows[w].end);
+            let spectrum =
+                partial.then(|| identity.clone().with_frame(random.clone()).aligned_from(t0));
+            std::iter::once(identity).chain(spectrum)
         })
         .collect();
     let integ = scenario.sim.integrator.with_dt(scenario.sim.dt);
@@ -410,38 +458,56 @@ fn run_windows(
         &integ,
         obs,
     );
+    // (spectrum, channel run) of a window from its spans' results.
+    let split = |mut pair: Vec<Spectrum>| match pair.len() {
+        2 => {
+            let spectrum = pair.pop();
+            (spectrum, pair.pop())
+        }
+        _ => (pair.pop(), None),
+    };
     let mut results: Vec<WindowResult> = windows.iter().map(empty).collect();
     match outcome {
         Ok(spectra) => {
-            for (&w, sp) in run.iter().zip(spectra) {
-                results[w] = windows[w].result(windows[w].end, Some(sp));
+            let mut spectra = spectra.into_iter();
+            for &w in &run {
+                let (spectrum, channels) = split(spectra.by_ref().take(per).collect());
+                results[w] = windows[w].result(windows[w].end, spectrum, channels);
             }
             (results, None)
         }
         Err(failure) => {
             let mut running = Vec::new();
             let mut complete = 0;
-            for (&w, sp) in run.iter().zip(failure.spectra) {
+            let mut spectra = failure.spectra.into_iter();
+            for &w in &run {
+                let mine: Vec<Option<(Spectrum, bool)>> = spectra.by_ref().take(per).collect();
                 let p = &mut windows[w];
                 let stopped = format!("{:.3} s ({})", failure.reached, failure.error);
-                results[w] = match sp {
-                    Some((sp, true)) => {
-                        complete += 1;
-                        p.result(p.end, Some(sp))
-                    }
-                    Some((sp, false)) => {
+                let finished = mine.iter().all(|s| matches!(s, Some((_, true))));
+                let started = mine.iter().all(|s| s.is_some());
+                let shortest = mine
+                    .iter()
+                    .flatten()
+                    .map(|(s, _)| s.time)
+                    .fold(f64::INFINITY, f64::min);
+                let kept = || split(mine.iter().flatten().map(|(s, _)| s.clone()).collect());
+                results[w] = if finished {
+                    complete += 1;
+                    let (spectrum, channels) = kept();
+                    p.result(p.end, spectrum, channels)
+                } else if started {
+                    running.push(p.name.clone());
+                    p.notes.push(format!("incomplete: stopped at {stopped}"));
+                    let (spectrum, channels) = kept();
+                    p.result(p.start + shortest, spectrum, channels)
+                } else {
+                    if failure.reached > p.start {
                         running.push(p.name.clone());
-                        p.notes.push(format!("incomplete: stopped at {stopped}"));
-                        p.result(p.start + sp.time, Some(sp))
                     }
-                    None => {
-                        if failure.reached > p.start {
-                            running.push(p.name.clone());
-                        }
-                        p.notes
-                            .push(format!("no exponents: the run stopped at {stopped}"));
-                        p.result(p.start, None)
-                    }
+                    p.notes
+                        .push(format!("no exponents: the run stopped at {stopped}"));
+                    p.result(p.start, None, None)
                 };
             }
             let error = match failure.error {

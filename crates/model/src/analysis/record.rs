@@ -28,16 +28,17 @@ fn window_entries<M: SerializeMap>(w: &WindowResult, m: &mut M) -> Result<(), M:
     m.serialize_entry("requested_start", &w.requested.0)?;
     m.serialize_entry("requested_end", &w.requested.1)?;
     m.serialize_entry("note", &w.note)?;
-    if let Some(s) = &w.spectrum {
+    if let (Some(s), Some(c)) = (&w.spectrum, w.channel_spectrum()) {
         let channels: BTreeMap<&str, f64> = channel_names()
             .iter()
             .copied()
-            .zip(s.unsorted.iter().copied())
+            .zip(c.unsorted.iter().copied())
             .collect();
         m.serialize_entry("spectrum", &s.exponents)?;
         m.serialize_entry("stderr", &s.stderr)?;
+        m.serialize_entry("frame", &s.frame)?;
         m.serialize_entry("channels", &channels)?;
-        m.serialize_entry("channels_all", &s.unsorted)?;
+        m.serialize_entry("channels_all", &c.unsorted)?;
         m.serialize_entry("sum", &s.sum)?;
         m.serialize_entry("mean_trace", &s.mean_trace)?;
         m.serialize_entry("residual", &s.residual)?;
@@ -64,10 +65,11 @@ impl DeltaGamma {
     /// Δγ from window `a` to window `b`, if both have a spectrum.
     pub fn between(a: &WindowResult, b: &WindowResult) -> Option<Self> {
         let (sa, sb) = (a.spectrum.as_ref()?, b.spectrum.as_ref()?);
+        // With `K < 6` exponents only the first `K` channels exist.
         let channels_percent = channel_names()
             .iter()
-            .enumerate()
-            .map(|(i, k)| (k.to_string(), delta_gamma(sa.unsorted[i], sb.unsorted[i])))
+            .zip(a.channels()?.iter().zip(b.channels()?))
+            .map(|(k, (x, y))| (k.to_string(), delta_gamma(*x, *y)))
             .collect();
         let spectrum_percent = sa
             .exponents

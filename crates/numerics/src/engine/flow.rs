@@ -1,7 +1,7 @@
 //! The QR (Benettin) executor for continuous flows.
 
 use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
-use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
+use super::{Failure, FrameUsed, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, StateDump};
 use crate::integrate::{
     Augmented, FixedTangent, IntegratorConfig, StateOnly, Stepper, Tangents, WithTangent,
@@ -99,6 +99,12 @@ fn run<S: Flow + ?Sized, A: Augmented>(
 ) -> Result<Spectrum, Failure> {
     let n = sys.dim();
     let k = tangent.len() / n - 1;
+    let shape = Shape {
+        n,
+        k,
+        tangents: mode,
+        frame: cfg.initial_frame.resolve(n, k),
+    };
     let total = cfg.transient + cfg.time;
     let mut throttle = Throttle::new(total);
     let mut qr = Householder::new(n, k);
@@ -160,7 +166,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
         error,
         partial: (acc.intervals_done() > 0).then(|| {
             let trace = mode.tracks_trace().then_some(trace);
-            Box::new(finish(acc, n, k, trace, mode, steps, transient_steps, t, x))
+            Box::new(finish(acc, shape, trace, steps, transient_steps, t, x))
         }),
     };
     for i in 1..=intervals {
@@ -192,10 +198,8 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     obs.progress(total, total);
     Ok(finish(
         acc,
-        n,
-        k,
+        shape,
         mode.tracks_trace().then_some(trace_integral),
-        mode,
         steps,
         transient_steps,
         t,
@@ -203,19 +207,32 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     ))
 }
 
+/// What a run computed, for its [`Spectrum`]: `k` of `n` exponents, by these tangents,
+/// from this frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Shape {
+    pub n: usize,
+    pub k: usize,
+    pub tangents: Tangents,
+    pub frame: FrameUsed,
+}
+
 /// Turns an accumulator into a [`Spectrum`].
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn finish(
     acc: Accumulator,
-    n: usize,
-    k: usize,
+    shape: Shape,
     trace_integral: Option<f64>,
-    tangents: Tangents,
     steps: u64,
     transient_steps: u64,
     t: f64,
     x: &[f64],
 ) -> Spectrum {
+    let Shape {
+        n,
+        k,
+        tangents,
+        frame,
+    } = shape;
     let (unsorted, se) = acc.estimates();
     let (exponents, stderr) = sort_desc(&unsorted, &se);
     let sum: f64 = exponents.iter().sum();
@@ -226,6 +243,7 @@ pub(crate) fn finish(
         kaplan_yorke: kaplan_yorke(&exponents, k == n),
         residual: mean_trace.filter(|_| k == n).map(|m| sum - m),
         tangents,
+        frame,
         exponents,
         unsorted,
         stderr,

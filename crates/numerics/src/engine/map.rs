@@ -1,7 +1,7 @@
 //! The QR (Benettin) executor for discrete maps.
 
 use super::accumulate::Accumulator;
-use super::flow::finish;
+use super::flow::{Shape, finish};
 use super::{Failure, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, check_state, system_failure};
 use crate::integrate::Tangents;
@@ -60,6 +60,12 @@ pub fn map_spectrum<M: Map + ?Sized>(
 ) -> Result<Spectrum, Failure> {
     let n = sys.dim();
     let k = cfg.validate(n, x0)?;
+    let shape = Shape {
+        n,
+        k,
+        tangents: Tangents::Jacobian,
+        frame: cfg.initial_frame.resolve(n, k),
+    };
     let transient = cfg.transient.round() as u64;
     let iterations = cfg.time.round() as u64;
     let tau = (cfg.tau.round() as u64).max(1);
@@ -102,10 +108,8 @@ pub fn map_spectrum<M: Map + ?Sized>(
         partial: (acc.intervals_done() > 0).then(|| {
             Box::new(finish(
                 acc,
-                n,
-                k,
+                shape,
                 Some(det_sum),
-                Tangents::Jacobian,
                 done,
                 transient,
                 it as f64,
@@ -144,10 +148,8 @@ pub fn map_spectrum<M: Map + ?Sized>(
     obs.progress(total, total);
     Ok(finish(
         acc,
-        n,
-        k,
+        shape,
         Some(det_sum),
-        Tangents::Jacobian,
         done,
         transient,
         it as f64,

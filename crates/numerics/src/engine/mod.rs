@@ -8,12 +8,14 @@
 
 mod accumulate;
 mod flow;
+mod frame;
 mod map;
 mod two_trajectory;
 mod windows;
 
 pub use accumulate::{History, kaplan_yorke};
 pub use flow::flow_spectrum;
+pub use frame::{DEFAULT_FRAME_SEED, FrameUsed, InitialFrame, identity_frame, random_frame};
 pub use map::map_spectrum;
 pub use two_trajectory::{flow_max_exponent, map_max_exponent};
 pub use windows::{Window, WindowsFailure, flow_windows};
@@ -42,10 +44,12 @@ pub struct SpectrumConfig {
     pub escape_radius: f64,
     /// Evolve and re-orthonormalise the tangent frame during the transient too, so it is
     /// aligned with the Lyapunov vectors when accumulation starts (default `true`). With
-    /// `false` the frame is the initial frame (identity) at the start of the window.
+    /// `false` the frame is the initial frame at the start of the window.
     pub align_during_transient: bool,
-    /// Initial tangent frame, column-major `n × k`; `None`: the first `k` unit vectors.
-    pub initial_frame: Option<Vec<f64>>,
+    /// Initial tangent frame (default [`InitialFrame::Auto`]: the identity for a full
+    /// spectrum, a seeded random orthonormal frame for fewer exponents, whose first `k`
+    /// unit vectors may lie in invariant subspaces and miss the largest exponents).
+    pub initial_frame: InitialFrame,
     /// Initial separation of the two-trajectory method, relative to `max(1, |x|)`
     /// (default 1e-8).
     pub separation: f64,
@@ -66,7 +70,7 @@ impl Default for SpectrumConfig {
             history_points: 1000,
             escape_radius: 1e12,
             align_during_transient: true,
-            initial_frame: None,
+            initial_frame: InitialFrame::default(),
             separation: 1e-8,
             tangents: Tangents::Auto,
         }
@@ -100,6 +104,13 @@ impl SpectrumConfig {
         if !(self.tau > 0.0 && self.tau.is_finite()) {
             return setting("tau", "positive", self.tau);
         }
+        if self.batches < 2 {
+            return setting(
+                "batches",
+                "at least 2 (a batch-means standard error needs two batches)",
+                self.batches as f64,
+            );
+        }
         if !(self.time >= self.tau && self.time.is_finite()) {
             return Err(NumericalError::TimeTooShort {
                 time: self.time,
@@ -120,7 +131,7 @@ impl SpectrumConfig {
             ),
         )
         .map_err(NumericalError::WorkLimit)?;
-        if let Some(f) = &self.initial_frame
+        if let InitialFrame::Given(f) = &self.initial_frame
             && f.len() != n * k
         {
             return Err(NumericalError::FrameLength {
@@ -135,16 +146,7 @@ impl SpectrumConfig {
     }
 
     pub(crate) fn frame(&self, n: usize, k: usize) -> Vec<f64> {
-        match &self.initial_frame {
-            Some(f) => f.clone(),
-            None => {
-                let mut q = vec![0.0; n * k];
-                for j in 0..k {
-                    q[j * n + j] = 1.0;
-                }
-                q
-            }
-        }
+        self.initial_frame.build(n, k)
     }
 }
 
@@ -182,6 +184,8 @@ pub struct Spectrum {
     pub residual: Option<f64>,
     /// How the tangent vectors were propagated (resolved: `jacobian` or `directional`).
     pub tangents: Tangents,
+    /// The initial frame the run started from (`identity`, `random (seed S)`, `given`).
+    pub frame: FrameUsed,
     /// Kaplan–Yorke (Lyapunov) dimension, when the computed exponents determine it.
     pub kaplan_yorke: Option<f64>,
     /// Length of the accumulation window actually covered.

@@ -5,23 +5,61 @@
 //! frame is re-orthonormalised (the diagonal of a product of upper-triangular factors is
 //! the product of their diagonals), so every frame is re-orthonormalised at the union of
 //! the windows' own QR times, and each window's exponents are those of a run of its own
-//! along the same trajectory. Windows that start together share one frame.
+//! along the same trajectory. Windows whose frames start together from the same initial
+//! frame share one.
+//!
+//! A window's frame may start before the window ([`Window::align_from`]): it is carried and
+//! re-orthonormalised from there, and its `ln R_jj` accumulated from the window's start, so
+//! that a random frame has turned towards the fastest directions when the window begins.
 
 use super::accumulate::Accumulator;
-use super::flow::{finish, reorthonormalise_frame};
-use super::{Observer, Spectrum, SpectrumConfig, Throttle};
+use super::flow::{Shape, finish, reorthonormalise_frame};
+use super::{InitialFrame, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::NumericalError;
 use crate::integrate::{IntegratorConfig, StateOnly, Stepper, WithTangent};
 use crate::linalg::Householder;
 use crate::system::Flow;
 
 /// A window of a [`flow_windows`] run, `start < end` (time units).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Window {
     /// Start (time units), at or after the run's start.
     pub start: f64,
     /// End (time units), at least one `tau` after the start.
     pub end: f64,
+    /// Where its tangent frame starts (time units, at or after the run's start and at or
+    /// before `start`): from there to `start` the frame is only aligned.
+    pub align_from: f64,
+    /// Its initial frame (`None`: the configuration's `initial_frame`).
+    pub frame: Option<InitialFrame>,
+}
+
+impl Window {
+    /// The window `[start, end]`, its frame the configuration's, started at `start`.
+    pub fn new(start: f64, end: f64) -> Self {
+        Self {
+            start,
+            end,
+            align_from: start,
+            frame: None,
+        }
+    }
+
+    /// The same window with its frame started (and aligned) from `t` (time units).
+    pub fn aligned_from(self, t: f64) -> Self {
+        Self {
+            align_from: t,
+            ..self
+        }
+    }
+
+    /// The same window from the initial frame `frame`.
+    pub fn with_frame(self, frame: InitialFrame) -> Self {
+        Self {
+            frame: Some(frame),
+            ..self
+        }
+    }
 }
 
 /// A [`flow_windows`] run that stopped early, with what it finished.
@@ -49,6 +87,8 @@ struct Schedule {
     owner: Vec<usize>,
     /// Each window's first and last event.
     bounds: Vec<(usize, usize)>,
+    /// The event at which each window's frame starts (its first event unless aligned).
+    align: Vec<usize>,
     /// Each window's own QR interval (time units).
     dtau: Vec<f64>,
 }
@@ -66,6 +106,30 @@ impl Schedule {
         }
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
         let tol = MERGE * dtau.iter().copied().fold(f64::INFINITY, f64::min);
+        // An aligning frame needs a QR time at its start and at least every `tau` up to its
+        // window: the other windows' times where they are, equal gaps where they are not
+        // (owned by no window, so that no window's own intervals change).
+        let mut extra = Vec::new();
+        for win in windows.iter().filter(|w| w.align_from < w.start) {
+            let mut known: Vec<f64> = times
+                .iter()
+                .map(|p| p.0)
+                .filter(|&t| t > win.align_from + tol && t < win.start - tol)
+                .collect();
+            known.push(win.start);
+            let mut from = win.align_from;
+            extra.push(from);
+            for to in known {
+                let m = ((to - from) / tau * (1.0 - 1e-9)).ceil().max(1.0) as u64;
+                if m > 1 {
+                    let d = (to - from) / m as f64;
+                    extra.extend((1..m).map(|i| from + i as f64 * d));
+                }
+                from = to;
+            }
+        }
+        times.extend(extra.into_iter().map(|t| (t, usize::MAX)));
+        times.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let (mut events, mut owner) = (Vec::<f64>::new(), Vec::<usize>::new());
         let mut cluster_start = f64::NEG_INFINITY;
         for (t, w) in times {
@@ -91,10 +155,12 @@ impl Schedule {
             .iter()
             .map(|w| (index(w.start), index(w.end)))
             .collect();
+        let align = windows.iter().map(|w| index(w.align_from)).collect();
         Self {
             times: events,
             owner,
             bounds,
+            align,
             dtau,
         }
     }
@@ -110,10 +176,12 @@ impl Schedule {
     }
 }
 
-/// One frame: the windows that start at its event share it.
+/// One frame: the windows whose frames start at its event from the same initial frame
+/// share it.
 struct Group {
     start: usize,
     end: usize,
+    frame: InitialFrame,
     windows: Vec<usize>,
 }
 
@@ -126,8 +194,9 @@ struct Running {
 
 /// The first `k` exponents over each window, along one trajectory from `(t0, x0)`.
 ///
-/// As [`super::flow_spectrum`] with no transient and the initial frame at each window's
-/// start (`cfg.transient`, `cfg.time` and `cfg.align_during_transient` are not used): each
+/// As [`super::flow_spectrum`] with no transient and each window's initial frame (its own,
+/// or `cfg.initial_frame`) at its `align_from`, accumulated from its start (`cfg.transient`,
+/// `cfg.time` and `cfg.align_during_transient` are not used): each
 /// window's frame sees the same state path, so its spectrum is that of a run of its own
 /// from the trajectory's state at its start, and windows that tile another window carry
 /// its sum of exponents between them (Liouville: both are the mean trace of `J` along the
@@ -160,10 +229,10 @@ pub fn flow_windows<S: Flow + ?Sized>(
     integrator.validate().map_err(early)?;
     integrator.check_work(last - t0).map_err(early)?;
     for w in windows {
-        if !(w.start >= t0 && w.start.is_finite()) {
+        if !(w.align_from >= t0 && w.align_from <= w.start && w.start.is_finite()) {
             return Err(early(NumericalError::Setting {
                 name: "window start",
-                expected: "finite and at or after the run's start",
+                expected: "finite, its frame's start at or after the run's start and not after it",
                 value: w.start,
             }));
         }
@@ -173,13 +242,26 @@ pub fn flow_windows<S: Flow + ?Sized>(
                 tau: cfg.tau,
             }));
         }
+        if let Some(f) = &w.frame {
+            SpectrumConfig {
+                initial_frame: f.clone(),
+                ..check.clone()
+            }
+            .validate(n, x0)
+            .map_err(early)?;
+        }
     }
     let mode = cfg.tangents.resolve(k, n);
     let plan = Schedule::new(windows, cfg.tau);
     let (events, bounds) = (&plan.times, &plan.bounds);
     let mut groups: Vec<Group> = Vec::new();
-    for (w, &(s, e)) in bounds.iter().enumerate() {
-        match groups.iter_mut().find(|g| g.start == s) {
+    for (w, win) in windows.iter().enumerate() {
+        let (s, e) = (plan.align[w], bounds[w].1);
+        let frame = win.frame.as_ref().unwrap_or(&cfg.initial_frame);
+        match groups
+            .iter_mut()
+            .find(|g| g.start == s && g.frame == *frame)
+        {
             Some(g) => {
                 g.end = g.end.max(e);
                 g.windows.push(w);
@@ -187,14 +269,27 @@ pub fn flow_windows<S: Flow + ?Sized>(
             None => groups.push(Group {
                 start: s,
                 end: e,
+                frame: frame.clone(),
                 windows: vec![w],
             }),
         }
     }
     groups.sort_by_key(|g| g.start);
     let intervals = |w: usize| (bounds[w].1 - bounds[w].0) as u64;
+    let shapes: Vec<Shape> = windows
+        .iter()
+        .map(|win| Shape {
+            n,
+            k,
+            tangents: mode,
+            frame: win
+                .frame
+                .as_ref()
+                .unwrap_or(&cfg.initial_frame)
+                .resolve(n, k),
+        })
+        .collect();
 
-    let frame = cfg.frame(n, k);
     let mut qr = Householder::new(n, k);
     let (mut r, mut ln_r) = (vec![0.0; k], vec![0.0; k]);
     let mut y = x0.to_vec();
@@ -210,9 +305,9 @@ pub fn flow_windows<S: Flow + ?Sized>(
     // `t` or `y` past it).
     let (mut t_done, mut x_done) = (t0, x0.to_vec());
     let mut next_group = 0;
-    let finish_running = |run: Running, t: f64, x: &[f64]| {
+    let finish_running = |w: usize, run: Running, t: f64, x: &[f64]| {
         let trace = mode.tracks_trace().then_some(run.trace);
-        finish(run.acc, n, k, trace, mode, run.steps, 0, t, x)
+        finish(run.acc, shapes[w], trace, run.steps, 0, t, x)
     };
 
     for (j, &event) in events.iter().enumerate() {
@@ -256,13 +351,13 @@ pub fn flow_windows<S: Flow + ?Sized>(
                     break;
                 }
                 for &w in &groups[g].windows {
-                    if bounds[w].1 < j {
+                    // Not started (still aligning) or finished: nothing to accumulate.
+                    let Some(mut run) = running[w].take() else {
                         continue;
-                    }
-                    let mut run = running[w].take().expect("a running window");
+                    };
                     run.acc.add(plan.interval(w, j), &ln_r);
                     if bounds[w].1 == j {
-                        done[w] = Some((finish_running(run, t, x), true));
+                        done[w] = Some((finish_running(w, run, t, x), true));
                     } else {
                         running[w] = Some(run);
                     }
@@ -271,7 +366,7 @@ pub fn flow_windows<S: Flow + ?Sized>(
             if let Err(error) = outcome.and_then(|_| throttle.tick(t - t0, obs)) {
                 for (w, run) in running.iter_mut().enumerate() {
                     if let Some(run) = run.take().filter(|r| r.acc.intervals_done() > 0) {
-                        done[w] = Some((finish_running(run, t_done, &x_done), false));
+                        done[w] = Some((finish_running(w, run, t_done, &x_done), false));
                     }
                 }
                 return Err(WindowsFailure {
@@ -298,16 +393,21 @@ pub fn flow_windows<S: Flow + ?Sized>(
         // Groups are sorted by start: those starting here are the next ones.
         while groups.get(next_group).is_some_and(|g| g.start == j) {
             active.push(next_group);
-            y.extend_from_slice(&frame);
-            for &w in &groups[next_group].windows {
-                running[w] = Some(Running {
-                    acc: Accumulator::new(k, intervals(w), cfg.batches, cfg.history_points),
-                    trace: 0.0,
-                    steps: 0,
-                });
-            }
+            y.extend_from_slice(&groups[next_group].frame.build(n, k));
             next_group += 1;
             changed = true;
+        }
+        // Windows start accumulating at their own first event.
+        for &g in &active {
+            for &w in &groups[g].windows {
+                if bounds[w].0 == j {
+                    running[w] = Some(Running {
+                        acc: Accumulator::new(k, intervals(w), cfg.batches, cfg.history_points),
+                        trace: 0.0,
+                        steps: 0,
+                    });
+                }
+            }
         }
         if changed {
             tangent = (!active.is_empty()).then(|| WithTangent::new(sys, k * active.len(), mode));
