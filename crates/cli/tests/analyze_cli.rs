@@ -163,3 +163,28 @@ fn the_integrator_is_chosen_and_reported() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("expected rk4 or sdirk2"), "{err}");
 }
+
+#[test]
+fn item_1_analyze_with_fewer_than_six_exponents_prints_and_draws_that_many_channels() {
+    for k in ["1", "3", "5"] {
+        let dir = common::scratch(&format!("analyze-k{k}"));
+        let text = run(&["analyze", "--exponents", k, "--out", dir.to_str().unwrap()]);
+        assert!(
+            text.status.success(),
+            "K = {k}: {}",
+            String::from_utf8_lossy(&text.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&text.stdout);
+        assert!(stdout.contains("random (seed 1)"), "{stdout}");
+        let k: usize = k.parse().unwrap();
+        let v = common::json(&["analyze", "--exponents", &k.to_string(), "--json"]);
+        assert_eq!(v["channels"].as_object().unwrap().len(), k);
+        assert_eq!(v["frame"], "random (seed 1)");
+        for d in v["delta_gamma"].as_array().unwrap() {
+            assert_eq!(d["channels_percent"].as_object().unwrap().len(), k);
+        }
+        assert!(dir.join("channels.png").exists());
+        let history = std::fs::read_to_string(dir.join("history_flight.csv")).unwrap();
+        assert_eq!(history.lines().next().unwrap().split(',').count(), k + 1);
+    }
+}
