@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 use pythonize::pythonize;
 use rayon::prelude::*;
 use std::path::Path;
-use tetherlyap_model::sweep::{Row, Sweep, SweepError, compute_for, evaluate};
+use tetherlyap_model::sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
 
 fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
     raise(
@@ -40,6 +40,15 @@ pub fn run_sweep<'py>(
         }
         .map_err(|e| sweep_error(py, e))?;
         let compute = compute_for(&s).map_err(|e| sweep_error(py, e))?;
+        // Where a step is not the one asked for: warned before computing, as the CLI does.
+        let notes: Vec<String> = step_notes(&s, compute.as_ref(), 100_000)
+            .into_iter()
+            .map(|(note, points)| format!("{note} ({} point(s), from {})", points.len(), points[0]))
+            .collect();
+        let warn = py.import("warnings")?.getattr("warn")?;
+        for n in &notes {
+            warn.call1((n.as_str(),))?;
+        }
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(n) = threads {
             if n == 0 {
@@ -85,6 +94,7 @@ pub fn run_sweep<'py>(
         d.set_item("source", &s.source_name)?;
         d.set_item("hash", &s.hash)?;
         d.set_item("points", s.len())?;
+        d.set_item("warnings", notes)?;
         Ok(d)
     })
 }

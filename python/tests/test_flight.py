@@ -130,3 +130,16 @@ def test_ctrl_c_stops_a_sweep_between_batches():
             tl.sweep(long, threads=2)  # about 100 s of work without the interrupt
     finally:
         timer.cancel()
+
+
+def test_item_4_a_sweep_records_the_step_it_ran_and_warns():
+    text = (
+        '[base]\nsystem = "lorenz"\ncompute = "lyap"\nset = { "lyap.time" = 100.0, "lyap.transient" = 10.0 }\n'
+        '[[axis]]\nkey = "lyap.dt"\nvalues = [0.5, 0.03, 0.01]\n'
+    )
+    with pytest.warns(UserWarning, match="lyap.dt = 0.5 runs at 0.1"):
+        m = tl.sweep(text, threads=1)
+    dt = m.quantities[:, m.columns.index("dt")]
+    np.testing.assert_array_equal(dt, [0.1, 0.025, 0.01])
+    assert any("0.03 runs at 0.025" in w for w in m.warnings)
+    assert "lambda1_stderr" in m.columns and "sum_stderr" in m.columns

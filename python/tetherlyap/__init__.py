@@ -149,9 +149,11 @@ class Simulation(Record):
 
 
 class SweepResult(Record):
-    """A stability map: ``axes`` (dotted keys), ``columns`` (quantities), ``rows`` (one
-    per point: ``index``, ``values``, ``status``, ``error``, ``quantities``), and
-    ``quantities`` as a 2-D array (points × columns, NaN where a point failed)."""
+    """A stability map: ``axes`` (dotted keys), ``columns`` (quantities, each exponent
+    followed by its ``_stderr``), ``rows`` (one per point: ``index``, ``values``,
+    ``status``, ``error``, ``quantities``), ``quantities`` as a 2-D array (points ×
+    columns, NaN where a point failed), and ``warnings`` (also issued as
+    ``UserWarning``s: where a point's step is not the one asked for)."""
 
     def to_pandas(self) -> Any:
         """One row per point: the axes' values, status and quantities."""

@@ -109,7 +109,8 @@ fn shards_merge_to_the_local_result_and_failures_are_rows() {
         ok(&["sweep", "merge", dir.to_str().unwrap()]);
         assert_eq!(table(&dir), want, "{n} shards");
     }
-    // A shard of another sweep file (another hash) is refused by the merge, by name.
+    // A shard of another sweep file (another hash): the merge reports its rows by file and
+    // line and uses none of them.
     let other = write(&d, "other.toml", &TRIM.replace("60.0", "61.0"));
     let odir = d.join("other");
     ok(&[
@@ -125,9 +126,10 @@ fn shards_merge_to_the_local_result_and_failures_are_rows() {
     let out = run(&["sweep", "merge", mixed.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        !out.status.success() && err.contains("9.csv") && err.contains("another sweep"),
+        out.status.success() && err.contains("9.csv: line 2") && err.contains("another sweep"),
         "{err}"
     );
+    assert_eq!(table(&mixed), want);
     std::fs::remove_file(mixed.join("shards/9.csv")).unwrap();
     // Another quantity's figure, and a quantity the sweep has not.
     let text = ok(&[
@@ -328,5 +330,493 @@ fn a_job_array_on_slurm_equals_the_local_run() {
     assert!(text.contains("submitted job"), "{text}");
     let script = std::fs::read_to_string(dir.join("slurm/job.sh")).unwrap();
     assert!(script.contains("#SBATCH --array=0-3"), "{script}");
+    assert_eq!(table(&dir), table(&local));
+}
+
+/// Lorenz's spectrum over ρ: about 0.15 s a point, slow enough to catch a run midway.
+const LORENZ: &str = r#"
+[base]
+system = "lorenz"
+compute = "lyap"
+set = { "lyap.time" = 20000.0, "lyap.transient" = 10.0 }
+
+[[axis]]
+key = "rho"
+linspace = { start = 24.0, stop = 40.0, n = 16 }
+"#;
+
+/// Waits (at most 60 s) until `path` exists and holds more than `lines` lines.
+fn wait_for_lines(path: &Path, lines: usize) {
+    for _ in 0..600 {
+        if std::fs::read_to_string(path).is_ok_and(|t| t.lines().count() > lines) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    panic!("{} never had {lines} lines", path.display());
+}
+
+#[test]
+fn item_3_a_second_run_into_the_same_folder_refuses_naming_the_first() {
+    let d = common::scratch("sweep-lock");
+    let file = write(&d, "lorenz.toml", LORENZ);
+    let (f, out) = (file.to_str().unwrap(), d.join("out"));
+    let o = out.to_str().unwrap();
+    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_tetherlyap"))
+        .args(["sweep", f, "--out", o, "--threads", "1", "--quiet"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_lines(&out.join("rows.csv"), 2);
+    let second = run(&["sweep", f, "--out", o, "--threads", "2"]);
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(!second.status.success(), "{err}");
+    assert!(
+        err.contains("being written by another run")
+            && err.contains(&format!("pid {}", first.id())),
+        "{err}"
+    );
+    assert!(first.wait().unwrap().success());
+    // The first run's folder is whole: merge finds every point, once, and the numbers are
+    // those of a run of its own.
+    let merged = ok(&["sweep", "merge", o]);
+    assert!(merged.contains("16 of 16 points"), "{merged}");
+    let rows = std::fs::read_to_string(out.join("rows.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 17, "{rows}");
+    let alone = d.join("alone");
+    ok(&["sweep", f, "--out", alone.to_str().unwrap()]);
+    assert_eq!(table(&out), table(&alone));
+}
+
+#[test]
+fn item_3_rows_that_do_not_fit_are_reported_and_computed_again() {
+    let d = common::scratch("sweep-invalid");
+    let file = write(&d, "trim.toml", TRIM);
+    let (f, out) = (file.to_str().unwrap(), d.join("out"));
+    let o = out.to_str().unwrap();
+    ok(&["sweep", f, "--out", o]);
+    let want = table(&out);
+    let text = std::fs::read_to_string(out.join("rows.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    // Line 2: an index past the grid (the issue's `67,3.559…`); line 3: point 1's row
+    // claiming another mass; line 4: another sweep's hash; and a line of garbage.
+    lines[1] = lines[1].replacen(
+        &format!("{},", lines[1].split(',').next().unwrap()),
+        "67,",
+        1,
+    );
+    let cells: Vec<&str> = lines[2].split(',').collect();
+    lines[2] = std::iter::once(cells[0])
+        .chain(std::iter::once("99.5"))
+        .chain(cells[2..].iter().copied())
+        .collect::<Vec<_>>()
+        .join(",");
+    let hash = lines[3].rsplit(',').next().unwrap().to_string();
+    lines[3] = lines[3].replace(&hash, "0123456789abcdef");
+    lines.push("67,3.559,ok".into());
+    std::fs::write(out.join("rows.csv"), lines.join("\n") + "\n").unwrap();
+    let again = run(&["sweep", f, "--out", o]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(again.status.success(), "{err}");
+    for want in [
+        "line 2: bad point index `67`",
+        "line 3: point",
+        "line 4: a row of another sweep",
+        "line 14:",
+    ] {
+        assert!(err.contains(want), "{want}: {err}");
+    }
+    assert!(
+        stdout.contains("3 points computed, 9 already done"),
+        "{stdout}"
+    );
+    assert_eq!(table(&out), want);
+    // The row file now holds only rows that fit: a second resume warns of nothing.
+    let clean = run(&["sweep", f, "--out", o]);
+    let err = String::from_utf8_lossy(&clean.stderr);
+    assert!(!err.contains("not used"), "{err}");
+    // In a shard the merge reports such a row and counts its point as missing.
+    std::fs::create_dir_all(out.join("shards")).unwrap();
+    let header = std::fs::read_to_string(out.join("rows.csv"))
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(
+        out.join("shards/0.csv"),
+        format!("{header}\n12,1.5,1000,ok,,1,2,3,4,5,0.1,{hash}\n"),
+    )
+    .unwrap();
+    let m = run(&["sweep", "merge", o, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&m.stdout).unwrap();
+    assert_eq!(v["invalid_rows"].as_array().unwrap().len(), 1, "{v}");
+    assert_eq!(table(&out), want);
+}
+
+#[test]
+fn item_4_a_lyap_sweep_records_the_step_it_ran_and_warns() {
+    let d = common::scratch("sweep-step");
+    let file = write(
+        &d,
+        "steps.toml",
+        r#"
+[base]
+system = "lorenz"
+compute = "lyap"
+set = { "lyap.time" = 100.0, "lyap.transient" = 10.0 }
+
+[[axis]]
+key = "lyap.dt"
+values = [0.5, 5.0, 0.03, 0.01]
+"#,
+    );
+    let out = d.join("out");
+    let r = run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("lyap.dt = 0.5 runs at 0.1") && err.contains("(points 0"),
+        "{err}"
+    );
+    assert!(err.contains("lyap.dt = 0.03 runs at 0.025"), "{err}");
+    assert!(!err.contains("lyap.dt = 0.01 "), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let dt: Vec<f64> = (0..4)
+        .map(|i| v["rows"][i]["dt"].as_f64().unwrap())
+        .collect();
+    assert_eq!(dt, [0.1, 0.1, 0.025, 0.01]);
+    // Each row equals `lyap` at the step it ran.
+    let direct = common::json(&[
+        "lyap",
+        "lorenz",
+        "--time",
+        "100",
+        "--transient",
+        "10",
+        "--dt",
+        "0.025",
+        "--json",
+    ]);
+    assert_eq!(v["rows"][2]["lambda1"], direct["exponents"][0]);
+    assert_eq!(v["rows"][2]["lambda1_stderr"], direct["stderr"][0]);
+}
+
+#[test]
+fn item_5_a_misspelt_window_fails_before_any_point_is_computed() {
+    let d = common::scratch("sweep-window");
+    let file = write(
+        &d,
+        "w.toml",
+        r#"
+[base]
+preset = "paper-flight"
+compute = "analyze"
+window = "hovr"
+
+[[axis]]
+key = "wind.steady[0]"
+values = [0.0, 1.0]
+"#,
+    );
+    let out = d.join("out");
+    let r = run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success(), "{err}");
+    assert!(
+        err.contains("base.window") && err.contains("`hovr`") && err.contains("hover"),
+        "{err}"
+    );
+    assert!(!out.join("rows.csv").exists(), "nothing computed");
+    let file = write(
+        &d,
+        "dg.toml",
+        &std::fs::read_to_string(&file).unwrap().replace(
+            "window = \"hovr\"",
+            "delta_gamma = [\"takeoff\", \"landng\"]",
+        ),
+    );
+    let r = run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && err.contains("`landng`"), "{err}");
+}
+
+#[test]
+fn item_5_a_comment_does_not_refuse_the_resume_and_numbers_are_shortest() {
+    let d = common::scratch("sweep-comment");
+    let text = r#"
+[base]
+system = "logistic"
+compute = "lyap"
+set = { "lyap.time" = 1000, "lyap.transient" = 100 }
+
+[[axis]]
+key = "r"
+values = [1e-300, 3.9]
+"#;
+    let file = write(&d, "l.toml", text);
+    let (f, out) = (file.to_str().unwrap(), d.join("out"));
+    ok(&["sweep", f, "--out", out.to_str().unwrap()]);
+    write(
+        &d,
+        "l.toml",
+        &format!("# the logistic map\n{text}\n# r is the growth rate\n"),
+    );
+    let again = ok(&["sweep", f, "--out", out.to_str().unwrap()]);
+    assert!(
+        again.contains("0 points computed, 2 already done"),
+        "{again}"
+    );
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let first = csv.lines().nth(1).unwrap();
+    assert!(first.starts_with("0,1e-300,ok,"), "{first}");
+    // λ = ln r + … : about −690.8, written as the shortest exact decimal.
+    let lambda: f64 = first.split(',').nth(4).unwrap().parse().unwrap();
+    assert!((lambda - 1e-300f64.ln()).abs() < 1.0, "{first}");
+    assert!(csv.len() < 2000, "no 300-digit decimals: {csv}");
+}
+
+#[test]
+fn item_5_analyze_exponents_is_a_sweep_key_and_results_carry_standard_errors() {
+    let d = common::scratch("sweep-exponents");
+    let file = write(
+        &d,
+        "k.toml",
+        r#"
+[base]
+preset = "paper"
+compute = "analyze"
+set = { "sim.duration" = 20.0, "phase" = [], "analyze.exponents" = 3 }
+
+[[axis]]
+key = "wind.steady[0]"
+values = [0.0, 2.0]
+"#,
+    );
+    let out = d.join("out");
+    ok(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let row = &v["rows"][0];
+    for q in [
+        "lambda1",
+        "lambda1_stderr",
+        "sum_stderr",
+        "gamma_z",
+        "gamma_z_stderr",
+    ] {
+        assert!(row[q].is_number(), "{q}: {row}");
+    }
+    // Three exponents: three channels, the others do not exist.
+    assert!(
+        row["gamma_phi"].is_null() && row["gamma_phi_stderr"].is_null(),
+        "{row}"
+    );
+    // The point's λ1 is `analyze --exponents 3`'s.
+    let direct = common::json(&[
+        "analyze",
+        "--set",
+        "sim.duration=20",
+        "--set",
+        "phase=[]",
+        "--exponents",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(row["lambda1"], direct["spectrum"][0]);
+    assert_eq!(row["lambda1_stderr"], direct["stderr"][0]);
+    let bad = write(
+        &d,
+        "bad.toml",
+        &std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("\"analyze.exponents\" = 3", "\"analyze.exponents\" = 2.5"),
+    );
+    let r = run(&[
+        "sweep",
+        bad.to_str().unwrap(),
+        "--out",
+        d.join("o2").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        !r.status.success() && err.contains("analyze.exponents = 2.5"),
+        "{err}"
+    );
+}
+
+#[test]
+fn item_5_a_four_axis_sweep_says_it_draws_no_figure() {
+    let d = common::scratch("sweep-four");
+    let file = write(
+        &d,
+        "four.toml",
+        r#"
+[base]
+preset = "paper"
+compute = "trim"
+set = { "trim.altitude" = 60.0 }
+
+[[axis]]
+key = "vehicle.mass"
+values = [1.5, 2.0]
+[[axis]]
+key = "tether.density"
+values = [1000.0, 2000.0]
+[[axis]]
+key = "vehicle.rotor_radius"
+values = [0.2, 0.226]
+[[axis]]
+key = "environment.air_density"
+values = [1.1, 1.2]
+"#,
+    );
+    let out = d.join("out");
+    let text = ok(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        text.contains("no figure: the sweep has 4 dimensions"),
+        "{text}"
+    );
+    assert!(!text.contains("rpm.svg"), "{text}");
+    assert!(!out.join("rpm.svg").exists());
+}
+
+#[test]
+fn item_5_slurm_scripts_refuse_a_partition_with_a_line_break_and_quote_the_log_path() {
+    let d = common::scratch("sweep slurm script");
+    let file = write(&d, "trim.toml", TRIM);
+    let out = d.join("out dir");
+    let r = run(&[
+        "sweep",
+        "slurm",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--partition",
+        "debug\n#SBATCH --account=someone-else",
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && err.contains("--partition"), "{err}");
+    ok(&[
+        "sweep",
+        "slurm",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--partition",
+        "debug",
+    ]);
+    let script = std::fs::read_to_string(out.join("slurm/job.sh")).unwrap();
+    let line = script
+        .lines()
+        .find(|l| l.starts_with("#SBATCH --output="))
+        .unwrap();
+    assert!(
+        line.contains("\"") && line.contains("out dir/slurm/%A_%a.out\""),
+        "{line}"
+    );
+    assert_eq!(script.matches("#SBATCH").count(), 5, "{script}");
+}
+
+/// Waits (at most 180 s) until none of the Slurm `jobs` is queued or running.
+fn wait_for_jobs(jobs: &[&str]) {
+    for _ in 0..1800 {
+        let out = std::process::Command::new("squeue")
+            .args(["-h", "-o", "%i", "-j", &jobs.join(",")])
+            .output()
+            .unwrap();
+        if String::from_utf8_lossy(&out.stdout).trim().is_empty() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    panic!("Slurm jobs {jobs:?} did not end");
+}
+
+#[test]
+fn item_3_a_job_array_resubmitted_while_the_first_runs_refuses_and_the_folder_stays_whole() {
+    if !slurm_runs() {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true: Slurm must be running here (.ci/run starts it with ci/slurm-up.sh)"
+        );
+        eprintln!(
+            "skipped: no Slurm cluster answers `sinfo` here (ci/slurm-up.sh starts one as root)"
+        );
+        return;
+    }
+    let d = common::scratch("sweep-resubmit");
+    // 40 points, about 6 s on one core: Slurm takes a second or two to start a job.
+    let file = write(&d, "lorenz.toml", &LORENZ.replace("n = 16", "n = 40"));
+    let f = file.to_str().unwrap();
+    let dir = d.join("map");
+    let submit = || {
+        let text = ok(&[
+            "sweep",
+            "slurm",
+            f,
+            "--out",
+            dir.to_str().unwrap(),
+            "--array-size",
+            "1",
+            "--submit",
+        ]);
+        text.lines()
+            .find_map(|l| l.strip_prefix("submitted job "))
+            .unwrap_or_else(|| panic!("no job id: {text}"))
+            .trim()
+            .to_string()
+    };
+    let first = submit();
+    // The first array's task is writing its shard; the same array is submitted again.
+    wait_for_lines(&dir.join("shards/0.csv"), 2);
+    let second = submit();
+    wait_for_jobs(&[&first, &second]);
+    let log = std::fs::read_to_string(dir.join(format!("slurm/{second}_0.out"))).unwrap();
+    assert!(
+        log.contains("being written by another run")
+            && log.contains(&format!("Slurm job {first}_0")),
+        "{log}"
+    );
+    ok(&["sweep", "merge", dir.to_str().unwrap()]);
+    let rows = std::fs::read_to_string(dir.join("shards/0.csv")).unwrap();
+    assert_eq!(rows.lines().count(), 41, "every point once:\n{rows}");
+    let local = d.join("local");
+    ok(&[
+        "sweep",
+        f,
+        "--out",
+        local.to_str().unwrap(),
+        "--threads",
+        "2",
+    ]);
     assert_eq!(table(&dir), table(&local));
 }

@@ -1,8 +1,9 @@
 //! Sweep points on a system (`compute = "lyap"`): keys under `lyap.` set the run
-//! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`; the system's defaults
-//! otherwise), every other key is a parameter of the system (a built-in or a TOML file,
-//! loaded as `tetherlyap lyap` loads it, with RK4 steps ending on every
-//! re-orthonormalisation as there).
+//! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`, `lyap.exponents`; the system's
+//! defaults otherwise), every other key is a parameter of the system (a built-in or a TOML
+//! file, loaded as `tetherlyap lyap` loads it, with RK4 steps ending on every
+//! re-orthonormalisation as there: the `dt` column is the step taken, and
+//! [`Compute::step_note`] says where it is not the one asked for).
 
 use super::{Compute, SweepError};
 use crate::scenario::overrides::Override;
@@ -12,7 +13,20 @@ use tetherlyap_numerics::system_file::{self as systems, LoadedSystem};
 use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig};
 
 /// The run settings a sweep key may set.
-const SETTINGS: [&str; 4] = ["lyap.time", "lyap.transient", "lyap.dt", "lyap.tau"];
+const SETTINGS: [&str; 5] = [
+    "lyap.time",
+    "lyap.transient",
+    "lyap.dt",
+    "lyap.tau",
+    "lyap.exponents",
+];
+
+/// A run's settings at one point: the spectrum's, the step asked for and the one taken.
+struct Planned {
+    cfg: SpectrumConfig,
+    asked: f64,
+    dt: f64,
+}
 
 /// A system's spectrum at each point.
 pub struct LyapCompute {
@@ -67,15 +81,9 @@ impl LyapCompute {
     }
 }
 
-impl Compute for LyapCompute {
-    fn columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = (1..=self.dim).map(|i| format!("lambda{i}")).collect();
-        c.push("sum".into());
-        c
-    }
-
-    fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String> {
-        let (sys, settings) = self.split(overrides)?;
+impl LyapCompute {
+    /// The run at a point: the settings given, the system's defaults otherwise.
+    fn plan(&self, sys: &LoadedSystem, settings: &[(String, f64)]) -> Result<Planned, String> {
         let d = sys.defaults;
         let get = |k: &str, or: f64| {
             settings
@@ -83,30 +91,88 @@ impl Compute for LyapCompute {
                 .find(|(n, _)| n == k)
                 .map_or(or, |(_, v)| *v)
         };
+        let exponents = match settings.iter().find(|(n, _)| n == "lyap.exponents") {
+            None => None,
+            Some((_, k)) if k.fract() == 0.0 && *k >= 1.0 && *k <= self.dim as f64 => {
+                Some(*k as usize)
+            }
+            Some((_, k)) => {
+                return Err(format!(
+                    "lyap.exponents = {k}: expected a whole number from 1 to {} (the system's variables)",
+                    self.dim
+                ));
+            }
+        };
         let cfg = SpectrumConfig {
             transient: get("lyap.transient", d.transient),
             time: get("lyap.time", d.time),
             tau: get("lyap.tau", d.tau),
+            exponents,
             ..Default::default()
         };
-        let dt = get("lyap.dt", d.dt);
-        if !(dt > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0) {
+        let asked = get("lyap.dt", d.dt);
+        if !(asked > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0) {
             return Err("lyap.dt, lyap.time and lyap.tau must be positive".into());
         }
-        let integ = if sys.kind == SystemKind::Flow {
-            // As `lyap` does: equal steps ending on every re-orthonormalisation.
+        // As `lyap` does: equal steps ending on every re-orthonormalisation.
+        let dt = if sys.kind == SystemKind::Flow {
             let intervals = (cfg.time / cfg.tau).round().max(1.0);
-            IntegratorConfig::Rk4 {
-                dt: step_within(dt, cfg.time / intervals),
-            }
+            step_within(asked, cfg.time / intervals)
         } else {
-            IntegratorConfig::Rk4 { dt }
+            asked
         };
+        Ok(Planned { cfg, asked, dt })
+    }
+}
+
+impl Compute for LyapCompute {
+    fn columns(&self) -> Vec<String> {
+        let mut c = Vec::new();
+        for i in 1..=self.dim {
+            c.push(format!("lambda{i}"));
+            c.push(format!("lambda{i}_stderr"));
+        }
+        c.extend(["sum", "sum_stderr", "dt"].map(String::from));
+        c
+    }
+
+    fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String> {
+        let (sys, settings) = self.split(overrides)?;
+        let p = self.plan(&sys, &settings)?;
         let s = sys
-            .spectrum(&cfg, &integ, &sys.x0, &mut ())
+            .spectrum(
+                &p.cfg,
+                &IntegratorConfig::Rk4 { dt: p.dt },
+                &sys.x0,
+                &mut (),
+            )
             .map_err(|f| f.error.to_string())?;
-        let mut q = s.exponents.clone();
-        q.push(s.sum);
+        let mut q = Vec::with_capacity(2 * self.dim + 3);
+        for i in 0..self.dim {
+            q.push(s.exponents.get(i).copied().unwrap_or(f64::NAN));
+            q.push(s.stderr.get(i).copied().unwrap_or(f64::NAN));
+        }
+        // A map is iterated: no step.
+        let dt = if sys.kind == SystemKind::Flow {
+            p.dt
+        } else {
+            f64::NAN
+        };
+        q.extend([s.sum, s.sum_stderr, dt]);
         Ok(q)
+    }
+
+    fn step_note(&self, overrides: &[Override]) -> Option<String> {
+        let (sys, settings) = self.split(overrides).ok()?;
+        let p = self.plan(&sys, &settings).ok()?;
+        let show = tetherlyap_numerics::limits::show;
+        ((p.dt - p.asked).abs() > 1e-12 * p.asked).then(|| {
+            format!(
+                "lyap.dt = {} runs at {}: RK4's equal steps end on every re-orthonormalisation ({} time units), so the step is shortened to divide it (the `dt` column is the step taken)",
+                show(p.asked),
+                show(p.dt),
+                show(p.cfg.time / (p.cfg.time / p.cfg.tau).round().max(1.0))
+            )
+        })
     }
 }

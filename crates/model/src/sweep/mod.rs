@@ -50,6 +50,27 @@ pub trait Compute: Sync {
     fn columns(&self) -> Vec<String>;
     /// The quantities at one point; an error is the point's failure, as a message.
     fn run(&self, overrides: &[Override]) -> Result<Vec<f64>, String>;
+    /// Where a point's integration step will differ from the one asked for, what it will
+    /// be and why (a pure function of the overrides, cheap: runs call it before
+    /// computing, to warn).
+    fn step_note(&self, _overrides: &[Override]) -> Option<String> {
+        None
+    }
+}
+
+/// The step notes of a sweep ([`Compute::step_note`]), each with the points it holds for
+/// (at most the first `limit` points are looked at).
+pub fn step_notes(sweep: &Sweep, compute: &dyn Compute, limit: usize) -> Vec<(String, Vec<usize>)> {
+    let mut notes: Vec<(String, Vec<usize>)> = Vec::new();
+    for i in 0..sweep.len().min(limit) {
+        if let Some(n) = compute.step_note(&sweep.overrides(i)) {
+            match notes.iter_mut().find(|(m, _)| *m == n) {
+                Some((_, points)) => points.push(i),
+                None => notes.push((n, vec![i])),
+            }
+        }
+    }
+    notes
 }
 
 /// Whether a point finished.

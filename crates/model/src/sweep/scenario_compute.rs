@@ -35,6 +35,7 @@ use crate::scenario::overrides::Override;
 use crate::scenario::{Scenario, ScenarioFile};
 use crate::simulate::{Event, simulate};
 use crate::trim::{TrimError, equilibrium_altitude, hover_rpm};
+use tetherlyap_numerics::Flow;
 
 /// A scenario computation for sweep points.
 #[derive(Debug, Clone)]
@@ -99,9 +100,12 @@ impl ScenarioCompute {
         let mut settings = Vec::new();
         for o in own {
             let allowed: &[&str] = match self.kind {
-                ComputeKind::Analyze => {
-                    &["analyze.tau", "analyze.hover_altitude", "analyze.hover_rpm"]
-                }
+                ComputeKind::Analyze => &[
+                    "analyze.tau",
+                    "analyze.exponents",
+                    "analyze.hover_altitude",
+                    "analyze.hover_rpm",
+                ],
                 ComputeKind::Trim => &["trim.altitude", "trim.rpm"],
                 _ => &[],
             };
@@ -175,13 +179,35 @@ impl ScenarioCompute {
     }
 
     /// Checks a point's overrides and settings (a failed trim is the point's result, not
-    /// a bad sweep).
+    /// a bad sweep), and that the phases `base.window` and `base.delta_gamma` name exist,
+    /// so that a misspelt name fails before any point is computed.
     fn scenario(&self, overrides: &[Override]) -> Result<(), String> {
-        let settings = match self.scenario_at(overrides) {
-            Ok((_, settings)) => settings,
+        let (s, settings) = match self.scenario_at(overrides) {
+            Ok(found) => found,
             Err(PointError::Trim { .. }) => return Ok(()),
             Err(e) => return Err(e.to_string()),
         };
+        let phases: Vec<&str> = s.phases.iter().map(|p| p.name.as_str()).collect();
+        let named = self.window.iter().map(|w| ("base.window", w)).chain(
+            self.delta_gamma
+                .iter()
+                .flat_map(|(a, b)| [("base.delta_gamma", a), ("base.delta_gamma", b)]),
+        );
+        for (key, name) in named {
+            if !phases.contains(&name.as_str()) {
+                return Err(format!(
+                    "{key}: no phase `{name}` in the scenario (its phases: {})",
+                    if phases.is_empty() {
+                        "none".to_string()
+                    } else {
+                        phases.join(", ")
+                    }
+                ));
+            }
+        }
+        if let Some((_, k)) = settings.iter().find(|(k, _)| k == "analyze.exponents") {
+            exponent_count(*k, s.model.dim())?;
+        }
         if self.kind == ComputeKind::Trim {
             let n = settings
                 .iter()
@@ -206,6 +232,25 @@ fn phase<'a>(an: &'a Analysis, name: &str, key: &str) -> Result<&'a WindowResult
     })
 }
 
+/// `analyze.exponents` as a count from 1 to the model's `n` states.
+fn exponent_count(k: f64, n: usize) -> Result<usize, String> {
+    if k.fract() == 0.0 && k >= 1.0 && k <= n as f64 {
+        Ok(k as usize)
+    } else {
+        Err(format!(
+            "analyze.exponents = {k}: expected a whole number from 1 to {n} (the model's states)"
+        ))
+    }
+}
+
+/// A quantity and its standard error, as the columns `q` and `q_stderr`.
+fn with_stderr(names: &[&str]) -> Vec<String> {
+    names
+        .iter()
+        .flat_map(|q| [q.to_string(), format!("{q}_stderr")])
+        .collect()
+}
+
 fn kind_name(k: ComputeKind) -> &'static str {
     match k {
         ComputeKind::Analyze => "analyze",
@@ -218,7 +263,7 @@ fn kind_name(k: ComputeKind) -> &'static str {
 impl Compute for ScenarioCompute {
     fn columns(&self) -> Vec<String> {
         let mut c: Vec<String> = match self.kind {
-            ComputeKind::Analyze => ["lambda1", "sum"].map(String::from).to_vec(),
+            ComputeKind::Analyze => with_stderr(&["lambda1", "sum"]),
             ComputeKind::Trim => ["altitude", "rpm", "thrust", "tension", "cable_length"]
                 .map(String::from)
                 .to_vec(),
@@ -226,8 +271,12 @@ impl Compute for ScenarioCompute {
         };
         match self.kind {
             ComputeKind::Analyze => {
-                c.extend(CHANNEL_NAMES.iter().map(|k| format!("gamma_{k}")));
-                c.extend(["lift_off", "airborne_end", "max_tension"].map(String::from));
+                let gammas: Vec<String> =
+                    CHANNEL_NAMES.iter().map(|k| format!("gamma_{k}")).collect();
+                c.extend(with_stderr(
+                    &gammas.iter().map(String::as_str).collect::<Vec<_>>(),
+                ));
+                c.extend(["lift_off", "airborne_end", "max_tension", "dt"].map(String::from));
                 if self.delta_gamma.is_some() {
                     c.extend(CHANNEL_NAMES.iter().map(|k| format!("dgamma_{k}")));
                 }
@@ -254,10 +303,14 @@ impl Compute for ScenarioCompute {
         match self.kind {
             ComputeKind::Analyze => {
                 let tau = setting("analyze.tau").unwrap_or(AnalysisSettings::default().tau);
+                let exponents = setting("analyze.exponents")
+                    .map(|k| exponent_count(k, s.model.dim()))
+                    .transpose()?;
                 let an = analyze(
                     &s,
                     &AnalysisSettings {
                         tau,
+                        exponents,
                         ..Default::default()
                     },
                     &mut (),
@@ -267,18 +320,31 @@ impl Compute for ScenarioCompute {
                     None => &an.flight,
                     Some(name) => phase(&an, name, "base.window")?,
                 };
-                let sp = window.spectrum.as_ref().ok_or_else(|| {
-                    format!("window `{}` has no airborne part: no spectrum", window.name)
-                })?;
-                let mut q = vec![sp.exponents[0], sp.sum];
-                q.extend(sp.unsorted.iter().take(6));
+                let (Some(sp), Some(ch)) = (&window.spectrum, window.channel_spectrum()) else {
+                    return Err(format!(
+                        "window `{}` has no airborne part: no spectrum",
+                        window.name
+                    ));
+                };
+                let mut q = vec![sp.exponents[0], sp.stderr[0], sp.sum, sp.sum_stderr];
+                // With fewer than six exponents the other channels do not exist: NaN.
+                for k in 0..CHANNEL_NAMES.len() {
+                    q.push(ch.unsorted.get(k).copied().unwrap_or(f64::NAN));
+                    q.push(ch.unsorted_stderr.get(k).copied().unwrap_or(f64::NAN));
+                }
                 let max_tension = an.trajectory.summary(&s.model, s.sim.dt).max_tension;
-                q.extend([an.airborne.0, an.airborne.1, max_tension]);
+                // The mean step of the window's run (s): the step taken.
+                let dt = sp.time / sp.steps.max(1) as f64;
+                q.extend([an.airborne.0, an.airborne.1, max_tension, dt]);
                 if let Some((a, b)) = &self.delta_gamma {
                     let key = "base.delta_gamma";
                     let d = DeltaGamma::between(phase(&an, a, key)?, phase(&an, b, key)?)
                         .ok_or_else(|| format!("Δγ({a}, {b}): a phase has no airborne part"))?;
-                    q.extend(CHANNEL_NAMES.iter().map(|k| d.channels_percent[*k]));
+                    q.extend(
+                        CHANNEL_NAMES
+                            .iter()
+                            .map(|k| d.channels_percent.get(*k).copied().unwrap_or(f64::NAN)),
+                    );
                 }
                 Ok(q)
             }
@@ -315,5 +381,27 @@ impl Compute for ScenarioCompute {
             }
             ComputeKind::Lyap => Err("compute = \"lyap\" runs on a system".into()),
         }
+    }
+
+    fn step_note(&self, overrides: &[Override]) -> Option<String> {
+        if self.kind != ComputeKind::Analyze {
+            return None;
+        }
+        let (f, settings) = self.split(overrides).ok()?;
+        let tau = settings
+            .iter()
+            .find(|(k, _)| k == "analyze.tau")
+            .map_or(AnalysisSettings::default().tau, |(_, v)| *v);
+        let dt = f.sim.dt;
+        let used = tetherlyap_numerics::integrate::step_within(dt, tau);
+        let show = tetherlyap_numerics::limits::show;
+        ((used - dt).abs() > 1e-12 * dt).then(|| {
+            format!(
+                "sim.dt = {} s does not divide the re-orthonormalisation interval {} s: the analysis steps at about {} s (the `dt` column is the mean step taken)",
+                show(dt),
+                show(tau),
+                show(used)
+            )
+        })
     }
 }

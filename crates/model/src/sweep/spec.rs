@@ -121,7 +121,8 @@ pub struct Sweep {
     pub axes: Vec<Axis>,
     /// Groups of zipped axes (indices into `axes`), each one dimension of the grid.
     pub dims: Vec<Vec<usize>>,
-    /// Hash of the sweep file, its base file and the tool version (16 hex digits).
+    /// Hash of the parsed sweep file, its parsed base file and the tool version (16 hex
+    /// digits): a comment or a blank line does not change it.
     pub hash: String,
     /// The sweep file's path (or name), for messages.
     pub source_name: String,
@@ -249,14 +250,16 @@ impl Sweep {
             }
             axes.push(axis);
         }
+        // The hash is of what the files say, not how they say it: each parsed and written
+        // back in one canonical form, so that a comment or a blank line changes nothing.
         let mut h = Fnv::new();
         h.write(env!("CARGO_PKG_VERSION").as_bytes());
-        h.write(text.as_bytes());
+        h.write(canonical(text).as_bytes());
         match &base {
             BaseSource::Scenario { text, .. }
             | BaseSource::System {
                 text: Some(text), ..
-            } => h.write(text.as_bytes()),
+            } => h.write(canonical(text).as_bytes()),
             _ => {}
         }
         Ok(Sweep {
@@ -360,6 +363,7 @@ fn axis(
         if log && (r.start <= 0.0 || r.stop <= 0.0) {
             return Err("logspace: start and stop are the values (as numpy's geomspace) and must be positive".into());
         }
+        // Both ends are the values written, exactly (exp(ln 1e-7) is 9.999999999999994e-8).
         Ok((0..r.n)
             .map(|i| {
                 let f = if r.n == 1 {
@@ -367,10 +371,12 @@ fn axis(
                 } else {
                     i as f64 / (r.n - 1) as f64
                 };
-                let v = if i + 1 == r.n && r.n > 1 {
+                let v = if i == 0 {
+                    r.start
+                } else if i + 1 == r.n {
                     r.stop
                 } else if log {
-                    (r.start.ln() + f * (r.stop.ln() - r.start.ln())).exp()
+                    r.start * (r.stop / r.start).powf(f)
                 } else {
                     r.start + f * (r.stop - r.start)
                 };
@@ -412,6 +418,16 @@ fn flatten(prefix: &str, table: toml::Table, out: &mut Vec<Override>) {
             toml::Value::Table(t) => flatten(&key, t, out),
             v => out.push(Override::new(key, v)),
         }
+    }
+}
+
+/// TOML text in one canonical form (parsed and written back: comments, blank lines, the
+/// order of a table's keys and the spelling of a float do not matter); text that does not
+/// parse is taken as it is.
+fn canonical(text: &str) -> String {
+    match toml::from_str::<toml::Table>(text) {
+        Ok(t) => toml::to_string(&t).unwrap_or_else(|_| text.to_string()),
+        Err(_) => text.to_string(),
     }
 }
 

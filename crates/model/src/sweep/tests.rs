@@ -121,6 +121,34 @@ fn bad_sweep_files_name_the_key() {
 }
 
 #[test]
+fn item_5_the_hash_is_of_the_parsed_sweep_not_its_text() {
+    let a = sweep(GRID).unwrap().hash;
+    let commented = format!(
+        "# a comment\n\n{}\n# another\n",
+        GRID.replace("\n", "   \n")
+    );
+    assert_eq!(a, sweep(&commented).unwrap().hash);
+}
+
+#[test]
+fn item_5_logspace_ends_exactly_on_its_ends() {
+    let s = sweep(
+        "[base]\npreset = \"paper\"\ncompute = \"trim\"\nset = { \"trim.altitude\" = 60.0 }\n[[axis]]\nkey = \"vehicle.mass\"\nlogspace = { start = 1e-7, stop = 3.0, n = 30 }\n",
+    )
+    .unwrap();
+    let v: Vec<f64> = s.axes[0]
+        .values
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect();
+    assert_eq!((v[0], v[29]), (1e-7, 3.0));
+    for w in v.windows(3) {
+        // Geometric: equal ratios.
+        assert!((w[1] / w[0] - w[2] / w[1]).abs() < 1e-12 * (w[1] / w[0]));
+    }
+}
+
+#[test]
 fn the_hash_follows_the_file() {
     let a = sweep(GRID).unwrap().hash;
     assert_eq!(a, sweep(GRID).unwrap().hash);
@@ -262,12 +290,12 @@ values = [2000.0]
         row.quantities[0],
         an.flight.spectrum.as_ref().unwrap().exponents[0]
     );
+    // A window that names no phase fails before any point (issue 29, item 5).
     let s = sweep(&text.replace("window = \"hover\"", "window = \"cruise\"")).unwrap();
-    let row = evaluate(&s, &ScenarioCompute::new(&s).unwrap(), 0);
+    let e = ScenarioCompute::new(&s).unwrap_err().to_string();
     assert!(
-        row.error.contains("no phase `cruise` (phases: hover)"),
-        "{}",
-        row.error
+        e.contains("base.window: no phase `cruise` in the scenario (its phases: hover)"),
+        "{e}"
     );
     let e = sweep(&text.replace("compute = \"analyze\"", "compute = \"trim\""))
         .unwrap_err()

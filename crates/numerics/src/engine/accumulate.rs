@@ -78,28 +78,34 @@ impl Accumulator {
         self.elapsed
     }
 
-    /// Exponents in accumulation order and their batch-means standard errors.
-    pub(crate) fn estimates(&self) -> (Vec<f64>, Vec<f64>) {
+    /// Exponents in accumulation order, their batch-means standard errors, and the
+    /// standard error of their sum (from the batches' sums).
+    pub(crate) fn estimates(&self) -> (Vec<f64>, Vec<f64>, f64) {
         let values: Vec<f64> = self.sums.iter().map(|s| s / self.elapsed).collect();
         let used: Vec<usize> = (0..self.batches)
             .filter(|&b| self.batch_time[b] > 0.0)
             .collect();
-        let m = used.len();
+        // The standard error of a batch mean of `f(batch)`.
+        let stderr_of = |f: &dyn Fn(usize) -> f64| {
+            let m = used.len();
+            if m < 2 {
+                return f64::NAN;
+            }
+            let est: Vec<f64> = used.iter().map(|&b| f(b)).collect();
+            let mean = est.iter().sum::<f64>() / m as f64;
+            let var = est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (m - 1) as f64;
+            (var / m as f64).sqrt()
+        };
         let stderr = (0..self.k)
-            .map(|j| {
-                if m < 2 {
-                    return f64::NAN;
-                }
-                let est: Vec<f64> = used
-                    .iter()
-                    .map(|&b| self.batch_sums[b * self.k + j] / self.batch_time[b])
-                    .collect();
-                let mean = est.iter().sum::<f64>() / m as f64;
-                let var = est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (m - 1) as f64;
-                (var / m as f64).sqrt()
-            })
+            .map(|j| stderr_of(&|b| self.batch_sums[b * self.k + j] / self.batch_time[b]))
             .collect();
-        (values, stderr)
+        let sum_stderr = stderr_of(&|b| {
+            self.batch_sums[b * self.k..(b + 1) * self.k]
+                .iter()
+                .sum::<f64>()
+                / self.batch_time[b]
+        });
+        (values, stderr, sum_stderr)
     }
 
     pub(crate) fn into_history(self) -> History {
@@ -167,7 +173,7 @@ mod tests {
             let u = ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
             acc.add(1.0, &[u]);
         }
-        let (v, se) = acc.estimates();
+        let (v, se, _) = acc.estimates();
         let expect = (1.0f64 / 3.0 / n as f64).sqrt();
         assert!(v[0].abs() < 5.0 * expect);
         assert!(
@@ -180,5 +186,33 @@ mod tests {
         assert!(h.t.len() >= 100 && h.t.len() < 200, "{}", h.t.len());
         assert!(h.t.windows(2).all(|w| w[1] > w[0]));
         assert_eq!(*h.t.last().unwrap(), n as f64);
+    }
+
+    #[test]
+    fn the_sums_standard_error_counts_correlated_exponents_once() {
+        // Two exponents: the second is minus the first (the sum is exactly zero in every
+        // batch), then the second is independent of the first (variances add).
+        let n = 20_000u64;
+        let (mut anti, mut indep) = (
+            Accumulator::new(2, n, 20, 10),
+            Accumulator::new(2, n, 20, 10),
+        );
+        let mut s = 99u64;
+        let mut draw = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for _ in 0..n {
+            let (a, b) = (draw(), draw());
+            anti.add(1.0, &[a, -a]);
+            indep.add(1.0, &[a, b]);
+        }
+        let (_, _, zero) = anti.estimates();
+        assert!(zero.abs() < 1e-15, "{zero}");
+        let (_, se, sum) = indep.estimates();
+        let want = se[0].hypot(se[1]);
+        assert!((sum / want - 1.0).abs() < 0.5, "{sum} vs {want}");
     }
 }

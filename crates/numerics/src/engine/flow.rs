@@ -233,8 +233,8 @@ pub(crate) fn finish(
         tangents,
         frame,
     } = shape;
-    let (unsorted, se) = acc.estimates();
-    let (exponents, stderr) = sort_desc(&unsorted, &se);
+    let (unsorted, unsorted_stderr, sum_stderr) = acc.estimates();
+    let (exponents, stderr) = sort_desc(&unsorted, &unsorted_stderr);
     let sum: f64 = exponents.iter().sum();
     let time = acc.elapsed();
     let mean_trace = trace_integral.map(|tr| tr / time);
@@ -247,7 +247,9 @@ pub(crate) fn finish(
         exponents,
         unsorted,
         stderr,
+        unsorted_stderr,
         sum,
+        sum_stderr,
         mean_trace,
         time,
         steps,

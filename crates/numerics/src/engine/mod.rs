@@ -174,8 +174,13 @@ pub struct Spectrum {
     pub unsorted: Vec<f64>,
     /// Batch-means standard error of each sorted exponent (NaN with fewer than 2 batches).
     pub stderr: Vec<f64>,
+    /// The same standard errors in Gram–Schmidt order (those of `unsorted`).
+    pub unsorted_stderr: Vec<f64>,
     /// Sum of the computed exponents.
     pub sum: f64,
+    /// Batch-means standard error of the sum (from the batches' sums, so that correlated
+    /// exponents are not counted as independent).
+    pub sum_stderr: f64,
     /// Time average of `trace J` along the same trajectory (for a map: the mean of
     /// `ln |det Dg|`; 1/time unit). Equals `sum` for a full spectrum. `None` when the
     /// tangents were propagated by directional derivatives, which never form `J`.

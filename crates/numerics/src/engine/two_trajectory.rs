@@ -35,7 +35,7 @@ fn renormalise(a: &[f64], b: &mut [f64], d0: f64) -> f64 {
 }
 
 fn summarise(acc: Accumulator, steps: u64) -> MaxExponent {
-    let (v, se) = acc.estimates();
+    let (v, se, _) = acc.estimates();
     MaxExponent {
         value: v[0],
         stderr: se[0],

@@ -150,7 +150,10 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         Some((k, _)) => dir.join("shards").join(format!("{k}.csv")),
         None => dir.join("rows.csv"),
     };
-    store::prepare(dir, meta, a.restart)?;
+    // One writer per row file: a second run for the same file stops here, naming the
+    // first (before it touches anything).
+    let lock = store::Lock::take(&target)?;
+    store::prepare(dir, meta, a.restart, Some(&target))?;
     if a.restart && target.exists() {
         std::fs::remove_file(&target)
             .with_context(|| format!("cannot remove {}", target.display()))?;
@@ -160,16 +163,24 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         std::fs::create_dir_all(dir.join("shards"))?;
         std::fs::write(&layout, json!({ "shards": n }).to_string())?;
     }
-    let done = if target.exists() {
+    let (done, invalid) = if target.exists() {
         store::read_rows(meta, std::slice::from_ref(&target))?
     } else {
         Default::default()
     };
+    for bad in &invalid {
+        eprintln!("warning: {bad}: not used, the point is computed again");
+    }
+    for (note, points) in tetherlyap_model::sweep::step_notes(&l.sweep, l.compute.as_ref(), 100_000)
+    {
+        eprintln!("warning: {note} (points {})", results::ranges(&points));
+    }
     let pending: Vec<usize> = (0..l.sweep.len())
         .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_model::sweep::shard_of(*i, n) == k))
         .filter(|i| !done.contains_key(i))
         .collect();
-    let writer = Mutex::new(Appender::open(&target, meta)?);
+    let rewrite = (!invalid.is_empty()).then_some(&done);
+    let writer = Mutex::new(Appender::open(&target, meta, rewrite)?);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
         .build()
@@ -192,6 +203,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     });
     bar.finish_and_clear();
     written?;
+    drop(lock);
     let compute_s = compute_start.elapsed().as_secs_f64();
     let failed_now = failed.into_inner();
     let merged = match shard {
@@ -249,13 +261,19 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
 
 /// Prints what a merge wrote and which points failed.
 fn report(dir: &Path, meta: &Meta, m: &results::Merged) {
+    let figure = match &m.figure {
+        Ok(()) => format!(" and {}.svg/.png", plot::quantity(meta)),
+        Err(why) => format!(" (no figure: {why})"),
+    };
     println!(
-        "wrote {}/results.csv, results.json and {}.svg/.png ({} of {} points)",
+        "wrote {}/results.csv, results.json{figure} ({} of {} points)",
         dir.display(),
-        plot::quantity(meta),
         m.finished,
         meta.points
     );
+    for bad in &m.invalid {
+        eprintln!("warning: {bad}: not used (its point counts as missing)");
+    }
     if !m.failed.is_empty() {
         eprintln!(
             "{} point(s) failed (the error column says why): {}",
@@ -285,7 +303,9 @@ fn merge(a: &MergeArgs) -> Result<()> {
                 "points": meta.points,
                 "finished": m.finished,
                 "missing": m.missing,
+                "missing_ranges": results::ranges(&m.missing),
                 "failed": m.failed.iter().map(|f| f.0).collect::<Vec<_>>(),
+                "invalid_rows": m.invalid,
             }))
         );
     } else {
@@ -315,20 +335,19 @@ fn merge(a: &MergeArgs) -> Result<()> {
 
 fn plot_quantity(a: &PlotArgs) -> Result<()> {
     let meta = store::read_meta(&a.dir)?;
-    let rows = store::read_rows(&meta, &store::row_files(&a.dir))?;
+    let (rows, invalid) = store::read_rows(&meta, &store::row_files(&a.dir))?;
+    for bad in &invalid {
+        eprintln!("warning: {bad}: not used");
+    }
     let q = a.quantity.as_deref().unwrap_or(plot::quantity(&meta));
-    if plot::plot(&a.dir, &meta, &rows, q)? {
-        println!(
+    match plot::plot(&a.dir, &meta, &rows, q)? {
+        Ok(()) => println!(
             "wrote {}/{q}.svg and {q}.png ({} of {} points)",
             a.dir.display(),
             rows.len(),
             meta.points
-        );
-    } else {
-        let shown = meta.dims.iter().filter(|d| !meta.replicates[d[0]]).count();
-        println!(
-            "no figure: the sweep has {shown} dimensions besides replicates (one to three can be drawn)"
-        );
+        ),
+        Err(why) => println!("no figure: {why}"),
     }
     Ok(())
 }

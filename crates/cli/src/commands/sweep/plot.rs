@@ -64,13 +64,13 @@ fn short(q: &str, compute: &str) -> String {
 }
 
 /// Writes `DIR/Q.svg` and `.png` of quantity `q`, if the grid has one to three
-/// (non-replicate) dimensions; returns whether it did.
+/// (non-replicate) dimensions; otherwise says why there is no figure.
 pub fn plot(
     dir: &Path,
     meta: &Meta,
     rows: &BTreeMap<usize, csv::StringRecord>,
     q: &str,
-) -> Result<bool> {
+) -> Result<std::result::Result<(), String>> {
     let Some(col) = meta.columns.iter().position(|c| c == q) else {
         anyhow::bail!(
             "no quantity `{q}` in this sweep (its quantities: {})",
@@ -83,7 +83,10 @@ pub fn plot(
         .filter(|&k| !meta.replicates[meta.dims[k][0]])
         .collect();
     if shown.is_empty() || shown.len() > 3 {
-        return Ok(false);
+        return Ok(Err(format!(
+            "the sweep has {} dimensions besides replicates; one to three can be drawn (`tetherlyap sweep plot` draws any quantity of a sweep of one to three)",
+            shown.len()
+        )));
     }
     // Per cell of the shown dimensions: the values over the replicates, and failures.
     let mut cells: BTreeMap<Vec<usize>, (Vec<f64>, usize)> = BTreeMap::new();
@@ -254,5 +257,5 @@ pub fn plot(
             },
         )?;
     }
-    Ok(true)
+    Ok(Ok(()))
 }

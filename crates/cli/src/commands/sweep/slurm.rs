@@ -55,8 +55,9 @@ fn script(a: &SlurmArgs, exe: &Path, file: &Path, dir: &Path, n: usize) -> Strin
     s.push_str("#SBATCH --job-name=tetherlyap-sweep\n");
     s.push_str(&format!("#SBATCH --array=0-{}\n", n - 1));
     s.push_str(&format!("#SBATCH --cpus-per-task={}\n", a.cpus_per_task));
+    // Quoted: sbatch reads `#SBATCH` lines as words, and a folder may have spaces.
     s.push_str(&format!(
-        "#SBATCH --output={}/slurm/%A_%a.out\n",
+        "#SBATCH --output=\"{}/slurm/%A_%a.out\"\n",
         dir.display()
     ));
     if let Some(p) = &a.partition {
@@ -89,6 +90,15 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
     if a.cpus_per_task == 0 {
         bail!("--cpus-per-task must be at least 1");
     }
+    if let Some(p) = &a.partition
+        && (p.is_empty()
+            || p.chars()
+                .any(|c| c.is_control() || c.is_whitespace() || c == '#'))
+    {
+        bail!(
+            "--partition {p:?}: expected a partition name (or names separated by commas), without spaces, line breaks or `#`"
+        );
+    }
     let n = a.array_size.unwrap_or(l.sweep.len().min(100));
     if n == 0 || n > l.sweep.len() {
         bail!(
@@ -97,13 +107,22 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
         );
     }
     let dir = absolute(&l.dir)?;
-    super::store::prepare(&dir, &l.meta, false)?;
+    let file = absolute(&a.file)?;
+    for (what, p) in [("--out", &dir), ("the sweep file", &file)] {
+        let text = p.display().to_string();
+        if text.chars().any(|c| c.is_control() || c == '"') {
+            bail!(
+                "{what} {text:?}: a path with a line break, a control character or a `\"` cannot be written into the job script; choose another"
+            );
+        }
+    }
+    super::store::prepare(&dir, &l.meta, false, None)?;
     let slurm_dir = dir.join("slurm");
     std::fs::create_dir_all(&slurm_dir)
         .with_context(|| format!("cannot create {}", slurm_dir.display()))?;
     let exe = std::env::current_exe().context("cannot find this program's path")?;
     let job = slurm_dir.join("job.sh");
-    std::fs::write(&job, script(a, &exe, &absolute(&a.file)?, &dir, n))
+    std::fs::write(&job, script(a, &exe, &file, &dir, n))
         .with_context(|| format!("cannot write {}", job.display()))?;
     println!(
         "wrote {} ({n} array tasks for {} points)",

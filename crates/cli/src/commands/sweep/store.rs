@@ -1,8 +1,12 @@
 //! A sweep's folder: `sweep.json` (what the sweep is: its hash, axes and columns), rows
 //! appended as points finish (`rows.csv` for a local run, `shards/K.csv` for shard K), and
-//! the merged `results.csv`/`results.json`. One CSV line per point, flushed when written,
-//! carrying the point's index and the sweep's hash; a line cut short by a kill is dropped
-//! on the next run.
+//! the merged `results.csv`/`results.json`. One CSV line per point, appended whole in one
+//! write and flushed, carrying the point's index and the sweep's hash; a line cut short by
+//! a kill is dropped on the next run. Each row file has one writer at a time: a run holds
+//! an exclusive lock on it (`.rows.csv.lock` beside it, with who holds it), and a second
+//! run for the same file refuses, naming the holder. Rows are checked on reading (index,
+//! hash, the axes' values at that index, status, numbers); a row that does not fit is
+//! reported and its point computed again, never used.
 
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
@@ -42,6 +46,24 @@ pub struct Meta {
 }
 
 impl Meta {
+    /// Each axis' value at point `index` as written in the CSV (row-major over the grid's
+    /// dimensions, the last fastest; zipped axes move together).
+    pub fn values(&self, index: usize) -> Vec<&str> {
+        let mut rest = index;
+        let mut at = vec![0; self.axes.len()];
+        for d in self.dims.iter().rev() {
+            let n = self.axis_values[d[0]].len().max(1);
+            for &a in d {
+                at[a] = rest % n;
+            }
+            rest /= n;
+        }
+        at.iter()
+            .enumerate()
+            .map(|(a, &i)| self.axis_values[a].get(i).map_or("", String::as_str))
+            .collect()
+    }
+
     /// The metadata of `sweep` computed into `columns`.
     pub fn new(sweep: &Sweep, columns: Vec<String>, sweep_file: &Path) -> Self {
         Meta {
@@ -89,10 +111,21 @@ fn unit(key: &str) -> String {
 /// An axis value as a CSV cell: numbers in their shortest exact form, strings bare.
 pub fn cell(v: &toml::Value) -> String {
     match v {
-        toml::Value::Float(f) => f.to_string(),
+        toml::Value::Float(f) => shortest(*f),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
+    }
+}
+
+/// A number in the shortest form that reads back to the same `f64`, with an exponent
+/// where that is shorter (`1e-300`, `1.5e20`, `0.25`, `3`).
+pub fn shortest(v: f64) -> String {
+    let debug = format!("{v:?}");
+    // Debug writes `3.0` for 3: the integral form without the fraction.
+    match debug.strip_suffix(".0") {
+        Some(whole) => whole.to_string(),
+        None => debug,
     }
 }
 
@@ -101,7 +134,7 @@ fn number(v: f64) -> String {
     if v.is_nan() {
         String::new()
     } else {
-        v.to_string()
+        shortest(v)
     }
 }
 
@@ -120,8 +153,9 @@ pub fn line(meta: &Meta, row: &Row) -> Result<Vec<u8>> {
 }
 
 /// Writes `meta` into `dir/sweep.json`, or checks that the one there is the same sweep
-/// (refused otherwise, unless `restart`, which clears the folder's rows).
-pub fn prepare(dir: &Path, meta: &Meta, restart: bool) -> Result<()> {
+/// (refused otherwise, unless `restart`, which clears the folder's rows: refused while
+/// another run writes any of them). `held` is the row file whose lock the caller holds.
+pub fn prepare(dir: &Path, meta: &Meta, restart: bool, held: Option<&Path>) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join("sweep.json");
     if let Ok(text) = std::fs::read_to_string(&path) {
@@ -136,10 +170,7 @@ pub fn prepare(dir: &Path, meta: &Meta, restart: bool) -> Result<()> {
                     meta.hash
                 );
             }
-            for f in row_files(dir) {
-                std::fs::remove_file(&f)
-                    .with_context(|| format!("cannot remove {}", f.display()))?;
-            }
+            remove_rows(dir, held)?;
         }
     }
     // Written whole, then renamed: shards starting together never see half a file.
@@ -147,6 +178,118 @@ pub fn prepare(dir: &Path, meta: &Meta, restart: bool) -> Result<()> {
     std::fs::write(&tmp, serde_json::to_string_pretty(meta)?)?;
     std::fs::rename(&tmp, &path)?;
     Ok(())
+}
+
+/// Removes every row file of `dir`, each under its lock (refused while another run
+/// writes one); the caller holds the lock of `held` already.
+pub fn remove_rows(dir: &Path, held: Option<&Path>) -> Result<()> {
+    for f in row_files(dir) {
+        let _lock = if held == Some(f.as_path()) {
+            None
+        } else {
+            Some(Lock::take(&f)?)
+        };
+        std::fs::remove_file(&f).with_context(|| format!("cannot remove {}", f.display()))?;
+    }
+    Ok(())
+}
+
+/// The exclusive lock of one row file, held while a run appends to it (released when
+/// dropped, or by the system when the process dies: a killed run leaves no stale lock).
+pub struct Lock {
+    _file: File,
+}
+
+impl Lock {
+    /// The lock file of the row file `rows`: `.NAME.lock` beside it.
+    fn path(rows: &Path) -> PathBuf {
+        let name = rows
+            .file_name()
+            .map_or("rows.csv".into(), |n| n.to_string_lossy().into_owned());
+        rows.with_file_name(format!(".{name}.lock"))
+    }
+
+    /// Takes the lock of `rows`, or fails naming the run that holds it.
+    pub fn take(rows: &Path) -> Result<Self> {
+        let path = Self::path(rows);
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
+        }
+        let mut file = OpenOptions::new()
+            .create(true)
+            .read(true)
+            .write(true)
+            .truncate(false)
+            .open(&path)
+            .with_context(|| format!("cannot open the lock file {}", path.display()))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                bail!(
+                    "{} is being written by another run ({}): wait for it to finish or stop it; the rows it writes are kept (the lock is {})",
+                    rows.display(),
+                    describe(&holder),
+                    path.display()
+                );
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(e).with_context(|| format!("cannot lock {}", path.display()));
+            }
+        }
+        let started = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        let me = serde_json::json!({
+            "pid": std::process::id(),
+            "host": hostname(),
+            "started_unix_s": started,
+            "slurm_job": std::env::var("SLURM_JOB_ID").ok(),
+            "slurm_array_job": std::env::var("SLURM_ARRAY_JOB_ID").ok(),
+            "slurm_array_task": std::env::var("SLURM_ARRAY_TASK_ID").ok(),
+        });
+        file.set_len(0)?;
+        file.write_all(me.to_string().as_bytes())?;
+        file.flush()?;
+        Ok(Self { _file: file })
+    }
+}
+
+/// Who holds a lock, for people: `pid 1234 on host n01 for 12 s, Slurm job 77_0`.
+fn describe(holder: &str) -> String {
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(holder) else {
+        return "a run that has not said who it is yet".into();
+    };
+    let mut out = format!(
+        "pid {} on host {}",
+        v["pid"],
+        v["host"].as_str().unwrap_or("?")
+    );
+    if let Some(t) = v["started_unix_s"].as_u64() {
+        let now = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(t, |d| d.as_secs());
+        out.push_str(&format!(" for {} s", now.saturating_sub(t)));
+    }
+    match (v["slurm_array_job"].as_str(), v["slurm_job"].as_str()) {
+        (Some(a), _) => out.push_str(&format!(
+            ", Slurm job {a}_{}",
+            v["slurm_array_task"].as_str().unwrap_or("?")
+        )),
+        (None, Some(j)) => out.push_str(&format!(", Slurm job {j}")),
+        _ => {}
+    }
+    out
+}
+
+/// This machine's name (Linux), or `unknown`.
+fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|h| h.trim().to_string())
+        .ok()
+        .filter(|h| !h.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_else(|| "unknown".into())
 }
 
 /// Reads the metadata of a sweep folder.
@@ -174,11 +317,33 @@ pub fn row_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Finished rows by index (the CSV record as written), from `files`; a row of another
-/// sweep (hash) or a malformed one is an error naming the file and line.
-pub fn read_rows(meta: &Meta, files: &[PathBuf]) -> Result<BTreeMap<usize, csv::StringRecord>> {
+/// A row that was read but not used: where, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Invalid {
+    /// The row file.
+    pub file: String,
+    /// The line in it (1 is the header).
+    pub line: usize,
+    /// What does not fit.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Invalid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: line {}: {}", self.file, self.line, self.reason)
+    }
+}
+
+/// Finished rows by index (the CSV record as written), from `files`, and the rows that do
+/// not fit this sweep (left out: their points count as not done). A file whose header is
+/// another sweep's is an error naming it.
+pub fn read_rows(
+    meta: &Meta,
+    files: &[PathBuf],
+) -> Result<(BTreeMap<usize, csv::StringRecord>, Vec<Invalid>)> {
     let header = meta.header();
     let mut rows = BTreeMap::new();
+    let mut invalid = Vec::new();
     for f in files {
         let bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
         // A last line without its newline was cut short by a kill: not a row.
@@ -188,6 +353,7 @@ pub fn read_rows(meta: &Meta, files: &[PathBuf]) -> Result<BTreeMap<usize, csv::
             .map_or(&bytes[..0], |i| &bytes[..=i]);
         let mut r = csv::ReaderBuilder::new()
             .has_headers(true)
+            .flexible(true)
             .from_reader(whole);
         let found: Vec<String> = r.headers()?.iter().map(String::from).collect();
         if whole.is_empty() {
@@ -202,30 +368,67 @@ pub fn read_rows(meta: &Meta, files: &[PathBuf]) -> Result<BTreeMap<usize, csv::
         }
         for (k, rec) in r.records().enumerate() {
             let line = k + 2;
-            let rec = rec.with_context(|| format!("{}: line {line}: malformed", f.display()))?;
-            let hash = rec.get(header.len() - 1).unwrap_or("");
-            if hash != meta.hash {
-                bail!(
-                    "{}: line {line}: a row of another sweep (hash {hash}, this sweep {}); rerun with --restart, or merge it elsewhere",
-                    f.display(),
-                    meta.hash
-                );
+            let checked = rec
+                .map_err(|e| format!("malformed ({e})"))
+                .and_then(|rec| check_row(meta, &rec).map(|index| (index, rec)));
+            match checked {
+                Ok((index, rec)) => {
+                    rows.entry(index).or_insert(rec);
+                }
+                Err(reason) => invalid.push(Invalid {
+                    file: f.display().to_string(),
+                    line,
+                    reason,
+                }),
             }
-            let index: usize = rec[0]
-                .parse()
-                .ok()
-                .filter(|i| *i < meta.points)
-                .with_context(|| {
-                    format!(
-                        "{}: line {line}: bad point index `{}`",
-                        f.display(),
-                        &rec[0]
-                    )
-                })?;
-            rows.entry(index).or_insert(rec);
         }
     }
-    Ok(rows)
+    Ok((rows, invalid))
+}
+
+/// The index of a row that fits `meta`, or why it does not.
+fn check_row(meta: &Meta, rec: &csv::StringRecord) -> std::result::Result<usize, String> {
+    let n = meta.header().len();
+    if rec.len() != n {
+        return Err(format!("{} fields, expected {n}", rec.len()));
+    }
+    let hash = &rec[n - 1];
+    if hash != meta.hash {
+        return Err(format!(
+            "a row of another sweep (hash {hash}, this sweep {})",
+            meta.hash
+        ));
+    }
+    let index: usize = rec[0]
+        .parse()
+        .ok()
+        .filter(|i| *i < meta.points)
+        .ok_or_else(|| {
+            format!(
+                "bad point index `{}` (the sweep has {} points)",
+                &rec[0], meta.points
+            )
+        })?;
+    let want = meta.values(index);
+    for (k, (got, want)) in rec.iter().skip(1).zip(&want).enumerate() {
+        if got != *want {
+            return Err(format!(
+                "point {index}: {} = `{got}`, but the sweep's point {index} has `{want}`",
+                meta.axes[k]
+            ));
+        }
+    }
+    let status = 1 + meta.axes.len();
+    if !matches!(&rec[status], "ok" | "failed") {
+        return Err(format!("status `{}`, expected ok or failed", &rec[status]));
+    }
+    for (k, c) in meta.columns.iter().enumerate() {
+        let v = &rec[status + 2 + k];
+        if !v.is_empty() && v.parse::<f64>().is_err() {
+            return Err(format!("{c} = `{v}` is not a number"));
+        }
+    }
+    Ok(index)
 }
 
 /// An append-only row file: the header written once, a line cut short removed first.
@@ -235,28 +438,49 @@ pub struct Appender {
 }
 
 impl Appender {
-    /// Opens (creating) `path` for appending rows of `meta`.
-    pub fn open(path: &Path, meta: &Meta) -> Result<Self> {
+    /// Opens (creating) `path` for appending rows of `meta`, keeping only the rows in
+    /// `valid` when some lines were found not to fit (the caller holds the file's lock).
+    pub fn open(
+        path: &Path,
+        meta: &Meta,
+        rewrite: Option<&BTreeMap<usize, csv::StringRecord>>,
+    ) -> Result<Self> {
         if let Some(d) = path.parent() {
             std::fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
         }
+        if let Some(valid) = rewrite {
+            // Without the lines that did not fit: written whole, then renamed.
+            let mut w = csv::Writer::from_writer(Vec::new());
+            w.write_record(meta.header())?;
+            for rec in valid.values() {
+                w.write_record(rec)?;
+            }
+            let tmp = path.with_extension("csv.rewrite");
+            std::fs::write(&tmp, w.into_inner().context("CSV buffer")?)
+                .with_context(|| format!("cannot write {}", tmp.display()))?;
+            std::fs::rename(&tmp, path)
+                .with_context(|| format!("cannot replace {}", path.display()))?;
+        }
         let bytes = std::fs::read(path).unwrap_or_default();
         let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        if keep < bytes.len() {
+            OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|f| f.set_len(keep as u64))
+                .with_context(|| format!("cannot trim {}", path.display()))?;
+        }
+        // Appending: every write goes to the end of the file, whole.
         let mut file = OpenOptions::new()
             .create(true)
-            .read(true)
-            .write(true)
-            .truncate(false)
+            .append(true)
             .open(path)
             .with_context(|| format!("cannot write {}", path.display()))?;
-        file.set_len(keep as u64)?;
         if keep == 0 {
             let mut w = csv::Writer::from_writer(Vec::new());
             w.write_record(meta.header())?;
             file.write_all(&w.into_inner().context("CSV buffer")?)?;
         }
-        use std::io::Seek;
-        file.seek(std::io::SeekFrom::End(0))?;
         Ok(Self {
             file,
             meta: meta.clone(),
