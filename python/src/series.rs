@@ -5,10 +5,11 @@ use crate::errors::plain;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pythonize::pythonize;
+use std::sync::atomic::{AtomicBool, Ordering};
 use tetherlyap_numerics::series::{
-    AutoRequest, DimCriterion, EckmannSettings, EstimateRequest, LagCriterion, Method, SeriesError,
-    eckmann, estimate,
-    nolds::{NoldsR, lyap_r},
+    AutoRequest, Cancel, DimCriterion, EckmannSettings, EstimateRequest, LagCriterion, Method,
+    SeriesError, eckmann_cancellable, estimate_cancellable,
+    nolds::{NoldsR, lyap_r, lyap_r_cancellable},
 };
 
 /// The series as a slice (the Python layer passes a C-contiguous float64 array).
@@ -24,6 +25,42 @@ fn slice<'a>(py: Python<'_>, x: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [
 
 fn series_error(py: Python<'_>, e: SeriesError) -> PyErr {
     plain(py, "SeriesError", e)
+}
+
+/// Runs an estimate without the GIL, stoppable by Ctrl-C: it runs on a worker thread (its
+/// searches ask a flag every few dozen queries) while this, Python's main thread (the only
+/// one that runs signal handlers), looks at the signals every 10 ms; the
+/// `KeyboardInterrupt` is raised once the estimate has stopped.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    run: impl FnOnce(&Cancel<'_>) -> Result<T, SeriesError> + Send,
+) -> PyResult<T> {
+    let stop = AtomicBool::new(false);
+    let mut raised: Option<PyErr> = None;
+    let r = py.detach(|| {
+        std::thread::scope(|scope| {
+            let ask = || stop.load(Ordering::Relaxed);
+            let worker = scope.spawn(move || run(&Cancel::new(&ask)));
+            while !worker.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+                if raised.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    raised = Some(e);
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            worker.join()
+        })
+    });
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    match r {
+        Ok(r) => r.map_err(|e| series_error(py, e)),
+        // A panic of the worker: the guard around every binding reports it.
+        Err(p) => std::panic::resume_unwind(p),
+    }
 }
 
 fn out<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
@@ -54,9 +91,7 @@ pub fn nolds_lyap_r<'py>(
             trajectory_len,
             fit_offset,
         };
-        let r = py
-            .detach(|| lyap_r(x, &s))
-            .map_err(|e| series_error(py, e))?;
+        let r = interruptible(py, |cancel| lyap_r_cancellable(x, &s, cancel))?;
         out(py, &r)
     })
 }
@@ -110,9 +145,7 @@ pub fn nolds_lyap_e<'py>(
         let x = slice(py, &data)?;
         let s = EckmannSettings::nolds(emb_dim, matrix_dim, min_nb, min_tsep)
             .map_err(|e| series_error(py, e))?;
-        let r = py
-            .detach(|| eckmann(x, &s))
-            .map_err(|e| series_error(py, e))?;
+        let r = interruptible(py, |cancel| eckmann_cancellable(x, &s, cancel))?;
         let d = pythonize(py, &r).map_err(|e| plain(py, "Error", e))?;
         d.set_item("settings", out(py, &s)?)?;
         Ok(d)
@@ -201,9 +234,7 @@ pub fn lyap_series<'py>(
             min_nb,
             nolds,
         };
-        let r = py
-            .detach(|| estimate(x, dt, &req))
-            .map_err(|e| series_error(py, e))?;
+        let r = interruptible(py, |cancel| estimate_cancellable(x, dt, &req, cancel))?;
         out(py, &r)
     })
 }

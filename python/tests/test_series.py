@@ -116,3 +116,29 @@ def test_the_gil_is_released_during_the_work():
         done.set()
         t.join()
     assert during > 1000, during
+
+
+@pytest.mark.parametrize("call", ["lyap_r", "lyap_series"])
+def test_item_6_ctrl_c_stops_an_estimate_on_a_million_noise_samples(call):
+    import _thread
+    import time
+
+    import tetherlyap.nolds as tn
+
+    noise = np.random.default_rng(3).random(1_000_000)
+    run = {
+        # The bounded search: about 4 s of work without the interrupt.
+        "lyap_r": lambda: tn.lyap_r(noise, emb_dim=10, lag=1, min_tsep=10, trajectory_len=20, fit="poly"),
+        # False neighbours up to m = 9, then Rosenstein: about 20 s.
+        "lyap_series": lambda: tl.lyap_series(noise, dt=0.01),
+    }[call]
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run()
+    finally:
+        timer.cancel()
+    # Reported, not asserted (no wall-clock asserts): how long the stop took.
+    print(f"{call}: stopped {time.perf_counter() - start - 0.5:.3f} s after Ctrl-C")

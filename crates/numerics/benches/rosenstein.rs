@@ -1,7 +1,9 @@
 //! Rosenstein's method on Lorenz x (dt = 0.01): 100,000 samples at m = 10, and 10,000
 //! samples with the settings used for the nolds comparison
-//! (`python3 benches/peers/nolds_rosenstein.py`); Eckmann's spectrum on the 4,000-sample
-//! fixture with nolds's `lyap_e` settings (`python3 benches/peers/nolds_eckmann.py`).
+//! (`python3 benches/peers/nolds_rosenstein.py`); on a million samples of white noise at
+//! m = 10 (issue 29's aim: under 10 s, the search bounded to 20,000 reference points);
+//! Eckmann's spectrum on the 4,000-sample fixture with nolds's `lyap_e` settings
+//! (`python3 benches/peers/nolds_eckmann.py`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tetherlyap_numerics::series::{EckmannSettings, RosensteinSettings, eckmann, rosenstein};
@@ -39,6 +41,16 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("lorenz_x_10k_nolds_lyap_r_settings", |b| {
         b.iter(|| rosenstein(&small, &nolds).unwrap().per_sample)
+    });
+    let noise = tetherlyap_numerics::reference_systems::white_noise(1_000_000, 7);
+    let noise_settings = RosensteinSettings {
+        lag: 1,
+        theiler: 10,
+        fit_range: None,
+        ..settings
+    };
+    g.bench_function("white_noise_1m_m10", |b| {
+        b.iter(|| rosenstein(&noise, &noise_settings).unwrap().per_sample)
     });
     g.finish();
     let mut g = c.benchmark_group("eckmann");

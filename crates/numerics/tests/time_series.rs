@@ -196,3 +196,112 @@ fn rosenstein_is_identical_on_any_number_of_threads() {
         assert_eq!(one.per_sample.to_bits(), many.per_sample.to_bits());
     }
 }
+
+/// Rosenstein's mean curve from every reference point's exact nearest neighbour (the
+/// definition, written out: the oracle of the bounded search).
+fn full_curve(x: &[f64], m: usize, lag: usize, theiler: usize, steps: usize) -> Vec<f64> {
+    let e = Embedding::new(x, m, lag).unwrap();
+    let usable = e.count() - steps + 1;
+    let nn = nearest_kdtree(&e.points[..usable * m], m, theiler);
+    (0..steps)
+        .map(|k| {
+            let (mut sum, mut count) = (0.0, 0usize);
+            for (i, j) in nn.iter().enumerate() {
+                let Some((j, _)) = j else { continue };
+                let d2: f64 = (0..m)
+                    .map(|c| (x[i + k + c * lag] - x[j + k + c * lag]).powi(2))
+                    .sum();
+                if d2 > 0.0 {
+                    sum += 0.5 * d2.ln();
+                    count += 1;
+                }
+            }
+            sum / count as f64
+        })
+        .collect()
+}
+
+#[test]
+fn item_6_on_noise_the_search_is_bounded_and_its_curve_is_the_full_ones() {
+    use tetherlyap_numerics::series::{FILL_DIMENSION, NOISE_REFERENCES, RosensteinSettings};
+    let s = RosensteinSettings {
+        dim: 10,
+        lag: 1,
+        theiler: 10,
+        trajectory_len: 20,
+        fit_range: Some((0, 20)),
+    };
+    let noise = tetherlyap_numerics::reference_systems::white_noise(40_000, 11);
+    let r = rosenstein(&noise, &s).unwrap();
+    // White noise fills the 10 dimensions: 20,000 evenly spaced reference points.
+    assert_eq!(r.sampling.reference_points, NOISE_REFERENCES);
+    assert_eq!(r.sampling.usable, 40_000 - 9 - 19);
+    let fill = r.sampling.fill_dimension.unwrap();
+    assert!((7.0..=11.0).contains(&fill), "{fill}");
+    // The bounded curve estimates the full one: the mean of ln d over 20,000 of the 39,972
+    // points (its s.d. is about 0.3, so a standard error of 0.002 per step).
+    let full = full_curve(&noise, 10, 1, 10, 20);
+    let worst = r
+        .curve
+        .iter()
+        .zip(&full)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    eprintln!("bounded against full curve: largest difference {worst:.2e}");
+    for (k, (a, b)) in r.curve.iter().zip(&full).enumerate() {
+        assert!((a - b).abs() < 0.01, "step {k}: {a} vs {b}");
+    }
+    // Lorenz fills about its correlation dimension (2.06, Grassberger and Procaccia 1983):
+    // every point is searched, and the curve is the definition's to rounding.
+    let xs = lorenz_x(40_000);
+    let s = RosensteinSettings { lag: 10, ..s };
+    let r = rosenstein(&xs, &s).unwrap();
+    assert_eq!(r.sampling.reference_points, r.sampling.usable);
+    let fill = r.sampling.fill_dimension.unwrap();
+    assert!(
+        (1.6..2.6).contains(&fill) && fill < FILL_DIMENSION,
+        "{fill}"
+    );
+    for (a, b) in r.curve.iter().zip(full_curve(&xs, 10, 10, 10, 20)) {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn item_6_a_long_estimate_stops_when_asked() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use tetherlyap_numerics::series::{
+        Cancel, EstimateRequest, RosensteinSettings, SeriesError, estimate_cancellable,
+        rosenstein_cancellable,
+    };
+    let noise = tetherlyap_numerics::reference_systems::white_noise(200_000, 5);
+    let s = RosensteinSettings {
+        dim: 10,
+        lag: 1,
+        theiler: 10,
+        trajectory_len: 20,
+        fit_range: None,
+    };
+    // Asked often (every few dozen queries), and stopped at the third question.
+    let asks = AtomicUsize::new(0);
+    let ask = || asks.fetch_add(1, Ordering::Relaxed) >= 2;
+    let r = rosenstein_cancellable(&noise, &s, &Cancel::new(&ask));
+    assert_eq!(r.unwrap_err(), SeriesError::Interrupted);
+    // The workers stop at once: a few more questions at most, not the thousands of a
+    // whole search (20,000 queries, one question per 32).
+    assert!(
+        asks.load(Ordering::Relaxed) < 40,
+        "{}",
+        asks.load(Ordering::Relaxed)
+    );
+    // The automatic estimate (false neighbours, then Rosenstein) stops too.
+    let asks = AtomicUsize::new(0);
+    let ask = || asks.fetch_add(1, Ordering::Relaxed) >= 5;
+    let r = estimate_cancellable(
+        &noise,
+        0.01,
+        &EstimateRequest::default(),
+        &Cancel::new(&ask),
+    );
+    assert_eq!(r.unwrap_err(), SeriesError::Interrupted);
+}

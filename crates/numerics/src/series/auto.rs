@@ -5,8 +5,11 @@
 //! length from the mean period. A diagnostic is computed only when it chooses a setting
 //! or is asked for ([`AutoRequest::diagnostics`]).
 
+use super::cancel::Cancel;
+use super::cao::cao_cancellable;
+use super::embedding::false_nearest_cancellable;
 use super::rosenstein::RosensteinSettings;
-use super::{Cao, SeriesError, cao, false_nearest_fraction};
+use super::{Cao, SeriesError};
 
 /// How the embedding dimension is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -90,13 +93,14 @@ fn dim_from_fnn(
     lag: usize,
     theiler: usize,
     fnn: &mut Vec<f64>,
+    cancel: &Cancel<'_>,
 ) -> Result<usize, SeriesError> {
     let mut best = (1, f64::INFINITY);
     for m in 1..=10 {
         if (m * lag) + 1 >= x.len() {
             break;
         }
-        let f = false_nearest_fraction(x, m, lag, theiler, 10.0)?;
+        let f = false_nearest_cancellable(x, m, lag, theiler, 10.0, cancel)?;
         fnn.push(f);
         // Stop below 1 %, or on a plateau (no further gain once under 5 %).
         let plateau = best.1 < 0.05 && f >= 0.95 * best.1;
@@ -120,6 +124,15 @@ fn dim_from_fnn(
 /// n/20 and the Theiler window and curve length at n/10, so that an estimate exists (its
 /// R² and fit range say how much to trust it).
 pub fn choose_embedding(x: &[f64], req: &AutoRequest) -> Result<AutoChoice, SeriesError> {
+    choose_embedding_cancellable(x, req, &Cancel::never())
+}
+
+/// [`choose_embedding`], stopping when `cancel` asks.
+pub(crate) fn choose_embedding_cancellable(
+    x: &[f64],
+    req: &AutoRequest,
+    cancel: &Cancel<'_>,
+) -> Result<AutoChoice, SeriesError> {
     super::check_series(x)?;
     let all = req.diagnostics;
     let cap = (x.len() / 10).max(1);
@@ -145,7 +158,7 @@ pub fn choose_embedding(x: &[f64], req: &AutoRequest) -> Result<AutoChoice, Seri
     let mut fnn = Vec::new();
     let fnn_dim =
         if all || (req.dim.is_none() && req.dim_criterion == DimCriterion::FalseNeighbours) {
-            Some(dim_from_fnn(x, lag, theiler, &mut fnn)?)
+            Some(dim_from_fnn(x, lag, theiler, &mut fnn, cancel)?)
         } else {
             None
         };
@@ -154,8 +167,13 @@ pub fn choose_embedding(x: &[f64], req: &AutoRequest) -> Result<AutoChoice, Seri
         .rev()
         .find(|d| (d + 1) * lag + 2 * theiler + 3 < xc.len());
     let cao = (all || req.cao || (req.dim.is_none() && req.dim_criterion == DimCriterion::Cao))
-        .then(|| d_max.and_then(|d| cao(xc, d, lag, theiler, 0.9).ok()))
-        .flatten();
+        .then(|| d_max.map(|d| cao_cancellable(xc, d, lag, theiler, 0.9, cancel)))
+        .flatten()
+        .transpose()
+        .or_else(|e| match e {
+            SeriesError::Interrupted => Err(e),
+            _ => Ok(None),
+        })?;
     let dim = match (req.dim, req.dim_criterion) {
         (Some(m), _) => m,
         (None, DimCriterion::FalseNeighbours) => fnn_dim.unwrap_or(1),

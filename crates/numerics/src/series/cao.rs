@@ -2,6 +2,7 @@
 //! dimensions separate when a coordinate is added, averaged over the series.
 
 use super::SeriesError;
+use super::cancel::Cancel;
 use super::neighbours::chebyshev_neighbours;
 
 /// Cao's statistics for `d = 1 … d_max`.
@@ -16,7 +17,13 @@ pub struct Cao {
 }
 
 /// `E(d)` and `E*(d)` (Chebyshev distance, Theiler window `w`).
-fn e_and_star(x: &[f64], d: usize, lag: usize, w: usize) -> Result<(f64, f64), SeriesError> {
+fn e_and_star(
+    x: &[f64],
+    d: usize,
+    lag: usize,
+    w: usize,
+    cancel: &Cancel<'_>,
+) -> Result<(f64, f64), SeriesError> {
     let count = x.len().saturating_sub(d * lag);
     if count < 2 * w + 3 {
         return Err(SeriesError::TooShortForCao {
@@ -25,7 +32,7 @@ fn e_and_star(x: &[f64], d: usize, lag: usize, w: usize) -> Result<(f64, f64), S
             lag,
         });
     }
-    let hoods = chebyshev_neighbours(x, count, d, lag, 1, w)?;
+    let hoods = chebyshev_neighbours(x, count, d, lag, 1, w, cancel)?;
     let (mut sum_a, mut sum_star, mut used) = (0.0, 0.0, 0usize);
     for (i, hood) in hoods.iter().enumerate() {
         let j = hood[0];
@@ -55,11 +62,23 @@ pub fn cao(
     theiler: usize,
     threshold: f64,
 ) -> Result<Cao, SeriesError> {
+    cao_cancellable(x, d_max, lag, theiler, threshold, &Cancel::never())
+}
+
+/// [`cao`], stopping when `cancel` asks.
+pub(crate) fn cao_cancellable(
+    x: &[f64],
+    d_max: usize,
+    lag: usize,
+    theiler: usize,
+    threshold: f64,
+    cancel: &Cancel<'_>,
+) -> Result<Cao, SeriesError> {
     if d_max == 0 || d_max > 15 || lag == 0 {
         return Err(SeriesError::CaoSettings { d_max, lag });
     }
     let es = (1..=d_max + 1)
-        .map(|d| e_and_star(x, d, lag, theiler))
+        .map(|d| e_and_star(x, d, lag, theiler, cancel))
         .collect::<Result<Vec<_>, _>>()?;
     let e1: Vec<f64> = es.windows(2).map(|w| w[1].0 / w[0].0).collect();
     let e2: Vec<f64> = es.windows(2).map(|w| w[1].1 / w[0].1).collect();

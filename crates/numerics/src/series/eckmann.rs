@@ -3,6 +3,7 @@
 //! samples ahead, written as a companion matrix, chained along the orbit with QR.
 
 use super::SeriesError;
+use super::cancel::Cancel;
 use super::neighbours::chebyshev_neighbours;
 use crate::linalg::{Householder, tangent_product};
 
@@ -157,6 +158,15 @@ fn least_squares(xs: &mut [f64], beta: &mut [f64], d: usize, r: &mut [f64], a: &
 
 /// Eckmann's method on the series `x`.
 pub fn eckmann(x: &[f64], s: &EckmannSettings) -> Result<EckmannResult, SeriesError> {
+    eckmann_cancellable(x, s, &Cancel::never())
+}
+
+/// [`eckmann`], stopping when `cancel` asks.
+pub fn eckmann_cancellable(
+    x: &[f64],
+    s: &EckmannSettings,
+    cancel: &Cancel<'_>,
+) -> Result<EckmannResult, SeriesError> {
     super::check_series(x)?;
     let (d, m) = (s.matrix_dim, s.step);
     if d == 0 || m == 0 || s.min_nb < d {
@@ -187,6 +197,7 @@ pub fn eckmann(x: &[f64], s: &EckmannSettings) -> Result<EckmannResult, SeriesEr
         s.search_lag(),
         s.min_nb,
         s.theiler,
+        cancel,
     )?;
 
     let mut sums = vec![0.0; d];

@@ -1,7 +1,8 @@
 //! Delay embedding and its parameters.
 
 use super::SeriesError;
-use super::neighbours::nearest_kdtree;
+use super::cancel::Cancel;
+use super::neighbours::nearest_sampled;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
@@ -138,13 +139,26 @@ pub fn mean_period(x: &[f64]) -> f64 {
 
 /// Fraction of false nearest neighbours (Kennel et al. 1992) when going from dimension `m`
 /// to `m + 1`: a neighbour is false if the added coordinate separates it by more than
-/// `ratio` times the distance in `m` dimensions (ratio 10 is customary).
+/// `ratio` times the distance in `m` dimensions (ratio 10 is customary). Over every point,
+/// or over the bounded sample of a search where the points fill the space (noise).
 pub fn false_nearest_fraction(
     x: &[f64],
     dim: usize,
     lag: usize,
     theiler: usize,
     ratio: f64,
+) -> Result<f64, SeriesError> {
+    false_nearest_cancellable(x, dim, lag, theiler, ratio, &Cancel::never())
+}
+
+/// [`false_nearest_fraction`], stopping when `cancel` asks.
+pub(crate) fn false_nearest_cancellable(
+    x: &[f64],
+    dim: usize,
+    lag: usize,
+    theiler: usize,
+    ratio: f64,
+    cancel: &Cancel<'_>,
 ) -> Result<f64, SeriesError> {
     let e = Embedding::new(x, dim + 1, lag)?;
     // The first m coordinates of the (m+1)-embedding are the m-embedding of the same points.
@@ -153,9 +167,9 @@ pub fn false_nearest_fraction(
         .chunks_exact(dim + 1)
         .flat_map(|p| p[..dim].iter().copied())
         .collect();
-    let nn = nearest_kdtree(&low, dim, theiler);
+    let (nn, _) = nearest_sampled(&low, dim, theiler, cancel)?;
     let (mut false_n, mut total) = (0usize, 0usize);
-    for (i, j) in nn.iter().enumerate() {
+    for &(i, j) in &nn {
         let Some((j, d2)) = j else { continue };
         let d = d2.sqrt();
         if d == 0.0 {

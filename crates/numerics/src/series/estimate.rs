@@ -3,9 +3,11 @@
 //! when a slope is a phase drift rather than chaos. The CLI's `lyap-series` and the Python
 //! bindings' `lyap_series` both come through here.
 
+use super::auto::choose_embedding_cancellable;
 use super::{
-    AutoChoice, AutoRequest, Divergence, EckmannResult, EckmannSettings, Periodicity, SeriesError,
-    check_series, choose_embedding, eckmann, kantz, periodicity, rosenstein,
+    AutoChoice, AutoRequest, Cancel, Divergence, EckmannResult, EckmannSettings, Periodicity,
+    SeriesError, check_series, eckmann_cancellable, kantz_cancellable, periodicity,
+    rosenstein_cancellable,
 };
 
 /// Estimators.
@@ -125,6 +127,17 @@ pub fn eckmann_settings(
 
 /// Estimates the exponents of `x`, sampled every `dt` seconds, as `req` asks.
 pub fn estimate(x: &[f64], dt: f64, req: &EstimateRequest) -> Result<Estimate, SeriesError> {
+    estimate_cancellable(x, dt, req, &Cancel::never())
+}
+
+/// [`estimate`], stopping with [`SeriesError::Interrupted`] when `cancel` asks (it is
+/// asked every few dozen neighbour queries of every search).
+pub fn estimate_cancellable(
+    x: &[f64],
+    dt: f64,
+    req: &EstimateRequest,
+    cancel: &Cancel<'_>,
+) -> Result<Estimate, SeriesError> {
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(bad("dt", dt, "a positive sampling interval in seconds"));
     }
@@ -154,25 +167,25 @@ pub fn estimate(x: &[f64], dt: f64, req: &EstimateRequest) -> Result<Estimate, S
     let mut auto = req.auto.clone();
     // Eckmann's dimension prefers Cao's statistics when nothing fixes it.
     auto.cao |= req.method == Method::Eckmann && req.matrix_dim.is_none() && auto.dim.is_none();
-    let mut choice = choose_embedding(x, &auto)?;
+    let mut choice = choose_embedding_cancellable(x, &auto, cancel)?;
     if let Some(r) = req.fit_range {
         choice.settings.fit_range = Some(r);
     }
     let periodicity = periodicity(x);
     let (divergence, eps, eckmann_est, exponents) = match req.method {
         Method::Rosenstein => {
-            let d = rosenstein(x, &choice.settings)?;
+            let d = rosenstein_cancellable(x, &choice.settings, cancel)?;
             let l = d.per_sample / dt;
             (Some(d), None, None, vec![l])
         }
         Method::Kantz => {
-            let (d, e) = kantz(x, &choice.settings, req.eps)?;
+            let (d, e) = kantz_cancellable(x, &choice.settings, req.eps, cancel)?;
             let l = d.per_sample / dt;
             (Some(d), Some(e), None, vec![l])
         }
         Method::Eckmann => {
             let settings = eckmann_settings(req, &choice)?;
-            let result = eckmann(x, &settings)?;
+            let result = eckmann_cancellable(x, &settings, cancel)?;
             let ex = result.per_sample.iter().map(|v| v / dt).collect();
             (None, None, Some(EckmannEstimate { settings, result }), ex)
         }

@@ -3,9 +3,10 @@
 //! nearest), then over reference points.
 
 use super::SeriesError;
+use super::cancel::Cancel;
 use super::embedding::Embedding;
 use super::groups::Groups;
-use super::neighbours::{nearest_kdtree, padded, tree_size};
+use super::neighbours::{Sampling, nearest_sampled, padded, tree_size};
 use super::rosenstein::{Divergence, RosensteinSettings, choose_fit_range, line_fit};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
@@ -13,23 +14,31 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 /// bounds the work where a flat stretch or quantised data puts thousands of points within ε.
 pub const MAX_NEIGHBOURS: usize = 256;
 
-/// Calls `f(i, hood)` for each reference point with its neighbours within `√eps2`,
-/// outside the Theiler window, nearest first, at most [`MAX_NEIGHBOURS`].
+/// Calls `f(i, hood)` for each reference point `i` of `refs` with its neighbours within
+/// `√eps2` among the `usable` points, outside the Theiler window, nearest first, at most
+/// [`MAX_NEIGHBOURS`]; stops when `cancel` asks.
+#[allow(clippy::too_many_arguments)]
 fn within<const K: usize>(
     points: &[f64],
     dim: usize,
     usable: usize,
+    refs: &[usize],
     eps2: f64,
     theiler: usize,
+    cancel: &Cancel<'_>,
     f: &mut dyn FnMut(usize, &[usize]),
-) {
+) -> Result<(), SeriesError> {
     let pts: Vec<[f64; K]> = padded(&points[..usable * dim], dim);
     let groups = Groups::new(&pts);
     let Ok(tree) = ImmutableKdTree::<f64, K>::new_from_slice(&groups.unique) else {
-        return brute(points, dim, usable, eps2, theiler, f);
+        return brute(points, dim, usable, refs, eps2, theiler, cancel, f);
     };
     let (mut cand, mut hood) = (Vec::new(), Vec::new());
-    for (i, p) in pts.iter().enumerate() {
+    for (k, &i) in refs.iter().enumerate() {
+        if k % 32 == 0 {
+            cancel.check()?;
+        }
+        let p = &pts[i];
         cand.clear();
         for q in tree
             .query(p)
@@ -47,19 +56,24 @@ fn within<const K: usize>(
         hood.extend(cand.iter().take(MAX_NEIGHBOURS).map(|c| c.1));
         f(i, &hood);
     }
+    Ok(())
 }
 
 /// As [`within`], by exhaustive search (more than 16 dimensions).
+#[allow(clippy::too_many_arguments)]
 fn brute(
     points: &[f64],
     dim: usize,
     usable: usize,
+    refs: &[usize],
     eps2: f64,
     theiler: usize,
+    cancel: &Cancel<'_>,
     f: &mut dyn FnMut(usize, &[usize]),
-) {
+) -> Result<(), SeriesError> {
     let (mut cand, mut hood) = (Vec::new(), Vec::new());
-    for i in 0..usable {
+    for &i in refs {
+        cancel.check()?;
         let a = &points[i * dim..(i + 1) * dim];
         cand.clear();
         for j in (0..usable).filter(|&j| j.abs_diff(i) > theiler) {
@@ -74,6 +88,7 @@ fn brute(
         hood.extend(cand.iter().take(MAX_NEIGHBOURS).map(|c| c.1));
         f(i, &hood);
     }
+    Ok(())
 }
 
 /// Kantz's method with neighbourhood radius `eps` (`None`: the median
@@ -82,6 +97,17 @@ pub fn kantz(
     x: &[f64],
     s: &RosensteinSettings,
     eps: Option<f64>,
+) -> Result<(Divergence, f64), SeriesError> {
+    kantz_cancellable(x, s, eps, &Cancel::never())
+}
+
+/// [`kantz`], stopping when `cancel` asks; over the reference points of a bounded search
+/// where the delay vectors fill the embedding space (as [`super::rosenstein_cancellable`]).
+pub fn kantz_cancellable(
+    x: &[f64],
+    s: &RosensteinSettings,
+    eps: Option<f64>,
+    cancel: &Cancel<'_>,
 ) -> Result<(Divergence, f64), SeriesError> {
     super::check_series(x)?;
     let e = Embedding::new(x, s.dim, s.lag)?;
@@ -96,15 +122,19 @@ pub fn kantz(
     }
     let usable = count - k_len + 1;
     let m = s.dim;
+    if let Some(v) = eps.filter(|v| v.is_nan() || *v <= 0.0) {
+        return Err(SeriesError::BadRadius { eps: v });
+    }
+    // The reference points (and the median radius) of the bounded nearest-neighbour search.
+    let (nn, sampling): (_, Sampling) =
+        nearest_sampled(&e.points[..usable * m], m, s.theiler, cancel)?;
+    let refs: Vec<usize> = nn.iter().map(|(i, _)| *i).collect();
     let eps = match eps {
-        Some(v) if v > 0.0 => v,
-        Some(v) => {
-            return Err(SeriesError::BadRadius { eps: v });
-        }
+        Some(v) => v,
         None => {
-            let mut d: Vec<f64> = nearest_kdtree(&e.points[..usable * m], m, s.theiler)
+            let mut d: Vec<f64> = nn
                 .iter()
-                .flatten()
+                .filter_map(|(_, j)| *j)
                 .map(|(_, d2)| d2.sqrt())
                 .collect();
             if d.is_empty() {
@@ -116,12 +146,12 @@ pub fn kantz(
     };
     let mut sums = vec![0.0; k_len];
     let mut counts = vec![0usize; k_len];
-    let mut refs = 0;
+    let mut refs_found = 0;
     let mut accumulate = |i: usize, hood: &[usize]| {
         if hood.is_empty() {
             return;
         }
-        refs += 1;
+        refs_found += 1;
         for k in 0..k_len {
             let a = &e.points[(i + k) * m..(i + k + 1) * m];
             let mean: f64 = hood
@@ -144,10 +174,10 @@ pub fn kantz(
     };
     tree_size!(
         m,
-        K => within::<K>(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate),
-        _ => brute(&e.points, m, usable, eps * eps, s.theiler, &mut accumulate)
-    );
-    if refs == 0 {
+        K => within::<K>(&e.points, m, usable, &refs, eps * eps, s.theiler, cancel, &mut accumulate),
+        _ => brute(&e.points, m, usable, &refs, eps * eps, s.theiler, cancel, &mut accumulate)
+    )?;
+    if refs_found == 0 {
         return Err(SeriesError::NoneWithinRadius { eps });
     }
     let curve: Vec<f64> = sums
@@ -164,7 +194,8 @@ pub fn kantz(
             per_sample: slope,
             intercept: icpt,
             r2,
-            n: refs,
+            n: refs_found,
+            sampling,
         },
         eps,
     ))
@@ -195,16 +226,27 @@ mod tests {
             let usable = e.count() - 5;
             let (mut a, mut b) = (Vec::new(), Vec::new());
             let eps2 = 0.01;
+            let refs: Vec<usize> = (0..usable).collect();
+            let never = Cancel::never();
             tree_size!(
                 dim,
-                K => within::<K>(&e.points, dim, usable, eps2, 4, &mut |i, h| {
+                K => within::<K>(&e.points, dim, usable, &refs, eps2, 4, &never, &mut |i: usize, h: &[usize]| {
                     a.push((i, h.to_vec()))
                 }),
                 _ => unreachable!()
-            );
-            brute(&e.points, dim, usable, eps2, 4, &mut |i, h| {
-                b.push((i, h.to_vec()))
-            });
+            )
+            .unwrap();
+            brute(
+                &e.points,
+                dim,
+                usable,
+                &refs,
+                eps2,
+                4,
+                &never,
+                &mut |i: usize, h: &[usize]| b.push((i, h.to_vec())),
+            )
+            .unwrap();
             assert_eq!(a, b, "dim {dim}");
             assert!(a.iter().all(|(_, h)| h.len() <= MAX_NEIGHBOURS));
             assert_eq!(a[0].1.len(), MAX_NEIGHBOURS);

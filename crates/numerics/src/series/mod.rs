@@ -5,6 +5,7 @@
 //! Kantz's (1994), and the spectrum by Eckmann's method (Eckmann et al. 1986).
 
 mod auto;
+mod cancel;
 mod cao;
 mod eckmann;
 mod embedding;
@@ -20,19 +21,23 @@ pub use auto::{
     AutoChoice, AutoRequest, CAO_SAMPLES, DimCriterion, LagCriterion, auto_settings,
     choose_embedding,
 };
+pub use cancel::Cancel;
 pub use cao::{Cao, cao};
-pub use eckmann::{Chain, EckmannResult, EckmannSettings, Search, eckmann};
+pub use eckmann::{Chain, EckmannResult, EckmannSettings, Search, eckmann, eckmann_cancellable};
 pub use embedding::{
     Embedding, false_nearest_fraction, lag_from_autocorrelation, lag_from_mutual_information,
     mean_period, mutual_information,
 };
 pub use estimate::{
     EckmannEstimate, Estimate, EstimateRequest, Method, eckmann_settings, estimate,
+    estimate_cancellable,
 };
-pub use kantz::kantz;
-pub use neighbours::{TREE_DIMS, nearest_brute, nearest_kdtree};
+pub use kantz::{kantz, kantz_cancellable};
+pub use neighbours::{
+    FILL_DIMENSION, NOISE_REFERENCES, Sampling, TREE_DIMS, nearest_brute, nearest_kdtree,
+};
 pub use periodicity::{MIN_CYCLES, PERIODIC_LINE_SHARE, Periodicity, periodicity};
-pub use rosenstein::{Divergence, RosensteinSettings, rosenstein};
+pub use rosenstein::{Divergence, RosensteinSettings, rosenstein, rosenstein_cancellable};
 
 /// Why a time-series estimate failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -116,6 +121,9 @@ pub enum SeriesError {
     /// The k-d tree could not be built.
     #[error("k-d tree: {0}")]
     Tree(String),
+    /// The caller asked the estimate to stop (Ctrl-C).
+    #[error("interrupted")]
+    Interrupted,
     /// Eckmann's dimensions do not fit together.
     #[error(
         "emb_dim − 1 = {} must be a multiple of matrix_dim − 1 = {} (matrix_dim ≥ 2)",

@@ -6,7 +6,8 @@
 //! curve are [`rosenstein`]'s.
 
 use super::SeriesError;
-use super::rosenstein::{Divergence, RosensteinSettings, rosenstein};
+use super::cancel::Cancel;
+use super::rosenstein::{Divergence, RosensteinSettings, rosenstein_cancellable};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
@@ -126,6 +127,18 @@ fn lag_from(power: &[f64], n: usize, s: &NoldsR, min_tsep: usize) -> (usize, boo
 
 /// nolds's `lyap_r` on `x` (before dividing by `tau`), least-squares fit (`fit="poly"`).
 pub fn lyap_r(x: &[f64], s: &NoldsR) -> Result<NoldsRResult, SeriesError> {
+    lyap_r_cancellable(x, s, &Cancel::never())
+}
+
+/// [`lyap_r`], stopping when `cancel` asks. The curve is nolds's, over every reference
+/// point, unless more than [`super::NOISE_REFERENCES`] are usable and the delay vectors
+/// fill [`super::FILL_DIMENSION`] or more dimensions (noise, where nolds itself takes
+/// hours): then over that many, evenly spaced (`divergence.sampling`).
+pub fn lyap_r_cancellable(
+    x: &[f64],
+    s: &NoldsR,
+    cancel: &Cancel<'_>,
+) -> Result<NoldsRResult, SeriesError> {
     super::check_series(x)?;
     let n = x.len();
     if s.emb_dim == 0 || s.lag == Some(0) {
@@ -174,7 +187,7 @@ pub fn lyap_r(x: &[f64], s: &NoldsR) -> Result<NoldsRResult, SeriesError> {
             s.emb_dim, s.trajectory_len
         ));
     }
-    let divergence = rosenstein(
+    let divergence = rosenstein_cancellable(
         x,
         &RosensteinSettings {
             dim: s.emb_dim,
@@ -183,6 +196,7 @@ pub fn lyap_r(x: &[f64], s: &NoldsR) -> Result<NoldsRResult, SeriesError> {
             trajectory_len: s.trajectory_len,
             fit_range: Some((s.fit_offset, s.trajectory_len)),
         },
+        cancel,
     )?;
     Ok(NoldsRResult {
         lag,

@@ -2,8 +2,9 @@
 //! against time, and the slope of its linear part.
 
 use super::SeriesError;
+use super::cancel::Cancel;
 use super::embedding::Embedding;
-use super::neighbours::nearest_kdtree;
+use super::neighbours::{Sampling, nearest_sampled};
 use rayon::prelude::*;
 
 /// Settings; `None` means automatic.
@@ -35,8 +36,11 @@ pub struct Divergence {
     pub intercept: f64,
     /// R² of the fit.
     pub r2: f64,
-    /// Number of reference points used.
+    /// Number of reference points used (with a neighbour).
     pub n: usize,
+    /// Over which points the curve was averaged: all, or a bounded sample where the delay
+    /// vectors fill the embedding space (noise).
+    pub sampling: Sampling,
 }
 
 pub(crate) fn line_fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64) {
@@ -105,6 +109,19 @@ fn auto_range(curve: &[f64]) -> (usize, usize) {
 
 /// Rosenstein's method on the series `x`.
 pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, SeriesError> {
+    rosenstein_cancellable(x, s, &Cancel::never())
+}
+
+/// [`rosenstein`], stopping with [`SeriesError::Interrupted`] when `cancel` asks. The
+/// curve averages over every reference point, unless more than
+/// [`super::NOISE_REFERENCES`] are usable and the delay vectors fill
+/// [`super::FILL_DIMENSION`] or more dimensions (noise): then over that many, evenly
+/// spaced, each with its exact nearest neighbour among all points (`sampling` says which).
+pub fn rosenstein_cancellable(
+    x: &[f64],
+    s: &RosensteinSettings,
+    cancel: &Cancel<'_>,
+) -> Result<Divergence, SeriesError> {
     super::check_series(x)?;
     let e = Embedding::new(x, s.dim, s.lag)?;
     let k_len = s.trajectory_len.max(2);
@@ -120,12 +137,11 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
     }
     // Neighbours among the points that still have k_len successors.
     let usable = count - k_len + 1;
-    let nn = nearest_kdtree(&e.points[..usable * s.dim], s.dim, s.theiler);
+    let (nn, sampling) = nearest_sampled(&e.points[..usable * s.dim], s.dim, s.theiler, cancel)?;
     let m = s.dim;
     let pairs: Vec<(usize, usize)> = nn
         .iter()
-        .enumerate()
-        .filter_map(|(i, j)| j.map(|(j, _)| (i, j)))
+        .filter_map(|&(i, j)| j.map(|(j, _)| (i, j)))
         .collect();
     // Steps are summed in blocks, one block per task, each step's sum over the pairs in
     // their order: the same numbers, bit for bit, on any number of threads. Within a
@@ -173,6 +189,7 @@ pub fn rosenstein(x: &[f64], s: &RosensteinSettings) -> Result<Divergence, Serie
         per_sample: slope,
         intercept: icpt,
         r2,
-        n: nn.iter().flatten().count(),
+        n: pairs.len(),
+        sampling,
     })
 }

@@ -401,6 +401,14 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
             "fit           steps {}:{} of {}, R² = {:.5}, {} reference points",
             d.fit_range.0, d.fit_range.1, settings.trajectory_len, d.r2, d.n
         );
+        if d.sampling.bounded() {
+            println!(
+                "sampling      {} of {} points as reference points, evenly spaced: the delay vectors fill {:.1} dimensions at the neighbours' scale (noise), where a full search is quadratic",
+                d.sampling.reference_points,
+                d.sampling.usable,
+                d.sampling.fill_dimension.unwrap_or(f64::NAN)
+            );
+        }
         if let Some(e) = eps {
             println!("Kantz ε       {e:.4e} (neighbourhood radius)");
         }
