@@ -33,7 +33,40 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight::log_stability, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(panic_through_the_guard, m)?)?;
+    m.add_function(wrap_pyfunction!(set_limits, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     Ok(())
+}
+
+/// Sets the process-wide limits on one run's work and memory (those given; `None` keeps
+/// one): integration steps, and bytes for tables and grids.
+#[pyfunction]
+#[pyo3(signature = (max_steps = None, max_bytes = None))]
+fn set_limits(py: Python<'_>, max_steps: Option<f64>, max_bytes: Option<f64>) -> PyResult<()> {
+    errors::guard(py, || {
+        for (name, v) in [("max_steps", max_steps), ("max_memory", max_bytes)] {
+            if let Some(v) = v
+                && !(v > 0.0 && v.is_finite())
+            {
+                return Err(errors::plain(
+                    py,
+                    "SettingsError",
+                    format!("{name} = {v}: expected a positive number"),
+                ));
+            }
+        }
+        tetherlyap_numerics::limits::set(max_steps.unwrap_or(0.0), max_bytes.unwrap_or(0.0));
+        Ok(())
+    })
+}
+
+/// The limits in force: `(max_steps, max_bytes)`.
+#[pyfunction]
+fn limits() -> (f64, f64) {
+    (
+        tetherlyap_numerics::limits::max_steps(),
+        tetherlyap_numerics::limits::max_bytes(),
+    )
 }
 
 /// Panics inside the guard every binding runs in: the test that no panic reaches Python

@@ -9,12 +9,15 @@ use pyo3::types::{PyDict, PyList};
 use pythonize::pythonize;
 use tetherlyap_model::analysis::{AnalysisError, AnalysisSettings, analyze_keeping};
 use tetherlyap_model::scenario::overrides::Override;
-use tetherlyap_model::scenario::{Scenario as Built, ScenarioError};
+use tetherlyap_model::scenario::{Scenario as Built, ScenarioError, ScenarioFile};
 use tetherlyap_model::simulate::{TRAJECTORY_COLUMNS, Trajectory, simulate as run_sim};
 use tetherlyap_model::trim::{equilibrium_altitude, hover_rpm};
 
 /// Where overrides come from, in messages.
 const ORIGIN: &str = "Scenario.set";
+
+/// A scenario as pickled: the base's kind, its name or text, its source, the overrides.
+type State = (String, String, String, Vec<(String, Py<PyAny>)>);
 
 /// Where a scenario's text comes from.
 #[derive(Clone)]
@@ -23,11 +26,16 @@ enum Base {
     Toml { text: String, source: String },
 }
 
-/// A scenario: a preset or a TOML scenario file, with overrides at dotted keys.
-#[pyclass(module = "tetherlyap._core", from_py_object)]
+/// A scenario: a preset or a TOML scenario file, with overrides at dotted keys. A value:
+/// `with_set` returns a new scenario and leaves this one as it was. It keeps its checked
+/// file (the base with every override applied), so that a set costs one override's
+/// application and check whatever came before, and one override per key (a key set
+/// again replaces its earlier value, which the later one overwrites anyway).
+#[pyclass(module = "tetherlyap._core", frozen, from_py_object)]
 #[derive(Clone)]
 pub struct Scenario {
     base: Base,
+    file: ScenarioFile,
     overrides: Vec<Override>,
 }
 
@@ -43,7 +51,7 @@ fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
     )
 }
 
-/// A Python value as a TOML value (bool, int, float, str, or a list of them).
+/// A Python value as a TOML value (bool, int, float, str, or a list or dict of them).
 fn toml_value(py: Python<'_>, key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     if let Ok(b) = v.extract::<bool>() {
         return Ok(toml::Value::Boolean(b));
@@ -84,14 +92,49 @@ fn toml_value(py: Python<'_>, key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml:
 }
 
 impl Scenario {
+    /// Where the scenario came from (`preset NAME` or the file).
+    fn source_name(&self) -> String {
+        match &self.base {
+            Base::Preset(n) => format!("preset {n}"),
+            Base::Toml { source, .. } => source.clone(),
+        }
+    }
+
+    /// The base scenario, checked.
+    fn from_base(base: Base) -> Result<Self, ScenarioError> {
+        let file = match &base {
+            Base::Preset(name) => ScenarioFile::preset(name)?,
+            Base::Toml { text, source } => ScenarioFile::from_toml(text, source)?,
+        };
+        let s = Self {
+            base,
+            file,
+            overrides: Vec::new(),
+        };
+        s.build()?;
+        Ok(s)
+    }
+
+    /// This scenario with `sets` applied together (in order), then checked.
+    fn with(&self, sets: Vec<Override>) -> Result<Self, ScenarioError> {
+        let source = self.source_name();
+        let file = ScenarioFile::from_table_with(self.file.to_table(), &source, &sets, ORIGIN)?;
+        file.build(&source)?;
+        let mut overrides = self.overrides.clone();
+        for o in sets {
+            overrides.retain(|old| old.key != o.key);
+            overrides.push(o);
+        }
+        Ok(Self {
+            base: self.base.clone(),
+            file,
+            overrides,
+        })
+    }
+
     /// Checks and builds the scenario.
     pub fn build(&self) -> Result<Built, ScenarioError> {
-        match &self.base {
-            Base::Preset(name) => Built::preset_with(name, &self.overrides, ORIGIN),
-            Base::Toml { text, source } => {
-                Built::from_toml_with(text, source, &self.overrides, ORIGIN)
-            }
-        }
+        self.file.build(&self.source_name())
     }
 
     fn built(&self, py: Python<'_>) -> PyResult<Built> {
@@ -111,12 +154,7 @@ impl Scenario {
     #[staticmethod]
     fn preset(py: Python<'_>, name: &str) -> PyResult<Self> {
         crate::errors::guard(py, || {
-            let s = Self {
-                base: Base::Preset(name.to_string()),
-                overrides: Vec::new(),
-            };
-            s.built(py)?;
-            Ok(s)
+            Self::from_base(Base::Preset(name.to_string())).map_err(|e| scenario_error(py, e))
         })
     }
 
@@ -125,62 +163,77 @@ impl Scenario {
     #[pyo3(signature = (text, source = "<string>"))]
     fn from_toml_text(py: Python<'_>, text: &str, source: &str) -> PyResult<Self> {
         crate::errors::guard(py, || {
-            let s = Self {
-                base: Base::Toml {
-                    text: text.to_string(),
-                    source: source.to_string(),
-                },
-                overrides: Vec::new(),
-            };
-            s.built(py)?;
-            Ok(s)
+            Self::from_base(Base::Toml {
+                text: text.to_string(),
+                source: source.to_string(),
+            })
+            .map_err(|e| scenario_error(py, e))
         })
     }
 
-    /// Sets `value` at the dotted `key` (checked at once, as a scenario file's value).
-    fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    /// A new scenario: this one with each `(key, value)` of `sets` at its dotted key,
+    /// applied together and then checked (as a scenario file's values); this one is left
+    /// as it was.
+    fn with_sets(&self, py: Python<'_>, sets: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
         crate::errors::guard(py, || {
-            let v = toml_value(py, key, value)?;
-            self.overrides.push(Override::new(key, v));
-            if let Err(e) = self.build() {
-                self.overrides.pop();
-                return Err(scenario_error(py, e));
-            }
-            Ok(())
+            let sets = sets
+                .iter()
+                .map(|(k, v)| Ok(Override::new(k.as_str(), toml_value(py, k, v)?)))
+                .collect::<PyResult<Vec<_>>>()?;
+            self.with(sets).map_err(|e| scenario_error(py, e))
         })
     }
 
     /// The scenario, overrides applied, as TOML text (a loadable scenario file).
     fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        crate::errors::guard(py, || Ok(self.file.to_toml()))
+    }
+
+    /// What makes the scenario again (pickling): the base's kind (`preset` or `toml`),
+    /// its name or text, its source, and the overrides in order.
+    fn state(&self, py: Python<'_>) -> PyResult<State> {
         crate::errors::guard(py, || {
-            let file = match &self.base {
-                Base::Preset(name) => tetherlyap_model::scenario::ScenarioFile::preset(name),
-                Base::Toml { text, source } => {
-                    tetherlyap_model::scenario::ScenarioFile::from_toml(text, source)
-                }
-            }
-            .map_err(|e| scenario_error(py, e))?;
-            let table = tetherlyap_model::scenario::ScenarioFile::from_table_with(
-                file.to_table(),
-                &self.source(),
-                &self.overrides,
-                ORIGIN,
-            )
-            .map_err(|e| scenario_error(py, e))?;
-            Ok(table.to_toml())
+            let (kind, data, source) = match &self.base {
+                Base::Preset(n) => ("preset", n.clone(), String::new()),
+                Base::Toml { text, source } => ("toml", text.clone(), source.clone()),
+            };
+            Ok((kind.into(), data, source, self.overrides(py)?))
+        })
+    }
+
+    /// The scenario that [`Scenario::state`] describes.
+    #[staticmethod]
+    fn from_state(
+        py: Python<'_>,
+        kind: &str,
+        data: &str,
+        source: &str,
+        overrides: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Self> {
+        crate::errors::guard(py, || {
+            let base = match kind {
+                "preset" => Base::Preset(data.to_string()),
+                _ => Base::Toml {
+                    text: data.to_string(),
+                    source: source.to_string(),
+                },
+            };
+            let s = Self::from_base(base).map_err(|e| scenario_error(py, e))?;
+            let sets = overrides
+                .iter()
+                .map(|(k, v)| Ok(Override::new(k.as_str(), toml_value(py, k, v)?)))
+                .collect::<PyResult<Vec<_>>>()?;
+            s.with(sets).map_err(|e| scenario_error(py, e))
         })
     }
 
     /// Where the scenario came from (`preset NAME` or the file).
     #[getter]
     fn source(&self) -> String {
-        match &self.base {
-            Base::Preset(n) => format!("preset {n}"),
-            Base::Toml { source, .. } => source.clone(),
-        }
+        self.source_name()
     }
 
-    /// The overrides set, as `(key, value)` pairs.
+    /// The overrides set, one per key, as `(key, value)` pairs in the order last set.
     #[getter]
     fn overrides(&self, py: Python<'_>) -> PyResult<Vec<(String, Py<PyAny>)>> {
         crate::errors::guard(py, || {
@@ -213,7 +266,7 @@ impl Scenario {
             .iter()
             .map(|o| format!("{} = {}", o.key, o.value))
             .collect();
-        format!("Scenario({}; {})", self.source(), sets.join(", "))
+        format!("Scenario({}; {})", self.source_name(), sets.join(", "))
     }
 }
 

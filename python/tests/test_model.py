@@ -191,3 +191,99 @@ def test_item_2_a_partial_spectrum_gives_the_largest_exponents_and_says_which_fr
     assert py.exponents[0] == pytest.approx(j["exponents"][0], rel=1e-12)
     with pytest.raises(tl.SettingsError, match="frame"):
         tl.lyapunov_spectrum("lorenz", exponents=1, frame="diagonal")
+
+
+def test_item_7_scenarios_are_values():
+    base = tl.Scenario.paper().set("sim.duration", 20.0)
+    calm = base.set("wind.steady", [0, 0, 0])
+    windy = base.set("wind.steady", [6, 6, 0])
+    assert calm is not windy and calm != windy
+    # The base is unchanged: it has only its own override.
+    assert [k for k, _ in base.overrides] == ["sim.duration"]
+    assert dict(windy.overrides)["wind.steady"] == [6, 6, 0]
+    # Two spectra: the variants differ, and each equals a scenario built afresh.
+    a_calm, a_windy = tl.analyze(calm, exponents=1), tl.analyze(windy, exponents=1)
+    assert a_calm.spectrum[0] != a_windy.spectrum[0]
+    fresh = tl.Scenario.paper().set("wind.steady", [6, 6, 0]).set("sim.duration", 20.0)
+    assert fresh == windy and hash(fresh) == hash(windy)
+    assert tl.analyze(fresh, exponents=1).spectrum == a_windy.spectrum
+
+
+def test_item_7_copy_deepcopy_and_pickle_give_the_same_scenario():
+    import copy
+    import pickle
+
+    s = tl.Scenario.preset("paper-flight").set("wind.steady[0]", 3.5)
+    s = s.set({"tether.model": "constant-tension", "tether.tension": 17.0})
+    for other in (s.copy(), copy.copy(s), copy.deepcopy(s), pickle.loads(pickle.dumps(s))):
+        assert other == s and other.overrides == s.overrides and other.source == s.source
+        assert other.to_toml() == s.to_toml()
+    text = tl.Scenario.from_toml(s.to_toml()).set("sim.duration", 30.0)
+    back = pickle.loads(pickle.dumps(text))
+    assert back == text and back.overrides == [("sim.duration", 30.0)]
+
+
+def test_item_7_a_key_set_again_keeps_one_entry_and_sets_cost_the_same():
+    import time
+
+    s = tl.Scenario.paper()
+    first = time.perf_counter()
+    for i in range(500):
+        s = s.set("wind.steady[0]", float(i % 7))
+    early = time.perf_counter() - first
+    for i in range(500):
+        s = s.set("wind.steady[0]", float(i % 5)).set("sim.duration", 30.0 + i % 3)
+    assert [k for k, _ in s.overrides] == ["wind.steady[0]", "sim.duration"]
+    later = time.perf_counter()
+    for i in range(500):
+        s = s.set("wind.steady[0]", float(i % 7))
+    late = time.perf_counter() - later
+    # Reported, not asserted: 500 sets cost the same after 1,500 more.
+    print(f"500 sets: {early * 1e3:.0f} ms first, {late * 1e3:.0f} ms after 1,500 more")
+    assert s.to_toml() == tl.Scenario.paper().set("sim.duration", 31.0).set("wind.steady[0]", 2.0).to_toml()
+
+
+def test_item_8_bad_inputs_raise_the_library_s_errors_with_keywords():
+    with pytest.raises(tl.SettingsError, match=r"params\['rho'\] = '45': expected a real number"):
+        tl.lyapunov_spectrum("lorenz", {"rho": "45"}, time=10.0)
+    with pytest.raises(tl.SettingsError, match=r"params\['rho'\] = 'abc'"):
+        tl.lyapunov_spectrum("lorenz", {"rho": "abc"}, time=10.0)
+    with pytest.raises(tl.LogError, match="No such file"):
+        tl.read_flight_log(b"/nonexistent/flight.ulg")
+    with pytest.raises(tl.ScenarioError, match="neither a scenario file .* nor valid scenario TOML"):
+        tl.Scenario.from_toml("this is [not toml")
+    with pytest.raises(tl.SettingsError, match="batches must be at least 2"):
+        tl.lyapunov_spectrum("lorenz", time=10.0, batches=0)
+    masked = np.ma.masked_array(np.random.default_rng(1).random(2000), mask=np.arange(2000) % 7 == 0)
+    with pytest.raises(tl.SeriesError, match="masked"):
+        tl.lyap_series(masked)
+    # A masked array with nothing masked is its data.
+    whole = np.ma.masked_array(np.sin(0.1 * np.arange(3000)) + 0.01 * np.arange(3000) % 1, mask=False)
+    assert tl.lyap_series(whole, emb_dim=3).lyapunov == tl.lyap_series(np.ma.getdata(whole), emb_dim=3).lyapunov
+    with pytest.raises(tl.SeriesError, match="masked"):
+        tl.nolds.lyap_r(masked, emb_dim=4, lag=1, min_tsep=10, fit="poly")
+    for name in ("np", "os", "Any", "Dict", "Union"):
+        assert not hasattr(tl, name), name
+    assert set(tl.__all__) <= set(dir(tl))
+
+
+def test_item_8_messages_name_keywords_not_flags(tmp_path):
+    f = tmp_path / "gap.csv"
+    rows = ["t,x,y,z,phi,theta,psi"] + [f"{i * 0.01 + (2.0 if i > 100 else 0)},0,0,{i},0,0,0" for i in range(200)]
+    f.write_text("\n".join(rows) + "\n")
+    with pytest.raises(tl.LogError) as e:
+        tl.read_flight_log(f, dt=0.01)
+    assert "max_gap" in str(e.value) and "--max-gap" not in str(e.value)
+    with pytest.raises(tl.LogError, match=r"\(dt\)"):
+        tl.read_flight_log(f)
+    with pytest.raises(tl.SettingsError) as e:
+        tl.lyapunov_spectrum("lorenz", time=1e12)
+    assert "set_limits(max_steps" in str(e.value) and "--max-steps" not in str(e.value)
+    before = tl.limits()
+    try:
+        tl.set_limits(max_steps=1e13)
+        assert tl.limits()["max_steps"] == 1e13
+        with pytest.raises(tl.SettingsError, match="max_steps"):
+            tl.set_limits(max_steps=-1)
+    finally:
+        tl.set_limits(max_steps=before["max_steps"])

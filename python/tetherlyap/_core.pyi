@@ -87,7 +87,7 @@ def max_exponent(
     """The two-trajectory maximal exponent: {system, value, stderr, time, steps, history, x0}."""
 
 class Scenario:
-    """A scenario: a preset or TOML text, with overrides at dotted keys."""
+    """A scenario (a value): a preset or TOML text, with overrides at dotted keys."""
 
     @staticmethod
     def paper() -> "Scenario": ...
@@ -95,8 +95,11 @@ class Scenario:
     def preset(name: str) -> "Scenario": ...
     @staticmethod
     def from_toml_text(text: str, source: str = "<string>") -> "Scenario": ...
-    def set(self, key: str, value: Any) -> None: ...
+    def with_sets(self, sets: List[Tuple[str, Any]]) -> "Scenario": ...
     def to_toml(self) -> str: ...
+    def state(self) -> Tuple[str, str, str, List[Tuple[str, Any]]]: ...
+    @staticmethod
+    def from_state(kind: str, data: str, source: str, overrides: List[Tuple[str, Any]]) -> "Scenario": ...
     @property
     def source(self) -> str: ...
     @property
@@ -136,3 +139,9 @@ def run_sweep(sweep: str, directory: Union[str, PathLike[str]], threads: Optiona
 
 def panic_through_the_guard() -> None:
     """Panics inside the bindings' guard: raises ``tetherlyap.errors.InternalError``."""
+
+def set_limits(max_steps: Optional[float] = None, max_bytes: Optional[float] = None) -> None:
+    """Sets the process-wide limits on one run's steps and memory (bytes)."""
+
+def limits() -> Tuple[float, float]:
+    """(max_steps, max_bytes) in force."""

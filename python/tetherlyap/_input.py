@@ -13,6 +13,13 @@ def as_series(data: Any, name: str = "data") -> np.ndarray:
     """``data`` as a C-contiguous 1-D float64 array (no copy when it already is one)."""
     if isinstance(data, (str, bytes)):
         raise TypeError(f"{name}: expected a 1-D array of numbers, got {type(data).__name__}")
+    if isinstance(data, np.ma.MaskedArray):
+        if np.ma.count_masked(data):
+            raise SeriesError(
+                f"{name}: {np.ma.count_masked(data)} masked sample(s): a series must be evenly sampled, so "
+                "masked samples can be neither used nor dropped here (fill them, or cut the series)"
+            )
+        data = np.ma.getdata(data)
     try:
         a = np.asarray(data)
     except Exception as e:  # ragged lists and the like

@@ -85,6 +85,8 @@ fn main() {
         std::process::exit(2);
     }
     tetherlyap_numerics::limits::set(cli.max_steps, cli.max_memory * 1e9);
+    // Messages name settings by this program's flags (`--max-gap`, `--max-steps`).
+    tetherlyap_numerics::limits::name_settings_as_flags();
     let result = match &cli.command {
         Command::Lyap(a) => commands::lyap::run(a, cli.quiet),
         Command::Preset(a) => commands::preset::run(a),

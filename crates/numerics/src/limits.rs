@@ -3,7 +3,7 @@
 //! setting that caused it. Process-wide, so that the command line can raise them once
 //! (`--max-steps`, `--max-memory`).
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Default largest number of integration steps (or map iterations) of one run.
 pub const DEFAULT_STEPS: f64 = 2e9;
@@ -11,6 +11,8 @@ pub const DEFAULT_STEPS: f64 = 2e9;
 pub const DEFAULT_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
 
 static STEPS: AtomicU64 = AtomicU64::new(DEFAULT_STEPS.to_bits());
+/// Whether messages name settings by the command line's flags (else the library's keywords).
+static FLAGS: AtomicBool = AtomicBool::new(false);
 static BYTES: AtomicU64 = AtomicU64::new(DEFAULT_BYTES.to_bits());
 
 /// The largest number of steps a run may take.
@@ -33,15 +35,46 @@ pub fn set(steps: f64, bytes: f64) {
     }
 }
 
+/// From now on, messages name settings by the command line's flags (`--max-gap`), not by
+/// the library's keywords (`max_gap`): the CLI calls this once at start.
+pub fn name_settings_as_flags() {
+    FLAGS.store(true, Ordering::Relaxed);
+}
+
+/// A setting as messages name it: `--max-gap` for the command line, `max_gap` for the
+/// library and Python (`kebab` is the flag's name without its dashes).
+pub fn setting(kebab: &str) -> String {
+    if FLAGS.load(Ordering::Relaxed) {
+        format!("--{kebab}")
+    } else {
+        kebab.replace('-', "_")
+    }
+}
+
+/// How to raise a limit: the flag, or the library's call (`set_limits` in Python,
+/// `limits::set` in Rust).
+fn raise_with(kebab: &str, unit: &str) -> String {
+    if FLAGS.load(Ordering::Relaxed) {
+        format!("--{kebab}{unit}")
+    } else {
+        format!(
+            "set_limits({}=…){} in Python, limits::set in Rust",
+            kebab.replace('-', "_"),
+            if unit.is_empty() { "" } else { " (GB)" }
+        )
+    }
+}
+
 /// Checks `steps` (a count, computed in `f64` so that huge values do not wrap) against
 /// the limit; `what` names the setting that implies them.
 pub fn check_steps(steps: f64, what: &str) -> Result<(), String> {
     let max = max_steps();
     if steps.is_nan() || steps > max {
         return Err(format!(
-            "{what} implies {} steps, more than the limit of {} (raise it with --max-steps)",
+            "{what} implies {} steps, more than the limit of {} (raise it with {})",
             short(steps),
-            short(max)
+            short(max),
+            raise_with("max-steps", "")
         ));
     }
     Ok(())
@@ -52,9 +85,10 @@ pub fn check_bytes(bytes: f64, what: &str) -> Result<(), String> {
     let max = max_bytes();
     if bytes.is_nan() || bytes > max {
         return Err(format!(
-            "{what} needs {} of memory, more than the limit of {} (raise it with --max-memory GB)",
+            "{what} needs {} of memory, more than the limit of {} (raise it with {})",
             size(bytes),
-            size(max)
+            size(max),
+            raise_with("max-memory", " GB")
         ));
     }
     Ok(())

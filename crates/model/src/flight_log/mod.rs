@@ -72,8 +72,9 @@ pub enum FlightLogError {
     TooLarge(String),
     /// Samples missing over a stretch longer than the largest gap interpolated across.
     #[error(
-        "{topic}: {count} gap(s) longer than {} s, the longest {} s without samples after t = {} s; resampling would invent the data in it (raise the bridged gap with --max-gap, or cut the log)",
-        show_rounded(*max_gap), show_rounded(*longest), show_rounded(*after)
+        "{topic}: {count} gap(s) longer than {} s, the longest {} s without samples after t = {} s; resampling would invent the data in it (raise the bridged gap with {}, or cut the log)",
+        show_rounded(*max_gap), show_rounded(*longest), show_rounded(*after),
+        tetherlyap_numerics::limits::setting("max-gap")
     )]
     Gap {
         /// `position` or `attitude`.
@@ -88,7 +89,10 @@ pub enum FlightLogError {
         after: f64,
     },
     /// Columns whose time steps differ, given without a step to resample at.
-    #[error("the time column is not evenly sampled; give a step to resample at")]
+    #[error(
+        "the time column is not evenly sampled; give a step to resample at ({})",
+        tetherlyap_numerics::limits::setting("dt")
+    )]
     Uneven,
 }
 

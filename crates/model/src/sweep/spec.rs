@@ -347,7 +347,9 @@ fn axis(
     let key = match (key, replicates) {
         (Some(k), _) => k,
         (None, true) => "wind.seed".into(),
-        (None, false) => return Err("missing `key` (a dotted key, as for --set)".into()),
+        (None, false) => {
+            return Err("missing `key` (a dotted key of the scenario, as an override takes)".into());
+        }
     };
     let range = |r: Range, log: bool| -> Result<Vec<toml::Value>, String> {
         let name = if log { "logspace" } else { "linspace" };
