@@ -31,15 +31,9 @@ pub fn obj<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> Py<PyAny> {
 
 /// The time and state a numerical failure carries, where it has them.
 pub fn numerical_fields(e: &NumericalError) -> (Option<f64>, Option<Vec<f64>>) {
-    match e {
-        NumericalError::System { t, state, .. }
-        | NumericalError::NonFinite { t, state, .. }
-        | NumericalError::Escaped { t, state, .. }
-        | NumericalError::TangentDegenerate { t, state, .. }
-        | NumericalError::ImplicitStep { t, state, .. }
-        | NumericalError::Declaration { t, state, .. }
-        | NumericalError::StepSizeUnderflow { t, state, .. } => (Some(*t), Some(state.0.clone())),
-        _ => (None, None),
+    match e.time_and_state() {
+        Some((t, state)) => (Some(t), Some(state.to_vec())),
+        None => (None, None),
     }
 }
 

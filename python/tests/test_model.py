@@ -287,3 +287,14 @@ def test_item_8_messages_name_keywords_not_flags(tmp_path):
             tl.set_limits(max_steps=-1)
     finally:
         tl.set_limits(max_steps=before["max_steps"])
+
+
+def test_item_9_an_unstable_cable_step_is_refused_in_python_too():
+    cable = {"tether.model": "lumped-mass", "tether.nodes": 40, "tether.length": 120.0, "tether.stiffness": 1e5}
+    with pytest.raises(tl.ScenarioError) as e:
+        tl.Scenario.paper().set(cable)
+    msg = str(e.value)
+    assert e.value.key == "sim.dt" and "RK4 at sim.dt = 0.002 s is unstable" in msg
+    assert 'sim.integrator = "sdirk2"' in msg and "--integrator" not in msg
+    ok = tl.Scenario.paper().set({**cable, "sim.integrator": "sdirk2", "sim.duration": 1.0})
+    assert tl.simulate(ok).summary.simulated_s == pytest.approx(1.0)

@@ -174,3 +174,160 @@ fn detect_phases_finds_nothing_in_a_flight_that_never_lands() {
         .collect();
     assert_eq!(names, ["all"]);
 }
+
+/// A lumped-mass cable of `nodes` nodes on the paper's 120 m, EA = 1e5 N.
+fn cable(nodes: usize) -> Vec<String> {
+    [
+        "tether.model=\"lumped-mass\"".to_string(),
+        format!("tether.nodes={nodes}"),
+        "tether.length=120".into(),
+        "tether.stiffness=1e5".into(),
+    ]
+    .into_iter()
+    .flat_map(|s| ["--set".to_string(), s])
+    .collect()
+}
+
+fn with<'a>(head: &[&'a str], tail: &'a [String]) -> Vec<&'a str> {
+    head.iter()
+        .copied()
+        .chain(tail.iter().map(String::as_str))
+        .collect()
+}
+
+#[test]
+fn item_9_rk4_where_the_cable_makes_it_unstable_is_refused_with_the_fix() {
+    let forty = cable(40);
+    for command in ["simulate", "analyze"] {
+        let out = run(&with(&[command], &forty));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{command}: {err}");
+        assert!(
+            err.contains("sim.dt: RK4 at sim.dt = 0.002 s is unstable for this cable")
+                && err.contains("|λ| = 1816/s")
+                && err.contains("--integrator sdirk2")
+                && err.contains("sim.dt ≤ 0.00144 s"),
+            "{command}: {err}"
+        );
+    }
+    // Either fix runs (one second of it here).
+    let v = json(&with(
+        &[
+            "simulate",
+            "--integrator",
+            "sdirk2",
+            "--set",
+            "sim.duration=1",
+            "--json",
+        ],
+        &forty,
+    ));
+    assert_eq!(v["complete"], true);
+    let v = json(&with(
+        &[
+            "simulate",
+            "--set",
+            "sim.dt=0.00125",
+            "--set",
+            "sim.output_dt=0.05",
+            "--set",
+            "sim.duration=1",
+            "--json",
+        ],
+        &forty,
+    ));
+    assert_eq!(v["complete"], true);
+    // Twenty nodes are stable at 2 ms: no change.
+    assert_eq!(
+        json(&with(
+            &["simulate", "--set", "sim.duration=1", "--json"],
+            &cable(20)
+        ))["complete"],
+        true
+    );
+}
+
+#[test]
+fn item_9_a_step_beyond_sdirk2s_newton_scale_is_advised_and_absurd_cables_refused() {
+    let v = json(&with(
+        &[
+            "simulate",
+            "--integrator",
+            "sdirk2",
+            "--set",
+            "sim.duration=0.2",
+            "--json",
+        ],
+        &cable(200),
+    ));
+    let notes = v["notes"].as_array().unwrap();
+    assert!(
+        notes.iter().any(|n| n
+            .as_str()
+            .unwrap()
+            .contains("17.8 times the cable's fastest time scale")
+            && n.as_str().unwrap().contains("sim.dt ≤ 0.00112 s")),
+        "{notes:?}"
+    );
+    let mut stiff = cable(10);
+    stiff[7] = "tether.stiffness=1e30".into();
+    let out = run(&with(&["simulate"], &stiff));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("tether.stiffness: EA = 1e30 N")
+            && err.contains("fixed-length"),
+        "{err}"
+    );
+    let mut short = cable(10);
+    short[5] = "tether.length=1e-9".into();
+    let out = run(&with(&["simulate"], &short));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("tether.length") && err.contains("diameter"),
+        "{err}"
+    );
+    let out = run(&[
+        "simulate",
+        "--set",
+        "tether.model=\"fixed-length\"",
+        "--set",
+        "tether.length=1e-9",
+        "--set",
+        "tether.stiffness=1e5",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("tether.length") && err.contains("diameter"),
+        "{err}"
+    );
+}
+
+#[test]
+fn item_9_a_failing_cable_flight_shows_the_vehicle_and_summarises_the_rest() {
+    // A pitch flip (the rear pair far faster than the front) with a 10-node cable.
+    let mut args = vec![
+        "simulate".to_string(),
+        "--set".into(),
+        "rotors.schedule=[[0,0,0,0,0],[5,11000,11000,11000,11000],[8,11500,11500,10500,10500]]"
+            .into(),
+        "--set".into(),
+        "sim.duration=30".into(),
+        "--set".into(),
+        "phase=[]".into(),
+    ];
+    args.extend(cable(10));
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = run(&refs);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains("… and 60 more: largest |x["), "{err}");
+    assert!(err.len() < 1500, "{} bytes: {err}", err.len());
+    let mut json_args = refs.clone();
+    json_args.push("--json");
+    let out = run(&json_args);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["complete"], false);
+    assert_eq!(v["error_state"].as_array().unwrap().len(), 72, "{v}");
+    assert!(v["error_t"].as_f64().unwrap() > 5.0);
+}

@@ -31,14 +31,18 @@ fn bench(c: &mut Criterion) {
         let cable = *f.tether.cable().unwrap();
         f.tether = TetherFile::LumpedMass(LumpedMassFile::new(cable, 120.0, 1e5, nodes));
         f.sim.duration = 20.0;
-        let s = f.build("bench").unwrap();
         let k12 = AnalysisSettings {
             exponents: Some(12),
             ..Default::default()
         };
-        g.bench_function(format!("k12_directional/N{nodes}"), |b| {
-            b.iter(|| flight_sum(&s, &k12))
-        });
+        // RK4 at 2 ms is unstable for this cable beyond about 30 nodes (the scenario
+        // refuses it): the explicit runs stop at 20.
+        if nodes <= 20 {
+            let s = f.build("bench").unwrap();
+            g.bench_function(format!("k12_directional/N{nodes}"), |b| {
+                b.iter(|| flight_sum(&s, &k12))
+            });
+        }
         {
             let mut f = f.clone();
             f.sim.integrator = FixedStep::Sdirk2;
@@ -48,6 +52,7 @@ fn bench(c: &mut Criterion) {
             });
         }
         if nodes <= 10 {
+            let s = f.build("bench").unwrap();
             let full = AnalysisSettings {
                 tangents: Tangents::Jacobian,
                 ..Default::default()

@@ -112,6 +112,8 @@ fn bench(c: &mut Criterion) {
     // dual passes SDIRK2 forms it by (what a tangent step of issue 15's aim spends most on).
     let s = scenario(|f| {
         f.tether = lumped(120.0, 40);
+        // The integrator SDIRK2 (RK4 at 2 ms is unstable for this cable, and refused).
+        f.sim.integrator = tetherlyap_numerics::FixedStep::Sdirk2;
         f.initial.state = vec![
             20.0, -10.0, 95.0, 0.05, -0.03, 0.4, 0.5, -0.2, 0.1, 0.02, -0.01, 0.05,
         ];

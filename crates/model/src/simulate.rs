@@ -155,6 +155,10 @@ pub struct SimSummary {
     pub never_lifted_off: bool,
 }
 
+/// A state component beyond this in magnitude (m, m/s, rad, rad/s, …) is an escape: the
+/// simulation and the analysis stop there with the time and state.
+pub const ESCAPE_RADIUS: f64 = 1e9;
+
 /// Why a simulation stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -162,7 +166,10 @@ pub enum SimError {
     #[error(transparent)]
     Numerical(#[from] NumericalError),
     /// The pitch reached ±90°, where Euler angles are singular.
-    #[error("Euler angles singular at t = {t} s: θ = {theta} rad (|θ| → π/2); state = {state:?}")]
+    #[error(
+        "Euler angles singular at t = {t} s: θ = {theta} rad (|θ| → π/2); state = {}",
+        tetherlyap_numerics::error::show_state(state)
+    )]
     SingularEuler {
         /// Time (s).
         t: f64,
@@ -172,7 +179,10 @@ pub enum SimError {
         state: Vec<f64>,
     },
     /// The tether solve failed.
-    #[error("at t = {t} s: {error}; state = {state:?}")]
+    #[error(
+        "at t = {t} s: {error}; state = {}",
+        tetherlyap_numerics::error::show_state(state)
+    )]
     Tether {
         /// Time (s).
         t: f64,
@@ -181,6 +191,18 @@ pub enum SimError {
         /// State.
         state: Vec<f64>,
     },
+}
+
+impl SimError {
+    /// The time (s) and the whole state of the failure, where known.
+    pub fn time_and_state(&self) -> Option<(f64, &[f64])> {
+        match self {
+            SimError::Numerical(e) => e.time_and_state(),
+            SimError::SingularEuler { t, state, .. } | SimError::Tether { t, state, .. } => {
+                Some((*t, state))
+            }
+        }
+    }
 }
 
 /// A simulation that stopped early, with the rows written before the failure.
@@ -280,7 +302,7 @@ pub fn simulate(
             }
         }
         let mut t = t0;
-        if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, 1e9) {
+        if let Err(e) = stepper.advance(&mut sys, &mut t, &mut x, t1, &mut discard, ESCAPE_RADIUS) {
             // A failed tether solve is reported as itself, with the last good state.
             let error = match e {
                 NumericalError::System { t, error, state } => {

@@ -85,6 +85,10 @@ mod tests {
         f.tether = TetherFile::LumpedMass(LumpedMassFile::new(cable, 120.0, 1e5, nodes));
         f.vehicle.motor_time_constant = motor_lag;
         f.sim.duration = seconds;
+        // RK4 at 2 ms is unstable beyond about 30 nodes of this cable (refused).
+        if nodes > 25 {
+            f.sim.integrator = tetherlyap_numerics::FixedStep::Sdirk2;
+        }
         f.build("test").unwrap()
     }
 

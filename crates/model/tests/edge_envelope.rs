@@ -549,3 +549,56 @@ fn sdirk2_picks_a_long_cable_up_off_the_ground() {
         );
     }
 }
+
+/// The cable's fastest axial mode against the eigenvalues of the exact Jacobian at its
+/// hanging state, and RK4's step limit against its stability polynomial there.
+#[test]
+fn item_9_the_fastest_cable_mode_is_the_jacobians_and_bounds_rk4() {
+    use tetherlyap_model::tether::Tether;
+    // (nalgebra's eigenvalues of the 132 × 132 Jacobian at N = 20 do not converge.)
+    for nodes in [3, 5, 10] {
+        let s = support::paper(|f| {
+            f.tether = support::lumped_mass(120.0, 1e5, nodes);
+            f.initial.state = vec![0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            f.environment.ground = false;
+        });
+        let Tether::LumpedMass(lm) = &s.model.tether else {
+            panic!("a lumped-mass cable")
+        };
+        let n = tetherlyap_numerics::Flow::dim(&s.model);
+        let j = tetherlyap_numerics::jacobian::jacobian(&s.model, 0.0, &s.x0).unwrap();
+        let eig = nalgebra::DMatrix::from_row_slice(n, n, &j).complex_eigenvalues();
+        let fastest = eig.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        let predicted = lm.fastest_rate();
+        eprintln!("N = {nodes}: |λ| {fastest:.1} (Jacobian), {predicted:.1} (formula)");
+        assert!(
+            (fastest / predicted - 1.0).abs() < 0.05,
+            "N = {nodes}: {fastest} vs {predicted}"
+        );
+        // At the limit RK4's stability polynomial is 1 on the Jacobian's fast (cable) modes,
+        // to the formula's accuracy: stable a little below, unstable a little above. (The
+        // slow modes include the open-loop vehicle's slightly unstable ones, which RK4
+        // follows as it should.)
+        let worst = |h: f64| {
+            eig.iter()
+                .filter(|l| l.norm() > 0.5 * fastest)
+                .map(|l| {
+                    let z = l * h;
+                    (nalgebra::Complex::new(1.0, 0.0)
+                        + z
+                        + z * z / 2.0
+                        + z * z * z / 6.0
+                        + z * z * z * z / 24.0)
+                        .norm()
+                })
+                .fold(0.0, f64::max)
+        };
+        let h = lm.rk4_step_limit();
+        assert!(
+            worst(0.9 * h) <= 1.0 + 1e-9,
+            "N = {nodes}: {}",
+            worst(0.9 * h)
+        );
+        assert!(worst(1.1 * h) > 1.0, "N = {nodes}: {}", worst(1.1 * h));
+    }
+}

@@ -6,17 +6,48 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateDump(pub Vec<f64>);
 
+/// Components a message shows before it summarises the rest.
+pub const SHOWN_STATE: usize = 12;
+
 impl fmt::Display for StateDump {
+    /// Up to 24 components whole; a longer state (a cable's nodes) as its first
+    /// [`SHOWN_STATE`] (a vehicle's position, attitude and rates) and a summary of the rest:
+    /// how many, the largest in magnitude and where, and how many are not finite. The whole
+    /// state stays in the value (and in `--json` outputs).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let shown = if self.0.len() <= 2 * SHOWN_STATE {
+            self.0.len()
+        } else {
+            SHOWN_STATE
+        };
         write!(f, "[")?;
-        for (i, v) in self.0.iter().enumerate() {
+        for (i, v) in self.0[..shown].iter().enumerate() {
             if i > 0 {
                 write!(f, ", ")?;
             }
             write!(f, "{v:.6e}")?;
         }
+        let rest = &self.0[shown..];
+        if !rest.is_empty() {
+            let bad = rest.iter().filter(|v| !v.is_finite()).count();
+            let (at, big) = rest.iter().enumerate().filter(|(_, v)| v.is_finite()).fold(
+                (0, 0.0f64),
+                |m, (i, v)| if v.abs() > m.1 { (i, v.abs()) } else { m },
+            );
+            write!(
+                f,
+                ", … and {} more: largest |x[{}]| = {big:.3e}, {bad} not finite",
+                rest.len(),
+                shown + at
+            )?;
+        }
         write!(f, "]")
     }
+}
+
+/// A state for a message, summarised as [`StateDump`] does.
+pub fn show_state(state: &[f64]) -> String {
+    StateDump(state.to_vec()).to_string()
 }
 
 /// A failure a system reports from its own right-hand side (a solve inside the model that
@@ -205,6 +236,22 @@ pub enum NumericalError {
     /// A run beyond the step limit ([`crate::limits`]; its own message).
     #[error("invalid configuration: {0}")]
     WorkLimit(String),
+}
+
+impl NumericalError {
+    /// The time and the whole state a failure carries, where it has them.
+    pub fn time_and_state(&self) -> Option<(f64, &[f64])> {
+        match self {
+            NumericalError::System { t, state, .. }
+            | NumericalError::NonFinite { t, state, .. }
+            | NumericalError::Escaped { t, state, .. }
+            | NumericalError::TangentDegenerate { t, state, .. }
+            | NumericalError::ImplicitStep { t, state, .. }
+            | NumericalError::Declaration { t, state, .. }
+            | NumericalError::StepSizeUnderflow { t, state, .. } => Some((*t, &state.0)),
+            _ => None,
+        }
+    }
 }
 
 /// The step from `(t, x)` failed inside the system: the error with the last good state.

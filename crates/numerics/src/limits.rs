@@ -41,6 +41,11 @@ pub fn name_settings_as_flags() {
     FLAGS.store(true, Ordering::Relaxed);
 }
 
+/// Whether messages name settings by the command line's flags.
+pub fn flag_names() -> bool {
+    FLAGS.load(Ordering::Relaxed)
+}
+
 /// A setting as messages name it: `--max-gap` for the command line, `max_gap` for the
 /// library and Python (`kebab` is the flag's name without its dashes).
 pub fn setting(kebab: &str) -> String {

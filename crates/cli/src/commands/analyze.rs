@@ -169,6 +169,11 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     v["complete"] = json!(failure.is_none());
     if let Some(e) = &failure {
         v["error"] = json!(e.to_string());
+        // The message summarises a long state; here is all of it.
+        if let Some((t, state)) = e.time_and_state() {
+            v["error_t"] = json!(t);
+            v["error_state"] = json!(state);
+        }
     }
     if let Some(staged) = &staged {
         let dir = staged.begin()?;

@@ -332,6 +332,10 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         }
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
+            if let Some((t, state)) = e.time_and_state() {
+                v["error_t"] = json!(t);
+                v["error_state"] = json!(state);
+            }
         }
         println!("{}", crate::json_out::versioned(v));
     } else {

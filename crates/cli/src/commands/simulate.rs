@@ -197,11 +197,17 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     if a.json {
         let mut v = serde_json::to_value(&summary)?;
         v["scenario"] = json!(s.source_name);
+        v["notes"] = json!(s.notes);
         v["complete"] = json!(failure.is_none());
         v["wall_s"] = json!(wall_s);
         v["sim_s_per_wall_s"] = json!(simulated / wall_s);
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
+            // The message summarises a long state; here is all of it.
+            if let Some((t, state)) = e.time_and_state() {
+                v["error_t"] = json!(t);
+                v["error_state"] = json!(state);
+            }
         }
         println!("{}", crate::json_out::versioned(v));
     } else {

@@ -184,6 +184,17 @@ pub enum AnalysisError {
     },
 }
 
+impl AnalysisError {
+    /// The time (s) and the whole state of a numerical failure, where known.
+    pub fn time_and_state(&self) -> Option<(f64, &[f64])> {
+        match self {
+            AnalysisError::Simulation(e) => e.time_and_state(),
+            AnalysisError::Lyapunov { failure, .. } => failure.error.time_and_state(),
+            _ => None,
+        }
+    }
+}
+
 /// The airborne interval: from the first lift-off (or 0 if the flight starts in the air)
 /// to the first touchdown after it (or the end).
 pub fn airborne_interval(traj: &Trajectory) -> Option<(f64, f64)> {
@@ -434,7 +445,7 @@ fn run_windows(
         tangents: settings.tangents,
         align_during_transient: false,
         initial_frame: InitialFrame::Identity,
-        escape_radius: 1e9,
+        escape_radius: crate::simulate::ESCAPE_RADIUS,
         ..Default::default()
     };
     // Per analysed window: its identity-frame run, and with K < n its random-frame run.

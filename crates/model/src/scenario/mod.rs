@@ -337,6 +337,7 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
 
     let mut phases: Vec<Phase> = Vec::new();
     let mut notes = Vec::new();
+    check_cable_step(&model.tether, &sim, &c, &mut notes)?;
     for (i, p) in f.phase.iter().enumerate() {
         let key = format!("phase[{i}]");
         if !(p.start >= 0.0 && p.end > p.start && p.end.is_finite()) {
@@ -402,14 +403,27 @@ fn build_tether(
             ConstantTension::new(lambda(&t.cable)?, c.positive("tether.tension", t.tension)?)
                 .with_ground(env.ground),
         ),
-        TetherFile::FixedLength(t) => Tether::FixedLength(
-            FixedLength::new(
-                lambda(&t.cable)?,
-                c.positive("tether.length", t.length)?,
-                c.positive("tether.stiffness", t.stiffness)?,
+        TetherFile::FixedLength(t) => {
+            let length = c.positive("tether.length", t.length)?;
+            let diameter = (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt();
+            if length < diameter {
+                return Err(c.fail(
+                    "tether.length",
+                    format!(
+                        "{} m is shorter than the cable's diameter ({diameter:.3e} m): not a cable the model represents",
+                        tetherlyap_numerics::limits::show(length)
+                    ),
+                ));
+            }
+            Tether::FixedLength(
+                FixedLength::new(
+                    lambda(&t.cable)?,
+                    length,
+                    c.positive("tether.stiffness", t.stiffness)?,
+                )
+                .with_ground(env.ground),
             )
-            .with_ground(env.ground),
-        ),
+        }
         TetherFile::LumpedMass(t) => {
             if t.nodes == 0 || t.nodes > 500 {
                 return Err(c.fail(
@@ -417,7 +431,7 @@ fn build_tether(
                     format!("expected 1 to 500 nodes, got {}", t.nodes),
                 ));
             }
-            Tether::LumpedMass(LumpedMass {
+            let lm = LumpedMass {
                 lambda: lambda(&t.cable)?,
                 length: c.positive("tether.length", t.length)?,
                 stiffness: c.positive("tether.stiffness", t.stiffness)?,
@@ -430,9 +444,97 @@ fn build_tether(
                 air_density: env.air_density,
                 diameter: (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt(),
                 ground: env.ground,
-            })
+            };
+            representable(&lm, c)?;
+            Tether::LumpedMass(lm)
         }
     })
+}
+
+/// Refuses a lumped-mass cable beyond what the model represents: segments shorter than
+/// the cable is thick (not a slender element), or a stiffness so large that the cable's
+/// stretch under its own weight is below what double-precision positions resolve.
+fn representable(lm: &LumpedMass, c: &Check<'_>) -> Result<(), ScenarioError> {
+    let show = tetherlyap_numerics::limits::show;
+    if lm.segment() < lm.diameter {
+        return Err(c.fail(
+            "tether.length",
+            format!(
+                "{} m over {} nodes makes segments of {:.3e} m, shorter than the cable's diameter ({:.3e} m): not a cable the lumped-mass model represents (fewer nodes, or a longer cable)",
+                show(lm.length),
+                lm.nodes,
+                lm.segment(),
+                lm.diameter
+            ),
+        ));
+    }
+    let weight = lm.lambda * lm.length;
+    if weight > 0.0 && lm.stiffness > weight / crate::tether::MIN_WEIGHT_STRAIN {
+        return Err(c.fail(
+            "tether.stiffness",
+            format!(
+                "EA = {} N stretches the cable by {:.2e} of its length under its own weight ({:.3} N), below the 1e-9 that double-precision positions resolve: the model cannot represent so stiff a cable (EA ≤ {:.3e} N here; for an inextensible cable use tether.model = \"fixed-length\" or \"constant-tension\")",
+                show(lm.stiffness),
+                weight / lm.stiffness,
+                weight,
+                weight / crate::tether::MIN_WEIGHT_STRAIN
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses RK4 at a step where the cable's fastest axial mode makes it unstable (the run
+/// would escape); notes an SDIRK2 step beyond the scale where its Newton iteration holds.
+fn check_cable_step(
+    tether: &Tether,
+    sim: &SimSettings,
+    c: &Check<'_>,
+    notes: &mut Vec<String>,
+) -> Result<(), ScenarioError> {
+    let Tether::LumpedMass(lm) = tether else {
+        return Ok(());
+    };
+    let show = tetherlyap_numerics::limits::show;
+    let rate = lm.fastest_rate();
+    match sim.integrator {
+        tetherlyap_numerics::FixedStep::Rk4 => {
+            let limit = lm.rk4_step_limit();
+            if sim.dt > limit {
+                return Err(c.fail(
+                    "sim.dt",
+                    format!(
+                        "RK4 at sim.dt = {} s is unstable for this cable: its fastest axial mode ({} segments of {} m taut, EA = {} N) has |λ| = {}/s, and RK4 is stable up to {:.4e} s; set sim.integrator = \"sdirk2\" (implicit and L-stable at any step{}) or sim.dt ≤ {} s",
+                        show(sim.dt),
+                        lm.nodes + 1,
+                        show((lm.segment() * 1e3).round() / 1e3),
+                        show(lm.stiffness),
+                        show(rate.round()),
+                        limit,
+                        if tetherlyap_numerics::limits::flag_names() {
+                            "; --integrator sdirk2 on the command line"
+                        } else {
+                            ""
+                        },
+                        show((limit * 1e5).floor() / 1e5)
+                    ),
+                ));
+            }
+        }
+        tetherlyap_numerics::FixedStep::Sdirk2 => {
+            let scale = crate::tether::SDIRK2_STEP_SCALE;
+            if sim.dt * rate > scale {
+                notes.push(format!(
+                    "sim.dt = {} s is {:.1} times the cable's fastest time scale (1/|λ| = {:.3e} s): SDIRK2's Newton iteration has failed beyond about {scale} on such cables as segments turn slack and taut; sim.dt ≤ {} s is advised if the run fails",
+                    show(sim.dt),
+                    sim.dt * rate,
+                    1.0 / rate,
+                    show(((scale / rate) * 1e5).floor() / 1e5)
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn build_wind(f: &ScenarioFile, c: &Check<'_>) -> Result<Wind, ScenarioError> {

@@ -348,7 +348,9 @@ fn axis(
         (Some(k), _) => k,
         (None, true) => "wind.seed".into(),
         (None, false) => {
-            return Err("missing `key` (a dotted key of the scenario, as an override takes)".into());
+            return Err(
+                "missing `key` (a dotted key of the scenario, as an override takes)".into(),
+            );
         }
     };
     let range = |r: Range, log: bool| -> Result<Vec<toml::Value>, String> {

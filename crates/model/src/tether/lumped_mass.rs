@@ -55,7 +55,74 @@ pub struct LumpedMass {
 /// Stiffness of the ground under a node per unit node mass (1/s²): a 20 Hz contact mode.
 const GROUND_RATE: f64 = (2.0 * std::f64::consts::PI * 20.0) * (2.0 * std::f64::consts::PI * 20.0);
 
+/// The largest `h |λ|` at which SDIRK2's Newton iteration has been seen to hold across a
+/// cable's slack-taut switching: Case 1 with N = 80 at 2 ms (7.2) and N = 200 at 1 ms (8.9)
+/// run, N = 200 at 2 ms (17.8) fails at 18.5 s. Beyond it a scenario gets a note advising
+/// a step.
+pub const SDIRK2_STEP_SCALE: f64 = 10.0;
+
+/// The largest strain a cable may keep below under its own weight relative to its
+/// length, `λ L / EA` (so `EA ≤ λ L × 10⁹`): below it the stretch is a difference of
+/// positions that double precision resolves to too few digits.
+pub const MIN_WEIGHT_STRAIN: f64 = 1e-9;
+
 impl LumpedMass {
+    /// The eigenvalues (1/s, `(re, im)`) of the cable's fastest axial mode with every
+    /// segment taut: the chain's highest mode, Laplacian eigenvalue
+    /// `μ = 4 sin²(Nπ/(2(N + 1)))`, with `m λ² + c μ λ + k μ = 0` for the segment spring
+    /// `k`, damper `c` and node mass `m` (slack segments, the ground's 20 Hz and the drag
+    /// are slower).
+    pub fn fastest_mode(&self) -> [(f64, f64); 2] {
+        let n = self.nodes as f64;
+        let mu = 4.0 * (n * std::f64::consts::PI / (2.0 * (n + 1.0))).sin().powi(2);
+        let (k, m, c) = (self.spring(), self.node_mass(), self.damper());
+        let (b, q) = (c * mu / (2.0 * m), k * mu / m);
+        let d = b * b - q;
+        if d >= 0.0 {
+            [(-b + d.sqrt(), 0.0), (-b - d.sqrt(), 0.0)]
+        } else {
+            [(-b, (-d).sqrt()), (-b, -(-d).sqrt())]
+        }
+    }
+
+    /// The largest step (s) at which classical RK4 is stable for [`Self::fastest_mode`]:
+    /// `|R(hλ)| ≤ 1` for `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+    pub fn rk4_step_limit(&self) -> f64 {
+        let modes = self.fastest_mode();
+        let stable = |h: f64| {
+            modes.iter().all(|&(re, im)| {
+                let (zr, zi) = (h * re, h * im);
+                // 1 + z(1 + z/2(1 + z/3(1 + z/4))) by Horner, in complex arithmetic.
+                let (mut pr, mut pi) = (1.0, 0.0);
+                for j in [4.0, 3.0, 2.0, 1.0] {
+                    let (tr, ti) = (zr * pr - zi * pi, zr * pi + zi * pr);
+                    (pr, pi) = (1.0 + tr / j, ti / j);
+                }
+                pr * pr + pi * pi <= 1.0 + 1e-12
+            })
+        };
+        let speed = modes.iter().map(|(r, i)| r.hypot(*i)).fold(0.0, f64::max);
+        // RK4's region reaches at most |z| ≈ 2.9 along any ray: bracket, then bisect.
+        let (mut lo, mut hi) = (0.0, 3.5 / speed);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if stable(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// `|λ|` of the fastest axial mode (1/s): the inverse of the cable's fastest time scale.
+    pub fn fastest_rate(&self) -> f64 {
+        self.fastest_mode()
+            .iter()
+            .map(|(r, i)| r.hypot(*i))
+            .fold(0.0, f64::max)
+    }
+
     /// Rest length of a segment (m).
     pub fn segment(&self) -> f64 {
         self.length / (self.nodes + 1) as f64

@@ -17,7 +17,7 @@ mod shape;
 
 pub use constant_tension::ConstantTension;
 pub use fixed_length::FixedLength;
-pub use lumped_mass::LumpedMass;
+pub use lumped_mass::{LumpedMass, MIN_WEIGHT_STRAIN, SDIRK2_STEP_SCALE};
 pub use paper::PaperCatenary;
 
 use tetherlyap_numerics::Scalar;
