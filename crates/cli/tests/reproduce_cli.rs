@@ -99,6 +99,24 @@ fn quick_reproduction_writes_every_file_and_ignores_the_thread_count() {
             assert!(p["channels"][c]["model"].as_f64().unwrap() < 0.0, "{p}");
         }
     }
+    // Issue 29, item 10: Test 1's data verdict rests only on reliable channels free of
+    // the commanded climb (z is commanded in takeoff and landing): here none, and the
+    // report says so; unreliable estimates are marked in the table.
+    let test1 = md.lines().find(|l| l.contains("Test 1, ")).unwrap();
+    assert!(
+        test1.contains("the data give no verdict")
+            && test1.contains("z left out of the data's measures"),
+        "{test1}"
+    );
+    assert!(!test1.contains("by the data's (reliable"), "{test1}");
+    assert!(
+        md.contains("UNRELIABLE (R²") && md.contains("commanded: the log follows the setpoint")
+    );
+    for p in ft.as_array().unwrap() {
+        let z = &p["channels"]["z"];
+        let climbs = ["takeoff", "landing"].contains(&p["name"].as_str().unwrap());
+        assert_eq!(z["commanded"], climbs, "{p}");
+    }
     assert_eq!(a["flight_test"], b["flight_test"]);
     let sweep = a["flight_test"]["yaw_sweep"].as_array().unwrap();
     assert_eq!(sweep.len(), 4);

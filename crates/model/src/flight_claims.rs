@@ -12,12 +12,34 @@ use rayon::prelude::*;
 
 pub use crate::flight_log::MIN_R2;
 
-/// The data's exponent of channel `c` (1/s; sampling step `dt`, s) if it is a fit: not
-/// noise-like and with R² ≥ [`MIN_R2`].
+/// The data's exponent of channel `c` (1/s; sampling step `dt`, s) if it can be believed
+/// ([`crate::flight_log::ChannelStability::reliable`]: R² ≥ [`MIN_R2`], neither
+/// noise-like nor periodic).
 pub fn data_exponent(p: &PhaseComparison, c: usize, dt: f64) -> Option<f64> {
     let d = &p.data[c];
-    let fit = d.estimate.as_ref().is_ok_and(|(_, div)| div.r2 >= MIN_R2);
-    (!d.noise_like && fit).then(|| d.lyapunov(dt)).flatten()
+    d.reliable.then(|| d.lyapunov(dt)).flatten()
+}
+
+/// Why the data's estimate of channel `c` is not to be trusted, if it is not: for the
+/// report's table and figure (`UNRELIABLE (why)`).
+pub fn unreliable_because(p: &PhaseComparison, c: usize) -> Option<String> {
+    let d = &p.data[c];
+    if d.reliable {
+        return None;
+    }
+    let mut why = Vec::new();
+    match &d.estimate {
+        Err(e) => why.push(format!("no estimate: {e}")),
+        Ok((_, div)) if div.r2 < MIN_R2 => why.push(format!("R² {:.3} < {MIN_R2}", div.r2)),
+        Ok(_) => {}
+    }
+    if d.noise_like {
+        why.push("noise-like".into());
+    }
+    if d.periodicity.periodic {
+        why.push("periodic".into());
+    }
+    Some(why.join(", "))
 }
 
 /// In how many channels one phase is more stable (smaller measure) than another, out of
@@ -32,16 +54,22 @@ pub struct StabilityCounts {
     pub std: (usize, usize),
 }
 
-/// How often phase `a` is more stable than phase `b`, channels in `skip` left out.
+/// How often phase `a` is more stable than phase `b`, channels in `skip` left out. The
+/// data's measures (exponents and standard deviations) also leave out the channels the
+/// setpoints move in either phase: a logged climb measures the command, not the
+/// stability. The model's exponents are the closed loop's, commands or not.
 pub fn compare_phases(
     a: &PhaseComparison,
     b: &PhaseComparison,
     skip: &[usize],
     dt: f64,
 ) -> StabilityCounts {
-    let count = |f: &dyn Fn(&PhaseComparison, usize) -> Option<f64>| {
+    let count = |f: &dyn Fn(&PhaseComparison, usize) -> Option<f64>, data: bool| {
         let mut n = (0, 0);
         for c in (0..6).filter(|c| !skip.contains(c)) {
+            if data && (a.commanded[c] || b.commanded[c]) {
+                continue;
+            }
             if let (Some(x), Some(y)) = (f(a, c), f(b, c)) {
                 n.1 += 1;
                 if x < y {
@@ -52,9 +80,9 @@ pub fn compare_phases(
         n
     };
     StabilityCounts {
-        model: count(&|p, c| p.model.map(|m| m[c])),
-        data: count(&|p, c| data_exponent(p, c, dt)),
-        std: count(&|p, c| Some(p.data[c].std)),
+        model: count(&|p, c| p.model.map(|m| m[c]), false),
+        data: count(&|p, c| data_exponent(p, c, dt), true),
+        std: count(&|p, c| Some(p.data[c].std), true),
     }
 }
 

@@ -41,6 +41,9 @@ pub struct PhaseComparison {
     pub end: f64,
     /// Model channel exponents `x y z φ θ ψ` (1/s), if the phase is airborne.
     pub model: Option<[f64; 6]>,
+    /// Channels the controller's setpoints move during the phase (z in a climb, ψ in a
+    /// turn): their log measures the command, not the stability.
+    pub commanded: [bool; 6],
     /// From the logged data, per channel.
     pub data: [ChannelStability; 6],
 }
@@ -84,6 +87,10 @@ pub fn compare_flight(
                 start: w.start,
                 end: w.end,
                 model: w.channels().map(|c| std::array::from_fn(|k| c[k])),
+                commanded: model
+                    .controller
+                    .as_ref()
+                    .map_or([false; 6], |k| k.setpoints.commanded(w.start, w.end)),
                 data: std::array::from_fn(|c| channel_stability(&log.channels[c][range.clone()])),
             }
         })

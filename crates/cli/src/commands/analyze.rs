@@ -102,6 +102,7 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
                     let s = w.channel_spectrum()?;
                     Some(Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: format!("{} → {:.4}", w.name, s.unsorted[k]),

@@ -39,6 +39,7 @@ pub fn write_flight_picture(
     let horizontal = |x: &[f64]| x[0].hypot(x[1]);
     let path_series = |f: &dyn Fn(&[f64]) -> (f64, f64)| Series {
         markers: false,
+        hollow: false,
         errors: Vec::new(),
         color: Some(0),
         label: "vehicle path".into(),
@@ -78,6 +79,7 @@ pub fn write_flight_picture(
             .enumerate()
             .map(|(k, (t, pts))| Series {
                 markers: false,
+                hollow: false,
                 errors: Vec::new(),
                 color: Some(k + 1),
                 label: format!(

@@ -267,6 +267,7 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                     y_label: "thrust residual (N)".into(),
                     series: vec![Series {
                         markers: true,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: format!("R² = {:.5}", f.k_f.r2),
@@ -278,6 +279,7 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                     y_label: "torque residual (N·m)".into(),
                     series: vec![Series {
                         markers: true,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: format!("R² = {:.5}", k_m.r2),

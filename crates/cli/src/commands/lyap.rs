@@ -436,6 +436,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
     };
     let series_of = |j: usize| Series {
         markers: false,
+        hollow: false,
         errors: Vec::new(),
         color: None,
         label: format!("λ{} → {:.5}", j + 1, s.unsorted[j]),

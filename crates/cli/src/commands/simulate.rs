@@ -89,6 +89,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
     };
     let state = |k: usize, label: &str| Series {
         markers: false,
+        hollow: false,
         errors: Vec::new(),
         color: None,
         label: label.to_string(),
@@ -110,6 +111,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             series: (0..4)
                 .map(|k| Series {
                     markers: false,
+                    hollow: false,
                     errors: Vec::new(),
                     color: None,
                     label: format!("Ω{}", k + 1),
@@ -123,6 +125,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             series: vec![
                 Series {
                     markers: false,
+                    hollow: false,
                     errors: Vec::new(),
                     color: None,
                     label: "tension".into(),
@@ -130,6 +133,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
                 },
                 Series {
                     markers: false,
+                    hollow: false,
                     errors: Vec::new(),
                     color: None,
                     label: "horizontal".into(),

@@ -212,6 +212,7 @@ mod tests {
     fn series(label: &str, points: Vec<(f64, f64)>) -> Series {
         Series {
             markers: true,
+            hollow: false,
             label: label.into(),
             points,
             errors: Vec::new(),

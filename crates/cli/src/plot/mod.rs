@@ -29,9 +29,12 @@ fn register_font() {
 }
 
 /// One line (or set of markers) of a panel.
+#[derive(Clone)]
 pub struct Series {
     /// Draw markers at the points instead of a line.
     pub markers: bool,
+    /// Markers drawn as rings, not discs (estimates that are not to be trusted).
+    pub hollow: bool,
     /// Legend label.
     pub label: String,
     /// Points `(x, y)`.
@@ -44,6 +47,7 @@ pub struct Series {
 }
 
 /// One panel: lines sharing axes, with an optional reference band.
+#[derive(Clone)]
 pub struct Panel {
     /// Label of the y axis.
     pub y_label: String,
@@ -196,6 +200,7 @@ struct LegendSample {
     color: RGBColor,
     style: Dash,
     markers: bool,
+    hollow: bool,
 }
 
 impl<'a> plotters::element::PointCollection<'a, (i32, i32)> for &'a LegendSample {
@@ -217,7 +222,12 @@ impl<DB: DrawingBackend> plotters::element::Drawable<DB> for LegendSample {
             return Ok(());
         };
         if self.markers {
-            return backend.draw_circle((x + 10, y), 4, &self.color.filled(), true);
+            let style = if self.hollow {
+                self.color.stroke_width(2)
+            } else {
+                self.color.filled()
+            };
+            return backend.draw_circle((x + 10, y), 4, &style, !self.hollow);
         }
         let segments: &[(i32, i32)] = match self.style {
             Dash::Solid => &[(0, 20)],
@@ -291,7 +301,18 @@ where
         };
         let y_tick = move |v: &f64| tick(*v, y_step);
         let same = coincident(&panel.series, y1 - y0);
-        let m = panel.series.len().max(1) as f64;
+        // Side by side within a category by look, so that a series' discs and rings (the
+        // same look) share a place, as in the figure's other panels.
+        let mut looks: Vec<usize> = panel
+            .series
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.points.is_empty())
+            .map(|(k, s)| s.color.unwrap_or(k))
+            .collect();
+        looks.sort_unstable();
+        looks.dedup();
+        let m = looks.len().max(1) as f64;
         macro_rules! body {
             ($chart:expr) => {{
                 let mut chart = $chart;
@@ -325,11 +346,11 @@ where
                     let look = s.color.unwrap_or(k);
                     let color = COLORS[look % COLORS.len()];
                     let style = dash(look);
-                    // Side by side within a category.
                     let shift = if categories.is_empty() {
                         0.0
                     } else {
-                        (k as f64 - (m - 1.0) / 2.0) * 0.6 / m
+                        let place = looks.iter().position(|&l| l == look).unwrap_or(0);
+                        (place as f64 - (m - 1.0) / 2.0) * 0.6 / m
                     };
                     let pts: Vec<(usize, (f64, f64))> = s
                         .points
@@ -344,11 +365,12 @@ where
                         pts.iter().partition(|(_, (_, y))| *y >= y0 && *y <= y1);
                     let xy: Vec<(f64, f64)> = pts.iter().map(|(_, p)| *p).collect();
                     let drawn = if s.markers {
-                        chart.draw_series(
-                            inside
-                                .iter()
-                                .map(|(_, p)| Circle::new(*p, 4, color.filled())),
-                        )
+                        let fill = if s.hollow {
+                            color.stroke_width(2)
+                        } else {
+                            color.filled()
+                        };
+                        chart.draw_series(inside.iter().map(|(_, p)| Circle::new(*p, 4, fill)))
                     } else {
                         match style {
                             Dash::Solid => {
@@ -377,7 +399,7 @@ where
                         None => s.label.clone(),
                     };
                     // The legend shows what the series draws: a marker or the line's style.
-                    let markers = s.markers;
+                    let (markers, hollow) = (s.markers, s.hollow);
                     let drawn = drawn.map_err(err)?;
                     if !s.label.is_empty() {
                         drawn.label(label).legend(move |at| LegendSample {
@@ -385,6 +407,7 @@ where
                             color,
                             style,
                             markers,
+                            hollow,
                         });
                     }
                     // ±1 standard error.
@@ -487,6 +510,7 @@ mod tests {
         let path = dir.join("categories.svg");
         let series = |label: &str, ys: [f64; 6]| Series {
             markers: true,
+            hollow: false,
             label: label.into(),
             points: ys
                 .iter()

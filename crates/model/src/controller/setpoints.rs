@@ -117,6 +117,32 @@ impl Setpoints {
         &self.rows
     }
 
+    /// Which channels `x y z φ θ ψ` the schedule moves between `start` and `end` (s): those
+    /// whose reference changes by more than a micrometre or microradian there (φ and θ are
+    /// never commanded directly). A channel commanded to move measures its setpoint in a
+    /// log, not the vehicle's stability.
+    pub fn commanded(&self, start: f64, end: f64) -> [bool; 6] {
+        let mut lo = [f64::INFINITY; 4];
+        let mut hi = [f64::NEG_INFINITY; 4];
+        // The schedule is piecewise linear (quadratic where smoothed): its extremes over
+        // the window are at the window's ends and its own corners, all of which are sampled.
+        let corners = self
+            .rows
+            .iter()
+            .flat_map(|w| [w.t - self.smoothing / 2.0, w.t, w.t + self.smoothing / 2.0])
+            .filter(|t| *t > start && *t < end);
+        for t in [start, end].into_iter().chain(corners) {
+            let r = self.at(t);
+            let v = [r.position[0], r.position[1], r.position[2], r.yaw];
+            for k in 0..4 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        let moves = |k: usize| hi[k] - lo[k] > 1e-6;
+        [moves(0), moves(1), moves(2), false, false, moves(3)]
+    }
+
     /// The reference at `t` (s).
     pub fn at(&self, t: f64) -> Reference {
         let w = self.smoothing;

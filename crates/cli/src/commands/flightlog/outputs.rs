@@ -30,6 +30,7 @@ pub(super) fn write_outputs(
     // The responses, as logged (Fig. 18–22).
     let series = |c: usize| Series {
         markers: false,
+        hollow: false,
         errors: Vec::new(),
         color: None,
         label: LABELS[c].into(),
@@ -77,6 +78,7 @@ pub(super) fn write_outputs(
                     let (_, d) = s.estimate.as_ref().ok()?;
                     let curve = Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: Some(c),
                         label: format!(
@@ -95,6 +97,7 @@ pub(super) fn write_outputs(
                     };
                     let fit = Series {
                         markers: true,
+                        hollow: false,
                         errors: Vec::new(),
                         // The fit in its curve's colour, without a legend entry of its own.
                         color: Some(c),
@@ -127,6 +130,7 @@ pub(super) fn write_outputs(
         series: range
             .map(|c| Series {
                 markers: true,
+                hollow: false,
                 errors: Vec::new(),
                 color: None,
                 label: LABELS[c].into(),

@@ -42,6 +42,7 @@ pub(super) fn run(
                     y_label: "exponent (1/s)".into(),
                     series: vec![Series {
                         markers: true,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: format!(

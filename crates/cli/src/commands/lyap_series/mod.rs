@@ -456,6 +456,7 @@ fn plot_divergence(
                 series: vec![
                     Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: "divergence".into(),
@@ -463,6 +464,7 @@ fn plot_divergence(
                     },
                     Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: format!(

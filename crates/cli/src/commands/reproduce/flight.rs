@@ -92,13 +92,18 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
         let mut chans = serde_json::Map::new();
         for c in 0..6 {
             let d = &p.data[c];
-            let (r2, note) = match &d.estimate {
-                Ok((_, div)) => (
-                    format!("{:.3}", div.r2),
-                    if d.noise_like { "noise-like" } else { "" },
-                ),
-                Err(_) => ("—".into(), "no estimate"),
+            let r2 = match &d.estimate {
+                Ok((_, div)) => format!("{:.3}", div.r2),
+                Err(_) => "—".into(),
             };
+            let unreliable = flight_claims::unreliable_because(p, c);
+            let mut note: Vec<String> = unreliable
+                .iter()
+                .map(|why| format!("UNRELIABLE ({why})"))
+                .collect();
+            if p.commanded[c] {
+                note.push("commanded: the log follows the setpoint".into());
+            }
             rows.push(vec![
                 p.name.clone(),
                 LABELS[c].into(),
@@ -107,36 +112,69 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 r2,
                 // Positions in m, angles in rad: the unit on each row.
                 format!("{:.4} {}", d.std, if c < 3 { "m" } else { "rad" }),
-                note.into(),
+                note.join("; "),
             ]);
             chans.insert(
                 CHANNELS[c].into(),
                 json!({"model": p.model.map(|m| m[c]), "data": data_lambda(p, c, dt), "std": d.std,
-                       "noise_like": d.noise_like, "error": d.estimate.as_ref().err().map(|e| e.to_string())}),
+                       "noise_like": d.noise_like, "reliable": d.reliable, "unreliable_because": unreliable,
+                       "commanded": p.commanded[c],
+                       "error": d.estimate.as_ref().err().map(|e| e.to_string())}),
             );
         }
         phases_json
             .push(json!({"name": p.name, "start": p.start, "end": p.end, "channels": chans}));
     }
 
-    // Figure: model and data exponents per channel, one marker series per phase.
+    // Figure: model and data exponents per channel, one marker series per phase; in the
+    // data's panel the estimates that cannot be believed are rings, the others discs.
+    let markers = |k: usize, label: String, hollow: bool, points: Vec<(f64, f64)>| Series {
+        markers: true,
+        hollow,
+        errors: Vec::new(),
+        color: Some(k),
+        label,
+        points,
+    };
     let panel = |label: &str, f: &dyn Fn(&PhaseComparison, usize) -> Option<f64>| Panel {
         y_label: label.into(),
         series: cmp
             .phases
             .iter()
-            .map(|p| Series {
-                markers: true,
-                errors: Vec::new(),
-                color: None,
-                label: p.name.clone(),
-                points: (0..6)
+            .enumerate()
+            .map(|(k, p)| {
+                let points = (0..6)
                     .filter_map(|c| f(p, c).map(|v| ((c + 1) as f64, v)))
-                    .collect(),
+                    .collect();
+                markers(k, p.name.clone(), false, points)
             })
             .collect(),
         band: None,
     };
+    let mut data_panel = panel("data λ, Rosenstein (1/s)", &|p, c| {
+        p.data[c].reliable.then(|| data_lambda(p, c, dt)).flatten()
+    });
+    for (k, p) in cmp.phases.iter().enumerate() {
+        let points = (0..6)
+            .filter(|&c| !p.data[c].reliable)
+            .filter_map(|c| data_lambda(p, c, dt).map(|v| ((c + 1) as f64, v)))
+            .collect();
+        data_panel
+            .series
+            .push(markers(k, String::new(), true, points));
+    }
+    data_panel.series.push(Series {
+        color: Some(6),
+        ..markers(
+            0,
+            format!(
+                "rings: UNRELIABLE (R² < {}, noise-like or periodic)",
+                flight_claims::MIN_R2
+            ),
+            true,
+            Vec::new(),
+        )
+    });
     for ext in ["svg", "png"] {
         write_figure(
             &dir.join(format!("flight_test.{ext}")),
@@ -147,11 +185,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 categories: LABELS.iter().map(|l| l.to_string()).collect(),
                 panels: vec![
                     panel("model λ (1/s)", &|p, c| p.model.map(|m| m[c])),
-                    panel("data λ, Rosenstein (1/s)", &|p, c| {
-                        (!p.data[c].noise_like)
-                            .then(|| data_lambda(p, c, dt))
-                            .flatten()
-                    }),
+                    data_panel.clone(),
                     // z climbs 100 m in takeoff and landing: its std would flatten the rest.
                     panel("std x, y (m)", &|p, c| (c < 2).then(|| p.data[c].std)),
                     panel("std φ, θ, ψ (rad)", &|p, c| {
@@ -187,7 +221,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     ));
     r.push(Block::Figure(
         "flight_test".into(),
-        "Model-based and data-driven exponents (noise-like channels left out) and standard deviations per phase (z left out: it measures the commanded climb)".into(),
+        "Model-based and data-driven exponents (rings: estimates that cannot be believed, marked UNRELIABLE in the table) and standard deviations per phase (z left out: it measures the commanded climb)".into(),
     ));
 
     // The paper's flight-test conclusions, judged by each measure.
@@ -200,9 +234,35 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
         if let (Some(a), Some(b)) = (a, b) {
             let n = flight_claims::compare_phases(a, b, skip, dt);
             let (m, d, s) = (n.model, n.data, n.std);
+            let commanded: Vec<&str> = (0..6)
+                .filter(|&c| !skip.contains(&c) && (a.commanded[c] || b.commanded[c]))
+                .map(|c| LABELS[c])
+                .collect();
+            let left_out = if commanded.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} left out of the data's measures: the setpoints move {} in these phases",
+                    commanded.join(", "),
+                    if commanded.len() == 1 { "it" } else { "them" }
+                )
+            };
+            let by_data = if d.1 == 0 {
+                format!(
+                    "the data give no verdict (no channel's estimate is reliable — R² ≥ {}, neither noise-like nor periodic — in both phases and free of commanded motion)",
+                    flight_claims::MIN_R2
+                )
+            } else {
+                format!(
+                    "in {} of {} by the data's (reliable estimates only: R² ≥ {}, neither noise-like nor periodic)",
+                    d.0,
+                    d.1,
+                    flight_claims::MIN_R2
+                )
+            };
             verdicts.push(format!(
-                "{claim}: {} is more stable than {} in {} of {} channels by the model's exponents, in {} of {} by the data's (channels with a noise-like log or a fit of R² < {} left out), and has the smaller standard deviation in {} of {}.",
-                a.name, b.name, m.0, m.1, d.0, d.1, flight_claims::MIN_R2, s.0, s.1
+                "{claim}: {} is more stable than {} in {} of {} channels by the model's exponents; {by_data}; and it has the smaller standard deviation in {} of {}{left_out}.",
+                a.name, b.name, m.0, m.1, s.0, s.1
             ));
         }
     };

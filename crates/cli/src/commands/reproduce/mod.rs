@@ -79,6 +79,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
             .enumerate()
             .map(|(k, l)| Series {
                 markers: true,
+                hollow: false,
                 errors: errors.get(k).cloned().unwrap_or_default(),
                 color: Some(k),
                 label: String::new(),
@@ -91,6 +92,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
         (0..6)
             .map(|k| Series {
                 markers: false,
+                hollow: false,
                 errors: Vec::new(),
                 color: None,
                 label: format!("γ({})", names[k]),
@@ -115,6 +117,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
                 vec![
                     Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: "λ1 (± 1 s.e.)".into(),
@@ -122,6 +125,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
                     },
                     Series {
                         markers: false,
+                        hollow: false,
                         errors: Vec::new(),
                         color: None,
                         label: "λ12".into(),

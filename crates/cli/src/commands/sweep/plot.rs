@@ -178,6 +178,7 @@ pub fn plot(
             let low = if low.is_finite() { low } else { 0.0 };
             let mut series = vec![Series {
                 markers: true,
+                hollow: false,
                 label: if replicated {
                     format!("{q} (±1 s.e. over the replicates)")
                 } else {
@@ -190,6 +191,7 @@ pub fn plot(
             if !failed.is_empty() {
                 series.push(Series {
                     markers: true,
+                    hollow: false,
                     label: format!(
                         "failed ({} points), drawn at the lowest value",
                         failed.len()
