@@ -207,3 +207,51 @@ fn completions_and_man_page() {
     assert!(text.contains(".TH tetherlyap-flightlog 1") && text.contains(r"\-\-time\-column"));
     assert!(!run(&["completions", "nushell-9"]).status.success());
 }
+
+#[test]
+fn item_11_the_top_view_is_labelled_east_and_north_and_a_still_flight_has_none() {
+    let d = common::scratch("top-view");
+    let plot = d.join("traj.svg");
+    let out = common::run(&[
+        "simulate",
+        "--set",
+        "wind.steady=[2,1,0]",
+        "--set",
+        "sim.duration=30",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let top = std::fs::read_to_string(d.join("traj_top.svg")).unwrap();
+    // ENU: x is east and y north (right-handed seen from above).
+    assert!(
+        top.contains("x, east (m)") && top.contains("y, north (m)"),
+        "labels"
+    );
+    assert!(
+        !top.contains("x, north") && !top.contains("y, east"),
+        "left-handed labels"
+    );
+    // Straight up and down: no empty top view, and the note says why.
+    let still = d.join("still.svg");
+    let out = common::run(&[
+        "simulate",
+        "--set",
+        "sim.duration=30",
+        "--plot",
+        still.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(!d.join("still_top.svg").exists());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no horizontal motion"));
+    let side = std::fs::read_to_string(d.join("still_side.svg")).unwrap();
+    assert!(side.contains("no horizontal motion"));
+    // The sweep example's comments say the same frame.
+    let example =
+        std::fs::read_to_string(common::root().join("examples/sweeps/tension_wind.toml")).unwrap();
+    assert!(!example.contains("towards north") && example.contains("east component"));
+}

@@ -27,13 +27,14 @@ pub fn picture_paths(path: &Path) -> (PathBuf, PathBuf) {
 }
 
 /// Writes the side and top views of `traj` flown by `model` beside `path`; returns their
-/// paths.
+/// paths, the top view's `None` for a flight with no horizontal motion (it would be an
+/// empty plot: the side view's title says so instead).
 pub fn write_flight_picture(
     path: &Path,
     title: &str,
     model: &Quadrotor,
     traj: &Trajectory,
-) -> Result<(PathBuf, PathBuf)> {
+) -> Result<(PathBuf, Option<PathBuf>)> {
     let (side, top) = picture_paths(path);
     let n = traj.t.len();
     let horizontal = |x: &[f64]| x[0].hypot(x[1]);
@@ -106,7 +107,8 @@ pub fn write_flight_picture(
                 .flat_map(|(_, p)| p.iter().map(|q| q[0].hypot(q[1]))),
         )
         .fold(0.0, f64::max);
-    if reach < 1e-3 {
+    let still = reach < 1e-3;
+    if still {
         cable_note.push_str(" (straight above the winch: no horizontal motion)");
     }
     write_figure(
@@ -123,19 +125,25 @@ pub fn write_flight_picture(
             }],
         },
     )?;
+    if still {
+        // No top view of a point; an earlier run's one would mislead.
+        let _ = std::fs::remove_file(&top);
+        return Ok((side, None));
+    }
+    // Our frame is east-north-up: x east, y north (a right-handed top view from above).
     write_figure(
         &top,
         &Figure {
             title: &format!("{title}: from above, winch at (0, 0){cable_note}"),
-            x_label: "x, north (m)",
+            x_label: "x, east (m)",
             log_x: false,
             categories: Vec::new(),
             panels: vec![Panel {
-                y_label: "y, east (m)".into(),
+                y_label: "y, north (m)".into(),
                 series: top_series,
                 band: None,
             }],
         },
     )?;
-    Ok((side, top))
+    Ok((side, Some(top)))
 }

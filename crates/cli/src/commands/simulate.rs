@@ -188,12 +188,17 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
     if let Some(p) = &a.plot {
         plot(p, &format!("Simulation: {}", s.source_name), &traj)?;
         // And a picture of the flight, with the cable's shape.
-        super::flight_picture::write_flight_picture(
+        let (_, top) = super::flight_picture::write_flight_picture(
             p,
             &format!("Flight: {}", s.source_name),
             &s.model,
             &traj,
         )?;
+        if top.is_none() && !a.json {
+            eprintln!(
+                "note: no top view: the flight has no horizontal motion (the side view says so)"
+            );
+        }
     }
     let summary = traj.summary(&s.model, s.sim.dt);
     let simulated = summary.simulated_s;

@@ -189,9 +189,21 @@ pub(super) fn build_report(
             .collect();
         r.push(Block::Table(channel_header(), rows));
     }
+    // Straight up and down: from above there is nothing to draw (no top view is written).
+    let still = case1
+        .analysis
+        .as_ref()
+        .is_ok_and(|an| an.trajectory.states.iter().all(|x| x[0].hypot(x[1]) < 1e-3));
     r.push(Block::Figure(
         "case1_flight_side".into(),
-        "Case 1 from the side: the vehicle's path and the cable at six instants (the paper's catenary, vertex at the winch)".into(),
+        format!(
+            "Case 1 from the side: the vehicle's path and the cable at six instants (the paper's catenary, vertex at the winch){}",
+            if still {
+                "; no view from above: the flight has no horizontal motion"
+            } else {
+                ""
+            }
+        ),
     ));
     r.push(Block::Figure(
         "fig11".into(),
