@@ -820,3 +820,166 @@ fn item_3_a_job_array_resubmitted_while_the_first_runs_refuses_and_the_folder_st
     ]);
     assert_eq!(table(&dir), table(&local));
 }
+
+/// The texts of an SVG, in order.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .map(|part| {
+            part.split('>')
+                .nth(1)
+                .unwrap_or("")
+                .split('<')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+/// Rewrites column `col` of `rows.csv` in `dir` row by row with `f(index, old)`.
+fn edit_column(dir: &Path, col: &str, f: impl Fn(usize, &str) -> String) {
+    let path = dir.join("rows.csv");
+    let mut r = csv::Reader::from_path(&path).unwrap();
+    let header = r.headers().unwrap().clone();
+    let k = header.iter().position(|h| h == col).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let mut w = csv::Writer::from_path(&path).unwrap();
+    w.write_record(&header).unwrap();
+    for rec in rows {
+        let index: usize = rec[0].parse().unwrap();
+        let mut cells: Vec<String> = rec.iter().map(String::from).collect();
+        cells[k] = f(index, &rec[k]);
+        w.write_record(&cells).unwrap();
+    }
+    w.flush().unwrap();
+}
+
+#[test]
+fn item_12_partly_failed_replicates_are_counted_and_noise_draws_no_sign_line() {
+    let d = common::scratch("sweep-heat");
+    // Lorenz's exponents over two parameters, three replicates of the initial state's x.
+    let file = write(
+        &d,
+        "heat.toml",
+        r#"
+[base]
+system = "lorenz"
+compute = "lyap"
+set = { "lyap.time" = 20.0, "lyap.transient" = 1.0 }
+
+[[axis]]
+key = "rho"
+linspace = { start = 24.0, stop = 30.0, n = 3 }
+
+[[axis]]
+key = "sigma"
+linspace = { start = 9.0, stop = 11.0, n = 12 }
+
+[[axis]]
+key = "beta"
+seeds = 3
+"#,
+    );
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    ok(&["sweep", file.to_str().unwrap(), "--out", o]);
+    // Point 0's cell loses one of its three replicates; λ1 made noise around zero, with a
+    // standard error larger than the change (0.005 a point, 0.0029 a cell of three).
+    edit_column(&out, "status", |i, s| {
+        if i == 1 { "failed".into() } else { s.into() }
+    });
+    edit_column(&out, "lambda1", |i, _| {
+        if i == 1 {
+            String::new()
+        } else if (i / 3) % 2 == 0 {
+            "0.002".into()
+        } else {
+            "-0.002".into()
+        }
+    });
+    edit_column(&out, "lambda1_stderr", |_, _| "0.005".into());
+    ok(&["sweep", "plot", o]);
+    let svg = std::fs::read_to_string(out.join("lambda1.svg")).unwrap();
+    let t = svg_texts(&svg);
+    assert!(t.iter().any(|s| s == "2 of 3"), "{t:?}");
+    // The title (one line, or two where it is long: never clipped).
+    let title = t[..2].join(" ");
+    assert!(title.contains("hatched: some replicates failed"), "{title}");
+    // Noise of ±0.002 within its errors: no sign line, and the title does not claim one.
+    assert!(!title.contains("change of sign"), "{title}");
+    // Every tick label reads cleanly (no 36.77272727272727).
+    for s in &t[2..] {
+        assert!(!s.contains("0000000") && s.len() < 40, "label `{s}`");
+    }
+    assert!(t.iter().any(|s| s == "9.36"), "rounded sigma ticks: {t:?}");
+    // Errors smaller than the change: the line and its note.
+    edit_column(&out, "lambda1_stderr", |_, _| "0.0001".into());
+    ok(&["sweep", "plot", o]);
+    let svg = std::fs::read_to_string(out.join("lambda1.svg")).unwrap();
+    assert!(svg_texts(&svg)[..2].join(" ").contains("change of sign"));
+}
+
+#[test]
+fn item_12_a_logspace_axis_is_drawn_on_a_log_axis() {
+    let d = common::scratch("sweep-log");
+    let file = write(
+        &d,
+        "log.toml",
+        r#"
+[base]
+system = "lorenz"
+compute = "lyap"
+set = { "lyap.time" = 10.0, "lyap.transient" = 1.0 }
+
+[[axis]]
+key = "rho"
+logspace = { start = 1.0, stop = 1000.0, n = 30 }
+"#,
+    );
+    let out = d.join("out");
+    ok(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(out.join("lambda1.svg")).unwrap();
+    let t = svg_texts(&svg);
+    // Decades as ticks, as a log axis has them; a linear axis from 1 to 1000 has none of 10.
+    for decade in ["1", "10", "100", "1000"] {
+        assert!(t.iter().any(|s| s == decade), "`{decade}` missing: {t:?}");
+    }
+}
+
+#[test]
+fn item_12_only_the_spectrums_quantities_are_titled_with_the_window() {
+    let d = common::scratch("sweep-window-title");
+    let file = write(
+        &d,
+        "w.toml",
+        r#"
+[base]
+preset = "paper-flight"
+compute = "analyze"
+window = "hover"
+set = { "sim.duration" = 40.0, "phase" = [{ name = "hover", start = 30.0, end = 40.0 }], "analyze.exponents" = 1 }
+
+[[axis]]
+key = "wind.steady[0]"
+values = [0.0, 2.0]
+"#,
+    );
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    ok(&["sweep", file.to_str().unwrap(), "--out", o]);
+    let title = |q: &str| {
+        ok(&["sweep", "plot", o, "--quantity", q]);
+        svg_texts(&std::fs::read_to_string(out.join(format!("{q}.svg"))).unwrap())[0].clone()
+    };
+    assert!(title("lambda1").contains("of the phase `hover`"));
+    assert!(title("lambda1_stderr").contains("of the phase `hover`"));
+    assert!(!title("lift_off").contains("of the phase"));
+    assert!(!title("max_tension").contains("of the phase"));
+}

@@ -1,7 +1,10 @@
 //! Heatmaps of a quantity over a grid of two parameters, one panel per value of a third
 //! (small multiples): cells coloured by value with a colour bar, a diverging palette
-//! centred on zero when the values change sign, the zero boundary drawn between cells of
-//! opposite sign, failed cells grey with a cross, and values printed in small grids.
+//! centred on zero when the values change sign, the zero boundary drawn between cells
+//! whose values differ in sign by more than their standard error, failed cells grey
+//! with a cross, cells where some replicates failed hatched with the count, and values
+//! printed (in small grids) to the precision the scale needs, never rounder than they
+//! are. Titles shrink or wrap to fit.
 
 use super::{err, register_font};
 use anyhow::{Context, Result, bail};
@@ -9,12 +12,56 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// One panel: values row-major, `values[iy * nx + ix]`; `None` for a failed point.
+/// One cell: its value (the mean over its replicates), standard error and counts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeatCell {
+    /// The value, `None` where no point of the cell finished.
+    pub value: Option<f64>,
+    /// Its standard error (NaN where unknown).
+    pub stderr: f64,
+    /// Points of the cell that finished.
+    pub ok: usize,
+    /// Points in the cell (replicates).
+    pub total: usize,
+}
+
+impl HeatCell {
+    /// A cell of one point: `value` (`None`: failed) and its standard error.
+    #[cfg(test)]
+    pub fn one(value: Option<f64>, stderr: f64) -> Self {
+        Self {
+            value,
+            stderr,
+            ok: usize::from(value.is_some()),
+            total: 1,
+        }
+    }
+
+    /// Whether some, but not all, of its replicates failed.
+    pub fn partial(&self) -> bool {
+        self.value.is_some() && self.ok < self.total
+    }
+}
+
+/// Whether the values of two neighbouring cells change sign by more than their combined
+/// standard error (an unknown one counts as zero): noise of ±0.002 around zero is no
+/// boundary.
+pub fn sign_change(a: &HeatCell, b: &HeatCell) -> bool {
+    match (a.value, b.value) {
+        (Some(x), Some(y)) if (x < 0.0) != (y < 0.0) => {
+            let se = |c: &HeatCell| if c.stderr.is_finite() { c.stderr } else { 0.0 };
+            (x - y).abs() > se(a).hypot(se(b))
+        }
+        _ => false,
+    }
+}
+
+/// One panel: cells row-major, `cells[iy * nx + ix]`.
 pub struct HeatPanel {
     /// Panel title (the third parameter's value), empty for one panel.
     pub title: String,
     /// The cells.
-    pub values: Vec<Option<f64>>,
+    pub cells: Vec<HeatCell>,
 }
 
 /// A heatmap figure.
@@ -39,7 +86,7 @@ pub struct Heatmap<'a> {
 pub fn write_heatmap(path: &Path, h: &Heatmap<'_>) -> Result<()> {
     register_font();
     let (nx, ny) = (h.x_ticks.len(), h.y_ticks.len());
-    if nx == 0 || ny == 0 || h.panels.iter().any(|p| p.values.len() != nx * ny) {
+    if nx == 0 || ny == 0 || h.panels.iter().any(|p| p.cells.len() != nx * ny) {
         bail!(
             "heatmap: {} panels of {nx} × {ny} cells do not match their values",
             h.panels.len()
@@ -128,23 +175,130 @@ fn every(n: usize, most: usize) -> impl Iterator<Item = usize> {
     (0..n).filter(move |i| i % step == 0 || *i + 1 == n)
 }
 
+/// Decimals that print `v` to at least three significant digits and to the colour
+/// scale's tick `step` (so that values the scale tells apart read apart), and never as a
+/// rounder whole number than it is: where rounding to a whole number carries into a 0
+/// (11999.7 to 12000 beside a limit of 12000 rpm), one decimal more.
+pub fn label_decimals(v: f64, step: f64) -> usize {
+    if v == 0.0 || !v.is_finite() {
+        return 0;
+    }
+    let sig3 = (2.0 - v.abs().log10().floor()).max(0.0) as usize;
+    let from_step = if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).max(0.0) as usize
+    } else {
+        0
+    };
+    let d = sig3.max(from_step).min(12);
+    let (down, near) = (v.abs().trunc(), v.abs().round());
+    // A whole number that rounding carried into a 0: one decimal shows it is not that.
+    if d == 0 && near != down && near % 10.0 == 0.0 {
+        return 1;
+    }
+    d
+}
+
+/// `v` printed with [`label_decimals`]; trailing zeros dropped where the shorter form is
+/// the value exactly (−0.3, not −0.300; but 0.140 for 0.1400001).
+pub fn label(v: f64, step: f64) -> String {
+    let d = label_decimals(v, step);
+    let mut text = format!("{v:.d$}");
+    while text.contains('.') && text.ends_with('0') {
+        let shorter = text[..text.len() - 1].trim_end_matches('.').to_string();
+        if shorter.parse::<f64>() != Ok(v) {
+            break;
+        }
+        text = shorter;
+    }
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".into()
+    } else {
+        text
+    }
+}
+
+/// The title fitted to `width` pixels: its font shrunk from `size` to at most 14 px, then
+/// wrapped into two lines at a space near the middle. Returns the lines and the size.
+pub fn fit_title(title: &str, width: f64, size: f64) -> (Vec<String>, f64) {
+    // DejaVu Sans averages about 0.56 em per character.
+    let wide = |text: &str, size: f64| text.chars().count() as f64 * 0.56 * size;
+    let mut s = size;
+    while s > 14.0 && wide(title, s) > width {
+        s -= 1.0;
+    }
+    if wide(title, s) <= width {
+        return (vec![title.to_string()], s);
+    }
+    let chars: Vec<char> = title.chars().collect();
+    let mid = chars.len() / 2;
+    let cut = (0..chars.len())
+        .filter(|&i| chars[i] == ' ')
+        .min_by_key(|&i| i.abs_diff(mid))
+        .unwrap_or(mid);
+    let (a, b): (String, String) = (
+        chars[..cut].iter().collect(),
+        chars[cut..].iter().collect::<String>().trim().to_string(),
+    );
+    let longest = wide(&a, 1.0).max(wide(&b, 1.0));
+    let s = (width / longest).clamp(10.0, size);
+    (vec![a, b], s)
+}
+
+/// Draws `lines` centred at the top of `area` in `size` px; returns the height used.
+pub fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lines: &[String],
+    size: f64,
+) -> Result<u32>
+where
+    DB::ErrorType: 'static,
+{
+    let (w, _) = area.dim_in_pixel();
+    let line_h = (size * 1.3).ceil() as i32;
+    let style = TextStyle::from(("sans-serif", size).into_font()).pos(
+        plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Top,
+        ),
+    );
+    for (k, line) in lines.iter().enumerate() {
+        area.draw(&Text::new(
+            line.clone(),
+            (w as i32 / 2, 6 + k as i32 * line_h),
+            style.clone(),
+        ))
+        .map_err(err)?;
+    }
+    Ok((12 + lines.len() as i32 * line_h) as u32)
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, h: &Heatmap<'_>) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(h.title, ("sans-serif", 22)).map_err(err)?;
+    let (width, _) = root.dim_in_pixel();
+    let (lines, size) = fit_title(h.title, width as f64 - 20.0, 22.0);
+    let used = draw_title(&root, &lines, size)?;
+    let (_, root) = root.split_vertically(used);
     let scale = Scale::of(
         h.panels
             .iter()
-            .flat_map(|p| p.values.iter().flatten().copied()),
+            .flat_map(|p| p.cells.iter().filter_map(|c| c.value)),
     );
+    // The colour bar's tick step: cell labels carry its precision.
+    let step = (scale.hi - scale.lo) / 6.0;
     let (nx, ny) = (h.x_ticks.len(), h.y_ticks.len());
     let areas = root.split_evenly((h.panels.len(), 1));
     for (panel, area) in h.panels.iter().zip(areas) {
         let (main, bar) = area.split_horizontally(860);
+        let (caption, caption_size) = fit_title(&panel.title, 840.0, 16.0);
         let mut chart = ChartBuilder::on(&main)
-            .caption(&panel.title, ("sans-serif", 16))
+            .caption(caption.join(" "), ("sans-serif", caption_size))
             .margin(8)
             .x_label_area_size(50)
             .y_label_area_size(110)
@@ -164,7 +318,8 @@ where
         for iy in 0..ny {
             for ix in 0..nx {
                 let (x, y) = (ix as f64, iy as f64);
-                let v = panel.values[iy * nx + ix];
+                let cell = panel.cells[iy * nx + ix];
+                let v = cell.value;
                 let fill = v.map_or(RGBColor(170, 170, 170), |v| scale.color(v));
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
@@ -172,6 +327,22 @@ where
                         fill.filled(),
                     )))
                     .map_err(err)?;
+                if cell.partial() {
+                    // Hatched: the mean is of the replicates that finished.
+                    let c = BLACK.mix(0.35).stroke_width(1);
+                    chart
+                        .draw_series((1..6).map(|k| {
+                            let f = k as f64 / 6.0;
+                            PathElement::new(vec![(x + f, y), (x, y + f)], c)
+                        }))
+                        .map_err(err)?;
+                    chart
+                        .draw_series((1..6).map(|k| {
+                            let f = k as f64 / 6.0;
+                            PathElement::new(vec![(x + 1.0, y + f), (x + f, y + 1.0)], c)
+                        }))
+                        .map_err(err)?;
+                }
                 match v {
                     None => {
                         let c = BLACK.stroke_width(2);
@@ -193,30 +364,41 @@ where
                                 plotters::style::text_anchor::HPos::Center,
                                 plotters::style::text_anchor::VPos::Center,
                             ));
+                        let at = if cell.partial() { y + 0.62 } else { y + 0.5 };
                         chart
                             .draw_series(std::iter::once(Text::new(
-                                crate::human::num(round3(v)),
-                                (x + 0.5, y + 0.5),
-                                style,
+                                label(v, step),
+                                (x + 0.5, at),
+                                style.clone(),
                             )))
                             .map_err(err)?;
+                        if cell.partial() {
+                            chart
+                                .draw_series(std::iter::once(Text::new(
+                                    format!("{} of {}", cell.ok, cell.total),
+                                    (x + 0.5, y + 0.32),
+                                    style,
+                                )))
+                                .map_err(err)?;
+                        }
                     }
                     _ => {}
                 }
             }
         }
-        // The zero boundary: between neighbouring cells of opposite sign.
+        // The zero boundary: between neighbouring cells whose values change sign by more
+        // than their standard error.
         if scale.diverging {
-            let at = |ix: usize, iy: usize| panel.values[iy * nx + ix];
+            let at = |ix: usize, iy: usize| &panel.cells[iy * nx + ix];
             let mut edges = Vec::new();
             for iy in 0..ny {
                 for ix in 0..nx {
-                    let Some(a) = at(ix, iy) else { continue };
-                    if ix + 1 < nx && at(ix + 1, iy).is_some_and(|b| (a < 0.0) != (b < 0.0)) {
+                    let a = at(ix, iy);
+                    if ix + 1 < nx && sign_change(a, at(ix + 1, iy)) {
                         let x = (ix + 1) as f64;
                         edges.push(vec![(x, iy as f64), (x, iy as f64 + 1.0)]);
                     }
-                    if iy + 1 < ny && at(ix, iy + 1).is_some_and(|b| (a < 0.0) != (b < 0.0)) {
+                    if iy + 1 < ny && sign_change(a, at(ix, iy + 1)) {
                         let y = (iy + 1) as f64;
                         edges.push(vec![(ix as f64, y), (ix as f64 + 1.0, y)]);
                     }
@@ -266,14 +448,6 @@ where
     Ok(())
 }
 
-fn round3(v: f64) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let p = 10f64.powi(2 - v.abs().log10().floor() as i32);
-    (v * p).round() / p
-}
-
 fn colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     s: &Scale,
@@ -320,4 +494,53 @@ where
     ))
     .map_err(err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn item_12_labels_carry_the_scales_precision_and_are_never_rounder_than_the_value() {
+        // Beside a limit of 12000 rpm: 11999.7 is not 12000.
+        assert_eq!(label(11999.7, 500.0), "11999.7");
+        assert_eq!(label(12000.0, 500.0), "12000");
+        assert_eq!(label(0.1996, 0.05), "0.200");
+        // A scale from −9.014 to −9.013 tells its cells apart.
+        assert_eq!(label(-9.01334, 1.7e-4), "-9.0133");
+        assert_ne!(label(-9.01334, 1.7e-4), label(-9.01372, 1.7e-4));
+        // Three significant digits otherwise; exact values without padding.
+        assert_eq!(label(-0.2463, 0.08), "-0.246");
+        assert_eq!(label(-0.3, 0.08), "-0.3");
+        assert_eq!(label(0.1400001, 0.08), "0.140");
+        assert_eq!(label(0.0, 1.0), "0");
+    }
+
+    #[test]
+    fn item_12_noise_around_zero_is_no_sign_change() {
+        let c = |v: f64, se: f64| HeatCell::one(Some(v), se);
+        assert!(!sign_change(&c(0.002, 0.003), &c(-0.002, 0.003)));
+        assert!(sign_change(&c(0.2, 0.01), &c(-0.2, 0.01)));
+        // Unknown errors count as zero; a failed cell is no boundary.
+        assert!(sign_change(&c(0.002, f64::NAN), &c(-0.002, f64::NAN)));
+        assert!(!sign_change(&c(0.2, 0.01), &HeatCell::one(None, f64::NAN)));
+        assert!(!sign_change(&c(-9.01, 0.0), &c(-9.02, 0.0)));
+    }
+
+    #[test]
+    fn item_12_a_long_title_fits_the_figure() {
+        let t = "Sweep: λ1 (largest exponent, 1/s), mean over the replicates of the phase `hover` (grey ×: failed or not computed; hatched: some replicates failed, the mean is of the rest; black line: a change of sign larger than its standard error)";
+        let (lines, size) = fit_title(t, 980.0, 22.0);
+        assert!(lines.len() <= 2 && size >= 10.0);
+        for l in &lines {
+            assert!(
+                l.chars().count() as f64 * 0.56 * size <= 980.0 + 1e-9,
+                "{l} at {size}"
+            );
+        }
+        assert_eq!(
+            fit_title("short", 980.0, 22.0),
+            (vec!["short".to_string()], 22.0)
+        );
+    }
 }

@@ -7,7 +7,8 @@
 mod heatmap;
 mod layout;
 
-pub use heatmap::{HeatPanel, Heatmap, write_heatmap};
+pub use heatmap::{HeatCell, HeatPanel, Heatmap, label_decimals, sign_change, write_heatmap};
+use heatmap::{draw_title, fit_title};
 
 use layout::{LOG_DECADES, category_tick, coincident, emptiest_corner, keep, tick, y_range};
 
@@ -251,7 +252,10 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(fig.title, ("sans-serif", 24)).map_err(err)?;
+    // The title shrinks (or wraps) to fit: never clipped at the edges.
+    let (lines, size) = fit_title(fig.title, root.dim_in_pixel().0 as f64 - 20.0, 24.0);
+    let used = draw_title(&root, &lines, size)?;
+    let (_, root) = root.split_vertically(used);
     // Panels share the height in proportion to what their legends need.
     let weights: Vec<f64> = fig
         .panels
@@ -576,14 +580,17 @@ mod tests {
             value_label: "λ1 (1/s)",
             panels: vec![HeatPanel {
                 title: String::new(),
-                values: vec![
+                cells: [
                     Some(-0.3),
                     Some(-0.1),
                     None,
                     Some(0.2),
                     Some(0.25),
                     Some(0.31),
-                ],
+                ]
+                .into_iter()
+                .map(|v| HeatCell::one(v, f64::NAN))
+                .collect(),
             }],
         };
         write_heatmap(&path, &h).unwrap();
@@ -608,7 +615,7 @@ mod tests {
         let bad = Heatmap {
             panels: vec![HeatPanel {
                 title: String::new(),
-                values: vec![Some(1.0)],
+                cells: vec![HeatCell::one(Some(1.0), f64::NAN)],
             }],
             ..h
         };

@@ -102,6 +102,8 @@ pub struct Axis {
     pub values: Vec<toml::Value>,
     /// Replicate seeds (`seeds = n`): a plot averages over it.
     pub replicates: bool,
+    /// Geometrically spaced (`logspace`): a plot draws it on a log axis.
+    pub log: bool,
 }
 
 /// A sweep, checked: the base, the fixed overrides and the grid.
@@ -344,6 +346,7 @@ fn axis(
         return Err("give exactly one of values, linspace, logspace or seeds".into());
     }
     let replicates = seeds.is_some();
+    let logspace_given = logspace.is_some();
     let key = match (key, replicates) {
         (Some(k), _) => k,
         (None, true) => "wind.seed".into(),
@@ -407,6 +410,7 @@ fn axis(
         key,
         values,
         replicates,
+        log: logspace_given,
     })
 }
 

@@ -31,6 +31,9 @@ pub struct Meta {
     pub dims: Vec<Vec<usize>>,
     /// Which axes are replicate seeds.
     pub replicates: Vec<bool>,
+    /// Which axes are geometrically spaced (`logspace`): drawn on a log axis.
+    #[serde(default)]
+    pub log: Vec<bool>,
     /// Each axis' unit, when the key is a scenario key with one (else empty).
     #[serde(default)]
     pub units: Vec<String>,
@@ -77,6 +80,7 @@ impl Meta {
                 .collect(),
             dims: sweep.dims.clone(),
             replicates: sweep.axes.iter().map(|a| a.replicates).collect(),
+            log: sweep.axes.iter().map(|a| a.log).collect(),
             units: sweep.axes.iter().map(|a| unit(&a.key)).collect(),
             columns,
             compute: format!("{:?}", sweep.compute).to_lowercase(),
