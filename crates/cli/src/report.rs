@@ -114,5 +114,5 @@ impl Report {
 /// The page's style: one readable column, tables that scroll rather than overflow.
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1050px;margin:1.5em auto;padding:0 1em;line-height:1.5}\
 table{border-collapse:collapse;margin:1em 0;display:block;overflow-x:auto;max-width:100%}\
-td,th{border:1px solid #bbb;padding:3px 8px;text-align:right;white-space:nowrap}th{background:#eee}\
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;white-space:nowrap;font-size:0.92em}th{background:#eee}\
 img{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 .2em;border-radius:3px}";

@@ -188,3 +188,44 @@ fn item_1_analyze_with_fewer_than_six_exponents_prints_and_draws_that_many_chann
         assert_eq!(history.lines().next().unwrap().split(',').count(), k + 1);
     }
 }
+
+#[test]
+fn item_13_the_channel_figure_scales_the_comparison_not_the_first_seconds() {
+    let dir = common::scratch("analyze-scale");
+    let out = run(&["analyze", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.join("channels.svg")).unwrap();
+    let texts: Vec<String> = svg
+        .split("<text")
+        .skip(1)
+        .map(|p| {
+            p.split('>')
+                .nth(1)
+                .unwrap_or("")
+                .split('<')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        })
+        .collect();
+    let title = texts[..2].join(" ");
+    assert!(title.contains("y scaled from 12 s"), "{title}");
+    // The φ and θ panels reached 7 1/s in the first second, flattening 0.107 against
+    // 0.186: no y tick reaches 2 now (the x ticks are multiples of 5).
+    for big in ["2", "4", "6"] {
+        assert!(
+            !texts.iter().any(|t| t == big),
+            "a y scale reaches {big}: {texts:?}"
+        );
+    }
+    // The final values stay legible in the legend.
+    assert!(
+        texts.iter().any(|t| t.contains("→ 0.1074"))
+            && texts.iter().any(|t| t.contains("→ 0.1859"))
+    );
+}

@@ -90,6 +90,8 @@ window.addEventListener('load', () => {
     images: imgs.length,
     loaded: imgs.filter(i => i.complete && i.naturalWidth > 0).length,
     overflow: document.documentElement.scrollWidth > window.innerWidth + 1,
+    scrolling: [...document.querySelectorAll('table')]
+      .filter(t => t.scrollWidth > t.clientWidth + 1).length,
     text: document.body.innerText,
   };
   const pre = document.createElement('pre');
@@ -111,8 +113,35 @@ window.addEventListener('load', () => {
             r["overflow"], false,
             "{width}px: the page overflows sideways"
         );
+        // Issue 29, item 13: on a desktop window every table fits (none scrolls sideways,
+        // hiding columns from a screenshot); on a phone wide ones may scroll.
+        if width >= 1280 {
+            assert_eq!(r["scrolling"], 0, "{width}px: a table scrolls sideways");
+        }
         let text = r["text"].as_str().unwrap();
         assert!(text.contains("Table 3"), "{width}px: no report text");
+        assert!(
+            !text.contains(". channel exponents"),
+            "a sentence starts in lower case"
+        );
+        assert!(
+            text.contains("not flown: R = 0.165 m") || text.contains("Not flown — R = 0.165 m")
+        );
+        let retrim = text
+            .split("vertical 6 m/s, re-trimmed to ")
+            .nth(1)
+            .unwrap_or("");
+        let rpm: f64 = retrim
+            .split(" rpm")
+            .next()
+            .unwrap_or("")
+            .parse()
+            .unwrap_or(0.0);
+        assert!(
+            rpm > 10_000.0,
+            "the re-trimmed case's rotor speed: `{}`",
+            &retrim[..retrim.len().min(30)]
+        );
         // The paper it reproduces and the command that made it.
         assert!(text.contains("Quantitative Stability Analysis of an Unmanned Tethered Quadrotor"));
         assert!(text.contains("tetherlyap reproduce --quick"));

@@ -67,6 +67,8 @@ pub struct Case {
     pub figure: Figure,
     /// Human label.
     pub label: String,
+    /// The label in a table or legend beside its group (`T = 15 N`, `R = 0.226 m`).
+    pub short: String,
     /// The swept value (tension N, rpm, radius m, wind m/s), if any.
     pub value: f64,
     /// The scenario, or why the paper's setting cannot be flown in our model.
@@ -129,6 +131,7 @@ pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
         id: "case1".into(),
         figure: Figure::TakeoffLanding,
         label: "Case 1: takeoff 0 → 10,800 rpm, hover at 100 m, landing".into(),
+        short: "Case 1".into(),
         value: 0.0,
         scenario: Ok(base.clone()),
     });
@@ -154,6 +157,7 @@ values = [{}]"#,
             id: format!("tension_{t}"),
             figure: Figure::Tension,
             label: format!("Fig. 12: constant cable tension {t} N, hover at 100 m (re-trimmed)"),
+            short: format!("T = {t} N"),
             value: t,
             scenario,
         });
@@ -180,6 +184,7 @@ values = [{}]"#,
             id: format!("yaw_{w}"),
             figure: Figure::Yaw,
             label: format!("Case 2: Ω2 = Ω4 = 10,800 rpm, Ω1 = Ω3 = {w} rpm"),
+            short: format!("Ω1 = Ω3 = {w} rpm"),
             value: w,
             scenario: point(&sweep, &compute, i).map_err(|e| case_error(e, CaseError::Trim)),
         });
@@ -202,6 +207,7 @@ values = [{}]"#,
             id: format!("radius_{r}"),
             figure: Figure::Radius,
             label: format!("Case 3: R = {r} m at 10,800 rpm"),
+            short: format!("R = {r} m"),
             value: r,
             scenario,
         });
@@ -241,17 +247,20 @@ values = [{}]"#,
             } else {
                 "vertical"
             };
+            // The re-trimmed case says its rotor speed.
+            let speed = match (&scenario, retrim) {
+                (Ok(s), true) => match s.model.schedule.rows().first() {
+                    Some((_, rpm)) => format!("re-trimmed to {:.1} rpm", rpm[0]),
+                    None => "re-trimmed".into(),
+                },
+                (Err(_), true) => "re-trimmed (no trim)".into(),
+                (_, false) => "10,800 rpm".into(),
+            };
             cases.push(Case {
                 id: format!("wind_{kind}_{v}{}", if retrim { "_retrim" } else { "" }),
                 figure: fig,
-                label: format!(
-                    "Case 4: {kind} wind {v} m/s{}",
-                    if retrim {
-                        ", rotor speed re-trimmed"
-                    } else {
-                        ", 10,800 rpm"
-                    }
-                ),
+                label: format!("Case 4: {kind} wind {v} m/s, {speed}"),
+                short: format!("{kind} {v} m/s, {speed}"),
                 value: v,
                 scenario,
             });

@@ -83,8 +83,28 @@ fn write_history(path: &Path, w: &WindowResult) -> Result<()> {
 }
 
 /// The paper-style figure: one panel per channel (x … ψ), the running channel exponent of
-/// each window against the time since that window's start.
+/// each window against the time since that window's start. The y scales are those of the
+/// second half of the shortest window on (the title says from when): the identity frame's
+/// first seconds swing to several per second and would flatten the comparison of the
+/// final values (0.107 against 0.186 could not be read on a scale to 7).
 pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Result<()> {
+    let shortest = windows
+        .iter()
+        .filter_map(|w| w.channel_spectrum().map(|s| s.time))
+        .fold(f64::INFINITY, f64::min);
+    let cut = if shortest.is_finite() {
+        (0.5 * shortest).round()
+    } else {
+        0.0
+    };
+    let title = if cut > 0.0 {
+        format!(
+            "{title} (y scaled from {} s, half the shortest window: the earlier transient runs off the scale)",
+            crate::human::num(cut)
+        )
+    } else {
+        title.to_string()
+    };
     let names = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
     // With fewer exponents than channels (`--exponents K`, K < 6) only K channels exist.
     let count = windows
@@ -122,9 +142,10 @@ pub fn channel_figure(path: &Path, title: &str, windows: &[&WindowResult]) -> Re
     write_figure(
         path,
         &Figure {
-            title,
+            title: &title,
             x_label: "time since the window's start (s)",
             log_x: false,
+            y_from: (cut > 0.0).then_some(cut),
             categories: Vec::new(),
             panels,
         },

@@ -117,6 +117,7 @@ pub fn write_flight_picture(
             title: &format!("{title}: side view, winch at 0{cable_note}"),
             x_label: "horizontal distance from the winch (m)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels: vec![Panel {
                 y_label: "height (m)".into(),
@@ -137,6 +138,7 @@ pub fn write_flight_picture(
             title: &format!("{title}: from above, winch at (0, 0){cable_note}"),
             x_label: "x, east (m)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels: vec![Panel {
                 y_label: "y, north (m)".into(),

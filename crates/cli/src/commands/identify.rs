@@ -262,6 +262,7 @@ fn run_rotor(a: &RotorArgs) -> Result<()> {
                 },
                 x_label: "rotor speed (rpm)",
                 log_x: false,
+                y_from: None,
                 categories: Vec::new(),
                 panels: std::iter::once(Panel {
                     y_label: "thrust residual (N)".into(),

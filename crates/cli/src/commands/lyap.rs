@@ -486,6 +486,7 @@ fn plot_history(path: &Path, sys: &LoadedSystem, s: &Spectrum) -> Result<()> {
             ),
             x_label,
             log_x: true,
+            y_from: None,
             categories: Vec::new(),
             panels,
         },

@@ -149,6 +149,7 @@ fn plot(path: &Path, title: &str, traj: &Trajectory) -> Result<()> {
             title,
             x_label: "time (s)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels,
         },

@@ -266,3 +266,69 @@ mod tests {
         );
     }
 }
+
+/// A polyline cut to the band `y0 ≤ y ≤ y1`: the pieces inside, each ending where the line
+/// crosses the band's edge (linear between the points).
+pub(super) fn clip_line(xy: &[(f64, f64)], y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
+    let inside = |y: f64| (y0..=y1).contains(&y);
+    // Where the segment from a to b meets the edge y (a fraction of the way).
+    let cross = |a: (f64, f64), b: (f64, f64), y: f64| {
+        let f = (y - a.1) / (b.1 - a.1);
+        (a.0 + f * (b.0 - a.0), y)
+    };
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for (i, &p) in xy.iter().enumerate() {
+        let prev = i.checked_sub(1).map(|j| xy[j]);
+        match (prev, inside(p.1)) {
+            (None, true) => current.push(p),
+            (None, false) => {}
+            (Some(a), true) => {
+                if !inside(a.1) {
+                    // Entering: from the edge it came through.
+                    let edge = if a.1 > y1 { y1 } else { y0 };
+                    current.push(cross(a, p, edge));
+                }
+                current.push(p);
+            }
+            (Some(a), false) => {
+                if inside(a.1) {
+                    let edge = if p.1 > y1 { y1 } else { y0 };
+                    current.push(cross(a, p, edge));
+                    pieces.push(std::mem::take(&mut current));
+                } else if (a.1 > y1) != (p.1 > y1) {
+                    // Straight across the band between two points.
+                    let (e1, e2) = if a.1 > y1 { (y1, y0) } else { (y0, y1) };
+                    pieces.push(vec![cross(a, p, e1), cross(a, p, e2)]);
+                }
+            }
+        }
+    }
+    if !current.is_empty() {
+        pieces.push(current);
+    }
+    pieces.retain(|p| !p.is_empty());
+    pieces
+}
+
+#[cfg(test)]
+mod clip_tests {
+    use super::clip_line;
+
+    #[test]
+    fn item_13_a_line_leaving_the_scale_is_cut_at_its_edge() {
+        // Down from 7 (off the top) to 0.1, out below and back.
+        let xy = [(0.0, 7.0), (1.0, 0.4), (2.0, 0.2), (3.0, -1.0), (4.0, 0.1)];
+        let p = clip_line(&xy, 0.0, 0.5);
+        assert_eq!(p.len(), 2, "{p:?}");
+        // Enters through the top at y = 0.5 between x = 0 and 1.
+        assert!((p[0][0].1 - 0.5).abs() < 1e-12 && p[0][0].0 > 0.9 && p[0][0].0 < 1.0);
+        assert_eq!(p[0].last().unwrap().1, 0.0);
+        assert_eq!(*p[1].last().unwrap(), (4.0, 0.1));
+        // Wholly inside: one piece, the line itself; wholly outside: none.
+        assert_eq!(clip_line(&xy[1..3], 0.0, 0.5), vec![xy[1..3].to_vec()]);
+        assert!(clip_line(&[(0.0, 5.0), (1.0, 6.0)], 0.0, 0.5).is_empty());
+        // Straight across between two points.
+        assert_eq!(clip_line(&[(0.0, 2.0), (1.0, -2.0)], -1.0, 1.0).len(), 1);
+    }
+}

@@ -66,6 +66,9 @@ pub struct Figure<'a> {
     pub x_label: &'a str,
     /// Logarithmic x axis (positive x only).
     pub log_x: bool,
+    /// The y ranges are those of the points from this x on (`None`: all points): an early
+    /// transient that would flatten the rest runs off the scale (say so in the title).
+    pub y_from: Option<f64>,
     /// Category names of a category x axis: point x = 1, 2, … is the first, second, …
     /// category (series side by side within it); empty for a numeric axis.
     pub categories: Vec<String>,
@@ -279,7 +282,7 @@ where
     let categories = &fig.categories;
     for (i, (panel, area)) in fig.panels.iter().zip(areas.iter()).enumerate() {
         let last = i + 1 == fig.panels.len();
-        let ((y0, y1), _clipped) = y_range(panel, fig.log_x, x0);
+        let ((y0, y1), _clipped) = y_range(panel, fig.log_x, fig.y_from.unwrap_or(x0).max(x0));
         // The legend's height as a share of the plotting area (rows of 14 px text).
         let plot_px = area.dim_in_pixel().1 as f64 - if last { 74.0 } else { 50.0 };
         let legend_h = ((entries(panel) as f64 * 19.0 + 14.0) / plot_px.max(40.0)).min(1.0);
@@ -368,6 +371,40 @@ where
                     let (inside, outside): (Vec<_>, Vec<_>) =
                         pts.iter().partition(|(_, (_, y))| *y >= y0 && *y <= y1);
                     let xy: Vec<(f64, f64)> = pts.iter().map(|(_, p)| *p).collect();
+                    // A line is cut where it leaves the scale (not pressed flat on the frame).
+                    let mut pieces = layout::clip_line(&xy, y0, y1);
+                    let first = if pieces.is_empty() {
+                        Vec::new()
+                    } else {
+                        pieces.remove(0)
+                    };
+                    macro_rules! line {
+                        ($xy:expr) => {
+                            match style {
+                                Dash::Solid => {
+                                    chart.draw_series(LineSeries::new($xy, color.stroke_width(2)))
+                                }
+                                Dash::Dashed => chart.draw_series(DashedLineSeries::new(
+                                    $xy,
+                                    9,
+                                    5,
+                                    color.stroke_width(2),
+                                )),
+                                Dash::Dotted => chart.draw_series(DashedLineSeries::new(
+                                    $xy,
+                                    2,
+                                    4,
+                                    color.stroke_width(2),
+                                )),
+                            }
+                        };
+                    }
+                    // The pieces after the first, then the first (which carries the legend).
+                    if !s.markers {
+                        for piece in pieces {
+                            line!(piece).map_err(err)?;
+                        }
+                    }
                     let drawn = if s.markers {
                         let fill = if s.hollow {
                             color.stroke_width(2)
@@ -376,23 +413,7 @@ where
                         };
                         chart.draw_series(inside.iter().map(|(_, p)| Circle::new(*p, 4, fill)))
                     } else {
-                        match style {
-                            Dash::Solid => {
-                                chart.draw_series(LineSeries::new(xy, color.stroke_width(2)))
-                            }
-                            Dash::Dashed => chart.draw_series(DashedLineSeries::new(
-                                xy,
-                                9,
-                                5,
-                                color.stroke_width(2),
-                            )),
-                            Dash::Dotted => chart.draw_series(DashedLineSeries::new(
-                                xy,
-                                2,
-                                4,
-                                color.stroke_width(2),
-                            )),
-                        }
+                        line!(first)
                     };
                     let label = match same[k] {
                         Some(j) => {
@@ -429,7 +450,9 @@ where
                         })
                     });
                     chart.draw_series(bars).map_err(err)?;
-                    for (_, (x, y)) in &outside {
+                    // A line leaving the scale (an early transient) is clipped by the
+                    // frame; markers beyond it are drawn at its edge with their value.
+                    for (_, (x, y)) in outside.iter().filter(|_| s.markers) {
                         let at = if *y > y1 { y1 } else { y0 };
                         chart
                             .draw_series(std::iter::once(TriangleMarker::new(
@@ -530,6 +553,7 @@ mod tests {
             title: "categories",
             x_label: "channel",
             log_x: false,
+            y_from: None,
             categories: ["x", "y", "z", "φ", "θ", "ψ"].map(String::from).to_vec(),
             panels: vec![Panel {
                 y_label: "λ (1/s)".into(),

@@ -48,6 +48,7 @@ pub(super) fn write_outputs(
             title: &format!("Logged responses: {name}"),
             x_label: "time (s)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels: vec![
                 Panel {
@@ -120,6 +121,7 @@ pub(super) fn write_outputs(
             title: &format!("Rosenstein divergence per phase: {name}"),
             x_label: "time along the divergence, k·dt (s)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels,
         },
@@ -150,6 +152,7 @@ pub(super) fn write_outputs(
             title: &format!("Standard deviation per phase: {name}"),
             x_label: "phase",
             log_x: false,
+            y_from: None,
             categories: phases.iter().map(|p| p.name.clone()).collect(),
             panels: vec![
                 std_panel(0..3, "position std (m)"),

@@ -37,6 +37,7 @@ pub(super) fn run(
                 ),
                 x_label: "exponent",
                 log_x: false,
+                y_from: None,
                 categories: (1..=exponents.len()).map(|i| format!("λ{i}")).collect(),
                 panels: vec![Panel {
                     y_label: "exponent (1/s)".into(),

@@ -450,6 +450,7 @@ fn plot_divergence(
             ),
             x_label: "time along the divergence, k·dt (s)",
             log_x: false,
+            y_from: None,
             categories: Vec::new(),
             panels: vec![Panel {
                 y_label: "⟨ln d⟩".into(),

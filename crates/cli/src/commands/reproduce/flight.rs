@@ -28,18 +28,27 @@ fn cell(v: Option<f64>) -> String {
 /// (60–90 s) analysed; adds its table and returns the verdict.
 fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Result<String> {
     let sweep = flight_claims::yaw_sweep(settings).map_err(|e| anyhow!("yaw sweep: {e}"))?;
-    let mut rows = Vec::new();
-    for p in &sweep.points {
-        let mut row = vec![format!("{}", p.psi)];
-        row.extend(p.model.iter().map(|v| format!("{v:.4}")));
-        row.extend(p.std.iter().map(|v| format!("{v:.4}")));
-        rows.push(row);
-    }
-    let mut head = vec!["ψ (rad)".to_string()];
-    head.extend(LABELS.iter().map(|l| format!("model λ_{l}")));
-    head.extend(LABELS.iter().map(|l| format!("std {l}")));
-    r.push(Block::Para("Test 2 as a sweep: the same flight turning to ψ = 0, 0.5, 1.0 and 1.5 rad at 46–55 s; the hover after the turn (60–90 s), model channel exponents (1/s) and standard deviations of the sensor log (m, rad):".into()));
-    r.push(Block::Table(head, rows));
+    // Two tables of seven columns, not one of thirteen: each fits the page.
+    let table = |values: &dyn Fn(&flight_claims::YawPoint) -> [f64; 6], unit: &str| {
+        let rows = sweep
+            .points
+            .iter()
+            .map(|p| {
+                let mut row = vec![format!("{}", p.psi)];
+                row.extend(values(p).iter().map(|v| format!("{v:.4}")));
+                row
+            })
+            .collect();
+        let mut head = vec!["ψ (rad)".to_string()];
+        head.extend(LABELS.iter().map(|l| format!("{l} ({unit})")));
+        Block::Table(head, rows)
+    };
+    r.push(Block::Para("Test 2 as a sweep: the same flight turning to ψ = 0, 0.5, 1.0 and 1.5 rad at 46–55 s; the hover after the turn (60–90 s). The model's channel exponents:".into()));
+    r.push(table(&|p| p.model, "1/s"));
+    r.push(Block::Para(
+        "The standard deviations of the sensor log (x, y, z in m; φ, θ, ψ in rad):".into(),
+    ));
+    r.push(table(&|p| p.std, "std"));
     *out = json!(sweep.points);
     let (m_fall, s_fall) = (sweep.model_falls, sweep.std_falls);
     let conclusion = match sweep.verdict {
@@ -182,6 +191,7 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 title: "Flight test (paper-flight): model against data per channel and phase",
                 x_label: "channel",
                 log_x: false,
+                y_from: None,
                 categories: LABELS.iter().map(|l| l.to_string()).collect(),
                 panels: vec![
                     panel("model λ (1/s)", &|p, c| p.model.map(|m| m[c])),

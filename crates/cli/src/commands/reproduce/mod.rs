@@ -47,19 +47,24 @@ fn figure_of(dir: &Path, stem: &str, title: &str, results: &[&CaseResult]) -> Re
         .iter()
         .filter_map(|r| {
             let mut w = main_window(r)?.clone();
-            w.name = r
-                .case
-                .label
-                .split(": ")
-                .last()
-                .unwrap_or(&r.case.label)
-                .to_string();
+            w.name = r.case.short.clone();
             Some(w)
         })
         .collect();
+    // A case that did not fly is not drawn: the figure says so.
+    let missing: Vec<&str> = results
+        .iter()
+        .filter(|r| main_window(r).is_none())
+        .map(|r| r.case.short.as_str())
+        .collect();
+    let title = if missing.is_empty() {
+        title.to_string()
+    } else {
+        format!("{title}; not flown: {}", missing.join(", "))
+    };
     let refs: Vec<&WindowResult> = windows.iter().collect();
     for ext in ["svg", "png"] {
-        channel_figure(&dir.join(format!("{stem}.{ext}")), title, &refs)?;
+        channel_figure(&dir.join(format!("{stem}.{ext}")), &title, &refs)?;
     }
     Ok(())
 }
@@ -141,6 +146,7 @@ fn tension_figure(dir: &Path, results: &[&CaseResult]) -> Result<()> {
         title: "Fig. 12 analogue: hover at 100 m against the cable tension",
         x_label: "cable tension at the drone (N)",
         log_x: false,
+        y_from: None,
         categories: Vec::new(),
         panels,
     };

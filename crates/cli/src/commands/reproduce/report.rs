@@ -33,18 +33,15 @@ fn channel_rows(results: &[&CaseResult]) -> Vec<Vec<String>> {
     results
         .iter()
         .map(|r| {
-            let mut row = vec![r.case.label.clone()];
+            let mut row = vec![r.case.short.clone()];
             match main_window(r) {
                 Some(w) => {
                     let s = w.spectrum.as_ref().unwrap();
                     row.extend(spectrum_cells(s));
                 }
                 None => {
-                    let why = match &r.analysis {
-                        Err(e) => e.to_string(),
-                        Ok(_) => "no airborne window".into(),
-                    };
-                    row.push(format!("not flown: {why}"));
+                    // The reason goes below the table (a sentence would widen it).
+                    row.push("not flown*".into());
                     row.extend(std::iter::repeat_n(String::new(), 8));
                 }
             }
@@ -63,6 +60,14 @@ fn channel_header() -> Vec<String> {
         .map(|s| s.to_string()),
     );
     h
+}
+
+/// A note as a sentence of its own: its first letter a capital.
+fn sentence(note: &str) -> String {
+    let mut c = note.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
 }
 
 /// A verdict in words; an inconclusive one says why.
@@ -94,6 +99,27 @@ fn case_section(
         r.push(Block::Para(t.into()));
     }
     r.push(Block::Table(channel_header(), channel_rows(cases)));
+    let not_flown: Vec<String> = cases
+        .iter()
+        .filter(|c| main_window(c).is_none())
+        .map(|c| {
+            let why = match &c.analysis {
+                Err(e) => e.to_string(),
+                Ok(_) => "no airborne window".into(),
+            };
+            // The reason often names the case already.
+            match why.strip_prefix(&format!("{}: ", c.case.short)) {
+                Some(rest) => format!("{}: {rest}", c.case.short),
+                None => format!("{}: {why}", c.case.short),
+            }
+        })
+        .collect();
+    if !not_flown.is_empty() {
+        r.push(Block::Para(format!(
+            "\\* Not flown — {}.",
+            not_flown.join("; ")
+        )));
+    }
     for (stem, caption) in figures {
         r.push(Block::Figure(stem.to_string(), caption.to_string()));
     }
@@ -168,7 +194,8 @@ pub(super) fn build_report(
         results.len()
     )));
     r.push(Block::Para(format!(
-        "How to read the numbers: every exponent here is a finite-time exponent of one window, computed from the identity tangent frame with no transient, so that the paper's per-channel numbers can be formed. {CHANNEL_NOTE}. Convergence: the table columns 'max s.e.' give the largest batch-means standard error of the window; a finite window of length T also carries a bias of order k ln(T)/T wherever the linearisation has Jordan chains (positions and attitude of an open-loop vehicle grow polynomially, not exponentially), which is what most positive numbers below are."
+        "How to read the numbers: every exponent here is a finite-time exponent of one window, computed from the identity tangent frame with no transient, so that the paper's per-channel numbers can be formed. {}. Convergence: the table columns 'max s.e.' give the largest batch-means standard error of the window; a finite window of length T also carries a bias of order k ln(T)/T wherever the linearisation has Jordan chains (positions and attitude of an open-loop vehicle grow polynomially, not exponentially), which is what most positive numbers below are.",
+        sentence(CHANNEL_NOTE)
     )));
 
     r.push(Block::Heading(

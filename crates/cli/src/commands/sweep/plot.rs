@@ -285,6 +285,7 @@ pub fn plot(
                     title: &title,
                     x_label: &name(k),
                     log_x,
+                    y_from: None,
                     categories: if numeric.is_some() {
                         Vec::new()
                     } else {
