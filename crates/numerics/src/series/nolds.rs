@@ -3,7 +3,7 @@
 //! where the autocorrelation falls below `1 − 1/e` of its peak, both from one FFT of the
 //! series zero-padded to `2n − 1` (without removing the mean, as nolds does), and the
 //! divergence fitted over the whole curve from `fit_offset`. The neighbour search and the
-//! curve are [`rosenstein`]'s.
+//! curve are [`super::rosenstein`]'s.
 
 use super::SeriesError;
 use super::cancel::Cancel;
