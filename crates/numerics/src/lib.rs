@@ -55,6 +55,7 @@
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
 
+pub mod clv;
 pub mod engine;
 pub mod error;
 pub mod expr;
@@ -69,6 +70,7 @@ pub mod sparse;
 pub mod system;
 pub mod system_file;
 
+pub use clv::{Clv, ClvConfig, ClvFailure, flow_clv, map_clv};
 pub use engine::{
     Failure, FrameUsed, InitialFrame, MaxExponent, Observer, Spectrum, SpectrumConfig, Tangents,
     Window, WindowsFailure, flow_max_exponent, flow_spectrum, flow_windows, map_max_exponent,

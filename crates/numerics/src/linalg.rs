@@ -76,10 +76,18 @@ impl Householder {
         // which the compiler unrolls (the arithmetic, and so every bit, is the same).
         let (q, beta) = (&mut self.q, &mut self.beta);
         match (self.n, self.k) {
-            (3, 3) => factor_into(3, 3, q, beta, a, r_diag),
-            (4, 4) => factor_into(4, 4, q, beta, a, r_diag),
-            (n, k) => factor_into(n, k, q, beta, a, r_diag),
+            (3, 3) => factor_into(3, 3, q, beta, a, r_diag, None),
+            (4, 4) => factor_into(4, 4, q, beta, a, r_diag, None),
+            (n, k) => factor_into(n, k, q, beta, a, r_diag, None),
         }
+    }
+
+    /// [`Householder::factor`] that also writes the whole upper triangle of `R` (with the
+    /// same positive diagonal) into `r_packed`, packed by columns: `R_ij` (`i ≤ j`) at
+    /// `j (j + 1) / 2 + i`, `k (k + 1) / 2` numbers.
+    pub fn factor_full(&mut self, a: &mut [f64], r_diag: &mut [f64], r_packed: &mut [f64]) {
+        let (n, k) = (self.n, self.k);
+        factor_into(n, k, &mut self.q, &mut self.beta, a, r_diag, Some(r_packed));
     }
 }
 
@@ -92,6 +100,7 @@ fn factor_into(
     beta: &mut [f64],
     a: &mut [f64],
     r_diag: &mut [f64],
+    mut r_packed: Option<&mut [f64]>,
 ) {
     debug_assert_eq!(a.len(), n * k);
     // Factorisation: the reflector of column j is stored in a[j*n + j .. (j+1)*n], its
@@ -128,6 +137,13 @@ fn factor_into(
             }
         }
     }
+    // R above its diagonal: column c's rows above c, before Q overwrites them.
+    if let Some(rp) = r_packed.as_deref_mut() {
+        for c in 0..k {
+            let base = c * (c + 1) / 2;
+            rp[base..base + c].copy_from_slice(&a[c * n..c * n + c]);
+        }
+    }
     // Thin Q = H_0 ... H_{k-1} [I; 0], accumulated backwards.
     q.fill(0.0);
     for j in 0..k {
@@ -148,10 +164,19 @@ fn factor_into(
         }
     }
     for j in 0..k {
+        if let Some(rp) = r_packed.as_deref_mut() {
+            rp[j * (j + 1) / 2 + j] = r_diag[j].abs();
+        }
         let qc = &q[j * n..(j + 1) * n];
         let out = &mut a[j * n..(j + 1) * n];
         if r_diag[j] < 0.0 {
             r_diag[j] = -r_diag[j];
+            if let Some(rp) = r_packed.as_deref_mut() {
+                // Q's column j flips, so does R's row j.
+                for c in j + 1..k {
+                    rp[c * (c + 1) / 2 + j] = -rp[c * (c + 1) / 2 + j];
+                }
+            }
             for (o, q) in out.iter_mut().zip(qc) {
                 *o = -q;
             }
@@ -335,6 +360,32 @@ mod tests {
             .iter()
             .map(|u| 2.0 * u - 1.0)
             .collect()
+    }
+
+    #[test]
+    fn the_full_r_reconstructs_the_matrix_with_the_same_q_and_diagonal() {
+        for &(n, k) in &[(1, 1), (3, 3), (4, 4), (5, 2), (12, 12), (20, 7), (6, 6)] {
+            let a0 = pseudo_random(n * k, (n * 17 + k) as u64);
+            let (mut a, mut b) = (a0.clone(), a0.clone());
+            let (mut d, mut d2, mut rp) = (vec![0.0; k], vec![0.0; k], vec![0.0; k * (k + 1) / 2]);
+            Householder::new(n, k).factor(&mut a, &mut d);
+            Householder::new(n, k).factor_full(&mut b, &mut d2, &mut rp);
+            assert_eq!(a, b, "the same Q");
+            assert_eq!(d, d2, "the same diagonal");
+            let q = DMatrix::from_column_slice(n, k, &b);
+            let r = DMatrix::from_fn(
+                k,
+                k,
+                |i, j| if i <= j { rp[j * (j + 1) / 2 + i] } else { 0.0 },
+            );
+            let err = (&q * &r - DMatrix::from_column_slice(n, k, &a0))
+                .abs()
+                .max();
+            assert!(err < 1e-13, "n {n} k {k}: |QR - A| = {err}");
+            for j in 0..k {
+                assert_eq!(rp[j * (j + 1) / 2 + j], d[j]);
+            }
+        }
     }
 
     #[test]

@@ -110,6 +110,15 @@ pub fn identity_frame(n: usize, k: usize) -> Vec<f64> {
 /// (SplitMix64 and Box–Muller), orthonormalised by Householder QR with a positive diagonal,
 /// which makes it Haar-distributed on the Stiefel manifold.
 pub fn random_frame(n: usize, k: usize, seed: u64) -> Vec<f64> {
+    let mut a = gaussians(n * k, seed);
+    let mut r = vec![0.0; k];
+    Householder::new(n, k).factor(&mut a, &mut r);
+    a
+}
+
+/// `count` independent standard normal numbers from `seed` (SplitMix64 and Box–Muller):
+/// the same on every machine.
+pub fn gaussians(count: usize, seed: u64) -> Vec<f64> {
     let mut state = seed;
     let mut uniform = || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -120,17 +129,15 @@ pub fn random_frame(n: usize, k: usize, seed: u64) -> Vec<f64> {
         // In (0, 1]: never 0, so the logarithm below is finite.
         ((z >> 11) as f64 + 1.0) / (1u64 << 53) as f64
     };
-    let mut a = Vec::with_capacity(n * k + 1);
-    while a.len() < n * k {
+    let mut a = Vec::with_capacity(count + 1);
+    while a.len() < count {
         let (u1, u2) = (uniform(), uniform());
         let radius = (-2.0 * u1.ln()).sqrt();
         let angle = std::f64::consts::TAU * u2;
         a.push(radius * angle.cos());
         a.push(radius * angle.sin());
     }
-    a.truncate(n * k);
-    let mut r = vec![0.0; k];
-    Householder::new(n, k).factor(&mut a, &mut r);
+    a.truncate(count);
     a
 }
 

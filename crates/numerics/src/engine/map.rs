@@ -9,7 +9,8 @@ use crate::jacobian::JacobianWorkspace;
 use crate::linalg::{Householder, ln_abs_det, tangent_product};
 use crate::system::{AsFunction, Map};
 
-struct MapState<'a, M: Map + ?Sized> {
+/// A map's state and frame iterated together (scratch sized once).
+pub(crate) struct MapState<'a, M: Map + ?Sized> {
     func: AsFunction<'a, M>,
     n: usize,
     ws: JacobianWorkspace,
@@ -19,10 +20,24 @@ struct MapState<'a, M: Map + ?Sized> {
     q_next: Vec<f64>,
 }
 
-impl<M: Map + ?Sized> MapState<'_, M> {
+impl<'a, M: Map + ?Sized> MapState<'a, M> {
+    /// Scratch for `sys` with a frame of `k` vectors.
+    pub(crate) fn new(sys: &'a M, k: usize) -> Self {
+        let n = sys.dim();
+        Self {
+            func: AsFunction(sys),
+            n,
+            ws: JacobianWorkspace::new(n),
+            jac: vec![0.0; n * n],
+            lu: vec![0.0; n * n],
+            next: vec![0.0; n],
+            q_next: vec![0.0; n * k],
+        }
+    }
+
     /// One iteration of state and frame; returns `ln |det Dg|` if asked.
     #[inline]
-    fn iterate(
+    pub(crate) fn iterate(
         &mut self,
         it: u64,
         y: &mut [f64],
@@ -72,15 +87,7 @@ pub fn map_spectrum<M: Map + ?Sized>(
     let intervals = iterations.div_ceil(tau);
     let total = (transient + iterations) as f64;
     let mut throttle = Throttle::new(total);
-    let mut st = MapState {
-        func: AsFunction(sys),
-        n,
-        ws: JacobianWorkspace::new(n),
-        jac: vec![0.0; n * n],
-        lu: vec![0.0; n * n],
-        next: vec![0.0; n],
-        q_next: vec![0.0; n * k],
-    };
+    let mut st = MapState::new(sys, k);
     let mut qr = Householder::new(n, k);
     let mut r = vec![0.0; k];
     let mut ln_r = vec![0.0; k];

@@ -6,16 +6,18 @@
 //! - [`flow_max_exponent`] / [`map_max_exponent`]: the maximal exponent by the
 //!   two-trajectory method, an independent check that uses no Jacobian.
 
-mod accumulate;
-mod flow;
+pub(crate) mod accumulate;
+pub(crate) mod flow;
 mod frame;
-mod map;
+pub(crate) mod map;
 mod two_trajectory;
 mod windows;
 
 pub use accumulate::{History, kaplan_yorke};
 pub use flow::flow_spectrum;
-pub use frame::{DEFAULT_FRAME_SEED, FrameUsed, InitialFrame, identity_frame, random_frame};
+pub use frame::{
+    DEFAULT_FRAME_SEED, FrameUsed, InitialFrame, gaussians, identity_frame, random_frame,
+};
 pub use map::map_spectrum;
 pub use two_trajectory::{flow_max_exponent, map_max_exponent};
 pub use windows::{Window, WindowsFailure, flow_windows};

@@ -1,0 +1,184 @@
+//! Angles between covariant vectors, in the coordinates of `C` (`Q` is an isometry):
+//! pairs, and the smallest principal angle between the expanding-plus-neutral subspace and
+//! the rest; their summaries and a histogram.
+
+/// Summary of an angle along the window (radians).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct AngleSummary {
+    /// Smallest value (radians).
+    pub min: f64,
+    /// Time (or iteration) of the smallest value.
+    pub at: f64,
+    /// First percentile (radians; nearest rank from below).
+    pub p01: f64,
+    /// Mean (radians).
+    pub mean: f64,
+}
+
+/// The angle between `v_i` and `v_j` (1-based, `i < j`) along the window.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PairAngle {
+    /// First vector (1-based).
+    pub i: usize,
+    /// Second vector (1-based).
+    pub j: usize,
+    /// Its summary (radians).
+    #[serde(flatten)]
+    pub summary: AngleSummary,
+}
+
+/// A histogram of an angle along the window, in degrees.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Histogram {
+    /// What it counts: `"subspace"` (the principal angle) or `"smallest pair"`.
+    pub of: &'static str,
+    /// Bin edges (degrees), `counts.len() + 1` of them.
+    pub edges_degrees: Vec<f64>,
+    /// Rows in each bin.
+    pub counts: Vec<u64>,
+}
+
+/// The angles of a CLV run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Angles {
+    /// Number `m` of expanding-plus-neutral vectors (`v_1 … v_m`).
+    pub split: usize,
+    /// The smallest principal angle between `span(v_1..v_m)` and `span(v_{m+1}..v_K)`
+    /// (`None` when `m` is 0 or `K`). With `K < n` the second space is part of the
+    /// contracting one, so the angle bounds the true one from above.
+    pub subspace: Option<AngleSummary>,
+    /// The smallest angle between any two vectors at each time, summarised.
+    pub smallest_pair: Option<AngleSummary>,
+    /// Every pair `i < j`.
+    pub pairs: Vec<PairAngle>,
+    /// Histogram of the subspace angle (or of the smallest pair angle without one).
+    pub histogram: Histogram,
+}
+
+/// Bins of the histogram: 2° wide from 0° to 90°.
+const BINS: usize = 45;
+
+/// The angle between unit vectors `u` and `w` regardless of sign, accurate when small:
+/// `2 asin(|u ∓ w| / 2)`.
+pub(crate) fn unsigned_angle(u: &[f64], w: &[f64]) -> f64 {
+    let dot: f64 = u.iter().zip(w).map(|(a, b)| a * b).sum();
+    let s = if dot < 0.0 { -1.0 } else { 1.0 };
+    let d: f64 = u
+        .iter()
+        .zip(w)
+        .map(|(a, b)| (a - s * b) * (a - s * b))
+        .sum();
+    2.0 * (d.sqrt() / 2.0).min(1.0).asin()
+}
+
+/// Summary of `values` at `times`; `None` if empty.
+pub(crate) fn summarise(values: &mut [f64], times: &[f64]) -> Option<AngleSummary> {
+    if values.is_empty() {
+        return None;
+    }
+    let (mut min, mut at) = (f64::INFINITY, f64::NAN);
+    for (&v, &t) in values.iter().zip(times) {
+        if v < min {
+            (min, at) = (v, t);
+        }
+    }
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let rank = (0.01 * (values.len() - 1) as f64).floor() as usize;
+    let (_, p01, _) = values.select_nth_unstable_by(rank, |a, b| a.total_cmp(b));
+    Some(AngleSummary {
+        min,
+        at,
+        p01: *p01,
+        mean,
+    })
+}
+
+/// A histogram of `values` (radians) in 2° bins.
+pub(crate) fn histogram(of: &'static str, values: &[f64]) -> Histogram {
+    let width = 90.0 / BINS as f64;
+    let mut counts = vec![0u64; BINS];
+    for &v in values {
+        let b = ((v.to_degrees() / width).floor().max(0.0) as usize).min(BINS - 1);
+        counts[b] += 1;
+    }
+    Histogram {
+        of,
+        edges_degrees: (0..=BINS).map(|b| b as f64 * width).collect(),
+        counts,
+    }
+}
+
+/// Scratch for the principal angle between the leading `m` coordinates and the span of
+/// the columns `m..K` of an upper-triangular `C` (packed by columns).
+pub(crate) struct Principal {
+    k: usize,
+    m: usize,
+    /// `X = T L⁻¹` (`m × (K - m)`, column-major), `T` the top rows, `L` the bottom block.
+    x: Vec<f64>,
+    /// Power iteration's vector (length `K - m`), warm from the previous time.
+    v: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Principal {
+    pub(crate) fn new(k: usize, m: usize) -> Self {
+        let p = k - m;
+        Principal {
+            k,
+            m,
+            x: vec![0.0; m * p],
+            v: vec![1.0 / (p as f64).sqrt(); p],
+            w: vec![0.0; m],
+        }
+    }
+
+    /// The smallest principal angle (radians): `atan(1 / σ_max(T L⁻¹))`, since for
+    /// `f = C_F a` the tangent of its angle to the leading coordinates is `|L a| / |T a|`.
+    pub(crate) fn angle(&mut self, c: &[f64]) -> f64 {
+        let (k, m) = (self.k, self.m);
+        let p = k - m;
+        let col = |j: usize| &c[j * (j + 1) / 2..j * (j + 1) / 2 + j + 1];
+        // X L = T, column by column: X_c = (T_c - Σ_{c' < c} X_c' L_c'c) / L_cc.
+        for cc in 0..p {
+            let cj = col(m + cc);
+            let (done, rest) = self.x.split_at_mut(cc * m);
+            let xc = &mut rest[..m];
+            xc.copy_from_slice(&cj[..m]);
+            for c2 in 0..cc {
+                let l = cj[m + c2];
+                if l != 0.0 {
+                    let x2 = &done[c2 * m..(c2 + 1) * m];
+                    xc.iter_mut().zip(x2).for_each(|(a, b)| *a -= l * b);
+                }
+            }
+            let inv = 1.0 / cj[m + cc];
+            xc.iter_mut().for_each(|a| *a *= inv);
+        }
+        // σ_max by power iteration on XᵀX.
+        let mut sigma2 = 0.0;
+        for _ in 0..500 {
+            for (r, w) in self.w.iter_mut().enumerate() {
+                *w = (0..p).map(|cc| self.x[cc * m + r] * self.v[cc]).sum();
+            }
+            for cc in 0..p {
+                self.v[cc] = self.x[cc * m..(cc + 1) * m]
+                    .iter()
+                    .zip(&self.w)
+                    .map(|(a, b)| a * b)
+                    .sum();
+            }
+            let norm = self.v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                self.v.fill(1.0 / (p as f64).sqrt());
+                return std::f64::consts::FRAC_PI_2;
+            }
+            self.v.iter_mut().for_each(|a| *a /= norm);
+            let converged = (norm - sigma2).abs() <= 1e-12 * norm;
+            sigma2 = norm;
+            if converged {
+                break;
+            }
+        }
+        (1.0 / sigma2.sqrt()).atan()
+    }
+}
