@@ -8,6 +8,7 @@
 //! | [`Henon`] | a = 1.4, b = 0.3 | 0.41922, −1.62319 (Sprott 2003, sum ln b) |
 //! | [`Logistic`] | r = 4 | ln 2 (exact) |
 //! | [`Linear`] | matrix A | real parts of the eigenvalues of A (exact) |
+//! | [`Lorenz96`] | N = 40, F = 8 | λ1 ≈ 1.7 (Karimi & Paul 2010); sum −N (exact: trace J = −N) |
 
 use crate::error::RhsError;
 use crate::scalar::Scalar;
@@ -44,6 +45,40 @@ impl Flow for Lorenz {
         d[0] = (y - x) * self.sigma;
         d[1] = x * (-z + self.rho) - y;
         d[2] = x * y - z * self.beta;
+        Ok(())
+    }
+}
+
+/// Lorenz's 1996 model, `dx_i/dt = (x_{i+1} − x_{i−2}) x_{i−1} − x_i + F`, indices
+/// periodic: `trace J = −N` everywhere, so the full spectrum sums to `−N`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lorenz96 {
+    /// Number of variables N (at least 4).
+    pub n: usize,
+    /// Forcing F.
+    pub forcing: f64,
+}
+
+impl Default for Lorenz96 {
+    fn default() -> Self {
+        Self {
+            n: 40,
+            forcing: 8.0,
+        }
+    }
+}
+
+impl Flow for Lorenz96 {
+    fn dim(&self) -> usize {
+        self.n
+    }
+    #[inline]
+    fn rhs<T: Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) -> Result<(), RhsError> {
+        let n = self.n;
+        for i in 0..n {
+            let (p, m1, m2) = (x[(i + 1) % n], x[(i + n - 1) % n], x[(i + n - 2) % n]);
+            d[i] = (p - m2) * m1 - x[i] + self.forcing;
+        }
         Ok(())
     }
 }

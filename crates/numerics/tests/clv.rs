@@ -2,7 +2,7 @@
 //! direction, the covariance property by an independent integrator, and hostile input.
 
 use tetherlyap_numerics::clv::ClvConfig;
-use tetherlyap_numerics::reference_systems::{Henon, Linear, Lorenz};
+use tetherlyap_numerics::reference_systems::{Henon, Linear, Lorenz, Lorenz96};
 use tetherlyap_numerics::{
     Flow, IntegratorConfig, Map, NumericalError, RhsError, Scalar, SpectrumConfig, flow_clv,
     map_clv,
@@ -406,4 +406,36 @@ fn a_map_that_blows_up_before_the_window_keeps_nothing() {
     let e = map_clv(&Doubling, 0, &[1.0], &cfg, &mut ()).unwrap_err();
     assert!(matches!(e.error, NumericalError::Escaped { .. }), "{e}");
     assert!(e.partial.is_none());
+}
+
+#[test]
+fn lorenz96_covariant_exponents_sum_to_minus_n() {
+    // trace J = −N everywhere, so every volume shrinks like e^{−N t}: the covariant
+    // exponents of a long window sum to −N up to the log of the edges' volumes over T.
+    let sys = Lorenz96 {
+        n: 10,
+        forcing: 8.0,
+    };
+    let mut x0 = vec![8.0; 10];
+    x0[0] += 0.01;
+    let cfg = config(40.0, 400.0, 0.05);
+    let clv = flow_clv(
+        &sys,
+        0.0,
+        &x0,
+        &cfg,
+        &IntegratorConfig::Rk4 { dt: 0.01 },
+        &mut (),
+    )
+    .unwrap();
+    let sum: f64 = clv.exponents.iter().sum();
+    assert!((sum + 10.0).abs() < 0.05, "{sum} {:?}", clv.exponents);
+    let gs: f64 = clv.gram_schmidt.iter().sum();
+    // RK4 at dt = 0.01 misses the volume contraction by 6.5e-6.
+    assert!((gs + 10.0).abs() < 1e-4, "Gram–Schmidt sum {gs}");
+    assert!(
+        clv.exponents[0] > 0.5,
+        "chaotic at F = 8: {:?}",
+        clv.exponents
+    );
 }

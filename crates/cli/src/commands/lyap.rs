@@ -51,7 +51,7 @@ impl FrameKind {
 /// Arguments of `lyap`.
 #[derive(Debug, Args)]
 pub struct LyapArgs {
-    /// Built-in system (lorenz, rossler, henon, logistic) or a TOML file of equations.
+    /// Built-in system (lorenz, rossler, lorenz96, henon, logistic) or a TOML file of equations.
     pub system: String,
     /// Override a parameter, e.g. --set rho=30 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_set)]
@@ -120,6 +120,17 @@ pub struct LyapArgs {
     /// Plot the running estimates (.svg or .png).
     #[arg(long, value_name = "FILE.svg|.png")]
     pub plot: Option<PathBuf>,
+    /// Also compute the covariant Lyapunov vectors (Ginelli) along the window and write
+    /// one row per QR time: t, the state, then v<i>_<var> for each vector.
+    #[arg(long, value_name = "FILE.csv")]
+    pub clv: Option<PathBuf>,
+    /// Forward span of the CLVs: the frame starts this long before the window, inside
+    /// the transient (default: half the transient).
+    #[arg(long, value_name = "T", requires = "clv")]
+    pub clv_forward: Option<f64>,
+    /// Backward span of the CLVs after the window (default: the forward span).
+    #[arg(long, value_name = "T", requires = "clv")]
+    pub clv_backward: Option<f64>,
 }
 
 struct Plan {
@@ -278,6 +289,9 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
     if let Some(path) = &a.plot {
         check_file(path, &["svg", "png"], "--plot")?;
     }
+    if let Some(path) = &a.clv {
+        check_file(path, &["csv"], "--clv")?;
+    }
     let mut progress = Progress::new(&format!("lyap {}", sys.name), quiet || a.json);
     let start = Instant::now();
     let outcome = spectrum(&sys, &p, &mut progress);
@@ -298,6 +312,19 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         None
     };
     let wall_s = start.elapsed().as_secs_f64();
+    let clv_start = Instant::now();
+    let clv = match (&a.clv, &failure) {
+        (Some(path), None) => {
+            let cfg = super::lyap_clv::config(&p.cfg, a.clv_forward, a.clv_backward);
+            let mut progress = Progress::new(&format!("clv {}", sys.name), quiet || a.json);
+            let outcome = super::lyap_clv::run(&sys, &cfg, &p.integ, &p.x0, &mut progress);
+            progress.finish();
+            let (c, err) = outcome?;
+            super::lyap_clv::write_csv(path, &sys, &c)?;
+            Some((c, err, path.clone(), clv_start.elapsed().as_secs_f64()))
+        }
+        _ => None,
+    };
     if let Some(path) = &a.history {
         write_history(path, &spec)?;
     }
@@ -330,6 +357,17 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         if let Some(m) = &check {
             v["two_trajectory"] = json!({"value": m.value, "stderr": m.stderr});
         }
+        if let Some((c, err, _, secs)) = &clv {
+            let mut r = super::lyap_clv::json(c);
+            r["wall_s"] = json!(secs);
+            if let Some(e) = err {
+                r["error"] = json!(e.to_string());
+                if let Some((t, _)) = e.time_and_state() {
+                    r["error_t"] = json!(t);
+                }
+            }
+            v["clv"] = r;
+        }
         if let Some(e) = &failure {
             v["error"] = json!(e.to_string());
             if let Some((t, state)) = e.time_and_state() {
@@ -340,6 +378,15 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         println!("{}", crate::json_out::versioned(v));
     } else {
         print_table(&sys, &p, &spec, check.as_ref(), wall_s);
+        if let Some((c, _, path, _)) = &clv {
+            super::lyap_clv::print(&sys, c, path);
+        }
+    }
+    if let Some((c, Some(e), _, _)) = clv {
+        return Err(anyhow::Error::new(e).context(format!(
+            "the covariant vectors of {} stopped; the vectors over [{}, {}] (backward span {}) are written",
+            sys.name, c.window[0], c.window[1], c.backward_span
+        )));
     }
     match failure {
         None => Ok(()),

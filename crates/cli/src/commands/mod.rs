@@ -6,6 +6,7 @@ pub mod flight_picture;
 pub mod flightlog;
 pub mod identify;
 pub mod lyap;
+pub mod lyap_clv;
 pub mod lyap_series;
 pub mod preset;
 pub mod reproduce;

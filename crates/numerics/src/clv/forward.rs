@@ -241,7 +241,7 @@ pub(crate) fn flow<S: Flow + ?Sized>(
     obs: &mut dyn Observer,
 ) -> Result<Outcome, NumericalError> {
     let (n, k) = (plan.n, plan.k);
-    let mode = cfg.spectrum.tangents.resolve(k, n);
+    let mode = tangents(cfg.spectrum.tangents, n, k);
     macro_rules! fixed {
         ($($dim:literal)*) => {
             match n {
@@ -463,6 +463,16 @@ pub(crate) fn map<M: Map + ?Sized>(
     }
     obs.progress(total, total);
     Ok((rec, None))
+}
+
+/// How the tangents are propagated: [`Tangents::Auto`] takes the Jacobian where the
+/// fixed-size path runs (a full frame of at most 12) and directional derivatives
+/// otherwise, since a CLV run needs no trace (a dense `J · Q` is `n³` a stage).
+fn tangents(asked: Tangents, n: usize, k: usize) -> Tangents {
+    match asked {
+        Tangents::Auto if n > 12 => Tangents::Directional,
+        other => other.resolve(k, n),
+    }
 }
 
 /// The check frame's seed: another than the production frame's.

@@ -7,8 +7,9 @@ mod file;
 
 pub use file::{load_file, load_text};
 
+use crate::clv::{Clv, ClvConfig, ClvFailure, flow_clv, map_clv};
 use crate::expr::{ExprSystem, SystemKind};
-use crate::reference_systems::{Henon, Logistic, Lorenz, Rossler};
+use crate::reference_systems::{Henon, Logistic, Lorenz, Lorenz96, Rossler};
 use crate::{
     Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
     flow_spectrum, map_max_exponent, map_spectrum,
@@ -90,6 +91,8 @@ pub enum Dynamics {
     Lorenz(Lorenz),
     /// Built-in Rössler flow.
     Rossler(Rossler),
+    /// Built-in Lorenz-96 flow.
+    Lorenz96(Lorenz96),
     /// Built-in Hénon map.
     Henon(Henon),
     /// Built-in logistic map.
@@ -116,7 +119,7 @@ pub struct LoadedSystem {
 }
 
 /// Names of the built-in systems.
-pub const BUILTINS: &[&str] = &["lorenz", "rossler", "henon", "logistic"];
+pub const BUILTINS: &[&str] = &["lorenz", "rossler", "lorenz96", "henon", "logistic"];
 
 fn names(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
@@ -146,6 +149,22 @@ pub fn load(spec: &str, sets: &[(String, f64)]) -> Result<LoadedSystem> {
             },
             dynamics: Dynamics::Rossler(Rossler::default()),
         },
+        "lorenz96" => {
+            let l96 = Lorenz96::default();
+            LoadedSystem {
+                name: "lorenz96".into(),
+                kind: SystemKind::Flow,
+                vars: (0..l96.n).map(|i| format!("x{i}")).collect(),
+                x0: lorenz96_x0(l96),
+                defaults: Defaults {
+                    transient: 100.0,
+                    time: 1000.0,
+                    dt: 0.01,
+                    tau: 0.1,
+                },
+                dynamics: Dynamics::Lorenz96(l96),
+            }
+        }
         "henon" => LoadedSystem {
             name: "henon".into(),
             kind: SystemKind::Map,
@@ -172,7 +191,19 @@ pub fn load(spec: &str, sets: &[(String, f64)]) -> Result<LoadedSystem> {
     for (name, value) in sets {
         set_builtin(&mut sys.dynamics, spec, name, *value)?;
     }
+    if let Dynamics::Lorenz96(l96) = sys.dynamics {
+        // N sets the dimension: the names and the initial state follow it.
+        sys.vars = (0..l96.n).map(|i| format!("x{i}")).collect();
+        sys.x0 = lorenz96_x0(l96);
+    }
     Ok(sys)
+}
+
+/// Lorenz-96's initial state: `F` everywhere, `x_0` nudged by 0.01.
+fn lorenz96_x0(l96: Lorenz96) -> Vec<f64> {
+    let mut x = vec![l96.forcing; l96.n];
+    x[0] += 0.01;
+    x
 }
 
 fn set_builtin(d: &mut Dynamics, system: &str, name: &str, v: f64) -> Result<()> {
@@ -194,6 +225,23 @@ fn set_builtin(d: &mut Dynamics, system: &str, name: &str, v: f64) -> Result<()>
                 _ => None,
             },
             "a, b, c",
+        ),
+        Dynamics::Lorenz96(s) => (
+            match name {
+                "F" => Some(&mut s.forcing),
+                "N" => {
+                    if !(v.fract() == 0.0 && (4.0..=100_000.0).contains(&v)) {
+                        return Err(SystemLoadError::Invalid {
+                            at: format!("{system} parameter N"),
+                            message: format!("N must be a whole number from 4 to 100000, got {v}"),
+                        });
+                    }
+                    s.n = v as usize;
+                    return Ok(());
+                }
+                _ => None,
+            },
+            "F, N",
         ),
         Dynamics::Henon(s) => (
             match name {
@@ -238,6 +286,7 @@ impl LoadedSystem {
         match &self.dynamics {
             Dynamics::Lorenz(s) => flow_spectrum(s, 0.0, x0, c, integ, obs),
             Dynamics::Rossler(s) => flow_spectrum(s, 0.0, x0, c, integ, obs),
+            Dynamics::Lorenz96(s) => flow_spectrum(s, 0.0, x0, c, integ, obs),
             Dynamics::Henon(s) => map_spectrum(s, 0, x0, c, obs),
             Dynamics::Logistic(s) => map_spectrum(s, 0, x0, c, obs),
             Dynamics::User(s) if self.kind == SystemKind::Flow => {
@@ -258,12 +307,34 @@ impl LoadedSystem {
         match &self.dynamics {
             Dynamics::Lorenz(s) => flow_max_exponent(s, 0.0, x0, c, integ, obs),
             Dynamics::Rossler(s) => flow_max_exponent(s, 0.0, x0, c, integ, obs),
+            Dynamics::Lorenz96(s) => flow_max_exponent(s, 0.0, x0, c, integ, obs),
             Dynamics::Henon(s) => map_max_exponent(s, 0, x0, c, obs),
             Dynamics::Logistic(s) => map_max_exponent(s, 0, x0, c, obs),
             Dynamics::User(s) if self.kind == SystemKind::Flow => {
                 flow_max_exponent(s, 0.0, x0, c, integ, obs)
             }
             Dynamics::User(s) => map_max_exponent(s, 0, x0, c, obs),
+        }
+    }
+
+    /// Covariant Lyapunov vectors from `x0` with settings `c` (`integ` for a flow).
+    pub fn clv(
+        &self,
+        c: &ClvConfig,
+        integ: &IntegratorConfig,
+        x0: &[f64],
+        obs: &mut dyn Observer,
+    ) -> std::result::Result<Clv, ClvFailure> {
+        match &self.dynamics {
+            Dynamics::Lorenz(s) => flow_clv(s, 0.0, x0, c, integ, obs),
+            Dynamics::Rossler(s) => flow_clv(s, 0.0, x0, c, integ, obs),
+            Dynamics::Lorenz96(s) => flow_clv(s, 0.0, x0, c, integ, obs),
+            Dynamics::Henon(s) => map_clv(s, 0, x0, c, obs),
+            Dynamics::Logistic(s) => map_clv(s, 0, x0, c, obs),
+            Dynamics::User(s) if self.kind == SystemKind::Flow => {
+                flow_clv(s, 0.0, x0, c, integ, obs)
+            }
+            Dynamics::User(s) => map_clv(s, 0, x0, c, obs),
         }
     }
 }
