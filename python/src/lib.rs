@@ -23,6 +23,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(series::kernel_seconds_lyap_r, m)?)?;
     m.add_function(wrap_pyfunction!(series::lyap_series, m)?)?;
     m.add_function(wrap_pyfunction!(systems::lyapunov_spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(systems::clv, m)?)?;
     m.add_function(wrap_pyfunction!(systems::max_exponent, m)?)?;
     m.add_class::<scenario::Scenario>()?;
     m.add_function(wrap_pyfunction!(scenario::simulate, m)?)?;

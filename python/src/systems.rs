@@ -6,6 +6,7 @@ use crate::interrupt::Signals;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
+use tetherlyap_numerics::clv::{Clv, ClvConfig, ClvFailure};
 use tetherlyap_numerics::expr::SystemKind;
 use tetherlyap_numerics::system_file::{LoadedSystem, load, load_text};
 use tetherlyap_numerics::{Failure, InitialFrame, IntegratorConfig, SpectrumConfig};
@@ -158,6 +159,26 @@ fn compute<T: Send>(
     ) -> Result<T, Failure>
     + Send,
 ) -> PyResult<Planned<T>> {
+    compute_with(py, system, params, run, x0, f, failure)
+}
+
+/// [`compute`] for any failure type, turned into an exception by `to_err`.
+fn compute_with<T: Send, E: Send>(
+    py: Python<'_>,
+    system: &str,
+    params: Vec<(String, f64)>,
+    run: &Run,
+    x0: Option<Vec<f64>>,
+    f: impl FnOnce(
+        &LoadedSystem,
+        &SpectrumConfig,
+        &IntegratorConfig,
+        &[f64],
+        &mut Signals,
+    ) -> Result<T, E>
+    + Send,
+    to_err: impl FnOnce(Python<'_>, E) -> PyErr,
+) -> PyResult<Planned<T>> {
     let sys = load_system(py, system, params)?;
     let (cfg, integ, x0) = plan(py, &sys, run, x0)?;
     let mut signals = Signals::default();
@@ -165,8 +186,98 @@ fn compute<T: Send>(
     if let Some(e) = signals.take() {
         return Err(e);
     }
-    let v = r.map_err(|f| failure(py, f))?;
+    let v = r.map_err(|f| to_err(py, f))?;
     Ok((sys, cfg, x0, v))
+}
+
+/// A CLV record with its rows: `t`, `states` (rows × n), `vectors` (rows × K × n, the
+/// Python side turns it to rows × n × K), `log_growth` (rows × K).
+fn clv_record<'py>(py: Python<'py>, c: &Clv) -> PyResult<Bound<'py, PyAny>> {
+    let d = pythonize(py, c).map_err(|e| plain(py, "Error", e))?;
+    let (n, k) = (c.n, c.k);
+    let rows =
+        |v: &[f64], w: usize| -> Vec<Vec<f64>> { v.chunks(w.max(1)).map(|r| r.to_vec()).collect() };
+    d.set_item("t", c.rows.t.clone())?;
+    d.set_item("states", rows(&c.rows.states, n))?;
+    let vectors: Vec<Vec<Vec<f64>>> = c
+        .rows
+        .vectors
+        .chunks(n * k)
+        .map(|r| r.chunks(n).map(|v| v.to_vec()).collect())
+        .collect();
+    d.set_item("vectors", vectors)?;
+    d.set_item("log_growth", rows(&c.rows.log_growth, k))?;
+    Ok(d)
+}
+
+/// Covariant Lyapunov vectors (Ginelli) along the window of a spectrum run.
+#[pyfunction]
+#[pyo3(signature = (system, params, x0, time, transient, dt, tau, exponents, integrator,
+    rtol, atol, forward, backward, seed, frame = "auto", frame_seed = 1))]
+#[allow(clippy::too_many_arguments)]
+pub fn clv<'py>(
+    py: Python<'py>,
+    system: &str,
+    params: Vec<(String, f64)>,
+    x0: Option<Vec<f64>>,
+    time: Option<f64>,
+    transient: Option<f64>,
+    dt: Option<f64>,
+    tau: Option<f64>,
+    exponents: Option<usize>,
+    integrator: &str,
+    rtol: f64,
+    atol: f64,
+    forward: Option<f64>,
+    backward: Option<f64>,
+    seed: u64,
+    frame: &str,
+    frame_seed: u64,
+) -> PyResult<Bound<'py, PyAny>> {
+    crate::errors::guard(py, || {
+        let run = run_settings(
+            py,
+            time,
+            transient,
+            dt,
+            tau,
+            exponents,
+            20,
+            integrator,
+            rtol,
+            atol,
+            (frame, frame_seed),
+        )?;
+        let (sys, _, x0, c) = compute_with(
+            py,
+            system,
+            params,
+            &run,
+            x0,
+            |sys, c, i, x0, obs| {
+                let cfg = ClvConfig {
+                    spectrum: c.clone(),
+                    forward,
+                    backward,
+                    vectors: true,
+                    seed,
+                    ..ClvConfig::default()
+                };
+                sys.clv(&cfg, i, x0, obs)
+            },
+            |py, f: ClvFailure| {
+                let partial = f
+                    .partial
+                    .and_then(|p| clv_record(py, &p).ok().map(|b| b.unbind()));
+                numerical(py, &f.error, partial)
+            },
+        )?;
+        let d = clv_record(py, &c)?;
+        d.set_item("system", &sys.name)?;
+        d.set_item("vars", &sys.vars)?;
+        d.set_item("x0", x0)?;
+        Ok(d)
+    })
 }
 
 /// The Lyapunov spectrum of a system by the discrete QR method.

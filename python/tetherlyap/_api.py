@@ -44,6 +44,8 @@ __all__ = [
     "lyap_e",
     "lyap_series",
     "lyapunov_spectrum",
+    "clv",
+    "Clv",
     "max_exponent",
     "simulate",
     "analyze",
@@ -88,6 +90,15 @@ class Spectrum(Record):
     """A Lyapunov spectrum: ``exponents`` (sorted, 1/time unit), ``stderr``, ``sum``,
     ``mean_trace`` (their sum must equal it), ``kaplan_yorke``, ``history.t`` and
     ``history.values`` (the running estimates), ``unsorted`` (Gram–Schmidt order)."""
+
+
+class Clv(Record):
+    """Covariant Lyapunov vectors along a window: ``t`` (N,), ``states`` (N, n),
+    ``vectors`` (N, n, K: unit columns, sign arbitrary), ``log_growth`` (N, K: Σ ln |Φ v_i|
+    from the window's start), ``exponents`` (finite-time covariant, 1/time unit),
+    ``gram_schmidt``, ``angles`` (``split``, ``subspace``, ``smallest_pair``, ``pairs``,
+    ``histogram``; radians), ``convergence`` (how far the vectors at the edges move when
+    both spans are doubled), ``forward_span``, ``backward_span``, ``window``."""
 
 
 class MaxExponent(Record):
@@ -325,6 +336,56 @@ def lyapunov_spectrum(
         float(rtol), float(atol), str(frame), count("frame_seed", frame_seed, 0),
     )
     return record(Spectrum, r)
+
+
+def clv(
+    system: Union[str, "os.PathLike[str]"],
+    params: Optional[Mapping[str, float]] = None,
+    *,
+    x0: Optional[Sequence[float]] = None,
+    time: Optional[float] = None,
+    transient: Optional[float] = None,
+    dt: Optional[float] = None,
+    tau: Optional[float] = None,
+    exponents: Optional[int] = None,
+    integrator: str = "rk4",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    forward: Optional[float] = None,
+    backward: Optional[float] = None,
+    seed: int = 7,
+    frame: str = "auto",
+    frame_seed: int = 1,
+) -> Clv:
+    """Covariant Lyapunov vectors by Ginelli's method along the window of
+    :func:`lyapunov_spectrum` (the same settings), as ``tetherlyap lyap --clv``.
+
+    Args:
+      forward: forward span, inside the transient: the frame starts this long before the
+        window (default: half the transient).
+      backward: backward span integrated after the window (default: the forward span).
+      seed: seed of the backward pass's random upper-triangular start.
+
+    Returns:
+      A :class:`Clv` with one row per QR time of the window. A failure raises
+      :class:`NumericalError` with ``.t``, ``.state`` and ``.partial`` (the vectors over
+      what finished, as a dict).
+    """
+    s, p = _system_args(system, params)
+    r = _core.clv(
+        s, p, _floats(x0, "x0"), time, transient, dt, tau, exponents, integrator,
+        float(rtol), float(atol), forward, backward, count("seed", seed, 0), str(frame),
+        count("frame_seed", frame_seed, 0),
+    )
+    vectors = np.asarray(r.pop("vectors"), dtype=np.float64)
+    n = len(r["vars"])
+    k = int(r["k"])
+    vectors = vectors.reshape(len(r["t"]), k, n).transpose(0, 2, 1)
+    out = record(Clv, r)
+    fields = dict(out._fields)
+    fields["vectors"] = np.ascontiguousarray(vectors)
+    fields["t"] = np.asarray(r["t"], dtype=np.float64)
+    return Clv(fields)
 
 
 def max_exponent(

@@ -71,6 +71,27 @@ def lyapunov_spectrum(
 ) -> Dict[str, Any]:
     """The library's Spectrum with history, system, vars, x0, time, transient, tau."""
 
+def clv(
+    system: str,
+    params: Sequence[Tuple[str, float]],
+    x0: Optional[Sequence[float]],
+    time: Optional[float],
+    transient: Optional[float],
+    dt: Optional[float],
+    tau: Optional[float],
+    exponents: Optional[int],
+    integrator: str,
+    rtol: float,
+    atol: float,
+    forward: Optional[float],
+    backward: Optional[float],
+    seed: int,
+    frame: str = "auto",
+    frame_seed: int = 1,
+) -> Dict[str, Any]:
+    """The library's Clv with t, states, vectors (rows × K × n), log_growth, system,
+    vars, x0."""
+
 def max_exponent(
     system: str,
     params: Sequence[Tuple[str, float]],

@@ -19,6 +19,7 @@ const PEERS: &[&str] = &[
     "matplotlib",
     "pandas",
     "mypy",
+    "lyapynov==1.0.1",
 ];
 
 fn ci() -> bool {
