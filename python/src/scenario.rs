@@ -7,6 +7,7 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use pythonize::pythonize;
+use tetherlyap_model::analysis::clv::{ClvSettings, flight_clv};
 use tetherlyap_model::analysis::{AnalysisError, AnalysisSettings, analyze_keeping};
 use tetherlyap_model::scenario::overrides::Override;
 use tetherlyap_model::scenario::{Scenario as Built, ScenarioError, ScenarioFile};
@@ -321,13 +322,15 @@ pub fn simulate<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'py
 
 /// The stability analysis of a scenario: spectra of the airborne flight and each phase.
 #[pyfunction]
-#[pyo3(signature = (scenario, tau = 0.1, exponents = None, tangents = "auto"))]
+#[pyo3(signature = (scenario, tau = 0.1, exponents = None, tangents = "auto", clv = false, clv_span = 3.0))]
 pub fn analyze<'py>(
     py: Python<'py>,
     scenario: &Scenario,
     tau: f64,
     exponents: Option<usize>,
     tangents: &str,
+    clv: bool,
+    clv_span: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     crate::errors::guard(py, || {
         let s = scenario.built(py)?;
@@ -340,14 +343,36 @@ pub fn analyze<'py>(
             tangents,
             ..Default::default()
         };
-        let (s, r, mut signals) = py.detach(move || {
+        let (s, r, vectors, mut signals) = py.detach(move || {
             let mut signals = Signals::default();
             let r = analyze_keeping(&s, &settings, &mut signals);
-            (s, r, signals)
+            let vectors = match (&r, clv) {
+                (Ok(a), true) => Some(flight_clv(
+                    &s,
+                    a,
+                    tau,
+                    &ClvSettings { span: clv_span },
+                    &mut signals,
+                )),
+                _ => None,
+            };
+            (s, r, vectors, signals)
         });
         if let Some(e) = signals.take() {
             return Err(e);
         }
+        let vectors = match vectors.transpose() {
+            Ok(v) => v,
+            Err(e) => {
+                return Err(match &e {
+                    AnalysisError::Lyapunov { failure, .. } => {
+                        crate::errors::numerical(py, &failure.error, None)
+                    }
+                    AnalysisError::Settings(n) => crate::errors::numerical(py, n, None),
+                    other => raise(py, "AnalysisError", other.to_string(), &[]),
+                });
+            }
+        };
         let record = |a: &tetherlyap_model::analysis::Analysis| -> PyResult<Bound<'py, PyAny>> {
             let d = pythonize(py, a).map_err(|e| plain(py, "Error", e))?;
             // Each window's convergence history (the CLI's history CSVs): `t` from the
@@ -367,6 +392,9 @@ pub fn analyze<'py>(
             }
             d.set_item("trajectory", trajectory(py, &a.trajectory, &s)?)?;
             d.set_item("scenario", &s.source_name)?;
+            if let Some(v) = &vectors {
+                d.set_item("clv", pythonize(py, v).map_err(|e| plain(py, "Error", e))?)?;
+            }
             Ok(d)
         };
         match r {

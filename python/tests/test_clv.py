@@ -60,3 +60,18 @@ def test_henon_clvs_agree_with_lyapynov_along_the_same_iterates():
             angle = 2 * np.arcsin(min(1.0, np.linalg.norm(u - sign * q) / 2))
             worst = max(worst, angle * min(apart, 1.0))
     assert worst < 1e-9, worst
+
+
+def test_scenario_analyze_with_clv_gives_shares_that_partition_each_vector():
+    a = tl.Scenario.paper().analyze(clv=True)
+    c = a["clv"]
+    assert list(c["groups"]) == ["x", "y", "z", "phi", "theta", "psi"]
+    for w in [c["flight"]] + [p for p in c["phases"] if p is not None]:
+        shares = np.asarray(w["shares"])
+        assert shares.shape == (12, 6)
+        assert np.allclose(shares.sum(axis=1), 1.0, atol=1e-12)
+        assert np.allclose(np.asarray(w["scaled"]).sum(axis=1), 1.0, atol=1e-12)
+        assert w["leading_channel"] in c["groups"]
+    assert "clv" not in tl.analyze("paper")
+    with pytest.raises(tl.Error):
+        tl.Scenario.paper().analyze(clv=True, clv_span=1e3)

@@ -547,6 +547,10 @@ class Scenario:
     def __hash__(self) -> int:
         return hash((self.source, self.to_toml()))
 
+    def analyze(self, **settings: Any) -> "Analysis":
+        """This scenario's :func:`analyze` (the same keywords, ``clv=True`` among them)."""
+        return analyze(self, **settings)
+
     def to_toml(self) -> str:
         """The scenario with its overrides as TOML text (loadable by the CLI)."""
         return self._s.to_toml()
@@ -622,6 +626,8 @@ def analyze(
     tau: float = 0.1,
     exponents: Optional[int] = None,
     tangents: str = "auto",
+    clv: bool = False,
+    clv_span: float = 3.0,
 ) -> Analysis:
     """Simulates a scenario and computes the Lyapunov spectrum of its airborne flight and
     of each phase, with the paper's per-channel exponents and Δγ, as ``tetherlyap analyze``.
@@ -634,6 +640,12 @@ def analyze(
       tangents: ``"auto"`` (the Jacobian for the full spectrum, directional derivatives
         for fewer exponents), ``"jacobian"`` (tracks ``mean_trace``) or ``"directional"``
         (matrix-free; ``mean_trace`` is ``None``).
+      clv: also the covariant Lyapunov vectors along the flight (``analyze --clv``): the
+        result's ``clv`` has ``groups`` (the channels), ``flight`` and ``phases`` (each with
+        ``exponents``, ``shares`` and ``scaled`` (vectors × groups), ``leading``,
+        ``leading_channel``, ``leading_shares``), and ``clv`` (the run: angles,
+        convergence, spans).
+      clv_span: the forward span after lift-off and the backward span before the end (s).
 
     Returns:
       An :class:`Analysis`. A failure raises :class:`NumericalError` (or
@@ -642,7 +654,11 @@ def analyze(
     """
     try:
         k = count("exponents", exponents, 1, True)
-        return _analysis(_core.analyze(_scenario(scenario), float(tau), k, str(tangents)))
+        return _analysis(
+            _core.analyze(
+                _scenario(scenario), float(tau), k, str(tangents), bool(clv), float(clv_span)
+            )
+        )
     except Error as e:
         partial = getattr(e, "partial", None)
         if isinstance(partial, dict):

@@ -131,7 +131,7 @@ class Scenario:
 def simulate(scenario: Scenario) -> Dict[str, Any]:
     """{columns: {name: array}, events, summary, source, notes}."""
 
-def analyze(scenario: Scenario, tau: float = 0.1, exponents: Optional[int] = None, tangents: str = "auto") -> Dict[str, Any]:
+def analyze(scenario: Scenario, tau: float = 0.1, exponents: Optional[int] = None, tangents: str = "auto", clv: bool = False, clv_span: float = 3.0) -> Dict[str, Any]:
     """The analysis record of ``tetherlyap analyze --json`` with histories and the trajectory."""
 
 def trim(scenario: Scenario, altitude: Optional[float] = None, rpm: Optional[float] = None) -> Dict[str, Any]:

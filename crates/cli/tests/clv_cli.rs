@@ -140,3 +140,51 @@ fn a_map_has_one_row_per_iterate() {
     // Over 500 iterates the sum misses ln b by the log of the angles' ratio / 500.
     assert!((sum - 0.3f64.ln()).abs() < 0.05, "{sum}");
 }
+
+#[test]
+fn analyze_clv_reports_shares_and_writes_its_figures() {
+    let dir = common::scratch("clv_analyze");
+    let out = dir.join("a");
+    let v = common::json(&[
+        "analyze",
+        "--preset",
+        "paper",
+        "--clv",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let c = &v["clv"];
+    assert_eq!(c["groups"].as_array().unwrap().len(), 6);
+    for w in std::iter::once(&c["flight"]).chain(c["phases"].as_array().unwrap()) {
+        for row in w["shares"].as_array().unwrap() {
+            let s: f64 = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .sum();
+            assert!((s - 1.0).abs() < 1e-12, "{s}");
+        }
+    }
+    for f in [
+        "clv_shares.png",
+        "clv_shares.svg",
+        "clv_angles.png",
+        "clv_angles.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let bad = run(&["analyze", "--preset", "paper", "--clv", "--clv-span", "80"]);
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("clv span") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(
+        !run(&["analyze", "--preset", "paper", "--clv-span", "2"])
+            .status
+            .success()
+    );
+}

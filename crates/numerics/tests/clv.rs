@@ -49,7 +49,7 @@ fn a_non_normal_linear_flow_has_its_eigenvectors_as_clvs_where_gram_schmidt_has_
         n: 2,
         a: vec![-1.0, 5.0, 0.0, -2.0],
     };
-    let mut cfg = config(40.0, 20.0, 0.1);
+    let mut cfg = config(80.0, 20.0, 0.1);
     // The vectors converge like e^{-(λ1 - λ2) s} = e^{-s} over a span s.
     cfg.backward = Some(40.0);
     let clv = flow_clv(
@@ -338,10 +338,10 @@ fn hostile_settings_are_refused_before_running() {
 
 #[test]
 fn a_blow_up_in_the_backward_span_keeps_the_window_and_names_the_time() {
-    let mut cfg = config(4.0, 6.0, 0.1);
+    let mut cfg = config(20.0, 6.0, 0.1);
     cfg.backward = Some(5.0);
-    cfg.spectrum.escape_radius = 12f64.exp();
-    // Window [4, 10]; the run to 10 + 2 * 5 = 20 leaves at t = 12.
+    cfg.spectrum.escape_radius = 30f64.exp();
+    // Window [20, 26]; the run to 26 + 2 * 5 = 36 leaves at t = 30.
     let e = flow_clv(
         &Growth,
         0.0,
@@ -352,30 +352,30 @@ fn a_blow_up_in_the_backward_span_keeps_the_window_and_names_the_time() {
     )
     .unwrap_err();
     let (t, _) = e.error.time_and_state().expect("a time");
-    assert!((11.9..=12.11).contains(&t), "{e}");
+    assert!((29.9..=30.11).contains(&t), "{e}");
     let p = e.partial.expect("the finished window");
     assert!(!p.complete);
-    assert_eq!(p.window, [4.0, 10.0]);
+    assert_eq!(p.window, [20.0, 26.0]);
     // The intervals finished after the window, up to the escape.
-    let finished = (t - 10.0) / 0.1;
+    let finished = (t - 26.0) / 0.1;
     assert!(
         (p.backward_span / 0.1 - finished.floor()).abs() < 1e-6,
         "{}",
         p.backward_span
     );
-    // v2 is not converged at the window's end after a backward span of 2 (e^{-4}).
+    // v2 is converged at the window's end to e^{-2 · 4} only: the check says so.
     assert!(
         (p.exponents[0] - 1.0).abs() < 1e-9 && (p.exponents[1] + 1.0).abs() < 1e-4,
         "{p:?}"
     );
     assert!(
-        p.convergence.end[1] > 1e-3,
+        p.convergence.end[1] > 1e-5,
         "the check says so: {:?}",
         p.convergence
     );
     // A blow-up inside the window keeps the part before it.
-    let mut cfg = config(4.0, 12.0, 0.1);
-    cfg.spectrum.escape_radius = 12f64.exp();
+    let mut cfg = config(20.0, 12.0, 0.1);
+    cfg.spectrum.escape_radius = 30f64.exp();
     let e = flow_clv(
         &Growth,
         0.0,
@@ -386,7 +386,7 @@ fn a_blow_up_in_the_backward_span_keeps_the_window_and_names_the_time() {
     )
     .unwrap_err();
     let p = e.partial.expect("the window's first part");
-    assert!((11.8..=12.01).contains(&p.window[1]), "{:?}", p.window);
+    assert!((29.8..=30.01).contains(&p.window[1]), "{:?}", p.window);
     assert_eq!(p.backward_span, 0.0);
 }
 

@@ -12,6 +12,7 @@ use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 pub use tetherlyap_model::analysis::CHANNEL_NOTE;
+use tetherlyap_model::analysis::clv::{ClvSettings, flight_clv};
 use tetherlyap_model::analysis::{
     Analysis, AnalysisError, AnalysisFailure, AnalysisSettings, WindowResult, analyze_keeping,
     channel_names,
@@ -45,6 +46,14 @@ pub struct AnalyzeArgs {
     /// Write the figures (into --out, default `analysis/`).
     #[arg(long)]
     plot: bool,
+    /// Also the covariant Lyapunov vectors along the flight and each channel's share of
+    /// them per window (docs/clv.md): basis-free where the channel exponents are not.
+    #[arg(long)]
+    clv: bool,
+    /// Forward span after lift-off and backward span before the end for --clv (s): the
+    /// vectors are reported between 1 and 2 spans from the ends.
+    #[arg(long, default_value_t = 3.0, value_name = "S", requires = "clv")]
+    clv_span: f64,
 }
 
 fn state_name(i: usize) -> String {
@@ -185,8 +194,21 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         }) => (*an, Some(error)),
         Err(AnalysisFailure { error, .. }) => return Err(error.into()),
     };
+    let clv = match (a.clv, &failure) {
+        (true, None) => {
+            let mut progress = Progress::new("covariant vectors", quiet || a.json);
+            let settings = ClvSettings { span: a.clv_span };
+            let r = flight_clv(&s, &an, a.tau, &settings, &mut progress);
+            progress.finish();
+            Some(r?)
+        }
+        _ => None,
+    };
     let wall_s = start.elapsed().as_secs_f64();
     let mut v = crate::json_out::versioned(analysis_json(&s.source_name, &an, wall_s));
+    if let Some(c) = &clv {
+        v["clv"] = super::analyze_clv::json(c);
+    }
     v["notes"] = json!(s.notes);
     v["complete"] = json!(failure.is_none());
     if let Some(e) = &failure {
@@ -215,6 +237,9 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
                 &format!("Running channel exponents: {}", s.source_name),
                 &windows,
             )?;
+        }
+        if let Some(c) = &clv {
+            super::analyze_clv::figures(dir, &s.source_name, c)?;
         }
         std::fs::write(dir.join("results.json"), serde_json::to_string_pretty(&v)?)
             .with_context(|| format!("cannot write {}", dir.join("results.json").display()))?;
@@ -286,6 +311,9 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
                 .collect();
             println!("Δγ({} vs {})  {}", d.i, d.j, parts.join(", "));
         }
+    }
+    if let Some(c) = &clv {
+        super::analyze_clv::print(c);
     }
     println!("\n{CHANNEL_NOTE}");
     println!("wall time {wall_s:.3} s");

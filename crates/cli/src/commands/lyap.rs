@@ -121,7 +121,7 @@ pub struct LyapArgs {
     #[arg(long, value_name = "FILE.svg|.png")]
     pub plot: Option<PathBuf>,
     /// Also compute the covariant Lyapunov vectors (Ginelli) along the window and write
-    /// one row per QR time: t, the state, then v<i>_<var> for each vector.
+    /// one row per QR time: t, the state, then `v<i>_<var>` for each vector.
     #[arg(long, value_name = "FILE.csv")]
     pub clv: Option<PathBuf>,
     /// Forward span of the CLVs: the frame starts this long before the window, inside

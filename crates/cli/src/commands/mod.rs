@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod analyze;
+pub mod analyze_clv;
 pub mod delta_gamma;
 pub mod flight_picture;
 pub mod flightlog;

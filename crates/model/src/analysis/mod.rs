@@ -19,6 +19,7 @@
 //! every window is clipped to the airborne part of the flight (after lift-off, before
 //! touchdown), and the clipping is reported.
 
+pub mod clv;
 pub mod record;
 pub use record::{CHANNEL_NOTE, DeltaGamma};
 

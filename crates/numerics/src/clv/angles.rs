@@ -32,7 +32,8 @@ pub struct PairAngle {
 pub struct Histogram {
     /// What it counts: `"subspace"` (the principal angle) or `"smallest pair"`.
     pub of: &'static str,
-    /// Bin edges (degrees), `counts.len() + 1` of them.
+    /// Bin edges (degrees, ascending from 0, then log-spaced up to 90), `counts.len() + 1`
+    /// of them.
     pub edges_degrees: Vec<f64>,
     /// Rows in each bin.
     pub counts: Vec<u64>,
@@ -55,8 +56,11 @@ pub struct Angles {
     pub histogram: Histogram,
 }
 
-/// Bins of the histogram: 2° wide from 0° to 90°.
-const BINS: usize = 45;
+/// Bins of the histogram per decade of degrees (log-spaced, so that near-tangencies of
+/// 10⁻⁴° and angles of 60° both show), and decades below 90° covered; a first bin from 0
+/// takes anything smaller.
+const PER_DECADE: usize = 4;
+const DECADES: usize = 7;
 
 /// The angle between unit vectors `u` and `w` regardless of sign, accurate when small:
 /// `2 asin(|u ∓ w| / 2)`.
@@ -93,17 +97,27 @@ pub(crate) fn summarise(values: &mut [f64], times: &[f64]) -> Option<AngleSummar
     })
 }
 
-/// A histogram of `values` (radians) in 2° bins.
+/// A histogram of `values` (radians) in log-spaced bins of degrees ([`PER_DECADE`] a
+/// decade from 90° down [`DECADES`] decades, and one from 0 below that).
 pub(crate) fn histogram(of: &'static str, values: &[f64]) -> Histogram {
-    let width = 90.0 / BINS as f64;
-    let mut counts = vec![0u64; BINS];
+    let steps = PER_DECADE * DECADES;
+    let mut edges = vec![0.0];
+    edges.extend(
+        (0..=steps)
+            .rev()
+            .map(|b| 90.0 * 10f64.powf(-(b as f64) / PER_DECADE as f64)),
+    );
+    let mut counts = vec![0u64; edges.len() - 1];
     for &v in values {
-        let b = ((v.to_degrees() / width).floor().max(0.0) as usize).min(BINS - 1);
+        let d = v.to_degrees();
+        let b = edges[1..]
+            .partition_point(|&e| e <= d)
+            .min(counts.len() - 1);
         counts[b] += 1;
     }
     Histogram {
         of,
-        edges_degrees: (0..=BINS).map(|b| b as f64 * width).collect(),
+        edges_degrees: edges,
         counts,
     }
 }

@@ -6,7 +6,7 @@ use crate::Observer;
 use crate::engine::accumulate::Accumulator;
 use crate::engine::flow::reorthonormalise_frame;
 use crate::engine::map::MapState;
-use crate::engine::{FrameUsed, Tangents, Throttle, random_frame};
+use crate::engine::{FrameUsed, InitialFrame, Tangents, Throttle, random_frame};
 use crate::error::NumericalError;
 use crate::integrate::{
     Augmented, FixedTangent, IntegratorConfig, StateOnly, Stepper, WithTangent,
@@ -41,7 +41,8 @@ pub(crate) struct Plan {
     pub stride: usize,
     /// Keep the vectors at the rows.
     pub vectors: bool,
-    /// The production frame.
+    /// The production frame's initial frame, and what it is.
+    pub initial: InitialFrame,
     pub frame: FrameUsed,
 }
 
@@ -92,6 +93,13 @@ impl Plan {
         if cfg.stride == 0 {
             return Err(setting("the row stride", "at least 1", 0.0));
         }
+        // `auto` is a random frame even for K = n: the identity's columns may start in
+        // invariant coordinate subspaces and then never order themselves by exponent,
+        // which the backward pass's upper-triangular C needs.
+        let initial = match &sc.initial_frame {
+            InitialFrame::Auto { seed } => InitialFrame::Random { seed: *seed },
+            other => other.clone(),
+        };
         let nf = (forward / tau).round() as usize;
         let available = (transient / tau + 1e-9).floor() as usize;
         let nf = nf.min(available);
@@ -108,7 +116,8 @@ impl Plan {
             nb,
             stride: cfg.stride,
             vectors: cfg.vectors,
-            frame: sc.initial_frame.resolve(n, k),
+            frame: initial.resolve(n, k),
+            initial,
         };
         crate::limits::check_steps(
             (plan.nc + nw + 2 * nb) as f64,
@@ -284,7 +293,7 @@ fn flow_with<S: Flow + ?Sized, A: Augmented>(
     let mut discard = 0.0;
     let mut t = t0;
     let mut x = x0.to_vec();
-    let production = cfg.spectrum.frame(n, k);
+    let production = plan.initial.build(n, k);
     let check = random_frame(n, k, check_seed(plan.frame));
 
     // The state alone up to where the check frame starts.
@@ -396,13 +405,13 @@ pub(crate) fn map<M: Map + ?Sized>(
     let mut st = MapState::new(sys, k);
     let mut it = n0;
     // The state alone up to where the check frame starts (frames ride along unused).
-    let mut y = [x0, &cfg.spectrum.frame(n, k)].concat();
+    let mut y = [x0, &plan.initial.build(n, k)].concat();
     let check_from = start - plan.nc as u64 * per;
     while it < check_from {
         st.iterate(it, &mut y, false, escape)?;
         it += 1;
     }
-    let production = cfg.spectrum.frame(n, k);
+    let production = plan.initial.build(n, k);
     let mut yc = [
         &y[..n],
         random_frame(n, k, check_seed(plan.frame)).as_slice(),

@@ -45,6 +45,9 @@ pub struct ClvConfig {
     /// span included), `time` the window, `tau` the QR interval, `exponents` the number
     /// `K` of vectors, and `initial_frame`, `tangents`, `batches`, `escape_radius` as for a
     /// spectrum (`align_during_transient`, `history_points` and `separation` are unused).
+    /// `initial_frame: Auto` is a random frame here even for `K = n`: the identity's
+    /// columns may start in invariant coordinate subspaces and then never order themselves
+    /// by exponent, which the backward pass needs.
     pub spectrum: SpectrumConfig,
     /// Forward span (time units): the frame starts this long before the window; `None`:
     /// half the transient, so that the convergence check's doubled span fits in it. At

@@ -2,6 +2,7 @@
 //! that holds each of the paper's conclusions against our model, with numbers, and its
 //! flight tests flown by the cascade PID.
 
+mod basis_free;
 mod flight;
 mod report;
 
@@ -314,6 +315,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     let mut report = build_report(
         &results, &settings, &t3_rows, horizons, a.quick, threads, compute_s,
     );
+    let basis_free = basis_free::section(&pool, &results, settings.tau, &mut report);
     let flight_start = Instant::now();
     let flight = pool.install(|| flight::flight_section(dir, &mut report, &settings))?;
     bar.inc(1);
@@ -334,7 +336,7 @@ pub fn run(a: &ReproduceArgs, quiet: bool) -> Result<()> {
     std::fs::write(
         dir.join("results.json"),
         serde_json::to_string_pretty(&crate::json_out::versioned(
-            json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight}),
+            json!({"quick": a.quick, "horizon_s": horizons.hover, "tau": settings.tau, "cases": all, "flight_test": flight, "basis_free": basis_free}),
         ))?,
     )?;
 
