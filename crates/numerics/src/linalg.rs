@@ -86,8 +86,12 @@ impl Householder {
     /// same positive diagonal) into `r_packed`, packed by columns: `R_ij` (`i ≤ j`) at
     /// `j (j + 1) / 2 + i`, `k (k + 1) / 2` numbers.
     pub fn factor_full(&mut self, a: &mut [f64], r_diag: &mut [f64], r_packed: &mut [f64]) {
-        let (n, k) = (self.n, self.k);
-        factor_into(n, k, &mut self.q, &mut self.beta, a, r_diag, Some(r_packed));
+        let (q, beta, r) = (&mut self.q, &mut self.beta, Some(r_packed));
+        match (self.n, self.k) {
+            (3, 3) => factor_into(3, 3, q, beta, a, r_diag, r),
+            (4, 4) => factor_into(4, 4, q, beta, a, r_diag, r),
+            (n, k) => factor_into(n, k, q, beta, a, r_diag, r),
+        }
     }
 }
 

@@ -244,12 +244,17 @@ fn column(c: &[f64], i: usize) -> &[f64] {
     &c[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1]
 }
 
-/// The angle between columns `a < b` of a packed upper-triangular matrix with unit columns.
+/// The angle between columns `a < b` of a packed upper-triangular matrix with unit columns:
+/// `acos |c_a · c_b|` where that is well conditioned, `2 asin(|c_a ∓ c_b| / 2)` when the
+/// angle is small (below about 18°, where `acos` would lose digits).
 #[inline]
 fn pair_angle(c: &[f64], a: usize, b: usize) -> f64 {
     let (ca, cb) = (column(c, a), column(c, b));
     let dot: f64 = ca.iter().zip(cb).map(|(x, y)| x * y).sum();
-    let s = if dot < 0.0 { -1.0 } else { 1.0 };
+    if dot.abs() < 0.95 {
+        return dot.abs().acos();
+    }
+    let s = dot.signum();
     let mut d: f64 = ca
         .iter()
         .zip(cb)

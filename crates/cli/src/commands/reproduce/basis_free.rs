@@ -76,14 +76,21 @@ pub fn section(
             either += usize::from(si || scaled);
             let verdict = match (si, scaled) {
                 (true, true) => "agree".to_string(),
-                (true, false) => "agree in SI units only".into(),
-                (false, true) => "agree with scaled states only".into(),
+                (true, false) => "agree (SI only)".into(),
+                (false, true) => "agree (scaled only)".into(),
                 (false, false) => "**disagree**".into(),
             };
             let lead = w.exponents[w.leading[0] - 1];
             let dim = w.leading.len();
+            // "Fig. 12, T = 15 N": the label's figure or case, and the short label.
+            let head = r.case.label.split(':').next().unwrap_or(&r.case.label);
+            let case = if r.case.short.is_empty() || head == r.case.short {
+                head.to_string()
+            } else {
+                format!("{head}, {}", r.case.short)
+            };
             rows.push(vec![
-                r.case.label.clone(),
+                case,
                 p.name.clone(),
                 format!("{gs} ({gs_value:.4})"),
                 format!(
@@ -94,8 +101,7 @@ pub fn section(
                         String::new()
                     }
                 ),
-                with_share(f, w, false),
-                with_share(f, w, true),
+                format!("{} / {}", with_share(f, w, false), with_share(f, w, true)),
                 verdict.clone(),
             ]);
             json_rows.push(json!({
@@ -114,7 +120,7 @@ pub fn section(
         "Basis-free check: covariant Lyapunov vectors".into(),
     ));
     report.push(Block::Para(format!(
-        "The paper's channel exponents are Gram–Schmidt exponents of the identity frame and depend on the basis (docs/model.md §8). Covariant Lyapunov vectors do not (docs/clv.md): for each case and phase, the leading covariant subspace (the vectors whose covariant exponent over the phase is within 10⁻³ /s or 2 % of the largest) and the channel with the largest share of it — the mean squared components on the channel's coordinate and its rate — beside the channel with the largest Gram–Schmidt channel exponent. The vectors are computed along each airborne flight with spans of {} s at both ends, so each phase is clipped to the flight from {} s after lift-off to {} s before its end. In **{both} of {total}** phase windows the two agree in both units, in {either} in at least one.",
+        "The paper's channel exponents are Gram–Schmidt exponents of the identity frame and depend on the basis (docs/model.md §8). Covariant Lyapunov vectors do not (docs/clv.md): for each case and phase, the leading covariant subspace (the vectors whose covariant exponent over the phase is within 10⁻³ /s or 2 % of the largest) and the channel with the largest share of it — the mean squared components on the channel's coordinate and its rate — beside the channel with the largest Gram–Schmidt (GS) channel exponent; exponents in 1/s, \"×2\" a leading subspace of two vectors. The vectors are computed along each airborne flight with spans of {} s at both ends, so each phase is clipped to the flight from {} s after lift-off to {} s before its end. In **{both} of {total}** phase windows the two agree in both units, in {either} in at least one.",
         settings.span,
         settings.span,
         2.0 * settings.span
@@ -123,10 +129,9 @@ pub fn section(
         [
             "case",
             "phase",
-            "Gram–Schmidt channel (exponent, 1/s)",
-            "leading covariant exponent (1/s)",
-            "its channel, SI",
-            "its channel, scaled",
+            "GS channel (λ)",
+            "covariant λ",
+            "its channel: SI / scaled",
             "verdict",
         ]
         .map(String::from)
