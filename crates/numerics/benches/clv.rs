@@ -32,6 +32,16 @@ fn bench_pair<S: Flow>(c: &mut Criterion, group: &str, sys: &S, x0: &[f64], k: u
     g.bench_function(format!("spectrum_k{k}"), |b| {
         b.iter(|| flow_spectrum(black_box(sys), 0.0, x0, &sc, &rk4, &mut ()).unwrap())
     });
+    if k > 12 {
+        // The CLV run's own tangents at this size (no trace: directional).
+        let sd = SpectrumConfig {
+            tangents: tetherlyap_numerics::Tangents::Directional,
+            ..sc.clone()
+        };
+        g.bench_function(format!("spectrum_k{k}_directional"), |b| {
+            b.iter(|| flow_spectrum(black_box(sys), 0.0, x0, &sd, &rk4, &mut ()).unwrap())
+        });
+    }
     let cc = ClvConfig {
         spectrum: sc.clone(),
         forward: Some(10.0),
