@@ -89,27 +89,8 @@ impl ColouredJacobian {
 mod tests {
     use super::*;
     use crate::jacobian::jacobian;
-    use crate::scalar::Scalar;
+    use crate::reference_systems::Lorenz96;
     use crate::system::Flow;
-
-    /// Lorenz's 1996 model, `dx_i/dt = (x_{i+1} − x_{i−2}) x_{i−1} − x_i + F` (cyclic).
-    struct Lorenz96 {
-        n: usize,
-        forcing: f64,
-    }
-    impl Flow for Lorenz96 {
-        fn dim(&self) -> usize {
-            self.n
-        }
-        fn rhs<T: Scalar>(&self, _t: f64, x: &[T], d: &mut [T]) -> Result<(), RhsError> {
-            let n = self.n;
-            for i in 0..n {
-                let (p, m1, m2) = (x[(i + 1) % n], x[(i + n - 1) % n], x[(i + n - 2) % n]);
-                d[i] = (p - m2) * m1 - x[i] + self.forcing;
-            }
-            Ok(())
-        }
-    }
 
     #[test]
     fn equals_the_dense_jacobian_on_lorenz_96() {
