@@ -255,23 +255,23 @@ pub(crate) fn flow<S: Flow + ?Sized>(
         ($($dim:literal)*) => {
             match n {
                 $($dim if k == n => {
-                    let main = FixedTangent::<S, $dim>::new(sys, mode);
-                    return flow_with(sys, main, mode, t0, x0, cfg, plan, integrator, obs);
+                    let make = || FixedTangent::<S, $dim>::new(sys, mode);
+                    return flow_with(sys, make, mode, t0, x0, cfg, plan, integrator, obs);
                 })*
                 _ => {}
             }
         };
     }
     crate::integrate::with_fixed_dims!(fixed);
-    let main = WithTangent::new(sys, k, mode);
-    flow_with(sys, main, mode, t0, x0, cfg, plan, integrator, obs)
+    let make = || WithTangent::new(sys, k, mode);
+    flow_with(sys, make, mode, t0, x0, cfg, plan, integrator, obs)
 }
 
 /// [`flow`] with the window's tangent system chosen.
 #[allow(clippy::too_many_arguments)]
 fn flow_with<S: Flow + ?Sized, A: Augmented>(
     sys: &S,
-    mut main: A,
+    make: impl Fn() -> A,
     mode: Tangents,
     t0: f64,
     x0: &[f64],
@@ -304,53 +304,88 @@ fn flow_with<S: Flow + ?Sized, A: Augmented>(
             .build()
             .advance(&mut state, &mut t, &mut x, t_check, &mut discard, escape)?;
     }
-    // The check frame alone, then beside the production frame (one trajectory).
-    if plan.nc > plan.nf {
-        let mut y = [x.as_slice(), check.as_slice()].concat();
-        let mut sys_c = WithTangent::new(sys, k, mode);
-        let mut stepper = integrator.build();
-        for j in -(plan.nc as i64) + 1..=-(plan.nf as i64) {
-            stepper.advance(&mut sys_c, &mut t, &mut y, at(j), &mut discard, escape)?;
-            let (xs, q) = y.split_at_mut(n);
+    let mut q_main = production.clone();
+    if matches!(integrator, IntegratorConfig::Rk4 { .. }) {
+        // Fixed RK4 steps move the state alike whatever frame rides along (the same steps,
+        // the same value arithmetic): each frame gets its own run of the window's tangent
+        // system, along the same trajectory to the bit.
+        let mut yc = [x.as_slice(), check.as_slice()].concat();
+        let mut x_from = x.clone();
+        let (mut sys_c, mut stepper) = (make(), integrator.build());
+        for j in -(plan.nc as i64) + 1..=0 {
+            if j == -(plan.nf as i64) + 1 {
+                x_from.copy_from_slice(&yc[..n]);
+            }
+            stepper.advance(&mut sys_c, &mut t, &mut yc, at(j), &mut discard, escape)?;
+            let (xs, q) = yc.split_at_mut(n);
             reorthonormalise_frame(&mut qr, t, xs, q, &mut rd, &mut ln_r)?;
             stepper.invalidate();
             work += 1.0;
             throttle.tick(work, obs)?;
         }
-        x.copy_from_slice(&y[..n]);
-        rec.check_start = y[n..].to_vec();
-    } else {
-        rec.check_start = check.clone();
-    }
-    let mut q_main = production.clone();
-    if plan.nf > 0 {
-        let mut y = [
-            x.as_slice(),
-            rec.check_start.as_slice(),
-            production.as_slice(),
-        ]
-        .concat();
-        let mut both = WithTangent::new(sys, 2 * k, mode);
-        let mut stepper = integrator.build();
+        rec.check_start = yc[n..].to_vec();
+        let mut ym = [x_from.as_slice(), production.as_slice()].concat();
+        let (mut sys_m, mut stepper) = (make(), integrator.build());
+        let mut tm = at(-(plan.nf as i64));
         for j in -(plan.nf as i64) + 1..=0 {
-            stepper.advance(&mut both, &mut t, &mut y, at(j), &mut discard, escape)?;
-            let (xs, frames) = y.split_at_mut(n);
-            let (qc, qm) = frames.split_at_mut(n * k);
-            reorthonormalise_frame(&mut qr, t, xs, qc, &mut rd, &mut ln_r)?;
-            reorthonormalise_frame(&mut qr, t, xs, qm, &mut rd, &mut ln_r)?;
+            stepper.advance(&mut sys_m, &mut tm, &mut ym, at(j), &mut discard, escape)?;
+            let (xs, q) = ym.split_at_mut(n);
+            reorthonormalise_frame(&mut qr, tm, xs, q, &mut rd, &mut ln_r)?;
             stepper.invalidate();
-            work += 1.0;
-            throttle.tick(work, obs)?;
         }
-        x.copy_from_slice(&y[..n]);
-        rec.check_start = y[n..n + n * k].to_vec();
-        q_main.copy_from_slice(&y[n + n * k..]);
+        debug_assert_eq!(ym[..n], yc[..n], "the two frames' trajectories part");
+        x.copy_from_slice(&ym[..n]);
+        q_main.copy_from_slice(&ym[n..]);
+    } else {
+        // An adaptive or implicit stepper's steps may depend on the frame: both frames in
+        // one augmented system (one trajectory), the check frame alone first.
+        if plan.nc > plan.nf {
+            let mut y = [x.as_slice(), check.as_slice()].concat();
+            let mut sys_c = WithTangent::new(sys, k, mode);
+            let mut stepper = integrator.build();
+            for j in -(plan.nc as i64) + 1..=-(plan.nf as i64) {
+                stepper.advance(&mut sys_c, &mut t, &mut y, at(j), &mut discard, escape)?;
+                let (xs, q) = y.split_at_mut(n);
+                reorthonormalise_frame(&mut qr, t, xs, q, &mut rd, &mut ln_r)?;
+                stepper.invalidate();
+                work += 1.0;
+                throttle.tick(work, obs)?;
+            }
+            x.copy_from_slice(&y[..n]);
+            rec.check_start = y[n..].to_vec();
+        } else {
+            rec.check_start = check.clone();
+        }
+        if plan.nf > 0 {
+            let mut y = [
+                x.as_slice(),
+                rec.check_start.as_slice(),
+                production.as_slice(),
+            ]
+            .concat();
+            let mut both = WithTangent::new(sys, 2 * k, mode);
+            let mut stepper = integrator.build();
+            for j in -(plan.nf as i64) + 1..=0 {
+                stepper.advance(&mut both, &mut t, &mut y, at(j), &mut discard, escape)?;
+                let (xs, frames) = y.split_at_mut(n);
+                let (qc, qm) = frames.split_at_mut(n * k);
+                reorthonormalise_frame(&mut qr, t, xs, qc, &mut rd, &mut ln_r)?;
+                reorthonormalise_frame(&mut qr, t, xs, qm, &mut rd, &mut ln_r)?;
+                stepper.invalidate();
+                work += 1.0;
+                throttle.tick(work, obs)?;
+            }
+            x.copy_from_slice(&y[..n]);
+            rec.check_start = y[n..n + n * k].to_vec();
+            q_main.copy_from_slice(&y[n + n * k..]);
+        }
     }
     rec.q_start = q_main.clone();
     rec.row(0, t, &x, &q_main);
 
     // The window and twice the backward span, R stored.
     let mut y = [x.as_slice(), q_main.as_slice()].concat();
+    let mut main = make();
     let mut stepper = integrator.build();
     let end = plan.nw + 2 * plan.nb;
     for j in 1..=end {
