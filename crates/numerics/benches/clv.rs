@@ -69,5 +69,25 @@ fn benches(c: &mut Criterion) {
     );
 }
 
-criterion_group!(clv, benches);
+/// One QR of a 40 × 40 frame near the identity (as after an RK4 step at dt = 0.01), with
+/// the packed `R` the backward pass needs: the forward pass takes one per interval.
+fn qr(c: &mut Criterion) {
+    let n = 40;
+    let mut qr = tetherlyap_numerics::linalg::Householder::new(n, n);
+    let frame: Vec<f64> = (0..n * n)
+        .map(|i| {
+            f64::from(u8::from(i % (n + 1) == 0)) + 0.01 * ((i * 7919 % 101) as f64 / 50.0 - 1.0)
+        })
+        .collect();
+    let (mut a, mut d, mut rp) = (frame.clone(), vec![0.0; n], vec![0.0; n * (n + 1) / 2]);
+    c.bench_function("householder_40x40_full", |b| {
+        b.iter(|| {
+            a.copy_from_slice(black_box(&frame));
+            qr.factor_full(&mut a, &mut d, &mut rp);
+            d[0]
+        })
+    });
+}
+
+criterion_group!(clv, benches, qr);
 criterion_main!(clv);

@@ -2,6 +2,8 @@
 //! `J·Q`, Householder QR with a positive diagonal, `ln |det A|`, and an LU factorisation
 //! (row-major, for the implicit stepper's Newton matrix).
 
+mod rows;
+
 /// The tangent product `out = J · Q`: `J` row-major `n × n` (as
 /// [`JacobianWorkspace`](crate::jacobian::JacobianWorkspace) writes it), `Q` and `out`
 /// column-major `n × k`. Dimensions up to 12 use unrolled kernels.
@@ -54,6 +56,9 @@ pub struct Householder {
     k: usize,
     q: Vec<f64>,
     beta: Vec<f64>,
+    /// The row-wise kernel's scratch, for frames of [`rows::MIN_ROWS`] rows or more and
+    /// [`rows::MIN_COLUMNS`] columns or more.
+    rows: Option<rows::RowScratch>,
 }
 
 impl Householder {
@@ -65,7 +70,26 @@ impl Householder {
             k,
             q: vec![0.0; n * k],
             beta: vec![0.0; k],
+            rows: (n >= rows::MIN_ROWS && k >= rows::MIN_COLUMNS)
+                .then(|| rows::RowScratch::new(n, k)),
         }
+    }
+
+    /// The row-wise kernel on this frame, if it is large enough for it.
+    fn by_rows(&mut self, a: &mut [f64], r_diag: &mut [f64], r_packed: Option<&mut [f64]>) -> bool {
+        let Some(s) = self.rows.as_mut() else {
+            return false;
+        };
+        let job = rows::Job {
+            n: self.n,
+            k: self.k,
+            beta: &mut self.beta,
+            a,
+            r_diag,
+            r_packed,
+        };
+        rows::factor(s, job);
+        true
     }
 
     /// Factors `a = Q R` and overwrites `a` with the thin, orthonormal `Q` (`n × k`);
@@ -86,6 +110,9 @@ impl Householder {
     /// same positive diagonal) into `r_packed`, packed by columns: `R_ij` (`i ≤ j`) at
     /// `j (j + 1) / 2 + i`, `k (k + 1) / 2` numbers.
     pub fn factor_full(&mut self, a: &mut [f64], r_diag: &mut [f64], r_packed: &mut [f64]) {
+        if self.by_rows(a, r_diag, Some(&mut *r_packed)) {
+            return;
+        }
         let (q, beta, r) = (&mut self.q, &mut self.beta, Some(r_packed));
         match (self.n, self.k) {
             (3, 3) => factor_into(3, 3, q, beta, a, r_diag, r),
@@ -389,6 +416,36 @@ mod tests {
             for j in 0..k {
                 assert_eq!(rp[j * (j + 1) / 2 + j], d[j]);
             }
+        }
+    }
+
+    #[test]
+    fn the_row_wise_kernel_gives_the_column_codes_bits() {
+        // Large frames go by rows; the column-by-column code is the reference, number for
+        // number, with a zero column and a repeated one among the cases.
+        for &(n, k) in &[(13, 13), (20, 8), (40, 40), (41, 9), (16, 16)] {
+            let mut a0 = pseudo_random(n * k, (n * 13 + k) as u64);
+            if k > 3 {
+                a0[2 * n..3 * n].fill(0.0);
+                let (head, tail) = a0.split_at_mut(3 * n);
+                tail[..n].copy_from_slice(&head[..n]);
+            }
+            let (mut a, mut b) = (a0.clone(), a0.clone());
+            let p = k * (k + 1) / 2;
+            let (mut d, mut d2, mut rp, mut rp2) =
+                (vec![0.0; k], vec![0.0; k], vec![0.0; p], vec![0.0; p]);
+            let mut h = Householder::new(n, k);
+            assert!(h.rows.is_some());
+            h.factor_full(&mut a, &mut d, &mut rp);
+            let (mut q, mut beta) = (vec![0.0; n * k], vec![0.0; k]);
+            factor_into(n, k, &mut q, &mut beta, &mut b, &mut d2, Some(&mut rp2));
+            // `==`: equal numbers (an exact zero may differ in sign, nothing else).
+            assert_eq!(a, b, "Q, n {n} k {k}");
+            assert_eq!(d, d2, "diagonal, n {n} k {k}");
+            assert_eq!(rp, rp2, "R, n {n} k {k}");
+            let mut a3 = a0.clone();
+            h.factor(&mut a3, &mut d2);
+            assert_eq!(a3, a, "factor and factor_full, n {n} k {k}");
         }
     }
 
