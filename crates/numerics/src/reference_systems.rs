@@ -81,6 +81,15 @@ impl Flow for Lorenz96 {
         }
         Ok(())
     }
+    /// Row `i` reads `x_{i-2}, x_{i-1}, x_i, x_{i+1}` (periodic): four non-zeros a row.
+    fn sparsity(&self) -> Option<crate::sparse::Sparsity> {
+        let n = self.n;
+        let rows: Vec<Vec<usize>> = (0..n)
+            .map(|i| vec![(i + n - 2) % n, (i + n - 1) % n, (i + 1) % n])
+            .collect();
+        let pattern = crate::sparse::Pattern::from_rows(&rows).ok()?;
+        Some(crate::sparse::Sparsity::natural(pattern))
+    }
 }
 
 /// The Rössler (1976) flow.

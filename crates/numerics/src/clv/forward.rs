@@ -250,7 +250,8 @@ pub(crate) fn flow<S: Flow + ?Sized>(
     obs: &mut dyn Observer,
 ) -> Result<Outcome, NumericalError> {
     let (n, k) = (plan.n, plan.k);
-    let mode = tangents(cfg.spectrum.tangents, n, k);
+    let sparse = crate::integrate::sparse_pattern(sys).is_some();
+    let mode = tangents(cfg.spectrum.tangents, n, k, sparse);
     macro_rules! fixed {
         ($($dim:literal)*) => {
             match n {
@@ -510,10 +511,12 @@ pub(crate) fn map<M: Map + ?Sized>(
 }
 
 /// How the tangents are propagated: [`Tangents::Auto`] takes the Jacobian where the
-/// fixed-size path runs (a full frame of at most 12) and directional derivatives
-/// otherwise, since a CLV run needs no trace (a dense `J · Q` is `n³` a stage).
-fn tangents(asked: Tangents, n: usize, k: usize) -> Tangents {
+/// fixed-size path runs (a full frame of at most 12) or the system declares a sparse
+/// pattern (its non-zeros only), and directional derivatives otherwise, since a CLV run
+/// needs no trace (a dense `J · Q` is `n³` a stage).
+fn tangents(asked: Tangents, n: usize, k: usize, sparse: bool) -> Tangents {
     match asked {
+        Tangents::Auto if n > 12 && sparse => Tangents::Jacobian,
         Tangents::Auto if n > 12 => Tangents::Directional,
         other => other.resolve(k, n),
     }

@@ -5,7 +5,7 @@ use super::Rk4Span;
 use crate::error::{NumericalError, RhsError};
 use crate::jacobian::{JacobianWorkspace, LANES, Lane};
 use crate::linalg::tangent_product;
-use crate::sparse::Sparsity;
+use crate::sparse::{ColouredJacobian, Sparsity};
 use crate::system::Flow;
 
 /// A first-order system `dy/dt = F(t, y)` on a flat vector, as the steppers see it.
@@ -114,7 +114,9 @@ pub enum Tangents {
     #[default]
     Auto,
     /// Form the `n × n` Jacobian at every stage (`⌈n/8⌉` dual passes) and multiply it into
-    /// the frame; tracks `trace J` (the sum rule's other side). RK4 on the fixed-size path
+    /// the frame; tracks `trace J` (the sum rule's other side). A system that declares a
+    /// sparse pattern (at most a quarter of `n²`) gets only its non-zeros, by coloured
+    /// passes, and the product over them; the pattern is checked at the first state. RK4 on the fixed-size path
     /// forms it at the step points only, the other stages directional, and integrates the
     /// trace by Simpson's rule over the step points ([`super::FixedTangent`]).
     Jacobian,
@@ -173,7 +175,46 @@ enum TangentScratch {
         xd: Vec<Lane>,
         fd: Vec<Lane>,
     },
+    /// The Jacobian's non-zeros by coloured passes, and `J · Q` over them; the pattern is
+    /// checked against the dense Jacobian at the first state.
+    Sparse {
+        sparsity: Box<Sparsity>,
+        coloured: Box<ColouredJacobian>,
+        values: Vec<f64>,
+        checked: bool,
+    },
 }
+
+/// A declared pattern with at most this share of `n²` non-zeros makes the `Jacobian`
+/// tangents sparse (coloured passes and a product over the non-zeros).
+const SPARSE_SHARE: f64 = 0.25;
+
+/// The system's declared pattern if it is sparse enough for the sparse tangents.
+pub(crate) fn sparse_pattern<S: Flow + ?Sized>(sys: &S) -> Option<Sparsity> {
+    let n = sys.dim();
+    sys.sparsity()
+        .filter(|s| s.pattern.dim() == n && s.pattern.nnz() as f64 <= SPARSE_SHARE * (n * n) as f64)
+}
+
+/// The pattern's first-state check: every non-zero of the dense Jacobian is in it.
+#[derive(Debug)]
+struct PatternMisses {
+    i: usize,
+    j: usize,
+    value: f64,
+}
+
+impl std::fmt::Display for PatternMisses {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the system's Jacobian pattern misses ∂f{}/∂x{} = {:e} (the sparse tangents need every non-zero)",
+            self.i, self.j, self.value
+        )
+    }
+}
+
+impl std::error::Error for PatternMisses {}
 
 /// The state with `k` tangent vectors: `y = [x, q_1, …, q_k]`, `dq_j/dt = J(x, t) q_j`.
 pub struct WithTangent<'a, S: Flow + ?Sized> {
@@ -188,10 +229,17 @@ impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
     /// Wraps a flow with `k` tangent vectors propagated as `mode` says (resolved for `k`).
     pub fn new(sys: &'a S, k: usize, mode: Tangents) -> Self {
         let n = sys.dim();
-        let scratch = match mode.resolve(k, n) {
-            Tangents::Directional => TangentScratch::Directional {
+        let sparse = sparse_pattern(sys);
+        let scratch = match (mode.resolve(k, n), sparse) {
+            (Tangents::Directional, _) => TangentScratch::Directional {
                 xd: vec![Lane::from(0.0); n],
                 fd: vec![Lane::from(0.0); n],
+            },
+            (_, Some(sparsity)) => TangentScratch::Sparse {
+                coloured: Box::new(ColouredJacobian::new(&sparsity.pattern)),
+                values: vec![0.0; sparsity.pattern.nnz()],
+                sparsity: Box::new(sparsity),
+                checked: false,
             },
             _ => TangentScratch::Jacobian {
                 jac: vec![0.0; n * n],
@@ -230,6 +278,21 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                 directional(self.sys, t, x, q, dx, dq, xd, fd)?;
                 Ok(0.0)
             }
+            TangentScratch::Sparse {
+                sparsity,
+                coloured,
+                values,
+                checked,
+            } => {
+                let sys = self.sys;
+                let trace = coloured.eval(|xd, fd| sys.rhs(t, xd, fd), x, dx, values)?;
+                if !*checked {
+                    check_pattern(sys, t, x, &sparsity.pattern, &mut self.ws)?;
+                    *checked = true;
+                }
+                sparsity.pattern.product(values, q, dq);
+                Ok(trace)
+            }
         }
     }
     fn state_rhs(&mut self, t: f64, x: &[f64], f: &mut [f64]) -> Result<(), RhsError> {
@@ -250,6 +313,28 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
     ) -> Result<f64, RhsError> {
         workspace(&mut self.ws, self.n).eval(self.sys, t, x, f, jac)
     }
+}
+
+/// `Err` naming the first non-zero of the dense Jacobian at `(t, x)` outside `pattern`.
+fn check_pattern<S: Flow + ?Sized>(
+    sys: &S,
+    t: f64,
+    x: &[f64],
+    pattern: &crate::sparse::Pattern,
+    ws: &mut Option<JacobianWorkspace>,
+) -> Result<(), RhsError> {
+    let n = x.len();
+    let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    workspace(ws, n).eval(sys, t, x, &mut f, &mut jac)?;
+    for i in 0..n {
+        for j in 0..n {
+            let value = jac[i * n + j];
+            if value != 0.0 && !pattern.contains(i, j) {
+                return Err(RhsError::new(PatternMisses { i, j, value }));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `dx = f(t, x)` and `dq_j = J q_j` for the column-major frame `q` (`n × k`), by

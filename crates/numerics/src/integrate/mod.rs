@@ -12,6 +12,7 @@ mod newton_matrix;
 mod rk4;
 mod sdirk2;
 
+pub(crate) use augmented::sparse_pattern;
 pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
 pub(crate) use fixed::with_fixed_dims;

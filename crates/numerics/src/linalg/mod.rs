@@ -97,7 +97,11 @@ impl Householder {
     /// the matching column of `Q` (so `Q` equals what Gram–Schmidt gives).
     pub fn factor(&mut self, a: &mut [f64], r_diag: &mut [f64]) {
         // The small square frames are factored by the same code with constant bounds,
-        // which the compiler unrolls (the arithmetic, and so every bit, is the same).
+        // which the compiler unrolls (the arithmetic, and so every bit, is the same); large
+        // ones by rows (the same numbers).
+        if self.by_rows(a, r_diag, None) {
+            return;
+        }
         let (q, beta) = (&mut self.q, &mut self.beta);
         match (self.n, self.k) {
             (3, 3) => factor_into(3, 3, q, beta, a, r_diag, None),
