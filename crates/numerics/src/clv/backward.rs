@@ -1,10 +1,10 @@
 //! The backward pass: `C_{j-1} = R_j⁻¹ C_j` with unit columns from a seeded random
 //! upper-triangular start; growth rates, angles, vectors and the convergence check.
 
-use super::angles::{Principal, histogram, summarise, unsigned_angle};
+use super::angles::{Principal, acos_unit, histogram, summarise, unsigned_angle};
 use super::forward::Recorder;
+use super::upper::Upper;
 use super::{Angles, Clv, ClvConfig, ClvFailure, Convergence, PairAngle, Rows};
-use crate::engine::gaussians;
 use crate::error::NumericalError;
 
 /// Computes the vectors from what the forward pass kept; a failed pass gives a partial
@@ -33,38 +33,11 @@ pub(crate) fn finish(
     }
 }
 
-/// A seeded random upper-triangular `K × K` (packed by columns) with unit columns.
-fn random_upper(k: usize, seed: u64) -> Vec<f64> {
-    let mut c = gaussians(k * (k + 1) / 2, seed);
-    for i in 0..k {
-        normalise(&mut c[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1]);
-    }
-    c
-}
-
 /// Scales `v` to unit length; returns the length it had.
 fn normalise(v: &mut [f64]) -> f64 {
     let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
     v.iter_mut().for_each(|a| *a /= norm);
     norm
-}
-
-/// One backward step: `C ← R⁻¹ C` with unit columns (both packed by columns); writes
-/// `ln |Φ v_i|` over the interval, `-ln |R⁻¹ c_i|`, into `growth`.
-fn step_back(k: usize, r: &[f64], c: &mut [f64], growth: &mut [f64]) {
-    for i in 0..k {
-        let col = &mut c[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1];
-        // Back substitution with R's leading (i+1) × (i+1) block, by columns of R.
-        for row in (0..=i).rev() {
-            let rc = &r[row * (row + 1) / 2..row * (row + 1) / 2 + row + 1];
-            col[row] /= rc[row];
-            let v = col[row];
-            for (a, &b) in col[..row].iter_mut().zip(&rc[..row]) {
-                *a -= b * v;
-            }
-        }
-        growth[i] = -normalise(col).ln();
-    }
 }
 
 /// The vectors over `nw` window intervals with production and check backward spans of
@@ -77,19 +50,20 @@ fn solve(rec: &Recorder, cfg: &ClvConfig, nw: usize, nb: usize, nbc: usize, comp
     let mut growth = vec![0.0; k];
 
     // The check's backward pass, from twice as far, to the window's end only.
-    let mut c_check = random_upper(k, cfg.seed.wrapping_add(1));
+    let mut c_check = Upper::random(k, cfg.seed.wrapping_add(1));
     for j in (nw + 1..=nw + nbc).rev() {
-        step_back(k, r_of(j), &mut c_check, &mut growth);
+        c_check.step_back(r_of(j), &mut growth);
     }
 
     // The production pass, from the end of its backward span to the window's start.
-    let mut c = random_upper(k, cfg.seed);
+    let mut c = Upper::random(k, cfg.seed);
     for j in (nw + 1..=nw + nb).rev() {
-        step_back(k, r_of(j), &mut c, &mut growth);
+        c.step_back(r_of(j), &mut growth);
     }
     let end: Vec<f64> = (0..k)
-        .map(|i| unsigned_angle(column(&c, i), column(&c_check, i)))
+        .map(|i| unsigned_angle(&c.column(i), &c_check.column(i)))
         .collect();
+    let mut gram = vec![0.0; k * k];
 
     let (unsorted, stderr, _) = rec.acc.estimates();
     let split = cfg.split.unwrap_or_else(|| {
@@ -121,9 +95,12 @@ fn solve(rec: &Recorder, cfg: &ClvConfig, nw: usize, nb: usize, nbc: usize, comp
         // c is C_j here.
         let mut pair = 0;
         let mut small = f64::INFINITY;
+        if npairs > 0 {
+            c.gram(&mut gram);
+        }
         for a in 0..k {
             for b in a + 1..k {
-                let angle = pair_angle(&c, a, b);
+                let angle = pair_angle(&c, gram[a * k + b], a, b);
                 pair_values[pair * (nw + 1) + j] = angle as f32;
                 small = small.min(angle);
                 pair += 1;
@@ -143,7 +120,7 @@ fn solve(rec: &Recorder, cfg: &ClvConfig, nw: usize, nb: usize, nbc: usize, comp
             }
         }
         if j > 0 {
-            step_back(k, r_of(j), &mut c, &mut growth);
+            c.step_back(r_of(j), &mut growth);
             log_growth[(j - 1) * k..j * k].copy_from_slice(&growth);
         }
     }
@@ -238,39 +215,33 @@ fn solve(rec: &Recorder, cfg: &ClvConfig, nw: usize, nb: usize, nbc: usize, comp
     }
 }
 
-/// Column `i` of a packed upper-triangular matrix, zero-padded to length `k` is not
-/// needed: angles between columns compare their common rows and the longer one's rest.
-fn column(c: &[f64], i: usize) -> &[f64] {
-    &c[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1]
-}
-
-/// The angle between columns `a < b` of a packed upper-triangular matrix with unit columns:
-/// `acos |c_a · c_b|` where that is well conditioned, `2 asin(|c_a ∓ c_b| / 2)` when the
-/// angle is small (below about 18°, where `acos` would lose digits).
+/// The angle between columns `a < b` of `C` whose dot product is `dot`: `acos |dot|` where
+/// that is well conditioned, `2 asin(|c_a ∓ c_b| / 2)` when the angle is small (below
+/// about 18°, where `acos` would lose digits).
 #[inline]
-fn pair_angle(c: &[f64], a: usize, b: usize) -> f64 {
-    let (ca, cb) = (column(c, a), column(c, b));
-    let dot: f64 = ca.iter().zip(cb).map(|(x, y)| x * y).sum();
+fn pair_angle(c: &Upper, dot: f64, a: usize, b: usize) -> f64 {
     if dot.abs() < 0.95 {
-        return dot.abs().acos();
+        return acos_unit(dot.abs());
     }
     let s = dot.signum();
-    let mut d: f64 = ca
-        .iter()
-        .zip(cb)
-        .map(|(x, y)| (x - s * y) * (x - s * y))
-        .sum();
-    d += cb[a + 1..].iter().map(|y| y * y).sum::<f64>();
+    let mut d = -0.0;
+    for r in 0..=a {
+        let e = c.at(r, a) - s * c.at(r, b);
+        d += e * e;
+    }
+    for r in a + 1..=b {
+        d += c.at(r, b) * c.at(r, b);
+    }
     2.0 * (d.sqrt() / 2.0).min(1.0).asin()
 }
 
 /// Overwrites the column-major `n × K` frame `q` with `Q C` (unit columns).
-fn frame_times_c(n: usize, k: usize, q: &mut [f64], c: &[f64], col: &mut [f64]) {
+fn frame_times_c(n: usize, k: usize, q: &mut [f64], c: &Upper, col: &mut [f64]) {
     // Column i of Q C uses columns 0..=i of Q: go from the last so those are still Q's.
     for i in (0..k).rev() {
-        let ci = column(c, i);
         col.fill(0.0);
-        for (l, &w) in ci.iter().enumerate() {
+        for l in 0..=i {
+            let w = c.at(l, i);
             let ql = &q[l * n..(l + 1) * n];
             col.iter_mut().zip(ql).for_each(|(a, b)| *a += w * b);
         }

@@ -25,6 +25,7 @@ mod angles;
 mod backward;
 mod forward;
 mod start_check;
+mod upper;
 
 pub use angles::{AngleSummary, Angles, Histogram, PairAngle};
 
