@@ -10,8 +10,11 @@ memory (MB) as JSON.
     python benches/peers/clvlib_lorenz96_clv.py
 """
 import json
+import os
 import resource
 import time
+
+os.environ.setdefault("TQDM_DISABLE", "1")  # clvlib's progress bars, off for timing
 
 import numpy as np
 from clvlib.numpy import lyap_analysis_from_ic

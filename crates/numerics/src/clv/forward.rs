@@ -511,12 +511,13 @@ pub(crate) fn map<M: Map + ?Sized>(
 }
 
 /// How the tangents are propagated: [`Tangents::Auto`] takes the Jacobian where the
-/// fixed-size path runs (a full frame of at most 12) or the system declares a sparse
-/// pattern (its non-zeros only), and directional derivatives otherwise, since a CLV run
-/// needs no trace (a dense `J · Q` is `n³` a stage).
+/// fixed-size path runs (a full frame of at most 12) or where the system declares a sparse
+/// pattern and more than one dual pass of vectors is asked (its non-zeros only), and
+/// directional derivatives otherwise, since a CLV run needs no trace (a dense `J · Q` is
+/// `n³` a stage).
 fn tangents(asked: Tangents, n: usize, k: usize, sparse: bool) -> Tangents {
     match asked {
-        Tangents::Auto if n > 12 && sparse => Tangents::Jacobian,
+        Tangents::Auto if n > 12 && sparse && k > crate::jacobian::LANES => Tangents::Jacobian,
         Tangents::Auto if n > 12 => Tangents::Directional,
         other => other.resolve(k, n),
     }
