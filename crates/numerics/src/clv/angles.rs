@@ -56,19 +56,6 @@ pub struct Angles {
     pub histogram: Histogram,
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn the_fast_acos_matches_the_library() {
-        let mut worst = 0.0f64;
-        for i in 0..=200_000 {
-            let x = i as f64 / 200_000.0;
-            worst = worst.max((super::acos_unit(x) - x.acos()).abs());
-        }
-        assert!(worst < 2e-11, "worst error {worst:e}");
-    }
-}
-
 /// Bins of the histogram per decade of degrees (log-spaced, so that near-tangencies of
 /// 10⁻⁴° and angles of 60° both show), and decades below 90° covered; a first bin from 0
 /// takes anything smaller.
@@ -249,5 +236,18 @@ impl Principal {
             }
         }
         (1.0 / sigma2.sqrt()).atan()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_fast_acos_matches_the_library() {
+        let mut worst = 0.0f64;
+        for i in 0..=200_000 {
+            let x = i as f64 / 200_000.0;
+            worst = worst.max((super::acos_unit(x) - x.acos()).abs());
+        }
+        assert!(worst < 2e-11, "worst error {worst:e}");
     }
 }
