@@ -199,19 +199,9 @@ fn factor_into(
         }
     }
     for j in 0..k {
-        if let Some(rp) = r_packed.as_deref_mut() {
-            rp[j * (j + 1) / 2 + j] = r_diag[j].abs();
-        }
         let qc = &q[j * n..(j + 1) * n];
         let out = &mut a[j * n..(j + 1) * n];
-        if r_diag[j] < 0.0 {
-            r_diag[j] = -r_diag[j];
-            if let Some(rp) = r_packed.as_deref_mut() {
-                // Q's column j flips, so does R's row j.
-                for c in j + 1..k {
-                    rp[c * (c + 1) / 2 + j] = -rp[c * (c + 1) / 2 + j];
-                }
-            }
+        if make_positive(j, k, r_diag, r_packed.as_deref_mut()) {
             for (o, q) in out.iter_mut().zip(qc) {
                 *o = -q;
             }
@@ -221,6 +211,24 @@ fn factor_into(
             }
         }
     }
+}
+
+/// Makes `R_jj` positive, in `r_diag` and the packed `R` (whose row `j` flips with it);
+/// returns whether it was negative, so that `Q`'s column `j` must flip.
+fn make_positive(j: usize, k: usize, r_diag: &mut [f64], r_packed: Option<&mut [f64]>) -> bool {
+    let negative = r_diag[j] < 0.0;
+    if let Some(rp) = r_packed {
+        rp[j * (j + 1) / 2 + j] = r_diag[j].abs();
+        if negative {
+            for c in j + 1..k {
+                rp[c * (c + 1) / 2 + j] = -rp[c * (c + 1) / 2 + j];
+            }
+        }
+    }
+    if negative {
+        r_diag[j] = -r_diag[j];
+    }
+    negative
 }
 
 /// `ln |det A|` of a column-major `n × n` matrix by LU with partial pivoting; `a` is

@@ -213,17 +213,8 @@ fn factor_rows(s: &mut RowScratch, job: Job<'_>) {
         update(&mut q[j * k..], w, v, k, 0);
     }
     for j in 0..k {
-        if let Some(rp) = r_packed.as_deref_mut() {
-            rp[j * (j + 1) / 2 + j] = r_diag[j].abs();
-        }
         let out = &mut a[j * n..(j + 1) * n];
-        if r_diag[j] < 0.0 {
-            r_diag[j] = -r_diag[j];
-            if let Some(rp) = r_packed.as_deref_mut() {
-                for c in j + 1..k {
-                    rp[c * (c + 1) / 2 + j] = -rp[c * (c + 1) / 2 + j];
-                }
-            }
+        if super::make_positive(j, k, r_diag, r_packed.as_deref_mut()) {
             for (i, o) in out.iter_mut().enumerate() {
                 *o = -q[i * k + j];
             }
