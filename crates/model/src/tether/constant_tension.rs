@@ -19,7 +19,6 @@
 //! their vertex at the winch, where they join with a continuous first derivative.
 
 use super::{TetherError, TetherLoad, horizontal};
-use std::cell::Cell;
 use tetherlyap_numerics::Scalar;
 
 /// Constant-tension winch.
@@ -31,7 +30,6 @@ pub struct ConstantTension {
     pub tension: f64,
     /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
     pub ground: bool,
-    warm: Cell<f64>,
 }
 
 /// Below `d/h` of this the small-angle (near-vertical) solution is used.
@@ -44,7 +42,6 @@ impl ConstantTension {
             lambda,
             tension,
             ground: false,
-            warm: Cell::new(f64::NAN),
         }
     }
 
@@ -69,15 +66,12 @@ impl ConstantTension {
         (f, df)
     }
 
-    fn solve_a(&self, d: f64, h: f64, s: f64) -> Option<f64> {
+    /// The catenary parameter `a` (m) of the taut branch, from the straight-line guess
+    /// (a pure function of `(d, h, s)`: no warm start).
+    fn solve_a(d: f64, h: f64, s: f64) -> Option<f64> {
         let chord = (d * d + h * h).sqrt();
         let straight = s * d / chord; // the tension's horizontal share along the chord
-        let w = self.warm.get();
-        let mut a = if w.is_finite() && w > 0.0 {
-            w
-        } else {
-            straight
-        };
+        let mut a = straight;
         for _ in 0..100 {
             let (f, df) = Self::residual(a, d, h, s);
             if !f.is_finite() || !df.is_finite() || df == 0.0 {
@@ -89,16 +83,12 @@ impl ConstantTension {
                 next = 0.5 * (a + straight.min(next.max(0.5 * a)));
             }
             if (next - a).abs() <= 1e-14 * a {
-                self.warm.set(next);
                 return Some(next);
             }
             a = next;
         }
         let (f, _) = Self::residual(a, d, h, s);
-        (f.abs() < 1e-9 * s).then(|| {
-            self.warm.set(a);
-            a
-        })
+        (f.abs() < 1e-9 * s).then_some(a)
     }
 
     /// The load at drone position `pos` (E, m), or why the cable cannot reach it.
@@ -140,13 +130,11 @@ impl ConstantTension {
                 length: h,
             });
         }
-        let a_star = self
-            .solve_a(dre, h.re(), s)
-            .ok_or(TetherError::NoConvergence {
-                model: "constant-tension",
-                d: dre,
-                h: h.re(),
-            })?;
+        let a_star = Self::solve_a(dre, h.re(), s).ok_or(TetherError::NoConvergence {
+            model: "constant-tension",
+            d: dre,
+            h: h.re(),
+        })?;
         let d = horizontal(pos);
         // One Newton step in T at the root carries the derivatives of a(d, h).
         let f_t = |a: T| {

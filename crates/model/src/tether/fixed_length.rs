@@ -8,9 +8,10 @@
 //! d = H L0/EA + (H/λ) [asinh(V/H) − asinh((V − λL0)/H)]
 //! h = (V L0 − λ L0²/2)/EA + (H/λ) [√(1 + (V/H)²) − √(1 + ((V − λL0)/H)²)]
 //! ```
-//! solved by Newton in `(H, V)` from the inextensible solution (cold) or the previous one
-//! (warm). The horizontal distance is regularised as `√(x² + y² + ε²)`, `ε = 1e-6 L0`, so
-//! that the load is smooth over the winch and its stiffness there is the limit `H/d`.
+//! solved by Newton in `(H, V)` from the inextensible solution, a pure function of the
+//! drone's position (no warm start from an earlier call). The horizontal distance is
+//! regularised as `√(x² + y² + ε²)`, `ε = 1e-6 L0`, so that the load is smooth over the
+//! winch and its stiffness there is the limit `H/d`.
 //!
 //! With ground contact (the winch at ground level) a cable whose free shape would dip
 //! below the ground lies on it instead — the mooring line on a seabed, friction neglected.
@@ -30,7 +31,6 @@
 //! The reported length is the stretched arc length `∫ (1 + T/EA) ds` from the winch.
 
 use super::{TetherError, TetherLoad};
-use std::cell::Cell;
 use tetherlyap_numerics::Scalar;
 
 /// Elastic catenary of fixed unstretched length.
@@ -44,7 +44,6 @@ pub struct FixedLength {
     pub stiffness: f64,
     /// Whether the cable can lie on the ground (z = 0) instead of dipping below it.
     pub ground: bool,
-    warm: Cell<Option<(Regime, f64, f64)>>,
 }
 
 /// Which equations hold at the drone's position.
@@ -72,7 +71,6 @@ impl FixedLength {
             length,
             stiffness,
             ground: false,
-            warm: Cell::new(None),
         }
     }
 
@@ -151,16 +149,9 @@ impl FixedLength {
     }
 
     fn solve_free(&self, d: f64, h: f64) -> Option<(f64, f64)> {
-        let start = match self.warm.get() {
-            Some((Regime::Free, a, b)) => (a, b),
-            _ => self.cold_start(d, h),
-        };
         let eval = |hh, v| self.eval(hh, v, d, h);
         let tol = 1e-12 * (d + h + self.length);
-        newton(start, eval, tol, f64::INFINITY).or_else(|| {
-            // A warm start from far away may leave the domain: retry cold.
-            newton(self.cold_start(d, h), eval, tol, f64::INFINITY)
-        })
+        newton(self.cold_start(d, h), eval, tol, f64::INFINITY)
     }
 
     /// The grounded residuals (see the module docs) in any scalar type, without
@@ -223,23 +214,20 @@ impl FixedLength {
     }
 
     fn solve_grounded(&self, d: f64, h: f64) -> Option<(f64, f64)> {
-        let start = match self.warm.get() {
-            Some((Regime::Grounded, a, b)) => (a, b),
-            _ => self.grounded_start(d, h),
-        };
         let eval = |hh, v| self.eval_grounded(hh, v, d, h);
         newton(
-            start,
+            self.grounded_start(d, h),
             eval,
             1e-12 * (d + h + self.length),
             self.lambda * self.length,
         )
     }
 
-    /// The regime and `(H, V)` at `(d, h)`, warm-started from the last call.
+    /// The regime and `(H, V)` at `(d, h)`: free first (vertex outside the span), then
+    /// grounded; a pure function of `(d, h)`.
     fn solve(&self, d: f64, h: f64) -> Option<(Regime, f64, f64)> {
         let vmax = self.lambda * self.length;
-        let found = if !self.ground {
+        if !self.ground {
             self.solve_free(d, h).map(|(a, b)| (Regime::Free, a, b))
         } else {
             let h = h.max(0.0);
@@ -256,21 +244,12 @@ impl FixedLength {
                         .filter(|&(_, v)| v <= vmax)
                         .map(|(a, b)| (Regime::Grounded, a, b))
                 };
-                let warm_grounded = matches!(self.warm.get(), Some((Regime::Grounded, ..)));
-                let first = if warm_grounded { grounded() } else { None };
-                first
-                    .or_else(|| {
-                        self.solve_free(d, h)
-                            .filter(|&(_, v)| v >= vmax)
-                            .map(|(a, b)| (Regime::Free, a, b))
-                    })
+                self.solve_free(d, h)
+                    .filter(|&(_, v)| v >= vmax)
+                    .map(|(a, b)| (Regime::Free, a, b))
                     .or_else(grounded)
             }
-        };
-        if let Some(sol) = found {
-            self.warm.set(Some(sol));
         }
-        found
     }
 
     /// Stretched arc length (m) of the solution `(H, V)` in `regime`: `L0 + ∫ T/EA ds`,

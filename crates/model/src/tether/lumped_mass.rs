@@ -18,7 +18,7 @@
 //! equilibrium (Newton on the node forces, ground springs included, from the elastic
 //! catenary with ground contact) converges to the elastic catenary like `1/N²`.
 
-use super::{FixedLength, TetherLoad};
+use super::{FixedLength, TetherError, TetherLoad};
 use tetherlyap_numerics::Scalar;
 
 /// Lumped-mass tether.
@@ -573,26 +573,32 @@ impl LumpedMass {
         worst < tol
     }
 
-    /// The static load at the drone (f64 only; used for trim and reporting).
-    pub fn static_load<T: Scalar>(&self, pos: [T; 3]) -> TetherLoad<T> {
+    /// The static load at the drone (f64 only; used for trim and reporting): slack with
+    /// the drone below the ground (or on it without ground contact), an error when the
+    /// static solve does not converge.
+    pub fn static_load<T: Scalar>(&self, pos: [T; 3]) -> Result<TetherLoad<T>, TetherError> {
         let drone = [pos[0].re(), pos[1].re(), pos[2].re()];
-        match self.static_nodes(drone) {
-            Some((_, hv)) => {
-                let d = (drone[0] * drone[0] + drone[1] * drone[1]).sqrt();
-                let (ex, ey) = if d > 0.0 {
-                    (drone[0] / d, drone[1] / d)
-                } else {
-                    (0.0, 0.0)
-                };
-                TetherLoad {
-                    force: [T::from(-hv[0] * ex), T::from(-hv[0] * ey), T::from(-hv[1])],
-                    tension: T::from(hv[0].hypot(hv[1])),
-                    horizontal: T::from(hv[0]),
-                    length: T::from(self.length),
-                }
-            }
-            None => TetherLoad::slack(self.length),
+        let d = (drone[0] * drone[0] + drone[1] * drone[1]).sqrt();
+        let h = drone[2];
+        if h < 0.0 || (h == 0.0 && !self.ground) {
+            return Ok(TetherLoad::slack(self.length));
         }
+        let (_, hv) = self.static_nodes(drone).ok_or(TetherError::NoConvergence {
+            model: "lumped-mass",
+            d,
+            h,
+        })?;
+        let (ex, ey) = if d > 0.0 {
+            (drone[0] / d, drone[1] / d)
+        } else {
+            (0.0, 0.0)
+        };
+        Ok(TetherLoad {
+            force: [T::from(-hv[0] * ex), T::from(-hv[0] * ey), T::from(-hv[1])],
+            tension: T::from(hv[0].hypot(hv[1])),
+            horizontal: T::from(hv[0]),
+            length: T::from(self.length),
+        })
     }
 
     /// Initial node states (positions, then zero velocities) for the drone at `drone`:

@@ -102,7 +102,7 @@ impl Tether {
             Tether::PaperCatenary(c) => Ok(c.load(pos)),
             Tether::ConstantTension(c) => c.load(pos),
             Tether::FixedLength(c) => c.load(pos),
-            Tether::LumpedMass(c) => Ok(c.static_load(pos)),
+            Tether::LumpedMass(c) => c.static_load(pos),
         }
     }
 

@@ -20,7 +20,6 @@
 
 use super::catenary::{coth, ln_sinh};
 use super::{TetherLoad, horizontal};
-use std::cell::Cell;
 use tetherlyap_numerics::Scalar;
 
 /// The paper's catenary tether.
@@ -30,7 +29,6 @@ pub struct PaperCatenary {
     pub lambda: f64,
     /// Whether the cable can lie on the ground (z = 0): the low-elevation branch above.
     pub ground: bool,
-    warm: Cell<f64>,
 }
 
 /// `1/acosh 2`: below `h/d` of this the paper's winch pays out (with ground contact).
@@ -45,7 +43,6 @@ impl PaperCatenary {
         Self {
             lambda,
             ground: false,
-            warm: Cell::new(f64::NAN),
         }
     }
 
@@ -56,19 +53,14 @@ impl PaperCatenary {
     }
 
     /// `u = d/D` for `h/d = ratio`, by Newton (monotone: converges from any start above
-    /// the root, and the start is put there).
-    fn solve_u(&self, ln_ratio: f64) -> f64 {
+    /// the root, and the start is put there). A pure function of the ratio: no warm start.
+    fn solve_u(ln_ratio: f64) -> f64 {
         let phi = |u: f64| std::f64::consts::LN_2 + 2.0 * ln_sinh(0.5 * u) - u.ln() - ln_ratio;
         let dphi = |u: f64| coth(0.5 * u) - 1.0 / u;
-        let guess = {
-            let w = self.warm.get();
-            if w.is_finite() && w > 0.0 {
-                w
-            } else if ln_ratio < -1.0 {
-                2.0 * ln_ratio.exp() // h/d small: (cosh u − 1)/u ≈ u/2
-            } else {
-                (2.0 * ln_ratio.exp()).ln().max(1.0) + 2.0
-            }
+        let guess = if ln_ratio < -1.0 {
+            2.0 * ln_ratio.exp() // h/d small: (cosh u − 1)/u ≈ u/2
+        } else {
+            (2.0 * ln_ratio.exp()).ln().max(1.0) + 2.0
         };
         let mut u = guess;
         for _ in 0..60 {
@@ -80,7 +72,6 @@ impl PaperCatenary {
                 break;
             }
         }
-        self.warm.set(u);
         u
     }
 
@@ -117,7 +108,7 @@ impl PaperCatenary {
             };
         }
         let ln_ratio = h.re().ln() - d.re().ln();
-        let us = self.solve_u(ln_ratio);
+        let us = Self::solve_u(ln_ratio);
         // One Newton step in T at the root: exact first derivatives of u(d, h).
         let c = std::f64::consts::LN_2 + 2.0 * ln_sinh(0.5 * us) - us.ln();
         let u = T::from(us) - (d.ln() - h.ln() + c) / (coth(0.5 * us) - 1.0 / us);
