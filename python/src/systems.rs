@@ -7,8 +7,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 use tetherlyap_numerics::clv::{Clv, ClvConfig, ClvFailure};
-use tetherlyap_numerics::expr::SystemKind;
-use tetherlyap_numerics::system_file::{LoadedSystem, load, load_text};
+use tetherlyap_numerics::system_file::{
+    self as systems, LoadedSystem, Method, RunRequest, load, load_text,
+};
 use tetherlyap_numerics::{Failure, InitialFrame, IntegratorConfig, SpectrumConfig};
 
 /// A built-in name, a path, or the text of a system file (anything with a newline).
@@ -31,14 +32,7 @@ pub struct Run {
     tau: Option<f64>,
     exponents: Option<usize>,
     batches: usize,
-    integrator: Integrator,
-}
-
-#[derive(Clone, Copy)]
-enum Integrator {
-    Rk4,
-    Sdirk2,
-    Dopri5 { rtol: f64, atol: f64 },
+    integrator: Method,
 }
 
 fn plan(
@@ -47,38 +41,20 @@ fn plan(
     r: &Run,
     x0: Option<Vec<f64>>,
 ) -> PyResult<(SpectrumConfig, IntegratorConfig, Vec<f64>)> {
-    let d = sys.defaults;
-    let cfg = SpectrumConfig {
-        transient: r.transient.unwrap_or(d.transient),
-        time: r.time.unwrap_or(d.time),
-        tau: r.tau.unwrap_or(d.tau),
+    let request = RunRequest {
+        transient: r.transient,
+        time: r.time,
+        tau: r.tau,
+        dt: r.dt,
         exponents: r.exponents,
-        batches: r.batches,
-        initial_frame: r.frame.clone(),
-        ..Default::default()
+        method: r.integrator,
     };
-    let integ = match r.integrator {
-        Integrator::Rk4 => IntegratorConfig::Rk4 {
-            dt: r.dt.unwrap_or(d.dt),
-        },
-        Integrator::Sdirk2 => IntegratorConfig::Sdirk2 {
-            dt: r.dt.unwrap_or(d.dt),
-        },
-        Integrator::Dopri5 { rtol, atol } => IntegratorConfig::Dopri5 {
-            rtol,
-            atol,
-            h_max: f64::INFINITY,
-        },
-    };
-    if let Integrator::Dopri5 { .. } = r.integrator
-        && sys.kind == SystemKind::Map
-    {
-        return Err(plain(
-            py,
-            "SettingsError",
-            "integrator = \"dopri5\": a map is iterated, not integrated",
-        ));
-    }
+    let planned = systems::plan(sys.kind, &sys.defaults, &request)
+        .map_err(|e| plain(py, "SettingsError", format!("integrator: {e}")))?;
+    let mut cfg = planned.cfg;
+    cfg.batches = r.batches;
+    cfg.initial_frame = r.frame.clone();
+    let integ = planned.integ;
     let x0 = x0.unwrap_or_else(|| sys.x0.clone());
     Ok((cfg, integ, x0))
 }
@@ -110,9 +86,9 @@ fn run_settings(
         }
     };
     let integrator = match integrator {
-        "rk4" => Integrator::Rk4,
-        "sdirk2" => Integrator::Sdirk2,
-        "dopri5" => Integrator::Dopri5 { rtol, atol },
+        "rk4" => Method::Rk4,
+        "sdirk2" => Method::Sdirk2,
+        "dopri5" => Method::Dopri5 { rtol, atol },
         other => {
             return Err(plain(
                 py,

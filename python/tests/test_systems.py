@@ -36,6 +36,18 @@ def test_the_cli_s_numbers(cli):
     np.testing.assert_array_equal(s.stderr, j["stderr"])
 
 
+@pytest.mark.parametrize("integrator", ["rk4", "sdirk2", "dopri5"])
+def test_one_run_plan_for_every_integrator(cli, integrator):
+    # The same request gives the CLI's numbers bit for bit: the step, the largest step of
+    # dopri5 and the QR interval are planned once, in the library.
+    args = dict(time=40, transient=2, tau=0.35, dt=0.013)
+    j = cli("lyap", "rossler", "--time", "40", "--transient", "2", "--tau", "0.35", "--dt",
+            "0.013", "--integrator", integrator, "--json")
+    s = tl.lyapunov_spectrum("rossler", integrator=integrator, **args)
+    np.testing.assert_array_equal(s.exponents, j["exponents"])
+    np.testing.assert_array_equal(s.stderr, j["stderr"])
+
+
 def test_a_system_file_as_path_and_as_text_equals_the_built_in():
     path = ROOT / "examples" / "lorenz.toml"
     a = tl.lyapunov_spectrum(path, time=200)

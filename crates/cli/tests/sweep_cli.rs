@@ -251,6 +251,62 @@ values = [3.5, 3.6, 3.83, 3.835, 4.0]
 }
 
 #[test]
+fn a_one_point_sweep_gives_lyaps_numbers_for_every_integrator() {
+    // One run plan (the library's): the fixed step shortened to divide the QR interval,
+    // dopri5's largest step, the defaults — bit for bit the same from `lyap` and a sweep.
+    let d = common::scratch("sweep-one-plan");
+    for integrator in ["rk4", "sdirk2", "dopri5"] {
+        let file = write(
+            &d,
+            &format!("{integrator}.toml"),
+            &format!(
+                r#"
+[base]
+system = "rossler"
+compute = "lyap"
+set = {{ "lyap.time" = 40, "lyap.transient" = 2, "lyap.tau" = 0.35, "lyap.dt" = 0.013, "lyap.integrator" = "{integrator}" }}
+
+[[axis]]
+key = "a"
+values = [0.2]
+"#
+            ),
+        );
+        let out = d.join(integrator);
+        ok(&[
+            "sweep",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap())
+                .unwrap();
+        let direct = common::json(&[
+            "lyap",
+            "rossler",
+            "--time",
+            "40",
+            "--transient",
+            "2",
+            "--tau",
+            "0.35",
+            "--dt",
+            "0.013",
+            "--integrator",
+            integrator,
+            "--json",
+        ]);
+        for i in 0..3 {
+            let swept = v["rows"][0][format!("lambda{}", i + 1)].as_f64().unwrap();
+            let lyap = direct["exponents"][i].as_f64().unwrap();
+            assert_eq!(swept.to_bits(), lyap.to_bits(), "{integrator}: λ{}", i + 1);
+        }
+    }
+}
+
+#[test]
 fn bad_sweep_input_is_named() {
     let d = common::scratch("sweep-bad");
     let cases = [

@@ -9,8 +9,10 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_numerics::expr::SystemKind;
-use tetherlyap_numerics::integrate::{step_within, steps_within};
-use tetherlyap_numerics::system_file::{self as systems, LoadedSystem, SystemLoadError};
+use tetherlyap_numerics::integrate::steps_within;
+use tetherlyap_numerics::system_file::{
+    self as systems, LoadedSystem, Method, RunPlan, RunRequest, SystemLoadError,
+};
 use tetherlyap_numerics::{
     Failure, InitialFrame, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig,
 };
@@ -142,7 +144,6 @@ struct Plan {
 }
 
 fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
-    let d = sys.defaults;
     let is_map = sys.kind == SystemKind::Map;
     if is_map && a.dt.is_some() {
         bail!(
@@ -166,57 +167,39 @@ fn plan(a: &LyapArgs, sys: &LoadedSystem) -> Result<Plan> {
         Some(v) => v.clone(),
         None => sys.x0.clone(),
     };
-    let cfg = SpectrumConfig {
-        transient: a.transient.unwrap_or(d.transient),
-        time: a.time.unwrap_or(d.time),
-        tau: a.tau.unwrap_or(d.tau),
+    let request = RunRequest {
+        transient: a.transient,
+        time: a.time,
+        tau: a.tau,
+        dt: a.dt,
         exponents: a.exponents,
-        batches: a.batches,
-        tangents: a.tangents,
-        initial_frame: a.frame.initial(a.frame_seed),
-        ..Default::default()
-    };
-    let mut dt_requested = None;
-    let integ = match a.integrator {
-        IntegratorKind::Rk4 | IntegratorKind::Sdirk2 if !is_map => {
-            // The engine takes equal steps that end on every re-orthonormalisation: report
-            // the step it takes.
-            let asked = a.dt.unwrap_or(d.dt);
-            let intervals = (cfg.time / cfg.tau).round().max(1.0);
-            let most = tetherlyap_numerics::limits::max_steps();
-            let sane = asked > 0.0 && cfg.time / asked < most && cfg.time / cfg.tau < most;
-            let used = if sane && cfg.time > 0.0 && cfg.tau > 0.0 {
-                step_within(asked, cfg.time / intervals)
-            } else {
-                asked
-            };
-            if (used - asked).abs() > 1e-12 * asked {
-                let show = tetherlyap_numerics::limits::show;
-                eprintln!(
-                    "note: --dt {} does not divide the re-orthonormalisation interval {}: the step used is {} ({} steps per interval)",
-                    show(asked),
-                    show(cfg.time / intervals),
-                    show(used),
-                    steps_within(asked, cfg.time / intervals)
-                );
-                dt_requested = Some(asked);
-            }
-            if a.integrator == IntegratorKind::Sdirk2 {
-                IntegratorConfig::Sdirk2 { dt: used }
-            } else {
-                IntegratorConfig::Rk4 { dt: used }
-            }
-        }
-        // A map is iterated: the integrator does not apply.
-        IntegratorKind::Rk4 | IntegratorKind::Sdirk2 => IntegratorConfig::Rk4 {
-            dt: a.dt.unwrap_or(d.dt),
-        },
-        IntegratorKind::Dopri5 => IntegratorConfig::Dopri5 {
-            rtol: a.rtol,
-            atol: a.atol,
-            h_max: cfg.tau,
+        method: match a.integrator {
+            IntegratorKind::Rk4 => Method::Rk4,
+            IntegratorKind::Sdirk2 => Method::Sdirk2,
+            IntegratorKind::Dopri5 => Method::Dopri5 {
+                rtol: a.rtol,
+                atol: a.atol,
+            },
         },
     };
+    let planned = systems::plan(sys.kind, &sys.defaults, &request)
+        .map_err(|e| anyhow::anyhow!("--integrator: {e}"))?;
+    let (span, asked_dt, dt) = (planned.interval(), planned.asked_dt, planned.dt);
+    let dt_requested = planned.step_shortened().then(|| {
+        let show = tetherlyap_numerics::limits::show;
+        eprintln!(
+            "note: --dt {} does not divide the re-orthonormalisation interval {}: the step used is {} ({} steps per interval)",
+            show(asked_dt),
+            show(span),
+            show(dt),
+            steps_within(asked_dt, span)
+        );
+        asked_dt
+    });
+    let RunPlan { mut cfg, integ, .. } = planned;
+    cfg.batches = a.batches;
+    cfg.tangents = a.tangents;
+    cfg.initial_frame = a.frame.initial(a.frame_seed);
     Ok(Plan {
         cfg,
         integ,

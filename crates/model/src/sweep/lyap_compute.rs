@@ -1,31 +1,37 @@
 //! Sweep points on a system (`compute = "lyap"`): keys under `lyap.` set the run
-//! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`, `lyap.exponents`; the system's
-//! defaults otherwise), every other key is a parameter of the system (a built-in or a TOML
-//! file, loaded as `tetherlyap lyap` loads it, with RK4 steps ending on every
-//! re-orthonormalisation as there: the `dt` column is the step taken, and
-//! [`Compute::step_note`] says where it is not the one asked for).
+//! (`lyap.time`, `lyap.transient`, `lyap.dt`, `lyap.tau`, `lyap.exponents`,
+//! `lyap.integrator` = `"rk4"`, `"sdirk2"` or `"dopri5"` with `lyap.rtol`, `lyap.atol`; the
+//! system's defaults otherwise), every other key is a parameter of the system (a built-in
+//! or a TOML file, loaded as `tetherlyap lyap` loads it). The run is planned by
+//! [`tetherlyap_numerics::system_file::plan`], as `lyap` and Python plan it, so a point
+//! gives their numbers bit for bit: the `dt` column is the fixed step taken, and
+//! [`Compute::step_note`] says where it is not the one asked for.
 
 use super::{Compute, SweepError};
 use crate::scenario::overrides::Override;
-use tetherlyap_numerics::expr::SystemKind;
-use tetherlyap_numerics::integrate::step_within;
-use tetherlyap_numerics::system_file::{self as systems, LoadedSystem};
-use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig};
+use tetherlyap_numerics::system_file::{
+    self as systems, LoadedSystem, Method, RunPlan, RunRequest,
+};
 
 /// The run settings a sweep key may set.
-const SETTINGS: [&str; 5] = [
+const SETTINGS: [&str; 8] = [
     "lyap.time",
     "lyap.transient",
     "lyap.dt",
     "lyap.tau",
     "lyap.exponents",
+    "lyap.integrator",
+    "lyap.rtol",
+    "lyap.atol",
 ];
 
-/// A run's settings at one point: the spectrum's, the step asked for and the one taken.
-struct Planned {
-    cfg: SpectrumConfig,
-    asked: f64,
-    dt: f64,
+/// Dormand–Prince tolerances when a sweep names none (as `lyap --rtol/--atol`).
+const DEFAULT_TOLERANCES: (f64, f64) = (1e-8, 1e-10);
+
+/// The run settings at a point: the numbers by key, and the integrator's name.
+struct Settings {
+    numbers: Vec<(String, f64)>,
+    integrator: Option<String>,
 }
 
 /// A system's spectrum at each point.
@@ -58,10 +64,23 @@ impl LyapCompute {
     }
 
     /// The system with the parameters among `overrides`, and the run settings.
-    fn split(&self, overrides: &[Override]) -> Result<(LoadedSystem, Vec<(String, f64)>), String> {
+    fn split(&self, overrides: &[Override]) -> Result<(LoadedSystem, Settings), String> {
         let mut params = Vec::new();
-        let mut settings = Vec::new();
+        let mut settings = Settings {
+            numbers: Vec::new(),
+            integrator: None,
+        };
         for o in overrides {
+            if o.key == "lyap.integrator" {
+                let name = o.value.as_str().ok_or_else(|| {
+                    format!(
+                        "lyap.integrator: expected \"rk4\", \"sdirk2\" or \"dopri5\", got {}",
+                        o.value
+                    )
+                })?;
+                settings.integrator = Some(name.to_string());
+                continue;
+            }
             let v = o.number()?;
             if o.key.starts_with("lyap.") {
                 if !SETTINGS.contains(&o.key.as_str()) {
@@ -71,7 +90,7 @@ impl LyapCompute {
                         SETTINGS.join(", ")
                     ));
                 }
-                settings.push((o.key.clone(), v));
+                settings.numbers.push((o.key.clone(), v));
             } else {
                 params.push((o.key.clone(), v));
             }
@@ -83,45 +102,53 @@ impl LyapCompute {
 
 impl LyapCompute {
     /// The run at a point: the settings given, the system's defaults otherwise.
-    fn plan(&self, sys: &LoadedSystem, settings: &[(String, f64)]) -> Result<Planned, String> {
-        let d = sys.defaults;
-        let get = |k: &str, or: f64| {
+    fn plan(&self, sys: &LoadedSystem, settings: &Settings) -> Result<RunPlan, String> {
+        let get = |k: &str| {
             settings
+                .numbers
                 .iter()
                 .find(|(n, _)| n == k)
-                .map_or(or, |(_, v)| *v)
+                .map(|(_, v)| *v)
         };
-        let exponents = match settings.iter().find(|(n, _)| n == "lyap.exponents") {
+        let exponents = match get("lyap.exponents") {
             None => None,
-            Some((_, k)) if k.fract() == 0.0 && *k >= 1.0 && *k <= self.dim as f64 => {
-                Some(*k as usize)
-            }
-            Some((_, k)) => {
+            Some(k) if k.fract() == 0.0 && k >= 1.0 && k <= self.dim as f64 => Some(k as usize),
+            Some(k) => {
                 return Err(format!(
                     "lyap.exponents = {k}: expected a whole number from 1 to {} (the system's variables)",
                     self.dim
                 ));
             }
         };
-        let cfg = SpectrumConfig {
-            transient: get("lyap.transient", d.transient),
-            time: get("lyap.time", d.time),
-            tau: get("lyap.tau", d.tau),
-            exponents,
-            ..Default::default()
+        let (rtol, atol) = (
+            get("lyap.rtol").unwrap_or(DEFAULT_TOLERANCES.0),
+            get("lyap.atol").unwrap_or(DEFAULT_TOLERANCES.1),
+        );
+        let method = match settings.integrator.as_deref() {
+            None | Some("rk4") => Method::Rk4,
+            Some("sdirk2") => Method::Sdirk2,
+            Some("dopri5") => Method::Dopri5 { rtol, atol },
+            Some(other) => {
+                return Err(format!(
+                    "lyap.integrator = {other:?}: expected \"rk4\", \"sdirk2\" or \"dopri5\""
+                ));
+            }
         };
-        let asked = get("lyap.dt", d.dt);
-        if !(asked > 0.0 && cfg.time > 0.0 && cfg.tau > 0.0) {
+        let request = RunRequest {
+            transient: get("lyap.transient"),
+            time: get("lyap.time"),
+            tau: get("lyap.tau"),
+            dt: get("lyap.dt"),
+            exponents,
+            method,
+        };
+        let p = systems::plan(sys.kind, &sys.defaults, &request)
+            .map_err(|e| format!("lyap.integrator: {e}"))?;
+        let fixed = !matches!(method, Method::Dopri5 { .. });
+        if !(p.cfg.time > 0.0 && p.cfg.tau > 0.0 && (!fixed || p.asked_dt > 0.0)) {
             return Err("lyap.dt, lyap.time and lyap.tau must be positive".into());
         }
-        // As `lyap` does: equal steps ending on every re-orthonormalisation.
-        let dt = if sys.kind == SystemKind::Flow {
-            let intervals = (cfg.time / cfg.tau).round().max(1.0);
-            step_within(asked, cfg.time / intervals)
-        } else {
-            asked
-        };
-        Ok(Planned { cfg, asked, dt })
+        Ok(p)
     }
 }
 
@@ -140,25 +167,15 @@ impl Compute for LyapCompute {
         let (sys, settings) = self.split(overrides)?;
         let p = self.plan(&sys, &settings)?;
         let s = sys
-            .spectrum(
-                &p.cfg,
-                &IntegratorConfig::Rk4 { dt: p.dt },
-                &sys.x0,
-                &mut (),
-            )
+            .spectrum(&p.cfg, &p.integ, &sys.x0, &mut ())
             .map_err(|f| f.error.to_string())?;
         let mut q = Vec::with_capacity(2 * self.dim + 3);
         for i in 0..self.dim {
             q.push(s.exponents.get(i).copied().unwrap_or(f64::NAN));
             q.push(s.stderr.get(i).copied().unwrap_or(f64::NAN));
         }
-        // A map is iterated: no step.
-        let dt = if sys.kind == SystemKind::Flow {
-            p.dt
-        } else {
-            f64::NAN
-        };
-        q.extend([s.sum, s.sum_stderr, dt]);
+        // A map is iterated and Dormand–Prince adapts: no fixed step (NaN).
+        q.extend([s.sum, s.sum_stderr, p.dt]);
         Ok(q)
     }
 
@@ -166,12 +183,12 @@ impl Compute for LyapCompute {
         let (sys, settings) = self.split(overrides).ok()?;
         let p = self.plan(&sys, &settings).ok()?;
         let show = tetherlyap_numerics::limits::show;
-        ((p.dt - p.asked).abs() > 1e-12 * p.asked).then(|| {
+        p.step_shortened().then(|| {
             format!(
-                "lyap.dt = {} runs at {}: RK4's equal steps end on every re-orthonormalisation ({} time units), so the step is shortened to divide it (the `dt` column is the step taken)",
-                show(p.asked),
+                "lyap.dt = {} runs at {}: the fixed steps end on every re-orthonormalisation ({} time units), so the step is shortened to divide it (the `dt` column is the step taken)",
+                show(p.asked_dt),
                 show(p.dt),
-                show(p.cfg.time / (p.cfg.time / p.cfg.tau).round().max(1.0))
+                show(p.interval())
             )
         })
     }

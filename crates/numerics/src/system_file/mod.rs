@@ -4,8 +4,10 @@
 //! and the Python bindings load systems here.
 
 mod file;
+pub mod plan;
 
 pub use file::{load_file, load_text};
+pub use plan::{Method, PlanError, RunPlan, RunRequest, plan};
 
 use crate::clv::{Clv, ClvConfig, ClvFailure, flow_clv, map_clv};
 use crate::expr::{ExprSystem, SystemKind};
