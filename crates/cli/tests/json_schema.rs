@@ -125,6 +125,6 @@ fn analyze_and_simulate_print_the_models_records() {
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
     same(
         &cli,
-        serde_json::to_string(&traj.summary(&s.model, s.sim.dt)).unwrap(),
+        serde_json::to_string(&traj.summary(&s.model)).unwrap(),
     );
 }

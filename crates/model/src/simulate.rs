@@ -46,6 +46,8 @@ pub struct Trajectory {
     /// (thrust − weight − the cable's pull), if it rested at all: negative when it never
     /// lifted off.
     pub ground_margin: Option<f64>,
+    /// Integrator steps completed (RK4 or SDIRK2, whichever ran).
+    pub steps: u64,
 }
 
 /// Columns of a trajectory table (the CLI's `trajectory.csv`, the Python `simulate`): time
@@ -101,14 +103,14 @@ impl Trajectory {
             && !self.events.iter().any(|e| matches!(e, Event::LiftOff(_)))
     }
 
-    /// What the run came to, for `model` stepped at `dt` (s).
-    pub fn summary(&self, model: &Quadrotor, dt: f64) -> SimSummary {
+    /// What the run of `model` came to.
+    pub fn summary(&self, model: &Quadrotor) -> SimSummary {
         let simulated_s = self.t.last().copied().unwrap_or(0.0);
         let last = self.states.last().map_or(&[][..], Vec::as_slice);
         SimSummary {
             tether: model.tether.name(),
             simulated_s,
-            steps: (simulated_s / dt).round() as u64,
+            steps: self.steps,
             rows: self.t.len(),
             final_state: crate::quadrotor::STATE_NAMES
                 .iter()
@@ -135,7 +137,8 @@ pub struct SimSummary {
     pub tether: &'static str,
     /// Simulated time reached (s).
     pub simulated_s: f64,
-    /// RK4 steps taken.
+    /// Integrator steps completed (RK4 or SDIRK2, whichever ran; a run cut short counts
+    /// the steps before the failure).
     pub steps: u64,
     /// Output rows.
     pub rows: usize,
@@ -315,6 +318,7 @@ pub fn simulate(
             };
             return Err(fail(error, traj));
         }
+        traj.steps += 1;
         if x[4].abs() > THETA_LIMIT {
             return Err(Box::new(SimFailure {
                 error: SimError::SingularEuler {

@@ -81,24 +81,44 @@ fn case_1_takes_off_hovers_and_lands() {
 
 #[test]
 fn sdirk2_flies_the_rk4_flight_to_its_second_order() {
-    // The take-off of Case 1 (lift-off, climb): two integrators of the same equations.
-    // SDIRK2's error at h = 2 ms is O(h²); the two stay within millimetres.
-    let run = |integrator| {
+    // Case 1's rotor schedule started at 200 m (no ground events, whose timing is only
+    // first order): SDIRK2 at h and h/2 against RK4 at h/8 (its error is O(h⁴), far
+    // below). Order 2 means the error falls by 4 when the step is halved.
+    let run = |integrator, dt: f64| {
         let s = support::paper(|f| {
-            f.sim.duration = 25.0;
+            f.sim.duration = 12.0;
+            f.sim.dt = dt;
+            f.sim.output_dt = 0.5;
             f.sim.integrator = integrator;
+            f.environment.ground = false;
+            f.initial.state[2] = 200.0;
         });
-        simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap()
+        let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
+        // The steps counted are the steps taken, whichever integrator ran.
+        assert_eq!(traj.steps, (12.0 / dt).round() as u64);
+        assert_eq!(traj.summary(&s.model).steps, traj.steps);
+        traj
     };
-    let a = run(tetherlyap_numerics::FixedStep::Rk4);
-    let b = run(tetherlyap_numerics::FixedStep::Sdirk2);
-    assert_eq!(a.t.len(), b.t.len());
-    assert!(a.states.last().unwrap()[2] > 5.0, "it flies");
-    for (x, y) in a.states.iter().zip(&b.states) {
-        for (u, v) in x.iter().zip(y) {
-            assert!((u - v).abs() < 5e-3 * u.abs().max(1.0), "{u} vs {v}");
-        }
-    }
+    let h = 0.004;
+    let reference = run(tetherlyap_numerics::FixedStep::Rk4, h / 8.0);
+    let error = |dt: f64| {
+        let b = run(tetherlyap_numerics::FixedStep::Sdirk2, dt);
+        assert_eq!(b.t.len(), reference.t.len());
+        let (x, y) = (b.states.last().unwrap(), reference.states.last().unwrap());
+        x[..12]
+            .iter()
+            .zip(&y[..12])
+            .map(|(u, v)| (u - v).abs())
+            .fold(0.0, f64::max)
+    };
+    let (coarse, fine) = (error(h), error(h / 2.0));
+    let z = reference.states.last().unwrap()[2];
+    assert!(z > 0.0 && (z - 200.0).abs() > 10.0, "it flies: z = {z} m");
+    let ratio = coarse / fine;
+    assert!(
+        (3.2..5.0).contains(&ratio),
+        "error {coarse:e} at h, {fine:e} at h/2: ratio {ratio} (order 2 gives 4)"
+    );
 }
 
 #[test]

@@ -201,7 +201,7 @@ pub fn run(a: &SimulateArgs, quiet: bool) -> Result<()> {
             );
         }
     }
-    let summary = traj.summary(&s.model, s.sim.dt);
+    let summary = traj.summary(&s.model);
     let simulated = summary.simulated_s;
     let max_tension = summary.max_tension;
     if a.json {

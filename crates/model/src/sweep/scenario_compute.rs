@@ -332,7 +332,7 @@ impl Compute for ScenarioCompute {
                     q.push(ch.unsorted.get(k).copied().unwrap_or(f64::NAN));
                     q.push(ch.unsorted_stderr.get(k).copied().unwrap_or(f64::NAN));
                 }
-                let max_tension = an.trajectory.summary(&s.model, s.sim.dt).max_tension;
+                let max_tension = an.trajectory.summary(&s.model).max_tension;
                 // The mean step of the window's run (s): the step taken.
                 let dt = sp.time / sp.steps.max(1) as f64;
                 q.extend([an.airborne.0, an.airborne.1, max_tension, dt]);
@@ -373,7 +373,7 @@ impl Compute for ScenarioCompute {
                         Event::Touchdown(t) => Some(*t),
                         _ => None,
                     }),
-                    traj.summary(&s.model, s.sim.dt).max_tension,
+                    traj.summary(&s.model).max_tension,
                     last[0],
                     last[1],
                     last[2],
