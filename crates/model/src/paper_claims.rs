@@ -293,11 +293,10 @@ mod tests {
     }
 
     #[test]
-    fn table3_holds_the_printed_values() {
-        assert_eq!(TABLE3.len(), 6);
-        assert_eq!(TABLE3[4].channel, "theta");
-        assert_eq!((TABLE3[4].takeoff, TABLE3[4].landing), (0.0118, -0.0166));
-        // Δγ from the printed exponents: θ's 597.29 % is not what its inputs give.
+    fn thetas_printed_delta_gamma_is_not_what_its_exponents_give() {
+        // (The table itself is checked against the paper's text in tests/paper_table.rs.)
+        // Eq. 30 on θ's printed exponents by hand: (0.0118 + 0.0166) / |0.0118 − 0.0166|
+        // = 0.0284 / 0.0048 = 591.67 %; the printed 597.29 % is not what they give.
         let dg = crate::analysis::delta_gamma(TABLE3[4].takeoff, TABLE3[4].landing);
         assert!((dg - 591.67).abs() < 0.01, "{dg}");
     }

@@ -419,15 +419,7 @@ fn lumped_mass_tension_converges_like_one_over_n_squared() {
             lambda: LAMBDA,
             length: l0,
             stiffness: ea,
-            nodes: n,
-            damping_ratio: 0.3,
-            cd_normal: 1.2,
-            cd_tangential: 0.008,
-            slack_damping: false,
-            gravity: 9.81,
-            air_density: 1.225,
-            diameter: 3e-3,
-            ground: true,
+            ..LumpedMass::reference(n)
         };
         let x = lm.initial_nodes(drone);
         let mut dn = vec![0.0; lm.states()];

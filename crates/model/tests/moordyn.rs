@@ -90,11 +90,9 @@ fn cable(c: &Case) -> LumpedMass {
         damping_ratio: DAMPING,
         cd_normal: CABLE_CD_NORMAL,
         cd_tangential: CABLE_CD_TANGENTIAL,
-        slack_damping: false,
         gravity: G,
-        air_density: 1.225,
         diameter: DIAMETER,
-        ground: true,
+        ..LumpedMass::reference(c.nodes)
     }
 }
 

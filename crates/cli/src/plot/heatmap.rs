@@ -517,6 +517,21 @@ mod tests {
     }
 
     #[test]
+    fn a_scale_that_changes_sign_is_centred_on_zero() {
+        let s = Scale::of([-0.3, -0.1, 0.2, 0.31].into_iter());
+        assert!(s.diverging);
+        assert_eq!((s.lo, s.hi), (-0.31, 0.31));
+        // Zero is the palette's white; the extremes are its blue and vermilion.
+        assert_eq!(s.color(0.0), RGBColor(247, 247, 247));
+        assert_eq!(s.color(-0.31), RGBColor(0, 114, 178));
+        assert_eq!(s.color(0.31), RGBColor(213, 94, 0));
+        // One sign: a sequential scale over the values' own range.
+        let one = Scale::of([0.2, 0.5].into_iter());
+        assert!(!one.diverging);
+        assert_eq!((one.lo, one.hi), (0.2, 0.5));
+    }
+
+    #[test]
     fn item_12_noise_around_zero_is_no_sign_change() {
         let c = |v: f64, se: f64| HeatCell::one(Some(v), se);
         assert!(!sign_change(&c(0.002, 0.003), &c(-0.002, 0.003)));

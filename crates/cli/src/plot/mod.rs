@@ -633,8 +633,7 @@ mod tests {
                 "`{want}` missing: {t:?}"
             );
         }
-        // The values change sign: the colour bar is centred on 0.
-        assert!(t.iter().any(|(_, _, s)| s == "0"));
+        // (That the colour bar is centred on 0 is `heatmap`'s own test of its scale.)
         // A grid whose panels do not match the ticks is refused, not drawn.
         let bad = Heatmap {
             panels: vec![HeatPanel {

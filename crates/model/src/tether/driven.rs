@@ -116,20 +116,7 @@ mod tests {
     use crate::tether::FixedLength;
 
     fn cable(nodes: usize) -> LumpedMass {
-        LumpedMass {
-            lambda: 0.14,
-            length: 120.0,
-            stiffness: 2e4,
-            nodes,
-            damping_ratio: 0.3,
-            cd_normal: 1.2,
-            cd_tangential: 0.008,
-            slack_damping: false,
-            gravity: 9.81,
-            air_density: 1.225,
-            diameter: 3e-3,
-            ground: true,
-        }
+        LumpedMass::reference(nodes)
     }
 
     #[test]

@@ -67,6 +67,27 @@ pub const SDIRK2_STEP_SCALE: f64 = 10.0;
 pub const MIN_WEIGHT_STRAIN: f64 = 1e-9;
 
 impl LumpedMass {
+    /// The tests' reference cable of `nodes` nodes: 120 m of 3 mm line weighing 0.14 N/m
+    /// (EA = 20 kN), axial damping ratio 0.3, drag coefficients 1.2 normal and 0.008
+    /// along the cable, g = 9.81 m/s², ρ = 1.225 kg/m³, on the ground (z = 0). Defined
+    /// once: a test that needs another cable changes the fields it needs.
+    pub fn reference(nodes: usize) -> Self {
+        Self {
+            lambda: 0.14,
+            length: 120.0,
+            stiffness: 2e4,
+            nodes,
+            damping_ratio: 0.3,
+            cd_normal: 1.2,
+            cd_tangential: 0.008,
+            slack_damping: false,
+            gravity: 9.81,
+            air_density: 1.225,
+            diameter: 3e-3,
+            ground: true,
+        }
+    }
+
     /// The eigenvalues (1/s, `(re, im)`) of the cable's fastest axial mode with every
     /// segment taut: the chain's highest mode, Laplacian eigenvalue
     /// `μ = 4 sin²(Nπ/(2(N + 1)))`, with `m λ² + c μ λ + k μ = 0` for the segment spring
@@ -766,20 +787,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn tether(n: usize) -> LumpedMass {
-        LumpedMass {
-            lambda: 0.14,
-            length: 120.0,
-            stiffness: 2e4,
-            nodes: n,
-            damping_ratio: 0.3,
-            cd_normal: 1.2,
-            cd_tangential: 0.008,
-            slack_damping: false,
-            gravity: 9.81,
-            air_density: 1.225,
-            diameter: 3e-3,
-            ground: true,
-        }
+        LumpedMass::reference(n)
     }
 
     #[test]
