@@ -3,10 +3,7 @@
 //! dropping one with equal-length columns and increasing dropped lines).
 #![no_main]
 
-#[path = "../../crates/cli/src/table.rs"]
-mod table;
-
-use table::NonFinite;
+use tetherlyap_flightlog::table::{self, NonFinite};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     for mode in [NonFinite::Refuse, NonFinite::DropRow] {

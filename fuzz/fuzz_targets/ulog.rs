@@ -2,7 +2,7 @@
 //! a log or an error, never panic, hang or exhaust memory.
 #![no_main]
 
-use tetherlyap_model::flight_log::{FlightLog, ulog};
+use tetherlyap_flightlog::{FlightLog, ulog};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(f) = ulog::read_bytes(data, "fuzz.ulg") {

@@ -6,8 +6,9 @@ use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use pythonize::pythonize;
-use tetherlyap_model::flight_log::ulog::{self, UlogError};
-use tetherlyap_model::flight_log::{CHANNELS, FlightLog, channel_stability, detect_phases};
+use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
+use tetherlyap_flightlog::ulog::{self, UlogError};
+use tetherlyap_flightlog::{CHANNELS, FlightLog, channel_stability, detect_phases};
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
     let offset = match e {
@@ -107,6 +108,33 @@ pub fn read_ulog<'py>(
         d.set_item("skipped", PyList::new(py, skipped)?)?;
         d.set_item("non_finite_dropped", f.non_finite)?;
         Ok(d)
+    })
+}
+
+/// Named numeric columns of a CSV file, read by the library's reader (the CLI's): the
+/// columns in the order of `names` and the lines of the rows left out (with
+/// `drop_non_finite`); an error names the file, the line and the column.
+#[pyfunction]
+#[pyo3(signature = (path, names, drop_non_finite = false))]
+pub fn read_csv_columns<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    names: Vec<String>,
+    drop_non_finite: bool,
+) -> PyResult<(Vec<Bound<'py, numpy::PyArray1<f64>>>, Vec<usize>)> {
+    crate::errors::guard(py, || {
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let mode = if drop_non_finite {
+            NonFinite::DropRow
+        } else {
+            NonFinite::Refuse
+        };
+        let c = read_columns_with(&path, &names, mode)
+            .map_err(|e| raise(py, "LogError", e.to_string(), &[("offset", py.None())]))?;
+        Ok((
+            c.cols.into_iter().map(|v| v.into_pyarray(py)).collect(),
+            c.dropped,
+        ))
     })
 }
 

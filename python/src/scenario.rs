@@ -286,7 +286,7 @@ fn trajectory<'py>(py: Python<'py>, t: &Trajectory, s: &Built) -> PyResult<Bound
         "events",
         pythonize(py, &t.events).map_err(|e| plain(py, "Error", e))?,
     )?;
-    let summary = t.summary(&s.model, s.sim.dt);
+    let summary = t.summary(&s.model);
     d.set_item(
         "summary",
         pythonize(py, &summary).map_err(|e| plain(py, "Error", e))?,

@@ -1,4 +1,4 @@
-//! Stability maps: every point of a sweep file through `tetherlyap_model::sweep::evaluate`,
+//! Stability maps: every point of a sweep file through `tetherlyap_sweep::evaluate`,
 //! the function the CLI, its shards and Slurm tasks call, on local threads. Points are
 //! computed in batches with a signal check between them, so Ctrl-C stops the map.
 
@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 use pythonize::pythonize;
 use rayon::prelude::*;
 use std::path::Path;
-use tetherlyap_model::sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
+use tetherlyap_sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
 
 fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
     raise(

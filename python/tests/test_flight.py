@@ -69,9 +69,12 @@ def test_a_csv_log_and_its_edges(tmp_path):
     text = p.read_text().splitlines()
     text[100] = ",".join(["nan"] + text[100].split(",")[1:])
     bad.write_text("\n".join(text))
-    with pytest.raises(tl.LogError, match="row 101"):
+    with pytest.raises(tl.LogError, match="line 101, column `t`: `nan` is not a finite number"):
         tl.read_flight_log(bad)
-    with pytest.raises(tl.LogError, match="no column 'zz'"):
+    # The same reader as the CLI's: the row left out on request, and counted.
+    dropped = tl.read_flight_log(bad, drop_non_finite=True, dt=0.02)
+    assert dropped.non_finite_dropped == 1
+    with pytest.raises(tl.LogError, match="no column `zz`"):
         tl.read_flight_log(p, columns=["x", "y", "zz", "phi", "theta", "psi"])
 
 

@@ -584,7 +584,7 @@ def _scenario(s: Any) -> Any:
         return s._s
     if isinstance(s, (str, bytes, os.PathLike)):
         name = _path(s, "scenario")
-        if name in ("paper", "paper-flight"):
+        if name in _core.PRESETS:
             return Scenario.preset(name)._s
         return Scenario.from_toml(name)._s
     raise TypeError(f"scenario: expected a Scenario, a preset name or a path, got {type(s).__name__}")
@@ -680,7 +680,7 @@ def trim(
 
 # ---- flight logs -------------------------------------------------------------------
 
-_CHANNELS = ("x", "y", "z", "phi", "theta", "psi")
+_CHANNELS: Tuple[str, ...] = tuple(_core.CHANNELS)
 
 
 def read_flight_log(
@@ -691,42 +691,29 @@ def read_flight_log(
     allow_truncated: bool = False,
     time_column: str = "t",
     columns: Sequence[str] = _CHANNELS,
+    drop_non_finite: bool = False,
 ) -> FlightLog:
     """A flight log on an even grid: a PX4 ULog file (``.ulg``; position in east-north-up,
     attitude as Z-Y-X Euler angles) or a CSV file with a header (``time_column`` and the six
-    ``columns``, in x, y, z, φ, θ, ψ order).
+    ``columns``, in x, y, z, φ, θ, ψ order), read by the same reader as the CLI's.
 
     Args:
       dt: resample to this step (s) (default: the log's median step; a CSV must be even).
       max_gap: refuse gaps longer than this (s).
       allow_truncated: read on past damaged records (reported in ``.skipped`` and
         ``.damage``) instead of raising :class:`LogError` with the byte ``.offset``.
+      drop_non_finite: leave out CSV rows with a NaN or infinite cell (their count is
+        ``.non_finite_dropped``) instead of raising :class:`LogError` naming the line.
     """
     p = _path(path, "path")
     if p.endswith(".ulg"):
         return record(FlightLog, _core.read_ulog(p, dt, max_gap, bool(allow_truncated)))
     if len(columns) != 6:
         raise SettingsError(f"columns: expected 6 names (x, y, z, phi, theta, psi), got {len(columns)}")
-    try:
-        table: Any = np.genfromtxt(p, delimiter=",", names=True, dtype=np.float64, encoding="utf-8")
-    except OSError as e:
-        raise LogError(f"cannot read {p}: {e}", offset=None) from None
-    except ValueError as e:
-        raise LogError(f"{p}: {e}", offset=None) from None
-    names = table.dtype.names or ()
-    missing = [c for c in (time_column, *columns) if c not in names]
-    if missing:
-        raise LogError(f"{p}: no column {missing[0]!r} (the file's columns: {', '.join(names)})", offset=None)
-    t = np.ascontiguousarray(np.atleast_1d(table[time_column]), dtype=np.float64)
-    chans = [np.ascontiguousarray(np.atleast_1d(table[c]), dtype=np.float64) for c in columns]
-    bad = ~np.isfinite(t)
-    for c in chans:
-        bad |= ~np.isfinite(c)
-    if bad.any():
-        row = int(np.argmax(bad))
-        raise LogError(f"{p}: row {row + 2} has an empty, NaN or infinite cell", offset=None)
+    cols, dropped = _core.read_csv_columns(p, [time_column, *columns], bool(drop_non_finite))
+    t, chans = cols[0], list(cols[1:])
     d = _core.log_from_columns(t, chans, dt, max_gap)
-    d.update(source=p, time_origin=0.0, damage=None, skipped=[], non_finite_dropped=0)
+    d.update(source=p, time_origin=0.0, damage=None, skipped=[], non_finite_dropped=len(dropped))
     return record(FlightLog, d)
 
 

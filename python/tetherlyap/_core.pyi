@@ -9,6 +9,10 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+PRESETS: List[str]
+"""The built-in scenario presets' names."""
+CHANNELS: List[str]
+"""The six channels of a flight, in order: x, y, z, phi, theta, psi."""
 
 Array = npt.NDArray[np.float64]
 
@@ -144,6 +148,11 @@ def read_ulog(
     allow_truncated: bool = False,
 ) -> Dict[str, Any]:
     """{t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
+
+def read_csv_columns(
+    path: Union[str, "PathLike[str]"], names: Sequence[str], drop_non_finite: bool = False
+) -> Tuple[List[Array], List[int]]:
+    """The named columns of a CSV file and the lines of the rows left out."""
 
 def log_from_columns(
     t: Array, channels: Sequence[Array], dt: Optional[float] = None, max_gap: Optional[float] = None

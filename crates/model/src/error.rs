@@ -1,9 +1,9 @@
 //! One error type for the whole model crate: each layer's own error, wrapped, so that a
 //! library user's `?` works across scenario building, simulation, analysis and flight
-//! logs (like diffsol's `DiffsolError`). The layers' errors stay structured underneath.
+//! identification (like diffsol's `DiffsolError`); flight logs and the paper wrap it in
+//! turn. The layers' errors stay structured underneath.
 
 use crate::analysis::AnalysisError;
-use crate::flight_log::{FlightLogError, PhaseError, ulog::UlogError};
 use crate::identify::IdentifyError;
 use crate::scenario::ScenarioError;
 use crate::simulate::{SimError, SimFailure};
@@ -36,15 +36,6 @@ pub enum Error {
     /// A parameter identification failed.
     #[error(transparent)]
     Identify(#[from] IdentifyError),
-    /// A flight log cannot be put on a grid.
-    #[error(transparent)]
-    FlightLog(#[from] FlightLogError),
-    /// A ULog file cannot be read.
-    #[error(transparent)]
-    Ulog(#[from] UlogError),
-    /// No flight phases in an altitude profile.
-    #[error(transparent)]
-    Phases(#[from] PhaseError),
     /// A time-series estimate failed.
     #[error(transparent)]
     Series(#[from] SeriesError),

@@ -24,22 +24,17 @@
 //! - **Stability**: [`analysis::analyze`] simulates and computes the Lyapunov spectrum of
 //!   the airborne flight and of each phase, with the paper's per-channel exponents
 //!   ([`analysis::channel_names`]) and its Δγ metric ([`analysis::delta_gamma`]).
-//! - **Flight logs**: [`flight_log::ulog::read`] reads a PX4 ULog file;
-//!   [`flight_log::FlightLog`] puts it on an even grid; [`flight_log::detect_phases`] and
-//!   [`flight_log::channel_stability`] give per-phase exponents from the data.
-//! - **Sweeps**: [`sweep::Sweep`] reads a sweep file (a base, axes over dotted keys);
-//!   [`sweep::evaluate`] computes one point, the same way for a local run, a shard or a
-//!   cluster task.
-//! - **The paper**: [`paper_cases`] holds its simulation cases, [`trim`] the hover
-//!   equilibrium, [`identify`] its parameter identification (eq. 29, rotor bench fits),
-//!   [`flight_test`] its flight-test comparison; [`paper_claims`] and [`flight_claims`]
-//!   judge its conclusions on our numbers.
+//! - **Equilibria and identification**: [`trim`] finds the hover equilibrium,
+//!   [`identify`] the paper's parameter identification (eq. 29, rotor bench fits).
+//!
+//! The layers above are their own crates: flight logs (`tetherlyap-flightlog`), sweeps
+//! (`tetherlyap-sweep`) and the paper reproduced (`tetherlyap-paper`).
 //!
 //! Every layer has its own structured error; [`Error`] wraps them all, so that `?` works
 //! across layers.
 //!
 //! `crates/model/examples/` shows each step in a few lines of Rust: `simulate_in_wind`,
-//! `analyze_spectrum`, `ulog_phases`.
+//! `analyze_spectrum` (`ulog_phases` is the flight-log crate's).
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
@@ -48,20 +43,14 @@ pub mod air;
 pub mod analysis;
 pub mod controller;
 mod error;
-pub mod flight_claims;
-pub mod flight_log;
-pub mod flight_test;
 pub mod frames;
 pub mod identify;
-pub mod paper_cases;
-pub mod paper_claims;
 pub mod quadrotor;
 pub mod rotors;
 pub mod scenario;
 pub mod schedule;
 pub mod simulate;
 pub mod sparsity;
-pub mod sweep;
 pub mod tether;
 pub mod trim;
 pub mod vehicle;

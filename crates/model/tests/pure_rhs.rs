@@ -19,6 +19,9 @@ const _: fn() = || {
     send_sync::<Tether>();
 };
 
+/// A change to the paper preset.
+type Change = fn(&mut ScenarioFile);
+
 struct Lcg(u64);
 impl Lcg {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
@@ -61,7 +64,7 @@ fn exact_jacobian(m: &Quadrotor, t: f64, x: &[f64]) -> Vec<u64> {
 
 #[test]
 fn the_rhs_does_not_depend_on_what_was_evaluated_before() {
-    let variants: Vec<(&str, fn(&mut ScenarioFile))> = vec![
+    let variants: Vec<(&str, Change)> = vec![
         ("paper-catenary", |_| {}),
         ("constant-tension", |f| {
             f.tether = support::constant_tension(60.0)

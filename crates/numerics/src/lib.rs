@@ -63,6 +63,7 @@ pub mod integrate;
 pub mod jacobian;
 pub mod limits;
 pub mod linalg;
+pub mod phase;
 pub mod reference_systems;
 pub mod scalar;
 pub mod series;
@@ -78,5 +79,6 @@ pub use engine::{
 };
 pub use error::{NumericalError, RhsError};
 pub use integrate::{FixedStep, IntegratorConfig};
+pub use phase::Phase;
 pub use scalar::{Jet, Scalar};
 pub use system::{Flow, Map};

@@ -37,16 +37,8 @@ pub struct ScenarioError {
     pub message: String,
 }
 
-/// A named time window of the flight.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Phase {
-    /// Name.
-    pub name: String,
-    /// Start (s).
-    pub start: f64,
-    /// End (s).
-    pub end: f64,
-}
+/// A named time window of the flight (s): the numerics' [`tetherlyap_numerics::Phase`].
+pub use tetherlyap_numerics::Phase;
 
 /// A checked scenario, ready to simulate.
 #[derive(Debug, Clone)]

@@ -9,8 +9,8 @@ use clap::Args;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::time::Instant;
-use tetherlyap_model::flight_log::ulog;
-use tetherlyap_model::flight_log::{
+use tetherlyap_flightlog::ulog;
+use tetherlyap_flightlog::{
     CHANNELS, ChannelStability, FlightLog, FlightLogError, channel_stability, detect_phases,
 };
 use tetherlyap_model::scenario::Phase;
@@ -194,11 +194,11 @@ fn caution(c: &ChannelStability) -> String {
         ));
     }
     if let Ok((_, d)) = &c.estimate
-        && d.r2 < tetherlyap_model::flight_log::MIN_R2
+        && d.r2 < tetherlyap_flightlog::MIN_R2
     {
         why.push(format!(
             "R² below {}: not a slope",
-            tetherlyap_model::flight_log::MIN_R2
+            tetherlyap_flightlog::MIN_R2
         ));
     }
     if why.is_empty() {

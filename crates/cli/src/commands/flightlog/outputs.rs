@@ -5,7 +5,7 @@ use crate::plot::{Figure, Panel, Series, write_figure};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::path::Path;
-use tetherlyap_model::flight_log::{ChannelStability, FlightLog};
+use tetherlyap_flightlog::{ChannelStability, FlightLog};
 use tetherlyap_model::scenario::Phase;
 
 const LABELS: [&str; 6] = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 use tetherlyap_model::analysis::channel_names;
 use tetherlyap_model::analysis::clv::{ClvSettings, ClvWindow, FlightClv, flight_clv};
-use tetherlyap_model::paper_cases::CaseResult;
+use tetherlyap_paper::paper_cases::CaseResult;
 
 /// The case, its flight's CLVs (or why not).
 type Outcome<'a> = (&'a CaseResult, Result<FlightClv, String>);

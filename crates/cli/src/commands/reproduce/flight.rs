@@ -7,12 +7,12 @@ use crate::report::{Block, Report};
 use anyhow::{Result, anyhow};
 use serde_json::{Value, json};
 use std::path::Path;
+use tetherlyap_flightlog::CHANNELS;
 use tetherlyap_model::analysis::AnalysisSettings;
-use tetherlyap_model::flight_claims;
-use tetherlyap_model::flight_log::CHANNELS;
-use tetherlyap_model::flight_test::{FlightComparison, PhaseComparison, compare_flight};
-use tetherlyap_model::paper_claims::Verdict;
 use tetherlyap_model::scenario::Scenario;
+use tetherlyap_paper::flight_claims;
+use tetherlyap_paper::flight_test::{FlightComparison, PhaseComparison, compare_flight};
+use tetherlyap_paper::paper_claims::Verdict;
 
 const LABELS: [&str; 6] = tetherlyap_model::quadrotor::CHANNEL_SYMBOLS;
 

@@ -8,7 +8,7 @@ mod report;
 
 use crate::output_path::Staged;
 use report::{build_report, f4};
-use tetherlyap_model::paper_claims::{TABLE3, lam1, main_window, phase};
+use tetherlyap_paper::paper_claims::{TABLE3, lam1, main_window, phase};
 
 use crate::commands::analyze::{analysis_json, channel_figure};
 use crate::plot::{Figure as Fig, Panel, Series, write_figure};
@@ -20,7 +20,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherlyap_model::analysis::{AnalysisSettings, WindowResult, delta_gamma};
-use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons, paper_cases, run_cases};
+use tetherlyap_paper::paper_cases::{CaseResult, Figure, Horizons, paper_cases, run_cases};
 
 /// Arguments of `reproduce`.
 #[derive(Debug, Args)]

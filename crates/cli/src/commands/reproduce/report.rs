@@ -5,8 +5,8 @@ use super::group;
 use crate::commands::analyze::CHANNEL_NOTE;
 use crate::report::{Block, Report};
 use tetherlyap_model::analysis::AnalysisSettings;
-use tetherlyap_model::paper_cases::{CaseResult, Figure, Horizons};
-use tetherlyap_model::paper_claims::{Verdict, evaluate_claims, main_window};
+use tetherlyap_paper::paper_cases::{CaseResult, Figure, Horizons};
+use tetherlyap_paper::paper_claims::{Verdict, evaluate_claims, main_window};
 
 /// The table cells of a spectrum: the six channel exponents, λ1, the sum and the largest
 /// standard error.
@@ -173,7 +173,7 @@ pub(super) fn build_report(
     let mut r = Report::default();
     let case1 = &results[0];
     r.push(Block::Heading(1, "tetherlyap: the paper reproduced".into()));
-    let paper = tetherlyap_model::paper_claims::PAPER;
+    let paper = tetherlyap_paper::paper_claims::PAPER;
     let command: Vec<String> = std::env::args()
         .skip(1)
         .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })

@@ -19,7 +19,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use store::{Appender, Meta};
-use tetherlyap_model::sweep::{Compute, Status, Sweep, evaluate};
+use tetherlyap_sweep::{Compute, Status, Sweep, evaluate};
 
 /// `tetherlyap sweep`.
 #[derive(Debug, Args)]
@@ -105,7 +105,7 @@ pub(crate) struct Loaded {
 /// Reads the sweep file and sets up its computation; `out` or the default folder.
 pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
     let sweep = Sweep::read(file)?;
-    let compute = tetherlyap_model::sweep::compute_for(&sweep)?;
+    let compute = tetherlyap_sweep::compute_for(&sweep)?;
     let meta = Meta::new(&sweep, compute.columns(), file);
     let dir = match out {
         Some(d) => d.to_path_buf(),
@@ -171,12 +171,11 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     for bad in &invalid {
         eprintln!("warning: {bad}: not used, the point is computed again");
     }
-    for (note, points) in tetherlyap_model::sweep::step_notes(&l.sweep, l.compute.as_ref(), 100_000)
-    {
+    for (note, points) in tetherlyap_sweep::step_notes(&l.sweep, l.compute.as_ref(), 100_000) {
         eprintln!("warning: {note} (points {})", results::ranges(&points));
     }
     let pending: Vec<usize> = (0..l.sweep.len())
-        .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_model::sweep::shard_of(*i, n) == k))
+        .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_sweep::shard_of(*i, n) == k))
         .filter(|i| !done.contains_key(i))
         .collect();
     let rewrite = (!invalid.is_empty()).then_some(&done);

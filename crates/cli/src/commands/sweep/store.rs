@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use tetherlyap_model::sweep::{Row, Sweep};
+use tetherlyap_sweep::{Row, Sweep};
 
 /// What a sweep folder holds results of (`DIR/sweep.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -4,7 +4,7 @@
 //! and every number the README quotes of them is formed from those results here.
 
 use std::path::Path;
-use tetherlyap_model::sweep::{Status, Sweep, compute_for, evaluate};
+use tetherlyap_sweep::{Status, Sweep, compute_for, evaluate};
 
 fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))

@@ -2,13 +2,13 @@
 //! `paper` preset, and a parallel runner whose results do not depend on the thread count
 //! (every case is analysed independently and sequentially inside).
 
-use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
-use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
-use crate::simulate::SimError;
-use crate::sweep::{PointError, ScenarioCompute, Sweep, SweepError};
-use crate::tether::TetherError;
-use crate::trim::TrimError;
 use rayon::prelude::*;
+use tetherlyap_model::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
+use tetherlyap_model::scenario::{Scenario, ScenarioError, ScenarioFile};
+use tetherlyap_model::simulate::SimError;
+use tetherlyap_model::tether::TetherError;
+use tetherlyap_model::trim::TrimError;
+use tetherlyap_sweep::{PointError, ScenarioCompute, Sweep, SweepError};
 
 /// Which paper figure a case belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -97,7 +97,7 @@ fn hover(
     from: f64,
 ) -> Result<Scenario, ScenarioError> {
     f.sim.duration = duration;
-    crate::scenario::hover::open_loop_hover(f, rows, z0, phase, from, "preset paper")
+    tetherlyap_model::scenario::hover::open_loop_hover(f, rows, z0, phase, from, "preset paper")
 }
 
 /// Horizons of a run.
@@ -126,7 +126,7 @@ impl Horizons {
 pub fn paper_cases(h: Horizons) -> Result<Vec<Case>, ScenarioError> {
     let mut cases = Vec::new();
     let base = ScenarioFile::paper().build("preset paper")?;
-    let rpm0 = crate::scenario::preset::HOVER_RPM;
+    let rpm0 = tetherlyap_model::scenario::preset::HOVER_RPM;
     cases.push(Case {
         id: "case1".into(),
         figure: Figure::TakeoffLanding,
@@ -317,16 +317,17 @@ fn setting_error(message: String) -> ScenarioError {
 /// The "optimized propeller speed" of Case 4: the rotor speed that cancels the net
 /// vertical force where the untrimmed flight ends.
 fn retrimmed(s: &Scenario, file: ScenarioFile, duration: f64) -> Result<Scenario, CaseError> {
-    let traj = crate::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ()).map_err(|f| f.error)?;
+    let traj = tetherlyap_model::simulate::simulate(&s.model, &s.x0, &s.sim, &mut ())
+        .map_err(|f| f.error)?;
     let (t, x) = (*traj.t.last().unwrap(), traj.states.last().unwrap());
     let margin = s.model.lift_margin(t, x)?;
     let tilt = x[3].cos() * x[4].cos();
-    let w = crate::scenario::preset::HOVER_RPM * crate::rotors::RPM_TO_RAD_S;
+    let w = tetherlyap_model::scenario::preset::HOVER_RPM * tetherlyap_model::rotors::RPM_TO_RAD_S;
     let w2 = w * w - margin / (4.0 * s.model.rotors.k_f * tilt);
     if w2 <= 0.0 {
         return Err(CaseError::NoRetrim);
     }
-    let rpm = w2.sqrt() / crate::rotors::RPM_TO_RAD_S;
+    let rpm = w2.sqrt() / tetherlyap_model::rotors::RPM_TO_RAD_S;
     Ok(hover(
         file,
         &[(0.0, [rpm; 4])],

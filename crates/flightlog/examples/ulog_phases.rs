@@ -1,13 +1,13 @@
 //! A PX4 flight log read and analysed per phase: takeoff, hover and landing found in the
 //! altitude profile, and the maximal Lyapunov exponent of each channel (Rosenstein).
 //!
-//! `cargo run --release -p tetherlyap-model --example ulog_phases -- FILE.ulg`
+//! `cargo run --release -p tetherlyap-flightlog --example ulog_phases -- FILE.ulg`
 //! (default: the public log `../shared/data/ulog/sample_log_small.ulg` beside the clone).
 
-use tetherlyap_model::flight_log::{CHANNELS, FlightLog, channel_stability, detect_phases, ulog};
-use tetherlyap_model::scenario::Phase;
+use tetherlyap_flightlog::{CHANNELS, FlightLog, channel_stability, detect_phases, ulog};
+use tetherlyap_numerics::Phase;
 
-fn main() -> Result<(), tetherlyap_model::Error> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
             env!("CARGO_MANIFEST_DIR"),

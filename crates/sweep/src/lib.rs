@@ -1,3 +1,5 @@
+//! # tetherlyap-sweep
+//!
 //! Parameter sweeps: a grid of points over dotted keys, each point a pure function of
 //! (sweep file, index). The local run, a shard, a Slurm array task and a library call all
 //! go through [`evaluate`], so that their numbers agree exactly whatever the order, the
@@ -11,6 +13,10 @@
 //! - [`Row`]: one point's result, `ok` with its quantities or `failed` with the error.
 //! - [`shard_of`]: which of N shards runs a point (index mod N).
 
+#![warn(missing_docs)]
+// Numerical kernels index several arrays in step; index loops read like the formulas.
+#![allow(clippy::needless_range_loop)]
+
 mod lyap_compute;
 mod scenario_compute;
 mod spec;
@@ -19,8 +25,8 @@ pub use lyap_compute::LyapCompute;
 pub use scenario_compute::{PointError, ScenarioCompute};
 pub use spec::{Axis, BaseSource, ComputeKind, MAX_POINTS, MAX_VALUES, Sweep};
 
-use crate::scenario::overrides::Override;
 use std::time::Instant;
+use tetherlyap_model::scenario::overrides::Override;
 
 /// A bad sweep file: where, which key, what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -27,14 +27,14 @@ pub enum PointError {
 }
 
 use super::{BaseSource, Compute, ComputeKind, Sweep, SweepError};
-use crate::analysis::{Analysis, AnalysisSettings, DeltaGamma, WindowResult, analyze};
-use crate::quadrotor::CHANNEL_NAMES;
-use crate::scenario::ScenarioError;
-use crate::scenario::hover::open_loop_hover;
-use crate::scenario::overrides::Override;
-use crate::scenario::{Scenario, ScenarioFile};
-use crate::simulate::{Event, simulate};
-use crate::trim::{TrimError, equilibrium_altitude, hover_rpm};
+use tetherlyap_model::analysis::{Analysis, AnalysisSettings, DeltaGamma, WindowResult, analyze};
+use tetherlyap_model::quadrotor::CHANNEL_NAMES;
+use tetherlyap_model::scenario::ScenarioError;
+use tetherlyap_model::scenario::hover::open_loop_hover;
+use tetherlyap_model::scenario::overrides::Override;
+use tetherlyap_model::scenario::{Scenario, ScenarioFile};
+use tetherlyap_model::simulate::{Event, simulate};
+use tetherlyap_model::trim::{TrimError, equilibrium_altitude, hover_rpm};
 use tetherlyap_numerics::Flow;
 
 /// A scenario computation for sweep points.

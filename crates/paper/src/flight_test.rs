@@ -3,9 +3,9 @@
 //! the same flight's sensor log (state plus sensor noise at the output rate) is analysed
 //! as measured data would be (Rosenstein per channel, standard deviations).
 
-use crate::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
-use crate::flight_log::{ChannelStability, FlightLog, channel_stability};
-use crate::scenario::{PhaseFile, Scenario, ScenarioFile};
+use tetherlyap_flightlog::{ChannelStability, FlightLog, channel_stability};
+use tetherlyap_model::analysis::{Analysis, AnalysisError, AnalysisSettings, analyze};
+use tetherlyap_model::scenario::{PhaseFile, Scenario, ScenarioFile};
 
 /// The paper's flight Test 2 as a scenario: the `paper-flight` preset with the heading
 /// turned to `psi` (rad) after the climb (from 46 to 55 s) and held through the hover and

@@ -4,7 +4,7 @@
 //! not beside the clone; under `CI=true` (CI has it) a missing paper fails.
 
 use std::path::PathBuf;
-use tetherlyap_model::paper_claims::TABLE3;
+use tetherlyap_paper::paper_claims::TABLE3;
 
 fn paper_text() -> Option<String> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -3,8 +3,8 @@
 //! inconclusive within the statistics, not testable) with the numbers it rests on. The
 //! CLI's report only renders these.
 
-use crate::analysis::WindowResult;
 use crate::paper_cases::{CaseError, CaseResult, Figure};
+use tetherlyap_model::analysis::WindowResult;
 
 /// The paper reproduced, as its text prints it: the title and the corresponding author
 /// (the text we hold, `../shared/paper/`, prints no venue, year or co-authors).
@@ -273,6 +273,7 @@ pub fn evaluate_claims(results: &[CaseResult]) -> Claims {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tetherlyap_model::analysis::delta_gamma;
 
     #[test]
     fn verdicts_weigh_the_difference_against_its_standard_error() {
@@ -297,7 +298,7 @@ mod tests {
         // (The table itself is checked against the paper's text in tests/paper_table.rs.)
         // Eq. 30 on θ's printed exponents by hand: (0.0118 + 0.0166) / |0.0118 − 0.0166|
         // = 0.0284 / 0.0048 = 591.67 %; the printed 597.29 % is not what they give.
-        let dg = crate::analysis::delta_gamma(TABLE3[4].takeoff, TABLE3[4].landing);
+        let dg = delta_gamma(TABLE3[4].takeoff, TABLE3[4].landing);
         assert!((dg - 591.67).abs() < 0.01, "{dg}");
     }
 
@@ -307,5 +308,65 @@ mod tests {
         assert!(c.landing_vs_takeoff.is_none() && c.yaw.is_none() && c.wind.is_none());
         assert_eq!(c.radius.verdict, Verdict::NotTestable);
         assert!(c.radius.cases.is_empty());
+    }
+
+    #[test]
+    fn delta_gamma_reproduces_table_3() {
+        // Table 3's printed exponents (takeoff, landing) and percentages; docs/model.md §8 has
+        // the values they give: the paper's inputs were rounded for print.
+        let table = &TABLE3;
+        let rows = [(1, 33.9), (3, 20.5), (4, 591.7), (5, 97.3)];
+        for (k, want) in rows {
+            let (name, takeoff, landing) = (table[k].channel, table[k].takeoff, table[k].landing);
+            let got = delta_gamma(takeoff, landing);
+            assert!(
+                (got - want).abs() < 0.05 + 0.001 * want,
+                "{name}: {got} vs {want}"
+            );
+        }
+        // The check value.
+        assert!((delta_gamma(0.0118, -0.0166) - 591.67).abs() < 0.01);
+    }
+
+    /// Range of Δγ over inputs within their printed rounding (half a unit of the last
+    /// printed digit): Δγ is monotone in each input away from γ_i = −γ_j, so the corners
+    /// bound it.
+    fn range(gi: f64, ui: f64, gj: f64, uj: f64) -> (f64, f64) {
+        let mut v = Vec::new();
+        for a in [gi - ui, gi + ui] {
+            for b in [gj - uj, gj + uj] {
+                v.push(delta_gamma(a, b));
+            }
+        }
+        (
+            v.iter().copied().fold(f64::MAX, f64::min),
+            v.iter().copied().fold(f64::MIN, f64::max),
+        )
+    }
+
+    #[test]
+    fn table_3_percentages_against_the_rounding_of_its_exponents() {
+        // y, φ, θ, ψ: the printed percentage lies within what the rounded inputs allow.
+        for k in [1, 3, 4, 5] {
+            let row = &TABLE3[k];
+            let (gi, gj) = (row.takeoff, row.landing);
+            let printed: f64 = row.delta_gamma_printed.parse().unwrap();
+            let (lo, hi) = range(gi, 5e-5, gj, 5e-5);
+            assert!(
+                lo <= printed && printed <= hi,
+                "{gi} {gj}: {printed} not in [{lo}, {hi}]"
+            );
+        }
+        // x and z: the printed 100.35 % and 17.38 % (or 47.38 %, the extraction garbles the
+        // arrow) are not reachable from the printed exponents — a discrepancy of the
+        // paper's Table 3, reported as such.
+        let t = &TABLE3;
+        let (lo, hi) = range(t[0].takeoff, 5e-5, t[0].landing, 5e-4);
+        assert!(!(lo..=hi).contains(&100.35), "x: [{lo}, {hi}]");
+        let (lo, hi) = range(t[2].takeoff, 5e-5, t[2].landing, 5e-5);
+        assert!(
+            !(lo..=hi).contains(&17.38) && !(lo..=hi).contains(&47.38),
+            "z: [{lo}, {hi}]"
+        );
     }
 }

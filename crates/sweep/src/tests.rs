@@ -1,6 +1,6 @@
 use super::*;
-use crate::scenario::Scenario;
 use std::path::Path;
+use tetherlyap_model::scenario::Scenario;
 
 fn sweep(text: &str) -> Result<Sweep, SweepError> {
     Sweep::from_toml(text, "test.toml", Path::new("."))
@@ -172,7 +172,7 @@ fn a_trim_point_equals_the_direct_call_and_failures_are_rows() {
         "test",
     )
     .unwrap();
-    let t = crate::trim::hover_rpm(&direct.model, 50.0).unwrap();
+    let t = tetherlyap_model::trim::hover_rpm(&direct.model, 50.0).unwrap();
     assert_eq!(row.quantities[1], t.rpm);
     // The same point again, bit for bit.
     assert_eq!(evaluate(&s, &c, 4).quantities, row.quantities);
@@ -236,7 +236,9 @@ values = [15.0, 20.0]
             (sc.phases[0].name.as_str(), sc.phases[0].end),
             ("hover", 20.0)
         );
-        let direct = crate::trim::hover_rpm(&sc.model, 80.0).unwrap().rpm;
+        let direct = tetherlyap_model::trim::hover_rpm(&sc.model, 80.0)
+            .unwrap()
+            .rpm;
         (sc.model.outputs(0.0, &sc.x0).unwrap().rpm, direct)
     };
     let (a, da) = rpm(0);
@@ -283,7 +285,7 @@ values = [2000.0]
     let row = evaluate(&s, &c, 0);
     assert_eq!(row.status, Status::Ok, "{}", row.error);
     let (sc, _) = c.scenario_at(&s.overrides(0)).unwrap();
-    let an = crate::analysis::analyze(&sc, &Default::default(), &mut ()).unwrap();
+    let an = tetherlyap_model::analysis::analyze(&sc, &Default::default(), &mut ()).unwrap();
     let hover = an.phases[0].spectrum.as_ref().unwrap();
     assert_eq!(row.quantities[0], hover.exponents[0]);
     assert_ne!(

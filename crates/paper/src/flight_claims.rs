@@ -3,17 +3,17 @@
 //! the data's estimates and by the standard deviations; Test 2 as a sweep of yaw angles;
 //! Test 3 as the hover each propeller radius can hold. The CLI's report renders these.
 
-use crate::analysis::AnalysisSettings;
 use crate::flight_test::{FlightComparison, PhaseComparison, compare_flight, yaw_test};
 use crate::paper_claims::Verdict;
-use crate::scenario::ScenarioFile;
-use crate::trim::{HoverDemand, TrimError, TrimPoint, hover_demand, hover_rpm};
 use rayon::prelude::*;
+use tetherlyap_model::analysis::AnalysisSettings;
+use tetherlyap_model::scenario::ScenarioFile;
+use tetherlyap_model::trim::{HoverDemand, TrimError, TrimPoint, hover_demand, hover_rpm};
 
-pub use crate::flight_log::MIN_R2;
+pub use tetherlyap_flightlog::MIN_R2;
 
 /// The data's exponent of channel `c` (1/s; sampling step `dt`, s) if it can be believed
-/// ([`crate::flight_log::ChannelStability::reliable`]: R² ≥ [`MIN_R2`], neither
+/// ([`tetherlyap_flightlog::ChannelStability::reliable`]: R² ≥ [`MIN_R2`], neither
 /// noise-like nor periodic).
 pub fn data_exponent(p: &PhaseComparison, c: usize, dt: f64) -> Option<f64> {
     let d = &p.data[c];
@@ -140,8 +140,8 @@ fn falling(points: &[[f64; 6]]) -> usize {
 }
 
 /// Flies the Test 2 sweep (in parallel; the numbers do not depend on the thread count).
-pub fn yaw_sweep(settings: &AnalysisSettings) -> Result<YawSweep, crate::Error> {
-    let runs: Vec<Result<FlightComparison, crate::Error>> = YAW_SWEEP
+pub fn yaw_sweep(settings: &AnalysisSettings) -> Result<YawSweep, tetherlyap_model::Error> {
+    let runs: Vec<Result<FlightComparison, tetherlyap_model::Error>> = YAW_SWEEP
         .par_iter()
         .with_max_len(1)
         .map(|psi| {
@@ -207,7 +207,7 @@ pub struct RadiusHover {
 }
 
 /// Test 3: each radius on the `paper-flight` vehicle (one `C_T`), asked to hover at 100 m.
-pub fn radius_test() -> Result<Vec<RadiusHover>, crate::Error> {
+pub fn radius_test() -> Result<Vec<RadiusHover>, tetherlyap_model::Error> {
     TEST3_RADII
         .iter()
         .map(|&r| {

@@ -8,7 +8,7 @@ use std::hint::black_box;
 use std::path::Path;
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};
 use tetherlyap_model::scenario::Scenario;
-use tetherlyap_model::sweep::{ScenarioCompute, Sweep, evaluate};
+use tetherlyap_sweep::{ScenarioCompute, Sweep, evaluate};
 
 const SWEEP: &str = r#"
 [base]

@@ -1,16 +1,27 @@
-//! Logged flights: position and attitude in our frames on one even time grid, the flight
-//! phases found in the altitude profile, and the stability of each phase and channel from
-//! the data (the paper's section 5.3).
+//! # tetherlyap-flightlog
+//!
+//! Logged flights: PX4 ULog files ([`ulog`]) and CSV tables ([`table`]) read into position
+//! and attitude in our frames ([`frames`]) on one even time grid ([`FlightLog`]), the
+//! flight phases found in the altitude profile ([`detect_phases`]), and the stability of
+//! each phase and channel from the data ([`channel_stability`], the paper's section 5.3).
+//! It knows the numerics (`tetherlyap-numerics`' series estimators), not the physics.
+#![warn(missing_docs)]
+// Numerical kernels index several arrays in step; index loops read like the formulas.
+#![allow(clippy::needless_range_loop)]
 
+pub mod frames;
 mod phases;
 mod stability;
+pub mod table;
 pub mod ulog;
 
 pub use phases::{PhaseError, detect_phases};
 pub use stability::{ChannelStability, MIN_R2, NoEstimate, channel_stability};
 
-/// The channels, in order: position (m) and Euler angles (rad) in our frames.
-pub const CHANNELS: [&str; 6] = crate::quadrotor::CHANNEL_NAMES;
+/// The channels, in order: position (m) and Euler angles (rad) in our frames — the
+/// model's first six states by the same names (a test in the paper crate holds them
+/// equal to `tetherlyap_model::quadrotor::CHANNEL_NAMES`).
+pub const CHANNELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
 
 /// Why a flight log cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

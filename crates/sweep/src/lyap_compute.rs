@@ -8,7 +8,7 @@
 //! [`Compute::step_note`] says where it is not the one asked for.
 
 use super::{Compute, SweepError};
-use crate::scenario::overrides::Override;
+use tetherlyap_model::scenario::overrides::Override;
 use tetherlyap_numerics::system_file::{
     self as systems, LoadedSystem, Method, RunPlan, RunRequest,
 };

@@ -1,7 +1,7 @@
 //! Flight phases from the altitude profile: takeoff (the climb to the top level), hover
 //! (at the top level), landing (the descent from it).
 
-use crate::scenario::Phase;
+use tetherlyap_numerics::Phase;
 
 /// Why no takeoff–hover–landing flight was found in an altitude profile.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

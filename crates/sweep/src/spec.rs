@@ -3,9 +3,9 @@
 //! logspace, or replicate seeds), combined as a full grid with optional zipped axes.
 
 use super::SweepError;
-use crate::scenario::overrides::Override;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use tetherlyap_model::scenario::overrides::Override;
 
 /// Most points of one sweep: larger grids are refused before they are allocated.
 pub const MAX_POINTS: usize = 10_000_000;
