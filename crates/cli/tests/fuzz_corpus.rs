@@ -1,7 +1,7 @@
 //! The fuzz targets' committed seeds and kept crashes (`fuzz/seeds/`, `fuzz/artifacts-kept/`)
 //! replayed through the binary on the stable toolchain, as part of every test run: each
 //! input must end in a result or an error, never a panic (exit code 101). The campaigns
-//! themselves need nightly and run by hand (README, "Fuzzing").
+//! themselves need nightly and run by hand (CONTRIBUTING.md, "Fuzzing").
 
 mod common;
 

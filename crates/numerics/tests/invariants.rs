@@ -161,7 +161,7 @@ fn hamiltonian_spectrum_comes_in_pairs() {
 
 #[test]
 fn channel_exponents_follow_the_state_order_from_the_identity_frame() {
-    // docs/model.md §8: with the identity as initial frame and no aligning transient, the i-th
+    // docs/numerics.md: with the identity as initial frame and no aligning transient, the i-th
     // Gram–Schmidt exponent belongs to the i-th state. For a diagonal linear flow the
     // frame never mixes, so the channel exponents are the diagonal, in state order, while
     // the spectrum is the same numbers sorted.

@@ -312,7 +312,7 @@ mod tests {
 
     #[test]
     fn delta_gamma_reproduces_table_3() {
-        // Table 3's printed exponents (takeoff, landing) and percentages; docs/model.md §8 has
+        // Table 3's printed exponents (takeoff, landing) and percentages; docs/numerics.md has
         // the values they give: the paper's inputs were rounded for print.
         let table = &TABLE3;
         let rows = [(1, 33.9), (3, 20.5), (4, 591.7), (5, 97.3)];

@@ -14,7 +14,7 @@
 //! exponents is the mean trace of `J` over its part of the flight window's path), and a
 //! scenario's phases cost their tangent vectors, not another integration. The sorted
 //! exponents are the finite-time spectrum; the same numbers in Gram–Schmidt order, labelled
-//! by state, are the paper's channel exponents (docs/model.md §8): basis-dependent,
+//! by state, are the paper's channel exponents (docs/numerics.md): basis-dependent,
 //! finite-time quantities, not properties of the channels. Ground contact is non-smooth:
 //! every window is clipped to the airborne part of the flight (after lift-off, before
 //! touchdown), and the clipping is reported.

@@ -8,7 +8,7 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::collections::BTreeMap;
 
 /// What the channel exponents are, printed wherever they are.
-pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (docs/model.md §8); basis-dependent finite-time quantities, not properties of the channels";
+pub const CHANNEL_NOTE: &str = "channel exponents: Gram–Schmidt exponents from the identity frame labelled by state (docs/numerics.md); basis-dependent finite-time quantities, not properties of the channels";
 
 impl Serialize for WindowResult {
     fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
@@ -48,7 +48,7 @@ fn window_entries<M: SerializeMap>(w: &WindowResult, m: &mut M) -> Result<(), M:
     Ok(())
 }
 
-/// Δγ (%, docs/model.md §8) between two windows, per channel and per spectrum index.
+/// Δγ (%, docs/numerics.md) between two windows, per channel and per spectrum index.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DeltaGamma {
     /// The first window's name.

@@ -33,7 +33,7 @@ pub const FIXED_DIMS: &[usize] = &with_fixed_dims!(dims_array);
 /// in one dual pass of `Jet<N>`: seeded with unit vectors (the Jacobian, then `J·Q` and
 /// `trace J`) or with the frame's columns (`J·Q` directly, no trace). Its RK4 steps with
 /// [`Tangents::Jacobian`] seed unit vectors at the step points only and integrate the trace
-/// by Simpson's rule over them (docs/model.md §8).
+/// by Simpson's rule over them (docs/numerics.md).
 pub struct FixedTangent<'a, S: Flow + ?Sized, const N: usize> {
     sys: &'a S,
     jacobian: bool,

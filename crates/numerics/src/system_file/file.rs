@@ -15,7 +15,7 @@ fn invalid(at: impl Into<String>, message: impl Into<String>) -> SystemLoadError
     }
 }
 
-/// The file format (see README "User-defined systems").
+/// The file format (docs/formats.md, "User-defined systems").
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SystemFile {

@@ -1,5 +1,5 @@
 //! Systems by name or file: the built-ins (Lorenz, Rössler, Hénon, logistic) or a TOML file
-//! of equations (README, "User-defined systems"), with parameter overrides, run settings
+//! of equations (docs/formats.md, "User-defined systems"), with parameter overrides, run settings
 //! they suggest, and their spectrum. The command line's `lyap`, the sweeps over a system
 //! and the Python bindings load systems here.
 

@@ -55,7 +55,7 @@ pub struct PlotArgs {
 /// Running a sweep (all points, or one shard).
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Sweep file (TOML): a `[base]` table and `[[axis]]` tables (README, "Stability maps").
+    /// Sweep file (TOML): a `[base]` table and `[[axis]]` tables (docs/cli/sweep.md).
     file: Option<PathBuf>,
     /// Output folder [default: the sweep file's name without .toml].
     #[arg(long, value_name = "DIR")]

@@ -1,7 +1,7 @@
-//! Issue 29, item 13: the README's tension-wind numbers are this build's. Two points of
+//! Issue 29, item 13: the tension-wind numbers that docs/cli/sweep.md quotes are this build's. Two points of
 //! `examples/sweeps/tension_wind.toml` are computed again and must equal the committed
 //! results (`docs/figures/sweep_tension_wind.json`, written by `docs/figures/regenerate.sh`),
-//! and every number the README quotes of them is formed from those results here.
+//! and every number the page quotes of them is formed from those results here.
 
 use std::path::Path;
 use tetherlyap_sweep::{Status, Sweep, compute_for, evaluate};
@@ -10,7 +10,7 @@ fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
-/// `v` with `d` decimals and a typographic minus, as the README writes numbers.
+/// `v` with `d` decimals and a typographic minus, as the docs write numbers.
 fn show(v: f64, d: usize) -> String {
     let text = format!("{v:.d$}");
     match text.strip_prefix('-') {
@@ -48,7 +48,7 @@ fn readme_tension_wind_numbers_are_this_builds() {
             );
         }
     }
-    // The README's paragraph, from the committed results.
+    // docs/cli/sweep.md's paragraph, from the committed results.
     let band = |lo: f64, hi: f64, q: &str| -> Vec<f64> {
         rows.iter()
             .filter(|r| (lo..=hi).contains(&r["tether.tension"].as_f64().unwrap()))
@@ -62,7 +62,7 @@ fn readme_tension_wind_numbers_are_this_builds() {
         (show(a, d), show(b, d))
     };
     let most = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
-    let readme = std::fs::read_to_string(root().join("README.md"))
+    let readme = std::fs::read_to_string(root().join("docs/cli/sweep.md"))
         .unwrap()
         .split_whitespace()
         .collect::<Vec<_>>()
@@ -99,6 +99,6 @@ fn readme_tension_wind_numbers_are_this_builds() {
         eprintln!("{w}");
     }
     for w in want {
-        assert!(readme.contains(&w), "README lacks `{w}`");
+        assert!(readme.contains(&w), "docs/cli/sweep.md lacks `{w}`");
     }
 }
