@@ -8,7 +8,8 @@ use pyo3::types::{PyDict, PyList};
 use pythonize::pythonize;
 use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
 use tetherlyap_flightlog::ulog::{self, UlogError};
-use tetherlyap_flightlog::{CHANNELS, FlightLog, channel_stability, detect_phases};
+use tetherlyap_flightlog::{CHANNELS, FlightLog, detect_phases, phase_stability};
+use tetherlyap_numerics::Phase;
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
     let offset = match e {
@@ -111,6 +112,9 @@ pub fn read_ulog<'py>(
     })
 }
 
+/// The columns read from a CSV file (numpy arrays) and the lines of the rows left out.
+type CsvColumns<'py> = (Vec<Bound<'py, numpy::PyArray1<f64>>>, Vec<usize>);
+
 /// Named numeric columns of a CSV file, read by the library's reader (the CLI's): the
 /// columns in the order of `names` and the lines of the rows left out (with
 /// `drop_non_finite`); an error names the file, the line and the column.
@@ -121,7 +125,7 @@ pub fn read_csv_columns<'py>(
     path: std::path::PathBuf,
     names: Vec<String>,
     drop_non_finite: bool,
-) -> PyResult<(Vec<Bound<'py, numpy::PyArray1<f64>>>, Vec<usize>)> {
+) -> PyResult<CsvColumns<'py>> {
     crate::errors::guard(py, || {
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         let mode = if drop_non_finite {
@@ -218,28 +222,18 @@ pub fn log_stability<'py>(
         if list.is_empty() {
             list.push(("all".into(), t0, t1));
         }
-        for (name, a, b) in &list {
-            let n = log.window(*a, *b).len();
-            if b.is_nan() || a.is_nan() || b <= a || n < 10 {
-                return Err(plain(
-                    py,
-                    "SettingsError",
-                    format!(
-                        "phase {name} = ({a}, {b}): {n} samples of the log ({t0:.3}–{t1:.3} s) fall in it; at least 10 are needed"
-                    ),
-                ));
-            }
-        }
-        let results = py.detach(|| {
-            list.iter()
-                .map(|(_, a, b)| {
-                    let w = log.window(*a, *b);
-                    std::array::from_fn::<_, 6, _>(|c| {
-                        channel_stability(&log.channels[c][w.clone()])
-                    })
-                })
-                .collect::<Vec<_>>()
-        });
+        let phases: Vec<Phase> = list
+            .iter()
+            .map(|(name, a, b)| Phase {
+                name: name.clone(),
+                start: *a,
+                end: *b,
+            })
+            .collect();
+        // The library's rule (at least MIN_PHASE_SAMPLES samples), as the CLI applies it.
+        let results = py
+            .detach(|| phase_stability(&log, &phases))
+            .map_err(|e| plain(py, "SettingsError", e))?;
         let dt = log.dt();
         let out = PyDict::new(py);
         let phase_list = PyList::empty(py);

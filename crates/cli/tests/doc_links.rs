@@ -90,9 +90,6 @@ fn the_books_contents_list_every_page() {
         if rel == "SUMMARY.md" {
             continue;
         }
-        assert!(
-            listed.iter().any(|l| *l == rel),
-            "docs/SUMMARY.md does not list {rel}"
-        );
+        assert!(listed.contains(&rel), "docs/SUMMARY.md does not list {rel}");
     }
 }

@@ -16,7 +16,10 @@ pub mod table;
 pub mod ulog;
 
 pub use phases::{PhaseError, detect_phases};
-pub use stability::{ChannelStability, MIN_R2, NoEstimate, channel_stability};
+pub use stability::{
+    ChannelStability, MIN_PHASE_SAMPLES, MIN_R2, NoEstimate, PhaseWindowError, Unreliable,
+    channel_stability, phase_stability,
+};
 
 /// The channels, in order: position (m) and Euler angles (rad) in our frames — the
 /// model's first six states by the same names (a test in the paper crate holds them

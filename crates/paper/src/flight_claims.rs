@@ -23,23 +23,13 @@ pub fn data_exponent(p: &PhaseComparison, c: usize, dt: f64) -> Option<f64> {
 /// Why the data's estimate of channel `c` is not to be trusted, if it is not: for the
 /// report's table and figure (`UNRELIABLE (why)`).
 pub fn unreliable_because(p: &PhaseComparison, c: usize) -> Option<String> {
-    let d = &p.data[c];
-    if d.reliable {
-        return None;
-    }
-    let mut why = Vec::new();
-    match &d.estimate {
-        Err(e) => why.push(format!("no estimate: {e}")),
-        Ok((_, div)) if div.r2 < MIN_R2 => why.push(format!("R² {:.3} < {MIN_R2}", div.r2)),
-        Ok(_) => {}
-    }
-    if d.noise_like {
-        why.push("noise-like".into());
-    }
-    if d.periodicity.periodic {
-        why.push("periodic".into());
-    }
-    Some(why.join(", "))
+    let why = p.data[c].unreliable_because();
+    (!why.is_empty()).then(|| {
+        why.iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("; ")
+    })
 }
 
 /// In how many channels one phase is more stable (smaller measure) than another, out of

@@ -48,6 +48,68 @@ pub struct PhaseComparison {
     pub data: [ChannelStability; 6],
 }
 
+/// One channel of a [`PhaseComparison`] as the report's flight-test table records it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ChannelRecord {
+    /// The model's channel exponent (1/s), if the phase is airborne.
+    pub model: Option<f64>,
+    /// The data's exponent (1/s), if there is an estimate (believed or not).
+    pub data: Option<f64>,
+    /// The log's standard deviation (m or rad).
+    pub std: f64,
+    /// Whether the log decorrelates within one sample.
+    pub noise_like: bool,
+    /// Whether the data's exponent can be believed.
+    pub reliable: bool,
+    /// Why not, if not (the flight-log crate's words).
+    pub unreliable_because: Option<String>,
+    /// Whether the setpoints move this channel in the phase.
+    pub commanded: bool,
+    /// Why there is no data estimate, if there is none.
+    pub error: Option<String>,
+}
+
+/// One phase of the flight-test table: its window and its channels by name.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PhaseRecord {
+    /// Phase name.
+    pub name: String,
+    /// Start (s).
+    pub start: f64,
+    /// End (s).
+    pub end: f64,
+    /// Channels by name (`x` … `psi`).
+    pub channels: std::collections::BTreeMap<&'static str, ChannelRecord>,
+}
+
+impl PhaseComparison {
+    /// The phase as the report records it, the data sampled at `dt` (s).
+    pub fn record(&self, dt: f64) -> PhaseRecord {
+        let channels = (0..6)
+            .map(|c| {
+                let d = &self.data[c];
+                let rec = ChannelRecord {
+                    model: self.model.map(|m| m[c]),
+                    data: d.lyapunov(dt),
+                    std: d.std,
+                    noise_like: d.noise_like,
+                    reliable: d.reliable,
+                    unreliable_because: crate::flight_claims::unreliable_because(self, c),
+                    commanded: self.commanded[c],
+                    error: d.estimate.as_ref().err().map(ToString::to_string),
+                };
+                (tetherlyap_flightlog::CHANNELS[c], rec)
+            })
+            .collect();
+        PhaseRecord {
+            name: self.name.clone(),
+            start: self.start,
+            end: self.end,
+            channels,
+        }
+    }
+}
+
 /// The comparison over a scenario's phases.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct FlightComparison {

@@ -8,7 +8,8 @@ use clap::{Args, Subcommand};
 use serde_json::json;
 use std::path::PathBuf;
 use tetherlyap_model::identify::{
-    Bifilar, Measured, PAPER_TABLE_1, RotorBench, fit_damped_sine, fit_rotor, implied_mass, inertia,
+    Bifilar, InertiaRecord, Measured, RotorBench, Table1Row, fit_damped_sine, fit_rotor, inertia,
+    table1_masses,
 };
 use tetherlyap_model::scenario::commented::commented_toml;
 use tetherlyap_model::scenario::{Scenario, ScenarioFile, preset};
@@ -124,25 +125,20 @@ pub fn run(a: &IdentifyArgs) -> Result<()> {
 
 fn run_inertia(a: &InertiaArgs) -> Result<()> {
     if a.paper_table1 {
-        let rows: Vec<_> = PAPER_TABLE_1
-            .iter()
-            .map(|(axis, r, w, l, i)| {
-                (
-                    axis,
-                    *r,
-                    *w,
-                    *l,
-                    *i,
-                    implied_mass(*i, *r, *l, *w, a.gravity),
-                )
-            })
-            .collect();
+        let rows = table1_masses(a.gravity);
         if a.json {
-            let v: Vec<_> = rows.iter().map(|(ax, r, w, l, i, m)| json!({"axis": ax, "r": r, "omega": w, "a": l, "inertia": i, "implied_mass": m})).collect();
-            println!("{}", crate::json_out::versioned(json!({"rows": v})));
+            println!("{}", crate::json_out::versioned(json!({ "rows": rows })));
         } else {
             println!("Table 1 of the paper, eq. 29 solved for the mass:");
-            for (ax, r, w, l, i, m) in &rows {
+            for row in &rows {
+                let Table1Row {
+                    axis: ax,
+                    r,
+                    omega: w,
+                    a: l,
+                    inertia: i,
+                    implied_mass: m,
+                } = row;
                 println!(
                     "  {ax}: r = {r} m, ω = {w} rad/s, a = {l} m, I = {i} kg·m²  →  m = {m:.3} kg"
                 );
@@ -208,11 +204,17 @@ fn run_inertia(a: &InertiaArgs) -> Result<()> {
     };
     let i = inertia(&b);
     if a.json {
-        let mut v = json!({"inertia": i.value, "inertia_sigma": i.sigma, "omega": omega.value, "omega_sigma": omega.sigma});
-        if let Some(f) = fit {
-            v["fit"] = json!({"period": f.period, "decay": f.decay, "amplitude": f.amplitude, "residual_std": f.residual_std, "r2": f.r2});
-        }
-        println!("{}", crate::json_out::versioned(v));
+        let record = InertiaRecord {
+            inertia: i.value,
+            inertia_sigma: i.sigma,
+            omega: omega.value,
+            omega_sigma: omega.sigma,
+            fit,
+        };
+        println!(
+            "{}",
+            crate::json_out::versioned(serde_json::to_value(record)?)
+        );
     } else {
         if let Some(f) = fit {
             println!(

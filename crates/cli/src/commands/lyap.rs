@@ -338,7 +338,7 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
             v["dt_requested"] = json!(asked);
         }
         if let Some(m) = &check {
-            v["two_trajectory"] = json!({"value": m.value, "stderr": m.stderr});
+            v["two_trajectory"] = serde_json::to_value(m)?;
         }
         if let Some((c, err, _, secs)) = &clv {
             let mut r = super::lyap_clv::json(c);

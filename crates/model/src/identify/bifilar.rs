@@ -60,6 +60,56 @@ pub const PAPER_TABLE_1: [(&str, f64, f64, f64, f64); 3] = [
     ("Izz", 0.235, 5.180, 0.605, 0.147),
 ];
 
+/// One row of Table 1 with the mass eq. 29 implies for it (the `identify inertia
+/// --paper-table1` record).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Table1Row {
+    /// Axis (`Ixx`, `Iyy`, `Izz`).
+    pub axis: &'static str,
+    /// Centre of mass to each wire (m).
+    pub r: f64,
+    /// Angular frequency (rad/s).
+    pub omega: f64,
+    /// Wire length (m).
+    pub a: f64,
+    /// The printed inertia (kg·m²).
+    pub inertia: f64,
+    /// The mass eq. 29 implies (kg).
+    pub implied_mass: f64,
+}
+
+/// Table 1's rows with their implied masses at gravity `gravity` (m/s²).
+pub fn table1_masses(gravity: f64) -> Vec<Table1Row> {
+    PAPER_TABLE_1
+        .iter()
+        .map(|&(axis, r, omega, a, inertia)| Table1Row {
+            axis,
+            r,
+            omega,
+            a,
+            inertia,
+            implied_mass: implied_mass(inertia, r, a, omega, gravity),
+        })
+        .collect()
+}
+
+/// An inertia identification: the inertia and the angular frequency it came from, with
+/// the damped-sine fit when a series gave the frequency (the `identify inertia` record).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct InertiaRecord {
+    /// Inertia (kg·m²).
+    pub inertia: f64,
+    /// Its standard uncertainty (kg·m²).
+    pub inertia_sigma: f64,
+    /// Angular frequency (rad/s).
+    pub omega: f64,
+    /// Its standard uncertainty (rad/s).
+    pub omega_sigma: f64,
+    /// The fit of the oscillation, when a series was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit: Option<crate::identify::SineFit>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

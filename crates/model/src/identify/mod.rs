@@ -5,7 +5,10 @@ mod bifilar;
 mod rotor;
 mod sinusoid;
 
-pub use bifilar::{Bifilar, Measured, PAPER_TABLE_1, implied_mass, inertia};
+pub use bifilar::{
+    Bifilar, InertiaRecord, Measured, PAPER_TABLE_1, Table1Row, implied_mass, inertia,
+    table1_masses,
+};
 pub use rotor::{Fit, RotorBench, RotorFit, fit_rotor};
 pub use sinusoid::{SineFit, fit_damped_sine};
 

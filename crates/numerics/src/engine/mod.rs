@@ -247,8 +247,9 @@ impl From<NumericalError> for Failure {
     }
 }
 
-/// The result of a two-trajectory run.
-#[derive(Debug, Clone, PartialEq)]
+/// The result of a two-trajectory run (serialised without its history, which the CLI
+/// writes as its own table).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MaxExponent {
     /// Maximal exponent (1/time unit, or per iteration).
     pub value: f64,
@@ -259,6 +260,7 @@ pub struct MaxExponent {
     /// Integration steps (or iterations) in the window.
     pub steps: u64,
     /// Running estimate against time.
+    #[serde(skip)]
     pub history: History,
 }
 

@@ -11,7 +11,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_flightlog::ulog;
 use tetherlyap_flightlog::{
-    CHANNELS, ChannelStability, FlightLog, FlightLogError, channel_stability, detect_phases,
+    CHANNELS, ChannelStability, FlightLog, FlightLogError, MIN_PHASE_SAMPLES, detect_phases,
+    phase_stability,
 };
 use tetherlyap_model::scenario::Phase;
 
@@ -181,26 +182,14 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     })
 }
 
-/// Why an estimate should not be believed, for the text output ("" when it can be).
+/// Why an estimate should not be believed, for the text output ("" when it can be): the
+/// library's rule and words.
 fn caution(c: &ChannelStability) -> String {
-    let mut why = Vec::new();
-    if c.noise_like {
-        why.push("noise-like: decorrelates within one sample".to_string());
-    }
-    if c.periodicity.periodic {
-        why.push(format!(
-            "periodic: {:.0} % of the power in spectral lines, the slope is the phase drift",
-            100.0 * c.periodicity.line_share
-        ));
-    }
-    if let Ok((_, d)) = &c.estimate
-        && d.r2 < tetherlyap_flightlog::MIN_R2
-    {
-        why.push(format!(
-            "R² below {}: not a slope",
-            tetherlyap_flightlog::MIN_R2
-        ));
-    }
+    let why: Vec<String> = c
+        .unreliable_because()
+        .iter()
+        .map(ToString::to_string)
+        .collect();
     if why.is_empty() {
         String::new()
     } else {
@@ -262,24 +251,18 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
             end: t1,
         });
     }
-    for p in &phases {
-        let n = log.window(p.start, p.end).len();
-        if n < 10 {
-            bail!(
-                "--phase {}={}:{}: {n} samples of the log ({t0:.3}–{t1:.3} s) fall in it; at least 10 are needed",
-                p.name,
-                p.start,
-                p.end
-            );
-        }
-    }
-    let results: Vec<[ChannelStability; 6]> = phases
-        .iter()
-        .map(|p| {
-            let w = log.window(p.start, p.end);
-            std::array::from_fn(|c| channel_stability(&log.channels[c][w.clone()]))
-        })
-        .collect();
+    // The library's rule (at least MIN_PHASE_SAMPLES samples), named as this flag.
+    let results = phase_stability(log, &phases).map_err(|e| {
+        anyhow::anyhow!(
+            "--phase {}={}:{}: {} samples of the log ({:.3}–{:.3} s) fall in it; at least {MIN_PHASE_SAMPLES} are needed",
+            e.name,
+            e.start,
+            e.end,
+            e.samples,
+            e.log_start,
+            e.log_end
+        )
+    })?;
     let phase_json: Vec<Value> = phases
         .iter()
         .zip(&results)

@@ -7,7 +7,6 @@ use crate::report::{Block, Report};
 use anyhow::{Result, anyhow};
 use serde_json::{Value, json};
 use std::path::Path;
-use tetherlyap_flightlog::CHANNELS;
 use tetherlyap_model::analysis::AnalysisSettings;
 use tetherlyap_model::scenario::Scenario;
 use tetherlyap_paper::flight_claims;
@@ -98,7 +97,6 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     let mut rows = Vec::new();
     let mut phases_json = Vec::new();
     for p in &cmp.phases {
-        let mut chans = serde_json::Map::new();
         for c in 0..6 {
             let d = &p.data[c];
             let r2 = match &d.estimate {
@@ -123,16 +121,8 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
                 format!("{:.4} {}", d.std, if c < 3 { "m" } else { "rad" }),
                 note.join("; "),
             ]);
-            chans.insert(
-                CHANNELS[c].into(),
-                json!({"model": p.model.map(|m| m[c]), "data": data_lambda(p, c, dt), "std": d.std,
-                       "noise_like": d.noise_like, "reliable": d.reliable, "unreliable_because": unreliable,
-                       "commanded": p.commanded[c],
-                       "error": d.estimate.as_ref().err().map(|e| e.to_string())}),
-            );
         }
-        phases_json
-            .push(json!({"name": p.name, "start": p.start, "end": p.end, "channels": chans}));
+        phases_json.push(p.record(dt));
     }
 
     // Figure: model and data exponents per channel, one marker series per phase; in the
