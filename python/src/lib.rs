@@ -33,7 +33,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight::log_from_columns, m)?)?;
     m.add_function(wrap_pyfunction!(flight::read_csv_columns, m)?)?;
     // Names defined once, in the core.
-    m.add("PRESETS", tetherlyap_model::scenario::preset::NAMES.to_vec())?;
+    m.add(
+        "PRESETS",
+        tetherlyap_model::scenario::preset::NAMES.to_vec(),
+    )?;
     m.add("CHANNELS", tetherlyap_flightlog::CHANNELS.to_vec())?;
     m.add_function(wrap_pyfunction!(flight::log_stability, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;

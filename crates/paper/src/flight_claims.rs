@@ -219,9 +219,87 @@ pub fn radius_testable(radii: &[RadiusHover]) -> bool {
     radii.iter().filter(|r| r.hover.is_ok()).count() >= 2
 }
 
+/// A rotor speed as the report writes it: thousands separated by a comma (`10,800`).
+fn rpm_text(rpm: f64) -> String {
+    let whole = rpm.round() as i64;
+    let (k, rest) = (whole / 1000, whole % 1000);
+    if k == 0 {
+        format!("{rest}")
+    } else {
+        format!("{k},{rest:03}")
+    }
+}
+
+/// The report's paragraph on Test 3, every number formed from `radii` and the preset
+/// (the radii, the radius and rotor speed `C_T` was derived at, the rotor speed limit).
+pub fn test3_text(radii: &[RadiusHover]) -> String {
+    use tetherlyap_model::scenario::preset::{HOVER_RPM, RADIUS};
+    let listed = {
+        let r: Vec<String> = radii.iter().map(|h| format!("{:.3}", h.radius)).collect();
+        match r.as_slice() {
+            [] => String::new(),
+            [one] => one.clone(),
+            [init @ .., last] => format!("{} and {last}", init.join(", ")),
+        }
+    };
+    let parts: Vec<String> = radii
+        .iter()
+        .map(|h| {
+            let (r, max_thrust) = (h.radius, h.demand.available);
+            match &h.hover {
+                Ok(t) => format!(
+                    "R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)",
+                    t.rpm, t.thrust
+                ),
+                Err(_) => format!(
+                    "R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {:.1} N of vehicle and cable",
+                    h.rpm_max, h.demand.needed
+                ),
+            }
+        })
+        .collect();
+    if radius_testable(radii) {
+        format!(
+            "Test 3 (hovering with R = {listed} m): {}; the radii that hover are compared by their exponents in Case 3 above.",
+            parts.join("; ")
+        )
+    } else {
+        let limit = radii.first().map_or(f64::NAN, |h| h.rpm_max);
+        format!(
+            "Test 3 (hovering with R = {listed} m) cannot be flown with the paper's parameters: with one C_T (derived for R = {RADIUS} m at {} rpm) and our assumed {} rpm limit, {}. The paper's smaller propellers must have come with other coefficients or motors, which it does not give; its Test 3 conclusion is not testable here.",
+            rpm_text(HOVER_RPM),
+            rpm_text(limit),
+            parts.join("; ")
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn test3s_text_is_formed_from_the_values() {
+        let radii = radius_test().unwrap();
+        let text = test3_text(&radii);
+        assert!(text.contains("R = 0.226, 0.200 and 0.165 m"), "{text}");
+        for h in &radii {
+            assert!(text.contains(&format!("R = {} m", h.radius)), "{text}");
+        }
+        if !radius_testable(&radii) {
+            // The preset's own numbers, not literals: 10,800 rpm and the rpm limit.
+            assert!(
+                text.contains(&format!("at {} rpm)", rpm_text(10_800.0))),
+                "{text}"
+            );
+            assert!(
+                text.contains(&format!("assumed {} rpm limit", rpm_text(radii[0].rpm_max))),
+                "{text}"
+            );
+        }
+        assert_eq!(rpm_text(12_000.0), "12,000");
+        assert_eq!(rpm_text(950.0), "950");
+    }
 
     #[test]
     fn falling_counts_channels_that_fall_at_every_step() {

@@ -88,11 +88,11 @@ pub struct Estimate {
     pub periodicity: Periodicity,
 }
 
-fn bad(name: &'static str, value: impl ToString, expected: &'static str) -> SeriesError {
+fn bad(name: &'static str, value: impl ToString, expected: impl Into<String>) -> SeriesError {
     SeriesError::BadSetting {
         name,
         value: value.to_string(),
-        expected,
+        expected: expected.into(),
     }
 }
 
@@ -157,7 +157,11 @@ pub fn estimate_cancellable(
     if let Some(w) = req.auto.theiler
         && 2 * w + 2 >= x.len()
     {
-        return Err(bad("theiler", w, "well under half the series' length"));
+        return Err(bad(
+            "theiler",
+            w,
+            format!("a window well under half the series' {} samples", x.len()),
+        ));
     }
     if let Some(e) = req.eps
         && !(e > 0.0 && e.is_finite())

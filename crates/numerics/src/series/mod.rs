@@ -212,7 +212,7 @@ pub enum SeriesError {
         /// The value given.
         value: String,
         /// What is accepted.
-        expected: &'static str,
+        expected: String,
     },
     /// A sample is NaN or infinite.
     #[error("sample {index} is {value}: the series must be finite")]

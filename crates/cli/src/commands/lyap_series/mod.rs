@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use tetherlyap_numerics::series::{
     self, AutoChoice, AutoRequest, CAO_SAMPLES, Cao, DimCriterion, Divergence, EstimateRequest,
-    LagCriterion, RosensteinSettings, check_series, estimate,
+    LagCriterion, RosensteinSettings, SeriesError, check_series, estimate,
 };
 
 mod eckmann;
@@ -313,23 +313,20 @@ pub fn run(a: &LyapSeriesArgs) -> Result<()> {
     }
     let (x, dt, dropped) = read_series(a)?;
     check_series(&x).with_context(|| format!("{}: column `{}`", a.file.display(), a.column))?;
-    if let Some(k) = a.trajectory_len
-        && k < 2
-    {
-        bail!("--trajectory-len {k}: a divergence curve needs at least 2 steps");
-    }
-    if let Some(w) = a.theiler
-        && 2 * w + 2 >= x.len()
-    {
-        bail!(
-            "--theiler {w}: the window must be well under the series' {} samples",
-            x.len()
-        );
-    }
-    if a.nolds && a.method == Method::Eckmann && a.emb_dim.is_none() {
-        bail!("--nolds needs --emb-dim (nolds's emb_dim) and --matrix-dim");
-    }
-    let est = estimate(&x, dt, &request(a)?).with_context(|| a.file.display().to_string())?;
+    // The settings' ranges are the library's checks; its error names the setting, shown
+    // here as this command's flag.
+    let est = estimate(&x, dt, &request(a)?).map_err(|e| match e {
+        SeriesError::BadSetting {
+            name,
+            value,
+            expected,
+        } => anyhow::anyhow!(
+            "{}: {} {value}: expected {expected}",
+            a.file.display(),
+            crate::table::flag(name)
+        ),
+        other => anyhow::Error::from(other).context(a.file.display().to_string()),
+    })?;
     let choice = &est.choice;
     if let Some(e) = &est.eckmann {
         return eckmann::run(a, &x, dropped, &est, e, start);

@@ -62,28 +62,7 @@ fn yaw_sweep(r: &mut Report, settings: &AnalysisSettings, out: &mut Value) -> Re
 
 /// Test 3 (hover with three propeller radii): which of them can hold 100 m at all.
 fn test3() -> Result<String> {
-    let radii = flight_claims::radius_test()?;
-    let parts: Vec<String> = radii
-        .iter()
-        .map(|h| {
-            let (r, max_thrust) = (h.radius, h.demand.available);
-            match &h.hover {
-                Ok(t) => format!("R = {r} m hovers at {:.0} rpm ({:.1} N of {max_thrust:.1} N available)", t.rpm, t.thrust),
-                Err(_) => format!("R = {r} m cannot: its rotors give at most {max_thrust:.1} N at {:.0} rpm against the {:.1} N of vehicle and cable", h.rpm_max, h.demand.needed),
-            }
-        })
-        .collect();
-    Ok(if flight_claims::radius_testable(&radii) {
-        format!(
-            "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m): {}; the radii that hover are compared by their exponents in Case 3 above.",
-            parts.join("; ")
-        )
-    } else {
-        format!(
-            "Test 3 (hovering with R = 0.226, 0.200 and 0.165 m) cannot be flown with the paper's parameters: with one C_T (derived for R = 0.226 m at 10,800 rpm) and our assumed 12,000 rpm limit, {}. The paper's smaller propellers must have come with other coefficients or motors, which it does not give; its Test 3 conclusion is not testable here.",
-            parts.join("; ")
-        )
-    })
+    Ok(flight_claims::test3_text(&flight_claims::radius_test()?))
 }
 
 /// Runs the flight, writes its figure and adds the section; returns its JSON.
