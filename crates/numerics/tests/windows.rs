@@ -2,7 +2,7 @@
 //! closed forms, Liouville's sum rule and its tiling, a run of its own, and the edges (a
 //! failure midway, an interruption, bad windows, a gap between windows).
 
-use tetherlyap_numerics::reference_systems::{Linear, Lorenz};
+use tetherlyap_numerics::reference_systems::{Linear, Lorenz, Rossler};
 use tetherlyap_numerics::{
     Flow, IntegratorConfig, NumericalError, Observer, RhsError, Scalar, Spectrum, SpectrumConfig,
     Window, WindowsFailure, flow_spectrum, flow_windows,
@@ -292,4 +292,40 @@ fn bad_windows_are_refused_before_the_run() {
     let e = run(&[w(f64::INFINITY, 3.0)]).unwrap_err();
     assert!(e.error.to_string().contains("window start"), "{}", e.error);
     assert!(run(&[]).unwrap().is_empty());
+}
+
+#[test]
+fn windows_carry_their_own_mean_trace_where_the_trace_varies() {
+    // Rössler: trace J = a + x − c changes along the orbit (from about −5.5 to +10 on the
+    // attractor), so each window's sum of exponents is its own time average of the trace,
+    // not a constant: the tiles' sums differ from each other, each equals its window's
+    // mean trace to the integration error, and their time-weighted sums add up to the
+    // whole window's to rounding.
+    let windows = [w(0.0, 300.0), w(0.0, 130.0), w(130.0, 300.0)];
+    let integ = IntegratorConfig::Rk4 { dt: 0.005 };
+    let on_attractor = [1.0, -8.0, 0.02];
+    let s = flow_windows(
+        &Rossler::default(),
+        0.0,
+        &on_attractor,
+        &windows,
+        &cfg(None),
+        &integ,
+        &mut (),
+    )
+    .unwrap();
+    for sp in &s {
+        let trace = sp.mean_trace.unwrap();
+        assert!((sp.sum - trace).abs() < 1e-4, "{} vs {trace}", sp.sum);
+    }
+    // The tiles' mean traces are not the same number (the check would pass trivially for
+    // a constant trace).
+    let (a, b) = (s[1].mean_trace.unwrap(), s[2].mean_trace.unwrap());
+    assert!((a - b).abs() > 1e-3, "{a} {b}");
+    let whole = 300.0 * s[0].sum;
+    let tiles = 130.0 * s[1].sum + 170.0 * s[2].sum;
+    assert!(
+        (whole - tiles).abs() < 1e-9 * whole.abs(),
+        "{whole} vs {tiles}"
+    );
 }
