@@ -215,17 +215,9 @@ pub fn phase_stability(
 mod tests {
     use super::*;
 
-    /// White noise (a 64-bit LCG's uniform deviates).
+    /// White noise: the numerics' reference series.
     fn noise(n: usize) -> Vec<f64> {
-        let mut s = 7u64;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .collect()
+        tetherlyap_numerics::reference_systems::white_noise(n, 7)
     }
 
     #[test]

@@ -3,20 +3,11 @@
 
 mod support;
 
+use support::Lcg;
+
 use tetherlyap_model::scenario::{GustFile, ScenarioFile, TetherFile};
 use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 use tetherlyap_numerics::system::VectorFunction;
-
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
 
 fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
     let n = x.len();

@@ -6,6 +6,8 @@
 
 mod support;
 
+use support::Lcg;
+
 use tetherlyap_model::quadrotor::Quadrotor;
 use tetherlyap_model::scenario::ScenarioFile;
 use tetherlyap_model::tether::{Tether, TetherError};
@@ -21,17 +23,6 @@ const _: fn() = || {
 
 /// A change to the paper preset.
 type Change = fn(&mut ScenarioFile);
-
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
 
 fn random_state(r: &mut Lcg, len: usize, low: bool) -> Vec<f64> {
     let (d, h) = if low { (80.0, 8.0) } else { (20.0, 100.0) };

@@ -61,3 +61,17 @@ pub fn no_drag(f: &mut ScenarioFile) {
     f.vehicle.drag_quadratic = [0.0; 3];
     f.vehicle.drag_rotational = [0.0; 3];
 }
+
+/// A 64-bit LCG's uniform deviates: the tests' reproducible random states.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// Uniform on `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
