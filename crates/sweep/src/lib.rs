@@ -12,6 +12,8 @@
 //!   of a system; [`compute_for`] picks the one a sweep names.
 //! - [`Row`]: one point's result, `ok` with its quantities or `failed` with the error.
 //! - [`shard_of`]: which of N shards runs a point (index mod N).
+//! - [`store`]: the sweep folder — metadata, row files appended whole under a lock,
+//!   rows checked on reading — shared by the CLI's local runs, shards and Slurm tasks.
 
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
@@ -20,6 +22,7 @@
 mod lyap_compute;
 mod scenario_compute;
 mod spec;
+pub mod store;
 
 pub use lyap_compute::LyapCompute;
 pub use scenario_compute::{PointError, ScenarioCompute};

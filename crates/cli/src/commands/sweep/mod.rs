@@ -6,7 +6,9 @@
 mod plot;
 mod results;
 mod slurm;
-mod store;
+
+/// The sweep folder, from the library (`tetherlyap_sweep::store`).
+pub(crate) use tetherlyap_sweep::store;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
@@ -18,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
-use store::{Appender, Meta};
+use store::{Appender, Meta, StoreError};
 use tetherlyap_sweep::{Compute, Status, Sweep, evaluate};
 
 /// `tetherlyap sweep`.
@@ -153,7 +155,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     // One writer per row file: a second run for the same file stops here, naming the
     // first (before it touches anything).
     let lock = store::Lock::take(&target)?;
-    store::prepare(dir, meta, a.restart, Some(&target))?;
+    store::prepare(dir, meta, a.restart, Some(&target)).map_err(flagged)?;
     if a.restart && target.exists() {
         std::fs::remove_file(&target)
             .with_context(|| format!("cannot remove {}", target.display()))?;
@@ -364,4 +366,17 @@ fn progress(n: usize, quiet: bool) -> ProgressBar {
         );
     }
     bar
+}
+
+/// A store error with the library's setting shown as this command's flag.
+pub(crate) fn flagged(e: StoreError) -> StoreError {
+    match e {
+        StoreError::OtherSweep { dir, old, new, .. } => StoreError::OtherSweep {
+            dir,
+            old,
+            new,
+            restart: "--restart".into(),
+        },
+        other => other,
+    }
 }

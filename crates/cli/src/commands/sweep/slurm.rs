@@ -116,7 +116,7 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
             );
         }
     }
-    super::store::prepare(&dir, &l.meta, false, None)?;
+    super::store::prepare(&dir, &l.meta, false, None).map_err(super::flagged)?;
     let slurm_dir = dir.join("slurm");
     std::fs::create_dir_all(&slurm_dir)
         .with_context(|| format!("cannot create {}", slurm_dir.display()))?;

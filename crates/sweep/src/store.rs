@@ -8,13 +8,111 @@
 //! hash, the axes' values at that index, status, numbers); a row that does not fit is
 //! reported and its point computed again, never used.
 
-use anyhow::{Context, Result, bail};
+use crate::{Row, Sweep};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use tetherlyap_sweep::{Row, Sweep};
+
+/// Why a sweep folder cannot be read or written; every case names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// A file operation failed.
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        /// What was being done (`read`, `write`, `create`, …).
+        action: &'static str,
+        /// The file or folder.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// `sweep.json` is missing: the folder holds no sweep.
+    #[error("cannot read {}: not a sweep folder ({source})", path.display())]
+    NotASweepFolder {
+        /// The metadata file looked for.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// `sweep.json` is not a sweep's metadata.
+    #[error("{}: not a sweep's metadata ({message})", path.display())]
+    NotMetadata {
+        /// The metadata file.
+        path: PathBuf,
+        /// The parser's reason.
+        message: String,
+    },
+    /// The folder holds results of another sweep (refused unless restarting).
+    #[error("{} holds results of another sweep (hash {old}, now {new}): the sweep file, its base or the tool changed; rerun with {restart} to discard them, or use another output folder", dir.display())]
+    OtherSweep {
+        /// The folder.
+        dir: PathBuf,
+        /// The hash of the results there.
+        old: String,
+        /// This sweep's hash.
+        new: String,
+        /// The setting that discards them (`restart`; the CLI shows `--restart`).
+        restart: String,
+    },
+    /// Another run holds the row file's lock.
+    #[error("{} is being written by another run ({holder}): wait for it to finish or stop it; the rows it writes are kept (the lock is {})", rows.display(), lock.display())]
+    Locked {
+        /// The row file.
+        rows: PathBuf,
+        /// Who holds it, for people.
+        holder: String,
+        /// The lock file.
+        lock: PathBuf,
+    },
+    /// A row file whose header is another sweep's.
+    #[error("{}: its columns are not this sweep's (expected {expected})", file.display())]
+    ForeignColumns {
+        /// The row file.
+        file: PathBuf,
+        /// The header expected.
+        expected: String,
+    },
+    /// The CSV writer or reader failed.
+    #[error("{}: {message}", file.display())]
+    Csv {
+        /// The file.
+        file: PathBuf,
+        /// The CSV library's reason.
+        message: String,
+    },
+}
+
+/// `Result` with a [`StoreError`].
+pub type Result<T> = std::result::Result<T, StoreError>;
+
+/// A file operation's error, naming the file.
+fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> StoreError {
+    let path = path.to_path_buf();
+    move |source| StoreError::Io {
+        action,
+        path,
+        source,
+    }
+}
+
+/// A CSV error, naming the file.
+fn csv_error(file: &Path) -> impl FnOnce(csv::Error) -> StoreError {
+    let file = file.to_path_buf();
+    move |e| StoreError::Csv {
+        file,
+        message: e.to_string(),
+    }
+}
+
+/// The bytes a CSV writer over memory holds.
+fn buffer(w: csv::Writer<Vec<u8>>, file: &Path) -> Result<Vec<u8>> {
+    w.into_inner().map_err(|e| StoreError::Csv {
+        file: file.to_path_buf(),
+        message: e.to_string(),
+    })
+}
 
 /// What a sweep folder holds results of (`DIR/sweep.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,35 +250,39 @@ pub fn line(meta: &Meta, row: &Row) -> Result<Vec<u8>> {
     rec.push(format!("{:.6}", row.wall_s));
     rec.push(meta.hash.clone());
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(&rec)?;
-    w.into_inner().context("CSV buffer")
+    let here = Path::new("a row");
+    w.write_record(&rec).map_err(csv_error(here))?;
+    buffer(w, here)
 }
 
 /// Writes `meta` into `dir/sweep.json`, or checks that the one there is the same sweep
 /// (refused otherwise, unless `restart`, which clears the folder's rows: refused while
 /// another run writes any of them). `held` is the row file whose lock the caller holds.
 pub fn prepare(dir: &Path, meta: &Meta, restart: bool, held: Option<&Path>) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     let path = dir.join("sweep.json");
     if let Ok(text) = std::fs::read_to_string(&path) {
-        let old: Meta = serde_json::from_str(&text)
-            .with_context(|| format!("{}: not a sweep's metadata", path.display()))?;
+        let old: Meta = serde_json::from_str(&text).map_err(|e| StoreError::NotMetadata {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
         if old.hash != meta.hash {
             if !restart {
-                bail!(
-                    "{} holds results of another sweep (hash {}, now {}): the sweep file, its base or the tool changed; rerun with --restart to discard them, or use another --out",
-                    dir.display(),
-                    old.hash,
-                    meta.hash
-                );
+                return Err(StoreError::OtherSweep {
+                    dir: dir.to_path_buf(),
+                    old: old.hash,
+                    new: meta.hash.clone(),
+                    restart: "restart".into(),
+                });
             }
             remove_rows(dir, held)?;
         }
     }
     // Written whole, then renamed: shards starting together never see half a file.
     let tmp = dir.join(format!(".sweep.json.{}", std::process::id()));
-    std::fs::write(&tmp, serde_json::to_string_pretty(meta)?)?;
-    std::fs::rename(&tmp, &path)?;
+    let text = serde_json::to_string_pretty(meta).expect("sweep metadata serialises");
+    std::fs::write(&tmp, text).map_err(io("write", &tmp))?;
+    std::fs::rename(&tmp, &path).map_err(io("write", &path))?;
     Ok(())
 }
 
@@ -193,7 +295,7 @@ pub fn remove_rows(dir: &Path, held: Option<&Path>) -> Result<()> {
         } else {
             Some(Lock::take(&f)?)
         };
-        std::fs::remove_file(&f).with_context(|| format!("cannot remove {}", f.display()))?;
+        std::fs::remove_file(&f).map_err(io("remove", &f))?;
     }
     Ok(())
 }
@@ -217,7 +319,7 @@ impl Lock {
     pub fn take(rows: &Path) -> Result<Self> {
         let path = Self::path(rows);
         if let Some(d) = path.parent() {
-            std::fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
+            std::fs::create_dir_all(d).map_err(io("create", d))?;
         }
         let mut file = OpenOptions::new()
             .create(true)
@@ -225,21 +327,18 @@ impl Lock {
             .write(true)
             .truncate(false)
             .open(&path)
-            .with_context(|| format!("cannot open the lock file {}", path.display()))?;
+            .map_err(io("open the lock file", &path))?;
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 let holder = std::fs::read_to_string(&path).unwrap_or_default();
-                bail!(
-                    "{} is being written by another run ({}): wait for it to finish or stop it; the rows it writes are kept (the lock is {})",
-                    rows.display(),
-                    describe(&holder),
-                    path.display()
-                );
+                return Err(StoreError::Locked {
+                    rows: rows.to_path_buf(),
+                    holder: describe(&holder),
+                    lock: path,
+                });
             }
-            Err(std::fs::TryLockError::Error(e)) => {
-                return Err(e).with_context(|| format!("cannot lock {}", path.display()));
-            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io("lock", &path)(e)),
         }
         let started = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -252,9 +351,10 @@ impl Lock {
             "slurm_array_job": std::env::var("SLURM_ARRAY_JOB_ID").ok(),
             "slurm_array_task": std::env::var("SLURM_ARRAY_TASK_ID").ok(),
         });
-        file.set_len(0)?;
-        file.write_all(me.to_string().as_bytes())?;
-        file.flush()?;
+        file.set_len(0)
+            .and_then(|()| file.write_all(me.to_string().as_bytes()))
+            .and_then(|()| file.flush())
+            .map_err(io("write the lock file", &path))?;
         Ok(Self { _file: file })
     }
 }
@@ -299,10 +399,14 @@ fn hostname() -> String {
 /// Reads the metadata of a sweep folder.
 pub fn read_meta(dir: &Path) -> Result<Meta> {
     let path = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}: not a sweep folder", path.display()))?;
-    serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a sweep's metadata", path.display()))
+    let text = std::fs::read_to_string(&path).map_err(|source| StoreError::NotASweepFolder {
+        path: path.clone(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| StoreError::NotMetadata {
+        path,
+        message: e.to_string(),
+    })
 }
 
 /// The row files of a folder: `rows.csv` and every `shards/*.csv`.
@@ -349,7 +453,7 @@ pub fn read_rows(
     let mut rows = BTreeMap::new();
     let mut invalid = Vec::new();
     for f in files {
-        let bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
+        let bytes = std::fs::read(f).map_err(io("read", f))?;
         // A last line without its newline was cut short by a kill: not a row.
         let whole = bytes
             .iter()
@@ -359,16 +463,20 @@ pub fn read_rows(
             .has_headers(true)
             .flexible(true)
             .from_reader(whole);
-        let found: Vec<String> = r.headers()?.iter().map(String::from).collect();
+        let found: Vec<String> = r
+            .headers()
+            .map_err(csv_error(f))?
+            .iter()
+            .map(String::from)
+            .collect();
         if whole.is_empty() {
             continue;
         }
         if found != header {
-            bail!(
-                "{}: its columns are not this sweep's (expected {})",
-                f.display(),
-                header.join(",")
-            );
+            return Err(StoreError::ForeignColumns {
+                file: f.clone(),
+                expected: header.join(","),
+            });
         }
         for (k, rec) in r.records().enumerate() {
             let line = k + 2;
@@ -439,6 +547,7 @@ fn check_row(meta: &Meta, rec: &csv::StringRecord) -> std::result::Result<usize,
 pub struct Appender {
     file: File,
     meta: Meta,
+    path: PathBuf,
 }
 
 impl Appender {
@@ -450,20 +559,18 @@ impl Appender {
         rewrite: Option<&BTreeMap<usize, csv::StringRecord>>,
     ) -> Result<Self> {
         if let Some(d) = path.parent() {
-            std::fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
+            std::fs::create_dir_all(d).map_err(io("create", d))?;
         }
         if let Some(valid) = rewrite {
             // Without the lines that did not fit: written whole, then renamed.
             let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record(meta.header())?;
+            w.write_record(meta.header()).map_err(csv_error(path))?;
             for rec in valid.values() {
-                w.write_record(rec)?;
+                w.write_record(rec).map_err(csv_error(path))?;
             }
             let tmp = path.with_extension("csv.rewrite");
-            std::fs::write(&tmp, w.into_inner().context("CSV buffer")?)
-                .with_context(|| format!("cannot write {}", tmp.display()))?;
-            std::fs::rename(&tmp, path)
-                .with_context(|| format!("cannot replace {}", path.display()))?;
+            std::fs::write(&tmp, buffer(w, path)?).map_err(io("write", &tmp))?;
+            std::fs::rename(&tmp, path).map_err(io("replace", path))?;
         }
         let bytes = std::fs::read(path).unwrap_or_default();
         let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
@@ -472,29 +579,33 @@ impl Appender {
                 .write(true)
                 .open(path)
                 .and_then(|f| f.set_len(keep as u64))
-                .with_context(|| format!("cannot trim {}", path.display()))?;
+                .map_err(io("trim", path))?;
         }
         // Appending: every write goes to the end of the file, whole.
         let mut file = OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .map_err(io("write", path))?;
         if keep == 0 {
             let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record(meta.header())?;
-            file.write_all(&w.into_inner().context("CSV buffer")?)?;
+            w.write_record(meta.header()).map_err(csv_error(path))?;
+            file.write_all(&buffer(w, path)?)
+                .map_err(io("write", path))?;
         }
         Ok(Self {
             file,
             meta: meta.clone(),
+            path: path.to_path_buf(),
         })
     }
 
     /// Appends one row as a single write, flushed to the file.
     pub fn push(&mut self, row: &Row) -> Result<()> {
-        self.file.write_all(&line(&self.meta, row)?)?;
-        self.file.flush()?;
-        Ok(())
+        let bytes = line(&self.meta, row)?;
+        self.file
+            .write_all(&bytes)
+            .and_then(|()| self.file.flush())
+            .map_err(io("append to", &self.path))
     }
 }
