@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::path::Path;
+use tetherlyap_sweep::store::{self, Appender, Lock, Meta, StoreError};
 use tetherlyap_sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
 
 fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
@@ -22,15 +24,109 @@ fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
     )
 }
 
-/// Computes every point of a sweep (a file's path, or its text with relative paths taken
-/// from `directory`) on `threads` threads (`None`: all cores).
+fn store_error(py: Python<'_>, e: StoreError) -> PyErr {
+    let e = match e {
+        // The setting as this function spells it.
+        StoreError::OtherSweep { dir, old, new, .. } => StoreError::OtherSweep {
+            dir,
+            old,
+            new,
+            restart: "restart=True".into(),
+        },
+        other => other,
+    };
+    plain(py, "SweepError", e)
+}
+
+/// A sweep folder opened for writing: its lock, its appender, and the rows it holds.
+struct Folder {
+    _lock: Lock,
+    out: Appender,
+    done: BTreeMap<usize, csv::StringRecord>,
+    meta: Meta,
+}
+
+/// Opens `dir` for `s` as the CLI's local run does (`rows.csv` under its lock; another
+/// sweep's folder refused unless `restart`; rows that do not fit dropped and recomputed).
+fn open_folder(
+    py: Python<'_>,
+    s: &Sweep,
+    columns: Vec<String>,
+    dir: &Path,
+    restart: bool,
+) -> PyResult<Folder> {
+    let meta = Meta::new(s, columns, Path::new(&s.source_name));
+    let target = dir.join("rows.csv");
+    let lock = Lock::take(&target).map_err(|e| store_error(py, e))?;
+    store::prepare(dir, &meta, restart, Some(&target)).map_err(|e| store_error(py, e))?;
+    if restart && target.exists() {
+        std::fs::remove_file(&target).map_err(|e| {
+            plain(
+                py,
+                "SweepError",
+                format!("cannot remove {}: {e}", target.display()),
+            )
+        })?;
+    }
+    let (done, invalid) = if target.exists() {
+        store::read_rows(&meta, std::slice::from_ref(&target)).map_err(|e| store_error(py, e))?
+    } else {
+        Default::default()
+    };
+    let rewrite = (!invalid.is_empty()).then_some(&done);
+    let out = Appender::open(&target, &meta, rewrite).map_err(|e| store_error(py, e))?;
+    Ok(Folder {
+        _lock: lock,
+        out,
+        done,
+        meta,
+    })
+}
+
+/// The rows of a sweep folder (every row file, checked), in index order, with the
+/// folder's metadata and the rows not used.
 #[pyfunction]
-#[pyo3(signature = (sweep, directory, threads = None))]
+pub fn read_sweep_folder<'py>(
+    py: Python<'py>,
+    dir: std::path::PathBuf,
+) -> PyResult<Bound<'py, PyDict>> {
+    crate::errors::guard(py, || {
+        let meta = store::read_meta(&dir).map_err(|e| store_error(py, e))?;
+        let (rows, invalid) =
+            store::read_rows(&meta, &store::row_files(&dir)).map_err(|e| store_error(py, e))?;
+        let rows: Vec<Row> = rows.values().map(|r| store::row_of(&meta, r)).collect();
+        let d = PyDict::new(py);
+        d.set_item("axes", &meta.axes)?;
+        d.set_item("columns", &meta.columns)?;
+        d.set_item(
+            "rows",
+            pythonize(py, &rows).map_err(|e| plain(py, "Error", e))?,
+        )?;
+        d.set_item("source", &meta.sweep_file)?;
+        d.set_item("hash", &meta.hash)?;
+        d.set_item("points", meta.points)?;
+        d.set_item(
+            "invalid_rows",
+            invalid.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        )?;
+        d.set_item("warnings", Vec::<String>::new())?;
+        Ok(d)
+    })
+}
+
+/// Computes every point of a sweep (a file's path, or its text with relative paths taken
+/// from `directory`) on `threads` threads (`None`: all cores); with `out`, into that sweep
+/// folder as `tetherlyap sweep --out` writes it (resumable: finished points are read, not
+/// computed again).
+#[pyfunction]
+#[pyo3(signature = (sweep, directory, threads = None, out = None, restart = false))]
 pub fn run_sweep<'py>(
     py: Python<'py>,
     sweep: &str,
     directory: std::path::PathBuf,
     threads: Option<usize>,
+    out: Option<std::path::PathBuf>,
+    restart: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     crate::errors::guard(py, || {
         let s = if sweep.contains('\n') {
@@ -65,24 +161,37 @@ pub fn run_sweep<'py>(
             .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
         // Two points per thread per batch: Ctrl-C waits for at most the batch in progress.
         let batch = 2 * pool.current_num_threads();
-        let mut rows: Vec<Row> = Vec::with_capacity(s.len());
-        let mut start = 0;
-        while start < s.len() {
-            let end = (start + batch).min(s.len());
+        let mut folder = match &out {
+            Some(dir) => Some(open_folder(py, &s, compute.columns(), dir, restart)?),
+            None => None,
+        };
+        let pending: Vec<usize> = (0..s.len())
+            .filter(|i| folder.as_ref().is_none_or(|f| !f.done.contains_key(i)))
+            .collect();
+        let mut rows: Vec<Row> = folder
+            .as_ref()
+            .map(|f| f.done.values().map(|r| store::row_of(&f.meta, r)).collect())
+            .unwrap_or_default();
+        for chunk in pending.chunks(batch) {
             let (sw, c) = (&s, compute.as_ref());
             let done: Vec<Row> = py.detach(|| {
                 pool.install(|| {
-                    (start..end)
-                        .into_par_iter()
+                    chunk
+                        .par_iter()
                         .with_max_len(1)
-                        .map(|i| evaluate(sw, c, i))
+                        .map(|&i| evaluate(sw, c, i))
                         .collect()
                 })
             });
+            if let Some(f) = folder.as_mut() {
+                for row in &done {
+                    f.out.push(row).map_err(|e| store_error(py, e))?;
+                }
+            }
             rows.extend(done);
             py.check_signals()?;
-            start = end;
         }
+        rows.sort_by_key(|r| r.index);
         let d = PyDict::new(py);
         let axes: Vec<String> = s.axes.iter().map(|a| a.key.clone()).collect();
         d.set_item("axes", axes)?;

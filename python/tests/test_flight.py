@@ -109,6 +109,33 @@ def test_a_sweep_equals_the_cli_s_on_any_thread_count(cli, tmp_path):
     assert isinstance(df, pd.DataFrame) and list(df["r"])[0] == 3.5
 
 
+def test_a_sweep_folder_is_the_cli_s_both_ways(cli, tmp_path):
+    # Python writes the folder as `tetherlyap sweep --out` does; the CLI merges it, and
+    # Python reads a folder the CLI wrote: the same rows, bit for bit.
+    f = tmp_path / "s.toml"
+    f.write_text(SWEEP)
+    mine = tl.sweep(f, threads=2, out=tmp_path / "py")
+    cli("sweep", "merge", tmp_path / "py", "--json")
+    merged = json.loads((tmp_path / "py" / "results.json").read_text())
+    assert merged["complete"] and merged["finished"] == len(mine.rows) == 21
+    by_index = {r["index"]: r for r in merged["rows"]}
+    for r in mine.rows:
+        assert by_index[r.index]["lambda1"] == r.quantities[0]
+    # Resuming computes nothing again and returns the same rows.
+    again = tl.sweep(f, out=tmp_path / "py")
+    np.testing.assert_array_equal(again.quantities, mine.quantities)
+    # Another sweep in the folder is refused unless restarting.
+    other = tmp_path / "other.toml"
+    other.write_text(SWEEP.replace("n = 21", "n = 5"))
+    with pytest.raises(tl.SweepError, match="another sweep.*restart=True"):
+        tl.sweep(other, out=tmp_path / "py")
+    # The CLI's folder, read from Python.
+    cli("sweep", f, "--out", tmp_path / "cli", "--quiet", "--json")
+    theirs = tl.read_sweep_folder(tmp_path / "cli")
+    np.testing.assert_array_equal(theirs.quantities, mine.quantities)
+    assert theirs.axes == ["r"] and theirs.invalid_rows == []
+
+
 def test_sweep_errors_name_the_key(tmp_path):
     with pytest.raises(tl.SweepError, match="no parameter `q`"):
         tl.sweep(SWEEP.replace('key = "r"', 'key = "q"'))

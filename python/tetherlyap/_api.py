@@ -53,6 +53,7 @@ __all__ = [
     "read_flight_log",
     "flightlog",
     "sweep",
+    "read_sweep_folder",
     "errors",
     "nolds",
     "Error",
@@ -756,6 +757,8 @@ def sweep(
     *,
     threads: Optional[int] = None,
     directory: Union[None, str, "os.PathLike[str]"] = None,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    restart: bool = False,
 ) -> SweepResult:
     """Every point of a sweep file (its path, or its text), on ``threads`` threads (default:
     all cores), through the same function as ``tetherlyap sweep`` and its Slurm tasks: the
@@ -764,10 +767,27 @@ def sweep(
     Args:
       directory: where the relative paths of sweep *text* are taken from (default: the
         working directory); a file's own folder is used for a path.
+      out: a sweep folder to write the rows into, exactly as ``tetherlyap sweep --out``
+        writes it (``sweep.json``, ``rows.csv`` under its lock), and to resume from: the
+        points already there are read, not computed again. ``tetherlyap sweep merge``
+        and :func:`read_sweep_folder` read it.
+      restart: discard the folder's rows of another sweep instead of refusing.
     """
     s = _path(sweep_file, "sweep_file")
     where = _path(directory, "directory") if directory is not None else os.getcwd()
-    d = _core.run_sweep(s, where, count("threads", threads, 1, True))
+    folder = _path(out, "out") if out is not None else None
+    d = _core.run_sweep(s, where, count("threads", threads, 1, True), folder, bool(restart))
+    return _sweep_result(d)
+
+
+def read_sweep_folder(folder: Union[str, "os.PathLike[str]"]) -> SweepResult:
+    """The rows of a sweep folder written by ``tetherlyap sweep`` (local, sharded or on
+    Slurm) or by :func:`sweep` with ``out``: every row file, each row checked against the
+    folder's sweep (``invalid_rows`` lists those left out), in index order."""
+    return _sweep_result(_core.read_sweep_folder(_path(folder, "folder")))
+
+
+def _sweep_result(d: Dict[str, Any]) -> SweepResult:
     rows = d["rows"]
     q = np.array([r["quantities"] for r in rows], dtype=np.float64).reshape(len(rows), len(d["columns"]))
     result = record(SweepResult, {k: v for k, v in d.items() if k != "rows"})

@@ -164,8 +164,17 @@ def log_stability(
 ) -> Dict[str, Any]:
     """{phases: [{name, start, end, channels: {x: {...}, …}}], dt, phase_detection_failed}."""
 
-def run_sweep(sweep: str, directory: Union[str, PathLike[str]], threads: Optional[int] = None) -> Dict[str, Any]:
-    """{axes, columns, rows, source, hash, points}."""
+def run_sweep(
+    sweep: str,
+    directory: Union[str, PathLike[str]],
+    threads: Optional[int] = None,
+    out: Optional[Union[str, PathLike[str]]] = None,
+    restart: bool = False,
+) -> Dict[str, Any]:
+    """{axes, columns, rows, source, hash, points, warnings}."""
+
+def read_sweep_folder(dir: Union[str, PathLike[str]]) -> Dict[str, Any]:
+    """{axes, columns, rows, source, hash, points, invalid_rows, warnings}."""
 
 def panic_through_the_guard() -> None:
     """Panics inside the bindings' guard: raises ``tetherlyap.errors.InternalError``."""

@@ -609,3 +609,35 @@ impl Appender {
             .map_err(io("append to", &self.path))
     }
 }
+
+/// A checked row record (as [`read_rows`] returns it) back as a [`Row`]: the axis cells
+/// as numbers where they are numbers (integers as integers), text otherwise; empty
+/// quantities NaN. Exact: a number written by [`line`] reads back to the same bits.
+pub fn row_of(meta: &Meta, rec: &csv::StringRecord) -> Row {
+    let value = |s: &str| -> toml::Value {
+        if let Ok(i) = s.parse::<i64>() {
+            toml::Value::Integer(i)
+        } else if let Ok(v) = s.parse::<f64>() {
+            toml::Value::Float(v)
+        } else {
+            toml::Value::String(s.to_string())
+        }
+    };
+    let axes = meta.axes.len();
+    let status = 1 + axes;
+    let first = status + 2;
+    Row {
+        index: rec[0].parse().unwrap_or(usize::MAX),
+        values: (0..axes).map(|k| value(&rec[1 + k])).collect(),
+        status: if &rec[status] == "ok" {
+            crate::Status::Ok
+        } else {
+            crate::Status::Failed
+        },
+        error: rec[status + 1].to_string(),
+        quantities: (0..meta.columns.len())
+            .map(|k| rec[first + k].parse().unwrap_or(f64::NAN))
+            .collect(),
+        wall_s: rec[first + meta.columns.len()].parse().unwrap_or(f64::NAN),
+    }
+}

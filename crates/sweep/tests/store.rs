@@ -93,3 +93,33 @@ fn rows_round_trip_and_damage_is_dropped_or_reported() {
     std::fs::remove_dir_all(&dir).ok();
     std::fs::remove_dir_all(&empty).ok();
 }
+
+#[test]
+fn a_row_read_back_is_the_row_written() {
+    let dir = scratch("row-of");
+    let sweep = Sweep::from_toml(SWEEP, "store.toml", &dir).unwrap();
+    let compute = compute_for(&sweep).unwrap();
+    let meta = Meta::new(&sweep, compute.columns(), &dir.join("store.toml"));
+    store::prepare(&dir, &meta, false, None).unwrap();
+    let path = dir.join("rows.csv");
+    let mut out = Appender::open(&path, &meta, None).unwrap();
+    let row = evaluate(&sweep, compute.as_ref(), 2);
+    out.push(&row).unwrap();
+    drop(out);
+    let (rows, _) = store::read_rows(&meta, std::slice::from_ref(&path)).unwrap();
+    let back = store::row_of(&meta, &rows[&2]);
+    assert_eq!(back.index, row.index);
+    // A number's type is not in the CSV: `4.0` is written `4` and reads back as 4.
+    let number = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+    for (a, b) in back.values.iter().zip(&row.values) {
+        assert_eq!(number(a), number(b), "{a} {b}");
+    }
+    assert_eq!(back.status, row.status);
+    for (a, b) in back.quantities.iter().zip(&row.quantities) {
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "{a} {b}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
