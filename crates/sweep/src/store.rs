@@ -612,7 +612,7 @@ impl Appender {
 
 /// A checked row record (as [`read_rows`] returns it) back as a [`Row`]: the axis cells
 /// as numbers where they are numbers (integers as integers), text otherwise; empty
-/// quantities NaN. Exact: a number written by [`line`] reads back to the same bits.
+/// quantities NaN. Exact: a number written by [`line()`] reads back to the same bits.
 pub fn row_of(meta: &Meta, rec: &csv::StringRecord) -> Row {
     let value = |s: &str| -> toml::Value {
         if let Ok(i) = s.parse::<i64>() {
