@@ -7,9 +7,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::path::Path;
-use tetherlyap_sweep::store::{self, Appender, Lock, Meta, StoreError};
+use tetherlyap_sweep::store::{self, Appender, Meta, RowFile, StoreError};
 use tetherlyap_sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
 
 fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
@@ -38,11 +37,10 @@ fn store_error(py: Python<'_>, e: StoreError) -> PyErr {
     plain(py, "SweepError", e)
 }
 
-/// A sweep folder opened for writing: its lock, its appender, and the rows it holds.
+/// A sweep folder opened for writing: the row file (under its lock), its appender.
 struct Folder {
-    _lock: Lock,
+    rows: RowFile,
     out: Appender,
-    done: BTreeMap<usize, csv::StringRecord>,
     meta: Meta,
 }
 
@@ -56,31 +54,10 @@ fn open_folder(
     restart: bool,
 ) -> PyResult<Folder> {
     let meta = Meta::new(s, columns, Path::new(&s.source_name));
-    let target = dir.join("rows.csv");
-    let lock = Lock::take(&target).map_err(|e| store_error(py, e))?;
-    store::prepare(dir, &meta, restart, Some(&target)).map_err(|e| store_error(py, e))?;
-    if restart && target.exists() {
-        std::fs::remove_file(&target).map_err(|e| {
-            plain(
-                py,
-                "SweepError",
-                format!("cannot remove {}: {e}", target.display()),
-            )
-        })?;
-    }
-    let (done, invalid) = if target.exists() {
-        store::read_rows(&meta, std::slice::from_ref(&target)).map_err(|e| store_error(py, e))?
-    } else {
-        Default::default()
-    };
-    let rewrite = (!invalid.is_empty()).then_some(&done);
-    let out = Appender::open(&target, &meta, rewrite).map_err(|e| store_error(py, e))?;
-    Ok(Folder {
-        _lock: lock,
-        out,
-        done,
-        meta,
-    })
+    let rows = RowFile::open(dir, &meta, &dir.join("rows.csv"), restart)
+        .map_err(|e| store_error(py, e))?;
+    let out = rows.appender(&meta).map_err(|e| store_error(py, e))?;
+    Ok(Folder { rows, out, meta })
 }
 
 /// The rows of a sweep folder (every row file, checked), in index order, with the
@@ -166,11 +143,17 @@ pub fn run_sweep<'py>(
             None => None,
         };
         let pending: Vec<usize> = (0..s.len())
-            .filter(|i| folder.as_ref().is_none_or(|f| !f.done.contains_key(i)))
+            .filter(|i| folder.as_ref().is_none_or(|f| !f.rows.done.contains_key(i)))
             .collect();
         let mut rows: Vec<Row> = folder
             .as_ref()
-            .map(|f| f.done.values().map(|r| store::row_of(&f.meta, r)).collect())
+            .map(|f| {
+                f.rows
+                    .done
+                    .values()
+                    .map(|r| store::row_of(&f.meta, r))
+                    .collect()
+            })
             .unwrap_or_default();
         for chunk in pending.chunks(batch) {
             let (sw, c) = (&s, compute.as_ref());

@@ -641,3 +641,47 @@ pub fn row_of(meta: &Meta, rec: &csv::StringRecord) -> Row {
         wall_s: rec[first + meta.columns.len()].parse().unwrap_or(f64::NAN),
     }
 }
+
+/// One row file opened for a run: held under its lock, with the rows it already holds
+/// and the lines that do not fit this sweep.
+pub struct RowFile {
+    /// The file's lock, held while this value lives.
+    pub lock: Lock,
+    /// The row file.
+    pub path: PathBuf,
+    /// Finished rows by index.
+    pub done: BTreeMap<usize, csv::StringRecord>,
+    /// Rows read but not used (their points are computed again).
+    pub invalid: Vec<Invalid>,
+}
+
+impl RowFile {
+    /// Takes the lock of the row file `path` of the folder `dir` (a second run for the
+    /// same file stops here, naming the first, before anything is touched), writes or
+    /// checks the folder's metadata ([`prepare`]; `restart` also clears this file), and
+    /// reads the rows the file holds.
+    pub fn open(dir: &Path, meta: &Meta, path: &Path, restart: bool) -> Result<Self> {
+        let lock = Lock::take(path)?;
+        prepare(dir, meta, restart, Some(path))?;
+        if restart && path.exists() {
+            std::fs::remove_file(path).map_err(io("remove", path))?;
+        }
+        let (done, invalid) = if path.exists() {
+            read_rows(meta, std::slice::from_ref(&path.to_path_buf()))?
+        } else {
+            Default::default()
+        };
+        Ok(Self {
+            lock,
+            path: path.to_path_buf(),
+            done,
+            invalid,
+        })
+    }
+
+    /// The appender of this file, rewritten first without the lines that did not fit.
+    pub fn appender(&self, meta: &Meta) -> Result<Appender> {
+        let rewrite = (!self.invalid.is_empty()).then_some(&self.done);
+        Appender::open(&self.path, meta, rewrite)
+    }
+}

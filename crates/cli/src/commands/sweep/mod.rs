@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
-use store::{Appender, Meta, StoreError};
+use store::{Meta, StoreError};
 use tetherlyap_sweep::{Compute, Status, Sweep, evaluate};
 
 /// `tetherlyap sweep`.
@@ -152,25 +152,14 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         Some((k, _)) => dir.join("shards").join(format!("{k}.csv")),
         None => dir.join("rows.csv"),
     };
-    // One writer per row file: a second run for the same file stops here, naming the
-    // first (before it touches anything).
-    let lock = store::Lock::take(&target)?;
-    store::prepare(dir, meta, a.restart, Some(&target)).map_err(flagged)?;
-    if a.restart && target.exists() {
-        std::fs::remove_file(&target)
-            .with_context(|| format!("cannot remove {}", target.display()))?;
-    }
+    let rows = store::RowFile::open(dir, meta, &target, a.restart).map_err(flagged)?;
     if let Some((_, n)) = shard {
         let layout = dir.join("shards").join("layout.json");
         std::fs::create_dir_all(dir.join("shards"))?;
         std::fs::write(&layout, json!({ "shards": n }).to_string())?;
     }
-    let (done, invalid) = if target.exists() {
-        store::read_rows(meta, std::slice::from_ref(&target))?
-    } else {
-        Default::default()
-    };
-    for bad in &invalid {
+    let (done, invalid) = (&rows.done, &rows.invalid);
+    for bad in invalid {
         eprintln!("warning: {bad}: not used, the point is computed again");
     }
     for (note, points) in tetherlyap_sweep::step_notes(&l.sweep, l.compute.as_ref(), 100_000) {
@@ -180,8 +169,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_sweep::shard_of(*i, n) == k))
         .filter(|i| !done.contains_key(i))
         .collect();
-    let rewrite = (!invalid.is_empty()).then_some(&done);
-    let writer = Mutex::new(Appender::open(&target, meta, rewrite)?);
+    let writer = Mutex::new(rows.appender(meta)?);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
         .build()
@@ -204,7 +192,9 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     });
     bar.finish_and_clear();
     written?;
-    drop(lock);
+    let resumed = done.len();
+    // The lock released before the merge, which reads every row file.
+    drop(rows);
     let compute_s = compute_start.elapsed().as_secs_f64();
     let failed_now = failed.into_inner();
     let merged = match shard {
@@ -226,7 +216,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
                 "points": meta.points,
                 "shard": shard.map(|(k, n)| json!({"k": k, "n": n})),
                 "computed": pending.len(),
-                "resumed": done.len(),
+                "resumed": resumed,
                 "failed_now": failed_now,
                 "failed": merged.as_ref().map(|m| m.failed.len()),
                 "missing": merged.as_ref().map(|m| m.missing.len()),
@@ -245,7 +235,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     println!(
         "{what}{} points computed, {} already done, {failed_now} failed now, on {threads} thread(s) in {} s ({} points/s)",
         pending.len(),
-        done.len(),
+        resumed,
         crate::human::num((compute_s * 1000.0).round() / 1000.0),
         crate::human::num((rate * 100.0).round() / 100.0),
     );
