@@ -94,7 +94,7 @@ pub fn read_sweep_folder<'py>(
 /// Computes every point of a sweep (a file's path, or its text with relative paths taken
 /// from `directory`) on `threads` threads (`None`: all cores); with `out`, into that sweep
 /// folder as `tetherlyap sweep --out` writes it (resumable: finished points are read, not
-/// computed again).
+/// computed again), merged at the end into `results.csv` and `results.json`.
 #[pyfunction]
 #[pyo3(signature = (sweep, directory, threads = None, out = None, restart = false))]
 pub fn run_sweep<'py>(
@@ -175,6 +175,13 @@ pub fn run_sweep<'py>(
             py.check_signals()?;
         }
         rows.sort_by_key(|r| r.index);
+        // As the CLI's local run ends: the lock released, the folder merged into
+        // results.csv and results.json (the plot is the CLI's).
+        if let (Some(f), Some(dir)) = (folder.take(), &out) {
+            let meta = f.meta.clone();
+            drop(f);
+            tetherlyap_sweep::merge::merge(dir, &meta).map_err(|e| store_error(py, e))?;
+        }
         let d = PyDict::new(py);
         let axes: Vec<String> = s.axes.iter().map(|a| a.key.clone()).collect();
         d.set_item("axes", axes)?;

@@ -115,7 +115,10 @@ def test_a_sweep_folder_is_the_cli_s_both_ways(cli, tmp_path):
     f = tmp_path / "s.toml"
     f.write_text(SWEEP)
     mine = tl.sweep(f, threads=2, out=tmp_path / "py")
+    # Merged at the end, by the library's merge (the CLI's, byte for byte).
+    ours = (tmp_path / "py" / "results.csv").read_bytes()
     cli("sweep", "merge", tmp_path / "py", "--json")
+    assert (tmp_path / "py" / "results.csv").read_bytes() == ours
     merged = json.loads((tmp_path / "py" / "results.json").read_text())
     assert merged["complete"] and merged["finished"] == len(mine.rows) == 21
     by_index = {r["index"]: r for r in merged["rows"]}

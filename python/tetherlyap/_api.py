@@ -769,8 +769,9 @@ def sweep(
         working directory); a file's own folder is used for a path.
       out: a sweep folder to write the rows into, exactly as ``tetherlyap sweep --out``
         writes it (``sweep.json``, ``rows.csv`` under its lock), and to resume from: the
-        points already there are read, not computed again. ``tetherlyap sweep merge``
-        and :func:`read_sweep_folder` read it.
+        points already there are read, not computed again; at the end the folder is
+        merged into ``results.csv`` and ``results.json`` as the CLI's local run merges
+        it. ``tetherlyap sweep merge`` and :func:`read_sweep_folder` read it.
       restart: discard the folder's rows of another sweep instead of refusing.
     """
     s = _path(sweep_file, "sweep_file")

@@ -4,8 +4,8 @@
 
 use serde_json::Value;
 
-/// Version of the JSON layout.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Version of the JSON layout (one constant for the library's results files and the CLI).
+pub use tetherlyap_numerics::SCHEMA_VERSION;
 
 /// `v` (an object) with `schema_version` added.
 pub fn versioned(mut v: Value) -> Value {

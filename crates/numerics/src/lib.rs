@@ -71,6 +71,11 @@ pub mod sparse;
 pub mod system;
 pub mod system_file;
 
+/// Version of the JSON layout of every `--json` output and results file
+/// (`schema_version`): raised when a field changes meaning or goes away (added fields do
+/// not raise it).
+pub const SCHEMA_VERSION: u32 = 1;
+
 pub use clv::{Clv, ClvConfig, ClvFailure, flow_clv, map_clv};
 pub use engine::{
     Failure, FrameUsed, InitialFrame, MaxExponent, Observer, Spectrum, SpectrumConfig, Tangents,

@@ -14,13 +14,17 @@
 //! - [`shard_of`]: which of N shards runs a point (index mod N).
 //! - [`store`]: the sweep folder — metadata, row files appended whole under a lock,
 //!   rows checked on reading — shared by the CLI's local runs, shards and Slurm tasks.
+//! - [`merge`]: every row file of a folder joined into `results.csv` and `results.json`.
+//! - [`slurm`]: a job array whose task K runs shard K/N, and its submission.
 
 #![warn(missing_docs)]
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
 
 mod lyap_compute;
+pub mod merge;
 mod scenario_compute;
+pub mod slurm;
 mod spec;
 pub mod store;
 

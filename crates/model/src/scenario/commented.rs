@@ -179,9 +179,95 @@ pub const KEYS: &[(&str, &str, &str)] = &[
     ),
     ("sim.output_dt", "s", "output interval (a multiple of dt)"),
     ("phase.name", "", "a named window of the flight"),
-    ("phase.start", "s", ""),
-    ("phase.end", "s", ""),
+    ("phase.start", "s", "start of the window"),
+    (
+        "phase.end",
+        "s",
+        "its end (a window past sim.duration is clipped, with a note)",
+    ),
 ];
+
+/// The keys a scenario file may leave out, with what they then are (TOML values where the
+/// default is one; tested against the code's defaults). Every other key of a table that is
+/// present is required; `wind`, `wind.gust`, `wind.dryden`, `sensors` and `phase` are
+/// optional tables, and a file has `rotors` or `controller`.
+pub const DEFAULTS: &[(&str, &str)] = &[
+    ("tether.damping_ratio", "0.3"),
+    ("tether.cd_normal", "1.2"),
+    ("tether.cd_tangential", "0.008"),
+    ("tether.slack_damping", "false"),
+    ("wind.steady", "[0.0, 0.0, 0.0]"),
+    ("wind.k", "[1.0, 1.0, 1.0]"),
+    ("wind.seed", "1"),
+    ("wind.dryden.altitude", "100.0"),
+    (
+        "wind.dryden.airspeed",
+        "the steady wind speed, at least 1 m/s",
+    ),
+    ("controller.smoothing", "0.0"),
+    ("controller.position_kp", "[1.0, 1.0, 2.0]"),
+    ("controller.position_ki", "[0.2, 0.2, 1.0]"),
+    ("controller.position_kd", "[2.0, 2.0, 3.0]"),
+    ("controller.integral_limit", "[20.0, 20.0, 20.0]"),
+    ("controller.attitude_kp", "[36.0, 36.0, 9.0]"),
+    ("controller.attitude_ki", "[0.0, 0.0, 0.0]"),
+    ("controller.attitude_kd", "[12.0, 12.0, 6.0]"),
+    ("controller.max_tilt", "0.35"),
+    ("sensors.position_noise", "0.0"),
+    ("sensors.attitude_noise", "0.0"),
+    ("sensors.rate", "50.0"),
+    ("sensors.seed", "1"),
+    ("sim.integrator", "\"rk4\""),
+];
+
+/// Which tether models read a `tether.*` key (the others refuse it, naming the model).
+const TETHER_MODELS: &[(&str, &str)] = &[
+    ("tether.density", "all but none"),
+    ("tether.section_area", "all but none"),
+    ("tether.tension", "constant-tension"),
+    ("tether.length", "fixed-length, lumped-mass"),
+    ("tether.stiffness", "fixed-length, lumped-mass"),
+    ("tether.nodes", "lumped-mass"),
+    ("tether.damping_ratio", "lumped-mass"),
+    ("tether.cd_normal", "lumped-mass"),
+    ("tether.cd_tangential", "lumped-mass"),
+    ("tether.slack_damping", "lumped-mass"),
+];
+
+/// A default of [`DEFAULTS`] as the TOML value it is, or `None` where it is words.
+pub fn default_value(text: &str) -> Option<toml::Value> {
+    let t: toml::Table = toml::from_str(&format!("v = {text}")).ok()?;
+    t.get("v").cloned()
+}
+
+/// The scenario key table of docs/formats.md (Markdown), generated from [`KEYS`] and
+/// [`DEFAULTS`]: one row per key, its unit, its default (or `required`) and its meaning.
+pub fn key_table_markdown() -> String {
+    let cell = |t: &str| t.replace('|', "\\|");
+    let mut out = String::from("| key | unit | default | meaning |\n|---|---|---|---|\n");
+    for (key, unit, meaning) in KEYS {
+        let shown = match key.strip_prefix("phase.") {
+            Some(k) => format!("`[[phase]]` `{k}`"),
+            None => format!("`{key}`"),
+        };
+        let default = match DEFAULTS.iter().find(|d| d.0 == *key) {
+            Some((_, d)) if default_value(d).is_some() => format!("`{d}`"),
+            Some((_, d)) => d.to_string(),
+            None => "required".into(),
+        };
+        let mut meaning = meaning.to_string();
+        if let Some((_, models)) = TETHER_MODELS.iter().find(|m| m.0 == *key) {
+            meaning = format!("{meaning} ({models})");
+        }
+        out.push_str(&format!(
+            "| {shown} | {} | {} | {} |\n",
+            if unit.is_empty() { "–" } else { unit },
+            cell(&default),
+            cell(&meaning)
+        ));
+    }
+    out
+}
 
 /// Column at which the comments start.
 const COMMENT_COLUMN: usize = 36;

@@ -4,7 +4,6 @@
 //! shards and the cluster give the same numbers.
 
 mod plot;
-mod results;
 mod slurm;
 
 /// The sweep folder, from the library (`tetherlyap_sweep::store`).
@@ -21,6 +20,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use store::{Meta, StoreError};
+use tetherlyap_sweep::merge::{Merged, ranges};
 use tetherlyap_sweep::{Compute, Status, Sweep, evaluate};
 
 /// `tetherlyap sweep`.
@@ -163,7 +163,7 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         eprintln!("warning: {bad}: not used, the point is computed again");
     }
     for (note, points) in tetherlyap_sweep::step_notes(&l.sweep, l.compute.as_ref(), 100_000) {
-        eprintln!("warning: {note} (points {})", results::ranges(&points));
+        eprintln!("warning: {note} (points {})", ranges(&points));
     }
     let pending: Vec<usize> = (0..l.sweep.len())
         .filter(|i| shard.is_none_or(|(k, n)| tetherlyap_sweep::shard_of(*i, n) == k))
@@ -197,8 +197,8 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
     drop(rows);
     let compute_s = compute_start.elapsed().as_secs_f64();
     let failed_now = failed.into_inner();
-    let merged = match shard {
-        None => Some(results::merge(dir, meta)?),
+    let joined = match shard {
+        None => Some(merged(dir, meta)?),
         Some(_) => None,
     };
     let wall_s = start.elapsed().as_secs_f64();
@@ -218,8 +218,8 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
                 "computed": pending.len(),
                 "resumed": resumed,
                 "failed_now": failed_now,
-                "failed": merged.as_ref().map(|m| m.failed.len()),
-                "missing": merged.as_ref().map(|m| m.missing.len()),
+                "failed": joined.as_ref().map(|(m, _)| m.failed.len()),
+                "missing": joined.as_ref().map(|(m, _)| m.missing.len()),
                 "threads": threads,
                 "points_per_s": rate,
                 "compute_s": compute_s,
@@ -239,8 +239,8 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         crate::human::num((compute_s * 1000.0).round() / 1000.0),
         crate::human::num((rate * 100.0).round() / 100.0),
     );
-    match merged {
-        Some(m) => report(dir, meta, &m),
+    match joined {
+        Some(both) => report(dir, meta, &both),
         None => println!(
             "wrote {}; join the shards with `tetherlyap sweep merge {}`",
             target.display(),
@@ -251,8 +251,8 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
 }
 
 /// Prints what a merge wrote and which points failed.
-fn report(dir: &Path, meta: &Meta, m: &results::Merged) {
-    let figure = match &m.figure {
+fn report(dir: &Path, meta: &Meta, (m, figure): &(Merged, FigureResult)) {
+    let figure = match figure {
         Ok(()) => format!(" and {}.svg/.png", plot::quantity(meta)),
         Err(why) => format!(" (no figure: {why})"),
     };
@@ -269,7 +269,7 @@ fn report(dir: &Path, meta: &Meta, m: &results::Merged) {
         eprintln!(
             "{} point(s) failed (the error column says why): {}",
             m.failed.len(),
-            results::ranges(&m.failed.iter().map(|f| f.0).collect::<Vec<_>>())
+            ranges(&m.failed.iter().map(|f| f.0).collect::<Vec<_>>())
         );
         for (i, e) in m.failed.iter().take(3) {
             eprintln!("  point {i}: {e}");
@@ -279,7 +279,8 @@ fn report(dir: &Path, meta: &Meta, m: &results::Merged) {
 
 fn merge(a: &MergeArgs) -> Result<()> {
     let meta = store::read_meta(&a.dir)?;
-    let m = results::merge(&a.dir, &meta)?;
+    let both = merged(&a.dir, &meta)?;
+    let m = &both.0;
     let shards: Option<usize> = std::fs::read_to_string(a.dir.join("shards").join("layout.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
@@ -294,13 +295,13 @@ fn merge(a: &MergeArgs) -> Result<()> {
                 "points": meta.points,
                 "finished": m.finished,
                 "missing": m.missing,
-                "missing_ranges": results::ranges(&m.missing),
+                "missing_ranges": ranges(&m.missing),
                 "failed": m.failed.iter().map(|f| f.0).collect::<Vec<_>>(),
                 "invalid_rows": m.invalid,
             }))
         );
     } else {
-        report(&a.dir, &meta, &m);
+        report(&a.dir, &meta, &both);
     }
     if !m.missing.is_empty() {
         let rerun = match shards {
@@ -318,10 +319,20 @@ fn merge(a: &MergeArgs) -> Result<()> {
             a.dir.display(),
             m.missing.len(),
             meta.points,
-            results::ranges(&m.missing)
+            ranges(&m.missing)
         );
     }
     Ok(())
+}
+
+/// The figure written, or why there is none.
+type FigureResult = std::result::Result<(), String>;
+
+/// The library's merge of `dir` (results.csv, results.json), then the plot.
+fn merged(dir: &Path, meta: &Meta) -> Result<(Merged, FigureResult)> {
+    let m = tetherlyap_sweep::merge::merge(dir, meta)?;
+    let figure = plot::plot(dir, meta, &m.rows, plot::quantity(meta))?;
+    Ok((m, figure))
 }
 
 fn plot_quantity(a: &PlotArgs) -> Result<()> {

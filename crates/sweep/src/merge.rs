@@ -1,12 +1,15 @@
 //! The merged results of a sweep folder: `results.csv` (one row per finished point, by
-//! index), `results.json` (the same rows, with what is missing or failed) and the plot.
+//! index) and `results.json` (the same rows, with what is missing or failed), from every
+//! row file of the folder. The CLI's `sweep merge`, the end of its local run and Python's
+//! `sweep(out=…)` all write them here.
 
-use super::store::{Invalid, Meta, read_rows, row_files};
-use anyhow::Result;
+use crate::store::{self, Invalid, Meta, read_rows, row_files};
 use serde_json::{Value, json};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// What a merge found.
+#[derive(Debug, Clone)]
 pub struct Merged {
     /// Points with a row.
     pub finished: usize,
@@ -16,22 +19,26 @@ pub struct Merged {
     pub failed: Vec<(usize, String)>,
     /// Rows read but not used (another sweep's, a bad index, values that do not fit).
     pub invalid: Vec<Invalid>,
-    /// The figure written, or why there is none.
-    pub figure: std::result::Result<(), String>,
+    /// The finished rows by index, as written (for plots).
+    pub rows: BTreeMap<usize, csv::StringRecord>,
 }
 
-/// Joins every row file of `dir` into `results.csv`, `results.json` and the plot.
-pub fn merge(dir: &Path, meta: &Meta) -> Result<Merged> {
+/// Joins every row file of `dir` into `results.csv` and `results.json`.
+pub fn merge(dir: &Path, meta: &Meta) -> store::Result<Merged> {
     let (rows, invalid) = read_rows(meta, &row_files(dir))?;
-    let header = meta.header();
-    let mut w = csv::Writer::from_path(dir.join("results.csv"))?;
-    w.write_record(&header)?;
+    let csv_path = dir.join("results.csv");
+    let csv_err = |e: csv::Error| store::StoreError::Csv {
+        file: csv_path.clone(),
+        message: e.to_string(),
+    };
+    let mut w = csv::Writer::from_path(&csv_path).map_err(csv_err)?;
+    w.write_record(meta.header()).map_err(csv_err)?;
     let status_col = 1 + meta.axes.len();
     let first_q = status_col + 2;
     let mut failed = Vec::new();
     let mut json_rows = Vec::new();
     for (index, rec) in &rows {
-        w.write_record(rec)?;
+        w.write_record(rec).map_err(csv_err)?;
         if &rec[status_col] == "failed" {
             failed.push((*index, rec[status_col + 1].to_string()));
         }
@@ -44,14 +51,12 @@ pub fn merge(dir: &Path, meta: &Meta) -> Result<Merged> {
         o.insert("error".into(), json!(&rec[status_col + 1]));
         for (k, c) in meta.columns.iter().enumerate() {
             let v = &rec[first_q + k];
-            o.insert(
-                c.clone(),
-                if v.is_empty() {
-                    Value::Null
-                } else {
-                    number_or_text(v)
-                },
-            );
+            let cell = if v.is_empty() {
+                Value::Null
+            } else {
+                number_or_text(v)
+            };
+            o.insert(c.clone(), cell);
         }
         o.insert(
             "wall_s".into(),
@@ -59,9 +64,14 @@ pub fn merge(dir: &Path, meta: &Meta) -> Result<Merged> {
         );
         json_rows.push(Value::Object(o));
     }
-    w.flush()?;
+    w.flush().map_err(|source| store::StoreError::Io {
+        action: "write",
+        path: csv_path.clone(),
+        source,
+    })?;
     let missing: Vec<usize> = (0..meta.points).filter(|i| !rows.contains_key(i)).collect();
-    let doc = crate::json_out::versioned(json!({
+    let doc = json!({
+        "schema_version": tetherlyap_numerics::SCHEMA_VERSION,
         "hash": meta.hash,
         "compute": meta.compute,
         "points": meta.points,
@@ -74,18 +84,20 @@ pub fn merge(dir: &Path, meta: &Meta) -> Result<Merged> {
         "axes": meta.axes,
         "columns": meta.columns,
         "rows": json_rows,
-    }));
-    std::fs::write(
-        dir.join("results.json"),
-        serde_json::to_string_pretty(&doc)?,
-    )?;
-    let figure = super::plot::plot(dir, meta, &rows, super::plot::quantity(meta))?;
+    });
+    let json_path = dir.join("results.json");
+    let text = serde_json::to_string_pretty(&doc).expect("a JSON value serialises");
+    std::fs::write(&json_path, text).map_err(|source| store::StoreError::Io {
+        action: "write",
+        path: json_path,
+        source,
+    })?;
     Ok(Merged {
         finished: rows.len(),
         missing,
         failed,
         invalid,
-        figure,
+        rows,
     })
 }
 
@@ -153,10 +165,10 @@ fn ordinal(n: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::ranges;
+    use super::{ordinal, ranges};
 
     #[test]
-    fn item_5_missing_points_are_given_as_ranges_and_strides() {
+    fn missing_points_are_given_as_ranges_and_strides() {
         assert_eq!(ranges(&[0, 3, 5, 6, 7, 8, 9]), "0, 3, 5–9");
         let strided: Vec<usize> = (1..750).step_by(3).collect();
         assert_eq!(strided.len(), 250);
@@ -166,5 +178,20 @@ mod tests {
         let text = ranges(&scattered);
         assert!(text.ends_with("more groups"), "{text}");
         assert!(text.len() < 120, "{text}");
+    }
+
+    #[test]
+    fn ordinals_follow_english() {
+        let got: Vec<String> = [1, 2, 3, 4, 11, 12, 13, 21, 22, 23, 111, 112]
+            .iter()
+            .map(|&n| ordinal(n))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "23rd",
+                "111th", "112th"
+            ]
+        );
     }
 }
