@@ -111,8 +111,10 @@ impl Report {
     }
 }
 
-/// The page's style: one readable column, tables that scroll rather than overflow.
+/// The page's style: one readable column, tables that scroll rather than overflow; numbers
+/// never break, a table's last column (its notes) wraps.
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:1050px;margin:1.5em auto;padding:0 1em;line-height:1.5}\
 table{border-collapse:collapse;margin:1em 0;display:block;overflow-x:auto;max-width:100%}\
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;white-space:nowrap;font-size:0.92em}th{background:#eee}\
+td:last-child{white-space:normal}\
 img{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 .2em;border-radius:3px}";

@@ -82,3 +82,25 @@ fn same_seed_same_turbulence() {
     let c = Dryden::generate(DrydenSpec { seed: 4, ..spec }, 100.0);
     assert_ne!(a.velocity(37.3), c.velocity(37.3));
 }
+
+/// A longer run sees the same turbulence over the time both cover: each component has
+/// its own random stream (before, the v and w samples followed all of u's, so lengthening
+/// a run changed its wind from the start, and with it the whole flight).
+#[test]
+fn a_longer_realisation_starts_with_the_shorter_one() {
+    let spec = DrydenSpec {
+        w20: 7.7,
+        altitude: 100.0,
+        airspeed: 5.0,
+        seed: 11,
+    };
+    let short = Dryden::generate(spec, 60.0);
+    let long = Dryden::generate(spec, 300.0);
+    for k in 0..6000 {
+        let t = k as f64 * 0.01;
+        assert_eq!(short.velocity(t), long.velocity(t), "t = {t}");
+    }
+    // And the components are not copies of one another.
+    let v = long.velocity(12.3);
+    assert!(v[0] != v[1] && v[1] != v[2]);
+}

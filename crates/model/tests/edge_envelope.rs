@@ -331,6 +331,61 @@ fn end_of_simulation_is_not_a_touchdown() {
     assert_eq!(a.airborne_end, AirborneEnd::Touchdown);
 }
 
+/// A vehicle that hops: started 0.3 m up and falling at 2 m/s, it touches the ground at
+/// once, then the climb lifts it off again. The flight is the longest airborne span, not
+/// the hop (before, every later phase had "no airborne part").
+#[test]
+fn a_hop_after_lift_off_is_not_the_flight() {
+    let overrides = [
+        ("tether.model", toml::Value::from("constant-tension")),
+        ("tether.tension", 18.0.into()),
+        (
+            "initial.state",
+            toml::Value::Array(
+                [0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, -2.0, 0.0, 0.0, 0.0]
+                    .map(toml::Value::from)
+                    .to_vec(),
+            ),
+        ),
+        ("sim.duration", 80.0.into()),
+        (
+            "phase",
+            toml::Value::Array(vec![
+                toml::from_str::<toml::Table>("name = \"hover\"\nstart = 30.0\nend = 80.0")
+                    .unwrap()
+                    .into(),
+            ]),
+        ),
+    ];
+    let o: Vec<_> = overrides
+        .iter()
+        .map(|(k, v)| tetherlyap_model::scenario::overrides::Override::new(*k, v.clone()))
+        .collect();
+    let s = Scenario::preset_with("paper-flight", &o, "test").unwrap();
+    let a = analyze(
+        &s,
+        &AnalysisSettings {
+            exponents: Some(1),
+            ..Default::default()
+        },
+        &mut (),
+    )
+    .unwrap();
+    let spans = tetherlyap_model::analysis::airborne_spans(&a.trajectory);
+    assert!(spans.len() >= 2, "{spans:?}");
+    assert!(spans[0].0 == 0.0 && spans[0].1 < 1.0, "the hop: {spans:?}");
+    let longest = spans.iter().map(|s| s.1 - s.0).fold(0.0, f64::max);
+    assert_eq!(a.airborne.1 - a.airborne.0, longest);
+    assert!(
+        a.airborne.0 < 30.0 && a.airborne.1 == 80.0,
+        "{:?}",
+        a.airborne
+    );
+    let hover = &a.phases[0];
+    assert!(hover.spectrum.is_some(), "{:?}", hover.note);
+    assert!(a.flight.note.contains("airborne"), "{}", a.flight.note);
+}
+
 // ---- 5. A landing, not a crash --------------------------------------------------------
 
 #[test]

@@ -10,9 +10,15 @@ fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
-/// `v` with `d` decimals and a typographic minus, as the docs write numbers.
+/// `v` with `d` decimals and a typographic minus, as the docs write numbers (a value that
+/// rounds to zero without its sign).
 fn show(v: f64, d: usize) -> String {
     let text = format!("{v:.d$}");
+    let text = if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text
+    };
     match text.strip_prefix('-') {
         Some(rest) => format!("−{rest}"),
         None => text,
@@ -67,20 +73,20 @@ fn readme_tension_wind_numbers_are_this_builds() {
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ");
-    let (a, b) = range(&band(15.0, 18.0, "lambda1"), 3);
+    let (a, b) = range(&band(15.0, 19.0, "lambda1"), 3);
     let mut want = vec![format!(
         "λ1 from {a} to {b} 1/s, standard errors up to {}",
-        show(most(&band(15.0, 18.0, "lambda1_stderr")), 2)
+        show(most(&band(15.0, 19.0, "lambda1_stderr")), 2)
     )];
-    let (a, b) = range(&band(19.0, 19.0, "lambda1"), 3);
+    let (a, b) = range(&band(20.0, 20.0, "lambda1"), 3);
     want.push(format!(
-        "at 19 N λ1 is {a} to {b}, within its standard error ({})",
-        show(most(&band(19.0, 19.0, "lambda1_stderr")), 2)
+        "at 20 N λ1 is {a} to {b}, within its standard error ({}",
+        show(most(&band(20.0, 20.0, "lambda1_stderr")), 2)
     ));
-    let (a, b) = range(&band(20.0, 21.0, "lambda1"), 3);
+    let (a, b) = range(&band(21.0, 21.0, "lambda1"), 3);
     want.push(format!(
-        "at 20 and 21 N λ1 is +{a} to +{b} 1/s (standard errors up to {})",
-        show(most(&band(20.0, 21.0, "lambda1_stderr")), 2)
+        "at 21 N λ1 is +{a} to +{b} 1/s (standard errors up to {})",
+        show(most(&band(21.0, 21.0, "lambda1_stderr")), 2)
     ));
     let sums = [
         (15.0, 18.0, "up to 18 N"),

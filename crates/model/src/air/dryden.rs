@@ -88,11 +88,16 @@ impl Dryden {
         let v = spec.airspeed.max(0.1);
         let (dt, n) = Self::grid(&spec, duration);
         let n = n as usize;
-        let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-        let mut normal = move || -> f64 { rng.sample(StandardNormal) };
-        let u = ar1(n, sc.sigma[0], v / sc.length[0], dt, &mut normal);
-        let vy = second_order(n, sc.sigma[1], v / sc.length[1], dt, &mut normal);
-        let w = second_order(n, sc.sigma[2], v / sc.length[2], dt, &mut normal);
+        // One random stream per component, so that a longer realisation starts with the
+        // shorter one (the same turbulence over the time both cover, whatever the length).
+        let stream = |k: u64| {
+            let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+            rng.set_stream(k);
+            move || -> f64 { rng.sample(StandardNormal) }
+        };
+        let u = ar1(n, sc.sigma[0], v / sc.length[0], dt, &mut stream(0));
+        let vy = second_order(n, sc.sigma[1], v / sc.length[1], dt, &mut stream(1));
+        let w = second_order(n, sc.sigma[2], v / sc.length[2], dt, &mut stream(2));
         let samples = (0..n).map(|i| [u[i], vy[i], w[i]]).collect();
         Self {
             spec,

@@ -196,32 +196,48 @@ impl AnalysisError {
     }
 }
 
-/// The airborne interval: from the first lift-off (or 0 if the flight starts in the air)
-/// to the first touchdown after it (or the end).
+/// The airborne interval: the longest span in the air, from a lift-off (or 0 if the
+/// flight starts in the air) to the next touchdown (or the end); the first of equal ones.
 pub fn airborne_interval(traj: &Trajectory) -> Option<(f64, f64)> {
     airborne_window(traj).map(|(a, b, _)| (a, b))
 }
 
-/// The airborne interval and what ends it.
-pub fn airborne_window(traj: &Trajectory) -> Option<(f64, f64, AirborneEnd)> {
-    let end = *traj.t.last()?;
-    let start = if traj.on_ground[0] {
-        traj.events.iter().find_map(|e| match e {
-            Event::LiftOff(t) => Some(*t),
-            _ => None,
-        })?
-    } else {
-        0.0
+/// Every span in the air, in time order, and what ends each.
+pub fn airborne_spans(traj: &Trajectory) -> Vec<(f64, f64, AirborneEnd)> {
+    let Some(&end) = traj.t.last() else {
+        return Vec::new();
     };
-    let (stop, why) = traj
-        .events
-        .iter()
-        .find_map(|e| match e {
-            Event::Touchdown(t) if *t > start => Some((*t, AirborneEnd::Touchdown)),
-            _ => None,
-        })
-        .unwrap_or((end, AirborneEnd::EndOfSimulation));
-    (stop > start).then_some((start, stop, why))
+    let mut spans = Vec::new();
+    let mut start = (!traj.on_ground.first().copied().unwrap_or(true)).then_some(0.0);
+    for e in &traj.events {
+        match (*e, start) {
+            (Event::LiftOff(t), None) => start = Some(t),
+            (Event::Touchdown(t), Some(s)) if t > s => {
+                spans.push((s, t, AirborneEnd::Touchdown));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start.filter(|s| end > *s) {
+        spans.push((s, end, AirborneEnd::EndOfSimulation));
+    }
+    spans
+}
+
+/// The airborne interval ([`airborne_interval`]) and what ends it. A vehicle that hops
+/// (a touchdown soon after lift-off, pulled down by its cable, then a climb) is analysed
+/// over its flight, not over the hop.
+pub fn airborne_window(traj: &Trajectory) -> Option<(f64, f64, AirborneEnd)> {
+    airborne_spans(traj)
+        .into_iter()
+        .fold(
+            None,
+            |best: Option<(f64, f64, AirborneEnd)>, s| match best {
+                Some(b) if b.1 - b.0 >= s.1 - s.0 => Some(b),
+                _ => Some(s),
+            },
+        )
 }
 
 /// Runs the simulation, then the spectrum of the whole airborne flight and of each phase.
@@ -290,6 +306,21 @@ pub fn analyze_keeping(
         .into_iter()
         .map(|(name, start, end)| Planned::clipped(name, start, end, airborne, airborne_end))
         .collect();
+    let spans = airborne_spans(&traj);
+    if spans.len() > 1 {
+        let list: Vec<String> = spans
+            .iter()
+            .map(|(a, b, _)| format!("{a:.3}–{b:.3} s"))
+            .collect();
+        windows[0].notes.insert(
+            0,
+            format!(
+                "airborne {} times ({}): the longest span is the flight",
+                spans.len(),
+                list.join(", ")
+            ),
+        );
+    }
     let (results, window_error) = run_windows(scenario, settings, &traj, &mut windows, obs);
     let error = window_error.or(sim_error.map(AnalysisError::Simulation));
     let mut results = results.into_iter();
