@@ -48,23 +48,31 @@ pub fn apply(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(
                 None => {
                     node.insert(part.to_string(), value);
                 }
-                Some((name, k)) => {
-                    let shown = format!("{}{name}", path.strip_suffix(*part).unwrap_or(""));
-                    match node.get_mut(name) {
-                        Some(toml::Value::Array(a)) if k < a.len() => a[k] = value,
-                        Some(toml::Value::Array(a)) => {
+                Some((name, ks)) => {
+                    let mut shown = format!("{}{name}", path.strip_suffix(*part).unwrap_or(""));
+                    let Some(mut at) = node.get_mut(name) else {
+                        return Err(format!(
+                            "`{shown}` is not set, so it has no component [{}]: set it whole",
+                            ks[0]
+                        ));
+                    };
+                    for (n, &k) in ks.iter().enumerate() {
+                        let toml::Value::Array(a) = at else {
+                            return Err(format!("`{shown}` is not a vector"));
+                        };
+                        if k >= a.len() {
                             return Err(format!(
                                 "`{shown}` has {} components (index 0 to {}): no [{k}]",
                                 a.len(),
                                 a.len().saturating_sub(1)
                             ));
                         }
-                        Some(_) => return Err(format!("`{shown}` is not a vector")),
-                        None => {
-                            return Err(format!(
-                                "`{shown}` is not set, so it has no component [{k}]: set it whole"
-                            ));
+                        shown = format!("{shown}[{k}]");
+                        if n + 1 == ks.len() {
+                            a[k] = value;
+                            break;
                         }
+                        at = &mut a[k];
                     }
                 }
             }
@@ -84,16 +92,19 @@ pub fn apply(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(
     Ok(())
 }
 
-/// `name[k]` as `(name, k)`; a plain name as `None`.
-fn component(part: &str) -> Result<Option<(&str, usize)>, String> {
+/// `name[k]` as `(name, [k])`, `name[i][j]` as `(name, [i, j])` (a row of a table of
+/// rows); a plain name as `None`.
+fn component(part: &str) -> Result<Option<(&str, Vec<usize>)>, String> {
     let Some((name, rest)) = part.split_once('[') else {
         return Ok(None);
     };
-    let k = rest
-        .strip_suffix(']')
-        .and_then(|k| k.parse::<usize>().ok())
-        .ok_or_else(|| format!("`{part}`: a component is written name[i], i = 0, 1, …"))?;
-    Ok(Some((name, k)))
+    let bad = || format!("`{part}`: a component is written name[i] (or name[i][j]), i = 0, 1, …");
+    let inner = rest.strip_suffix(']').ok_or_else(bad)?;
+    let ks = inner
+        .split("][")
+        .map(|k| k.parse::<usize>().map_err(|_| bad()))
+        .collect::<Result<Vec<usize>, String>>()?;
+    Ok(Some((name, ks)))
 }
 
 impl ScenarioFile {
@@ -201,6 +212,26 @@ mod tests {
         assert!(apply(&mut t, "wind..k", 1.0.into()).is_err());
         let e = apply(&mut t, "wind.steady.x", 1.0.into()).unwrap_err();
         assert!(e.contains("`wind.steady` is not a table"), "{e}");
+        // A component of a row of a table of rows.
+        let mut t: toml::Table =
+            toml::from_str("[controller]\nsetpoints = [[0.0, 1.0], [20.0, 100.0]]\n").unwrap();
+        apply(&mut t, "controller.setpoints[1][1]", 60.0.into()).unwrap();
+        assert_eq!(t["controller"]["setpoints"][1][1].as_float(), Some(60.0));
+        assert_eq!(t["controller"]["setpoints"][0][1].as_float(), Some(1.0));
+        let e = apply(&mut t, "controller.setpoints[2][0]", 1.0.into()).unwrap_err();
+        assert!(e.contains("`controller.setpoints` has 2 components"), "{e}");
+        let e = apply(&mut t, "controller.setpoints[1][5]", 1.0.into()).unwrap_err();
+        assert!(
+            e.contains("`controller.setpoints[1]` has 2 components"),
+            "{e}"
+        );
+        let e = apply(&mut t, "controller.setpoints[0][0][0]", 1.0.into()).unwrap_err();
+        assert!(
+            e.contains("`controller.setpoints[0][0]` is not a vector"),
+            "{e}"
+        );
+        let e = apply(&mut t, "controller.setpoints[1]x", 1.0.into()).unwrap_err();
+        assert!(e.contains("name[i]"), "{e}");
     }
 
     #[test]
