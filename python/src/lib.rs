@@ -6,6 +6,7 @@
 
 use pyo3::prelude::*;
 
+mod envelope;
 mod errors;
 mod flight;
 mod interrupt;
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CHANNELS", tetherlyap_flightlog::CHANNELS.to_vec())?;
     m.add_function(wrap_pyfunction!(flight::log_stability, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(envelope::run_envelope, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::read_sweep_folder, m)?)?;
     m.add_function(wrap_pyfunction!(panic_through_the_guard, m)?)?;
     m.add_function(wrap_pyfunction!(set_limits, m)?)?;

@@ -88,3 +88,9 @@ def ulog_dir() -> pathlib.Path:
             pytest.fail(f"no flight logs at {d}")
         pytest.skip(f"no flight logs at {d}")
     return d
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> pathlib.Path:
+    """The repository's root (examples/ and the like)."""
+    return ROOT

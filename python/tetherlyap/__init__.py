@@ -12,7 +12,8 @@ errors are :mod:`tetherlyap.errors` exceptions with the CLI's messages.
   (``lorenz``, ``rossler``, ``henon``, ``logistic``) and TOML system files or text.
 - The tethered model: :class:`Scenario`, :func:`simulate`, :func:`analyze`, :func:`trim`.
 - Flight logs: :func:`read_flight_log`, :func:`flightlog`.
-- Stability maps: :func:`sweep`.
+- Stability maps: :func:`sweep`; stability envelopes (the boundary found adaptively):
+  :func:`envelope`.
 """
 
 from ._api import *  # noqa: F401,F403 - the public names, listed in _api.__all__

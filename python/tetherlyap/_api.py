@@ -39,6 +39,7 @@ __all__ = [
     "FlightLog",
     "FlightStability",
     "SweepResult",
+    "EnvelopeResult",
     "Scenario",
     "lyap_r",
     "lyap_e",
@@ -54,6 +55,7 @@ __all__ = [
     "flightlog",
     "sweep",
     "read_sweep_folder",
+    "envelope",
     "errors",
     "nolds",
     "Error",
@@ -170,6 +172,18 @@ class SweepResult(Record):
         for k, c in enumerate(self.columns):
             data[c] = self.quantities[:, k] if len(self.rows) else []
         return pd.DataFrame(data)
+
+
+class EnvelopeResult(Record):
+    """A stability envelope: ``axes`` (dotted keys), ``quantity`` and ``level`` (the
+    boundary is ``quantity = level``, below it the stable side), ``points`` (every
+    evaluation: ``index``, ``values``, ``value``, ``stderr``, ``class`` — ``stable``,
+    ``unstable``, ``inconclusive`` or ``failed`` — ``error``, ``round``, ``recheck``),
+    ``boundary`` (one per boundary point: ``values``, ``axis``, ``cell``, ``kind`` —
+    ``level``, ``inconclusive`` or ``failure`` — ``between``), ``boundary_points`` (the
+    boundary's values as a 2-D array, points × axes, categorical values as NaN),
+    ``operator_table`` (for each coarse value of the first axis, the stable ranges of the
+    second), ``evaluations``, ``dense_points``, ``ratio`` and ``rounds``."""
 
 
 # ---- time series -------------------------------------------------------------------
@@ -786,6 +800,40 @@ def read_sweep_folder(folder: Union[str, "os.PathLike[str]"]) -> SweepResult:
     Slurm) or by :func:`sweep` with ``out``: every row file, each row checked against the
     folder's sweep (``invalid_rows`` lists those left out), in index order."""
     return _sweep_result(_core.read_sweep_folder(_path(folder, "folder")))
+
+
+def envelope(
+    envelope_file: Union[str, "os.PathLike[str]"],
+    *,
+    threads: Optional[int] = None,
+    directory: Union[None, str, "os.PathLike[str]"] = None,
+) -> EnvelopeResult:
+    """The stability envelope of an envelope file (its path, or its text): the boundary
+    where the quantity crosses the level, found by refining a coarse grid where the
+    classes of its points differ (docs/cli/envelope.md), on ``threads`` threads (default:
+    all cores). The points are ``tetherlyap envelope``'s, bit for bit, whatever the
+    thread count.
+
+    Args:
+      directory: where the relative paths of envelope *text* are taken from (default: the
+        working directory); a file's own folder is used for a path.
+    """
+    s = _path(envelope_file, "envelope_file")
+    where = _path(directory, "directory") if directory is not None else os.getcwd()
+    d = _core.run_envelope(s, where, count("threads", threads, 1, True))
+
+    def number(v: Any) -> float:
+        return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else np.nan
+
+    fields = dict(d)
+    fields["points"] = [Record({k: (np.nan if v is None and k in ("value", "stderr") else v) for k, v in p.items()}) for p in d["points"]]
+    fields["boundary"] = [Record(b) for b in d["boundary"]]
+    fields["operator_table"] = [Record(r) for r in d["operator_table"]]
+    fields["boundary_points"] = np.array(
+        [[number(v) for v in b["values"]] for b in d["boundary"]], dtype=np.float64
+    ).reshape(len(d["boundary"]), len(d["axes"]))
+    fields["ratio"] = d["evaluations"] / d["dense_points"]
+    return EnvelopeResult(fields)
 
 
 def _sweep_result(d: Dict[str, Any]) -> SweepResult:

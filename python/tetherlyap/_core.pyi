@@ -164,6 +164,13 @@ def log_stability(
 ) -> Dict[str, Any]:
     """{phases: [{name, start, end, channels: {x: {...}, …}}], dt, phase_detection_failed}."""
 
+def run_envelope(
+    envelope: str,
+    directory: Union[str, PathLike[str]],
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """{axes, quantity, level, points, boundary, operator_table, evaluations, dense_points, rounds, hash}."""
+
 def run_sweep(
     sweep: str,
     directory: Union[str, PathLike[str]],

@@ -65,6 +65,10 @@ enum Command {
     /// Stability maps: a grid of parameters on every core, as shards, or on Slurm.
     #[command(allow_negative_numbers = true)]
     Sweep(commands::sweep::SweepArgs),
+    /// Stability envelopes: the boundary where λ1 (or any quantity) crosses a level, found
+    /// adaptively, on every core or as Slurm job arrays.
+    #[command(allow_negative_numbers = true)]
+    Envelope(commands::envelope::EnvelopeArgs),
     /// Shell completions (bash, zsh, fish, elvish, powershell) on standard output.
     Completions(commands::shell::CompletionsArgs),
     /// The man page (roff) on standard output, every subcommand included.
@@ -99,6 +103,7 @@ fn main() {
         Command::LyapSeries(a) => commands::lyap_series::run(a),
         Command::Flightlog(a) => commands::flightlog::run(a),
         Command::Sweep(a) => commands::sweep::run(a, cli.quiet),
+        Command::Envelope(a) => commands::envelope::run(a, cli.quiet),
         Command::Completions(a) => commands::shell::completions::<Cli>(a),
         Command::Man => commands::shell::man::<Cli>(),
     };

@@ -14,6 +14,9 @@
 //! - [`shard_of`]: which of N shards runs a point (index mod N).
 //! - [`store`]: the sweep folder — metadata, row files appended whole under a lock,
 //!   rows checked on reading — shared by the CLI's local runs, shards and Slurm tasks.
+//! - [`envelope`]: the boundary where a quantity crosses a level, found by refining a
+//!   coarse grid where its points' classes differ (the dense grid a sweep, its points
+//!   sweep points).
 //! - [`merge`]: every row file of a folder joined into `results.csv` and `results.json`.
 //! - [`slurm`]: a job array whose task K runs shard K/N, and its submission.
 
@@ -21,6 +24,7 @@
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
 
+pub mod envelope;
 mod lyap_compute;
 pub mod merge;
 mod scenario_compute;

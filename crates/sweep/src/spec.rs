@@ -142,6 +142,17 @@ impl Sweep {
     /// Parses and checks sweep text; `source_name` names it in errors, `dir` resolves
     /// relative paths.
     pub fn from_toml(text: &str, source_name: &str, dir: &Path) -> Result<Self, SweepError> {
+        Self::from_toml_limited(text, source_name, dir, MAX_POINTS)
+    }
+
+    /// [`Sweep::from_toml`] with another bound on the grid's points (an envelope's dense
+    /// grid is never enumerated, only indexed).
+    pub(crate) fn from_toml_limited(
+        text: &str,
+        source_name: &str,
+        dir: &Path,
+        max_points: usize,
+    ) -> Result<Self, SweepError> {
         let file: SweepFile = toml::from_str(text)
             .map_err(|e| SweepError::new(source_name, "toml", e.to_string().trim_end()))?;
         let err = |key: &str, m: String| SweepError::new(source_name, key, m);
@@ -241,11 +252,11 @@ impl Sweep {
                 // Checked as the grid grows, so that no large grid is ever built.
                 total = total
                     .checked_mul(axis.values.len())
-                    .filter(|t| *t <= MAX_POINTS)
+                    .filter(|t| *t <= max_points)
                     .ok_or_else(|| {
                         err(
                             &at,
-                            format!("the grid has more than {MAX_POINTS} points: split it into several sweeps"),
+                            format!("the grid has more than {max_points} points: split it into several sweeps"),
                         )
                     })?;
                 dims.push(vec![axes.len()]);

@@ -3,6 +3,7 @@
 pub mod analyze;
 pub mod analyze_clv;
 pub mod delta_gamma;
+pub mod envelope;
 pub mod flight_picture;
 pub mod flightlog;
 pub mod identify;

@@ -106,13 +106,27 @@ pub fn write_heatmap(path: &Path, h: &Heatmap<'_>) -> Result<()> {
 }
 
 /// The colour scale: diverging around 0 when the values change sign, else sequential.
-struct Scale {
-    lo: f64,
-    hi: f64,
+pub(super) struct Scale {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
     diverging: bool,
 }
 
 impl Scale {
+    /// Diverging around `centre`, symmetric, over the finite values.
+    pub(super) fn around(centre: f64, values: impl Iterator<Item = f64>) -> Self {
+        let m = values
+            .filter(|v| v.is_finite())
+            .map(|v| (v - centre).abs())
+            .fold(0.0, f64::max);
+        let m = if m > 0.0 { m } else { 1.0 };
+        Scale {
+            lo: centre - m,
+            hi: centre + m,
+            diverging: true,
+        }
+    }
+
     fn of(values: impl Iterator<Item = f64>) -> Self {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for v in values.filter(|v| v.is_finite()) {
@@ -143,7 +157,7 @@ impl Scale {
 
     /// Colour of `v`: blue (negative) through white to vermilion (positive), or light
     /// to dark blue for one sign.
-    fn color(&self, v: f64) -> RGBColor {
+    pub(super) fn color(&self, v: f64) -> RGBColor {
         let f = ((v - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0);
         let mix = |a: (f64, f64, f64), b: (f64, f64, f64), t: f64| {
             RGBColor(

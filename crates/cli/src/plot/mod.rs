@@ -4,9 +4,11 @@
 //! that coinciding or grey-printed lines stay apart, numeric or category x axes, error
 //! bars, and outliers clipped at the edge with their value.
 
+mod envelope;
 mod heatmap;
 mod layout;
 
+pub use envelope::{EnvelopeMap, MapPanel, Mark, write_envelope_map};
 pub use heatmap::{HeatCell, HeatPanel, Heatmap, label_decimals, sign_change, write_heatmap};
 use heatmap::{draw_title, fit_title};
 

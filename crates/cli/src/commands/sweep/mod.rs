@@ -6,6 +6,8 @@
 mod plot;
 mod slurm;
 
+pub(crate) use slurm::flagged as flagged_slurm;
+
 /// The sweep folder, from the library (`tetherlyap_sweep::store`).
 pub(crate) use tetherlyap_sweep::store;
 

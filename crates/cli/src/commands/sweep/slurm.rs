@@ -51,7 +51,7 @@ pub(crate) fn flagged(e: SlurmError) -> anyhow::Error {
         } => {
             let flag = match setting {
                 "out" => "--out".to_string(),
-                "command" => "the sweep file's path".to_string(),
+                "command" => "the input file's path".to_string(),
                 s => format!("--{}", s.replace('_', "-")),
             };
             anyhow::anyhow!("{flag} {value}: expected {expected}")
