@@ -114,18 +114,16 @@ pub fn run_envelope<'py>(
             })
             .collect();
         let conv = |e: pythonize::PythonizeError| plain(py, "Error", e);
+        // The library's record (counts, ratio, rounds, the operator's table), key by key.
+        let summary = serde_json::to_value(s.summary(&env)).map_err(|e| plain(py, "Error", e))?;
+        if let serde_json::Value::Object(m) = summary {
+            for (k, v) in m {
+                d.set_item(k, pythonize(py, &v).map_err(conv)?)?;
+            }
+        }
         d.set_item("axes", axes)?;
-        d.set_item("quantity", &env.quantity)?;
-        d.set_item("level", env.level)?;
         d.set_item("points", pythonize(py, &points).map_err(conv)?)?;
         d.set_item("boundary", pythonize(py, &s.boundary(&env)).map_err(conv)?)?;
-        d.set_item(
-            "operator_table",
-            pythonize(py, &s.operator_table(&env)).map_err(conv)?,
-        )?;
-        d.set_item("evaluations", s.points.len())?;
-        d.set_item("dense_points", env.sweep.len())?;
-        d.set_item("rounds", s.rounds.clone())?;
         d.set_item("hash", &env.sweep.hash)?;
         Ok(d)
     })

@@ -183,7 +183,9 @@ class EnvelopeResult(Record):
     ``level``, ``inconclusive`` or ``failure`` — ``between``), ``boundary_points`` (the
     boundary's values as a 2-D array, points × axes, categorical values as NaN),
     ``operator_table`` (for each coarse value of the first axis, the stable ranges of the
-    second), ``evaluations``, ``dense_points``, ``ratio`` and ``rounds``."""
+    second), and the counts of ``tetherlyap envelope``'s ``results.json``:
+    ``evaluations``, ``dense_points``, ``ratio``, ``rounds``, ``points_per_round``,
+    ``classes``, ``boundary_points``, ``rechecked``."""
 
 
 # ---- time series -------------------------------------------------------------------
@@ -832,7 +834,6 @@ def envelope(
     fields["boundary_points"] = np.array(
         [[number(v) for v in b["values"]] for b in d["boundary"]], dtype=np.float64
     ).reshape(len(d["boundary"]), len(d["axes"]))
-    fields["ratio"] = d["evaluations"] / d["dense_points"]
     return EnvelopeResult(fields)
 
 

@@ -169,7 +169,7 @@ def run_envelope(
     directory: Union[str, PathLike[str]],
     threads: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """{axes, quantity, level, points, boundary, operator_table, evaluations, dense_points, rounds, hash}."""
+    """{axes, points, boundary, hash} and the library's summary: {quantity, level, evaluations, dense_points, ratio, rounds, points_per_round, classes, boundary_points, operator_table, …}."""
 
 def run_sweep(
     sweep: str,

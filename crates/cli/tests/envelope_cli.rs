@@ -353,6 +353,92 @@ set = { "controller.setpoints" = [[0.0, 0.0, 0.0, 0.0, 0.0], [20.0, 0.0, 0.0, 10
     assert!(v["ratio"].as_f64().unwrap() < 1.0, "{v}");
 }
 
+/// The hover over tension × wind × altitude (a third axis of the same flight: the held
+/// setpoint's height) at the resolution of a 7 × 7 × 7 grid: every conclusive boundary
+/// edge of the dense grid is an envelope boundary point, and the envelope computes fewer
+/// points than the grid.
+#[test]
+fn the_hover_s_envelope_in_three_axes_is_the_dense_grid_s_boundary() {
+    let d = scratch("envelope-hover3");
+    let body = r#"
+[base]
+preset = "paper-flight"
+compute = "analyze"
+window = "hover"
+set = { "controller.setpoints" = [[0.0, 0.0, 0.0, 0.0, 0.0], [20.0, 0.0, 0.0, 100.0, 0.0]], "tether.model" = "constant-tension", "sim.duration" = 50.0, "sim.dt" = 0.01, "analyze.exponents" = 1, "phase" = [{ name = "hover", start = 30.0, end = 50.0 }] }
+"#;
+    let axes = [
+        ("tether.tension", 17.0, 23.0),
+        ("wind.steady[0]", 0.0, 6.0),
+        ("controller.setpoints[1][3]", 40.0, 160.0),
+    ];
+    let mut env_text = body.to_string();
+    let mut sweep_text = body.to_string();
+    for (k, lo, hi) in axes {
+        env_text += &format!("[[axis]]\nkey = \"{k}\"\nrange = [{lo:?}, {hi:?}]\n");
+        sweep_text += &format!(
+            "[[axis]]\nkey = \"{k}\"\nlinspace = {{ start = {lo:?}, stop = {hi:?}, n = 7 }}\n"
+        );
+    }
+    env_text += "[envelope]\nresolution = 7\ncoarse = 3\nnoise_sigmas = 1.0\n";
+    let (ef, sf) = (d.join("e.toml"), d.join("s.toml"));
+    std::fs::write(&ef, env_text).unwrap();
+    std::fs::write(&sf, sweep_text).unwrap();
+    let (eo, so) = (d.join("env"), d.join("dense"));
+    let v = json(&[
+        "envelope",
+        ef.to_str().unwrap(),
+        "--out",
+        eo.to_str().unwrap(),
+        "--json",
+    ]);
+    ok(&[
+        "sweep",
+        sf.to_str().unwrap(),
+        "--out",
+        so.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let dense = csv_rows(&so.join("results.csv"));
+    assert_eq!(dense.len(), 343);
+    let side = |r: &BTreeMap<String, String>| -> i32 {
+        if r["status"] != "ok" {
+            return 9;
+        }
+        let (v, s) = (num(r, "lambda1"), num(r, "lambda1_stderr"));
+        if v < -s {
+            -1
+        } else if v > s {
+            1
+        } else {
+            0
+        }
+    };
+    let g: Vec<i32> = dense.iter().map(side).collect();
+    let boundary: std::collections::BTreeSet<(String, String)> = csv_rows(&eo.join("boundary.csv"))
+        .iter()
+        .filter(|b| b["kind"] == "level")
+        .map(|b| (b["from"].clone(), b["to"].clone()))
+        .collect();
+    let mut edges = 0;
+    for i in 0..343usize {
+        let c = [i / 49, (i / 7) % 7, i % 7];
+        for (k, stride) in [(0, 49), (1, 7), (2, 1)] {
+            if c[k] + 1 < 7 && g[i] * g[i + stride] == -1 {
+                edges += 1;
+                assert!(
+                    boundary.contains(&(i.to_string(), (i + stride).to_string())),
+                    "dense boundary edge {i}–{} not found by the envelope",
+                    i + stride
+                );
+            }
+        }
+    }
+    assert!(edges > 0, "no boundary in the range");
+    assert_eq!(boundary.len(), edges);
+    assert!(v["evaluations"].as_u64().unwrap() < 343, "{v}");
+}
+
 /// Whether a Slurm cluster answers here.
 fn slurm_runs() -> bool {
     std::process::Command::new("sinfo")

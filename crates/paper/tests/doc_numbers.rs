@@ -14,7 +14,11 @@ fn root() -> &'static Path {
 /// rounds to zero without its sign).
 fn show(v: f64, d: usize) -> String {
     let text = format!("{v:.d$}");
-    let text = if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    let text = if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         text.trim_start_matches('-').to_string()
     } else {
         text

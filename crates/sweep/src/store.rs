@@ -199,7 +199,7 @@ impl Meta {
 }
 
 /// The unit of a scenario key (`wind.steady[0]` as `wind.steady`), empty if none.
-fn unit(key: &str) -> String {
+pub fn unit(key: &str) -> String {
     let bare = key.split('[').next().unwrap_or(key);
     tetherlyap_model::scenario::commented::KEYS
         .iter()

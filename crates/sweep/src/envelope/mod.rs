@@ -17,8 +17,10 @@
 
 mod boundary;
 pub mod lattice;
+mod summary;
 
 pub use boundary::{BoundaryKind, BoundaryPoint, OperatorRow, Segment};
+pub use summary::{AxisSummary, ClassCounts, KindCounts, Summary};
 
 use crate::{Row, Status, Sweep, SweepError};
 use lattice::Refinement;

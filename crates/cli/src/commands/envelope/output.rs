@@ -141,72 +141,18 @@ pub(crate) fn write(l: &Loaded, s: &Search, ran: &Ran, wall_s: f64) -> Result<Wr
         rows.push(r);
     }
     csv_write(&l.dir.join("boundary.csv"), rows)?;
-    // results.json
-    let count = |c: Class| s.points.values().filter(|p| p.class == c).count();
-    let kinds = |k: BoundaryKind| boundary.iter().filter(|b| b.kind == k).count();
-    let dense = env.sweep.len();
-    let table = s.operator_table(env);
-    let axes: Vec<Value> = env
-        .sweep
-        .axes
-        .iter()
-        .enumerate()
-        .map(|(k, a)| {
-            let scale = env.scales[k];
-            let mut o = json!({
-                "key": a.key,
-                "unit": l.meta.units.get(k).cloned().unwrap_or_default(),
-                "scale": scale,
-                "points": a.values.len(),
-            });
-            if scale == Scale::Categorical {
-                o["values"] = json!(a.values.iter().map(cell).collect::<Vec<_>>());
-            } else {
-                o["range"] = json!([
-                    a.values[0].as_float(),
-                    a.values.last().and_then(|v| v.as_float())
-                ]);
-            }
-            o
-        })
-        .collect();
+    // results.json: the library's record of the search, with this run's file and timing.
     let rate = if ran.compute_s > 0.0 {
         ran.computed as f64 / ran.compute_s
     } else {
         0.0
     };
-    let summary = json!({
+    let mut summary = serde_json::to_value(s.summary(env))?;
+    let run = json!({
         "schema_version": tetherlyap_numerics::SCHEMA_VERSION,
         "file": l.file.display().to_string(),
         "out": l.dir.display().to_string(),
         "hash": l.meta.hash,
-        "quantity": q,
-        "level": env.level,
-        "noise_sigmas": env.noise_sigmas,
-        "resolution": env.resolution,
-        "coarse": env.coarse,
-        "axes": axes,
-        "evaluations": s.points.len(),
-        "dense_points": dense,
-        "ratio": s.points.len() as f64 / dense as f64,
-        "rounds": s.rounds.len(),
-        "points_per_round": s.rounds,
-        "recheck_levels": env.rechecks.len(),
-        "rechecked": (1..=env.rechecks.len())
-            .map(|k| s.points.values().filter(|p| p.recheck >= k).count())
-            .collect::<Vec<_>>(),
-        "classes": {
-            "stable": count(Class::Stable),
-            "unstable": count(Class::Unstable),
-            "inconclusive": count(Class::Inconclusive),
-            "failed": count(Class::Failed),
-        },
-        "boundary_points": {
-            "level": kinds(BoundaryKind::Level),
-            "inconclusive": kinds(BoundaryKind::Inconclusive),
-            "failure": kinds(BoundaryKind::Failure),
-        },
-        "operator_table": table,
         "computed": ran.computed,
         "resumed": ran.resumed,
         "threads": ran.threads,
@@ -214,6 +160,9 @@ pub(crate) fn write(l: &Loaded, s: &Search, ran: &Ran, wall_s: f64) -> Result<Wr
         "points_per_s": rate,
         "wall_s": wall_s,
     });
+    if let (Value::Object(m), Value::Object(r)) = (&mut summary, run) {
+        m.extend(r);
+    }
     std::fs::write(
         l.dir.join("results.json"),
         serde_json::to_string_pretty(&summary)?,
