@@ -439,6 +439,50 @@ set = { "controller.setpoints" = [[0.0, 0.0, 0.0, 0.0, 0.0], [20.0, 0.0, 0.0, 10
     assert!(v["evaluations"].as_u64().unwrap() < 343, "{v}");
 }
 
+/// Four axes: λ1 = a² + b² + c² + d² − 1, the boundary the unit 3-sphere; the figure is
+/// the boundary projected on each pair of axes, and every boundary point is within a cell
+/// of the sphere.
+#[test]
+fn a_four_axis_envelope_finds_the_sphere_and_draws_projections() {
+    let d = scratch("envelope-4d");
+    std::fs::write(
+        d.join("sys.toml"),
+        "name = \"rot4\"\nkind = \"flow\"\nvars = [\"x\", \"y\"]\nx0 = [1.0, 0.0]\n[params]\na = 0.0\nb = 0.0\nc = 0.0\nd = 0.0\n[rhs]\nx = \"(a*a + b*b + c*c + d*d - 1) * x + y\"\ny = \"-x + (a*a + b*b + c*c + d*d - 1) * y\"\n[defaults]\ntransient = 0.0\ntime = 2.0\ndt = 0.01\ntau = 0.5\n",
+    )
+    .unwrap();
+    let mut text = "[base]\nsystem = \"sys.toml\"\ncompute = \"lyap\"\n".to_string();
+    for k in ["a", "b", "c", "d"] {
+        text += &format!("[[axis]]\nkey = \"{k}\"\nrange = [-1.2, 1.2]\n");
+    }
+    text += "[envelope]\nresolution = 9\ncoarse = 2\n";
+    let f = d.join("e.toml");
+    std::fs::write(&f, text).unwrap();
+    let out = d.join("o");
+    let v = json(&[
+        "envelope",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["dense_points"], 6561);
+    let cell = 2.4 / 8.0;
+    let b = csv_rows(&out.join("boundary.csv"));
+    assert!(b.len() > 50);
+    for p in &b {
+        let r = ["a", "b", "c", "d"]
+            .iter()
+            .map(|k| num(p, k).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!((r - 1.0).abs() <= cell, "{p:?}");
+    }
+    let svg = std::fs::read_to_string(out.join("envelope.svg")).unwrap();
+    for pair in ["a × b", "a × d", "c × d"] {
+        assert!(svg.contains(pair), "no panel {pair}");
+    }
+}
+
 /// Whether a Slurm cluster answers here.
 fn slurm_runs() -> bool {
     std::process::Command::new("sinfo")

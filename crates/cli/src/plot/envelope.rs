@@ -19,33 +19,35 @@ pub enum Mark {
     Inconclusive,
     /// A grey cross.
     Failed,
+    /// A small black dot: a boundary point (in a projection).
+    Boundary,
 }
 
 /// A boundary segment: its ends `(x, y)` and whether it is drawn solid (conclusive).
 pub type Piece = ((f64, f64), (f64, f64), bool);
 
-/// One panel: points `(x, y, value, mark)` and boundary segments.
+/// One panel: its axes, points `(x, y, value, mark)` and boundary segments.
 pub struct MapPanel {
     /// Caption.
     pub title: String,
+    /// x axis label (with unit).
+    pub x_label: String,
+    /// y axis label (with unit).
+    pub y_label: String,
+    /// x range and whether it is logarithmic.
+    pub x: ((f64, f64), bool),
+    /// y range and whether it is logarithmic.
+    pub y: ((f64, f64), bool),
     /// The points.
     pub points: Vec<(f64, f64, f64, Mark)>,
     /// The boundary's pieces.
     pub segments: Vec<Piece>,
 }
 
-/// A figure of panels over the same two axes.
+/// A figure of panels (slices over the same two axes, or projections onto pairs).
 pub struct EnvelopeMap<'a> {
     /// Title.
     pub title: &'a str,
-    /// x axis label (with unit).
-    pub x_label: &'a str,
-    /// y axis label (with unit).
-    pub y_label: &'a str,
-    /// x range and whether it is logarithmic.
-    pub x: ((f64, f64), bool),
-    /// y range and whether it is logarithmic.
-    pub y: ((f64, f64), bool),
     /// The colour bar's label.
     pub value_label: &'a str,
     /// The level the colours diverge around.
@@ -112,11 +114,11 @@ where
     );
     let rows = (m.panels.len() as u32).div_ceil(cols);
     let areas = main.split_evenly((rows as usize, cols as usize));
-    let ((x0, x1), lx) = m.x;
-    let ((y0, y1), ly) = m.y;
-    let (cx0, cx1, cy0, cy1) = (at(x0, lx), at(x1, lx), at(y0, ly), at(y1, ly));
-    let (px, py) = ((cx1 - cx0) * 0.02, (cy1 - cy0) * 0.02);
     for (panel, area) in m.panels.iter().zip(areas) {
+        let ((x0, x1), lx) = panel.x;
+        let ((y0, y1), ly) = panel.y;
+        let (cx0, cx1, cy0, cy1) = (at(x0, lx), at(x1, lx), at(y0, ly), at(y1, ly));
+        let (px, py) = ((cx1 - cx0) * 0.02, (cy1 - cy0) * 0.02);
         let (caption, caption_size) = fit_title(&panel.title, 560.0, 16.0);
         let mut chart = ChartBuilder::on(&area)
             .caption(caption.join(" "), ("sans-serif", caption_size))
@@ -129,8 +131,8 @@ where
             .configure_mesh()
             .light_line_style(TRANSPARENT)
             .bold_line_style(RGBColor(225, 225, 225))
-            .x_desc(m.x_label)
-            .y_desc(m.y_label)
+            .x_desc(panel.x_label.as_str())
+            .y_desc(panel.y_label.as_str())
             .x_label_formatter(&|t| tick(*t, lx))
             .y_label_formatter(&|t| tick(*t, ly))
             .label_style(("sans-serif", 13))
@@ -153,6 +155,9 @@ where
                     .map_err(err)?,
                 Mark::Failed => chart
                     .draw_series(std::iter::once(Cross::new(p, 3, grey.stroke_width(1))))
+                    .map_err(err)?,
+                Mark::Boundary => chart
+                    .draw_series(std::iter::once(Circle::new(p, 2, BLACK.filled())))
                     .map_err(err)?,
             };
         }

@@ -171,10 +171,11 @@ pub(crate) fn write(l: &Loaded, s: &Search, ran: &Ran, wall_s: f64) -> Result<Wr
     Ok(Written { summary, figure })
 }
 
-/// The figure: two continuous axes — one panel; three — a slice per coarse value of the
-/// third (at most 9); more — the first two axes, a slice per coarse value of the third,
-/// the others at their first values. One axis or a categorical first or second axis: a
-/// panel per category is drawn where it can be, else no figure.
+/// The figure: two continuous axes — one panel; three — a slice of the first two per
+/// coarse value of the third (at most nine); four or more — every boundary point projected
+/// onto each pair of continuous axes (at most fifteen pairs). A categorical axis beyond
+/// the first two continuous ones is sliced like the third; fewer than two continuous axes
+/// give no figure.
 fn figure(l: &Loaded, s: &Search) -> Result<std::result::Result<String, String>> {
     let env = &l.env;
     let d = env.scales.len();
@@ -186,11 +187,56 @@ fn figure(l: &Loaded, s: &Search) -> Result<std::result::Result<String, String>>
             "the figure needs two continuous axes (range = […])".into()
         ));
     }
-    let (x, y) = (cont[0], cont[1]);
+    let ends = |k: usize| {
+        let v = &env.sweep.axes[k].values;
+        (
+            (
+                v[0].as_float().unwrap_or(0.0),
+                v[v.len() - 1].as_float().unwrap_or(1.0),
+            ),
+            env.scales[k] == Scale::Log,
+        )
+    };
+    let panels = if d >= 4 {
+        projections(l, s, &cont, &ends)
+    } else {
+        slices(l, s, cont[0], cont[1], &ends)
+    };
+    let title = format!(
+        "Envelope: {} = {} ({} evaluations of a {}-point grid, {:.0} %){}",
+        env.quantity,
+        shortest(env.level),
+        s.points.len(),
+        env.sweep.len(),
+        100.0 * s.points.len() as f64 / env.sweep.len() as f64,
+        if d >= 4 {
+            ": boundary points projected on each pair of axes"
+        } else {
+            ""
+        }
+    );
+    let ql = quantity_label(l);
+    let map = EnvelopeMap {
+        title: &title,
+        value_label: &ql,
+        level: env.level,
+        panels,
+    };
+    for ext in ["svg", "png"] {
+        write_envelope_map(&l.dir.join(format!("envelope.{ext}")), &map)?;
+    }
+    Ok(Ok("envelope.svg/.png".into()))
+}
+
+type Ends<'a> = dyn Fn(usize) -> ((f64, f64), bool) + 'a;
+
+/// Panels of axes `(x, y)`: one per coarse value of the third axis (every value of a
+/// categorical one), the others at their first values.
+fn slices(l: &Loaded, s: &Search, x: usize, y: usize, ends: &Ends<'_>) -> Vec<MapPanel> {
+    let env = &l.env;
+    let d = env.scales.len();
     let others: Vec<usize> = (0..d).filter(|&k| k != x && k != y).collect();
     let r = &s.refinement;
-    // The slices: every combination over the third axis' coarse values (categories: all),
-    // the rest at their first value.
     let slices: Vec<Vec<usize>> = match others.first() {
         None => vec![vec![0; d]],
         Some(&z) => {
@@ -210,7 +256,7 @@ fn figure(l: &Loaded, s: &Search) -> Result<std::result::Result<String, String>>
                 .collect()
         }
     };
-    let panels: Vec<MapPanel> = slices
+    slices
         .iter()
         .map(|at| {
             let title = others
@@ -219,7 +265,7 @@ fn figure(l: &Loaded, s: &Search) -> Result<std::result::Result<String, String>>
                     format!(
                         "{} = {}",
                         l.meta.axes[k],
-                        cell(&env.sweep.axes[k].values[at[k]])
+                        shown(&env.sweep.axes[k].values[at[k]])
                     )
                 })
                 .collect::<Vec<_>>()
@@ -256,44 +302,51 @@ fn figure(l: &Loaded, s: &Search) -> Result<std::result::Result<String, String>>
                 } else {
                     title
                 },
+                x_label: axis_label(l, x),
+                y_label: axis_label(l, y),
+                x: ends(x),
+                y: ends(y),
                 points,
                 segments,
             }
         })
-        .collect();
-    let ends = |k: usize| {
-        let v = &env.sweep.axes[k].values;
-        (
-            (
-                v[0].as_float().unwrap_or(0.0),
-                v[v.len() - 1].as_float().unwrap_or(1.0),
-            ),
-            env.scales[k] == Scale::Log,
-        )
-    };
-    let title = format!(
-        "Envelope: {} = {} ({} evaluations of a {}-point grid, {:.0} %)",
-        env.quantity,
-        shortest(env.level),
-        s.points.len(),
-        env.sweep.len(),
-        100.0 * s.points.len() as f64 / env.sweep.len() as f64
-    );
-    let (xl, yl, ql) = (axis_label(l, x), axis_label(l, y), quantity_label(l));
-    let map = EnvelopeMap {
-        title: &title,
-        x_label: &xl,
-        y_label: &yl,
-        x: ends(x),
-        y: ends(y),
-        value_label: &ql,
-        level: env.level,
-        panels,
-    };
-    for ext in ["svg", "png"] {
-        write_envelope_map(&l.dir.join(format!("envelope.{ext}")), &map)?;
+        .collect()
+}
+
+/// One panel per pair of continuous axes: every boundary point (a crossing of the level,
+/// conclusive or within the noise) projected onto the pair.
+fn projections(l: &Loaded, s: &Search, cont: &[usize], ends: &Ends<'_>) -> Vec<MapPanel> {
+    let env = &l.env;
+    let boundary = s.boundary(env);
+    let mut panels = Vec::new();
+    for (n, &i) in cont.iter().enumerate() {
+        for &j in &cont[n + 1..] {
+            let points = boundary
+                .iter()
+                .filter(|b| b.kind != BoundaryKind::Failure)
+                .map(|b| {
+                    let v = |k: usize| b.values[k].as_float().unwrap_or(f64::NAN);
+                    let mark = if b.kind == BoundaryKind::Level {
+                        Mark::Boundary
+                    } else {
+                        Mark::Inconclusive
+                    };
+                    (v(i), v(j), env.level, mark)
+                })
+                .collect();
+            panels.push(MapPanel {
+                title: format!("{} × {}", l.meta.axes[i], l.meta.axes[j]),
+                x_label: axis_label(l, i),
+                y_label: axis_label(l, j),
+                x: ends(i),
+                y: ends(j),
+                points,
+                segments: Vec::new(),
+            });
+        }
     }
-    Ok(Ok("envelope.svg/.png".into()))
+    panels.truncate(15);
+    panels
 }
 
 /// The text: what was computed and written, then the operator's table.
