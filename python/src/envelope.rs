@@ -2,7 +2,8 @@
 //! points computed by `tetherlyap_sweep::evaluate` on local threads (the CLI's numbers),
 //! in batches with a signal check between them so that Ctrl-C stops it.
 
-use crate::errors::{plain, raise};
+use crate::errors::plain;
+use crate::sweep::sweep_error;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
@@ -10,18 +11,6 @@ use rayon::prelude::*;
 use std::path::Path;
 use tetherlyap_sweep::envelope::{Envelope, search};
 use tetherlyap_sweep::{Compute, Row, SweepError, compute_for, evaluate};
-
-fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
-    raise(
-        py,
-        "SweepError",
-        e.to_string(),
-        &[
-            ("key", crate::errors::obj(py, e.key.clone())),
-            ("source", crate::errors::obj(py, e.source_name.clone())),
-        ],
-    )
-}
 
 /// Why the search stopped: a bad file, or Python's (Ctrl-C).
 enum Stop {
@@ -57,20 +46,7 @@ pub fn run_envelope<'py>(
             .collect::<Result<_, _>>()
             .map_err(|e| sweep_error(py, e))?;
         let columns = computes[0].columns();
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = threads {
-            if n == 0 {
-                return Err(plain(
-                    py,
-                    "SettingsError",
-                    "threads = 0: expected at least 1",
-                ));
-            }
-            builder = builder.num_threads(n);
-        }
-        let pool = builder
-            .build()
-            .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
+        let pool = crate::sweep::pool(py, threads)?;
         let batch = 4 * pool.current_num_threads();
         let found = search::<Stop>(&env, &columns, |b| {
             let (grid, c) = (env.grid(b.level), computes[b.level].as_ref());

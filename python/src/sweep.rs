@@ -11,7 +11,7 @@ use std::path::Path;
 use tetherlyap_sweep::store::{self, Appender, Meta, RowFile, StoreError};
 use tetherlyap_sweep::{Row, Sweep, SweepError, compute_for, evaluate, step_notes};
 
-fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
+pub(crate) fn sweep_error(py: Python<'_>, e: SweepError) -> PyErr {
     raise(
         py,
         "SweepError",
@@ -35,6 +35,24 @@ fn store_error(py: Python<'_>, e: StoreError) -> PyErr {
         other => other,
     };
     plain(py, "SweepError", e)
+}
+
+/// A pool of `threads` worker threads (`None`: all cores); 0 is refused.
+pub(crate) fn pool(py: Python<'_>, threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(plain(
+                py,
+                "SettingsError",
+                "threads = 0: expected at least 1",
+            ));
+        }
+        builder = builder.num_threads(n);
+    }
+    builder
+        .build()
+        .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))
 }
 
 /// A sweep folder opened for writing: the row file (under its lock), its appender.
@@ -122,20 +140,7 @@ pub fn run_sweep<'py>(
         for n in &notes {
             warn.call1((n.as_str(),))?;
         }
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = threads {
-            if n == 0 {
-                return Err(plain(
-                    py,
-                    "SettingsError",
-                    "threads = 0: expected at least 1",
-                ));
-            }
-            builder = builder.num_threads(n);
-        }
-        let pool = builder
-            .build()
-            .map_err(|e| plain(py, "Error", format!("thread pool: {e}")))?;
+        let pool = pool(py, threads)?;
         // Two points per thread per batch: Ctrl-C waits for at most the batch in progress.
         let batch = 2 * pool.current_num_threads();
         let mut folder = match &out {

@@ -3,25 +3,9 @@
 
 mod common;
 
-use common::{json, run, scratch};
+use common::{json, ok, refused, scratch};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-fn ok(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn refused(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(!out.status.success(), "{args:?} succeeded");
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// A CSV file as rows of named cells.
 fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
@@ -483,24 +467,9 @@ fn a_four_axis_envelope_finds_the_sphere_and_draws_projections() {
     }
 }
 
-/// Whether a Slurm cluster answers here.
-fn slurm_runs() -> bool {
-    std::process::Command::new("sinfo")
-        .arg("-h")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 #[test]
 fn an_envelope_on_slurm_equals_the_local_run() {
-    if !slurm_runs() {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true: Slurm must be running here (.ci/run starts it with ci/slurm-up.sh)"
-        );
-        eprintln!(
-            "skipped: no Slurm cluster answers `sinfo` here (ci/slurm-up.sh starts one as root)"
-        );
+    if !common::slurm_or_skip() {
         return;
     }
     let d = scratch("envelope-slurm");

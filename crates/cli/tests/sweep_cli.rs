@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::run;
+use common::{ok, run};
 use std::path::{Path, PathBuf};
 
 /// A trim sweep (fast): 4 masses × 3 cable densities, the heaviest masses cannot hover.
@@ -28,16 +28,6 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 /// results.csv without its timing column (`wall_s`, the only one that differs).
@@ -346,24 +336,9 @@ fn bad_sweep_input_is_named() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a sweep folder"));
 }
 
-/// Whether a Slurm cluster answers here.
-fn slurm_runs() -> bool {
-    std::process::Command::new("sinfo")
-        .arg("-h")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 #[test]
 fn a_job_array_on_slurm_equals_the_local_run() {
-    if !slurm_runs() {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true: Slurm must be running here (.ci/run starts it with ci/slurm-up.sh)"
-        );
-        eprintln!(
-            "skipped: no Slurm cluster answers `sinfo` here (ci/slurm-up.sh starts one as root)"
-        );
+    if !common::slurm_or_skip() {
         return;
     }
     let d = common::scratch("sweep-slurm");
@@ -819,14 +794,7 @@ fn wait_for_jobs(jobs: &[&str]) {
 
 #[test]
 fn item_3_a_job_array_resubmitted_while_the_first_runs_refuses_and_the_folder_stays_whole() {
-    if !slurm_runs() {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true: Slurm must be running here (.ci/run starts it with ci/slurm-up.sh)"
-        );
-        eprintln!(
-            "skipped: no Slurm cluster answers `sinfo` here (ci/slurm-up.sh starts one as root)"
-        );
+    if !common::slurm_or_skip() {
         return;
     }
     let d = common::scratch("sweep-resubmit");

@@ -37,3 +37,40 @@ pub fn scratch(tag: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// Runs `tetherlyap ARGS`, requires success and returns stdout.
+pub fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Runs `tetherlyap ARGS`, requires failure and returns stderr.
+pub fn refused(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Whether a Slurm cluster answers here; where none does, says the test is skipped and
+/// why, and fails under `CI=true` (.ci/run starts one with ci/slurm-up.sh).
+pub fn slurm_or_skip() -> bool {
+    let up = Command::new("sinfo")
+        .arg("-h")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !up {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true: Slurm must be running here (.ci/run starts it with ci/slurm-up.sh)"
+        );
+        eprintln!(
+            "skipped: no Slurm cluster answers `sinfo` here (ci/slurm-up.sh starts one as root)"
+        );
+    }
+    up
+}

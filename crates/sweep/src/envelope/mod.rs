@@ -251,6 +251,7 @@ impl Envelope {
             sweep_axes.push(toml::Value::Table(t));
         }
         table.insert("axis".into(), sweep_axes.into());
+        cheap_points(&mut table, &settings.quantity);
         let grid = toml::to_string(&table).expect("a TOML table serialises");
         let sweep = Sweep::from_toml_limited(&grid, source_name, dir, MAX_DENSE_POINTS)?;
         if settings.recheck.len() > MAX_RECHECKS {
@@ -346,6 +347,43 @@ impl Envelope {
                 .collect(),
             self.coarse,
         )
+    }
+}
+
+/// Computes only what the quantity needs: for `lambdaK` (or `lambdaK_stderr`) of
+/// `analyze`, the K leading exponents (`analyze.exponents = K` in `base.set`) unless the
+/// file sets how many. Other quantities (the sum, the channels) and other computations
+/// (a system's `lyap`, cheap already; a trim) keep their defaults.
+fn cheap_points(table: &mut toml::Table, quantity: &str) {
+    let Some(k) = quantity
+        .strip_prefix("lambda")
+        .map(|r| r.strip_suffix("_stderr").unwrap_or(r))
+        .and_then(|r| r.parse::<i64>().ok())
+        .filter(|k| *k >= 1)
+    else {
+        return;
+    };
+    let Some(base) = table.get_mut("base").and_then(|b| b.as_table_mut()) else {
+        return;
+    };
+    if base.get("compute").and_then(|c| c.as_str()) != Some("analyze") {
+        return;
+    }
+    let key = "analyze.exponents";
+    let set = base
+        .entry("set")
+        .or_insert_with(|| toml::Table::new().into());
+    let Some(set) = set.as_table_mut() else {
+        return;
+    };
+    // Written as a dotted string key or as a nested table: either way the file's choice.
+    let (head, tail) = key.split_once('.').expect("a dotted key");
+    let nested = set
+        .get(head)
+        .and_then(|t| t.as_table())
+        .is_some_and(|t| t.contains_key(tail));
+    if !set.contains_key(key) && !nested {
+        set.insert(key.into(), toml::Value::Integer(k));
     }
 }
 

@@ -343,3 +343,39 @@ fn inconclusive_points_are_rechecked_with_a_longer_window() {
             .all(|p| p.kind != BoundaryKind::Level)
     );
 }
+
+/// An envelope of λ1 on `analyze` computes one exponent unless the file says how many.
+#[test]
+fn an_analyze_envelope_of_lambda1_asks_for_one_exponent() {
+    let base = "[base]\npreset = \"paper-flight\"\ncompute = \"analyze\"\n";
+    let axis = "[[axis]]\nkey = \"tether.tension\"\nrange = [15.0, 20.0]\n";
+    let exps = |text: &str| {
+        let e = Envelope::from_toml(text, "e.toml", &examples()).unwrap();
+        e.sweep
+            .fixed
+            .iter()
+            .find(|o| o.key == "analyze.exponents")
+            .map(|o| o.value.as_integer().unwrap())
+    };
+    assert_eq!(exps(&format!("{base}{axis}")), Some(1));
+    assert_eq!(
+        exps(&format!("{base}{axis}[envelope]\nquantity = \"lambda3\"\n")),
+        Some(3)
+    );
+    assert_eq!(
+        exps(&format!("{base}{axis}[envelope]\nquantity = \"sum\"\n")),
+        None
+    );
+    let set = "[base.set]\n\"analyze.exponents\" = 12\n";
+    assert_eq!(exps(&format!("{base}{set}{axis}")), Some(12));
+    let nested = "[base.set.analyze]\nexponents = 6\n";
+    let e = Envelope::from_toml(&format!("{base}{nested}{axis}"), "e.toml", &examples()).unwrap();
+    let found: Vec<_> = e
+        .sweep
+        .fixed
+        .iter()
+        .filter(|o| o.key == "analyze.exponents")
+        .collect();
+    assert_eq!(found.len(), 1);
+    assert_eq!(found[0].value.as_integer(), Some(6));
+}

@@ -90,18 +90,7 @@ pub(crate) struct Loaded {
 /// Reads the envelope file and sets up its computation; `out` or the default folder.
 pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
     let env = Envelope::read(file)?;
-    let dir = match out {
-        Some(d) => d.to_path_buf(),
-        None => {
-            let stem = file
-                .file_stem()
-                .map_or("envelope".into(), |s| s.to_string_lossy().into_owned());
-            file.with_file_name(stem)
-        }
-    };
-    if dir.is_file() {
-        bail!("--out {}: is a file, not a folder", dir.display());
-    }
+    let dir = crate::commands::sweep::out_dir(file, out, "envelope")?;
     let mut levels = Vec::new();
     for k in 0..=env.rechecks.len() {
         let grid = env.grid(k);
@@ -136,17 +125,6 @@ pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
         file: file.to_path_buf(),
         levels,
     })
-}
-
-/// `K/N` as (K, N).
-fn parse_shard(s: &str) -> Result<(usize, usize)> {
-    let parsed = s
-        .split_once('/')
-        .and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));
-    match parsed {
-        Some((k, n)) if n >= 1 && k < n => Ok((k, n)),
-        _ => bail!("--shard {s}: expected K/N with 0 ≤ K < N, e.g. --shard 0/4"),
-    }
 }
 
 /// Why a shard stops before the search ends.
@@ -340,7 +318,11 @@ fn run_points(a: &RunArgs, quiet: bool) -> Result<()> {
         bail!("give an envelope file: tetherlyap envelope ENVELOPE.toml (or `envelope slurm`)");
     };
     let start = Instant::now();
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let shard = a
+        .shard
+        .as_deref()
+        .map(crate::commands::sweep::parse_shard)
+        .transpose()?;
     if a.threads == Some(0) {
         bail!("--threads 0: expected at least 1");
     }

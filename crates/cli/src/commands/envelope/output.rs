@@ -403,21 +403,7 @@ pub(crate) fn print(l: &Loaded, s: &Search, ran: &Ran, w: &Written) {
     }
     let second = if env.scales.len() == 1 { 0 } else { 1 };
     let unit = l.meta.units.get(second).cloned().unwrap_or_default();
-    // Four significant digits, trailing zeros dropped.
-    let fmt = |v: f64| {
-        let d = if v == 0.0 {
-            0
-        } else {
-            (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
-        };
-        let t = format!("{v:.d$}");
-        let t = if t.contains('.') {
-            t.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            t
-        };
-        if t == "-0" { "0".to_string() } else { t }
-    };
+    let fmt = four_digits;
     println!();
     let rest = if env.scales.len() > 2 {
         " (the other axes at their first values)".to_string()

@@ -6,12 +6,12 @@
 //! (`tetherlyap_sweep::slurm`), the same for every round.
 
 use super::{Share, load, output, search_folder};
-use crate::commands::sweep::flagged_slurm;
+use crate::commands::sweep::{JobArgs, absolute, flagged_slurm};
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
-use tetherlyap_sweep::slurm::{self, JobArray, SlurmError};
+use tetherlyap_sweep::slurm::{self, SlurmError};
 
 /// Most submissions of one `--submit --wait` (a search takes a handful of rounds).
 const MAX_SUBMISSIONS: usize = 64;
@@ -24,29 +24,11 @@ pub struct SlurmArgs {
     /// Output folder, shared by the tasks [default: the file's name without .toml].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Array tasks (shards) per round [default: 100].
+    /// Array tasks (shards) per round.
     #[arg(long, value_name = "N", default_value_t = 100)]
     array_size: usize,
-    /// Partition (`#SBATCH --partition`) [default: the cluster's].
-    #[arg(long, value_name = "P")]
-    partition: Option<String>,
-    /// Time limit of one task, HH:MM:SS [default: the partition's].
-    #[arg(long, value_name = "HH:MM:SS")]
-    time: Option<String>,
-    /// Cores per task; each task runs its points on that many threads.
-    #[arg(long, value_name = "C", default_value_t = 1)]
-    cpus_per_task: usize,
-    /// Submit the script with `sbatch` and print the job id.
-    #[arg(long)]
-    submit: bool,
-    /// With --submit: wait for each array, submit again until the search is complete,
-    /// then write the results.
-    #[arg(long, requires = "submit")]
-    wait: bool,
-}
-
-fn absolute(p: &Path) -> Result<PathBuf> {
-    std::path::absolute(p).with_context(|| format!("cannot resolve {}", p.display()))
+    #[command(flatten)]
+    job: JobArgs,
 }
 
 /// Runs `envelope slurm`.
@@ -55,13 +37,7 @@ pub fn run(a: &SlurmArgs, quiet: bool) -> Result<()> {
     let file = absolute(&a.file)?;
     let out = a.out.as_deref().map(absolute).transpose()?;
     let l = load(&file, out.as_deref())?;
-    let array = JobArray {
-        job_name: "tetherlyap-envelope".into(),
-        tasks: a.array_size,
-        cpus_per_task: a.cpus_per_task,
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-    };
+    let array = a.job.array("tetherlyap-envelope", a.array_size);
     // A round has at most the dense grid's points.
     array.check(l.env.sweep.len()).map_err(flagged_slurm)?;
     let exe = std::env::current_exe().context("cannot find this program's path")?;
@@ -83,7 +59,7 @@ pub fn run(a: &SlurmArgs, quiet: bool) -> Result<()> {
         job.display(),
         array.tasks
     );
-    if !a.submit {
+    if !a.job.submit {
         println!(
             "each `sbatch {}` finishes at least one round of the search; submit it until `tetherlyap envelope {} --out {}` finds nothing to compute (it then writes the results), or run `envelope slurm --submit --wait`",
             job.display(),
@@ -108,7 +84,7 @@ pub fn run(a: &SlurmArgs, quiet: bool) -> Result<()> {
             );
         }
         last_done = ran.resumed;
-        let id = match slurm::submit(&job, a.wait) {
+        let id = match slurm::submit(&job, a.job.wait) {
             Ok(id) => id,
             Err(SlurmError::Sbatch {
                 status,
@@ -126,7 +102,7 @@ pub fn run(a: &SlurmArgs, quiet: bool) -> Result<()> {
         if !quiet {
             println!("submitted job {id} ({})", ran.stopped.unwrap_or_default());
         }
-        if !a.wait {
+        if !a.job.wait {
             println!("submit again when it ends, for the next round (or use --wait)");
             return Ok(());
         }

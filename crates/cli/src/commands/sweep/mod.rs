@@ -6,7 +6,7 @@
 mod plot;
 mod slurm;
 
-pub(crate) use slurm::flagged as flagged_slurm;
+pub(crate) use slurm::{JobArgs, absolute, flagged as flagged_slurm};
 
 /// The sweep folder, from the library (`tetherlyap_sweep::store`).
 pub(crate) use tetherlyap_sweep::store;
@@ -111,18 +111,7 @@ pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
     let sweep = Sweep::read(file)?;
     let compute = tetherlyap_sweep::compute_for(&sweep)?;
     let meta = Meta::new(&sweep, compute.columns(), file);
-    let dir = match out {
-        Some(d) => d.to_path_buf(),
-        None => {
-            let stem = file
-                .file_stem()
-                .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
-            file.with_file_name(stem)
-        }
-    };
-    if dir.is_file() {
-        bail!("--out {}: is a file, not a folder", dir.display());
-    }
+    let dir = out_dir(file, out, "sweep")?;
     Ok(Loaded {
         sweep,
         compute,
@@ -131,8 +120,26 @@ pub(crate) fn load(file: &Path, out: Option<&Path>) -> Result<Loaded> {
     })
 }
 
+/// The output folder: `out`, or the file's name without `.toml` beside it (`fallback`
+/// for a file without a name); a file there is refused.
+pub(crate) fn out_dir(file: &Path, out: Option<&Path>, fallback: &str) -> Result<PathBuf> {
+    let dir = match out {
+        Some(d) => d.to_path_buf(),
+        None => {
+            let stem = file
+                .file_stem()
+                .map_or(fallback.into(), |s| s.to_string_lossy().into_owned());
+            file.with_file_name(stem)
+        }
+    };
+    if dir.is_file() {
+        bail!("--out {}: is a file, not a folder", dir.display());
+    }
+    Ok(dir)
+}
+
 /// `K/N` as (K, N).
-fn parse_shard(s: &str) -> Result<(usize, usize)> {
+pub(crate) fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let parsed = s
         .split_once('/')
         .and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)));

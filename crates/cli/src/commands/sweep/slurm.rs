@@ -20,24 +20,47 @@ pub struct SlurmArgs {
     /// Array tasks (shards) [default: the number of points, at most 100].
     #[arg(long, value_name = "N")]
     array_size: Option<usize>,
-    /// Partition (`#SBATCH --partition`) [default: the cluster's].
-    #[arg(long, value_name = "P")]
-    partition: Option<String>,
-    /// Time limit of one task, HH:MM:SS [default: the partition's].
-    #[arg(long, value_name = "HH:MM:SS")]
-    time: Option<String>,
-    /// Cores per task; each task runs its points on that many threads.
-    #[arg(long, value_name = "C", default_value_t = 1)]
-    cpus_per_task: usize,
-    /// Submit the script with `sbatch` and print the job id.
-    #[arg(long)]
-    submit: bool,
-    /// With --submit: wait for every task to end (`sbatch --wait`), then merge.
-    #[arg(long, requires = "submit")]
-    wait: bool,
+    #[command(flatten)]
+    job: JobArgs,
 }
 
-fn absolute(p: &Path) -> Result<PathBuf> {
+/// The job array's settings and its submission, shared by `sweep slurm` and
+/// `envelope slurm`.
+#[derive(Debug, Args)]
+pub(crate) struct JobArgs {
+    /// Partition (`#SBATCH --partition`) [default: the cluster's].
+    #[arg(long, value_name = "P")]
+    pub partition: Option<String>,
+    /// Time limit of one task, HH:MM:SS [default: the partition's].
+    #[arg(long, value_name = "HH:MM:SS")]
+    pub time: Option<String>,
+    /// Cores per task; each task runs its points on that many threads.
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// Submit the script with `sbatch` and print the job id.
+    #[arg(long)]
+    pub submit: bool,
+    /// With --submit: wait for the array to end, then merge (an envelope: submit again
+    /// until the search is complete, then write the results).
+    #[arg(long, requires = "submit")]
+    pub wait: bool,
+}
+
+impl JobArgs {
+    /// The library's job array of `tasks` tasks named `job_name`.
+    pub(crate) fn array(&self, job_name: &str, tasks: usize) -> JobArray {
+        JobArray {
+            job_name: job_name.into(),
+            tasks,
+            cpus_per_task: self.cpus_per_task,
+            partition: self.partition.clone(),
+            time: self.time.clone(),
+        }
+    }
+}
+
+/// A path made absolute (the job script runs elsewhere).
+pub(crate) fn absolute(p: &Path) -> Result<PathBuf> {
     std::path::absolute(p).with_context(|| format!("cannot resolve {}", p.display()))
 }
 
@@ -63,13 +86,10 @@ pub(crate) fn flagged(e: SlurmError) -> anyhow::Error {
 /// Runs `sweep slurm`.
 pub fn run(a: &SlurmArgs) -> Result<()> {
     let l = super::load(&a.file, a.out.as_deref())?;
-    let array = JobArray {
-        job_name: "tetherlyap-sweep".into(),
-        tasks: a.array_size.unwrap_or(l.sweep.len().min(100)),
-        cpus_per_task: a.cpus_per_task,
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-    };
+    let array = a.job.array(
+        "tetherlyap-sweep",
+        a.array_size.unwrap_or(l.sweep.len().min(100)),
+    );
     array.check(l.sweep.len()).map_err(flagged)?;
     let dir = absolute(&l.dir)?;
     let file = absolute(&a.file)?;
@@ -91,7 +111,7 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
         job.display(),
         l.sweep.len()
     );
-    if !a.submit {
+    if !a.job.submit {
         println!(
             "submit it with `sbatch {}`, then `tetherlyap sweep merge {}`",
             job.display(),
@@ -99,7 +119,7 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
         );
         return Ok(());
     }
-    match slurm::submit(&job, a.wait) {
+    match slurm::submit(&job, a.job.wait) {
         Ok(id) => {
             if !id.is_empty() {
                 println!("submitted job {id}");
@@ -113,7 +133,7 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
             if let Some(id) = id {
                 println!("submitted job {id}");
             }
-            let logs = if a.wait {
+            let logs = if a.job.wait {
                 format!("; the tasks' logs are in {}", dir.join("slurm").display())
             } else {
                 String::new()
@@ -122,7 +142,7 @@ pub fn run(a: &SlurmArgs) -> Result<()> {
         }
         Err(e) => return Err(e.into()),
     }
-    if a.wait {
+    if a.job.wait {
         super::merge(&super::MergeArgs {
             dir: dir.clone(),
             json: false,
