@@ -1,6 +1,7 @@
 //! User-defined systems in TOML: the schema and the loader, with errors that name the file,
 //! the key, the line and the column.
 
+use super::indexed::{self, Boundary, Decl};
 use super::{Defaults, Dynamics, LoadedSystem, Result, SystemLoadError};
 use crate::expr::{ExprSystem, SystemError, SystemKind};
 use serde::Deserialize;
@@ -23,10 +24,13 @@ struct SystemFile {
     name: Option<String>,
     /// `"flow"` or `"map"`.
     kind: Kind,
-    /// Variable names, in state order.
-    vars: Vec<String>,
-    /// Initial state, one value per variable.
-    x0: Spanned<Vec<f64>>,
+    /// Variable names, in state order (`x[40]` a vector), or a table of vectors.
+    vars: Spanned<VarsSpec>,
+    /// Initial state: one value per component, or a table by variable.
+    x0: Spanned<X0Spec>,
+    /// Each vector's boundary (`periodic`, the default, `clamped` or `zero`).
+    #[serde(default)]
+    boundary: BTreeMap<String, Spanned<String>>,
     /// Parameters: name = number.
     #[serde(default)]
     params: BTreeMap<String, Spanned<toml::Value>>,
@@ -35,6 +39,22 @@ struct SystemFile {
     /// Default run settings (each optional).
     #[serde(default)]
     defaults: FileDefaults,
+}
+
+/// `vars = ["x", "y[3]"]` or `vars = { x = 40 }`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum VarsSpec {
+    List(Vec<String>),
+    Table(BTreeMap<String, usize>),
+}
+
+/// `x0 = [1.0, 2.0]` or `x0 = { x = "8 + 0.01*i", y = 1.0 }`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum X0Spec {
+    List(Vec<f64>),
+    Table(BTreeMap<String, toml::Value>),
 }
 
 #[derive(Debug, Deserialize)]
@@ -169,29 +189,124 @@ pub fn load_text(text: &str, shown: &str, sets: &[(String, f64)]) -> Result<Load
         }
     }
 
-    let x0 = file.x0.get_ref().clone();
-    if x0.len() != file.vars.len() {
-        return Err(invalid(
-            at(file.x0.span().start),
-            format!(
-                "x0: expected {} values (one per variable: {}), got {}",
-                file.vars.len(),
-                file.vars.join(", "),
-                x0.len()
-            ),
-        ));
-    }
     let kind = match file.kind {
         Kind::Flow => SystemKind::Flow,
         Kind::Map => SystemKind::Map,
     };
+    let vars_at = at(file.vars.span().start);
+    let decls = declarations(&file, &vars_at)?;
+    // The state's components: internal names for the equations, names shown in output.
+    let mut names = Vec::new();
+    let mut shown_names = Vec::new();
+    for d in &decls {
+        match d.size {
+            None => {
+                names.push(d.name.clone());
+                shown_names.push(d.name.clone());
+            }
+            Some(n) => {
+                for k in 0..n {
+                    names.push(indexed::mangled(&d.name, k));
+                    shown_names.push(indexed::shown(&d.name, k));
+                }
+            }
+        }
+    }
+    let x0 = initial_state(
+        &file,
+        &decls,
+        &params,
+        &shown_names,
+        &at(file.x0.span().start),
+    )?;
     let rhs = file.rhs.get_ref();
-    let equations: Vec<(&str, &str)> = rhs
+    let vectors = decls.iter().any(|d| d.size.is_some());
+    // The scalar equations, each with the key it came from and its component.
+    let mut expanded: Vec<(String, String, String, Option<usize>)> = Vec::new();
+    if vectors {
+        for key in rhs.keys() {
+            let (base, idx) = key.split_once('[').unwrap_or((key.as_str(), ""));
+            let known = decls.iter().find(|d| d.name == base);
+            let fits = match (known.map(|d| d.size), idx) {
+                (Some(None), "") => true,
+                (Some(Some(n)), "i]") => n > 0,
+                (Some(Some(n)), k) => k
+                    .strip_suffix(']')
+                    .and_then(|k| k.parse::<usize>().ok())
+                    .is_some_and(|k| k < n),
+                _ => false,
+            };
+            if !fits {
+                return Err(invalid(
+                    at(rhs[key].span().start),
+                    format!(
+                        "rhs.\"{key}\": not a variable's equation (variables: {}; a vector's equation is \"x[i]\", or \"x[3]\" for one component)",
+                        file_vars_list(&decls)
+                    ),
+                ));
+            }
+        }
+        for d in &decls {
+            let components: Vec<Option<usize>> = match d.size {
+                None => vec![None],
+                Some(n) => (0..n).map(Some).collect(),
+            };
+            for c in components {
+                let (key, internal) = match c {
+                    None => (d.name.clone(), d.name.clone()),
+                    Some(k) => {
+                        let exact = format!("{}[{k}]", d.name);
+                        let key = if rhs.contains_key(&exact) {
+                            exact
+                        } else {
+                            format!("{}[i]", d.name)
+                        };
+                        (key, indexed::mangled(&d.name, k))
+                    }
+                };
+                let Some(eq) = rhs.get(&key) else {
+                    return Err(invalid(
+                        at(file.rhs.span().start),
+                        format!(
+                            "rhs: no equation for `{}` (write \"{}\" for every component)",
+                            c.map_or(d.name.clone(), |k| indexed::shown(&d.name, k)),
+                            if c.is_some() {
+                                format!("{}[i]", d.name)
+                            } else {
+                                d.name.clone()
+                            }
+                        ),
+                    ));
+                };
+                let text = indexed::expand(eq.get_ref(), c, &decls).map_err(|m| {
+                    let which = c.map_or(String::new(), |k| format!(" at i = {k}"));
+                    invalid(at(eq.span().start), format!("rhs.\"{key}\"{which}: {m}"))
+                })?;
+                expanded.push((internal, text, key, c));
+            }
+        }
+    } else {
+        for (k, v) in rhs {
+            expanded.push((k.clone(), v.get_ref().clone(), k.clone(), None));
+        }
+    }
+    let equations: Vec<(&str, &str)> = expanded
         .iter()
-        .map(|(k, v)| (k.as_str(), v.get_ref().as_str()))
+        .map(|(n, e, _, _)| (n.as_str(), e.as_str()))
         .collect();
     let system =
-        ExprSystem::new(kind, file.vars.clone(), params, &equations).map_err(|e| match &e {
+        ExprSystem::new(kind, names.clone(), params, &equations).map_err(|e| match &e {
+            SystemError::Expression { variable, error } if vectors => {
+                let (_, text, key, c) = expanded
+                    .iter()
+                    .find(|x| &x.0 == variable)
+                    .expect("the equation of a variable");
+                let which = c.map_or(String::new(), |k| format!(" at i = {k}"));
+                invalid(
+                    at(rhs[key].span().start),
+                    format!("rhs.\"{key}\"{which}: {} (in `{text}`)", error.kind),
+                )
+            }
             SystemError::Expression { variable, error } => {
                 let span = rhs[variable].span();
                 let raw = &text[span.clone()];
@@ -226,9 +341,196 @@ pub fn load_text(text: &str, shown: &str, sets: &[(String, f64)]) -> Result<Load
     Ok(LoadedSystem {
         name,
         kind,
-        vars: file.vars,
+        vars: shown_names,
         x0,
         defaults,
         dynamics: Dynamics::User(system),
     })
+}
+
+/// The declared variables, in state order, each vector with its boundary; sizes checked
+/// (and their total, against [`indexed::MAX_COMPONENTS`]) before anything is allocated.
+fn declarations(file: &SystemFile, at: &str) -> Result<Vec<Decl>> {
+    let raw: Vec<(String, Option<usize>)> = match file.vars.get_ref() {
+        VarsSpec::List(names) => names
+            .iter()
+            .map(|n| indexed::parse_decl(n))
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|m| invalid(at, format!("vars: {m}")))?,
+        VarsSpec::Table(t) => {
+            let mut v = Vec::new();
+            for (name, &n) in t {
+                if n == 0 {
+                    return Err(invalid(
+                        at,
+                        format!("vars.{name}: a vector needs at least one component"),
+                    ));
+                }
+                v.push((name.clone(), Some(n)));
+            }
+            v
+        }
+    };
+    let mut total: usize = 0;
+    for (name, n) in &raw {
+        total = total
+            .checked_add(n.unwrap_or(1))
+            .filter(|t| *t <= indexed::MAX_COMPONENTS)
+            .ok_or_else(|| {
+                invalid(
+                    at,
+                    format!(
+                        "vars: `{name}` brings the state past {} components",
+                        indexed::MAX_COMPONENTS
+                    ),
+                )
+            })?;
+    }
+    for (name, b) in &file.boundary {
+        if !raw.iter().any(|(n, s)| n == name && s.is_some()) {
+            return Err(invalid(
+                at,
+                format!("boundary.{name}: not a vector variable"),
+            ));
+        }
+        if !["periodic", "clamped", "zero"].contains(&b.get_ref().as_str()) {
+            return Err(invalid(
+                at,
+                format!(
+                    "boundary.{name} = {:?}: expected \"periodic\", \"clamped\" or \"zero\"",
+                    b.get_ref()
+                ),
+            ));
+        }
+    }
+    Ok(raw
+        .into_iter()
+        .map(|(name, size)| {
+            let boundary = match file.boundary.get(&name).map(|b| b.get_ref().as_str()) {
+                Some("clamped") => Boundary::Clamped,
+                Some("zero") => Boundary::Zero,
+                _ => Boundary::Periodic,
+            };
+            Decl {
+                name,
+                size,
+                boundary,
+            }
+        })
+        .collect())
+}
+
+fn file_vars_list(decls: &[Decl]) -> String {
+    decls
+        .iter()
+        .map(|d| match d.size {
+            Some(n) => format!("{}[{n}]", d.name),
+            None => d.name.clone(),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The initial state: a list of every component, or a table by variable (a number, a list
+/// of the vector's components, or an expression of `i` and the parameters).
+fn initial_state(
+    file: &SystemFile,
+    decls: &[Decl],
+    params: &[(String, f64)],
+    shown_names: &[String],
+    at: &str,
+) -> Result<Vec<f64>> {
+    match file.x0.get_ref() {
+        X0Spec::List(v) => {
+            if v.len() != shown_names.len() {
+                return Err(invalid(
+                    at,
+                    format!(
+                        "x0: expected {} values (one per component: {}), got {}",
+                        shown_names.len(),
+                        if shown_names.len() <= 12 {
+                            shown_names.join(", ")
+                        } else {
+                            file_vars_list(decls)
+                        },
+                        v.len()
+                    ),
+                ));
+            }
+            Ok(v.clone())
+        }
+        X0Spec::Table(t) => {
+            for name in t.keys() {
+                if !decls.iter().any(|d| &d.name == name) {
+                    return Err(invalid(
+                        at,
+                        format!("x0.{name}: not a variable ({})", file_vars_list(decls)),
+                    ));
+                }
+            }
+            let mut x0 = Vec::with_capacity(shown_names.len());
+            for d in decls {
+                let n = d.size.unwrap_or(1);
+                let v = t.get(&d.name).ok_or_else(|| {
+                    invalid(
+                        at,
+                        format!("x0.{}: missing (every variable needs a start)", d.name),
+                    )
+                })?;
+                match v {
+                    toml::Value::Float(f) => x0.extend(std::iter::repeat_n(*f, n)),
+                    toml::Value::Integer(i) => x0.extend(std::iter::repeat_n(*i as f64, n)),
+                    toml::Value::Array(a) => {
+                        if a.len() != n {
+                            return Err(invalid(
+                                at,
+                                format!("x0.{}: expected {n} values, got {}", d.name, a.len()),
+                            ));
+                        }
+                        for (k, e) in a.iter().enumerate() {
+                            let f = e
+                                .as_float()
+                                .or(e.as_integer().map(|i| i as f64))
+                                .ok_or_else(|| {
+                                    invalid(at, format!("x0.{}[{k}]: expected a number", d.name))
+                                })?;
+                            x0.push(f);
+                        }
+                    }
+                    toml::Value::String(expr) => {
+                        // An expression of `i` (the component) and the parameters.
+                        let sys = ExprSystem::new(
+                            SystemKind::Flow,
+                            vec!["i".into()],
+                            params.to_vec(),
+                            &[("i", expr.as_str())],
+                        )
+                        .map_err(|e| invalid(at, format!("x0.{}: {e}", d.name)))?;
+                        let mut out = [0.0];
+                        for k in 0..n {
+                            sys.program().eval(0.0, &[k as f64], &mut out);
+                            if !out[0].is_finite() {
+                                return Err(invalid(
+                                    at,
+                                    format!("x0.{} at i = {k}: `{expr}` is {}", d.name, out[0]),
+                                ));
+                            }
+                            x0.push(out[0]);
+                        }
+                    }
+                    other => {
+                        return Err(invalid(
+                            at,
+                            format!(
+                                "x0.{}: expected a number, a list or an expression, got {}",
+                                d.name,
+                                other.type_str()
+                            ),
+                        ));
+                    }
+                }
+            }
+            Ok(x0)
+        }
+    }
 }

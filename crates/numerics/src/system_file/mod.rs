@@ -4,6 +4,7 @@
 //! and the Python bindings load systems here.
 
 mod file;
+pub mod indexed;
 pub mod plan;
 
 pub use file::{load_file, load_text};
