@@ -55,6 +55,20 @@ fn toml_systems_give_the_builtin_numbers() {
     same_numbers("rossler", "examples/rossler.toml", &["--time", "5000"]);
     same_numbers("henon", "examples/henon.toml", &["--time", "100000"]);
     same_numbers("logistic", "examples/logistic.toml", &["--time", "100000"]);
+    // One indexed equation for 40 components: the built-in Lorenz-96's numbers, exactly.
+    let args = ["--time", "20", "--transient", "5"];
+    let b = json(&["lyap", "lorenz96", args[0], args[1], args[2], args[3]]);
+    let f = json(&[
+        "lyap",
+        "examples/lorenz96.toml",
+        args[0],
+        args[1],
+        args[2],
+        args[3],
+    ]);
+    assert_eq!(floats(&b, "exponents"), floats(&f, "exponents"));
+    assert_eq!(f["vars"][39], "x[39]");
+    assert!(f["compile_s"].as_f64().is_some_and(|s| s >= 0.0), "{f}");
 }
 
 #[test]
@@ -69,6 +83,7 @@ fn json_has_the_promised_fields() {
         "time",
         "steps",
         "wall_s",
+        "compile_s",
         "two_trajectory",
     ] {
         assert!(!v[key].is_null(), "{key} missing: {v}");

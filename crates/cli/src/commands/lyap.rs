@@ -264,7 +264,10 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
 
 /// Runs `lyap`.
 pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
+    let loading = Instant::now();
     let sys = load_system(&a.system, &a.set)?;
+    // Reading and compiling a TOML system (its equations into programs); ~0 for a built-in.
+    let compile_s = loading.elapsed().as_secs_f64();
     let p = plan(a, &sys)?;
     if let Some(path) = &a.history {
         check_file(path, &["csv"], "--history")?;
@@ -329,6 +332,7 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         v["tau"] = json!(p.cfg.tau);
         v["complete"] = json!(failure.is_none());
         v["wall_s"] = json!(wall_s);
+        v["compile_s"] = json!(compile_s);
         if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt }) =
             (sys.kind, p.integ)
         {
