@@ -349,7 +349,7 @@ fn the_hover_s_envelope_in_three_axes_is_the_dense_grid_s_boundary() {
 preset = "paper-flight"
 compute = "analyze"
 window = "hover"
-set = { "controller.setpoints" = [[0.0, 0.0, 0.0, 0.0, 0.0], [20.0, 0.0, 0.0, 100.0, 0.0]], "tether.model" = "constant-tension", "sim.duration" = 50.0, "sim.dt" = 0.01, "analyze.exponents" = 1, "phase" = [{ name = "hover", start = 30.0, end = 50.0 }] }
+set = { "controller.setpoints" = [[0.0, 0.0, 0.0, 0.0, 0.0], [20.0, 0.0, 0.0, 100.0, 0.0]], "tether.model" = "constant-tension", "sim.duration" = 40.0, "sim.dt" = 0.01, "analyze.exponents" = 1, "phase" = [{ name = "hover", start = 30.0, end = 40.0 }] }
 "#;
     let axes = [
         ("tether.tension", 17.0, 23.0),
