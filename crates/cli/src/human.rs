@@ -16,6 +16,22 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// `v` to four significant digits, trailing zeros dropped (`54.4`, `-0.6743`).
+pub fn four_digits(v: f64) -> String {
+    let d = if v == 0.0 {
+        0
+    } else {
+        (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
+    };
+    let t = format!("{v:.d$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" { "0".to_string() } else { t }
+}
+
 #[cfg(test)]
 mod tests {
     use super::num;

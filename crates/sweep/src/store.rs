@@ -187,6 +187,14 @@ impl Meta {
         }
     }
 
+    /// Axis `a`'s key with its unit, for a figure's axis (`tether.tension (N)`).
+    pub fn axis_label(&self, a: usize) -> String {
+        match self.units.get(a).filter(|u| !u.is_empty()) {
+            Some(u) => format!("{} ({u})", self.axes[a]),
+            None => self.axes[a].clone(),
+        }
+    }
+
     /// The CSV header: index, the axes, status, error, the quantities, wall_s, hash.
     pub fn header(&self) -> Vec<String> {
         let mut h = vec!["index".to_string()];

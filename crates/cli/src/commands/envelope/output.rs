@@ -11,25 +11,10 @@ use serde_json::{Value, json};
 use std::path::Path;
 use tetherlyap_sweep::envelope::{BoundaryKind, Class, Scale, Search, lattice::breakpoints};
 
-/// `v` to four significant digits, trailing zeros dropped (`54.4`, `-0.6743`).
-fn four_digits(v: f64) -> String {
-    let d = if v == 0.0 {
-        0
-    } else {
-        (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
-    };
-    let t = format!("{v:.d$}");
-    let t = if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    };
-    if t == "-0" { "0".to_string() } else { t }
-}
-
 /// An axis value for people: numbers to four significant digits, others as written.
 fn shown(v: &toml::Value) -> String {
-    v.as_float().map_or_else(|| cell(v), four_digits)
+    v.as_float()
+        .map_or_else(|| cell(v), crate::human::four_digits)
 }
 
 /// What was written, for the text and `--json`.
@@ -42,26 +27,12 @@ pub(crate) struct Written {
 
 /// An axis' label with its unit.
 fn axis_label(l: &Loaded, k: usize) -> String {
-    let key = &l.meta.axes[k];
-    match l.meta.units.get(k).filter(|u| !u.is_empty()) {
-        Some(u) => format!("{key} ({u})"),
-        None => key.clone(),
-    }
+    l.meta.axis_label(k)
 }
 
-/// The quantity's label (a system's exponents per its time unit).
+/// The quantity's label, as the sweep's colour bar writes it (`λ1 (1/s)`).
 fn quantity_label(l: &Loaded) -> String {
-    let q = &l.env.quantity;
-    let unit = if q.starts_with("lambda") || q == "sum" || q.starts_with("gamma_") {
-        if l.meta.compute == "lyap" {
-            ""
-        } else {
-            " (1/s)"
-        }
-    } else {
-        ""
-    };
-    format!("{q}{unit}")
+    crate::commands::sweep::plot_label(&l.env.quantity, &l.meta.compute)
 }
 
 fn csv_write(path: &Path, rows: Vec<Vec<String>>) -> Result<()> {
@@ -403,7 +374,7 @@ pub(crate) fn print(l: &Loaded, s: &Search, ran: &Ran, w: &Written) {
     }
     let second = if env.scales.len() == 1 { 0 } else { 1 };
     let unit = l.meta.units.get(second).cloned().unwrap_or_default();
-    let fmt = four_digits;
+    let fmt = crate::human::four_digits;
     println!();
     let rest = if env.scales.len() > 2 {
         " (the other axes at their first values)".to_string()

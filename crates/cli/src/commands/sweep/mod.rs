@@ -6,6 +6,7 @@
 mod plot;
 mod slurm;
 
+pub(crate) use plot::short as plot_label;
 pub(crate) use slurm::{JobArgs, absolute, flagged as flagged_slurm};
 
 /// The sweep folder, from the library (`tetherlyap_sweep::store`).

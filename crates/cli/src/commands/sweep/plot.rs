@@ -56,7 +56,7 @@ fn channel(q: &str) -> Option<String> {
 }
 
 /// The colour bar's label.
-fn short(q: &str, compute: &str) -> String {
+pub(crate) fn short(q: &str, compute: &str) -> String {
     match q {
         "lambda1" if compute == "lyap" => "λ1".into(),
         "lambda1" => "λ1 (1/s)".into(),
@@ -154,10 +154,7 @@ pub fn plot(
     let name = |k: usize| {
         meta.dims[k]
             .iter()
-            .map(|&a| match meta.units.get(a).filter(|u| !u.is_empty()) {
-                Some(u) => format!("{} ({u})", meta.axes[a]),
-                None => meta.axes[a].clone(),
-            })
+            .map(|&a| meta.axis_label(a))
             .collect::<Vec<_>>()
             .join(" = ")
     };
