@@ -186,8 +186,10 @@ impl Scalar for f64 {
     }
 }
 
-/// A forward-mode dual number: a value and `L` directional derivatives.
+/// A forward-mode dual number: a value and `L` directional derivatives (laid out as
+/// `L + 1` doubles, the value first: compiled systems read and write it so).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
 pub struct Jet<const L: usize> {
     /// The value.
     pub re: f64,

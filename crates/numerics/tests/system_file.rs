@@ -171,3 +171,47 @@ u = "-u"
     .unwrap();
     assert_eq!(s.x0, [0.0, 0.1, 0.2]);
 }
+
+/// The Jacobian pattern read off the equations: Lorenz-96's row `i` is `{i−2, i−1, i, i+1}`
+/// (periodic), and every non-zero of the AD Jacobian at random states lies in it.
+#[test]
+fn the_pattern_of_a_system_file_is_what_its_equations_read() {
+    use tetherlyap_numerics::jacobian::JacobianWorkspace;
+    use tetherlyap_numerics::system::Flow;
+    use tetherlyap_numerics::system_file::Dynamics;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let sys = tetherlyap_numerics::system_file::load(
+        root.join("examples/lorenz96.toml").to_str().unwrap(),
+        &[],
+    )
+    .unwrap();
+    let Dynamics::User(s) = &sys.dynamics else {
+        panic!("a file is user equations")
+    };
+    let n = s.vars.len();
+    let reads = s.reads();
+    for (i, row) in reads.iter().enumerate() {
+        let mut want: Vec<usize> = [n + i - 2, n + i - 1, i, i + 1]
+            .iter()
+            .map(|j| j % n)
+            .collect();
+        want.sort_unstable();
+        assert_eq!(row, &want, "row {i}");
+    }
+    let pattern = s.sparsity().expect("a pattern").pattern;
+    let mut ws = JacobianWorkspace::new(n);
+    let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    for trial in 0..5 {
+        let x: Vec<f64> = (0..n)
+            .map(|j| ((j * 7 + trial * 13) % 11) as f64 - 4.5)
+            .collect();
+        ws.eval(s, 0.0, &x, &mut f, &mut jac).unwrap();
+        for i in 0..n {
+            for j in 0..n {
+                if jac[i * n + j] != 0.0 {
+                    assert!(pattern.contains(i, j), "∂f{i}/∂x{j} outside the pattern");
+                }
+            }
+        }
+    }
+}

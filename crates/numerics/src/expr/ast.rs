@@ -1,7 +1,7 @@
 //! The syntax tree of one expression, with constant folding.
 
 /// Built-in functions of one argument.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) enum Fn1 {
     Sin,
     Cos,
@@ -21,7 +21,7 @@ pub(crate) enum Fn1 {
 }
 
 /// Built-in functions and operators of two arguments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) enum Fn2 {
     Add,
     Sub,
@@ -106,6 +106,9 @@ impl Fn2 {
 pub(crate) enum Node {
     Const(f64),
     Var(u32),
+    /// A parameter, by its index in the system's list: bound to its value
+    /// ([`Node::bind`]) for the interpreter, read at run time by compiled code.
+    Param(u32),
     Time,
     Neg(Box<Node>),
     Call1(Fn1, Box<Node>),
@@ -113,7 +116,21 @@ pub(crate) enum Node {
 }
 
 impl Node {
-    /// Folds constant sub-trees (parameters are constants, so this removes them).
+    /// The tree with every parameter replaced by its value in `values`.
+    pub(crate) fn bind(&self, values: &[f64]) -> Node {
+        match self {
+            Node::Param(i) => Node::Const(values[*i as usize]),
+            Node::Neg(a) => Node::Neg(Box::new(a.bind(values))),
+            Node::Call1(f, a) => Node::Call1(*f, Box::new(a.bind(values))),
+            Node::Call2(f, a, b) => {
+                Node::Call2(*f, Box::new(a.bind(values)), Box::new(b.bind(values)))
+            }
+            leaf => leaf.clone(),
+        }
+    }
+
+    /// Folds constant sub-trees (a parameter is not a constant here: bind it first to
+    /// fold it).
     pub(crate) fn fold(self) -> Node {
         match self {
             Node::Neg(a) => match a.fold() {

@@ -8,10 +8,16 @@
 //! exp ln log log10 sqrt cbrt abs` (one argument) and `atan2 min max pow` (two).
 
 mod ast;
+mod backend;
+#[cfg(feature = "jit")]
+mod jit;
 pub mod parse;
 mod program;
 mod system;
 
+pub use backend::{Backend, set_default_backend};
+#[cfg(feature = "jit")]
+pub use jit::MAX_NODES;
 pub use program::Program;
 pub use system::{ExprSystem, SystemError, SystemKind};
 

@@ -8,7 +8,7 @@ use super::{ExprError, ExprErrorKind};
 pub(crate) struct Scope<'a> {
     /// State variables, in order.
     pub vars: &'a [String],
-    /// Parameters with their values (inlined as constants).
+    /// Parameters with their values (resolved to [`Node::Param`] leaves).
     pub params: &'a [(String, f64)],
 }
 
@@ -17,8 +17,8 @@ impl Scope<'_> {
         if let Some(i) = self.vars.iter().position(|v| v == name) {
             return Some(Node::Var(i as u32));
         }
-        if let Some((_, v)) = self.params.iter().find(|(p, _)| p == name) {
-            return Some(Node::Const(*v));
+        if let Some(i) = self.params.iter().position(|(p, _)| p == name) {
+            return Some(Node::Param(i as u32));
         }
         match name {
             "t" => Some(Node::Time),
@@ -354,7 +354,8 @@ impl Parser<'_> {
     }
 }
 
-/// Parses one expression into a resolved, constant-folded tree.
+/// Parses one expression into a resolved tree, its constant sub-trees folded (parameters
+/// stay symbolic).
 pub(crate) fn parse(src: &str, scope: &Scope<'_>) -> Result<Node, ExprError> {
     let length = src.chars().count();
     if length > MAX_LENGTH {

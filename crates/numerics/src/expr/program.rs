@@ -45,6 +45,7 @@ fn leaf_of(n: &Node) -> Option<Leaf> {
         Node::Const(c) => Some(Leaf::Const(c)),
         Node::Var(i) => Some(Leaf::Var(i)),
         Node::Time => Some(Leaf::Time),
+        Node::Param(_) => unreachable!("parameters are bound before a program is compiled"),
         _ => None,
     }
 }
@@ -64,7 +65,7 @@ impl Emitter {
 
     fn node(&mut self, n: &Node) {
         match n {
-            Node::Const(_) | Node::Var(_) | Node::Time => {
+            Node::Const(_) | Node::Var(_) | Node::Time | Node::Param(_) => {
                 self.push(Op::Push(leaf_of(n).unwrap()), 1)
             }
             Node::Neg(a) => {

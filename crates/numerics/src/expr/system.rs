@@ -1,11 +1,15 @@
 //! A system defined by user-written equations, usable as a [`Flow`] or a [`Map`].
 
 use super::ExprError;
+use super::ast::Node;
+use super::backend::{Backend, Code};
 use super::parse::{Scope, parse};
 use super::program::Program;
 use crate::error::RhsError;
 use crate::scalar::Scalar;
+use crate::sparse::{Pattern, Sparsity};
 use crate::system::{Flow, Map};
+use std::sync::Arc;
 
 /// Continuous (`dx/dt = …`) or discrete (`x_{n+1} = …`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +58,9 @@ pub enum SystemError {
     },
 }
 
-/// A system compiled from equations.
+/// A system compiled from equations: the interpreter's program (parameters folded in)
+/// and, where the machine has a code generator, native code (parameters as run-time
+/// values, shared by every system of the same equations in the process).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExprSystem {
     /// Flow or map.
@@ -64,6 +70,9 @@ pub struct ExprSystem {
     /// Parameters and the values compiled in.
     pub params: Vec<(String, f64)>,
     program: Program,
+    /// The equations with parameters symbolic, in state order.
+    trees: Arc<Vec<Node>>,
+    code: Code,
 }
 
 fn valid_name(s: &str) -> bool {
@@ -126,21 +135,97 @@ impl ExprSystem {
             })?;
             trees.push(tree);
         }
-        let program = Program::compile(&trees).map_err(|(i, error)| SystemError::Expression {
+        let values: Vec<f64> = params.iter().map(|(_, v)| *v).collect();
+        let bound: Vec<Node> = trees.iter().map(|t| t.bind(&values).fold()).collect();
+        let program = Program::compile(&bound).map_err(|(i, error)| SystemError::Expression {
             variable: vars[i].clone(),
             error,
         })?;
-        Ok(Self {
+        drop(bound);
+        let sys = Self {
             kind,
             vars,
             params,
             program,
-        })
+            trees: Arc::new(trees),
+            code: Code::Interpreted(None),
+        };
+        Ok(sys.with_backend(Backend::default_for_process()))
     }
 
-    /// The compiled program.
+    /// The interpreter's program.
     pub fn program(&self) -> &Program {
         &self.program
+    }
+
+    /// The same system run by `backend`: compiled (or the reason it cannot be, kept for
+    /// [`ExprSystem::note`]) or interpreted.
+    pub fn with_backend(mut self, backend: Backend) -> Self {
+        let values: Vec<f64> = self.params.iter().map(|(_, v)| *v).collect();
+        self.code = Code::new(backend, &self.trees, self.vars.len(), &values);
+        self
+    }
+
+    /// What evaluates the equations: [`Backend::Compiled`] or [`Backend::Interpreted`].
+    pub fn backend(&self) -> Backend {
+        self.code.backend()
+    }
+
+    /// Why a system asked to be compiled is interpreted (`None` when it is compiled or
+    /// was asked to be interpreted).
+    pub fn note(&self) -> Option<&str> {
+        self.code.note()
+    }
+
+    /// Wall time spent compiling this system's equations to native code in this process
+    /// (seconds; 0 when interpreted).
+    pub fn compile_seconds(&self) -> f64 {
+        self.code.seconds()
+    }
+
+    /// Whether `other` runs on the same compiled code (the same equations compiled once
+    /// in the process, whatever the parameter values).
+    pub fn shares_code_with(&self, other: &ExprSystem) -> bool {
+        self.code.same_code(&other.code)
+    }
+
+    /// Which variables each equation reads, from the expressions: row `i` lists the `j`
+    /// with `∂f_i/∂x_j` possibly non-zero.
+    pub fn reads(&self) -> Vec<Vec<usize>> {
+        fn walk(n: &Node, out: &mut Vec<usize>) {
+            match n {
+                Node::Var(j) => out.push(*j as usize),
+                Node::Neg(a) | Node::Call1(_, a) => walk(a, out),
+                Node::Call2(_, a, b) => {
+                    walk(a, out);
+                    walk(b, out);
+                }
+                Node::Const(_) | Node::Param(_) | Node::Time => {}
+            }
+        }
+        self.trees
+            .iter()
+            .map(|t| {
+                let mut r = Vec::new();
+                walk(t, &mut r);
+                r.sort_unstable();
+                r.dedup();
+                r
+            })
+            .collect()
+    }
+
+    #[inline(always)]
+    fn eval<T: Scalar>(&self, t: f64, x: &[T], out: &mut [T]) {
+        if !self.code.eval(t, x, out) {
+            self.interpret(t, x, out);
+        }
+    }
+
+    /// The interpreter, out of line: the compiled path stays small enough to inline.
+    #[inline(never)]
+    fn interpret<T: Scalar>(&self, t: f64, x: &[T], out: &mut [T]) {
+        self.program.eval(t, x, out);
     }
 }
 
@@ -148,10 +233,16 @@ impl Flow for ExprSystem {
     fn dim(&self) -> usize {
         self.vars.len()
     }
-    #[inline]
+    #[inline(always)]
     fn rhs<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), RhsError> {
-        self.program.eval(t, x, dx);
+        self.eval(t, x, dx);
         Ok(())
+    }
+    /// The pattern the equations read (the tangents take it where it is sparse).
+    fn sparsity(&self) -> Option<Sparsity> {
+        Pattern::from_rows(&self.reads())
+            .ok()
+            .map(Sparsity::natural)
     }
 }
 
@@ -159,8 +250,8 @@ impl Map for ExprSystem {
     fn dim(&self) -> usize {
         self.vars.len()
     }
-    #[inline]
+    #[inline(always)]
     fn next<T: Scalar>(&self, n: u64, x: &[T], next: &mut [T]) {
-        self.program.eval(n as f64, x, next)
+        self.eval(n as f64, x, next)
     }
 }

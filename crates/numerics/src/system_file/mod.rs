@@ -11,7 +11,7 @@ pub use file::{load_file, load_text};
 pub use plan::{Method, PlanError, RunPlan, RunRequest, plan};
 
 use crate::clv::{Clv, ClvConfig, ClvFailure, flow_clv, map_clv};
-use crate::expr::{ExprSystem, SystemKind};
+use crate::expr::{Backend, ExprSystem, SystemKind};
 use crate::reference_systems::{Henon, Logistic, Lorenz, Lorenz96, Rossler};
 use crate::{
     Failure, IntegratorConfig, MaxExponent, Observer, Spectrum, SpectrumConfig, flow_max_exponent,
@@ -277,6 +277,31 @@ fn set_builtin(d: &mut Dynamics, system: &str, name: &str, v: f64) -> Result<()>
 }
 
 impl LoadedSystem {
+    /// The same system with its equations run by `backend` (a built-in is unchanged).
+    pub fn with_backend(mut self, backend: Backend) -> Self {
+        if let Dynamics::User(s) = self.dynamics {
+            self.dynamics = Dynamics::User(s.with_backend(backend));
+        }
+        self
+    }
+
+    /// What runs a system's equations (`None` for a built-in, written in Rust).
+    pub fn backend(&self) -> Option<Backend> {
+        match &self.dynamics {
+            Dynamics::User(s) => Some(s.backend()),
+            _ => None,
+        }
+    }
+
+    /// How the equations run, as output names it: `builtin` (Rust), `compiled` or
+    /// `interpreted`, and why a system meant to be compiled is interpreted.
+    pub fn equations(&self) -> (&'static str, Option<&str>) {
+        match &self.dynamics {
+            Dynamics::User(s) => (s.backend().as_str(), s.note()),
+            _ => ("builtin", None),
+        }
+    }
+
     /// The Lyapunov spectrum from `x0` with settings `c` (`integ` for a flow; a map is
     /// iterated).
     pub fn spectrum(
