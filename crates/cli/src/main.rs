@@ -28,6 +28,10 @@ struct Cli {
     /// larger requests are refused before anything is allocated [default: 4.295, i.e. 4 GiB].
     #[arg(long, global = true, value_name = "GB", hide_default_value = true, default_value_t = tetherlyap_numerics::limits::DEFAULT_BYTES / 1e9)]
     max_memory: f64,
+    /// Interpret user-written equations instead of compiling them to native code (the
+    /// interpreter is the reference; the same as `TETHERLYAP_NO_JIT=1`).
+    #[arg(long, global = true)]
+    no_jit: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -89,6 +93,10 @@ fn main() {
         std::process::exit(2);
     }
     tetherlyap_numerics::limits::set(cli.max_steps, cli.max_memory * 1e9);
+    if cli.no_jit {
+        use tetherlyap_numerics::expr::{Backend, set_default_backend};
+        set_default_backend(Backend::Interpreted);
+    }
     // Messages name settings by this program's flags (`--max-gap`, `--max-steps`).
     tetherlyap_numerics::limits::name_settings_as_flags();
     let result = match &cli.command {

@@ -37,6 +37,9 @@ struct Settings {
 /// A system's spectrum at each point.
 pub struct LyapCompute {
     spec: String,
+    /// A TOML system's text, read once: each point parses it with its parameters, and
+    /// its equations are compiled once in the process (parameters are run-time values).
+    text: Option<String>,
     dim: usize,
 }
 
@@ -51,12 +54,19 @@ impl LyapCompute {
             ));
         };
         let err = |m: String| SweepError::new(&sweep.source_name, "base.system", m);
+        let dim = systems::load(spec, &[])
+            .map_err(|e| err(e.to_string()))?
+            .vars
+            .len();
+        let text = if systems::BUILTINS.contains(&spec.as_str()) {
+            None
+        } else {
+            Some(std::fs::read_to_string(spec).map_err(|e| err(format!("{spec}: {e}")))?)
+        };
         let c = Self {
             spec: spec.to_string(),
-            dim: systems::load(spec, &[])
-                .map_err(|e| err(e.to_string()))?
-                .vars
-                .len(),
+            text,
+            dim,
         };
         c.split(&sweep.overrides(0))
             .map_err(|m| SweepError::new(&sweep.source_name, "first point", m))?;
@@ -95,7 +105,11 @@ impl LyapCompute {
                 params.push((o.key.clone(), v));
             }
         }
-        let sys = systems::load(&self.spec, &params).map_err(|e| e.to_string())?;
+        let sys = match &self.text {
+            Some(text) => systems::load_text(text, &self.spec, &params),
+            None => systems::load(&self.spec, &params),
+        }
+        .map_err(|e| e.to_string())?;
         Ok((sys, settings))
     }
 }

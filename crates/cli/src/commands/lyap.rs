@@ -266,7 +266,8 @@ fn method_text(sys: &LoadedSystem, p: &Plan) -> String {
 pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
     let loading = Instant::now();
     let sys = load_system(&a.system, &a.set)?;
-    // Reading and compiling a TOML system (its equations into programs); ~0 for a built-in.
+    // Reading and compiling a TOML system (its equations into the interpreter's program and
+    // to native code); ~0 for a built-in.
     let compile_s = loading.elapsed().as_secs_f64();
     let p = plan(a, &sys)?;
     if let Some(path) = &a.history {
@@ -333,6 +334,11 @@ pub fn run(a: &LyapArgs, quiet: bool) -> Result<()> {
         v["complete"] = json!(failure.is_none());
         v["wall_s"] = json!(wall_s);
         v["compile_s"] = json!(compile_s);
+        let (equations, note) = sys.equations();
+        v["equations"] = json!(equations);
+        if let Some(n) = note {
+            v["equations_note"] = json!(n);
+        }
         if let (SystemKind::Flow, IntegratorConfig::Rk4 { dt } | IntegratorConfig::Sdirk2 { dt }) =
             (sys.kind, p.integ)
         {
@@ -406,6 +412,13 @@ fn print_table(
         },
         sys.vars.len()
     );
+    let (equations, note) = sys.equations();
+    if equations != "builtin" {
+        println!(
+            "equations     {equations}{}",
+            note.map(|n| format!(" ({n})")).unwrap_or_default()
+        );
+    }
     println!("method        {}", method_text(sys, p));
     println!("   i        exponent        stderr   ({unit})");
     for (i, (l, e)) in s.exponents.iter().zip(&s.stderr).enumerate() {
