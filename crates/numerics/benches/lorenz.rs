@@ -1,11 +1,12 @@
 //! The reference workload of the engine: the full Lorenz spectrum, T = 1e4 after a
 //! transient of 100, RK4 at dt = 0.01, re-orthonormalised every 0.1 — once with the
-//! built-in Rust system and once with the same equations compiled from text.
+//! built-in Rust system, and with the same equations from text: compiled to native code
+//! (the default) and interpreted (`--no-jit`).
 //! Peer: `python3 benches/peers/jitcode_lorenz.py` (jitcode's `jitcode_lyap`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tetherlyap_numerics::expr::{ExprSystem, SystemKind};
+use tetherlyap_numerics::expr::{Backend, ExprSystem, SystemKind};
 use tetherlyap_numerics::linalg::Householder;
 use tetherlyap_numerics::reference_systems::Lorenz;
 use tetherlyap_numerics::{Flow, IntegratorConfig, SpectrumConfig, Tangents, flow_spectrum};
@@ -63,6 +64,10 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("rk4_dt0.01/toml_expressions", |b| {
         b.iter(|| run(black_box(&text), &rk4))
+    });
+    let interpreted = text.clone().with_backend(Backend::Interpreted);
+    g.bench_function("rk4_dt0.01/toml_interpreted", |b| {
+        b.iter(|| run(black_box(&interpreted), &rk4))
     });
     g.bench_function("dopri5_rtol1e-6/builtin", |b| {
         b.iter(|| run(black_box(&Lorenz::default()), &dopri))

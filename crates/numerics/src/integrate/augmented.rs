@@ -182,8 +182,14 @@ enum TangentScratch {
         coloured: Box<ColouredJacobian>,
         values: Vec<f64>,
         checked: bool,
+        /// Scratch of the product by rows (many tangent vectors).
+        rows: (Vec<f64>, Vec<f64>),
     },
 }
+
+/// From this many tangent vectors on, `J · Q` is formed by rows through two transposes
+/// ([`crate::sparse::Pattern::product_rows`]: contiguous, vectorised), below by gathers.
+const ROWS_FROM: usize = 8;
 
 /// A declared pattern with at most this share of `n²` non-zeros makes the `Jacobian`
 /// tangents sparse (coloured passes and a product over the non-zeros).
@@ -240,6 +246,7 @@ impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
                 values: vec![0.0; sparsity.pattern.nnz()],
                 sparsity: Box::new(sparsity),
                 checked: false,
+                rows: (Vec::new(), Vec::new()),
             },
             _ => TangentScratch::Jacobian {
                 jac: vec![0.0; n * n],
@@ -283,6 +290,7 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                 coloured,
                 values,
                 checked,
+                rows,
             } => {
                 let sys = self.sys;
                 let trace = coloured.eval(|xd, fd| sys.rhs(t, xd, fd), x, dx, values)?;
@@ -290,7 +298,13 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                     check_pattern(sys, t, x, &sparsity.pattern, &mut self.ws)?;
                     *checked = true;
                 }
-                sparsity.pattern.product(values, q, dq);
+                if self.k >= ROWS_FROM {
+                    sparsity
+                        .pattern
+                        .product_rows(values, q, dq, &mut rows.0, &mut rows.1);
+                } else {
+                    sparsity.pattern.product(values, q, dq);
+                }
                 Ok(trace)
             }
         }

@@ -159,33 +159,45 @@ impl Stepper for Dopri5 {
             // A failure inside the system stops with the state at the start of the step.
             let fail = |e| system_failure(tt, &y[..state_len], e);
             let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-            let ys = &mut self.ys;
+            // Every buffer cut to `len`: the loops below then check no index (and
+            // vectorise), and each component is formed as before, to the last bit.
+            let (k1, k2, k3, k4, k5, k6) = (
+                &mut k1[..len],
+                &mut k2[..len],
+                &mut k3[..len],
+                &mut k4[..len],
+                &mut k5[..len],
+                &mut k6[..len],
+            );
+            let k7 = &mut k7[..len];
+            let y0 = &y[..len];
+            let ys = &mut self.ys[..len];
             for i in 0..len {
-                ys[i] = y[i] + h * A21 * k1[i];
+                ys[i] = y0[i] + h * A21 * k1[i];
             }
             // b2 = 0: the second stage's trace does not enter the quadrature.
             sys.eval(tt + C2 * h, ys, k2).map_err(fail)?;
             for i in 0..len {
-                ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+                ys[i] = y0[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
             let tr3 = sys.eval(tt + C3 * h, ys, k3).map_err(fail)?;
             for i in 0..len {
-                ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+                ys[i] = y0[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
             let tr4 = sys.eval(tt + C4 * h, ys, k4).map_err(fail)?;
             for i in 0..len {
-                ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+                ys[i] = y0[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
             let tr5 = sys.eval(tt + C5 * h, ys, k5).map_err(fail)?;
             for i in 0..len {
-                ys[i] = y[i]
+                ys[i] = y0[i]
                     + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             let tr6 = sys.eval(tt + h, ys, k6).map_err(fail)?;
-            let ynew = &mut self.ynew;
+            let ynew = &mut self.ynew[..len];
             for i in 0..len {
                 ynew[i] =
-                    y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+                    y0[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
             }
             let t_new = if landing { t_end } else { tt + h };
             let tr7 = sys.eval(t_new, ynew, k7).map_err(fail)?;
@@ -194,7 +206,7 @@ impl Stepper for Dopri5 {
             for i in 0..len {
                 let e = h
                     * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                let sc = self.atol + self.rtol * y[i].abs().max(ynew[i].abs());
+                let sc = self.atol + self.rtol * y0[i].abs().max(ynew[i].abs());
                 let r = e / sc;
                 err2 += r * r;
                 finite &= ynew[i].is_finite();
@@ -223,7 +235,7 @@ impl Stepper for Dopri5 {
             if err <= 1.0 {
                 *trace_integral += h * (B1 * self.tr1 + B3 * tr3 + B4 * tr4 + B5 * tr5 + B6 * tr6);
                 y.copy_from_slice(ynew);
-                std::mem::swap(k1, k7);
+                self.k.swap(0, 6);
                 self.tr1 = tr7;
                 *t = t_new;
                 steps += 1;

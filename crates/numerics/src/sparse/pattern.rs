@@ -141,6 +141,49 @@ impl Pattern {
     }
 }
 
+impl Pattern {
+    /// `out = J · Q` as [`Pattern::product`], to the same bits, for many columns: `Q` is
+    /// transposed into `qt` (the `k` values of a state together), each row of `J·Q` formed
+    /// as contiguous `axpy`s over its non-zeros (which vectorise), and transposed back
+    /// through `ot`; each entry still sums its row's terms in the row's order from `-0`.
+    /// `qt` and `ot` are scratch, grown to `n·k` on first use.
+    pub fn product_rows(
+        &self,
+        values: &[f64],
+        q: &[f64],
+        out: &mut [f64],
+        qt: &mut Vec<f64>,
+        ot: &mut Vec<f64>,
+    ) {
+        let n = self.dim();
+        if n == 0 {
+            return;
+        }
+        let k = q.len() / n;
+        qt.resize(n * k, 0.0);
+        ot.resize(n * k, 0.0);
+        for (c, col) in q.chunks_exact(n).enumerate() {
+            for (j, &v) in col.iter().enumerate() {
+                qt[j * k + c] = v;
+            }
+        }
+        for (i, row) in ot.chunks_exact_mut(k).enumerate() {
+            row.fill(-0.0);
+            let r = self.row_range(i);
+            for (&j, &v) in self.cols[r.clone()].iter().zip(&values[r]) {
+                for (a, b) in row.iter_mut().zip(&qt[j * k..(j + 1) * k]) {
+                    *a += v * b;
+                }
+            }
+        }
+        for (c, col) in out.chunks_exact_mut(n).enumerate() {
+            for (i, o) in col.iter_mut().enumerate() {
+                *o = ot[i * k + c];
+            }
+        }
+    }
+}
+
 /// How many columns [`Pattern::product`] carries through a row together.
 const PRODUCT_COLUMNS: usize = 4;
 
@@ -390,6 +433,12 @@ mod tests {
                     );
                 }
             }
+            // By rows, through the transposes: the same bits.
+            let (mut qt, mut ot) = (Vec::new(), Vec::new());
+            let mut rows = vec![f64::NAN; n * k];
+            p.product_rows(&values, &q, &mut rows, &mut qt, &mut ot);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&rows), bits(&out), "k {k}");
         }
     }
 }
