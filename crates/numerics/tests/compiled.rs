@@ -228,6 +228,18 @@ fn parameters_are_run_time_values_and_the_code_is_shared() {
     b.rhs(0.0, &[1.0, 2.0, 3.0], &mut fb).unwrap();
     assert_eq!(fa, [10.0, 23.0, 2.0 - 10.0 / 3.0 * 3.0]);
     assert_eq!(fb, [7.5, 23.0, 2.0 - 7.5 / 3.0 * 3.0]);
+    // The same shape with other parameter-only sub-expressions (`k` against `k + 1`)
+    // shares the code, and each gets its own values (a bug the fuzz target found).
+    let other = [
+        "(k + 1) * (y - x)".to_string(),
+        rhs[1].clone(),
+        "x * y - (k * 4) / 3 * z".to_string(),
+    ];
+    let c = system(&other, 10.0, Backend::Compiled).unwrap();
+    assert!(a.shares_code_with(&c));
+    let mut fc = [0.0; 3];
+    c.rhs(0.0, &[1.0, 2.0, 3.0], &mut fc).unwrap();
+    assert_eq!(fc, [11.0, 23.0, 2.0 - 40.0 / 3.0 * 3.0]);
     // An exponent is compiled in: another value is other code, and right.
     let p = |k| {
         let rhs = ["x^k".to_string(), "y".to_string(), "z".to_string()];

@@ -83,11 +83,11 @@ impl Code {
                 eager.push(vars);
             }
             let graph = jit::Graph::build(trees, vars, values);
+            // The slots' values from this system's own sub-trees: code from the cache was
+            // compiled for a graph of the same shape, whose slots may hold other ones.
+            let slots = graph.slot_values(values);
             match jit::compiled(graph, &eager) {
-                Ok(code) => Code::Compiled {
-                    slots: code.slot_values(values),
-                    code,
-                },
+                Ok(code) => Code::Compiled { slots, code },
                 Err(e) => Code::Interpreted(Some(format!("interpreted: {e}"))),
             }
         }

@@ -100,11 +100,6 @@ impl Compiled {
         self.seconds.lock().map_or(0.0, |s| *s)
     }
 
-    /// The slots' values for parameter values `params`.
-    pub(crate) fn slot_values(&self, params: &[f64]) -> Vec<f64> {
-        self.graph.slot_values(params)
-    }
-
     /// The entry point for scalars of type `T`: `f64`, or `Jet<L>` up to [`MAX_LANES`].
     #[inline(always)]
     fn entry<T: Scalar>(&self) -> Option<Entry> {
