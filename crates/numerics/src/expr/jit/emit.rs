@@ -527,22 +527,11 @@ impl Emit<'_> {
                 };
                 (v, s)
             }
-            Fn1::Sinh => {
-                let v = self.call("tl_sinh", &[a.v]);
-                let s = if want {
-                    self.call("tl_cosh", &[a.v])
-                } else {
-                    v
-                };
-                (v, s)
-            }
-            Fn1::Cosh => {
-                let v = self.call("tl_cosh", &[a.v]);
-                let s = if want {
-                    self.call("tl_sinh", &[a.v])
-                } else {
-                    v
-                };
+            Fn1::Sinh | Fn1::Cosh => {
+                // Each is the other's derivative.
+                let v = self.fn1(f, a.v);
+                let other = if f == Fn1::Sinh { Fn1::Cosh } else { Fn1::Sinh };
+                let s = if want { self.fn1(other, a.v) } else { v };
                 (v, s)
             }
             Fn1::Tanh => {
