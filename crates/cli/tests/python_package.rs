@@ -48,6 +48,31 @@ fn run(cmd: &mut Command, what: &str) -> Result<(), String> {
     }
 }
 
+/// The wheel's build reuses the library crates the workspace's tests compiled (the Python
+/// crate is a workspace member, and python/Cargo.toml pins the features that the tests'
+/// dev-dependencies unify): compiling them again costs CI about 90 s of its budget. Under
+/// CI that is a failure naming the crates; elsewhere (a test run of one package, whose
+/// features differ) it is only said.
+fn check_reuse(pip_log: &str) {
+    let again: Vec<&str> = pip_log
+        .lines()
+        .filter_map(|l| l.split_once("Compiling ").map(|(_, c)| c.trim()))
+        .filter(|c| c.starts_with("tetherlyap-") && !c.starts_with("tetherlyap-py "))
+        .collect();
+    if again.is_empty() {
+        return;
+    }
+    let why = format!(
+        "the wheel's build compiled the library crates again ({}): a dependency's features \
+         differ between the workspace's test build and the Python crate's (see \"Feature \
+         pins\" in python/Cargo.toml; compare `cargo tree --workspace -e features` with \
+         `cargo tree -p tetherlyap-py -e normal,build,features`)",
+        again.join(", ")
+    );
+    assert!(!ci(), "{why}");
+    eprintln!("note: {why}");
+}
+
 fn python_ok() -> bool {
     Command::new("python3")
         .args([
@@ -83,11 +108,17 @@ fn the_python_package_builds_and_passes_its_tests() {
         return unavailable(&format!("PyPI ({e})"));
     }
     // The documented install; --force-reinstall so that a changed crate is rebuilt.
-    run(
-        pip(&["--no-deps", "--force-reinstall"]).arg(root.join("python")),
-        "pip install ./python",
-    )
-    .unwrap();
+    let log = pip(&["-v", "--no-deps", "--force-reinstall"])
+        .arg(root.join("python"))
+        .output()
+        .expect("pip install ./python: cannot start");
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&log.stdout),
+        String::from_utf8_lossy(&log.stderr)
+    );
+    assert!(log.status.success(), "pip install ./python failed:\n{text}");
+    check_reuse(&text);
     let bin = env!("CARGO_BIN_EXE_tetherlyap");
     let tests = root.join("python/tests");
     // From a scratch folder: `python -m pytest` puts its working directory first on the
