@@ -70,6 +70,7 @@ pub mod series;
 pub mod sparse;
 pub mod system;
 pub mod system_file;
+mod wide;
 
 /// Version of the JSON layout of every `--json` output and results file
 /// (`schema_version`): raised when a field changes meaning or goes away (added fields do

@@ -5,7 +5,7 @@ use super::Rk4Span;
 use crate::error::{NumericalError, RhsError};
 use crate::jacobian::{JacobianWorkspace, LANES, Lane};
 use crate::linalg::tangent_product;
-use crate::sparse::{ColouredJacobian, Sparsity};
+use crate::sparse::{ColouredJacobian, Diagonals, Sparsity};
 use crate::system::Flow;
 
 /// A first-order system `dy/dt = F(t, y)` on a flat vector, as the steppers see it.
@@ -184,6 +184,8 @@ enum TangentScratch {
         checked: bool,
         /// Scratch of the product by rows (many tangent vectors).
         rows: (Vec<f64>, Vec<f64>),
+        /// The product by diagonals, where the pattern's rows form runs (a band).
+        diagonals: Option<Box<Diagonals>>,
     },
 }
 
@@ -243,6 +245,7 @@ impl<'a, S: Flow + ?Sized> WithTangent<'a, S> {
             },
             (_, Some(sparsity)) => TangentScratch::Sparse {
                 coloured: Box::new(ColouredJacobian::new(&sparsity.pattern)),
+                diagonals: Diagonals::new(&sparsity.pattern).map(Box::new),
                 values: vec![0.0; sparsity.pattern.nnz()],
                 sparsity: Box::new(sparsity),
                 checked: false,
@@ -291,6 +294,7 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                 values,
                 checked,
                 rows,
+                diagonals,
             } => {
                 let sys = self.sys;
                 let trace = coloured.eval(|xd, fd| sys.rhs(t, xd, fd), x, dx, values)?;
@@ -298,7 +302,9 @@ impl<S: Flow + ?Sized> Augmented for WithTangent<'_, S> {
                     check_pattern(sys, t, x, &sparsity.pattern, &mut self.ws)?;
                     *checked = true;
                 }
-                if self.k >= ROWS_FROM {
+                if let Some(d) = diagonals {
+                    d.product(&sparsity.pattern, values, q, dq);
+                } else if self.k >= ROWS_FROM {
                     sparsity
                         .pattern
                         .product_rows(values, q, dq, &mut rows.0, &mut rows.1);

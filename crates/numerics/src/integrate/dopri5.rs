@@ -3,6 +3,7 @@
 
 use super::{Augmented, Stepper, check_augmented, ensure_len};
 use crate::error::{NumericalError, StateDump, system_failure};
+use crate::wide::Wide;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -118,6 +119,47 @@ impl Dopri5 {
     }
 }
 
+/// `ys = y0 + h · Σ_j a_j k_j`, the sum formed left to right (as the written-out stage
+/// formula), in the copy `wide` names ([`Wide`]: the same bits).
+#[inline(always)]
+fn combine<const S: usize>(
+    wide: Wide,
+    ys: &mut [f64],
+    y0: &[f64],
+    h: f64,
+    a: [f64; S],
+    k: [&[f64]; S],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if wide == Wide::Avx2 {
+        // SAFETY: `Wide::Avx2` is detected only where the processor has AVX2.
+        unsafe { combine_avx2(ys, y0, h, a, k) };
+        return;
+    }
+    let _ = wide;
+    combine_body(ys, y0, h, a, k);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn combine_avx2<const S: usize>(ys: &mut [f64], y0: &[f64], h: f64, a: [f64; S], k: [&[f64]; S]) {
+    combine_body(ys, y0, h, a, k);
+}
+
+#[inline(always)]
+fn combine_body<const S: usize>(ys: &mut [f64], y0: &[f64], h: f64, a: [f64; S], k: [&[f64]; S]) {
+    let n = ys.len();
+    let y0 = &y0[..n];
+    let k: [&[f64]; S] = k.map(|k| &k[..n]);
+    for i in 0..n {
+        let mut s = a[0] * k[0][i];
+        for j in 1..S {
+            s += a[j] * k[j][i];
+        }
+        ys[i] = y0[i] + h * s;
+    }
+}
+
 impl Stepper for Dopri5 {
     fn advance<A: Augmented>(
         &mut self,
@@ -177,28 +219,38 @@ impl Stepper for Dopri5 {
             }
             // b2 = 0: the second stage's trace does not enter the quadrature.
             sys.eval(tt + C2 * h, ys, k2).map_err(fail)?;
-            for i in 0..len {
-                ys[i] = y0[i] + h * (A31 * k1[i] + A32 * k2[i]);
-            }
+            let wide = Wide::detect();
+            combine(wide, ys, y0, h, [A31, A32], [&*k1, &*k2]);
             let tr3 = sys.eval(tt + C3 * h, ys, k3).map_err(fail)?;
-            for i in 0..len {
-                ys[i] = y0[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
+            combine(wide, ys, y0, h, [A41, A42, A43], [&*k1, &*k2, &*k3]);
             let tr4 = sys.eval(tt + C4 * h, ys, k4).map_err(fail)?;
-            for i in 0..len {
-                ys[i] = y0[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
+            combine(
+                wide,
+                ys,
+                y0,
+                h,
+                [A51, A52, A53, A54],
+                [&*k1, &*k2, &*k3, &*k4],
+            );
             let tr5 = sys.eval(tt + C5 * h, ys, k5).map_err(fail)?;
-            for i in 0..len {
-                ys[i] = y0[i]
-                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
+            combine(
+                wide,
+                ys,
+                y0,
+                h,
+                [A61, A62, A63, A64, A65],
+                [&*k1, &*k2, &*k3, &*k4, &*k5],
+            );
             let tr6 = sys.eval(tt + h, ys, k6).map_err(fail)?;
             let ynew = &mut self.ynew[..len];
-            for i in 0..len {
-                ynew[i] =
-                    y0[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
-            }
+            combine(
+                wide,
+                ynew,
+                y0,
+                h,
+                [B1, B3, B4, B5, B6],
+                [&*k1, &*k3, &*k4, &*k5, &*k6],
+            );
             let t_new = if landing { t_end } else { tt + h };
             let tr7 = sys.eval(t_new, ynew, k7).map_err(fail)?;
             let mut err2 = 0.0;
@@ -264,5 +316,40 @@ impl Stepper for Dopri5 {
 
     fn invalidate(&mut self) {
         self.fsal_valid = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stage_combination_is_the_written_formula_to_the_bit_in_either_copy() {
+        // Lengths around the vector widths, values of every size, an infinity and a NaN.
+        let noise = crate::reference_systems::white_noise(6 * 37, 9);
+        let mut noise: Vec<f64> = noise.iter().map(|x| (x - 0.5) * 1e6).collect();
+        noise[3] = f64::INFINITY;
+        noise[40] = f64::NAN;
+        for n in [1, 2, 3, 4, 5, 8, 37] {
+            let col = |c: usize| &noise[c * 37..c * 37 + n];
+            let (y0, k) = (col(0), [col(1), col(2), col(3), col(4), col(5)]);
+            let h = 0.37;
+            let want: Vec<u64> = (0..n)
+                .map(|i| {
+                    let s = A61 * k[0][i]
+                        + A62 * k[1][i]
+                        + A63 * k[2][i]
+                        + A64 * k[3][i]
+                        + A65 * k[4][i];
+                    (y0[i] + h * s).to_bits()
+                })
+                .collect();
+            for wide in [Wide::detect(), Wide::Portable] {
+                let mut ys = vec![0.0; n];
+                combine(wide, &mut ys, y0, h, [A61, A62, A63, A64, A65], k);
+                let got: Vec<u64> = ys.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want, "n {n}, {wide:?}");
+            }
+        }
     }
 }
