@@ -12,6 +12,11 @@ use std::ops::Range;
 /// Runs shorter than this on average make the diagonals slower than the other products.
 const MIN_MEAN_RUN: usize = 4;
 
+/// Most non-zeros a row may have: a row's terms are summed together in one pass (the
+/// code is specialised for each count up to this). Wider bands are left to the other
+/// products, which measure faster there (`benches/tangent_product.rs`).
+const MAX_OFFSETS: usize = 8;
+
 /// One run: rows `rows`, each with its non-zeros at `i + offsets[t]`, `t` in row order.
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Run {
@@ -32,7 +37,8 @@ pub struct Diagonals {
 
 impl Diagonals {
     /// The runs of `pattern`, or `None` where they are too short on average to pay
-    /// (fewer than four rows per run: a pattern with no band structure).
+    /// (fewer than four rows per run: a pattern with no band structure) or a row has
+    /// more than eight non-zeros.
     pub fn new(pattern: &Pattern) -> Option<Self> {
         let n = pattern.dim();
         let offsets = |i: usize| -> Vec<isize> {
@@ -60,7 +66,8 @@ impl Diagonals {
                 }
             }
         }
-        if n == 0 || runs.len() * MIN_MEAN_RUN > n {
+        let wide = runs.iter().any(|r| r.offsets.len() > MAX_OFFSETS);
+        if n == 0 || wide || runs.len() * MIN_MEAN_RUN > n {
             return None;
         }
         Some(Self {
@@ -130,12 +137,7 @@ fn columns_body(runs: &[Run], by_diagonal: &[f64], n: usize, q: &[f64], out: &mu
                         q,
                         out,
                     ),)*
-                    _ => {
-                        let starts: Vec<usize> = run.offsets.iter().map(|&d| from(d)).collect();
-                        for (qc, oc) in q.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
-                            run_product_any(&mut oc[run.rows.clone()], diag, qc, &starts);
-                        }
-                    }
+                    m => unreachable!("Diagonals::new admits at most {MAX_OFFSETS} offsets, not {m}"),
                 }
             };
         }
@@ -166,19 +168,6 @@ fn run_columns<const M: usize>(
                 acc += d[t][r] * s[t][r];
             }
             *a = acc;
-        }
-    }
-}
-
-/// [`run_columns`]' sum for any number of offsets, one column: one pass per offset.
-#[inline(always)]
-fn run_product_any(o: &mut [f64], diag: &[f64], q: &[f64], starts: &[usize]) {
-    let len = o.len();
-    o.fill(-0.0);
-    for (t, &from) in starts.iter().enumerate() {
-        let src = &q[from..from + len];
-        for ((a, &v), &b) in o.iter_mut().zip(&diag[t * len..][..len]).zip(src) {
-            *a += v * b;
         }
     }
 }
@@ -229,7 +218,11 @@ mod tests {
 
     #[test]
     fn patterns_without_long_runs_are_refused() {
-        for p in [lorenz96(5), Pattern::dense(8), chain(12)] {
+        let wide_band: Vec<Vec<usize>> = (0..50)
+            .map(|i: usize| (i.saturating_sub(4)..(i + 5).min(50)).collect())
+            .collect();
+        let wide_band = Pattern::from_rows(&wide_band).unwrap();
+        for p in [lorenz96(5), Pattern::dense(8), chain(12), wide_band] {
             assert!(Diagonals::new(&p).is_none(), "{p:?}");
         }
     }
@@ -243,7 +236,14 @@ mod tests {
                 .collect();
             Pattern::from_rows(&rows).unwrap()
         };
-        let patterns = [lorenz96(40), lorenz96(16), band(37, 3, 1), band(100, 1, 1)];
+        let patterns = [
+            lorenz96(40),
+            lorenz96(16),
+            band(37, 3, 1),
+            band(100, 1, 1),
+            band(60, 4, 3),
+            band(9, 0, 0),
+        ];
         for (p_at, p) in patterns.iter().enumerate() {
             let n = p.dim();
             let noise = crate::reference_systems::white_noise(p.nnz() + 9 * n, 11 + p_at as u64);
