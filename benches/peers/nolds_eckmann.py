@@ -1,7 +1,7 @@
 """Peer check: nolds.lyap_e on the Lorenz x fixture (crates/numerics/tests/data/
 lorenz_x_4000.csv, written by nolds_rosenstein.py) with emb_dim = 10, matrix_dim = 4,
 min_nb = 8 (nolds's defaults) and min_tsep = 160. Writes nolds's exponents (per sample,
-tau = 1) next to the fixture, read by crates/numerics/tests/nolds_agreement.rs, and prints
+tau = 1) next to the fixture, read by crates/numerics/tests/suite/nolds_agreement.rs, and prints
 the wall time. Needs `pip install nolds==0.6.2`.
 
     python3 benches/peers/nolds_eckmann.py [FIXTURE_DIR]

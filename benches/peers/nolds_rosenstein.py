@@ -31,7 +31,7 @@ n = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000
 x = lorenz_x(n)
 if len(sys.argv) > 2:
     # Write a test fixture: the series and nolds's value on it
-    # (crates/numerics/tests/data/, read by tests/nolds_agreement.rs).
+    # (crates/numerics/tests/data/, read by tests/suite/nolds_agreement.rs).
     out = sys.argv[2]
     np.savetxt(f"{out}/lorenz_x_{n}.csv", x, fmt="%.17g")
     value = nolds.lyap_r(x, emb_dim=10, lag=10, min_tsep=160, trajectory_len=20, fit="poly")

@@ -212,7 +212,7 @@ fn fuzz_regression_stack_sized_for_the_deepest_equation() {
     sys.rhs(0.0, &[2.0, 3.0], &mut out).unwrap();
     assert_eq!(out, [3.0, 2.0]);
     // The fuzzer's own input, replayed.
-    let crash = include_str!("../../../fuzz/artifacts-kept/expression/crash-6230fb42");
+    let crash = include_str!("../../../../fuzz/artifacts-kept/expression/crash-6230fb42");
     let mut lines = crash.splitn(2, '\n');
     let (fx, fy) = (lines.next().unwrap_or(""), lines.next().unwrap_or("0"));
     if let Ok(sys) = ExprSystem::new(

@@ -1,7 +1,6 @@
 //! Compiled systems against the interpreter, their reference: random expressions (values
 //! and derivatives at random points, to the last bit), hostile arithmetic, parameters as
 //! run-time values, and the exponents of the reference systems.
-#![cfg(feature = "jit")]
 
 use tetherlyap_numerics::expr::{Backend, ExprSystem, SystemKind};
 use tetherlyap_numerics::scalar::Jet;
