@@ -1,5 +1,5 @@
 //! The first flights a new user tries, end to end (issue 9; the physics is tested in
-//! `crates/model/tests/edge_envelope.rs`). What broke:
+//! `crates/model/tests/suite/edge_envelope.rs`). What broke:
 //! 1. `simulate --set wind.steady=[6,6,0]` (docs/cli/simulate.md's example) stopped at lift-off with
 //!    "trajectory escaped";
 //! 3. a constant-tension winch printed thousands of lift-off/touchdown events;

@@ -4,7 +4,7 @@
 //! Jacobian of the closed loop equals central finite differences; integrals windup-free on
 //! the ground.
 
-mod support;
+use crate::support;
 
 use nalgebra::DMatrix;
 use tetherlyap_model::scenario::{Scenario, TetherFile};

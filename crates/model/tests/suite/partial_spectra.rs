@@ -3,7 +3,7 @@
 //! seeded random frame (aligned from lift-off before every later window), while the channel
 //! exponents keep the identity frame.
 
-mod support;
+use crate::support;
 
 use tetherlyap_model::analysis::{Analysis, AnalysisSettings, WindowResult, analyze};
 use tetherlyap_model::scenario::Scenario;

@@ -3,7 +3,7 @@
 //! exponents go to zero with the horizon; Case 1 is analysed per phase, its phases along the
 //! flight window's own path.
 
-mod support;
+use crate::support;
 
 use nalgebra::DMatrix;
 use tetherlyap_model::analysis::{AnalysisSettings, analyze};

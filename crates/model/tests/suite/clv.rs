@@ -3,7 +3,7 @@
 //! (nalgebra's, not ours); along a flight the channel shares are a partition of each vector
 //! and do not depend on the order of the states.
 
-mod support;
+use crate::support;
 
 use nalgebra::DMatrix;
 use tetherlyap_model::analysis::clv::{ClvSettings, flight_clv};

@@ -2,7 +2,7 @@
 //! and angular momentum in E are conserved, and spin about the intermediate principal axis
 //! is unstable while spin about the others is stable (the tennis-racket theorem).
 
-mod support;
+use crate::support;
 
 use tetherlyap_model::frames::{body_to_earth, mul};
 use tetherlyap_model::scenario::{Scenario, TetherFile};

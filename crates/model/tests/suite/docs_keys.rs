@@ -8,7 +8,7 @@ use tetherlyap_model::scenario::ScenarioFile;
 use tetherlyap_model::scenario::commented::{DEFAULTS, KEYS, default_value, key_table_markdown};
 use tetherlyap_model::scenario::preset;
 
-const BEGIN: &str = "<!-- generated: scenario keys (crates/model/tests/docs_keys.rs) -->\n";
+const BEGIN: &str = "<!-- generated: scenario keys (crates/model/tests/suite/docs_keys.rs) -->\n";
 const END: &str = "<!-- end of generated scenario keys -->";
 
 #[test]

@@ -19,8 +19,8 @@
 //! Items 10 (lyap's step) and 11 (phase detection) are tested in the CLI and the
 //! flight-log module.
 
+use crate::support;
 use tetherlyap_model::analysis::{AirborneEnd, AnalysisError, AnalysisSettings, analyze};
-mod support;
 
 use tetherlyap_model::scenario::{DrydenFile, PhaseFile, Scenario, ScenarioFile, TetherFile};
 use tetherlyap_model::simulate::{Event, SimError, simulate};

@@ -1,7 +1,7 @@
 //! Flights of the paper preset: the derived hover holds, Case 1 takes off, climbs to the
 //! equilibrium and lands, and the ground is never passed.
 
-mod support;
+use crate::support;
 
 use tetherlyap_model::scenario::{Scenario, TetherFile};
 use tetherlyap_model::simulate::{Event, SimSettings, simulate};

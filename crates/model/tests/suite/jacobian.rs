@@ -1,7 +1,7 @@
 //! The exact (AD) Jacobian of the full model against central finite differences, for each
 //! tether model, with wind, drag and motor lag.
 
-mod support;
+use crate::support;
 
 use support::Lcg;
 

@@ -4,7 +4,7 @@
 //! The quasi-static tethers once warm-started their Newton solves from the previous call,
 //! which made a call to `outputs()` between two steps move the next step's last bits.
 
-mod support;
+use crate::support;
 
 use support::Lcg;
 
