@@ -1,7 +1,7 @@
 //! `identify inertia` and `identify rotor` end to end, on synthetic bench data whose true
 //! parameters are known.
 
-mod common;
+use crate::common;
 
 use common::{json, run};
 

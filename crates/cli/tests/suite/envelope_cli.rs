@@ -1,7 +1,7 @@
 //! `tetherlyap envelope`: the closed-form circle, the tethered hover against the dense grid,
 //! resuming, shards, threads, Slurm, and bad input.
 
-mod common;
+use crate::common;
 
 use common::{json, ok, refused, scratch};
 use std::collections::BTreeMap;

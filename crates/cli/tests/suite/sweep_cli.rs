@@ -3,7 +3,7 @@
 //! sweep file is refused on resume, the logistic map's Lyapunov diagram, and a job array on
 //! a real Slurm (skipped, with the reason, where none runs; required under `CI=true`).
 
-mod common;
+use crate::common;
 
 use common::{ok, run};
 use std::path::{Path, PathBuf};

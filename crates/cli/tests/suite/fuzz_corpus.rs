@@ -3,7 +3,7 @@
 //! input must end in a result or an error, never a panic (exit code 101). The campaigns
 //! themselves need nightly and run by hand (CONTRIBUTING.md, "Fuzzing").
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

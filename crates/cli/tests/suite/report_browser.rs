@@ -3,7 +3,7 @@
 //! overflow sideways. Skipped, with the reason printed, where Chromium is absent; under
 //! `CI=true` (where `.ci/run` installs Debian's `chromium`) a missing browser fails.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

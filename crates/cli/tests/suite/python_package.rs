@@ -4,7 +4,7 @@
 //! mypy, and its examples run as scripts. Without Python ≥ 3.9 (with venv and pip) or
 //! PyPI the test says so and is skipped, except under CI=true, where it must run.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

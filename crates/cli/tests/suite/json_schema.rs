@@ -1,7 +1,7 @@
 //! Every `--json` output carries `schema_version` (issue 11): field names are an
 //! interface, and readers can tell which layout they hold.
 
-mod common;
+use crate::common;
 
 fn write(name: &str, text: &str) -> String {
     let p = common::scratch("schema").join(name);

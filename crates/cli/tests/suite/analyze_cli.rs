@@ -1,6 +1,6 @@
 //! `analyze` and `delta-gamma` end to end.
 
-mod common;
+use crate::common;
 
 use common::run;
 use serde_json::Value;

@@ -1,6 +1,6 @@
 //! `preset`, `simulate` and `trim` end to end.
 
-mod common;
+use crate::common;
 
 use common::{json as ok_json, run};
 use std::path::PathBuf;

@@ -9,7 +9,7 @@
 //! 10. `lyap --dt` reported a step it did not take;
 //! 11. `--detect-phases` found a landing in a flight that never lands.
 
-mod common;
+use crate::common;
 
 use common::{json, run};
 

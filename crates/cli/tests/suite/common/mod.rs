@@ -1,6 +1,8 @@
 //! What every CLI test needs: run the binary (from the workspace root, so that relative
 //! paths such as `examples/lorenz.toml` resolve), read its JSON, and a scratch folder.
-#![allow(dead_code)] // each test binary uses its own subset
+#![allow(dead_code)]
+
+pub mod ulog_writer;
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@
 //! - class 6: NaN and inf cells passed silently (λ with std NaN, C_T = NaN, a Theiler window
 //!   moved from 4 to 500 samples), and CSV line numbers skipped blank lines.
 
-mod common;
+use crate::common;
 
 use common::run;
 
@@ -189,8 +189,7 @@ fn work_and_memory_are_checked_before_the_work() {
     assert!(err.contains("output table"), "{err}");
 }
 
-#[path = "common/ulog_writer.rs"]
-mod ulog_writer;
+use crate::common::ulog_writer;
 
 fn raw(kind: u8, payload: &[u8]) -> Vec<u8> {
     let mut r = (payload.len() as u16).to_le_bytes().to_vec();

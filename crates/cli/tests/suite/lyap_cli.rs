@@ -1,7 +1,7 @@
 //! The `lyap` command end to end: TOML systems give the built-ins' numbers, every kind of
 //! bad input gets its specific error (and never a panic), and the files it promises exist.
 
-mod common;
+use crate::common;
 
 use common::run;
 use serde_json::Value;

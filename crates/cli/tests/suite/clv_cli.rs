@@ -2,7 +2,7 @@
 //! vector is the flow direction in it, the JSON carries the record, and bad settings are
 //! refused by name.
 
-mod common;
+use crate::common;
 
 use common::run;
 

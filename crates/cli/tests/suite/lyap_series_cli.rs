@@ -1,7 +1,7 @@
 //! `lyap-series` end to end on the logistic map (λ = ln 2 per iteration), with the sampling
 //! from a time column and from --dt, and its errors.
 
-mod common;
+use crate::common;
 
 use common::run;
 use serde_json::Value;

@@ -1,7 +1,7 @@
 //! `flightlog` on a synthetic log written by `simulate` (Dryden turbulence): per phase and
 //! channel an exponent (or the reason there is none) and the standard deviation.
 
-mod common;
+use crate::common;
 
 use common::run;
 use serde_json::Value;
@@ -82,8 +82,7 @@ fn phases_and_channels_from_a_simulated_log() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[path = "common/ulog_writer.rs"]
-mod ulog_writer;
+use crate::common::ulog_writer;
 
 /// A 60 s ULog: climb to 30 m over 5–15 s, hover, descend over 40–50 s; north drifts as
 /// 0.5 sin(0.3 t), heading (clockwise from north) 0.2 t.
