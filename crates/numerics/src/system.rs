@@ -4,6 +4,7 @@
 //! in `f64` for the trajectory and in dual numbers for the exact Jacobian.
 
 use crate::error::RhsError;
+use crate::integrate::{Rk4Kernel, Stages};
 use crate::scalar::Scalar;
 use crate::sparse::Sparsity;
 
@@ -21,6 +22,13 @@ pub trait Flow {
     /// matrix as a band. Every non-zero must be in the pattern: the stepper checks this
     /// at its first state, and a system's tests should check it at many.
     fn sparsity(&self) -> Option<Sparsity> {
+        None
+    }
+    /// Native code for a span of RK4 steps of the state with a full frame of tangent
+    /// vectors (compiled equation systems have it); `None` (the default): the fixed-size
+    /// path calls [`Flow::rhs`] at every stage.
+    fn rk4_kernel(&self, stages: Stages) -> Option<Rk4Kernel<'_>> {
+        let _ = stages;
         None
     }
 }

@@ -133,6 +133,27 @@ impl Code {
         }
     }
 
+    /// The compiled RK4 kernel with `stages` (`None` when interpreted or it cannot be
+    /// compiled).
+    pub(crate) fn rk4_kernel(
+        &self,
+        stages: crate::integrate::Stages,
+    ) -> Option<crate::integrate::Rk4Kernel<'_>> {
+        match self {
+            #[cfg(feature = "jit")]
+            Code::Compiled { code, slots } if slots.len() == code.slot_count() => {
+                let entry = code.kernel(stages)?;
+                // SAFETY: the kernel was compiled for this code's graph: its variables and
+                // slots, whose values `slots` holds; it lives as long as `code`.
+                Some(unsafe { crate::integrate::Rk4Kernel::new(entry, slots, code.vars()) })
+            }
+            _ => {
+                let _ = stages;
+                None
+            }
+        }
+    }
+
     /// Evaluates into `out` by compiled code; `false` where there is none for `T`.
     #[inline(always)]
     pub(crate) fn eval<T: Scalar>(&self, t: f64, x: &[T], out: &mut [T]) -> bool {

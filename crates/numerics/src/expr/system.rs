@@ -6,6 +6,7 @@ use super::backend::{Backend, Code};
 use super::parse::{Scope, parse};
 use super::program::Program;
 use crate::error::RhsError;
+use crate::integrate::{Rk4Kernel, Stages};
 use crate::scalar::Scalar;
 use crate::sparse::{Pattern, Sparsity};
 use crate::system::{Flow, Map};
@@ -243,6 +244,10 @@ impl Flow for ExprSystem {
         Pattern::from_rows(&self.reads())
             .ok()
             .map(Sparsity::natural)
+    }
+    /// The compiled kernel, for a compiled system.
+    fn rk4_kernel(&self, stages: Stages) -> Option<Rk4Kernel<'_>> {
+        self.code.rk4_kernel(stages)
     }
 }
 

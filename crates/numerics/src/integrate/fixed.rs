@@ -3,7 +3,7 @@
 //! loops, the dual pass and the frame product have compile-time bounds and touch no heap.
 
 use super::augmented::workspace;
-use super::{Augmented, Rk4Span, Tangents};
+use super::{Augmented, KernelSpan, Rk4Kernel, Rk4Span, Stages, Tangents};
 use crate::error::{NumericalError, RhsError, check_state, system_failure};
 use crate::jacobian::{JacobianWorkspace, Lane};
 use crate::scalar::Jet;
@@ -173,11 +173,18 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
     /// RK4 on stack points; `y` holds the last completed step, also when a step fails.
     fn rk4(&self, run: &Rk4Span, y: &mut [f64], trace: &mut f64) -> Result<(), NumericalError> {
         let mut p = Point::<N>::load(y);
+        let kernel = |stages| self.sys.rk4_kernel(stages).filter(|k| k.dim() == N);
         let out = match (self.jacobian, run.steps) {
             // Two steps or more: the Jacobian at the step points only, for Simpson's rule.
-            (true, 2..) => self.rk4_loop::<STEP_POINTS>(run, &mut p, trace),
+            (true, 2..) => match kernel(Stages::StepPoints) {
+                Some(k) => self.rk4_compiled(&k, true, run, &mut p, trace),
+                None => self.rk4_loop::<STEP_POINTS>(run, &mut p, trace),
+            },
             (true, _) => self.rk4_loop::<EVERY_STAGE>(run, &mut p, trace),
-            (false, _) => self.rk4_loop::<DIRECTIONAL>(run, &mut p, trace),
+            (false, _) => match kernel(Stages::Directional) {
+                Some(k) => self.rk4_compiled(&k, false, run, &mut p, trace),
+                None => self.rk4_loop::<DIRECTIONAL>(run, &mut p, trace),
+            },
         };
         p.store(y);
         out
@@ -247,6 +254,67 @@ impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
                 .trace_at(run.t_end, &p.x)
                 .map_err(|e| system_failure(run.t_end, &p.x, e))?;
             *trace += h * (weighted + simpson_weight(m, m) * last);
+        }
+        Ok(())
+    }
+}
+
+impl<S: Flow + ?Sized, const N: usize> FixedTangent<'_, S, N> {
+    /// [`Self::rk4_loop`] (with [`STEP_POINTS`] if `jacobian`, else [`DIRECTIONAL`]) by the
+    /// system's compiled kernel, in chunks of steps whose traces are weighted here in the
+    /// loop's order: the same results to the last bit.
+    fn rk4_compiled(
+        &self,
+        kernel: &Rk4Kernel<'_>,
+        jacobian: bool,
+        run: &Rk4Span,
+        p: &mut Point<N>,
+        trace: &mut f64,
+    ) -> Result<(), NumericalError> {
+        const CHUNK: u64 = 64;
+        let mut traces = [0.0; CHUNK as usize];
+        let mut weighted = 0.0;
+        let mut i = 0;
+        while i < run.steps {
+            let span = KernelSpan {
+                t0: run.t0,
+                h: run.h,
+                bound: run.escape.min(f64::MAX),
+                from: i,
+                to: run.steps.min(i + CHUNK),
+            };
+            let q = p.q.as_flattened_mut();
+            let Some(done) = kernel.steps(&span, &mut p.x, q, &mut traces) else {
+                // Lengths that do not fit, the same at every call: so at the first, with
+                // nothing run, and the loop takes the whole span.
+                return match jacobian {
+                    true => self.rk4_loop::<STEP_POINTS>(run, p, trace),
+                    false => self.rk4_loop::<DIRECTIONAL>(run, p, trace),
+                };
+            };
+            let taken = if done < span.to { done + 1 } else { done };
+            if jacobian {
+                for s in i..taken {
+                    weighted += simpson_weight(s, run.steps) * traces[(s - i) as usize];
+                }
+            }
+            if done < span.to {
+                // The kernel's test is `check_state`'s: this reports its failure.
+                let tn = if done + 1 == run.steps {
+                    run.t_end
+                } else {
+                    run.t0 + done as f64 * run.h + run.h
+                };
+                check_state(tn, &p.x, run.escape)?;
+            }
+            i = taken;
+        }
+        if jacobian {
+            let m = run.steps;
+            let last = self
+                .trace_at(run.t_end, &p.x)
+                .map_err(|e| system_failure(run.t_end, &p.x, e))?;
+            *trace += run.h * (weighted + simpson_weight(m, m) * last);
         }
         Ok(())
     }

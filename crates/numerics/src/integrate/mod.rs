@@ -8,6 +8,7 @@
 mod augmented;
 mod dopri5;
 mod fixed;
+mod kernel;
 mod newton_matrix;
 mod rk4;
 mod sdirk2;
@@ -17,6 +18,8 @@ pub use augmented::{Augmented, Pair, StateOnly, Tangents, WithTangent};
 pub use dopri5::Dopri5;
 pub(crate) use fixed::with_fixed_dims;
 pub use fixed::{FIXED_DIMS, FixedTangent};
+pub(crate) use kernel::{KernelEntry, KernelSpan};
+pub use kernel::{Rk4Kernel, Stages};
 pub use rk4::{Rk4, Rk4Span, step_within, steps_within};
 pub use sdirk2::Sdirk2;
 

@@ -9,24 +9,24 @@ use tetherlyap_numerics::system_file;
 use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig};
 
 /// SplitMix64: a small, seeded generator (no dependency).
-struct Rng(u64);
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
-    fn below(&mut self, n: u64) -> u64 {
+    pub(crate) fn below(&mut self, n: u64) -> u64 {
         self.next() % n
     }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
     /// A test value: mostly moderate, sometimes 0, ±1, huge or tiny.
-    fn value(&mut self) -> f64 {
+    pub(crate) fn value(&mut self) -> f64 {
         match self.below(12) {
             0 => 0.0,
             1 => 1.0,
@@ -46,7 +46,7 @@ const F2: [&str; 4] = ["atan2", "min", "max", "pow"];
 const LEAVES: [&str; 7] = ["x", "y", "z", "k", "t", "pi", "2.5"];
 
 /// A random expression over `x y z`, the parameter `k` and the time, `depth` levels deep.
-fn expression(r: &mut Rng, depth: u32) -> String {
+pub(crate) fn expression(r: &mut Rng, depth: u32) -> String {
     if depth == 0 || r.below(5) == 0 {
         return match r.below(9) {
             7 => format!("{}", r.uniform(-4.0, 4.0)),
@@ -77,7 +77,7 @@ fn expression(r: &mut Rng, depth: u32) -> String {
     }
 }
 
-fn system(rhs: &[String; 3], k: f64, backend: Backend) -> Option<ExprSystem> {
+pub(crate) fn system(rhs: &[String; 3], k: f64, backend: Backend) -> Option<ExprSystem> {
     let eqs: Vec<(&str, &str)> = ["x", "y", "z"]
         .iter()
         .zip(rhs)

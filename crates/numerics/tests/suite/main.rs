@@ -12,6 +12,8 @@ mod jacobian_vs_finite_differences;
 mod nolds_agreement;
 mod partial_spectra;
 mod reference_spectra;
+#[cfg(feature = "jit")]
+mod rk4_kernel;
 mod sparse_tangents;
 mod system_file;
 mod time_series;

@@ -119,7 +119,11 @@ impl Jit {
     pub(crate) fn new() -> Result<Self, String> {
         use cranelift_codegen::settings::{self, Configurable};
         let mut flags = settings::builder();
-        for (k, v) in [("opt_level", "speed"), ("enable_verifier", "false")] {
+        // No mid-end optimisation: the graph arrives with its common sub-expressions shared
+        // and its constants folded, and the e-graph's hoisting of loop invariants into
+        // a step kernel's preheader made its values spill (Lorenz's kernel ran 1.3× slower
+        // with it; the lane functions are no faster).
+        for (k, v) in [("opt_level", "none"), ("enable_verifier", "false")] {
             flags.set(k, v).map_err(|e| e.to_string())?;
         }
         let isa = cranelift_native::builder()
@@ -152,19 +156,31 @@ impl Jit {
     }
 
     fn signature(&self) -> Signature {
-        let ptr = self.module.target_config().pointer_type();
-        let mut sig = self.module.make_signature();
-        sig.params.push(AbiParam::new(types::F64));
-        for _ in 0..3 {
-            sig.params.push(AbiParam::new(ptr));
-        }
-        sig
+        self.signature_of(1, 3, false)
     }
 
     /// Compiles the graph's values (`lanes = None`) or its values with `L` derivative
     /// lanes, and returns the entry point.
     pub(crate) fn compile(&mut self, g: &Graph, lanes: Option<usize>) -> Result<*const u8, String> {
         let sig = self.signature();
+        self.define(sig, |mut e, p| {
+            (e.t, e.x, e.out, e.k) = (p[0], p[1], p[2], p[3]);
+            match lanes {
+                None => e.values(g),
+                Some(l) => e.lanes(g, l),
+            }
+            e.b.ins().return_(&[]);
+            e.b
+        })
+    }
+
+    /// Defines a function of signature `sig` whose body `body` emits from the entry block
+    /// (given the function's parameters) and returns the builder, and finalises it.
+    pub(super) fn define(
+        &mut self,
+        sig: Signature,
+        body: impl for<'b> FnOnce(Emit<'b>, &[Value]) -> FunctionBuilder<'b>,
+    ) -> Result<*const u8, String> {
         self.count += 1;
         let name = format!("f{}", self.count);
         let id = self
@@ -184,21 +200,20 @@ impl Jit {
             for (&name, &fid) in &self.imports {
                 refs.insert(name, self.module.declare_func_in_func(fid, b.func));
             }
-            let mut e = Emit {
+            let zero = b.ins().iconst(types::I64, 0);
+            let e = Emit {
                 b,
                 refs,
                 t: p[0],
-                x: p[1],
-                out: p[2],
-                k: p[3],
+                x: zero,
+                out: zero,
+                k: zero,
+                slots: None,
+                wide: false,
             };
-            match lanes {
-                None => e.values(g),
-                Some(l) => e.lanes(g, l),
-            }
-            e.b.ins().return_(&[]);
-            e.b.seal_all_blocks();
-            e.b.finalize(self.module.target_config());
+            let mut b = body(e, &p);
+            b.seal_all_blocks();
+            b.finalize(self.module.target_config());
         }
         self.module
             .define_function(id, &mut ctx)
@@ -209,30 +224,56 @@ impl Jit {
             .map_err(|e| e.to_string())?;
         Ok(self.module.get_finalized_function(id))
     }
+
+    /// A signature of `floats` doubles then `ints` pointer-sized integers, returning an
+    /// `i64` if `ret`.
+    pub(super) fn signature_of(&self, floats: usize, ints: usize, ret: bool) -> Signature {
+        let ptr = self.module.target_config().pointer_type();
+        let mut sig = self.module.make_signature();
+        sig.params
+            .extend((0..floats).map(|_| AbiParam::new(types::F64)));
+        sig.params.extend((0..ints).map(|_| AbiParam::new(ptr)));
+        if ret {
+            sig.returns.push(AbiParam::new(types::I64));
+        }
+        sig
+    }
 }
 
-struct Emit<'a> {
-    b: FunctionBuilder<'a>,
+/// The emitter of one function: its builder and the values the graph's leaves read.
+pub(super) struct Emit<'a> {
+    pub(super) b: FunctionBuilder<'a>,
     refs: HashMap<&'static str, FuncRef>,
-    t: Value,
+    /// The time.
+    pub(super) t: Value,
+    /// The state's address (the value and lane functions).
     x: Value,
+    /// The output's address (the value and lane functions).
     out: Value,
-    k: Value,
+    /// The slots' address.
+    pub(super) k: Value,
+    /// The slots' values, loaded once before a loop (the step kernels); `None`: loaded
+    /// where a graph reads them.
+    pub(super) slots: Option<Vec<Value>>,
+    /// Lanes in pairs (`F64X2` values, the last one's second lane padding for an odd
+    /// count) rather than one `f64` each.
+    pub(super) wide: bool,
 }
 
-/// A node in the lane function: its value and its lanes (`None`: all zero).
+/// A node in the lane function: its value and its lanes (`None`: all zero), one value a
+/// lane or, [`Emit::wide`], one a pair of lanes.
 #[derive(Clone)]
-struct Dual {
-    v: Value,
-    d: Option<Vec<Value>>,
+pub(super) struct Dual {
+    pub(super) v: Value,
+    pub(super) d: Option<Vec<Value>>,
 }
 
 impl Emit<'_> {
-    fn c(&mut self, v: f64) -> Value {
+    pub(super) fn c(&mut self, v: f64) -> Value {
         self.b.ins().f64const(v)
     }
 
-    fn load(&mut self, base: Value, index: usize) -> Value {
+    pub(super) fn load(&mut self, base: Value, index: usize) -> Value {
         self.b.ins().load(
             types::F64,
             MemFlagsData::trusted(),
@@ -275,13 +316,13 @@ impl Emit<'_> {
         }
     }
 
-    fn add(&mut self, a: Value, b: Value) -> Value {
+    pub(super) fn add(&mut self, a: Value, b: Value) -> Value {
         self.b.ins().fadd(a, b)
     }
-    fn sub(&mut self, a: Value, b: Value) -> Value {
+    pub(super) fn sub(&mut self, a: Value, b: Value) -> Value {
         self.b.ins().fsub(a, b)
     }
-    fn mul(&mut self, a: Value, b: Value) -> Value {
+    pub(super) fn mul(&mut self, a: Value, b: Value) -> Value {
         self.b.ins().fmul(a, b)
     }
     fn div(&mut self, a: Value, b: Value) -> Value {
@@ -337,10 +378,7 @@ impl Emit<'_> {
             let at = |i: Id| v[i as usize];
             let r = match *node {
                 G::Const(bits) => self.c(f64::from_bits(bits)),
-                G::Slot(s) => {
-                    let k = self.k;
-                    self.load(k, s as usize)
-                }
+                G::Slot(s) => self.slot(s as usize),
                 G::Var(i) => {
                     let x = self.x;
                     self.load(x, i as usize)
@@ -375,15 +413,84 @@ impl Emit<'_> {
         self.store_run(&outputs, 0);
     }
 
+    /// Slot `s`'s value: loaded before, or loaded here.
+    fn slot(&mut self, s: usize) -> Value {
+        match &self.slots {
+            Some(v) => v[s],
+            None => {
+                let k = self.k;
+                self.load(k, s)
+            }
+        }
+    }
+
     /// Every lane of `d` times `s`, as `Jet::chain`.
     fn chain(&mut self, d: &Option<Vec<Value>>, s: Value) -> Option<Vec<Value>> {
         d.as_ref()
-            .map(|d| d.iter().map(|&x| self.mul(x, s)).collect())
+            .map(|d| d.iter().map(|&x| self.lmul(x, s)).collect())
+    }
+
+    /// The number of lane values for `l` lanes (pairs when [`Self::wide`]).
+    pub(super) fn count(&self, l: usize) -> usize {
+        if self.wide { l.div_ceil(2) } else { l }
+    }
+
+    /// A scalar where a lane value is expected: itself, or both lanes of a pair.
+    pub(super) fn splat(&mut self, s: Value) -> Value {
+        if self.wide {
+            self.b.ins().splat(types::F64X2, s)
+        } else {
+            s
+        }
+    }
+
+    /// A lane value times a scalar.
+    pub(super) fn lmul(&mut self, x: Value, s: Value) -> Value {
+        let s = self.splat(s);
+        self.mul(x, s)
+    }
+
+    /// A lane value over a scalar.
+    fn ldiv(&mut self, x: Value, s: Value) -> Value {
+        let s = self.splat(s);
+        self.div(x, s)
+    }
+
+    /// A lane value of zeros.
+    pub(super) fn lzero(&mut self) -> Value {
+        let z = self.c(0.0);
+        self.splat(z)
     }
 
     /// The lane function: `Jet<L>` arithmetic as `Program::eval::<Jet<L>>`, lanes known
     /// to be zero (constants, the time) left out.
     fn lanes(&mut self, g: &Graph, l: usize) {
+        let x = self.x;
+        let vars: Vec<Dual> = (0..g.vars)
+            .map(|i| {
+                let base = (l + 1) * i;
+                Dual {
+                    v: self.load(x, base),
+                    d: Some((0..l).map(|j| self.load(x, base + 1 + j)).collect()),
+                }
+            })
+            .collect();
+        let outputs = self.duals(g, l, &vars);
+        // Each dual number as `Jet<L>` is read: its value, then its lanes as an array.
+        let zero = self.c(0.0);
+        for (i, n) in outputs.iter().enumerate() {
+            let lanes: Vec<Value> = (0..l)
+                .map(|j| n.d.as_ref().map_or(zero, |d| d[j]))
+                .collect();
+            let v = n.v;
+            self.store_run(&[v], (l + 1) * i);
+            self.store_run(&lanes, (l + 1) * i + 1);
+        }
+    }
+
+    /// The graph's outputs over the dual numbers `vars` (one per variable, `l` lanes
+    /// each) at the time `self.t`.
+    pub(super) fn duals(&mut self, g: &Graph, l: usize, vars: &[Dual]) -> Vec<Dual> {
         let mut nodes: Vec<Dual> = Vec::with_capacity(g.nodes.len());
         for node in &g.nodes {
             let r = match *node {
@@ -391,21 +498,12 @@ impl Emit<'_> {
                     v: self.c(f64::from_bits(bits)),
                     d: None,
                 },
-                G::Slot(s) => {
-                    let k = self.k;
-                    Dual {
-                        v: self.load(k, s as usize),
-                        d: None,
-                    }
-                }
+                G::Slot(s) => Dual {
+                    v: self.slot(s as usize),
+                    d: None,
+                },
                 G::Time => Dual { v: self.t, d: None },
-                G::Var(i) => {
-                    let (x, base) = (self.x, (l + 1) * i as usize);
-                    Dual {
-                        v: self.load(x, base),
-                        d: Some((0..l).map(|j| self.load(x, base + 1 + j)).collect()),
-                    }
-                }
+                G::Var(i) => vars[i as usize].clone(),
                 G::Neg(a) => {
                     let a = nodes[a as usize].clone();
                     Dual {
@@ -474,17 +572,10 @@ impl Emit<'_> {
             };
             nodes.push(r);
         }
-        // Each dual number as `Jet<L>` is read: its value, then its lanes as an array.
-        let zero = self.c(0.0);
-        for (i, &o) in g.outputs.iter().enumerate() {
-            let n = &nodes[o as usize];
-            let lanes: Vec<Value> = (0..l)
-                .map(|j| n.d.as_ref().map_or(zero, |d| d[j]))
-                .collect();
-            let v = n.v;
-            self.store_run(&[v], (l + 1) * i);
-            self.store_run(&lanes, (l + 1) * i + 1);
-        }
+        g.outputs
+            .iter()
+            .map(|&o| nodes[o as usize].clone())
+            .collect()
     }
 
     /// A function of one argument on a dual number, as `Jet`'s `Scalar` methods.
@@ -598,7 +689,7 @@ impl Emit<'_> {
             return None;
         }
         Some(
-            (0..l)
+            (0..self.count(l))
                 .map(|j| {
                     let x = a.d.as_ref().map(|d| d[j]);
                     let y = b.d.as_ref().map(|d| d[j]);
@@ -635,12 +726,12 @@ impl Emit<'_> {
                 let (av, bv) = (a.v, b.v);
                 let d = self.lanes_of(&a, &b, l, |e, x, y| match (x, y) {
                     (Some(x), Some(y)) => {
-                        let p = e.mul(x, bv);
-                        let q = e.mul(y, av);
+                        let p = e.lmul(x, bv);
+                        let q = e.lmul(y, av);
                         e.add(p, q)
                     }
-                    (Some(x), None) => e.mul(x, bv),
-                    (None, Some(y)) => e.mul(y, av),
+                    (Some(x), None) => e.lmul(x, bv),
+                    (None, Some(y)) => e.lmul(y, av),
                     _ => unreachable!(),
                 });
                 Dual { v, d }
@@ -651,15 +742,15 @@ impl Emit<'_> {
                 let q = self.mul(a.v, inv);
                 let d = self.lanes_of(&a, &b, l, |e, x, y| match (x, y) {
                     (Some(x), Some(y)) => {
-                        let p = e.mul(q, y);
+                        let p = e.lmul(y, q);
                         let r = e.sub(x, p);
-                        e.mul(r, inv)
+                        e.lmul(r, inv)
                     }
-                    (Some(x), None) => e.mul(x, inv),
+                    (Some(x), None) => e.lmul(x, inv),
                     (None, Some(y)) => {
-                        let p = e.mul(q, y);
+                        let p = e.lmul(y, q);
                         let r = e.b.ins().fneg(p);
-                        e.mul(r, inv)
+                        e.lmul(r, inv)
                     }
                     _ => unreachable!(),
                 });
@@ -683,12 +774,12 @@ impl Emit<'_> {
                 });
                 let d = self.lanes_of(&a, &b, l, |e, x, y| match (x, y) {
                     (Some(x), Some(y)) => {
-                        let p = e.mul(dx.unwrap(), x);
-                        let q = e.mul(dp.unwrap(), y);
+                        let p = e.lmul(x, dx.unwrap());
+                        let q = e.lmul(y, dp.unwrap());
                         e.add(p, q)
                     }
-                    (Some(x), None) => e.mul(dx.unwrap(), x),
-                    (None, Some(y)) => e.mul(dp.unwrap(), y),
+                    (Some(x), None) => e.lmul(x, dx.unwrap()),
+                    (None, Some(y)) => e.lmul(y, dp.unwrap()),
                     _ => unreachable!(),
                 });
                 Dual { v, d }
@@ -702,25 +793,25 @@ impl Emit<'_> {
                 let d = self.lanes_of(&a, &b, l, |e, x, y| {
                     let num = match (x, y) {
                         (Some(x), Some(y)) => {
-                            let p = e.mul(bv, x);
-                            let q = e.mul(av, y);
+                            let p = e.lmul(x, bv);
+                            let q = e.lmul(y, av);
                             e.sub(p, q)
                         }
-                        (Some(x), None) => e.mul(bv, x),
+                        (Some(x), None) => e.lmul(x, bv),
                         (None, Some(y)) => {
-                            let q = e.mul(av, y);
+                            let q = e.lmul(y, av);
                             e.b.ins().fneg(q)
                         }
                         _ => unreachable!(),
                     };
-                    e.div(num, r2)
+                    e.ldiv(num, r2)
                 });
                 Dual { v, d }
             }
             Fn2::Min | Fn2::Max => {
                 let c = self.pick(f, a.v, b.v);
                 let v = self.b.ins().select(c, a.v, b.v);
-                let zero = self.c(0.0);
+                let zero = self.lzero();
                 let d = self.lanes_of(&a, &b, l, |e, x, y| {
                     e.b.ins().select(c, x.unwrap_or(zero), y.unwrap_or(zero))
                 });

@@ -6,9 +6,11 @@
 
 mod emit;
 mod graph;
+mod kernel;
 
 pub(crate) use graph::Graph;
 
+use crate::integrate::{KernelEntry, Stages};
 use crate::scalar::{Jet, Scalar};
 use std::any::TypeId;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -41,6 +43,8 @@ pub struct Compiled {
     graph: Graph,
     value: Entry,
     lanes: [OnceLock<Option<Entry>>; MAX_LANES + 1],
+    /// The RK4 kernels, by [`Stages`] (step points, directional).
+    kernels: [OnceLock<Option<KernelEntry>>; 2],
     seconds: Mutex<f64>,
 }
 
@@ -72,6 +76,7 @@ impl Compiled {
             graph,
             value,
             lanes: std::array::from_fn(|_| OnceLock::new()),
+            kernels: [OnceLock::new(), OnceLock::new()],
             seconds: Mutex::new(start.elapsed().as_secs_f64()),
         };
         for &l in eager {
@@ -93,6 +98,32 @@ impl Compiled {
             // SAFETY: the function was generated with `Entry`'s signature.
             Some(unsafe { std::mem::transmute::<*const u8, Entry>(ptr) })
         })
+    }
+
+    /// The RK4 kernel with `stages`, compiled on first use (`None` if it cannot be).
+    pub(crate) fn kernel(&self, stages: Stages) -> Option<KernelEntry> {
+        let i = usize::from(stages == Stages::Directional);
+        *self.kernels[i].get_or_init(|| {
+            let start = Instant::now();
+            let mut guard = self.jit.lock().ok()?;
+            let Module(jit) = guard.as_mut()?;
+            let ptr = kernel::compile(jit, &self.graph, stages).ok()?;
+            if let Ok(mut s) = self.seconds.lock() {
+                *s += start.elapsed().as_secs_f64();
+            }
+            // SAFETY: the function was generated with `KernelEntry`'s signature.
+            Some(unsafe { std::mem::transmute::<*const u8, KernelEntry>(ptr) })
+        })
+    }
+
+    /// The number of slots the code reads.
+    pub(crate) fn slot_count(&self) -> usize {
+        self.graph.slots.len()
+    }
+
+    /// The number of state variables.
+    pub(crate) fn vars(&self) -> usize {
+        self.graph.vars
     }
 
     /// Wall time spent compiling so far (seconds).
