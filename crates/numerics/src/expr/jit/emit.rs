@@ -115,15 +115,18 @@ pub(crate) struct Jit {
 }
 
 impl Jit {
-    /// The module for the host machine, or why there is none.
-    pub(crate) fn new() -> Result<Self, String> {
+    /// The module for the host machine, or why there is none; `optimise` runs Cranelift's
+    /// mid-end (its e-graph).
+    ///
+    /// The value and lane functions are optimised (Lorenz-96's run about 9 % faster). The
+    /// step kernels are not: the graph arrives with its common sub-expressions shared and
+    /// its constants folded, and the e-graph's hoisting of loop invariants out of the step
+    /// loop made the kernel's values spill (Lorenz's run 1.3× slower with it).
+    pub(crate) fn new(optimise: bool) -> Result<Self, String> {
         use cranelift_codegen::settings::{self, Configurable};
         let mut flags = settings::builder();
-        // No mid-end optimisation: the graph arrives with its common sub-expressions shared
-        // and its constants folded, and the e-graph's hoisting of loop invariants into
-        // a step kernel's preheader made its values spill (Lorenz's kernel ran 1.3× slower
-        // with it; the lane functions are no faster).
-        for (k, v) in [("opt_level", "none"), ("enable_verifier", "false")] {
+        let level = if optimise { "speed" } else { "none" };
+        for (k, v) in [("opt_level", level), ("enable_verifier", "false")] {
             flags.set(k, v).map_err(|e| e.to_string())?;
         }
         let isa = cranelift_native::builder()

@@ -40,6 +40,8 @@ unsafe impl Send for Module {}
 /// A system's compiled functions.
 pub struct Compiled {
     jit: Mutex<Option<Module>>,
+    /// The kernels' module (compiled without the mid-end), made on first use.
+    kernel_jit: Mutex<Option<Module>>,
     graph: Graph,
     value: Entry,
     lanes: [OnceLock<Option<Entry>>; MAX_LANES + 1],
@@ -56,9 +58,11 @@ impl std::fmt::Debug for Compiled {
 
 impl Drop for Compiled {
     fn drop(&mut self) {
-        if let Some(Module(jit)) = self.jit.get_mut().ok().and_then(Option::take) {
-            // SAFETY: the entry points die with `self`: nothing calls them any more.
-            unsafe { jit.module.free_memory() };
+        for m in [&mut self.jit, &mut self.kernel_jit] {
+            if let Some(Module(jit)) = m.get_mut().ok().and_then(Option::take) {
+                // SAFETY: the entry points die with `self`: nothing calls them any more.
+                unsafe { jit.module.free_memory() };
+            }
         }
     }
 }
@@ -67,12 +71,13 @@ impl Compiled {
     /// Compiles `graph`'s values and its lanes for each count in `eager`.
     fn new(graph: Graph, eager: &[usize]) -> Result<Self, String> {
         let start = Instant::now();
-        let mut jit = emit::Jit::new()?;
+        let mut jit = emit::Jit::new(true)?;
         let ptr = jit.compile(&graph, None)?;
         // SAFETY: the function was generated with `Entry`'s signature.
         let value: Entry = unsafe { std::mem::transmute(ptr) };
         let c = Self {
             jit: Mutex::new(Some(Module(jit))),
+            kernel_jit: Mutex::new(None),
             graph,
             value,
             lanes: std::array::from_fn(|_| OnceLock::new()),
@@ -105,7 +110,10 @@ impl Compiled {
         let i = usize::from(stages == Stages::Directional);
         *self.kernels[i].get_or_init(|| {
             let start = Instant::now();
-            let mut guard = self.jit.lock().ok()?;
+            let mut guard = self.kernel_jit.lock().ok()?;
+            if guard.is_none() {
+                *guard = Some(Module(emit::Jit::new(false).ok()?));
+            }
             let Module(jit) = guard.as_mut()?;
             let ptr = kernel::compile(jit, &self.graph, stages).ok()?;
             if let Ok(mut s) = self.seconds.lock() {
