@@ -9,6 +9,7 @@ use pythonize::pythonize;
 use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
 use tetherlyap_flightlog::ulog::{self, UlogError};
 use tetherlyap_flightlog::{CHANNELS, FlightLog, detect_phases, phase_stability};
+use tetherlyap_flightlog::{LogFormat, dataflash};
 use tetherlyap_numerics::Phase;
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
@@ -37,6 +38,12 @@ fn log_dict<'py>(py: Python<'py>, log: &FlightLog) -> PyResult<Bound<'py, PyDict
 /// Reads a PX4 ULog file onto an even grid: `t` and the six channels as numpy arrays,
 /// with what was damaged, skipped or dropped. A damaged file is refused (a `LogError`
 /// with the byte `offset`) unless `allow_truncated`.
+/// What the file at `path` holds by its content: `ulog`, `dataflash` or `csv`.
+#[pyfunction]
+pub fn log_format(path: std::path::PathBuf) -> &'static str {
+    LogFormat::detect(&path).as_str()
+}
+
 #[pyfunction]
 #[pyo3(signature = (path, dt = None, max_gap = None, allow_truncated = false))]
 pub fn read_ulog<'py>(
@@ -60,7 +67,10 @@ pub fn read_ulog<'py>(
             }
         }
         let f = py
-            .detach(|| ulog::read(&path))
+            .detach(|| match LogFormat::detect(&path) {
+                LogFormat::Dataflash => dataflash::read_flight(&path).map(|d| d.samples),
+                _ => ulog::read(&path),
+            })
             .map_err(|e| ulog_error(py, &e))?;
         if !allow_truncated {
             if let Some(d) = f.skipped.first() {

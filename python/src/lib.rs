@@ -31,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::trim, m)?)?;
     m.add_function(wrap_pyfunction!(flight::read_ulog, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::log_format, m)?)?;
     m.add_function(wrap_pyfunction!(flight::log_from_columns, m)?)?;
     m.add_function(wrap_pyfunction!(flight::read_csv_columns, m)?)?;
     // Names defined once, in the core.

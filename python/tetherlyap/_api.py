@@ -710,8 +710,8 @@ def read_flight_log(
     columns: Sequence[str] = _CHANNELS,
     drop_non_finite: bool = False,
 ) -> FlightLog:
-    """A flight log on an even grid: a PX4 ULog file (``.ulg``; position in east-north-up,
-    attitude as Z-Y-X Euler angles) or a CSV file with a header (``time_column`` and the six
+    """A flight log on an even grid: a PX4 ULog file or an ArduPilot DataFlash log (told by
+    their content; position in east-north-up, attitude as Z-Y-X Euler angles) or a CSV file with a header (``time_column`` and the six
     ``columns``, in x, y, z, φ, θ, ψ order), read by the same reader as the CLI's.
 
     Args:
@@ -723,7 +723,7 @@ def read_flight_log(
         ``.non_finite_dropped``) instead of raising :class:`LogError` naming the line.
     """
     p = _path(path, "path")
-    if p.endswith(".ulg"):
+    if _core.log_format(p) != "csv":
         return record(FlightLog, _core.read_ulog(p, dt, max_gap, bool(allow_truncated)))
     if len(columns) != 6:
         raise SettingsError(f"columns: expected 6 names (x, y, z, phi, theta, psi), got {len(columns)}")

@@ -141,13 +141,16 @@ def analyze(scenario: Scenario, tau: float = 0.1, exponents: Optional[int] = Non
 def trim(scenario: Scenario, altitude: Optional[float] = None, rpm: Optional[float] = None) -> Dict[str, Any]:
     """The trim point of ``tetherlyap trim --json``."""
 
+def log_format(path: Union[str, PathLike[str]]) -> str:
+    """``ulog``, ``dataflash`` or ``csv``, from the file's first bytes."""
+
 def read_ulog(
     path: Union[str, PathLike[str]],
     dt: Optional[float] = None,
     max_gap: Optional[float] = None,
     allow_truncated: bool = False,
 ) -> Dict[str, Any]:
-    """{t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
+    """A ULog or DataFlash log (by its content): {t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
 
 def read_csv_columns(
     path: Union[str, "PathLike[str]"], names: Sequence[str], drop_non_finite: bool = False

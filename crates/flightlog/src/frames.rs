@@ -45,6 +45,21 @@ pub fn px4_quaternion_to_euler(q: [f64; 4]) -> [f64; 3] {
     ]
 }
 
+/// Our Euler angles from Z-Y-X Euler angles in NED (roll `r`, pitch `p`, yaw `y` in rad,
+/// body FRD → NED, yaw clockwise from north: ArduPilot's `ATT` and EKF angles), through
+/// their quaternion and [`px4_quaternion_to_euler`].
+pub fn ned_euler_to_euler(r: f64, p: f64, y: f64) -> [f64; 3] {
+    let (sr, cr) = (0.5 * r).sin_cos();
+    let (sp, cp) = (0.5 * p).sin_cos();
+    let (sy, cy) = (0.5 * y).sin_cos();
+    px4_quaternion_to_euler([
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -68,5 +83,25 @@ mod tests {
         assert!(close(e(about(1, b)), [0.0, -b, h]));
         assert!(close(e(about(2, c)), [0.0, 0.0, h - c]));
         assert_eq!(ned_to_enu([1.0, 2.0, 3.0]), [2.0, 1.0, -3.0]);
+    }
+
+    /// Euler angles in NED give the quaternion's angles: each axis alone as the rotations
+    /// above, and a combination as the product of its three rotations.
+    #[test]
+    fn ned_euler_angles_in_our_frame() {
+        let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+        let h = std::f64::consts::FRAC_PI_2;
+        assert!(close(ned_euler_to_euler(0.0, 0.0, 0.0), [0.0, 0.0, h]));
+        assert!(close(ned_euler_to_euler(0.2, 0.0, 0.0), [0.2, 0.0, h]));
+        assert!(close(ned_euler_to_euler(0.0, 0.3, 0.0), [0.0, -0.3, h]));
+        assert!(close(
+            ned_euler_to_euler(0.0, 0.0, 0.4),
+            [0.0, 0.0, h - 0.4]
+        ));
+        // Yaw 30° east of north, pitch 10° up, roll 5° right: ours is yaw 60°, pitch −10°,
+        // roll 5°, the same Z-Y-X convention with the axes renamed.
+        let d = f64::to_radians;
+        let e = ned_euler_to_euler(d(5.0), d(10.0), d(30.0));
+        assert!(close(e, [d(5.0), d(-10.0), d(60.0)]), "{e:?}");
     }
 }

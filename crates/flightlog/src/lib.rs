@@ -1,6 +1,6 @@
 //! # tetherlyap-flightlog
 //!
-//! Logged flights: PX4 ULog files ([`ulog`]) and CSV tables ([`table`]) read into position
+//! Logged flights: PX4 ULog files ([`ulog`]), ArduPilot DataFlash logs ([`dataflash`]) and CSV tables ([`table`]) read into position
 //! and attitude in our frames ([`frames`]) on one even time grid ([`FlightLog`]), the
 //! flight phases found in the altitude profile ([`detect_phases`]), and the stability of
 //! each phase and channel from the data ([`channel_stability`], the paper's section 5.3).
@@ -9,6 +9,7 @@
 // Numerical kernels index several arrays in step; index loops read like the formulas.
 #![allow(clippy::needless_range_loop)]
 
+pub mod dataflash;
 pub mod frames;
 mod phases;
 mod stability;
@@ -108,6 +109,56 @@ pub enum FlightLogError {
         tetherlyap_numerics::limits::setting("dt")
     )]
     Uneven,
+}
+
+/// What a log file holds, told by its first bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LogFormat {
+    /// PX4 ULog (`ULog` magic).
+    Ulog,
+    /// ArduPilot DataFlash (a first record that is an `FMT`).
+    Dataflash,
+    /// Anything else: a table of columns.
+    Csv,
+}
+
+impl LogFormat {
+    /// The format of the file at `path` by its content; where the content is neither
+    /// binary format (or cannot be read), by its extension (`.ulg`, `.bin`, else CSV), so
+    /// that the reader it names says what is wrong.
+    pub fn detect(path: &std::path::Path) -> LogFormat {
+        use std::io::Read;
+        let mut head = [0u8; 8];
+        let n = std::fs::File::open(path)
+            .and_then(|mut f| f.read(&mut head))
+            .unwrap_or(0);
+        let head = &head[..n];
+        if head.starts_with(b"ULog") {
+            return LogFormat::Ulog;
+        }
+        if dataflash::sniff(head) {
+            return LogFormat::Dataflash;
+        }
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("ulg") => LogFormat::Ulog,
+            Some("bin") => LogFormat::Dataflash,
+            _ => LogFormat::Csv,
+        }
+    }
+
+    /// As written in output (`ulog`, `dataflash`, `csv`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LogFormat::Ulog => "ulog",
+            LogFormat::Dataflash => "dataflash",
+            LogFormat::Csv => "csv",
+        }
+    }
 }
 
 /// The largest gap between samples that resampling bridges by default (s): 50 median

@@ -291,3 +291,40 @@ fn unreliable_estimates_are_marked() {
         .unwrap();
     assert!(x_line.contains("UNRELIABLE (periodic"), "{text}");
 }
+
+/// A DataFlash log is read by its content (with or without the `.bin` extension), its
+/// cut last record a note; a log without the EKF's position is refused naming it.
+#[test]
+fn flightlog_reads_a_dataflash_log_by_its_content() {
+    let p = common::root().join("../shared/data/dataflash/test.BIN");
+    if !p.exists() {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{} is missing under CI",
+            p.display()
+        );
+        eprintln!("skipped: {} is absent", p.display());
+        return;
+    }
+    let dir = common::scratch("dataflash");
+    let plain = dir.join("log_without_extension");
+    std::fs::copy(&p, &plain).unwrap();
+    for f in [&p, &plain] {
+        let out = common::run(&["flightlog", f.to_str().unwrap(), "--json"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        assert!(
+            err.contains("position from NKF1, attitude from ATT"),
+            "{err}"
+        );
+        assert!(err.contains("cut") && err.contains("dropped"), "{err}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["format"], "dataflash");
+        assert!(v["damage"].is_null());
+    }
+    // The first 4 KiB hold formats and parameters only.
+    let head = dir.join("head.bin");
+    std::fs::write(&head, &std::fs::read(&p).unwrap()[..4096]).unwrap();
+    let e = common::refused(&["flightlog", head.to_str().unwrap()]);
+    assert!(e.contains("head.bin") && e.contains("XKF1 or NKF1"), "{e}");
+}

@@ -9,11 +9,11 @@ use clap::Args;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::time::Instant;
-use tetherlyap_flightlog::ulog;
 use tetherlyap_flightlog::{
     CHANNELS, ChannelStability, FlightLog, FlightLogError, MIN_PHASE_SAMPLES, detect_phases,
     phase_stability,
 };
+use tetherlyap_flightlog::{LogFormat, dataflash, ulog};
 use tetherlyap_model::scenario::Phase;
 
 mod outputs;
@@ -109,8 +109,33 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     {
         bail!("--max-gap must be a positive time in seconds, got {g}");
     }
-    if a.file.extension().is_some_and(|e| e == "ulg") {
-        let f = ulog::read(&a.file)?;
+    let kind = LogFormat::detect(&a.file);
+    if kind != LogFormat::Csv {
+        let (f, format) = if kind == LogFormat::Ulog {
+            (ulog::read(&a.file)?, "ulog")
+        } else {
+            let d = dataflash::read_flight(&a.file)?;
+            let core = d
+                .core
+                .as_ref()
+                .map_or(String::new(), |(c, why)| format!(" core {c} ({why})"));
+            eprintln!(
+                "note: {shown}: DataFlash; position from {}{core}, attitude from {}{}",
+                d.ekf,
+                d.attitude_from,
+                d.tether.as_ref().map_or(String::new(), |t| format!(
+                    "; {} TETH records",
+                    t.records.len()
+                ))
+            );
+            if let Some(end) = &d.end {
+                eprintln!(
+                    "note: {shown}: {} (at byte {}), dropped",
+                    end.what, end.offset
+                );
+            }
+            (d.samples, "dataflash")
+        };
         if let Some(first) = f.skipped.first() {
             if !a.allow_truncated {
                 bail!(
@@ -151,7 +176,7 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
             damage: f.damage,
             skipped: f.skipped,
             non_finite: f.non_finite,
-            format: "ulog",
+            format,
         });
     }
     if a.columns.len() != 6 {
