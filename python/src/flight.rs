@@ -66,14 +66,16 @@ pub fn read_ulog<'py>(
                 ));
             }
         }
+        let format = LogFormat::detect(&path);
         let f = py
-            .detach(|| match LogFormat::detect(&path) {
+            .detach(|| match format {
                 LogFormat::Dataflash => dataflash::read_flight(&path).map(|d| d.samples),
                 _ => ulog::read(&path),
             })
             .map_err(|e| ulog_error(py, &e))?;
         if !allow_truncated {
-            if let Some(d) = f.skipped.first() {
+            // A DataFlash log resynchronises past garbage, as pymavlink does (`.skipped`).
+            if let Some(d) = f.skipped.first().filter(|_| format == LogFormat::Ulog) {
                 return Err(raise(
                     py,
                     "LogError",

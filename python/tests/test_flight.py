@@ -52,6 +52,24 @@ def test_a_damaged_log_names_the_offset_and_can_be_read_up_to_it(ulog_dir, tmp_p
         tl.read_flight_log(tmp_path / "missing.ulg")
 
 
+def test_a_dataflash_log_equals_the_cli_whatever_its_name(cli, ulog_dir, tmp_path):
+    src = ulog_dir.parent / "dataflash" / "test.BIN"
+    j = cli("flightlog", src, "--json")
+    named = tmp_path / "flight.log"
+    named.write_bytes(src.read_bytes())
+    for path in [src, named]:
+        log = tl.read_flight_log(path)
+        assert len(log.t) == j["samples"] and log.dt == pytest.approx(j["dt"], rel=1e-15)
+        assert log.damage is None and log.skipped == []
+    # Garbage in the middle is skipped as pymavlink skips it, and listed.
+    data = bytearray(src.read_bytes())
+    data[40000:40000] = b"\x00garbage\xa3"
+    dirty = tmp_path / "dirty.bin"
+    dirty.write_bytes(bytes(data))
+    log = tl.read_flight_log(dirty)
+    assert len(log.skipped) >= 1 and abs(len(log.t) - j["samples"]) <= 1
+
+
 def test_a_csv_log_and_its_edges(tmp_path):
     t = np.arange(0, 60, 0.02)
     z = 10 + 0.1 * np.sin(0.9 * t) + 0.05 * np.sin(2.3 * t)

@@ -50,9 +50,11 @@ fn every_seed_and_kept_crash_ends_in_a_result_or_an_error() {
         );
         replayed += 1;
     }
-    for f in corpus("ulog") {
-        no_panic(&f, &["flightlog", f.to_str().unwrap(), "--json"]);
-        replayed += 1;
+    for target in ["ulog", "dataflash"] {
+        for f in corpus(target) {
+            no_panic(&f, &["flightlog", f.to_str().unwrap(), "--json"]);
+            replayed += 1;
+        }
     }
     for f in corpus("expression") {
         // The target's system: x and y from the first two lines, a parameter k.

@@ -137,15 +137,20 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
             (d.samples, "dataflash")
         };
         if let Some(first) = f.skipped.first() {
-            if !a.allow_truncated {
+            // A DataFlash log resynchronises on the next record as pymavlink does, and says
+            // so; a ULog record skipped is damage that needs --allow-truncated.
+            if !a.allow_truncated && kind == LogFormat::Ulog {
                 bail!(
                     "{shown}: {} damaged record(s), the first: {}; --allow-truncated skips them and reads on",
                     f.skipped.len(),
                     first.what
                 );
             }
-            for d in &f.skipped {
-                eprintln!("warning: {shown}: {}", d.what);
+            for d in f.skipped.iter().take(5) {
+                eprintln!("warning: {shown}: byte {}: {}", d.offset, d.what);
+            }
+            if f.skipped.len() > 5 {
+                eprintln!("warning: {shown}: and {} more", f.skipped.len() - 5);
             }
         }
         if f.non_finite > 0 {
