@@ -9,7 +9,7 @@ use pythonize::pythonize;
 use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
 use tetherlyap_flightlog::ulog::{self, UlogError};
 use tetherlyap_flightlog::{CHANNELS, FlightLog, detect_phases, phase_stability};
-use tetherlyap_flightlog::{LogFormat, dataflash};
+use tetherlyap_flightlog::{LogFormat, dataflash, tlog};
 use tetherlyap_numerics::Phase;
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
@@ -70,6 +70,7 @@ pub fn read_ulog<'py>(
         let f = py
             .detach(|| match format {
                 LogFormat::Dataflash => dataflash::read_flight(&path).map(|d| d.samples),
+                LogFormat::Tlog => tlog::read_flight(&path).map(|d| d.samples),
                 _ => ulog::read(&path),
             })
             .map_err(|e| ulog_error(py, &e))?;

@@ -142,7 +142,7 @@ def trim(scenario: Scenario, altitude: Optional[float] = None, rpm: Optional[flo
     """The trim point of ``tetherlyap trim --json``."""
 
 def log_format(path: Union[str, PathLike[str]]) -> str:
-    """``ulog``, ``dataflash`` or ``csv``, from the file's first bytes."""
+    """``ulog``, ``dataflash``, ``tlog`` or ``csv``, from the file's first bytes."""
 
 def read_ulog(
     path: Union[str, PathLike[str]],
@@ -150,7 +150,7 @@ def read_ulog(
     max_gap: Optional[float] = None,
     allow_truncated: bool = False,
 ) -> Dict[str, Any]:
-    """A ULog or DataFlash log (by its content): {t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
+    """A ULog, DataFlash or MAVLink telemetry log (by its content): {t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
 
 def read_csv_columns(
     path: Union[str, "PathLike[str]"], names: Sequence[str], drop_non_finite: bool = False

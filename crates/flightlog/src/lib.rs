@@ -1,6 +1,6 @@
 //! # tetherlyap-flightlog
 //!
-//! Logged flights: PX4 ULog files ([`ulog`]), ArduPilot DataFlash logs ([`dataflash`]) and CSV tables ([`table`]) read into position
+//! Logged flights: PX4 ULog files ([`ulog`]), ArduPilot DataFlash logs ([`dataflash`]), MAVLink telemetry logs ([`tlog`]) and CSV tables ([`table`]) read into position
 //! and attitude in our frames ([`frames`]) on one even time grid ([`FlightLog`]), the
 //! flight phases found in the altitude profile ([`detect_phases`]), and the stability of
 //! each phase and channel from the data ([`channel_stability`], the paper's section 5.3).
@@ -14,6 +14,7 @@ pub mod frames;
 mod phases;
 mod stability;
 pub mod table;
+pub mod tlog;
 pub mod ulog;
 
 pub use phases::{PhaseError, detect_phases};
@@ -119,17 +120,21 @@ pub enum LogFormat {
     Ulog,
     /// ArduPilot DataFlash (a first record that is an `FMT`).
     Dataflash,
+    /// MAVLink telemetry (`.tlog`: a time in µs since the Unix epoch between 2000 and
+    /// 2100, then a MAVLink frame).
+    Tlog,
     /// Anything else: a table of columns.
     Csv,
 }
 
 impl LogFormat {
     /// The format of the file at `path` by its content; where the content is neither
-    /// binary format (or cannot be read), by its extension (`.ulg`, `.bin`, else CSV), so
+    /// binary format (or cannot be read), by its extension (`.ulg`, `.bin`, `.tlog`, else
+    /// CSV), so
     /// that the reader it names says what is wrong.
     pub fn detect(path: &std::path::Path) -> LogFormat {
         use std::io::Read;
-        let mut head = [0u8; 8];
+        let mut head = [0u8; 9];
         let n = std::fs::File::open(path)
             .and_then(|mut f| f.read(&mut head))
             .unwrap_or(0);
@@ -140,6 +145,12 @@ impl LogFormat {
         if dataflash::sniff(head) {
             return LogFormat::Dataflash;
         }
+        if head.len() == 9 && matches!(head[8], 0xFE | 0xFD) {
+            let t = u64::from_be_bytes(head[..8].try_into().expect("8 bytes"));
+            if (946_684_800_000_000..4_102_444_800_000_000).contains(&t) {
+                return LogFormat::Tlog;
+            }
+        }
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
@@ -147,6 +158,7 @@ impl LogFormat {
         match ext.as_deref() {
             Some("ulg") => LogFormat::Ulog,
             Some("bin") => LogFormat::Dataflash,
+            Some("tlog") => LogFormat::Tlog,
             _ => LogFormat::Csv,
         }
     }
@@ -156,6 +168,7 @@ impl LogFormat {
         match self {
             LogFormat::Ulog => "ulog",
             LogFormat::Dataflash => "dataflash",
+            LogFormat::Tlog => "tlog",
             LogFormat::Csv => "csv",
         }
     }

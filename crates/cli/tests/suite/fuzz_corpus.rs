@@ -50,7 +50,7 @@ fn every_seed_and_kept_crash_ends_in_a_result_or_an_error() {
         );
         replayed += 1;
     }
-    for target in ["ulog", "dataflash"] {
+    for target in ["ulog", "dataflash", "tlog"] {
         for f in corpus(target) {
             no_panic(&f, &["flightlog", f.to_str().unwrap(), "--json"]);
             replayed += 1;

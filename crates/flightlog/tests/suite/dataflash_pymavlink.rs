@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use tetherlyap_flightlog::dataflash::{Reader, Value, read_flight_bytes};
 
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
@@ -30,7 +30,7 @@ fn test_bin() -> Option<Vec<u8>> {
 }
 
 /// A Python with pymavlink: the CI's virtual environment, else `python3`.
-fn python() -> Option<PathBuf> {
+pub(crate) fn python() -> Option<PathBuf> {
     let venv = root().join("target/py-venv/bin/python");
     for p in [venv, PathBuf::from("python3")] {
         let ok = Command::new(&p)

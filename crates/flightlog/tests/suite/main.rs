@@ -2,3 +2,4 @@
 
 mod dataflash_pymavlink;
 mod dataflash_synthetic;
+mod tlog_pymavlink;

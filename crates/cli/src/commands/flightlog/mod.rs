@@ -13,7 +13,7 @@ use tetherlyap_flightlog::{
     CHANNELS, ChannelStability, FlightLog, FlightLogError, MIN_PHASE_SAMPLES, detect_phases,
     phase_stability,
 };
-use tetherlyap_flightlog::{LogFormat, dataflash, ulog};
+use tetherlyap_flightlog::{LogFormat, dataflash, tlog, ulog};
 use tetherlyap_model::scenario::Phase;
 
 mod outputs;
@@ -113,6 +113,22 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
     if kind != LogFormat::Csv {
         let (f, format) = if kind == LogFormat::Ulog {
             (ulog::read(&a.file)?, "ulog")
+        } else if kind == LogFormat::Tlog {
+            let t = tlog::read_flight(&a.file)?;
+            let v = t.vehicle.map_or(String::new(), |(s, c)| {
+                format!(" of system {s}, component {c}")
+            });
+            eprintln!(
+                "note: {shown}: MAVLink telemetry{v}; position from {}, attitude from {}{}",
+                t.position_from,
+                t.attitude_from,
+                if t.bad_crc > 0 {
+                    format!("; {} frames failed their CRC and were skipped", t.bad_crc)
+                } else {
+                    String::new()
+                }
+            );
+            (t.samples, "tlog")
         } else {
             let d = dataflash::read_flight(&a.file)?;
             let core = d
