@@ -9,7 +9,7 @@ use pythonize::pythonize;
 use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
 use tetherlyap_flightlog::ulog::{self, UlogError};
 use tetherlyap_flightlog::{CHANNELS, FlightLog, detect_phases, phase_stability};
-use tetherlyap_flightlog::{LogFormat, dataflash, tlog};
+use tetherlyap_flightlog::{LogFormat, dataflash, flights, tlog};
 use tetherlyap_numerics::Phase;
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
@@ -45,13 +45,14 @@ pub fn log_format(path: std::path::PathBuf) -> &'static str {
 }
 
 #[pyfunction]
-#[pyo3(signature = (path, dt = None, max_gap = None, allow_truncated = false))]
+#[pyo3(signature = (path, dt = None, max_gap = None, allow_truncated = false, flight = None))]
 pub fn read_ulog<'py>(
     py: Python<'py>,
     path: std::path::PathBuf,
     dt: Option<f64>,
     max_gap: Option<f64>,
     allow_truncated: bool,
+    flight: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     crate::errors::guard(py, || {
         let shown = path.display().to_string();
@@ -100,7 +101,35 @@ pub fn read_ulog<'py>(
                 ));
             }
         }
-        let (log, origin) = FlightLog::from_ulog(&f, dt, max_gap).map_err(|e| {
+        // The flights, as the CLI's --flight: the longest (the first of equals) by default.
+        let all = flights(&f, max_gap);
+        let chosen = match flight {
+            Some(n) if n == 0 || n > all.len() => {
+                return Err(plain(
+                    py,
+                    "SettingsError",
+                    format!(
+                        "flight = {n}: {shown} holds {} flight(s), numbered from 1",
+                        all.len()
+                    ),
+                ));
+            }
+            Some(n) => Some(n),
+            None => (0..all.len())
+                .reduce(|b, i| {
+                    if all[i].duration() > all[b].duration() {
+                        i
+                    } else {
+                        b
+                    }
+                })
+                .map(|i| i + 1),
+        };
+        let made = match chosen {
+            Some(n) => FlightLog::from_flight(&f, &all[n - 1], dt, max_gap),
+            None => FlightLog::from_ulog(&f, dt, max_gap),
+        };
+        let (log, origin) = made.map_err(|e| {
             raise(
                 py,
                 "LogError",
@@ -121,6 +150,23 @@ pub fn read_ulog<'py>(
         let skipped = f.skipped.iter().map(damage).collect::<PyResult<Vec<_>>>()?;
         d.set_item("skipped", PyList::new(py, skipped)?)?;
         d.set_item("non_finite_dropped", f.non_finite)?;
+        let first = f
+            .position
+            .first()
+            .map_or(0.0, |p| f.attitude.first().map_or(p.0, |q| p.0.min(q.0)));
+        let listed = all
+            .iter()
+            .map(|x| {
+                let e = PyDict::new(py);
+                e.set_item("start", x.start - first)?;
+                e.set_item("end", x.end - first)?;
+                e.set_item("duration", x.duration())?;
+                e.set_item("samples", x.samples)?;
+                Ok(e)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        d.set_item("flights", PyList::new(py, listed)?)?;
+        d.set_item("flight", chosen)?;
         Ok(d)
     })
 }

@@ -68,6 +68,9 @@ def test_a_dataflash_log_equals_the_cli_whatever_its_name(cli, ulog_dir, tmp_pat
     dirty.write_bytes(bytes(data))
     log = tl.read_flight_log(dirty)
     assert len(log.skipped) >= 1 and abs(len(log.t) - j["samples"]) <= 1
+    assert log.flight == 1 and len(log.flights) == 1 == len(j["flights"])
+    with pytest.raises(tl.SettingsError, match="holds 1 flight"):
+        tl.read_flight_log(src, flight=2)
 
 
 def test_a_csv_log_and_its_edges(tmp_path):

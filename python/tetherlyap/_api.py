@@ -709,6 +709,7 @@ def read_flight_log(
     time_column: str = "t",
     columns: Sequence[str] = _CHANNELS,
     drop_non_finite: bool = False,
+    flight: Optional[int] = None,
 ) -> FlightLog:
     """A flight log on an even grid: a PX4 ULog file or an ArduPilot DataFlash log (told by
     their content; position in east-north-up, attitude as Z-Y-X Euler angles) or a CSV file with a header (``time_column`` and the six
@@ -721,10 +722,14 @@ def read_flight_log(
         ``.damage``) instead of raising :class:`LogError` with the byte ``.offset``.
       drop_non_finite: leave out CSV rows with a NaN or infinite cell (their count is
         ``.non_finite_dropped``) instead of raising :class:`LogError` naming the line.
+      flight: which flight of a binary log holding several (split where the autopilot
+        restarted or a gap is longer than ``max_gap``), from 1 in time order; default the
+        longest. ``.flights`` lists them (start, end, duration, samples), ``.flight`` is
+        the one read.
     """
     p = _path(path, "path")
     if _core.log_format(p) != "csv":
-        return record(FlightLog, _core.read_ulog(p, dt, max_gap, bool(allow_truncated)))
+        return record(FlightLog, _core.read_ulog(p, dt, max_gap, bool(allow_truncated), flight))
     if len(columns) != 6:
         raise SettingsError(f"columns: expected 6 names (x, y, z, phi, theta, psi), got {len(columns)}")
     cols, dropped = _core.read_csv_columns(p, [time_column, *columns], bool(drop_non_finite))

@@ -149,8 +149,9 @@ def read_ulog(
     dt: Optional[float] = None,
     max_gap: Optional[float] = None,
     allow_truncated: bool = False,
+    flight: Optional[int] = None,
 ) -> Dict[str, Any]:
-    """A ULog, DataFlash or MAVLink telemetry log (by its content): {t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
+    """A ULog, DataFlash or MAVLink telemetry log (by its content), one flight of it (the longest by default; ``flights`` lists them): {t, x, y, z, phi, theta, psi (arrays), dt, source, time_origin, damage, skipped, non_finite_dropped}."""
 
 def read_csv_columns(
     path: Union[str, "PathLike[str]"], names: Sequence[str], drop_non_finite: bool = False

@@ -10,6 +10,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod dataflash;
+mod flights;
 pub mod frames;
 mod phases;
 mod stability;
@@ -17,6 +18,7 @@ pub mod table;
 pub mod tlog;
 pub mod ulog;
 
+pub use flights::{Flight, flights};
 pub use phases::{PhaseError, detect_phases};
 pub use stability::{
     ChannelStability, MIN_PHASE_SAMPLES, MIN_R2, NoEstimate, PhaseWindowError, Unreliable,

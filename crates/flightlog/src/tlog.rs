@@ -287,6 +287,16 @@ pub fn read_flight_bytes(bytes: &[u8], name: &str) -> Result<TlogFlight, UlogErr
             ),
         });
     };
+    // A restart of the autopilot: ATTITUDE's time since boot going back.
+    let mut boots = Vec::new();
+    let mut last_boot_ms = 0u32;
+    for f in of(ATTITUDE.id) {
+        let ms = u32::from_le_bytes(f.payload[..4].try_into().expect("4 bytes"));
+        if ms < last_boot_ms {
+            boots.push(t(f));
+        }
+        last_boot_ms = ms;
+    }
     let att: Vec<(f64, [f64; 3])> = of(ATTITUDE.id)
         .map(|f| {
             let p = &f.payload;
@@ -329,6 +339,7 @@ pub fn read_flight_bytes(bytes: &[u8], name: &str) -> Result<TlogFlight, UlogErr
             .collect(),
         non_finite,
         bytes: bytes.len() as u64,
+        boots,
     };
     Ok(TlogFlight {
         samples,

@@ -85,6 +85,22 @@ pub struct UlogFlight {
     pub non_finite: usize,
     /// File length (bytes).
     pub bytes: u64,
+    /// Times (s, the log's clock) at which the autopilot restarted, where the log shows it
+    /// without its clock restarting (a telemetry log's `time_boot_ms` starting again).
+    pub boots: Vec<f64>,
+}
+
+impl UlogFlight {
+    /// The samples and boots alone (no notes).
+    pub fn clone_samples(&self) -> UlogFlight {
+        UlogFlight {
+            position: self.position.clone(),
+            attitude: self.attitude.clone(),
+            boots: self.boots.clone(),
+            bytes: self.bytes,
+            ..Default::default()
+        }
+    }
 }
 
 fn floats(msg: &DataMessage, names: &[&str]) -> Option<Vec<f64>> {

@@ -436,14 +436,40 @@ fn gaps_in_a_log_are_reported_not_interpolated() {
     let f = common::scratch("hostile").join("gap.ulg");
     std::fs::write(&f, &bytes).unwrap();
     let path = f.to_str().unwrap();
-    let err = refused(&["flightlog", path]);
+    // The gap splits the log into two flights, listed; the first (as long as the second)
+    // is analysed, the other chosen by --flight; one past the last is refused, listing them.
+    let out = run(&["flightlog", path, "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
     assert!(
-        err.contains("position: 1 gap(s) longer than 5 s")
-            && err.contains("the longest 17280.1 s without samples after t = 29.9 s")
-            && err.contains("--max-gap"),
+        err.contains("2 flights") && err.contains("--flight N"),
         "{err}"
     );
-    // Asked for, the gap is bridged (here at a coarse step, to keep the grid small).
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["flight"], 1);
+    let fl = v["flights"].as_array().unwrap();
+    assert_eq!(fl.len(), 2);
+    assert!(
+        (fl[1]["start"].as_f64().unwrap() - (gap + 30.0)).abs() < 0.2,
+        "{fl:?}"
+    );
+    assert!((v["end"].as_f64().unwrap() - 29.85).abs() < 0.2, "{v}");
+    let out = run(&["flightlog", path, "--flight", "2", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["flight"], 2);
+    assert!(
+        (v["time_origin"].as_f64().unwrap() - (gap + 30.0)).abs() < 0.2,
+        "{v}"
+    );
+    let err = refused(&["flightlog", path, "--flight", "3"]);
+    assert!(
+        err.contains("holds 2 flight(s)") && err.contains("2: "),
+        "{err}"
+    );
+    let err = refused(&["flightlog", path, "--flight", "0"]);
+    assert!(err.contains("numbered from 1"), "{err}");
+    // Asked for, the gap is bridged: one flight (here at a coarse step, to keep the grid
+    // small).
     let out = run(&[
         "flightlog",
         path,

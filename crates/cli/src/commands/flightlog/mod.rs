@@ -13,7 +13,7 @@ use tetherlyap_flightlog::{
     CHANNELS, ChannelStability, FlightLog, FlightLogError, MIN_PHASE_SAMPLES, detect_phases,
     phase_stability,
 };
-use tetherlyap_flightlog::{LogFormat, dataflash, tlog, ulog};
+use tetherlyap_flightlog::{LogFormat, dataflash, flights, tlog, ulog};
 use tetherlyap_model::scenario::Phase;
 
 mod outputs;
@@ -21,7 +21,8 @@ mod outputs;
 /// Arguments of `flightlog`.
 #[derive(Debug, Args)]
 pub struct FlightlogArgs {
-    /// The log: PX4 ULog (`.ulg`) or CSV with a header line.
+    /// The log: PX4 ULog, ArduPilot DataFlash, MAVLink telemetry (told by their content)
+    /// or CSV with a header line.
     file: PathBuf,
     /// A phase as NAME=T0:T1 in seconds from the log's start (repeatable); default one
     /// phase `all`.
@@ -42,7 +43,8 @@ pub struct FlightlogArgs {
     #[arg(long)]
     dt: Option<f64>,
     /// Largest gap between samples (s) that resampling bridges by interpolation; default 50
-    /// median steps and at least 1 s. A longer gap is an error.
+    /// median steps and at least 1 s. A longer gap ends a flight of a binary log (see
+    /// --flight) and is an error in a CSV.
     #[arg(long, value_name = "S")]
     max_gap: Option<f64>,
     /// CSV: time column (s).
@@ -51,6 +53,11 @@ pub struct FlightlogArgs {
     /// CSV: channel columns, in the order x, y, z, phi, theta, psi.
     #[arg(long, value_delimiter = ',', default_value = "x,y,z,phi,theta,psi")]
     columns: Vec<String>,
+    /// Which flight of a log that holds several (spans split by a restart of the
+    /// autopilot or a gap longer than --max-gap), numbered from 1 in time order; default
+    /// the longest.
+    #[arg(long, value_name = "N")]
+    flight: Option<usize>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -95,6 +102,10 @@ struct Loaded {
     /// Samples dropped for NaN or infinite values.
     non_finite: usize,
     format: &'static str,
+    /// The log's flights (start and end from its first sample, s; samples), and the one
+    /// analysed (from 1); none for CSV.
+    flights: Vec<(f64, f64, usize)>,
+    flight: Option<usize>,
 }
 
 fn load(a: &FlightlogArgs) -> Result<Loaded> {
@@ -189,8 +200,58 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
                 d.what, d.offset
             );
         }
-        let (log, origin) =
-            FlightLog::from_ulog(&f, a.dt, a.max_gap).with_context(|| shown.clone())?;
+        let all = flights(&f, a.max_gap);
+        let first = f
+            .position
+            .first()
+            .map_or(0.0, |p| f.attitude.first().map_or(p.0, |q| p.0.min(q.0)));
+        let listed: Vec<(f64, f64, usize)> = all
+            .iter()
+            .map(|x| (x.start - first, x.end - first, x.samples))
+            .collect();
+        let list = || {
+            listed
+                .iter()
+                .enumerate()
+                .map(|(i, (s, e, n))| {
+                    format!("  {}: {s:.3}–{e:.3} s ({:.3} s, {n} samples)", i + 1, e - s)
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        let chosen = match a.flight {
+            Some(0) => bail!("--flight: flights are numbered from 1"),
+            Some(n) if n > all.len() => bail!(
+                "--flight {n}: {shown} holds {} flight(s){}{}",
+                all.len(),
+                if all.is_empty() { "" } else { ":\n" },
+                list()
+            ),
+            Some(n) => Some(n),
+            // The longest, the first of equals.
+            None => (0..all.len())
+                .reduce(|b, i| {
+                    if all[i].duration() > all[b].duration() {
+                        i
+                    } else {
+                        b
+                    }
+                })
+                .map(|i| i + 1),
+        };
+        if all.len() > 1 {
+            eprintln!(
+                "note: {shown}: {} flights (from the log's first sample); analysing flight {} (--flight N chooses):\n{}",
+                all.len(),
+                chosen.unwrap_or(1),
+                list()
+            );
+        }
+        let (log, origin) = match chosen {
+            Some(n) => FlightLog::from_flight(&f, &all[n - 1], a.dt, a.max_gap),
+            None => FlightLog::from_ulog(&f, a.dt, a.max_gap),
+        }
+        .with_context(|| shown.clone())?;
         return Ok(Loaded {
             log,
             origin,
@@ -198,6 +259,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
             skipped: f.skipped,
             non_finite: f.non_finite,
             format,
+            flights: listed,
+            flight: chosen,
         });
     }
     if a.columns.len() != 6 {
@@ -225,6 +288,8 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         skipped: Vec::new(),
         non_finite: read.dropped.len(),
         format: "csv",
+        flights: Vec::new(),
+        flight: None,
     })
 }
 
@@ -327,6 +392,8 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         "damage": loaded.damage.as_ref().map(|d| json!({"offset": d.offset, "what": d.what})),
         "skipped": loaded.skipped.iter().map(|d| json!({"offset": d.offset, "what": d.what})).collect::<Vec<_>>(),
         "non_finite_dropped": loaded.non_finite,
+        "flights": loaded.flights.iter().map(|(s, e, n)| json!({"start": s, "end": e, "duration": e - s, "samples": n})).collect::<Vec<_>>(),
+        "flight": loaded.flight,
         "phase_detection_failed": detection, "phases": phase_json,
         "wall_s": start.elapsed().as_secs_f64(),
     }));
