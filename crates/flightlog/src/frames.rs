@@ -60,6 +60,57 @@ pub fn ned_euler_to_euler(r: f64, p: f64, y: f64) -> [f64; 3] {
     ])
 }
 
+/// A PX4 attitude quaternion `[w, x, y, z]` (body FRD → NED) from our Euler angles
+/// `[φ, θ, ψ]` (rad): the inverse of [`px4_quaternion_to_euler`], `R_q = T R D` (both
+/// `T` and `D` are their own inverses), then the quaternion of `R_q` (Shepperd's method,
+/// `w ≥ 0`).
+pub fn euler_to_px4_quaternion(e: [f64; 3]) -> [f64; 4] {
+    let [(sf, cf), (st, ct), (sp, cp)] = e.map(f64::sin_cos);
+    // Our R = Rz(ψ) Ry(θ) Rx(φ), body FLU → ENU.
+    let r = [
+        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+        [-st, ct * sf, ct * cf],
+    ];
+    let rows = [r[1], r[0], r[2].map(|v| -v)];
+    let m = rows.map(|row| [row[0], -row[1], -row[2]]);
+    let tr = m[0][0] + m[1][1] + m[2][2];
+    let q = if tr > 0.0 {
+        let s = 2.0 * (1.0 + tr).sqrt();
+        [
+            0.25 * s,
+            (m[2][1] - m[1][2]) / s,
+            (m[0][2] - m[2][0]) / s,
+            (m[1][0] - m[0][1]) / s,
+        ]
+    } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
+        let s = 2.0 * (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt();
+        [
+            (m[2][1] - m[1][2]) / s,
+            0.25 * s,
+            (m[0][1] + m[1][0]) / s,
+            (m[0][2] + m[2][0]) / s,
+        ]
+    } else if m[1][1] > m[2][2] {
+        let s = 2.0 * (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt();
+        [
+            (m[0][2] - m[2][0]) / s,
+            (m[0][1] + m[1][0]) / s,
+            0.25 * s,
+            (m[1][2] + m[2][1]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt();
+        [
+            (m[1][0] - m[0][1]) / s,
+            (m[0][2] + m[2][0]) / s,
+            (m[1][2] + m[2][1]) / s,
+            0.25 * s,
+        ]
+    };
+    if q[0] < 0.0 { q.map(|v| -v) } else { q }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,6 +134,34 @@ mod tests {
         assert!(close(e(about(1, b)), [0.0, -b, h]));
         assert!(close(e(about(2, c)), [0.0, 0.0, h - c]));
         assert_eq!(ned_to_enu([1.0, 2.0, 3.0]), [2.0, 1.0, -3.0]);
+    }
+
+    /// Our angles → PX4 quaternion → our angles is the identity (away from θ = ±π/2), over
+    /// a grid of attitudes that visits each branch of the matrix-to-quaternion formula.
+    #[test]
+    fn our_angles_round_trip_through_a_px4_quaternion() {
+        for i in 0..9 {
+            for j in 0..7 {
+                for k in 0..12 {
+                    let e = [
+                        -3.0 + 0.7 * i as f64,
+                        -1.4 + 0.45 * j as f64,
+                        -3.1 + 0.55 * k as f64,
+                    ];
+                    let q = euler_to_px4_quaternion(e);
+                    let n: f64 = q.iter().map(|v| v * v).sum();
+                    assert!((n - 1.0).abs() < 1e-12, "{q:?}");
+                    let b = px4_quaternion_to_euler(q);
+                    for c in 0..3 {
+                        let d = (b[c] - e[c]).rem_euclid(std::f64::consts::TAU);
+                        assert!(
+                            d.min(std::f64::consts::TAU - d) < 1e-9,
+                            "{e:?} → {q:?} → {b:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// Euler angles in NED give the quaternion's angles: each axis alone as the rotations

@@ -17,6 +17,7 @@ mod stability;
 pub mod table;
 pub mod tlog;
 pub mod ulog;
+pub mod ulog_write;
 
 pub use flights::{Flight, flights};
 pub use phases::{PhaseError, detect_phases};

@@ -328,3 +328,92 @@ fn flightlog_reads_a_dataflash_log_by_its_content() {
     let e = common::refused(&["flightlog", head.to_str().unwrap()]);
     assert!(e.contains("head.bin") && e.contains("XKF1 or NKF1"), "{e}");
 }
+
+/// `simulate --log` writes a ULog that our reader and pyulog read back to the simulated
+/// values (the trajectory CSV of the same run): positions in NED, the attitude's
+/// quaternion, the rotor speeds and the tension, to float32 precision.
+#[test]
+fn simulate_writes_a_ulog_that_readers_open() {
+    let dir = common::scratch("simulate-ulog");
+    let (ulg, csv) = (dir.join("sim.ulg"), dir.join("sim.csv"));
+    let out = run(&[
+        "simulate",
+        "--set",
+        "sim.duration=30",
+        "--log",
+        ulg.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
+    // Our reader: our frames back.
+    let f = tetherlyap_flightlog::ulog::read(&ulg).unwrap();
+    assert_eq!(f.position.len(), rows.len());
+    assert!(f.skipped.is_empty() && f.damage.is_none());
+    for ((t, p), r) in f.position.iter().zip(&rows) {
+        assert!((t - r[0]).abs() < 1e-6);
+        for (k, c) in ["x", "y", "z"].iter().enumerate() {
+            assert!(
+                close(p[k], r[col(c)]),
+                "{c} at {t}: {} vs {}",
+                p[k],
+                r[col(c)]
+            );
+        }
+    }
+    for ((t, a), r) in f.attitude.iter().zip(&rows) {
+        for (k, c) in ["phi", "theta", "psi"].iter().enumerate() {
+            let d = (a[k] - r[col(c)]).rem_euclid(std::f64::consts::TAU);
+            assert!(d.min(std::f64::consts::TAU - d) < 1e-6, "{c} at {t}");
+        }
+    }
+    // pyulog 1.3.
+    let py = common::root().join("target/py-venv/bin/python");
+    let script = "import sys\nfrom pyulog import ULog\nu = ULog(sys.argv[1])\n\
+        d = {m.name: m.data for m in u.data_list}\np = d['vehicle_local_position']\n\
+        a = d['actuator_outputs']\nt = d['tether_status']\n\
+        for i in range(len(p['timestamp'])):\n    print(p['timestamp'][i], p['x'][i], p['y'][i], p['z'][i], \
+        a['output[0]'][i], t['tension'][i])\n";
+    let out = std::process::Command::new(&py)
+        .args(["-c", script, ulg.to_str().unwrap()])
+        .output();
+    let out = match out {
+        Ok(o) if o.status.success() => o,
+        other => {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "CI=true: pyulog must be installed in target/py-venv: {other:?}"
+            );
+            eprintln!("skipped: no pyulog in target/py-venv (pip install pyulog==1.3.0)");
+            return;
+        }
+    };
+    let dumped = String::from_utf8(out.stdout).unwrap();
+    let got: Vec<Vec<f64>> = dumped
+        .lines()
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(got.len(), rows.len());
+    for (g, r) in got.iter().zip(&rows) {
+        assert!((g[0] * 1e-6 - r[0]).abs() < 1e-6);
+        // NED: north, east, down.
+        assert!(close(g[1], r[col("y")]) && close(g[2], r[col("x")]) && close(g[3], -r[col("z")]));
+        assert!(
+            close(g[4], r[col("rpm1")]) && close(g[5], r[col("tension")]),
+            "{g:?}"
+        );
+    }
+}
