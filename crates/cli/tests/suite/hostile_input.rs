@@ -442,7 +442,7 @@ fn gaps_in_a_log_are_reported_not_interpolated() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(
-        err.contains("2 flights") && err.contains("--flight N"),
+        err.contains("2 flight(s)") && err.contains("--flight N"),
         "{err}"
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -468,6 +468,32 @@ fn gaps_in_a_log_are_reported_not_interpolated() {
     );
     let err = refused(&["flightlog", path, "--flight", "0"]);
     assert!(err.contains("numbered from 1"), "{err}");
+    let err = refused(&["flightlog", path, "--flight", "first"]);
+    assert!(err.contains("or `all`"), "{err}");
+    // Every flight in one run: one analysis each, in time order.
+    let out = run(&["flightlog", path, "--flight", "all", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let each = v["analyses"].as_array().unwrap();
+    assert_eq!((each.len(), v["flight"].as_str()), (2, Some("all")));
+    assert_eq!(
+        (each[0]["flight"].as_u64(), each[1]["flight"].as_u64()),
+        (Some(1), Some(2))
+    );
+    let out_dir = common::scratch("hostile").join("all-out");
+    let err = refused(&[
+        "flightlog",
+        path,
+        "--flight",
+        "all",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(err.contains("--flight N"), "{err}");
     // Asked for, the gap is bridged: one flight (here at a coarse step, to keep the grid
     // small).
     let out = run(&[

@@ -54,10 +54,10 @@ pub struct FlightlogArgs {
     #[arg(long, value_delimiter = ',', default_value = "x,y,z,phi,theta,psi")]
     columns: Vec<String>,
     /// Which flight of a log that holds several (spans split by a restart of the
-    /// autopilot or a gap longer than --max-gap), numbered from 1 in time order; default
-    /// the longest.
-    #[arg(long, value_name = "N")]
-    flight: Option<usize>,
+    /// autopilot or a gap longer than --max-gap), numbered from 1 in time order, or `all`
+    /// (each analysed in turn); default the longest.
+    #[arg(long, value_name = "N|all")]
+    flight: Option<String>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -108,7 +108,20 @@ struct Loaded {
     flight: Option<usize>,
 }
 
-fn load(a: &FlightlogArgs) -> Result<Loaded> {
+/// `--flight`: `None` (the longest), `Some(None)` for `all`, `Some(Some(n))`.
+fn flight_choice(a: &FlightlogArgs) -> Result<Option<Option<usize>>> {
+    match a.flight.as_deref() {
+        None => Ok(None),
+        Some("all") => Ok(Some(None)),
+        Some(v) => match v.parse::<usize>() {
+            Ok(0) => bail!("--flight: flights are numbered from 1"),
+            Ok(n) => Ok(Some(Some(n))),
+            Err(_) => bail!("--flight `{v}`: expected a flight's number (from 1) or `all`"),
+        },
+    }
+}
+
+fn load(a: &FlightlogArgs) -> Result<Vec<Loaded>> {
     let shown = a.file.display().to_string();
     if let Some(dt) = a.dt
         && (dt.is_nan() || dt <= 0.0)
@@ -219,15 +232,15 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
                 .collect::<Vec<_>>()
                 .join("\n")
         };
-        let chosen = match a.flight {
-            Some(0) => bail!("--flight: flights are numbered from 1"),
-            Some(n) if n > all.len() => bail!(
+        let chosen = match flight_choice(a)? {
+            Some(None) => None,
+            Some(Some(n)) if n > all.len() => bail!(
                 "--flight {n}: {shown} holds {} flight(s){}{}",
                 all.len(),
                 if all.is_empty() { "" } else { ":\n" },
                 list()
             ),
-            Some(n) => Some(n),
+            Some(Some(n)) => Some(n),
             // The longest, the first of equals.
             None => (0..all.len())
                 .reduce(|b, i| {
@@ -239,29 +252,42 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
                 })
                 .map(|i| i + 1),
         };
-        if all.len() > 1 {
+        let every = a.flight.as_deref() == Some("all");
+        if all.len() > 1 || every {
+            let which = match chosen {
+                Some(n) => format!("analysing flight {n} (--flight N or all chooses)"),
+                None => "analysing each".to_string(),
+            };
             eprintln!(
-                "note: {shown}: {} flights (from the log's first sample); analysing flight {} (--flight N chooses):\n{}",
+                "note: {shown}: {} flight(s) (from the log's first sample); {which}:\n{}",
                 all.len(),
-                chosen.unwrap_or(1),
                 list()
             );
         }
-        let (log, origin) = match chosen {
-            Some(n) => FlightLog::from_flight(&f, &all[n - 1], a.dt, a.max_gap),
-            None => FlightLog::from_ulog(&f, a.dt, a.max_gap),
+        let picks: Vec<Option<usize>> = if every && !all.is_empty() {
+            (1..=all.len()).map(Some).collect()
+        } else {
+            vec![chosen]
+        };
+        let mut out = Vec::new();
+        for pick in picks {
+            let (log, origin) = match pick {
+                Some(n) => FlightLog::from_flight(&f, &all[n - 1], a.dt, a.max_gap),
+                None => FlightLog::from_ulog(&f, a.dt, a.max_gap),
+            }
+            .with_context(|| shown.clone())?;
+            out.push(Loaded {
+                log,
+                origin,
+                damage: f.damage.clone(),
+                skipped: f.skipped.clone(),
+                non_finite: f.non_finite,
+                format,
+                flights: listed.clone(),
+                flight: pick,
+            });
         }
-        .with_context(|| shown.clone())?;
-        return Ok(Loaded {
-            log,
-            origin,
-            damage: f.damage,
-            skipped: f.skipped,
-            non_finite: f.non_finite,
-            format,
-            flights: listed,
-            flight: chosen,
-        });
+        return Ok(out);
     }
     if a.columns.len() != 6 {
         bail!(
@@ -281,7 +307,7 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         ),
         other => other.with_context(|| shown.clone())?,
     };
-    Ok(Loaded {
+    Ok(vec![Loaded {
         log,
         origin: 0.0,
         damage: None,
@@ -290,7 +316,7 @@ fn load(a: &FlightlogArgs) -> Result<Loaded> {
         format: "csv",
         flights: Vec::new(),
         flight: None,
-    })
+    }])
 }
 
 /// Why an estimate should not be believed, for the text output ("" when it can be): the
@@ -336,7 +362,53 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         .as_deref()
         .map(|d| Staged::check(d, "--out"))
         .transpose()?;
-    let loaded = load(a)?;
+    let loads = load(a)?;
+    if loads.len() > 1 {
+        if staged.is_some() {
+            bail!("--out writes one flight's results: give --flight N with it, not all");
+        }
+        let mut each = Vec::new();
+        for loaded in &loads {
+            let summary = analyse(a, loaded, start, None)?;
+            if !a.json {
+                println!("\n== flight {} ==", loaded.flight.unwrap_or(1));
+            }
+            each.push(summary);
+        }
+        if a.json {
+            let first = &loads[0];
+            println!(
+                "{}",
+                crate::json_out::versioned(json!({
+                    "source": a.file.display().to_string(), "format": first.format,
+                    "flights": flights_json(first), "flight": "all", "analyses": each,
+                    "wall_s": start.elapsed().as_secs_f64(),
+                }))
+            );
+        }
+        return Ok(());
+    }
+    analyse(a, &loads[0], start, staged.as_ref()).map(|_| ())
+}
+
+/// The flights' list in `--json`.
+fn flights_json(loaded: &Loaded) -> Vec<Value> {
+    loaded
+        .flights
+        .iter()
+        .map(|(s, e, n)| json!({"start": s, "end": e, "duration": e - s, "samples": n}))
+        .collect()
+}
+
+/// Analyses one loaded flight: prints its text (unless `--json`, where the summary is
+/// printed for a single flight, returned for `all`) and writes `--out`.
+fn analyse(
+    a: &FlightlogArgs,
+    loaded: &Loaded,
+    start: Instant,
+    staged: Option<&Staged>,
+) -> Result<Value> {
+    let single = a.flight.as_deref() != Some("all") || loaded.flights.len() <= 1;
     let log = &loaded.log;
     let dt = log.dt();
     let (t0, t1) = (log.t[0], log.t[log.t.len() - 1]);
@@ -392,18 +464,20 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
         "damage": loaded.damage.as_ref().map(|d| json!({"offset": d.offset, "what": d.what})),
         "skipped": loaded.skipped.iter().map(|d| json!({"offset": d.offset, "what": d.what})).collect::<Vec<_>>(),
         "non_finite_dropped": loaded.non_finite,
-        "flights": loaded.flights.iter().map(|(s, e, n)| json!({"start": s, "end": e, "duration": e - s, "samples": n})).collect::<Vec<_>>(),
+        "flights": flights_json(loaded),
         "flight": loaded.flight,
         "phase_detection_failed": detection, "phases": phase_json,
         "wall_s": start.elapsed().as_secs_f64(),
     }));
-    if let Some(staged) = &staged {
+    if let Some(staged) = staged {
         outputs::write_outputs(staged.begin()?, &a.file, log, &phases, &results, &summary)?;
         staged.publish()?;
     }
     if a.json {
-        println!("{summary}");
-        return Ok(());
+        if single {
+            println!("{summary}");
+        }
+        return Ok(summary);
     }
     println!(
         "log           {} ({}, {} samples, {t0:.3}–{t1:.3} s, dt = {dt:.6} s)",
@@ -433,5 +507,5 @@ pub fn run(a: &FlightlogArgs) -> Result<()> {
     if let Some(dir) = &a.out {
         println!("\nwrote {}", dir.display());
     }
-    Ok(())
+    Ok(summary)
 }
