@@ -118,3 +118,65 @@ impl UlogWriter {
         self.out
     }
 }
+
+/// One sample of a simulated flight, in our frames.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlightSample {
+    /// Time (s).
+    pub t: f64,
+    /// Position `x` east, `y` north, `z` up (m).
+    pub position: [f64; 3],
+    /// Velocity in the same frame (m/s).
+    pub velocity: [f64; 3],
+    /// Our Z-Y-X Euler angles `[φ, θ, ψ]` (rad).
+    pub euler: [f64; 3],
+    /// Rotor speeds (rpm).
+    pub rpm: [f64; 4],
+    /// Cable tension at the vehicle, its horizontal part (N), and the cable's length (m).
+    pub tether: [f64; 3],
+}
+
+/// A simulated flight as a PX4 ULog: `vehicle_local_position` (`x, y, z, vx, vy, vz` in
+/// NED), `vehicle_attitude` (`q`, body FRD → NED), `actuator_outputs` (`noutputs` = 4,
+/// `output[0..3]` in rpm) and `tether_status` (`tension`, `tension_horizontal`,
+/// `cable_length`), timestamps in µs.
+pub fn simulated_flight(samples: &[FlightSample]) -> Vec<u8> {
+    use crate::frames::euler_to_px4_quaternion;
+    let mut w = UlogWriter::new();
+    let f = Field::F32;
+    let pos = w.topic(
+        "vehicle_local_position",
+        &[
+            (f, "x"),
+            (f, "y"),
+            (f, "z"),
+            (f, "vx"),
+            (f, "vy"),
+            (f, "vz"),
+        ],
+    );
+    let att = w.topic("vehicle_attitude", &[(Field::F32s(4), "q")]);
+    let act = w.topic(
+        "actuator_outputs",
+        &[(Field::U32, "noutputs"), (Field::F32s(16), "output")],
+    );
+    let teth = w.topic(
+        "tether_status",
+        &[
+            (f, "tension"),
+            (f, "tension_horizontal"),
+            (f, "cable_length"),
+        ],
+    );
+    for s in samples {
+        let t_us = (s.t * 1e6).round().max(0.0) as u64;
+        let (p, v) = (s.position, s.velocity);
+        w.data(pos, t_us, &[p[1], p[0], -p[2], v[1], v[0], -v[2]]);
+        w.data(att, t_us, &euler_to_px4_quaternion(s.euler));
+        let mut out = vec![4.0];
+        out.extend(s.rpm);
+        w.data(act, t_us, &out);
+        w.data(teth, t_us, &s.tether);
+    }
+    w.finish()
+}

@@ -37,57 +37,33 @@ pub struct SimulateArgs {
     json: bool,
 }
 
-/// Writes `traj` as a ULog (true states, not the sensors'), in PX4's frames.
+/// Writes `traj` as a ULog (true states, not the sensors'), in PX4's frames
+/// ([`tetherlyap_flightlog::ulog_write::simulated_flight`]).
 pub fn write_ulog(path: &Path, traj: &Trajectory) -> Result<()> {
-    use tetherlyap_flightlog::frames::euler_to_px4_quaternion;
-    use tetherlyap_flightlog::ulog_write::{Field, UlogWriter};
-    let mut w = UlogWriter::new();
-    let f = Field::F32;
-    let pos = w.topic(
-        "vehicle_local_position",
-        &[
-            (f, "x"),
-            (f, "y"),
-            (f, "z"),
-            (f, "vx"),
-            (f, "vy"),
-            (f, "vz"),
-        ],
-    );
-    let att = w.topic("vehicle_attitude", &[(Field::F32s(4), "q")]);
-    let act = w.topic(
-        "actuator_outputs",
-        &[(Field::U32, "noutputs"), (Field::F32s(16), "output")],
-    );
-    let teth = w.topic(
-        "tether_status",
-        &[
-            (f, "tension"),
-            (f, "tension_horizontal"),
-            (f, "cable_length"),
-        ],
-    );
-    for i in 0..traj.t.len() {
-        let (x, o) = (&traj.states[i], &traj.outputs[i]);
-        let t_us = (traj.t[i] * 1e6).round().max(0.0) as u64;
-        // Body velocity to the earth frame (our Z-Y-X angles), then ENU → NED.
-        let [(sf, cf), (st, ct), (sp, cp)] = [x[3], x[4], x[5]].map(f64::sin_cos);
-        let (u, v, ww) = (x[6], x[7], x[8]);
-        let ve = cp * ct * u + (cp * st * sf - sp * cf) * v + (cp * st * cf + sp * sf) * ww;
-        let vn = sp * ct * u + (sp * st * sf + cp * cf) * v + (sp * st * cf - cp * sf) * ww;
-        let vu = -st * u + ct * sf * v + ct * cf * ww;
-        w.data(pos, t_us, &[x[1], x[0], -x[2], vn, ve, -vu]);
-        w.data(att, t_us, &euler_to_px4_quaternion([x[3], x[4], x[5]]));
-        let mut out = vec![4.0];
-        out.extend(o.rpm);
-        w.data(act, t_us, &out);
-        w.data(
-            teth,
-            t_us,
-            &[o.tether.tension, o.tether.horizontal, o.tether.length],
-        );
-    }
-    std::fs::write(path, w.finish()).with_context(|| format!("cannot write {}", path.display()))
+    use tetherlyap_flightlog::ulog_write::{FlightSample, simulated_flight};
+    let samples: Vec<FlightSample> = (0..traj.t.len())
+        .map(|i| {
+            let (x, o) = (&traj.states[i], &traj.outputs[i]);
+            // Body velocity to the earth frame by our Z-Y-X angles.
+            let [(sf, cf), (st, ct), (sp, cp)] = [x[3], x[4], x[5]].map(f64::sin_cos);
+            let (u, v, w) = (x[6], x[7], x[8]);
+            let velocity = [
+                cp * ct * u + (cp * st * sf - sp * cf) * v + (cp * st * cf + sp * sf) * w,
+                sp * ct * u + (sp * st * sf + cp * cf) * v + (sp * st * cf - cp * sf) * w,
+                -st * u + ct * sf * v + ct * cf * w,
+            ];
+            FlightSample {
+                t: traj.t[i],
+                position: [x[0], x[1], x[2]],
+                velocity,
+                euler: [x[3], x[4], x[5]],
+                rpm: o.rpm,
+                tether: [o.tether.tension, o.tether.horizontal, o.tether.length],
+            }
+        })
+        .collect();
+    std::fs::write(path, simulated_flight(&samples))
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Writes the measured position and attitude along `traj` as a flight log.
