@@ -201,11 +201,7 @@ pub struct TlogFlight {
 
 /// Reads the flight of the `.tlog` at `path`.
 pub fn read_flight(path: &Path) -> Result<TlogFlight, UlogError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| UlogError::Io {
-        name: name.clone(),
-        cause: e.to_string(),
-    })?;
+    let (bytes, name) = crate::ulog::file(path)?;
     read_flight_bytes(&bytes, &name)
 }
 

@@ -156,13 +156,19 @@ fn consume(parser: &mut LogParser<'_>, rec: &[u8]) -> Result<(), String> {
     }
 }
 
-/// Reads the position and attitude of the first instance of each topic.
-pub fn read(path: &Path) -> Result<UlogFlight, UlogError> {
+/// The bytes of the log at `path` and its name for messages (as given).
+pub(crate) fn file(path: &Path) -> Result<(Vec<u8>, String), UlogError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| UlogError::Io {
         name: name.clone(),
         cause: e.to_string(),
     })?;
+    Ok((bytes, name))
+}
+
+/// Reads the position and attitude of the first instance of each topic.
+pub fn read(path: &Path) -> Result<UlogFlight, UlogError> {
+    let (bytes, name) = file(path)?;
     read_bytes(&bytes, &name)
 }
 

@@ -142,16 +142,9 @@ fn lyap_reports_the_step_it_takes() {
 
 #[test]
 fn detect_phases_finds_nothing_in_a_flight_that_never_lands() {
-    let p = common::root().join("../shared/data/ulog/quadrotor_local.ulg");
-    if !p.exists() {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{} is missing under CI",
-            p.display()
-        );
-        eprintln!("skipped: {} is absent", p.display());
+    let Some(p) = common::shared_data("ulog/quadrotor_local.ulg") else {
         return;
-    }
+    };
     let out = run(&[
         "flightlog",
         p.to_str().unwrap(),

@@ -296,16 +296,9 @@ fn unreliable_estimates_are_marked() {
 /// cut last record a note; a log without the EKF's position is refused naming it.
 #[test]
 fn flightlog_reads_a_dataflash_log_by_its_content() {
-    let p = common::root().join("../shared/data/dataflash/test.BIN");
-    if !p.exists() {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{} is missing under CI",
-            p.display()
-        );
-        eprintln!("skipped: {} is absent", p.display());
+    let Some(p) = common::shared_data("dataflash/test.BIN") else {
         return;
-    }
+    };
     let dir = common::scratch("dataflash");
     let plain = dir.join("log_without_extension");
     std::fs::copy(&p, &plain).unwrap();

@@ -69,11 +69,7 @@ fn angles(deg: [f64; 3]) -> [f64; 3] {
 
 /// Reads the flight of the DataFlash log at `path`.
 pub fn read_flight(path: &Path) -> Result<DataflashFlight, UlogError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| UlogError::Io {
-        name: name.clone(),
-        cause: e.to_string(),
-    })?;
+    let (bytes, name) = crate::ulog::file(path)?;
     read_flight_bytes(&bytes, &name)
 }
 

@@ -49,6 +49,24 @@ pub(crate) fn python() -> Option<PathBuf> {
     None
 }
 
+/// The test log's bytes and DFReader's dump of it (`tests/peers/dfreader_dump.py`), or
+/// `None` (skipped, saying why).
+fn test_bin_and_dump() -> Option<(Vec<u8>, String)> {
+    let (bytes, py) = (test_bin()?, python()?);
+    let bin = root().join("../shared/data/dataflash/test.BIN");
+    let out = Command::new(py)
+        .arg(root().join("crates/flightlog/tests/peers/dfreader_dump.py"))
+        .arg(&bin)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some((bytes, String::from_utf8(out.stdout).unwrap()))
+}
+
 /// Undoes Python's `unicode_escape`.
 fn unescape(s: &str) -> String {
     let mut out = String::new();
@@ -102,21 +120,9 @@ fn same(ours: &Value, theirs: &str) -> bool {
 
 #[test]
 fn every_message_and_field_is_dfreaders() {
-    let (Some(bytes), Some(py)) = (test_bin(), python()) else {
+    let Some((bytes, dump)) = test_bin_and_dump() else {
         return;
     };
-    let bin = root().join("../shared/data/dataflash/test.BIN");
-    let out = Command::new(py)
-        .arg(root().join("crates/flightlog/tests/peers/dfreader_dump.py"))
-        .arg(&bin)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let dump = String::from_utf8(out.stdout).unwrap();
     let mut lines: Vec<&str> = dump.lines().collect();
     let end: usize = lines
         .pop()
@@ -177,16 +183,9 @@ fn every_message_and_field_is_dfreaders() {
 
 #[test]
 fn the_flight_is_nkf1_and_att_in_our_frames() {
-    let (Some(bytes), Some(py)) = (test_bin(), python()) else {
+    let Some((bytes, dump)) = test_bin_and_dump() else {
         return;
     };
-    let bin = root().join("../shared/data/dataflash/test.BIN");
-    let out = Command::new(py)
-        .arg(root().join("crates/flightlog/tests/peers/dfreader_dump.py"))
-        .arg(&bin)
-        .output()
-        .unwrap();
-    let dump = String::from_utf8(out.stdout).unwrap();
     let num = |s: &str| s[2..].parse::<f64>().unwrap();
     let rows = |name: &str| -> Vec<Vec<f64>> {
         dump.lines()

@@ -9,6 +9,22 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The workspace root.
+/// `../shared/data/REL` beside the repository, or `None` (the test says it is skipped)
+/// where it is absent; under `CI=true` its absence fails.
+pub fn shared_data(rel: &str) -> Option<PathBuf> {
+    let p = root().join("../shared/data").join(rel);
+    if p.exists() {
+        return Some(p);
+    }
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "{} is missing under CI",
+        p.display()
+    );
+    eprintln!("skipped: {} is absent", p.display());
+    None
+}
+
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
