@@ -9,7 +9,7 @@ use pythonize::pythonize;
 use tetherlyap_flightlog::table::{NonFinite, read_columns_with};
 use tetherlyap_flightlog::ulog::{self, UlogError};
 use tetherlyap_flightlog::{CHANNELS, FlightLog, detect_phases, phase_stability};
-use tetherlyap_flightlog::{LogFormat, dataflash, flights, tlog};
+use tetherlyap_flightlog::{LogFormat, dataflash, flights, log_start, longest, tlog};
 use tetherlyap_numerics::Phase;
 
 fn ulog_error(py: Python<'_>, e: &UlogError) -> PyErr {
@@ -115,15 +115,7 @@ pub fn read_ulog<'py>(
                 ));
             }
             Some(n) => Some(n),
-            None => (0..all.len())
-                .reduce(|b, i| {
-                    if all[i].duration() > all[b].duration() {
-                        i
-                    } else {
-                        b
-                    }
-                })
-                .map(|i| i + 1),
+            None => longest(&all),
         };
         let made = match chosen {
             Some(n) => FlightLog::from_flight(&f, &all[n - 1], dt, max_gap),
@@ -150,10 +142,7 @@ pub fn read_ulog<'py>(
         let skipped = f.skipped.iter().map(damage).collect::<PyResult<Vec<_>>>()?;
         d.set_item("skipped", PyList::new(py, skipped)?)?;
         d.set_item("non_finite_dropped", f.non_finite)?;
-        let first = f
-            .position
-            .first()
-            .map_or(0.0, |p| f.attitude.first().map_or(p.0, |q| p.0.min(q.0)));
+        let first = log_start(&f);
         let listed = all
             .iter()
             .map(|x| {

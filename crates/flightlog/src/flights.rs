@@ -114,6 +114,27 @@ pub fn flights(f: &UlogFlight, max_gap: Option<f64>) -> Vec<Flight> {
     out
 }
 
+/// The longest of `flights` (the first of equals), numbered from 1; `None` for none.
+pub fn longest(flights: &[Flight]) -> Option<usize> {
+    (0..flights.len())
+        .reduce(|b, i| {
+            if flights[i].duration() > flights[b].duration() {
+                i
+            } else {
+                b
+            }
+        })
+        .map(|i| i + 1)
+}
+
+/// The time of `f`'s first sample of either topic (s, the log's clock; 0 for none): where
+/// flights are listed from.
+pub fn log_start(f: &UlogFlight) -> f64 {
+    f.position
+        .first()
+        .map_or(0.0, |p| f.attitude.first().map_or(p.0, |q| p.0.min(q.0)))
+}
+
 impl FlightLog {
     /// The log of one flight of `f` ([`flights`]) on an even grid, with times from its
     /// first sample; returns it and that origin (s, the log's clock). A log of one flight
@@ -170,8 +191,10 @@ mod tests {
         }
         // A boot inside the first flight splits it; a longer bridged gap joins 1 and 2.
         let booted = UlogFlight {
+            position: f.position.clone(),
+            attitude: f.attitude.clone(),
             boots: vec![5.0],
-            ..f.clone_samples()
+            ..Default::default()
         };
         assert_eq!(flights(&booted, None).len(), 4);
         assert_eq!(flights(&f, Some(25.0)).len(), 2);

@@ -19,7 +19,7 @@ pub mod tlog;
 pub mod ulog;
 pub mod ulog_write;
 
-pub use flights::{Flight, flights};
+pub use flights::{Flight, flights, log_start, longest};
 pub use phases::{PhaseError, detect_phases};
 pub use stability::{
     ChannelStability, MIN_PHASE_SAMPLES, MIN_R2, NoEstimate, PhaseWindowError, Unreliable,

@@ -90,19 +90,6 @@ pub struct UlogFlight {
     pub boots: Vec<f64>,
 }
 
-impl UlogFlight {
-    /// The samples and boots alone (no notes).
-    pub fn clone_samples(&self) -> UlogFlight {
-        UlogFlight {
-            position: self.position.clone(),
-            attitude: self.attitude.clone(),
-            boots: self.boots.clone(),
-            bytes: self.bytes,
-            ..Default::default()
-        }
-    }
-}
-
 fn floats(msg: &DataMessage, names: &[&str]) -> Option<Vec<f64>> {
     names
         .iter()

@@ -41,17 +41,13 @@ pub struct SimulateArgs {
 /// ([`tetherlyap_flightlog::ulog_write::simulated_flight`]).
 pub fn write_ulog(path: &Path, traj: &Trajectory) -> Result<()> {
     use tetherlyap_flightlog::ulog_write::{FlightSample, simulated_flight};
+    use tetherlyap_model::frames::{self, body_to_earth};
     let samples: Vec<FlightSample> = (0..traj.t.len())
         .map(|i| {
             let (x, o) = (&traj.states[i], &traj.outputs[i]);
-            // Body velocity to the earth frame by our Z-Y-X angles.
-            let [(sf, cf), (st, ct), (sp, cp)] = [x[3], x[4], x[5]].map(f64::sin_cos);
-            let (u, v, w) = (x[6], x[7], x[8]);
-            let velocity = [
-                cp * ct * u + (cp * st * sf - sp * cf) * v + (cp * st * cf + sp * sf) * w,
-                sp * ct * u + (sp * st * sf + cp * cf) * v + (sp * st * cf - cp * sf) * w,
-                -st * u + ct * sf * v + ct * cf * w,
-            ];
+            // Body velocity to the earth frame: the model's own rotation.
+            let r = body_to_earth(x[3], x[4], x[5]);
+            let velocity = frames::mul(&r, [x[6], x[7], x[8]]);
             FlightSample {
                 t: traj.t[i],
                 position: [x[0], x[1], x[2]],

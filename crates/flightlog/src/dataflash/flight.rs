@@ -81,10 +81,24 @@ pub fn read_flight_bytes(bytes: &[u8], name: &str) -> Result<DataflashFlight, Ul
     let mut counts: Vec<(String, usize)> = Vec::new();
     let mut tether: Option<Tether> = None;
     let mut non_finite = 0;
+    // Each type byte's entry in `counts`, checked by name (a redefinition may rename it):
+    // one comparison per record, not a search.
+    let mut slot: Vec<Option<usize>> = vec![None; 256];
     for r in reader.by_ref() {
-        match counts.iter_mut().find(|(n, _)| n == r.name()) {
-            Some(c) => c.1 += 1,
-            None => counts.push((r.name().to_string(), 1)),
+        let id = usize::from(r.format.id);
+        match slot[id] {
+            Some(i) if counts[i].0 == r.name() => counts[i].1 += 1,
+            _ => {
+                let i = counts
+                    .iter()
+                    .position(|(n, _)| n == r.name())
+                    .unwrap_or_else(|| {
+                        counts.push((r.name().to_string(), 0));
+                        counts.len() - 1
+                    });
+                counts[i].1 += 1;
+                slot[id] = Some(i);
+            }
         }
         match r.name() {
             "XKF1" => xkf.extend(ekf(&r)),

@@ -13,7 +13,7 @@ use tetherlyap_flightlog::{
     CHANNELS, ChannelStability, FlightLog, FlightLogError, MIN_PHASE_SAMPLES, detect_phases,
     phase_stability,
 };
-use tetherlyap_flightlog::{LogFormat, dataflash, flights, tlog, ulog};
+use tetherlyap_flightlog::{LogFormat, dataflash, flights, log_start, longest, tlog, ulog};
 use tetherlyap_model::scenario::Phase;
 
 mod outputs;
@@ -214,10 +214,7 @@ fn load(a: &FlightlogArgs) -> Result<Vec<Loaded>> {
             );
         }
         let all = flights(&f, a.max_gap);
-        let first = f
-            .position
-            .first()
-            .map_or(0.0, |p| f.attitude.first().map_or(p.0, |q| p.0.min(q.0)));
+        let first = log_start(&f);
         let listed: Vec<(f64, f64, usize)> = all
             .iter()
             .map(|x| (x.start - first, x.end - first, x.samples))
@@ -241,16 +238,7 @@ fn load(a: &FlightlogArgs) -> Result<Vec<Loaded>> {
                 list()
             ),
             Some(Some(n)) => Some(n),
-            // The longest, the first of equals.
-            None => (0..all.len())
-                .reduce(|b, i| {
-                    if all[i].duration() > all[b].duration() {
-                        i
-                    } else {
-                        b
-                    }
-                })
-                .map(|i| i + 1),
+            None => longest(&all),
         };
         let every = a.flight.as_deref() == Some("all");
         if all.len() > 1 || every {
