@@ -54,5 +54,6 @@ pub mod sparsity;
 pub mod tether;
 pub mod trim;
 pub mod vehicle;
+pub mod winch;
 
 pub use error::{Error, Result};

@@ -9,7 +9,8 @@
 //! I dω/dt = −ω×(Iω) + [U2,U3,U4] − D_rot ω
 //! ```
 //! with `F_aero = −D_lin v_rel − D_quad |v_rel| v_rel` per body axis, `v_rel = v − R1ᵀ W(t)`.
-//! With a flight controller its integrator states come last, after the tether's.
+//! A winch's states (paid-out length, its rate, the tension loop's) follow the tether's;
+//! with a flight controller its integrator states come last.
 
 use crate::air::Wind;
 use crate::controller::{CascadePid, Plant, SensorNoise};
@@ -18,6 +19,7 @@ use crate::rotors::{RPM_TO_RAD_S, RotorSet};
 use crate::schedule::RotorSchedule;
 use crate::tether::{Tether, TetherError, TetherLoad};
 use crate::vehicle::{Environment, Vehicle};
+use crate::winch::{TensionSensor, Winch, WinchState, drum_pull};
 use tetherlyap_numerics::{Flow, RhsError, Scalar};
 
 /// Names of the 12 rigid-body states, in order.
@@ -58,6 +60,8 @@ pub struct Quadrotor {
     pub controller: Option<CascadePid>,
     /// Noise on the measured position and attitude (seen by the controller and logged).
     pub sensors: Option<SensorNoise>,
+    /// The winch paying the cable out (its length a state), if the drum is modelled.
+    pub winch: Option<Winch>,
 }
 
 /// Quantities reported along a trajectory besides the state.
@@ -69,6 +73,8 @@ pub struct Outputs {
     pub tether: TetherLoad<f64>,
     /// Wind in E (m/s).
     pub wind: [f64; 3],
+    /// The winch, if it is modelled.
+    pub winch: Option<WinchState>,
 }
 
 impl Quadrotor {
@@ -96,6 +102,7 @@ impl Quadrotor {
             schedule,
             controller: None,
             sensors: None,
+            winch: None,
         }
     }
 
@@ -109,9 +116,19 @@ impl Quadrotor {
         if self.has_motor_lag() { 16 } else { 12 }
     }
 
-    /// Index of the first controller state (after the tether's).
-    pub fn controller_offset(&self) -> usize {
+    /// Index of the first winch state (after the tether's).
+    pub fn winch_offset(&self) -> usize {
         self.tether_offset() + self.tether.states()
+    }
+
+    /// Number of winch states.
+    pub fn winch_states(&self) -> usize {
+        self.winch.as_ref().map_or(0, Winch::states)
+    }
+
+    /// Index of the first controller state (after the tether's and the winch's).
+    pub fn controller_offset(&self) -> usize {
+        self.winch_offset() + self.winch_states()
     }
 
     /// Number of controller states.
@@ -130,6 +147,18 @@ impl Quadrotor {
             x0.extend([0.0; 4]);
         }
         x0.extend(self.tether.initial_states([x0[0], x0[1], x0[2]]));
+        if let Some(w) = &self.winch {
+            let length = self.tether.unstretched_length().unwrap_or(0.0);
+            let drone = [x0[0], x0[1], x0[2]];
+            let measured =
+                self.tether
+                    .paid_out_load(drone, length)
+                    .map_or(0.0, |(load, tw)| match w.sensor {
+                        TensionSensor::Winch => tw,
+                        TensionSensor::Drone => load.tension,
+                    });
+            x0.extend(w.initial_states(length, measured));
+        }
         x0.extend(std::iter::repeat_n(0.0, self.controller_states()));
         if self.has_motor_lag() {
             let w = self.command(0.0, &x0);
@@ -191,6 +220,9 @@ impl Quadrotor {
     /// The tether's load on the drone at `(t, x)`, exactly as the dynamics see it, or
     /// why the tether cannot be solved there.
     pub fn tether_load(&self, t: f64, x: &[f64]) -> Result<TetherLoad<f64>, TetherError> {
+        if self.winch.is_some() {
+            return self.winch_load(x).map(|(load, _)| load);
+        }
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let vel = mul(&r1, [x[6], x[7], x[8]]);
         let (off, n) = (self.tether_offset(), self.tether.states());
@@ -202,12 +234,43 @@ impl Quadrotor {
         )
     }
 
+    /// With a winch: the load on the drone and the tension at the winch (N) at the
+    /// paid-out length in the state `x`.
+    fn winch_load<T: Scalar>(&self, x: &[T]) -> Result<(TetherLoad<T>, T), TetherError> {
+        self.tether
+            .paid_out_load([x[0], x[1], x[2]], x[self.winch_offset()])
+    }
+
+    /// The winch's measured tension and the cable's pull on the drum (N) for the load
+    /// and the tension at the winch `tw` (N).
+    fn winch_forces<T: Scalar>(&self, w: &Winch, load: &TetherLoad<T>, tw: T) -> (T, T) {
+        let measured = match w.sensor {
+            TensionSensor::Winch => tw,
+            TensionSensor::Drone => load.tension,
+        };
+        let ea = self.tether.axial_stiffness().unwrap_or(f64::INFINITY);
+        (measured, drum_pull(tw, ea))
+    }
+
+    /// The winch's reported quantities at `(t, x)` (`None` without a winch), or why the
+    /// tether cannot be solved there.
+    pub fn winch_state(&self, t: f64, x: &[f64]) -> Result<Option<WinchState>, TetherError> {
+        let Some(w) = &self.winch else {
+            return Ok(None);
+        };
+        let (load, tw) = self.winch_load(x)?;
+        let (measured, pull) = self.winch_forces(w, &load, tw);
+        let off = self.winch_offset();
+        Ok(Some(w.report(t, &x[off..off + w.states()], measured, pull)))
+    }
+
     /// Reported quantities at `(t, x)`, or why the tether cannot be solved there.
     pub fn outputs(&self, t: f64, x: &[f64]) -> Result<Outputs, TetherError> {
         Ok(Outputs {
             rpm: self.speeds(t, x).map(|w| w / RPM_TO_RAD_S),
             tether: self.tether_load(t, x)?,
             wind: self.wind.velocity(t),
+            winch: self.winch_state(t, x)?,
         })
     }
 
@@ -248,10 +311,20 @@ impl Flow for Quadrotor {
         let wind = self.wind.velocity(t);
         let pos = [s[0], s[1], s[2]];
         let (off, n) = (self.tether_offset(), self.tether.states());
-        let load = self
-            .tether
-            .rhs(pos, dpos, &s[off..off + n], wind, &mut ds[off..off + n])
-            .map_err(RhsError::new)?;
+        let load = match &self.winch {
+            None => self
+                .tether
+                .rhs(pos, dpos, &s[off..off + n], wind, &mut ds[off..off + n])
+                .map_err(RhsError::new)?,
+            Some(w) => {
+                let (load, tw) = self.winch_load(s).map_err(RhsError::new)?;
+                let (measured, pull) = self.winch_forces(w, &load, tw);
+                let (off, k) = (self.winch_offset(), w.states());
+                w.rhs(t, &s[off..off + k], measured, pull, &mut ds[off..off + k])
+                    .map_err(RhsError::new)?;
+                load
+            }
+        };
         let m = veh.mass;
         let fe = [
             load.force[0],

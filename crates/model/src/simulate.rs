@@ -81,6 +81,34 @@ pub const TRAJECTORY_COLUMNS: [&str; 24] = [
     "on_ground",
 ];
 
+/// The columns a winch adds after [`TRAJECTORY_COLUMNS`]: its paid-out length (m) and
+/// rate (m/s), the measured tension and its setpoint (N), the motor's torque (N·m,
+/// positive reeling in), the friction torque (N·m) and the cable's pull on the drum (N).
+pub const WINCH_COLUMNS: [&str; 7] = [
+    "winch_length",
+    "winch_rate",
+    "winch_tension",
+    "winch_setpoint",
+    "winch_torque",
+    "winch_friction",
+    "winch_pull",
+];
+
+impl crate::winch::WinchState {
+    /// The values of [`WINCH_COLUMNS`], in order.
+    pub fn columns(&self) -> [f64; 7] {
+        [
+            self.length,
+            self.rate,
+            self.measured,
+            self.setpoint,
+            self.torque,
+            self.friction,
+            self.pull,
+        ]
+    }
+}
+
 impl Trajectory {
     /// Row `i`, column `k` of [`TRAJECTORY_COLUMNS`].
     pub fn value(&self, i: usize, k: usize) -> f64 {

@@ -15,7 +15,6 @@ pub use tetherlyap_model::analysis::CHANNEL_NOTE;
 use tetherlyap_model::analysis::clv::{ClvSettings, flight_clv};
 use tetherlyap_model::analysis::{
     Analysis, AnalysisError, AnalysisFailure, AnalysisSettings, WindowResult, analyze_keeping,
-    channel_names,
 };
 use tetherlyap_model::quadrotor::STATE_NAMES;
 
@@ -275,9 +274,8 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
         println!("  spectrum    {}", fmt(&sp.exponents));
         println!(
             "  channels    {}",
-            channel_names()
+            w.named_channels()
                 .iter()
-                .zip(w.channels().unwrap_or_default())
                 .map(|(k, x)| format!("{k}={x:.5}"))
                 .collect::<Vec<_>>()
                 .join(" ")
@@ -301,7 +299,8 @@ pub fn run(a: &AnalyzeArgs, quiet: bool) -> Result<()> {
     if an.phases.len() >= 2 {
         println!();
         for d in an.delta_gammas() {
-            let parts: Vec<String> = channel_names()
+            let names: Vec<&str> = an.flight.named_channels().iter().map(|c| c.0).collect();
+            let parts: Vec<String> = names
                 .iter()
                 .filter(|k| d.channels_percent.contains_key(**k))
                 .map(|k| match d.channels_percent.get(*k) {

@@ -83,7 +83,7 @@ pub fn write_flight_log(path: &Path, model: &Quadrotor, traj: &Trajectory) -> Re
 }
 
 /// The CSV header's columns.
-pub use tetherlyap_model::simulate::TRAJECTORY_COLUMNS;
+pub use tetherlyap_model::simulate::{TRAJECTORY_COLUMNS, WINCH_COLUMNS};
 
 /// Writes a trajectory as CSV.
 pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
@@ -91,7 +91,12 @@ pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
-    writeln!(w, "{}", TRAJECTORY_COLUMNS.join(","))?;
+    let winch = traj.outputs.first().is_some_and(|o| o.winch.is_some());
+    let mut header = TRAJECTORY_COLUMNS.join(",");
+    if winch {
+        header = format!("{header},{}", WINCH_COLUMNS.join(","));
+    }
+    writeln!(w, "{header}")?;
     for i in 0..traj.t.len() {
         let x = &traj.states[i];
         let o = &traj.outputs[i];
@@ -106,6 +111,9 @@ pub fn write_csv(path: &Path, traj: &Trajectory) -> Result<()> {
         );
         row.extend(o.wind.iter().map(|v| v.to_string()));
         row.push(u8::from(traj.on_ground[i]).to_string());
+        if let Some(s) = &o.winch {
+            row.extend(s.columns().iter().map(|v| v.to_string()));
+        }
         writeln!(w, "{}", row.join(","))?;
     }
     w.flush()

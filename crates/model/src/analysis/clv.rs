@@ -9,7 +9,7 @@
 //! the window, and a channel's share is the mean over the window of the squared
 //! components of the unit `v_i` on the channel's coordinate and its rate (x with u, y with
 //! v, z with w, φ with p, θ with q, ψ with r), the motors, cable nodes and controller
-//! states grouped as `motors`, `cable` and `controller`: the shares of a vector sum to 1.
+//! states grouped as `motors`, `cable`, `winch` and `controller`: the shares of a vector sum to 1.
 //! They do not depend on the states' order, but they do depend on the units (SI: m, rad,
 //! m/s, rad/s); `scaled` gives them with each state divided by its standard deviation over
 //! the window, and a conclusion that holds in both is one that the units do not make.
@@ -102,7 +102,12 @@ pub fn groups(scenario: &Scenario) -> (Vec<usize>, Vec<String>) {
     };
     let off = model.tether_offset();
     add("motors", 12..off, &mut of);
-    add("cable", off..model.controller_offset(), &mut of);
+    add("cable", off..model.winch_offset(), &mut of);
+    add(
+        "winch",
+        model.winch_offset()..model.controller_offset(),
+        &mut of,
+    );
     add("controller", model.controller_offset()..n, &mut of);
     (of, names)
 }

@@ -95,6 +95,9 @@ pub struct WindowResult {
     /// With `K < n`: the identity frame's run over the window, whose Gram–Schmidt
     /// exponents are the channel exponents (`None`: they are the spectrum's own run's).
     pub channel_run: Option<Spectrum>,
+    /// The model's states beyond the body whose Gram–Schmidt exponents are reported by
+    /// name, with their index: a winch's (its length is the `winch` channel).
+    pub named_states: Vec<(&'static str, usize)>,
 }
 
 impl WindowResult {
@@ -108,6 +111,37 @@ impl WindowResult {
     /// (1/s; `K` of them).
     pub fn channels(&self) -> Option<&[f64]> {
         self.channel_spectrum().map(|s| s.unsorted.as_slice())
+    }
+
+    /// The channel exponents by name (1/s): the six of the body, then `winch` (the
+    /// Gram–Schmidt exponent of the paid-out length) where the run reaches it.
+    pub fn named_channels(&self) -> Vec<(&'static str, f64)> {
+        let Some(c) = self.channels() else {
+            return Vec::new();
+        };
+        let mut out: Vec<(&'static str, f64)> = channel_names()
+            .iter()
+            .copied()
+            .zip(c.iter().copied())
+            .collect();
+        if let Some(&(_, i)) = self.named_states.first()
+            && let Some(&x) = c.get(i)
+        {
+            out.push(("winch", x));
+        }
+        out
+    }
+
+    /// The Gram–Schmidt exponents (1/s) of the named states beyond the body (a winch's:
+    /// `winch_length`, `winch_rate`, …) that the run reaches.
+    pub fn named_state_exponents(&self) -> Vec<(&'static str, f64)> {
+        let Some(c) = self.channels() else {
+            return Vec::new();
+        };
+        self.named_states
+            .iter()
+            .filter_map(|&(name, i)| c.get(i).map(|&x| (name, x)))
+            .collect()
     }
 }
 
@@ -323,7 +357,11 @@ pub fn analyze_keeping(
     }
     let (results, window_error) = run_windows(scenario, settings, &traj, &mut windows, obs);
     let error = window_error.or(sim_error.map(AnalysisError::Simulation));
-    let mut results = results.into_iter();
+    let named = named_states(&scenario.model);
+    let mut results = results.into_iter().map(|mut w| {
+        w.named_states = named.clone();
+        w
+    });
     let flight = results.next().expect("the flight window");
     let analysis = Analysis {
         trajectory: traj,
@@ -402,8 +440,21 @@ impl Planned {
             note: self.notes.join("; "),
             spectrum,
             channel_run,
+            named_states: Vec::new(),
         }
     }
+}
+
+/// The states beyond the body reported by name: a winch's.
+fn named_states(model: &crate::quadrotor::Quadrotor) -> Vec<(&'static str, usize)> {
+    let off = model.winch_offset();
+    model.winch.as_ref().map_or_else(Vec::new, |w| {
+        w.state_names()
+            .iter()
+            .enumerate()
+            .map(|(k, name)| (*name, off + k))
+            .collect()
+    })
 }
 
 /// All windows in one run along the trajectory from the flight's first state (the

@@ -3,7 +3,7 @@
 //! kept stable (the schema's version is the CLI's `schema_version`); the trajectory is not
 //! part of it (the CLI writes it as CSV).
 
-use super::{AirborneEnd, Analysis, WindowResult, channel_names, delta_gamma};
+use super::{AirborneEnd, Analysis, WindowResult, delta_gamma};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::collections::BTreeMap;
 
@@ -29,16 +29,16 @@ fn window_entries<M: SerializeMap>(w: &WindowResult, m: &mut M) -> Result<(), M:
     m.serialize_entry("requested_end", &w.requested.1)?;
     m.serialize_entry("note", &w.note)?;
     if let (Some(s), Some(c)) = (&w.spectrum, w.channel_spectrum()) {
-        let channels: BTreeMap<&str, f64> = channel_names()
-            .iter()
-            .copied()
-            .zip(c.unsorted.iter().copied())
-            .collect();
+        let channels: BTreeMap<&str, f64> = w.named_channels().into_iter().collect();
         m.serialize_entry("spectrum", &s.exponents)?;
         m.serialize_entry("stderr", &s.stderr)?;
         m.serialize_entry("frame", &s.frame)?;
         m.serialize_entry("channels", &channels)?;
         m.serialize_entry("channels_all", &c.unsorted)?;
+        if !w.named_states.is_empty() {
+            let winch: BTreeMap<&str, f64> = w.named_state_exponents().into_iter().collect();
+            m.serialize_entry("winch_exponents", &winch)?;
+        }
         m.serialize_entry("sum", &s.sum)?;
         m.serialize_entry("mean_trace", &s.mean_trace)?;
         m.serialize_entry("residual", &s.residual)?;
@@ -66,10 +66,11 @@ impl DeltaGamma {
     pub fn between(a: &WindowResult, b: &WindowResult) -> Option<Self> {
         let (sa, sb) = (a.spectrum.as_ref()?, b.spectrum.as_ref()?);
         // With `K < 6` exponents only the first `K` channels exist.
-        let channels_percent = channel_names()
-            .iter()
-            .zip(a.channels()?.iter().zip(b.channels()?))
-            .map(|(k, (x, y))| (k.to_string(), delta_gamma(*x, *y)))
+        let channels_percent = a
+            .named_channels()
+            .into_iter()
+            .zip(b.named_channels())
+            .map(|((k, x), (_, y))| (k.to_string(), delta_gamma(x, y)))
             .collect();
         let spectrum_percent = sa
             .exponents

@@ -166,6 +166,71 @@ pub const KEYS: &[(&str, &str, &str)] = &[
     ),
     ("sensors.seed", "", "noise seed"),
     (
+        "winch.tension",
+        "N",
+        "tension setpoint: a number, or rows [t (s), T (N)] linear between rows",
+    ),
+    (
+        "winch.sensor",
+        "",
+        "where the tension is measured: winch (its load cell) | drone",
+    ),
+    ("winch.radius", "m", "drum radius r"),
+    (
+        "winch.inertia",
+        "kg·m²",
+        "drum, wound cable and motor at the drum J",
+    ),
+    ("winch.torque_max", "N·m", "motor torque limit"),
+    (
+        "winch.speed_max",
+        "rad/s",
+        "motor's no-load speed at the drum: less torque while driving faster",
+    ),
+    ("winch.viscous", "N·m·s/rad", "viscous friction"),
+    (
+        "winch.coulomb",
+        "N·m",
+        "Coulomb friction (tanh-regularised)",
+    ),
+    (
+        "winch.coulomb_speed",
+        "rad/s",
+        "speed over which the Coulomb friction rises",
+    ),
+    (
+        "winch.length_min",
+        "m",
+        "shortest paid-out length (the cable's end): an error, not a clamp",
+    ),
+    (
+        "winch.length_max",
+        "m",
+        "longest paid-out length (an empty drum): an error, not a clamp",
+    ),
+    ("winch.kp", "N/N", "tension loop's proportional gain"),
+    ("winch.ki", "1/s", "its integral gain"),
+    (
+        "winch.kd",
+        "s",
+        "its derivative gain (on the measurement); 0 = none",
+    ),
+    (
+        "winch.derivative_filter",
+        "s",
+        "time constant of the derivative's filter",
+    ),
+    (
+        "winch.feedforward",
+        "",
+        "the setpoint fed forward to the motor",
+    ),
+    (
+        "winch.locked",
+        "",
+        "brake on: the length stays at tether.length",
+    ),
+    (
         "initial.state",
         "",
         "[x y z φ θ ψ u v w p q r] (m, rad, m/s, rad/s)",
@@ -189,8 +254,8 @@ pub const KEYS: &[(&str, &str, &str)] = &[
 
 /// The keys a scenario file may leave out, with what they then are (TOML values where the
 /// default is one; tested against the code's defaults). Every other key of a table that is
-/// present is required; `wind`, `wind.gust`, `wind.dryden`, `sensors` and `phase` are
-/// optional tables, and a file has `rotors` or `controller`.
+/// present is required; `wind`, `wind.gust`, `wind.dryden`, `sensors`, `winch` and `phase`
+/// are optional tables, and a file has `rotors` or `controller`.
 pub const DEFAULTS: &[(&str, &str)] = &[
     ("tether.damping_ratio", "0.3"),
     ("tether.cd_normal", "1.2"),
@@ -217,6 +282,22 @@ pub const DEFAULTS: &[(&str, &str)] = &[
     ("sensors.attitude_noise", "0.0"),
     ("sensors.rate", "50.0"),
     ("sensors.seed", "1"),
+    ("winch.sensor", "\"winch\""),
+    ("winch.radius", "0.05"),
+    ("winch.inertia", "0.005"),
+    ("winch.torque_max", "5.0"),
+    ("winch.speed_max", "200.0"),
+    ("winch.viscous", "0.002"),
+    ("winch.coulomb", "0.02"),
+    ("winch.coulomb_speed", "0.05"),
+    ("winch.length_min", "0.5"),
+    ("winch.length_max", "200.0"),
+    ("winch.kp", "2.0"),
+    ("winch.ki", "10.0"),
+    ("winch.kd", "0.05"),
+    ("winch.derivative_filter", "0.01"),
+    ("winch.feedforward", "true"),
+    ("winch.locked", "false"),
     ("sim.integrator", "\"rk4\""),
 ];
 

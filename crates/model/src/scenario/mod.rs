@@ -7,12 +7,13 @@ pub mod hover;
 pub mod overrides;
 pub mod preset;
 mod schema;
+mod winch;
 
 pub use schema::{
     CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, CableFile, ConstantTensionFile, ControllerFile,
     DrydenFile, FixedLengthFile, GustFile, InitialFile, LUMPED_DAMPING_RATIO, LumpedMassFile,
     PhaseFile, RotorsFile, ScenarioFile, SensorsFile, SimFile, TetherFile, TetherKeyError,
-    WindFile,
+    WinchFile, WinchSetpoint, WindFile,
 };
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
@@ -304,6 +305,11 @@ fn build(f: &ScenarioFile, source_name: &str) -> Result<Scenario, ScenarioError>
     )?;
     model.controller = controller;
     model.sensors = sensors.map(|n| n.tabulate(sim.duration));
+    model.winch = f
+        .winch
+        .as_ref()
+        .map(|w| winch::build_winch(w, &f.tether, &c))
+        .transpose()?;
     if f.initial.state.len() != 12 {
         return Err(c.fail(
             "initial.state",

@@ -44,8 +44,8 @@ pub fn moment_coefficient() -> f64 {
 }
 
 use super::{
-    CableFile, ControllerFile, DrydenFile, InitialFile, PhaseFile, RotorsFile, ScenarioFile,
-    SensorsFile, SimFile, TetherFile, WindFile,
+    CableFile, ControllerFile, DrydenFile, FixedLengthFile, InitialFile, PhaseFile, RotorsFile,
+    ScenarioFile, SensorsFile, SimFile, TetherFile, WinchFile, WindFile,
 };
 use crate::vehicle::{Environment, Vehicle};
 
@@ -99,6 +99,7 @@ pub fn paper() -> ScenarioFile {
         }),
         controller: None,
         sensors: None,
+        winch: None,
         initial: InitialFile {
             state: vec![0.0; 12],
         },
@@ -177,6 +178,50 @@ pub fn paper_flight() -> ScenarioFile {
     }
 }
 
+/// How far the pad of `paper-flight-winch` is from the winch (m).
+pub const WINCH_PAD: f64 = 3.0;
+
+/// The tension `paper-flight-winch`'s winch holds at its load cell (N).
+pub const WINCH_TENSION: f64 = 2.0;
+
+/// [`paper_flight`] with the cable paid out by a winch (docs/model.md §4.6): the elastic
+/// catenary (EA = 2e5 N) whose length is the drum's state, under a PID tension loop on
+/// the winch's load cell holding 2 N. The pad is [`WINCH_PAD`] from the winch (a drone
+/// standing on the winch would have it reel the cable in to its end), so the flight's
+/// setpoints are shifted there; the cable starts lying straight on the ground at the
+/// setpoint's tension (a slack cable would be reeled in and snap taut against the drone).
+/// The drum (r = 5 cm, J = 0.005 kg·m²: 2 kg at the cable) and the gains give the loop,
+/// on the hover's 100 m vertical cable (`k = EA/L` = 2,000 N/m), the cubic
+/// `M s³ + (b + k_d k) s² + k (1 + k_p) s + k_i k` with roots near −40 ± 50i and −4 1/s
+/// (docs/model.md §4.6): well damped, and an order of magnitude faster than the vehicle's
+/// position loop.
+pub fn paper_flight_winch() -> ScenarioFile {
+    let base = paper_flight();
+    let mut controller = base
+        .controller
+        .clone()
+        .expect("paper-flight has a controller");
+    for row in &mut controller.setpoints {
+        row[1] = WINCH_PAD;
+    }
+    let mut initial = base.initial.clone();
+    initial.state[0] = WINCH_PAD;
+    ScenarioFile {
+        tether: TetherFile::FixedLength(FixedLengthFile {
+            cable: CableFile {
+                density: CABLE_DENSITY,
+                section_area: CABLE_SECTION,
+            },
+            length: WINCH_PAD / (1.0 + WINCH_TENSION / 2e5),
+            stiffness: 2e5,
+        }),
+        controller: Some(controller),
+        winch: Some(WinchFile::new(WINCH_TENSION)),
+        initial,
+        ..base
+    }
+}
+
 /// Where each value of the presets comes from, by dotted key.
 pub const SOURCES: &[(&str, &str)] = &[
     ("environment.gravity", "assumed: standard gravity"),
@@ -225,6 +270,12 @@ flown by the cascade PID of Fig. 16: takeoff to 100 m in 20 s (Test 1), hover wi
 turn at 46–55 s (Test 2), landing at 93–113 s; light Dryden turbulence, sensor noise.
 Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`).",
         ),
+        "paper-flight-winch" => Some(
+            "tetherlyap scenario: the `paper-flight-winch` preset — the `paper-flight` flight with the
+cable paid out by a winch: the elastic catenary (EA = 2e5 N) whose length is the drum's
+state, under a PID tension loop holding 2 N at the winch (docs/model.md §4.6). The pad
+is 3 m from the winch; the cable starts straight on the ground at the setpoint's tension.",
+        ),
         _ => None,
     }
 }
@@ -239,13 +290,14 @@ pub const LEGEND: &str =
   identified  fitted to bench data (`tetherlyap identify`)";
 
 /// Names of the built-in presets.
-pub const NAMES: [&str; 2] = ["paper", "paper-flight"];
+pub const NAMES: [&str; 3] = ["paper", "paper-flight", "paper-flight-winch"];
 
 /// A preset by name as typed values.
 pub fn by_name(name: &str) -> Option<ScenarioFile> {
     match name {
         "paper" => Some(paper()),
         "paper-flight" => Some(paper_flight()),
+        "paper-flight-winch" => Some(paper_flight_winch()),
         _ => None,
     }
 }

@@ -26,6 +26,9 @@ pub struct ScenarioFile {
     /// `[sensors]`: noise on the measured position and attitude.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensors: Option<SensorsFile>,
+    /// `[winch]`: a motorised drum pays the cable out under a tension controller.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub winch: Option<WinchFile>,
     /// `[initial]`.
     pub initial: InitialFile,
     /// `[sim]`.
@@ -421,6 +424,144 @@ pub struct SensorsFile {
 
 fn fifty() -> f64 {
     50.0
+}
+
+/// `[winch]`: the drum, its motor and its tension controller (docs/model.md §4.6); every
+/// key but `tension` has a default ([`WinchFile::new`]).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WinchFile {
+    /// The tension setpoint: a number (N) or rows `[t (s), T (N)]`, linear between rows.
+    pub tension: WinchSetpoint,
+    /// Where the tension is measured: `winch` or `drone`.
+    #[serde(default = "winch_sensor")]
+    pub sensor: crate::winch::TensionSensor,
+    /// Drum radius (m).
+    #[serde(default = "winch_radius")]
+    pub radius: f64,
+    /// Inertia of the drum, wound cable and motor at the drum (kg·m²).
+    #[serde(default = "winch_inertia")]
+    pub inertia: f64,
+    /// Motor torque limit (N·m).
+    #[serde(default = "winch_torque_max")]
+    pub torque_max: f64,
+    /// The motor's no-load speed at the drum (rad/s).
+    #[serde(default = "winch_speed_max")]
+    pub speed_max: f64,
+    /// Viscous friction (N·m·s/rad).
+    #[serde(default = "winch_viscous")]
+    pub viscous: f64,
+    /// Coulomb friction (N·m).
+    #[serde(default = "winch_coulomb")]
+    pub coulomb: f64,
+    /// Regularisation speed of the Coulomb friction (rad/s).
+    #[serde(default = "winch_coulomb_speed")]
+    pub coulomb_speed: f64,
+    /// Shortest paid-out length, the cable's end at the drum (m).
+    #[serde(default = "winch_length_min")]
+    pub length_min: f64,
+    /// Longest paid-out length, an empty drum (m).
+    #[serde(default = "winch_length_max")]
+    pub length_max: f64,
+    /// Proportional gain (N per N).
+    #[serde(default = "winch_kp")]
+    pub kp: f64,
+    /// Integral gain (1/s).
+    #[serde(default = "winch_ki")]
+    pub ki: f64,
+    /// Derivative gain (s); 0 = no derivative term.
+    #[serde(default = "winch_kd")]
+    pub kd: f64,
+    /// Time constant of the derivative's filter (s).
+    #[serde(default = "winch_derivative_filter")]
+    pub derivative_filter: f64,
+    /// Whether the setpoint is fed forward.
+    #[serde(default = "yes")]
+    pub feedforward: bool,
+    /// A locked drum (brake on): the length stays at `tether.length`.
+    #[serde(default)]
+    pub locked: bool,
+}
+
+/// `winch.tension`: constant or scheduled.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum WinchSetpoint {
+    /// A constant setpoint (N).
+    Constant(f64),
+    /// Rows `[t (s), T (N)]`, linear between rows, held beyond.
+    Schedule(Vec<Vec<f64>>),
+}
+
+impl WinchFile {
+    /// A winch holding `tension` (N) at its load cell, every other key at its default.
+    pub fn new(tension: f64) -> Self {
+        Self {
+            tension: WinchSetpoint::Constant(tension),
+            sensor: winch_sensor(),
+            radius: winch_radius(),
+            inertia: winch_inertia(),
+            torque_max: winch_torque_max(),
+            speed_max: winch_speed_max(),
+            viscous: winch_viscous(),
+            coulomb: winch_coulomb(),
+            coulomb_speed: winch_coulomb_speed(),
+            length_min: winch_length_min(),
+            length_max: winch_length_max(),
+            kp: winch_kp(),
+            ki: winch_ki(),
+            kd: winch_kd(),
+            derivative_filter: winch_derivative_filter(),
+            feedforward: true,
+            locked: false,
+        }
+    }
+}
+
+fn winch_sensor() -> crate::winch::TensionSensor {
+    crate::winch::TensionSensor::Winch
+}
+fn winch_radius() -> f64 {
+    0.05
+}
+fn winch_inertia() -> f64 {
+    0.005
+}
+fn winch_torque_max() -> f64 {
+    5.0
+}
+fn winch_speed_max() -> f64 {
+    200.0
+}
+fn winch_viscous() -> f64 {
+    0.002
+}
+fn winch_coulomb() -> f64 {
+    0.02
+}
+fn winch_coulomb_speed() -> f64 {
+    0.05
+}
+fn winch_length_min() -> f64 {
+    0.5
+}
+fn winch_length_max() -> f64 {
+    200.0
+}
+fn winch_kp() -> f64 {
+    2.0
+}
+fn winch_ki() -> f64 {
+    10.0
+}
+fn winch_kd() -> f64 {
+    0.05
+}
+fn winch_derivative_filter() -> f64 {
+    0.01
+}
+fn yes() -> bool {
+    true
 }
 
 /// `[initial]`.

@@ -34,7 +34,7 @@ use super::{TetherError, TetherLoad};
 use tetherlyap_numerics::Scalar;
 
 /// Elastic catenary of fixed unstretched length.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct FixedLength {
     /// Weight per unstretched metre `λ` (N/m).
     pub lambda: f64,
@@ -84,25 +84,25 @@ impl FixedLength {
     /// without cancellation: with `δ = a1 − a0 = λL0/H`, `√(1+a1²) − √(1+a0²) =
     /// δ (a1 + a0)/(q1 + q0)` and, for `a1 a0 > 0`, `asinh a1 − asinh a0 =
     /// asinh(δ (a1 + a0)/(a1 q0 + a0 q1))`.
-    fn residual<T: Scalar>(&self, h_t: T, v: T, d: T, h: T) -> [T; 2] {
-        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+    fn residual<T: Scalar>(&self, h_t: T, v: T, d: T, h: T, l0: T) -> [T; 2] {
+        let (lam, ea) = (self.lambda, self.stiffness);
         let a1 = v / h_t;
-        let a0 = (v - lam * l0) / h_t;
+        let a0 = (v - l0 * lam) / h_t;
         let (q1, q0) = ((a1 * a1 + 1.0).sqrt(), (a0 * a0 + 1.0).sqrt());
-        let delta = T::from(lam * l0) / h_t;
+        let delta = l0 * lam / h_t;
         let s = if a1.re() * a0.re() > 0.0 {
             (delta * (a1 + a0) / (a1 * q0 + a0 * q1)).asinh()
         } else {
             a1.asinh() - a0.asinh()
         };
-        let r1 = h_t * (l0 / ea) + h_t / lam * s - d;
-        let r2 = (v * l0 - lam * l0 * l0 * 0.5) / ea + (a1 + a0) / (q1 + q0) * l0 - h;
+        let r1 = h_t * l0 / ea + h_t / lam * s - d;
+        let r2 = (v * l0 - l0 * l0 * (lam * 0.5)) / ea + (a1 + a0) / (q1 + q0) * l0 - h;
         [r1, r2]
     }
 
     fn eval(&self, hh: f64, v: f64, d: f64, h: f64) -> Eval {
         let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
-        let r = self.residual(hh, v, d, h);
+        let r = self.residual(hh, v, d, h, l0);
         let a1 = v / hh;
         let a0 = (v - lam * l0) / hh;
         let (q1, q0) = ((1.0 + a1 * a1).sqrt(), (1.0 + a0 * a0).sqrt());
@@ -156,18 +156,18 @@ impl FixedLength {
 
     /// The grounded residuals (see the module docs) in any scalar type, without
     /// cancellation: `√(1 + a²) − 1 = a²/(√(1 + a²) + 1)`.
-    fn residual_grounded<T: Scalar>(&self, h_t: T, v: T, d: T, h: T) -> [T; 2] {
-        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+    fn residual_grounded<T: Scalar>(&self, h_t: T, v: T, d: T, h: T, l0: T) -> [T; 2] {
+        let (lam, ea) = (self.lambda, self.stiffness);
         let a = v / h_t;
         let q = (a * a + 1.0).sqrt();
-        let r1 = -(v / lam) + l0 + h_t * (l0 / ea) + h_t / lam * a.asinh() - d;
+        let r1 = -(v / lam) + l0 + h_t * l0 / ea + h_t / lam * a.asinh() - d;
         let r2 = h_t / lam * (a * a / (q + 1.0)) + v * v / (2.0 * ea * lam) - h;
         [r1, r2]
     }
 
     fn eval_grounded(&self, hh: f64, v: f64, d: f64, h: f64) -> Eval {
         let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
-        let r = self.residual_grounded(hh, v, d, h);
+        let r = self.residual_grounded(hh, v, d, h, l0);
         let a = v / hh;
         let q = (1.0 + a * a).sqrt();
         let off = -(a * a) / (lam * q * (q + 1.0)); // (1/q − 1)/λ
@@ -270,55 +270,80 @@ impl FixedLength {
 
     /// The load at drone position `pos` (E, m), or the solve's failure.
     pub fn load<T: Scalar>(&self, pos: [T; 3]) -> Result<TetherLoad<T>, TetherError> {
+        self.load_at_length(pos, T::from(self.length))
+            .map(|(load, _)| load)
+    }
+
+    /// The load at drone position `pos` (E, m) with `l0` (m) paid out instead of
+    /// `self.length`, and the tension at the winch (N): a winch's drum turns `L0` into a
+    /// state, and the derivatives through `l0` are exact like those through `pos`.
+    pub fn load_at_length<T: Scalar>(
+        &self,
+        pos: [T; 3],
+        l0: T,
+    ) -> Result<(TetherLoad<T>, T), TetherError> {
+        let c = Self {
+            length: l0.re(),
+            ..*self
+        };
         let mut h = pos[2];
-        if self.ground && h.re() < 0.0 {
+        if c.ground && h.re() < 0.0 {
             h = T::from(0.0);
         }
-        let eps = 1e-6 * self.length;
+        let eps = l0 * 1e-6;
         let d = (pos[0] * pos[0] + pos[1] * pos[1] + eps * eps).sqrt();
-        let (regime, hs, vs) = self
-            .solve(d.re(), h.re())
-            .ok_or(TetherError::NoConvergence {
-                model: "fixed-length",
-                d: d.re(),
-                h: h.re(),
-            })?;
-        let length = T::from(self.stretched_length(regime, hs, vs));
+        let (regime, hs, vs) = c.solve(d.re(), h.re()).ok_or(TetherError::NoConvergence {
+            model: "fixed-length",
+            d: d.re(),
+            h: h.re(),
+        })?;
+        let length = T::from(c.stretched_length(regime, hs, vs));
+        let zero = T::from(0.0);
         let (hz, v) = match regime {
             Regime::Slack => {
                 // V = λ L_s0(h): exact derivative through h; no horizontal stiffness.
-                let k = h * (2.0 * self.lambda / self.stiffness);
+                let k = h * (2.0 * c.lambda / c.stiffness);
                 let hang = h * 2.0 / ((k + 1.0).sqrt() + 1.0);
-                (T::from(0.0), hang * self.lambda)
+                (zero, hang * c.lambda)
             }
             Regime::Grounded if vs == 0.0 => {
                 // Lying stretched along the ground: H = EA (d/L0 − 1), nothing hangs.
-                (
-                    d * (self.stiffness / self.length) - self.stiffness,
-                    T::from(0.0),
-                )
+                (d * c.stiffness / l0 - c.stiffness, zero)
             }
             _ => {
-                // One Newton step in T at the root: exact first derivatives of (H, V)(d, h).
+                // One Newton step in T at the root: exact first derivatives of
+                // (H, V)(d, h, L0).
+                let (hs_t, vs_t) = (T::from(hs), T::from(vs));
                 let (e, r) = if regime == Regime::Free {
-                    let r = self.residual(T::from(hs), T::from(vs), d, h);
-                    (self.eval(hs, vs, d.re(), h.re()), r)
+                    let r = c.residual(hs_t, vs_t, d, h, l0);
+                    (c.eval(hs, vs, d.re(), h.re()), r)
                 } else {
-                    let r = self.residual_grounded(T::from(hs), T::from(vs), d, h);
-                    (self.eval_grounded(hs, vs, d.re(), h.re()), r)
+                    let r = c.residual_grounded(hs_t, vs_t, d, h, l0);
+                    (c.eval_grounded(hs, vs, d.re(), h.re()), r)
                 };
                 let det = e.j[0][0] * e.j[1][1] - e.j[0][1] * e.j[1][0];
-                let hz = T::from(hs) - (r[0] * e.j[1][1] - r[1] * e.j[0][1]) / det;
-                let v = T::from(vs) - (r[1] * e.j[0][0] - r[0] * e.j[1][0]) / det;
+                let hz = hs_t - (r[0] * e.j[1][1] - r[1] * e.j[0][1]) / det;
+                let v = vs_t - (r[1] * e.j[0][0] - r[0] * e.j[1][0]) / det;
                 (hz, v)
             }
         };
-        Ok(TetherLoad {
+        // At the winch: the whole tension of a free cable; H where it lies on the ground
+        // (frictionless); nothing when the grounded part is slack.
+        let winch = match regime {
+            Regime::Free => {
+                let vw = v - l0 * c.lambda;
+                (hz * hz + vw * vw).sqrt()
+            }
+            Regime::Grounded => hz,
+            Regime::Slack => zero,
+        };
+        let load = TetherLoad {
             force: [-(pos[0] / d) * hz, -(pos[1] / d) * hz, -v],
             tension: (hz * hz + v * v).sqrt(),
             horizontal: hz,
             length,
-        })
+        };
+        Ok((load, winch))
     }
 
     /// Points `(r, z)` (m) of the static shape in the vertical plane through the winch and
@@ -365,6 +390,59 @@ impl FixedLength {
                 })
                 .collect(),
         )
+    }
+
+    /// The cable's potential energy (J) with the drone at `pos` (E, m): its weight's,
+    /// `∫ λ z ds₀`, and its strain's, `∫ T²/(2EA) ds₀`, over the unstretched length by
+    /// Gauss–Legendre quadrature of the static shape (the touchdown point a node). The
+    /// load is `−∂V/∂pos` and a drum's pull `−∂V/∂L0`; this integral checks both.
+    pub fn potential_energy(&self, pos: [f64; 3]) -> Option<f64> {
+        let eps = 1e-6 * self.length;
+        let d = (pos[0] * pos[0] + pos[1] * pos[1] + eps * eps).sqrt();
+        let h = if self.ground { pos[2].max(0.0) } else { pos[2] };
+        let (regime, hh, v) = self.solve(d, h)?;
+        let (lam, l0, ea) = (self.lambda, self.length, self.stiffness);
+        let on_ground = match regime {
+            Regime::Free => 0.0,
+            _ => l0 - v / lam,
+        };
+        // Tension at unstretched arc length s from the winch.
+        let tension = |s: f64| match regime {
+            Regime::Free => hh.hypot(v - lam * l0 + lam * s),
+            _ if s <= on_ground => hh,
+            _ => hh.hypot(lam * (s - on_ground)),
+        };
+        const X: [f64; 5] = [
+            -0.906_179_845_938_664,
+            -0.538_469_310_105_683,
+            0.0,
+            0.538_469_310_105_683,
+            0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            0.236_926_885_056_189,
+            0.478_628_670_499_366,
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+        ];
+        let mut total = 0.0;
+        for (a, b) in [(0.0, on_ground), (on_ground, l0)] {
+            if b <= a {
+                continue;
+            }
+            let pieces = 400;
+            let w = (b - a) / pieces as f64;
+            let s: Vec<f64> = (0..pieces)
+                .flat_map(|k| X.map(|x| a + w * (k as f64 + 0.5 + 0.5 * x)))
+                .collect();
+            let shape = self.profile(d, h, &s)?;
+            for (i, (si, p)) in s.iter().zip(&shape).enumerate() {
+                let t = tension(*si);
+                total += 0.5 * w * W[i % 5] * (lam * p[1] + t * t / (2.0 * ea));
+            }
+        }
+        Some(total)
     }
 
     /// Unstretched length on the ground (m) for the drone at `pos` (0 when hanging free).
@@ -489,5 +567,41 @@ mod tests {
         assert!(above.force[0].abs() < 1e-12);
         assert!((near.force[2] - above.force[2]).abs() < 1e-6);
         assert!(near.force[0] < 0.0);
+    }
+
+    /// `−∂V/∂pos` is the load and `−∂V/∂L0 = T_w (1 + T_w/(2EA))` the drum's pull, by
+    /// central differences of the quadrature of the shape (free, grounded and taut along
+    /// the ground; slack on the ground pulls nothing).
+    #[test]
+    fn potential_energy_gradient_is_the_load_and_the_drum_pull() {
+        for &(pos, l0, ground) in &[
+            ([30.0, 10.0, 60.0], 80.0, false),
+            ([70.0, 0.0, 30.0], 110.0, true),
+            ([40.0, 0.0, 20.0], 70.0, true),
+            ([5.0, 0.0, 20.0], 60.0, true),
+        ] {
+            let c = FixedLength::new(0.3, l0, 2e4).with_ground(ground);
+            let (load, tw) = c.load_at_length(pos, l0).unwrap();
+            let energy =
+                |p: [f64; 3], l: f64| FixedLength { length: l, ..c }.potential_energy(p).unwrap();
+            let dx = 1e-4;
+            for k in 0..3 {
+                let (mut a, mut b) = (pos, pos);
+                a[k] += dx;
+                b[k] -= dx;
+                let grad = (energy(a, l0) - energy(b, l0)) / (2.0 * dx);
+                assert!(
+                    (grad + load.force[k]).abs() < 1e-5 * load.tension.max(1.0),
+                    "{pos:?} {k}: dV = {grad}, force {:?}",
+                    load.force
+                );
+            }
+            let dl = (energy(pos, l0 + dx) - energy(pos, l0 - dx)) / (2.0 * dx);
+            let pull = tw * (1.0 + tw / (2.0 * 2e4));
+            assert!(
+                (dl + pull).abs() < 1e-5 * load.tension.max(1.0),
+                "{pos:?}: dV/dL0 = {dl}, pull {pull}"
+            );
+        }
     }
 }

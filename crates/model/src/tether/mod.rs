@@ -62,6 +62,12 @@ pub enum TetherError {
         /// Height (m).
         h: f64,
     },
+    /// A winch was given a tether model whose length it cannot drive.
+    #[error("a winch cannot drive tether.model = \"{model}\" (only \"fixed-length\")")]
+    NoWinch {
+        /// Model name.
+        model: &'static str,
+    },
     /// The requested tension cannot hold the cable up to the drone.
     #[error(
         "a tension of {tension} N cannot hold {h} m of cable (weight {weight} N) up to the drone"
@@ -137,6 +143,32 @@ impl Tether {
         match self {
             Tether::LumpedMass(c) => Ok(c.dynamics(drone, drone_vel, states, wind, dstates)),
             other => other.load(drone),
+        }
+    }
+
+    /// The load on the drone at `drone` (E, m) with `length` (m, unstretched) paid out by
+    /// a winch, and the tension at the winch (N); exact derivatives through the length.
+    /// Only the elastic catenary (`fixed-length`) has a length a winch can drive.
+    #[inline]
+    pub fn paid_out_load<T: Scalar>(
+        &self,
+        drone: [T; 3],
+        length: T,
+    ) -> Result<(TetherLoad<T>, T), TetherError> {
+        match self {
+            Tether::FixedLength(c) => c.load_at_length(drone, length),
+            other => Err(TetherError::NoWinch {
+                model: other.name(),
+            }),
+        }
+    }
+
+    /// The cable's axial stiffness `EA` (N), if it is elastic.
+    pub fn axial_stiffness(&self) -> Option<f64> {
+        match self {
+            Tether::FixedLength(c) => Some(c.stiffness),
+            Tether::LumpedMass(c) => Some(c.stiffness),
+            _ => None,
         }
     }
 

@@ -78,6 +78,17 @@ fn full_file() -> toml::Table {
     t
 }
 
+/// The file a key's default is checked in: `paper-flight-winch` for the winch's keys (a
+/// winch needs the elastic catenary), [`full_file`] for the others.
+fn file_for(key: &str) -> toml::Table {
+    if key.starts_with("winch.") {
+        let f = preset::by_name("paper-flight-winch").unwrap();
+        toml::from_str(&f.to_toml()).unwrap()
+    } else {
+        full_file()
+    }
+}
+
 fn remove(t: &mut toml::Table, dotted: &str) {
     let mut parts: Vec<&str> = dotted.split('.').collect();
     let last = parts.pop().unwrap();
@@ -124,7 +135,7 @@ fn the_documented_defaults_are_the_codes() {
             // Words (a default that depends on other keys): nothing to compare.
             continue;
         };
-        let mut t = full_file();
+        let mut t = file_for(key);
         remove(&mut t, key);
         let text_without = toml::to_string(&t).unwrap();
         let parsed: ScenarioFile = toml::from_str(&text_without)
@@ -136,7 +147,7 @@ fn the_documented_defaults_are_the_codes() {
             // A default the model applies (an option left empty): the scenario built
             // without the key is the one built with the documented value written out.
             None => {
-                let mut with = full_file();
+                let mut with = file_for(key);
                 insert(&mut with, key, documented.clone());
                 assert_eq!(
                     built(&t, key),
