@@ -150,14 +150,11 @@ impl Quadrotor {
         if let Some(w) = &self.winch {
             let length = self.tether.unstretched_length().unwrap_or(0.0);
             let drone = [x0[0], x0[1], x0[2]];
-            let measured =
-                self.tether
-                    .paid_out_load(drone, length)
-                    .map_or(0.0, |(load, tw)| match w.sensor {
-                        TensionSensor::Winch => tw,
-                        TensionSensor::Drone => load.tension,
-                    });
-            x0.extend(w.initial_states(length, measured));
+            let (measured, pull) = self
+                .tether
+                .paid_out_load(drone, length)
+                .map_or((0.0, 0.0), |(load, tw)| self.winch_forces(w, &load, tw));
+            x0.extend(w.initial_states(length, measured, pull));
         }
         x0.extend(std::iter::repeat_n(0.0, self.controller_states()));
         if self.has_motor_lag() {

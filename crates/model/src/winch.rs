@@ -151,10 +151,19 @@ impl Winch {
         }
     }
 
-    /// The initial states with `length` (m) paid out at rest and the tension `measured`
-    /// (N): no integral, the filter at the measurement (no derivative kick).
-    pub fn initial_states(&self, length: f64, measured: f64) -> Vec<f64> {
-        let mut x = vec![length, 0.0, 0.0];
+    /// The initial states at `t = 0` with `length` (m) paid out at rest, the tension
+    /// `measured` (N) and the cable's pull on the drum `pull` (N): the loop starts in
+    /// balance (bumpless), its integral (with `k_i > 0`) holding the motor's force at the
+    /// pull; the filter at the measurement (no derivative kick).
+    pub fn initial_states(&self, length: f64, measured: f64, pull: f64) -> Vec<f64> {
+        let target = self.setpoint_at(0.0);
+        let ff = if self.feedforward { target } else { 0.0 };
+        let integral = if self.ki > 0.0 {
+            (pull - ff - self.kp * (target - measured)) / self.ki
+        } else {
+            0.0
+        };
+        let mut x = vec![length, 0.0, integral];
         if self.kd > 0.0 {
             x.push(measured);
         }

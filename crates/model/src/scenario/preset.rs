@@ -190,11 +190,12 @@ pub const WINCH_TENSION: f64 = 2.0;
 /// standing on the winch would have it reel the cable in to its end), so the flight's
 /// setpoints are shifted there; the cable starts lying straight on the ground at the
 /// setpoint's tension (a slack cable would be reeled in and snap taut against the drone).
-/// The drum (r = 5 cm, J = 0.005 kg·m²: 2 kg at the cable) and the gains give the loop,
-/// on the hover's 100 m vertical cable (`k = EA/L` = 2,000 N/m), the cubic
-/// `M s³ + (b + k_d k) s² + k (1 + k_p) s + k_i k` with roots near −40 ± 50i and −4 1/s
-/// (docs/model.md §4.6): well damped, and an order of magnitude faster than the vehicle's
-/// position loop.
+/// The drum (r = 5 cm, J = 0.005 kg·m²: 2 kg at the cable) and the default gains
+/// (`k_p` = 2, `k_i` = 10 1/s, `k_d` = 0.05 s) give the loop at the hover, where the 2 N at
+/// the winch leave the cable's lower part sagging (`k = −∂T_w/∂L` ≈ 105 N/m, not
+/// `EA/L` = 2,000 N/m), the roots −89 ± 12i and −0.93 ± 2.37i 1/s (docs/model.md §4.6):
+/// stable and damped (ζ = 0.37 on the slow pair, the integral's), the slow pair about
+/// as fast as the vehicle's position loop. `examples/winch_gains.toml` sweeps the gains.
 pub fn paper_flight_winch() -> ScenarioFile {
     let base = paper_flight();
     let mut controller = base

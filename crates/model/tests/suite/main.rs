@@ -16,3 +16,4 @@ mod partial_spectra;
 mod pure_rhs;
 mod rigid_body;
 mod typed_scenario;
+mod winch;

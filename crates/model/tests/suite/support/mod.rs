@@ -26,6 +26,12 @@ pub fn cable() -> CableFile {
     *ScenarioFile::paper().tether.cable().unwrap()
 }
 
+/// The paper's cable's weight per metre λ = ρ s g (N/m).
+pub fn cable_weight() -> f64 {
+    let c = cable();
+    c.density * c.section_area * ScenarioFile::paper().environment.gravity
+}
+
 /// A winch holding `tension` (N).
 pub fn constant_tension(tension: f64) -> TetherFile {
     TetherFile::ConstantTension(ConstantTensionFile {
