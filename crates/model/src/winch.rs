@@ -1,4 +1,4 @@
-//! The winch (docs/model.md §4.6): a motorised drum of radius `r` and inertia `J` that pays
+//! The winch (docs/model.md §4.5): a motorised drum of radius `r` and inertia `J` that pays
 //! the cable out and reels it in under a tension controller, so that the paid-out length
 //! `L` is a state instead of a constant.
 //!

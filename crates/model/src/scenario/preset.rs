@@ -184,7 +184,7 @@ pub const WINCH_PAD: f64 = 3.0;
 /// The tension `paper-flight-winch`'s winch holds at its load cell (N).
 pub const WINCH_TENSION: f64 = 2.0;
 
-/// [`paper_flight`] with the cable paid out by a winch (docs/model.md §4.6): the elastic
+/// [`paper_flight`] with the cable paid out by a winch (docs/model.md §4.5): the elastic
 /// catenary (EA = 2e5 N) whose length is the drum's state, under a PID tension loop on
 /// the winch's load cell holding 2 N. The pad is [`WINCH_PAD`] from the winch (a drone
 /// standing on the winch would have it reel the cable in to its end), so the flight's
@@ -193,7 +193,7 @@ pub const WINCH_TENSION: f64 = 2.0;
 /// The drum (r = 5 cm, J = 0.005 kg·m²: 2 kg at the cable) and the default gains
 /// (`k_p` = 2, `k_i` = 10 1/s, `k_d` = 0.05 s) give the loop at the hover, where the 2 N at
 /// the winch leave the cable's lower part sagging (`k = −∂T_w/∂L` ≈ 105 N/m, not
-/// `EA/L` = 2,000 N/m), the roots −89 ± 12i and −0.93 ± 2.37i 1/s (docs/model.md §4.6):
+/// `EA/L` = 2,000 N/m), the roots −89 ± 12i and −0.93 ± 2.37i 1/s (docs/model.md §4.5):
 /// stable and damped (ζ = 0.37 on the slow pair, the integral's), the slow pair about
 /// as fast as the vehicle's position loop. `examples/winch_gains.toml` sweeps the gains.
 pub fn paper_flight_winch() -> ScenarioFile {
@@ -274,7 +274,7 @@ Vehicle, tether and air as in the `paper` preset (see `tetherlyap preset paper`)
         "paper-flight-winch" => Some(
             "tetherlyap scenario: the `paper-flight-winch` preset — the `paper-flight` flight with the
 cable paid out by a winch: the elastic catenary (EA = 2e5 N) whose length is the drum's
-state, under a PID tension loop holding 2 N at the winch (docs/model.md §4.6). The pad
+state, under a PID tension loop holding 2 N at the winch (docs/model.md §4.5). The pad
 is 3 m from the winch; the cable starts straight on the ground at the setpoint's tension.",
         ),
         _ => None,

@@ -426,7 +426,7 @@ fn fifty() -> f64 {
     50.0
 }
 
-/// `[winch]`: the drum, its motor and its tension controller (docs/model.md §4.6); every
+/// `[winch]`: the drum, its motor and its tension controller (docs/model.md §4.5); every
 /// key but `tension` has a default ([`WinchFile::new`]).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

@@ -219,7 +219,7 @@ fn fixed_length_cable_lies_on_the_ground_instead_of_under_it() {
         assert!((r - rest).abs() < 1e-5 * d, "({d}, {h}): r {r} vs {rest}");
         assert!((c.grounded_length([d, 0.0, h]) - (l0 - hanging)).abs() < 1e-4);
         check_force_derivatives(
-            &Tether::FixedLength(c.clone()),
+            &Tether::FixedLength(c),
             [d * 0.8, d * 0.6, h],
             "fixed-length grounded",
         );

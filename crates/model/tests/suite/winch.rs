@@ -1,4 +1,4 @@
-//! The winch (docs/model.md §4.6) against what does not come from its code: its two
+//! The winch (docs/model.md §4.5) against what does not come from its code: its two
 //! limits (a locked drum is `fixed-length`; a stiff, fast loop on the drone's tension is
 //! `constant-tension`), the energy balance with the cable's potential energy integrated
 //! over its shape, the loop's characteristic polynomial written out by hand against the
@@ -7,9 +7,9 @@
 
 use crate::support;
 
+use tetherlyap_model::frames::body_to_earth;
 use tetherlyap_model::scenario::{Scenario, ScenarioFile, WinchFile};
 use tetherlyap_model::simulate::{Trajectory, simulate};
-use tetherlyap_model::frames::body_to_earth;
 use tetherlyap_model::tether::{FixedLength, Tether};
 use tetherlyap_model::winch::TensionSensor;
 
@@ -133,7 +133,11 @@ fn a_stiff_fast_loop_on_the_drones_tension_is_the_constant_tension_winch() {
         });
         let got = run(&s);
         // The drum does turn: the flight pays several metres out.
-        let lengths: Vec<f64> = got.outputs.iter().map(|o| o.winch.unwrap().length).collect();
+        let lengths: Vec<f64> = got
+            .outputs
+            .iter()
+            .map(|o| o.winch.unwrap().length)
+            .collect();
         let travel = lengths.iter().cloned().fold(f64::MIN, f64::max)
             - lengths.iter().cloned().fold(f64::MAX, f64::min);
         assert!(travel > 1.0, "travel {travel} m");
@@ -226,7 +230,13 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
     let simpson = |f: &dyn Fn(&[f64; 4]) -> f64| -> f64 {
         (0..=n)
             .map(|i| {
-                let c = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+                let c = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
                 c * f(&rows[i].1)
             })
             .sum::<f64>()
@@ -238,7 +248,9 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
     let motor = simpson(&|p| p[2]).abs();
     let change = rows[n].0 - rows[0].0;
     let residual = (change - input).abs();
-    eprintln!("ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done, motor {motor} J");
+    eprintln!(
+        "ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done, motor {motor} J"
+    );
     // 1e-8 of the work done (the issue asks for 1e-6): tight enough that the strain term of
     // the drum's pull, T_w²/(2EA) times the length paid out (2e-5 J here), would show.
     assert!(
@@ -322,10 +334,14 @@ fn the_hover_linearisation_has_the_tension_loops_characteristic_roots() {
             .map(|(i, e)| (i, (e.0 - w.0).hypot(e.1 - w.1)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap();
-        assert!(d < 1e-5 * w.0.hypot(w.1), "root {w:?}: nearest {:?}", eig[i]);
+        assert!(
+            d < 1e-5 * w.0.hypot(w.1),
+            "root {w:?}: nearest {:?}",
+            eig[i]
+        );
         eig.remove(i);
     }
-    // The preset's hover (docs/model.md §4.6): the 2 N at the winch leave the cable's
+    // The preset's hover (docs/model.md §4.5): the 2 N at the winch leave the cable's
     // lower part sagging, k ≈ 105 N/m (not EA/L = 2,000 N/m); the loop is stable, its slow
     // pair (the integral's, near −0.93 ± 2.37i) damped with ζ > 0.3.
     assert!((k - 105.0).abs() < 5.0, "k = {k} N/m");
@@ -395,7 +411,10 @@ fn a_tension_step_has_the_closed_form_second_order_response() {
     let peak = ys.iter().cloned().fold(f64::MIN, f64::max);
     let overshoot = (peak - final_value) / 1.0;
     let want = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
-    assert!((overshoot - want).abs() < 1e-3 * want, "overshoot {overshoot} vs {want}");
+    assert!(
+        (overshoot - want).abs() < 1e-3 * want,
+        "overshoot {overshoot} vs {want}"
+    );
     let last_out = ys
         .iter()
         .rposition(|y| (y - final_value).abs() > 0.02)
@@ -403,6 +422,76 @@ fn a_tension_step_has_the_closed_form_second_order_response() {
     let settle = (last_out + 1) as f64 * dt;
     let envelope = (50.0 / (1.0 - zeta * zeta).sqrt()).ln() / (zeta * wn);
     // The response first stays within 2 % at or before the envelope does.
-    assert!(settle <= envelope + dt, "settled {settle} s, envelope {envelope} s");
-    assert!(settle > 0.7 * envelope, "settled {settle} s, envelope {envelope} s");
+    assert!(
+        settle <= envelope + dt,
+        "settled {settle} s, envelope {envelope} s"
+    );
+    assert!(
+        settle > 0.7 * envelope,
+        "settled {settle} s, envelope {envelope} s"
+    );
+}
+
+#[test]
+fn a_winch_refuses_what_it_cannot_drive_naming_the_key() {
+    let build = |change: &dyn Fn(&mut ScenarioFile)| {
+        let mut f = ScenarioFile::preset("paper-flight-winch").unwrap();
+        change(&mut f);
+        f.build("test").unwrap_err()
+    };
+    let e = build(&|f| f.tether = support::constant_tension(20.0));
+    assert_eq!(e.key, "winch");
+    assert!(e.message.contains("fixed-length"), "{e}");
+    let e = build(&|f| f.tether = support::fixed_length(300.0, 2e5));
+    assert_eq!(e.key, "tether.length");
+    assert!(e.message.contains("winch.length_max"), "{e}");
+    let e = build(&|f| {
+        f.winch.as_mut().unwrap().tension =
+            tetherlyap_model::scenario::WinchSetpoint::Schedule(vec![
+                vec![0.0, 2.0],
+                vec![0.0, 3.0],
+            ]);
+    });
+    assert_eq!(e.key, "winch.tension[1]");
+    let e = build(&|f| f.winch.as_mut().unwrap().inertia = -1.0);
+    assert_eq!(e.key, "winch.inertia");
+    // From text: a key the table does not have, by name.
+    let text = ScenarioFile::preset("paper-flight-winch")
+        .unwrap()
+        .to_toml()
+        .replace("[winch]\n", "[winch]\ngain = 3.0\n");
+    let e = Scenario::from_toml(&text, "w.toml").unwrap_err();
+    assert!(e.to_string().contains("gain"), "{e}");
+}
+
+#[test]
+fn a_drum_run_to_its_travel_limit_stops_with_the_time_and_state() {
+    // The vehicle climbs to 100 m but the drum holds 60 m: empty at the climb.
+    let s = winch_flight(|f| f.winch.as_mut().unwrap().length_max = 60.0);
+    let failure = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap_err();
+    let text = failure.error.to_string();
+    assert!(
+        text.contains("drum is empty") && text.contains("winch.length_max"),
+        "{text}"
+    );
+    let (t, state) = failure.error.time_and_state().unwrap();
+    assert!(t > 5.0 && t < 20.0, "t = {t}");
+    // The last good state: within a step of the limit.
+    assert!(state[s.model.winch_offset()] > 59.9, "{state:?}");
+    // What finished is kept.
+    assert!(failure.partial.t.len() > 100);
+    // A setpoint that reels in hard when the vehicle stands at the winch's foot: the
+    // cable's end.
+    let s = winch_flight(|f| {
+        f.tether = support::fixed_length(3.0, 2e5);
+        f.winch.as_mut().unwrap().length_min = 2.9;
+        f.winch.as_mut().unwrap().tension =
+            tetherlyap_model::scenario::WinchSetpoint::Constant(90.0);
+    });
+    let failure = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap_err();
+    assert!(
+        failure.error.to_string().contains("cable in to its end"),
+        "{}",
+        failure.error
+    );
 }
