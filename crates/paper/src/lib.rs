@@ -6,7 +6,8 @@
 //! - [`paper_claims`]: its Table 3 and its conclusions, judged on our numbers with
 //!   verdicts that weigh each difference against its standard error;
 //! - [`flight_test`]: its flight-test comparison (a PX4 log's phases against the model's),
-//!   and [`flight_claims`] the claims about it.
+//!   and [`flight_claims`] the claims about it;
+//! - [`tether_models`]: the same flight on every tether model, the winch's included.
 //!
 //! [`Error`] wraps the model's, the flight logs' and the sweeps' errors, so that `?` works
 //! across them.
@@ -18,6 +19,7 @@ pub mod flight_claims;
 pub mod flight_test;
 pub mod paper_cases;
 pub mod paper_claims;
+pub mod tether_models;
 
 mod error;
 pub use error::{Error, Result};

@@ -12,12 +12,16 @@ use tetherlyap_flightlog::tlog::{TlogFlight, read_flight_bytes};
 /// The encoded values: the message's name, its record time (µs), its fields.
 type Rows = Vec<(String, u64, Vec<f64>)>;
 
-/// Writes a log in `mode`; returns its bytes and the encoded values by message.
+/// Writes a log in `mode`; returns its bytes and the encoded values by message. Each call
+/// writes its own file: tests run in parallel, and two writing one path would read each
+/// other's half-written log.
 fn written(mode: &str) -> Option<(Vec<u8>, Rows)> {
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let py = python()?;
     let dir = std::env::temp_dir().join(format!("tetherlyap-tlog-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("{mode}.tlog"));
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = dir.join(format!("{mode}-{call}.tlog"));
     let out = Command::new(py)
         .arg(root().join("crates/flightlog/tests/peers/tlog_write.py"))
         .arg(&path)

@@ -45,12 +45,16 @@ pub const KEYS: &[(&str, &str, &str)] = &[
     (
         "tether.model",
         "",
-        "none | paper-catenary | constant-tension | fixed-length | lumped-mass",
+        "none | paper-catenary | constant-tension | fixed-length | lumped-mass | straight-line",
     ),
     ("tether.density", "kg/m³", "cable density ρ"),
     ("tether.section_area", "m²", "cable cross-section s"),
     ("tether.tension", "N", "tension held at the drone"),
-    ("tether.length", "m", "unstretched paid-out length L0"),
+    (
+        "tether.length",
+        "m",
+        "unstretched paid-out length L0 (straight-line: the line's length)",
+    ),
     ("tether.stiffness", "N", "axial stiffness EA"),
     ("tether.nodes", "", "number of point masses"),
     (
@@ -72,6 +76,31 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "tether.slack_damping",
         "",
         "axial damper also in slack segments, may push (MoorDyn's convention)",
+    ),
+    (
+        "tether.ground_friction",
+        "–",
+        "ground's Coulomb friction across the cable: 0.3–0.4 grass, 0.5–0.7 concrete",
+    ),
+    (
+        "tether.ground_friction_axial",
+        "–",
+        "ground's Coulomb friction along the cable",
+    ),
+    (
+        "tether.ground_friction_speed",
+        "m/s",
+        "speed below which the friction ramps up linearly (MoorDyn's 1/FricDamp)",
+    ),
+    (
+        "tether.spring_constant",
+        "N/m",
+        "spring beyond the line's length (SITL's SIM_TETH_SPGCNST)",
+    ),
+    (
+        "tether.damping_constant",
+        "N·s/m",
+        "damper on the stretch rate (SITL's SIM_TETH_DMPCNST)",
     ),
     ("wind.steady", "m/s", "steady wind in E"),
     (
@@ -261,6 +290,11 @@ pub const DEFAULTS: &[(&str, &str)] = &[
     ("tether.cd_normal", "1.2"),
     ("tether.cd_tangential", "0.008"),
     ("tether.slack_damping", "false"),
+    ("tether.ground_friction", "0.5"),
+    ("tether.ground_friction_axial", "0.5"),
+    ("tether.ground_friction_speed", "0.01"),
+    ("tether.spring_constant", "100.0"),
+    ("tether.damping_constant", "10.0"),
     ("wind.steady", "[0.0, 0.0, 0.0]"),
     ("wind.k", "[1.0, 1.0, 1.0]"),
     ("wind.seed", "1"),
@@ -306,13 +340,18 @@ const TETHER_MODELS: &[(&str, &str)] = &[
     ("tether.density", "all but none"),
     ("tether.section_area", "all but none"),
     ("tether.tension", "constant-tension"),
-    ("tether.length", "fixed-length, lumped-mass"),
+    ("tether.length", "fixed-length, lumped-mass, straight-line"),
     ("tether.stiffness", "fixed-length, lumped-mass"),
     ("tether.nodes", "lumped-mass"),
     ("tether.damping_ratio", "lumped-mass"),
     ("tether.cd_normal", "lumped-mass"),
     ("tether.cd_tangential", "lumped-mass"),
     ("tether.slack_damping", "lumped-mass"),
+    ("tether.ground_friction", "lumped-mass"),
+    ("tether.ground_friction_axial", "lumped-mass"),
+    ("tether.ground_friction_speed", "lumped-mass"),
+    ("tether.spring_constant", "straight-line"),
+    ("tether.damping_constant", "straight-line"),
 ];
 
 /// A default of [`DEFAULTS`] as the TOML value it is, or `None` where it is words.
@@ -424,7 +463,11 @@ const TETHER_HINT: &str = "\
 # model = \"fixed-length\"         + length (m), stiffness EA (N): the elastic catenary
 # model = \"lumped-mass\"          + length, stiffness, nodes, damping_ratio (default 0.3),
 #                                  cd_normal (1.2), cd_tangential (0.008),
-#                                  slack_damping (false; true is MoorDyn's convention)
+#                                  slack_damping (false; true is MoorDyn's convention),
+#                                  ground_friction (0.5), ground_friction_axial (0.5),
+#                                  ground_friction_speed (0.01 m/s)
+# model = \"straight-line\"        + length (m), spring_constant (100 N/m), damping_constant
+#                                  (10 N·s/m): ArduPilot SITL's SIM_Tether
 ";
 
 /// A value split for printing: a table of rows (`[[…], […]]`) one row per line.

@@ -12,8 +12,8 @@ mod winch;
 pub use schema::{
     CABLE_CD_NORMAL, CABLE_CD_TANGENTIAL, CableFile, ConstantTensionFile, ControllerFile,
     DrydenFile, FixedLengthFile, GustFile, InitialFile, LUMPED_DAMPING_RATIO, LumpedMassFile,
-    PhaseFile, RotorsFile, ScenarioFile, SensorsFile, SimFile, TetherFile, TetherKeyError,
-    WinchFile, WinchSetpoint, WindFile,
+    PhaseFile, RotorsFile, ScenarioFile, SensorsFile, SimFile, StraightLineFile, TetherFile,
+    TetherKeyError, WinchFile, WinchSetpoint, WindFile,
 };
 
 use crate::air::{Dryden, DrydenSpec, Gust, Wind};
@@ -21,7 +21,9 @@ use crate::controller::SensorNoise;
 use crate::quadrotor::Quadrotor;
 use crate::schedule::RotorSchedule;
 use crate::simulate::SimSettings;
-use crate::tether::{ConstantTension, FixedLength, LumpedMass, PaperCatenary, Tether};
+use crate::tether::{
+    ConstantTension, FixedLength, LumpedMass, PaperCatenary, StraightLine, Tether,
+};
 use crate::vehicle::Environment;
 use commands::{build_controller, build_schedule};
 use tetherlyap_numerics::Flow;
@@ -442,10 +444,22 @@ fn build_tether(
                 air_density: env.air_density,
                 diameter: (4.0 * t.cable.section_area / std::f64::consts::PI).sqrt(),
                 ground: env.ground,
+                friction: crate::tether::GroundFriction {
+                    transverse: c.non_negative("tether.ground_friction", t.ground_friction)?,
+                    axial: c
+                        .non_negative("tether.ground_friction_axial", t.ground_friction_axial)?,
+                    speed: c.positive("tether.ground_friction_speed", t.ground_friction_speed)?,
+                },
             };
             representable(&lm, c)?;
             Tether::LumpedMass(lm)
         }
+        TetherFile::StraightLine(t) => Tether::StraightLine(StraightLine {
+            lambda: lambda(&t.cable)?,
+            length: c.positive("tether.length", t.length)?,
+            spring: c.non_negative("tether.spring_constant", t.spring_constant)?,
+            damping: c.non_negative("tether.damping_constant", t.damping_constant)?,
+        }),
     })
 }
 
@@ -495,7 +509,24 @@ fn check_cable_step(
     };
     let show = tetherlyap_numerics::limits::show;
     let rate = lm.fastest_rate();
+    let friction = if lm.ground && !lm.friction.is_none() {
+        lm.friction.rate(lm.gravity)
+    } else {
+        0.0
+    };
     match sim.integrator {
+        // RK4 is stable on the negative real axis up to h |λ| = 2.785.
+        tetherlyap_numerics::FixedStep::Rk4 if sim.dt * friction > 2.785 => {
+            return Err(c.fail(
+                "tether.ground_friction_speed",
+                format!(
+                    "RK4 at sim.dt = {} s is unstable for the ground's friction ramp: μ g / v_c = {}/s needs sim.dt ≤ {:.4e} s; raise tether.ground_friction_speed, or set sim.integrator = \"sdirk2\"",
+                    show(sim.dt),
+                    show(friction.round()),
+                    2.785 / friction
+                ),
+            ));
+        }
         tetherlyap_numerics::FixedStep::Rk4 => {
             let limit = lm.rk4_step_limit();
             if sim.dt > limit {

@@ -1,5 +1,6 @@
 //! The scenario file format: every key, its unit and its default (the paper preset).
 
+use crate::tether::GroundFriction;
 use crate::vehicle::{Environment, Vehicle};
 use serde::{Deserialize, Serialize};
 use tetherlyap_numerics::FixedStep;
@@ -53,6 +54,9 @@ pub enum TetherFile {
     FixedLength(FixedLengthFile),
     /// `lumped-mass`: a dynamic chain of point masses (adds 6 states per node).
     LumpedMass(LumpedMassFile),
+    /// `straight-line`: ArduPilot SITL's tether (a straight line, a spring–damper beyond
+    /// its length).
+    StraightLine(StraightLineFile),
 }
 
 impl TetherFile {
@@ -64,6 +68,7 @@ impl TetherFile {
             TetherFile::ConstantTension(_) => "constant-tension",
             TetherFile::FixedLength(_) => "fixed-length",
             TetherFile::LumpedMass(_) => "lumped-mass",
+            TetherFile::StraightLine(_) => "straight-line",
         }
     }
 
@@ -75,6 +80,7 @@ impl TetherFile {
             TetherFile::ConstantTension(c) => Some(&c.cable),
             TetherFile::FixedLength(c) => Some(&c.cable),
             TetherFile::LumpedMass(c) => Some(&c.cable),
+            TetherFile::StraightLine(c) => Some(&c.cable),
         }
     }
 }
@@ -110,6 +116,20 @@ pub struct FixedLengthFile {
     pub stiffness: f64,
 }
 
+/// `model = "straight-line"`: ArduPilot SITL's `SIM_TETH_*` (docs/model.md §4.6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StraightLineFile {
+    /// The cable's material (`SIM_TETH_DENSITY` = density × section area, kg/m).
+    #[serde(flatten)]
+    pub cable: CableFile,
+    /// The line's length beyond which the spring acts (m; `SIM_TETH_LINELEN`).
+    pub length: f64,
+    /// Spring constant beyond the length (N/m; `SIM_TETH_SPGCNST`, default 100).
+    pub spring_constant: f64,
+    /// Damping constant on the stretch rate (N·s/m; `SIM_TETH_DMPCNST`, default 10).
+    pub damping_constant: f64,
+}
+
 /// `model = "lumped-mass"`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LumpedMassFile {
@@ -131,6 +151,12 @@ pub struct LumpedMassFile {
     /// Whether the axial damper also acts in a slack segment and may push (MoorDyn's
     /// convention; default false: a slack segment carries no force, none ever pushes).
     pub slack_damping: bool,
+    /// Coulomb friction coefficient of the ground across the cable (default 0.5).
+    pub ground_friction: f64,
+    /// Coulomb friction coefficient of the ground along the cable (default 0.5).
+    pub ground_friction_axial: f64,
+    /// Transition speed of the ground friction's ramp (m/s; default 0.01).
+    pub ground_friction_speed: f64,
 }
 
 impl LumpedMassFile {
@@ -146,6 +172,9 @@ impl LumpedMassFile {
             cd_normal: CABLE_CD_NORMAL,
             cd_tangential: CABLE_CD_TANGENTIAL,
             slack_damping: false,
+            ground_friction: GroundFriction::DEFAULT.transverse,
+            ground_friction_axial: GroundFriction::DEFAULT.axial,
+            ground_friction_speed: GroundFriction::DEFAULT.speed,
         }
     }
 }
@@ -175,6 +204,11 @@ struct TetherTable {
     cd_normal: Option<f64>,
     cd_tangential: Option<f64>,
     slack_damping: Option<bool>,
+    spring_constant: Option<f64>,
+    damping_constant: Option<f64>,
+    ground_friction: Option<f64>,
+    ground_friction_axial: Option<f64>,
+    ground_friction_speed: Option<f64>,
 }
 
 /// A `[tether]` table that names no model or mixes two models' keys: the dotted key and
@@ -197,12 +231,14 @@ impl TryFrom<TetherTable> for TetherFile {
             key: format!("tether.{key}"),
             message,
         };
-        let known = "none, paper-catenary, constant-tension, fixed-length, lumped-mass";
+        let known =
+            "none, paper-catenary, constant-tension, fixed-length, lumped-mass, straight-line";
         let required: &[&str] = match model {
             "none" => &[],
             "paper-catenary" => &["density", "section_area"],
             "constant-tension" => &["density", "section_area", "tension"],
             "fixed-length" | "lumped-mass" => &["density", "section_area", "length", "stiffness"],
+            "straight-line" => &["density", "section_area", "length"],
             other => {
                 return Err(fail(
                     "model",
@@ -219,7 +255,11 @@ impl TryFrom<TetherTable> for TetherFile {
                 "cd_normal",
                 "cd_tangential",
                 "slack_damping",
+                "ground_friction",
+                "ground_friction_axial",
+                "ground_friction_speed",
             ],
+            "straight-line" => &["spring_constant", "damping_constant"],
             _ => &[],
         };
         let keys = [
@@ -233,6 +273,11 @@ impl TryFrom<TetherTable> for TetherFile {
             ("cd_normal", t.cd_normal.is_some()),
             ("cd_tangential", t.cd_tangential.is_some()),
             ("slack_damping", t.slack_damping.is_some()),
+            ("spring_constant", t.spring_constant.is_some()),
+            ("damping_constant", t.damping_constant.is_some()),
+            ("ground_friction", t.ground_friction.is_some()),
+            ("ground_friction_axial", t.ground_friction_axial.is_some()),
+            ("ground_friction_speed", t.ground_friction_speed.is_some()),
         ];
         for (key, present) in keys {
             if !present && required.contains(&key) {
@@ -275,6 +320,12 @@ impl TryFrom<TetherTable> for TetherFile {
                 length: num(t.length),
                 stiffness: num(t.stiffness),
             }),
+            "straight-line" => TetherFile::StraightLine(StraightLineFile {
+                cable: cable(),
+                length: num(t.length),
+                spring_constant: t.spring_constant.unwrap_or(crate::tether::SITL_SPRING),
+                damping_constant: t.damping_constant.unwrap_or(crate::tether::SITL_DAMPING),
+            }),
             _ => TetherFile::LumpedMass(LumpedMassFile {
                 cable: cable(),
                 length: num(t.length),
@@ -284,6 +335,15 @@ impl TryFrom<TetherTable> for TetherFile {
                 cd_normal: t.cd_normal.unwrap_or(CABLE_CD_NORMAL),
                 cd_tangential: t.cd_tangential.unwrap_or(CABLE_CD_TANGENTIAL),
                 slack_damping: t.slack_damping.unwrap_or(false),
+                ground_friction: t
+                    .ground_friction
+                    .unwrap_or(GroundFriction::DEFAULT.transverse),
+                ground_friction_axial: t
+                    .ground_friction_axial
+                    .unwrap_or(GroundFriction::DEFAULT.axial),
+                ground_friction_speed: t
+                    .ground_friction_speed
+                    .unwrap_or(GroundFriction::DEFAULT.speed),
             }),
         })
     }

@@ -11,13 +11,15 @@
 //! along the node's tangent `q` (the mean of its two segments' directions, as MoorDyn
 //! does) into a normal part `−½ ρ_a C_dn D l_s |v_n| v_n` on the projected area and a
 //! tangential part `−½ ρ_a C_dt π D l_s |v_t| v_t` on the wetted area (`D` the cable
-//! diameter; `C_dn = 1.2`, `C_dt = 0.008` by default); below `z = 0` a node meets a ground
-//! spring-damper, a seabed-like contact (with ground contact; no friction). The
+//! diameter; `C_dn = 1.2`, `C_dt = 0.008` by default); below `z = 0` a node meets the
+//! ground (with ground contact): a critically damped spring and regularised Coulomb
+//! friction, the seabed of the mooring-line codes ([`super::ground_contact`]). The
 //! drone carries the top segment's pull and the weight of the half segment next to it;
 //! the reported tension at the drone is the magnitude of that force. Its static
 //! equilibrium (Newton on the node forces, ground springs included, from the elastic
 //! catenary with ground contact) converges to the elastic catenary like `1/N²`.
 
+use super::ground_contact::{GROUND_RATE, GroundFriction, ground_reaction};
 use super::{FixedLength, TetherError, TetherLoad};
 use tetherlyap_numerics::Scalar;
 
@@ -50,10 +52,9 @@ pub struct LumpedMass {
     pub diameter: f64,
     /// Whether nodes meet the ground (z = 0).
     pub ground: bool,
+    /// The ground's friction on nodes lying on it.
+    pub friction: GroundFriction,
 }
-
-/// Stiffness of the ground under a node per unit node mass (1/s²): a 20 Hz contact mode.
-const GROUND_RATE: f64 = (2.0 * std::f64::consts::PI * 20.0) * (2.0 * std::f64::consts::PI * 20.0);
 
 /// The largest `h |λ|` at which SDIRK2's Newton iteration has been seen to hold across a
 /// cable's slack-taut switching: Case 1 with N = 80 at 2 ms (7.2) and N = 200 at 1 ms (8.9)
@@ -85,6 +86,7 @@ impl LumpedMass {
             air_density: 1.225,
             diameter: 3e-3,
             ground: true,
+            friction: GroundFriction::NONE,
         }
     }
 
@@ -258,15 +260,29 @@ impl LumpedMass {
             let v = vel(i);
             let p = pos(i);
             let rel = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];
-            let drag = node_drag(tangent(pos(i - 1), pos(i + 1)), rel, drag_n, drag_t);
+            let q = tangent(pos(i - 1), pos(i + 1));
+            let drag = node_drag(q, rel, drag_n, drag_t);
+            let mut contact = [z; 3];
+            if self.ground && p[2].re() < 0.0 {
+                contact[2] = ground_reaction(-p[2], v[2], k_ground, c_ground);
+                if !self.friction.is_none() {
+                    let h = q[0] * q[0] + q[1] * q[1];
+                    let qh = if h.re() > 1e-12 {
+                        let s = h.sqrt();
+                        [q[0] / s, q[1] / s]
+                    } else {
+                        [z; 2]
+                    };
+                    let fr = self.friction.force(contact[2], [v[0], v[1]], qh);
+                    contact[0] = fr[0];
+                    contact[1] = fr[1];
+                }
+            }
             let o = 3 * (i - 1);
             for k in 0..3 {
-                let mut f = above[k] - below[k] - drag[k];
+                let mut f = above[k] - below[k] - drag[k] + contact[k];
                 if k == 2 {
                     f -= T::from(m * self.gravity);
-                    if self.ground && p[2].re() < 0.0 {
-                        f += ground_reaction(-p[2], v[2], k_ground, c_ground);
-                    }
                 }
                 dn[o + k] = v[k];
                 dn[3 * n + o + k] = f / m;
@@ -702,33 +718,13 @@ impl StaticScratch {
     }
 }
 
-/// The cable's unit tangent at a node: the direction from its lower to its upper
 /// The largest pull of a segment's damper, relative to its spring's: it bites only where
 /// a barely taut segment snaps taut fast, and keeps the tension continuous there (a
 /// damper switched on at `ℓ = l_s` makes the tension jump, and an implicit step then has
 /// no solution as the cable is picked up).
 const DAMPER_CAP: f64 = 100.0;
 
-/// Depth (m) over which the ground's damping fades in below `z = 0`.
-const GROUND_RAMP: f64 = 5e-4;
-
-/// The ground's upward push (N) on a node `depth` (m) below `z = 0` moving up at `vz`
-/// (m/s): the spring `k depth` and the damper `−c vz`, the damper faded in over the first
-/// [`GROUND_RAMP`] of depth, the sum never pulling. So the force is continuous in the
-/// state (a damper switched on at `z = 0` would jump there, and an implicit step could
-/// then find no solution as a node lifts off); a resting node (`vz = 0`) feels the
-/// spring alone.
-#[inline]
-fn ground_reaction<T: Scalar>(depth: T, vz: T, k: f64, c: f64) -> T {
-    let fade = if depth.re() < GROUND_RAMP {
-        depth / GROUND_RAMP
-    } else {
-        T::from(1.0)
-    };
-    let f = depth * k - vz * c * fade;
-    if f.re() > 0.0 { f } else { T::from(0.0) }
-}
-
+/// The cable's unit tangent at a node: the direction from its lower to its upper
 /// neighbour (the mean of its two segments' directions, for equal segments).
 #[inline]
 fn tangent<T: Scalar>(lower: [T; 3], upper: [T; 3]) -> [T; 3] {
@@ -788,27 +784,6 @@ mod tests {
 
     fn tether(n: usize) -> LumpedMass {
         LumpedMass::reference(n)
-    }
-
-    #[test]
-    fn the_ground_reaction_is_continuous_and_never_pulls() {
-        let (k, c) = (1.0e3, 50.0);
-        // Continuous at the surface whatever the velocity, and in depth across the ramp.
-        for vz in [-2.0, 0.0, 2.0] {
-            assert_eq!(ground_reaction(0.0, vz, k, c), 0.0);
-            let below = ground_reaction(1e-12, vz, k, c);
-            assert!(below.abs() < 1e-6, "{below}");
-            let (a, b) = (
-                ground_reaction(GROUND_RAMP * (1.0 - 1e-9), vz, k, c),
-                ground_reaction(GROUND_RAMP * (1.0 + 1e-9), vz, k, c),
-            );
-            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
-        }
-        // Full spring-damper deeper down; at rest the spring alone.
-        assert_eq!(ground_reaction(0.01, -1.0, k, c), 0.01 * k + c);
-        assert_eq!(ground_reaction(0.01, 0.0, k, c), 0.01 * k);
-        // Rising fast out of the ground: the damper would pull, the ground does not.
-        assert_eq!(ground_reaction(0.01, 5.0, k, c), 0.0);
     }
 
     #[test]

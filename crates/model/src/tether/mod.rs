@@ -11,14 +11,18 @@ mod catenary;
 mod constant_tension;
 pub mod driven;
 mod fixed_length;
+pub mod ground_contact;
 mod lumped_mass;
 mod paper;
 mod shape;
+mod straight_line;
 
 pub use constant_tension::ConstantTension;
 pub use fixed_length::FixedLength;
+pub use ground_contact::GroundFriction;
 pub use lumped_mass::{LumpedMass, MIN_WEIGHT_STRAIN, SDIRK2_STEP_SCALE};
 pub use paper::PaperCatenary;
+pub use straight_line::{SITL_DAMPING, SITL_SPRING, StraightLine};
 
 use tetherlyap_numerics::Scalar;
 
@@ -95,6 +99,8 @@ pub enum Tether {
     FixedLength(FixedLength),
     /// A dynamic chain of point masses (adds states).
     LumpedMass(LumpedMass),
+    /// ArduPilot SITL's straight line with its weight along it and a spring–damper.
+    StraightLine(StraightLine),
 }
 
 impl Tether {
@@ -109,6 +115,7 @@ impl Tether {
             Tether::ConstantTension(c) => c.load(pos),
             Tether::FixedLength(c) => c.load(pos),
             Tether::LumpedMass(c) => c.static_load(pos),
+            Tether::StraightLine(c) => Ok(c.load(pos, [T::from(0.0); 3])),
         }
     }
 
@@ -124,6 +131,7 @@ impl Tether {
     ) -> Result<TetherLoad<f64>, TetherError> {
         match self {
             Tether::LumpedMass(c) => Ok(c.drone_load(drone, drone_vel, states, wind)),
+            Tether::StraightLine(c) => Ok(c.load(drone, drone_vel)),
             other => other.load(drone),
         }
     }
@@ -142,6 +150,7 @@ impl Tether {
     ) -> Result<TetherLoad<T>, TetherError> {
         match self {
             Tether::LumpedMass(c) => Ok(c.dynamics(drone, drone_vel, states, wind, dstates)),
+            Tether::StraightLine(c) => Ok(c.load(drone, drone_vel)),
             other => other.load(drone),
         }
     }
@@ -207,6 +216,7 @@ impl Tether {
         match self {
             Tether::FixedLength(c) => Some(c.length),
             Tether::LumpedMass(c) => Some(c.length),
+            Tether::StraightLine(c) => Some(c.length),
             _ => None,
         }
     }
@@ -227,6 +237,7 @@ impl Tether {
             Tether::ConstantTension(_) => "constant-tension",
             Tether::FixedLength(_) => "fixed-length",
             Tether::LumpedMass(_) => "lumped-mass",
+            Tether::StraightLine(_) => "straight-line",
         }
     }
 }

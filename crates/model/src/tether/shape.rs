@@ -2,7 +2,7 @@
 //! quasi-static cable hangs as the catenary of its horizontal tension `H` (N) and weight
 //! `λ` (N/m) that leaves the drone at the slope `V/H` of the load there (elastic stretch,
 //! a fraction of a percent, is not drawn); where that curve would dip below the ground the
-//! cable lies on it. A lumped-mass cable is its nodes.
+//! cable lies on it. A lumped-mass cable is its nodes; SITL's straight line is straight.
 
 use super::{Tether, TetherLoad};
 
@@ -15,6 +15,7 @@ impl Tether {
             Tether::ConstantTension(c) => Some(c.lambda),
             Tether::FixedLength(c) => Some(c.lambda),
             Tether::LumpedMass(c) => Some(c.lambda),
+            Tether::StraightLine(c) => Some(c.lambda),
         }
     }
 
@@ -36,6 +37,12 @@ impl Tether {
             pts.extend((0..c.nodes).map(|i| [states[3 * i], states[3 * i + 1], states[3 * i + 2]]));
             pts.push(drone);
             return pts;
+        }
+        if let Tether::StraightLine(_) = self {
+            let n = n.max(2);
+            return (0..n)
+                .map(|i| drone.map(|p| p * i as f64 / (n - 1) as f64))
+                .collect();
         }
         catenary_points(drone, load.horizontal, -load.force[2], lambda, n.max(2))
     }

@@ -79,11 +79,23 @@ fn full_file() -> toml::Table {
 }
 
 /// The file a key's default is checked in: `paper-flight-winch` for the winch's keys (a
-/// winch needs the elastic catenary), [`full_file`] for the others.
+/// winch needs the elastic catenary), [`full_file`] with SITL's straight line for its
+/// keys, [`full_file`] for the others.
 fn file_for(key: &str) -> toml::Table {
     if key.starts_with("winch.") {
         let f = preset::by_name("paper-flight-winch").unwrap();
         toml::from_str(&f.to_toml()).unwrap()
+    } else if key == "tether.spring_constant" || key == "tether.damping_constant" {
+        let mut t = full_file();
+        t.insert(
+            "tether".into(),
+            toml::from_str::<toml::Table>(
+                "model = \"straight-line\"\ndensity = 1000.0\nsection_area = 1e-5\nlength = 20.0\nspring_constant = 100.0\ndamping_constant = 10.0",
+            )
+            .unwrap()
+            .into(),
+        );
+        t
     } else {
         full_file()
     }

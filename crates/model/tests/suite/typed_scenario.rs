@@ -90,6 +90,15 @@ fn tether_models_are_variants_with_their_own_keys() {
             cd_normal: 1.1,
             cd_tangential: 0.01,
             slack_damping: true,
+            ground_friction: 0.35,
+            ground_friction_axial: 0.3,
+            ground_friction_speed: 0.02,
+        }),
+        TetherFile::StraightLine(tetherlyap_model::scenario::StraightLineFile {
+            cable,
+            length: 100.0,
+            spring_constant: 120.0,
+            damping_constant: 8.0,
         }),
     ];
     for t in variants {

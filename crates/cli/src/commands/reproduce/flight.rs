@@ -267,7 +267,8 @@ pub fn flight_section(dir: &Path, r: &mut Report, settings: &AnalysisSettings) -
     };
     verdicts.push(format!("Where model and data disagree in sign, the data estimate is the weaker: phases of 9–20 s hold a few hundred samples, and the controller keeps every channel near its setpoint, so divergence curves are short and noisy (see R²). {stable}"));
     r.push(Block::List(verdicts));
+    let tethers = super::tethers::section(r, settings)?;
     Ok(
-        json!({"scenario": "preset paper-flight", "dt": dt, "samples": cmp.log.t.len(), "phases": phases_json, "yaw_sweep": sweep_json}),
+        json!({"scenario": "preset paper-flight", "dt": dt, "samples": cmp.log.t.len(), "phases": phases_json, "yaw_sweep": sweep_json, "tether_models": tethers}),
     )
 }

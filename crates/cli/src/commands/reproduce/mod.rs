@@ -5,6 +5,7 @@
 mod basis_free;
 mod flight;
 mod report;
+mod tethers;
 
 use crate::output_path::Staged;
 use report::{build_report, f4};
