@@ -142,13 +142,15 @@ mod tests {
             f.force(10.0, [0.01 * (1.0 + 1e-9), 0.0], q),
         );
         assert!((a[0] - b[0]).abs() < 1e-6);
-        // At rest nothing; never more than μ F_n whatever the direction.
+        // At rest nothing; each part at most its μ F_n, so the whole at most
+        // √(μ_A² + μ_T²) F_n (the parts are independent, as in MoorDyn), whatever the
+        // direction.
         assert_eq!(f.force(10.0, [0.0, 0.0], q), [0.0, 0.0]);
         for k in 0..16 {
             let ang = k as f64 * 0.4;
             let v = [3.0 * ang.cos(), 3.0 * ang.sin()];
             let g = f.force(10.0, v, q);
-            assert!(g[0].hypot(g[1]) <= 8.0 + 1e-12);
+            assert!(g[0].hypot(g[1]) <= 4.0f64.hypot(8.0) + 1e-12);
             // Friction opposes the sliding.
             assert!(g[0] * v[0] + g[1] * v[1] < 0.0);
         }
