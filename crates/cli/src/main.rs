@@ -41,7 +41,7 @@ enum Command {
     /// Lyapunov spectrum of a built-in system or of equations in a TOML file.
     #[command(allow_negative_numbers = true)]
     Lyap(commands::lyap::LyapArgs),
-    /// Print a built-in scenario (`paper`, `paper-flight`), every key commented with unit
+    /// Print a built-in scenario (`paper`, `paper-flight`, `paper-flight-winch`), every key commented with unit
     /// and source.
     Preset(commands::preset::PresetArgs),
     /// Simulate a scenario (default: the paper preset) and write its trajectory.

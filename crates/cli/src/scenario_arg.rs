@@ -10,8 +10,9 @@ use tetherlyap_model::scenario::Scenario;
 pub struct ScenarioArgs {
     /// Scenario file (TOML); default: the preset given by --preset.
     pub scenario: Option<PathBuf>,
-    /// Built-in preset when no file is given: `paper` (Case 1, open loop) or
-    /// `paper-flight` (the flight tests flown by the cascade PID).
+    /// Built-in preset when no file is given: `paper` (Case 1, open loop),
+    /// `paper-flight` (the flight tests flown by the cascade PID) or `paper-flight-winch`
+    /// (that flight with a winch paying the cable out).
     #[arg(long, default_value = "paper", conflicts_with = "scenario")]
     pub preset: String,
     /// Override a key by its dotted path; the value is TOML (repeatable), e.g.

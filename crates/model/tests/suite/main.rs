@@ -15,5 +15,6 @@ mod moordyn;
 mod partial_spectra;
 mod pure_rhs;
 mod rigid_body;
+mod straight_line;
 mod typed_scenario;
 mod winch;
