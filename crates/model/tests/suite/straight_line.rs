@@ -8,6 +8,9 @@ use tetherlyap_model::frames::body_to_earth;
 use tetherlyap_model::scenario::{Scenario, ScenarioFile};
 use tetherlyap_model::simulate::simulate;
 
+/// The paper's cable section (m², 3 mm diameter), as the file below writes it.
+const SECTION: f64 = 7.068583470577035e-6;
+
 /// `paper-flight` on SITL's tether: `SIM_TETH_LINELEN` 99.98 m, the other keys SITL's
 /// defaults (left out of the file).
 fn sitl_flight(duration: f64) -> Scenario {
@@ -16,7 +19,7 @@ fn sitl_flight(duration: f64) -> Scenario {
     let end = start + text[start..].find("\n[").unwrap();
     text.replace_range(
         start..end,
-        "[tether]\nmodel = \"straight-line\"\ndensity = 2000.0\nsection_area = 7.0685834705770345e-6\nlength = 99.98\n",
+        "[tether]\nmodel = \"straight-line\"\ndensity = 2000.0\nsection_area = 7.068583470577035e-6\nlength = 99.98\n",
     );
     let mut s = Scenario::from_toml(&text, "sitl.toml").unwrap();
     s.sim.duration = duration;
@@ -43,7 +46,7 @@ fn sitl_force(pos: [f64; 3], prev: f64, dt: f64, density: f64, g: f64) -> [f64; 
 fn the_load_along_a_flight_is_sitls_update() {
     let s = sitl_flight(40.0);
     let traj = simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap();
-    let density = 2000.0 * 7.0685834705770345e-6;
+    let density = 2000.0 * SECTION;
     let g = s.model.env.gravity;
     let stretch = |x: &[f64]| ((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt() - 99.98).max(0.0);
     let mut taut = 0;
