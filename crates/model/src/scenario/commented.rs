@@ -80,7 +80,7 @@ pub const KEYS: &[(&str, &str, &str)] = &[
     (
         "tether.ground_friction",
         "–",
-        "ground's Coulomb friction across the cable: 0.3–0.4 grass, 0.5–0.7 concrete",
+        "ground's Coulomb friction across the cable: 0 none, 0.35 grass, 0.6 concrete",
     ),
     (
         "tether.ground_friction_axial",
@@ -290,8 +290,8 @@ pub const DEFAULTS: &[(&str, &str)] = &[
     ("tether.cd_normal", "1.2"),
     ("tether.cd_tangential", "0.008"),
     ("tether.slack_damping", "false"),
-    ("tether.ground_friction", "0.5"),
-    ("tether.ground_friction_axial", "0.5"),
+    ("tether.ground_friction", "0.0"),
+    ("tether.ground_friction_axial", "0.0"),
     ("tether.ground_friction_speed", "0.01"),
     ("tether.spring_constant", "100.0"),
     ("tether.damping_constant", "10.0"),
@@ -464,7 +464,8 @@ const TETHER_HINT: &str = "\
 # model = \"lumped-mass\"          + length, stiffness, nodes, damping_ratio (default 0.3),
 #                                  cd_normal (1.2), cd_tangential (0.008),
 #                                  slack_damping (false; true is MoorDyn's convention),
-#                                  ground_friction (0.5), ground_friction_axial (0.5),
+#                                  ground_friction (0; 0.35 grass, 0.6 concrete),
+#                                  ground_friction_axial (0),
 #                                  ground_friction_speed (0.01 m/s)
 # model = \"straight-line\"        + length (m), spring_constant (100 N/m), damping_constant
 #                                  (10 N·s/m): ArduPilot SITL's SIM_Tether

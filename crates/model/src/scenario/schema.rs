@@ -151,9 +151,10 @@ pub struct LumpedMassFile {
     /// Whether the axial damper also acts in a slack segment and may push (MoorDyn's
     /// convention; default false: a slack segment carries no force, none ever pushes).
     pub slack_damping: bool,
-    /// Coulomb friction coefficient of the ground across the cable (default 0.5).
+    /// Coulomb friction coefficient of the ground across the cable (default 0: none;
+    /// 0.35 on grass, 0.6 on concrete).
     pub ground_friction: f64,
-    /// Coulomb friction coefficient of the ground along the cable (default 0.5).
+    /// Coulomb friction coefficient of the ground along the cable (default 0).
     pub ground_friction_axial: f64,
     /// Transition speed of the ground friction's ramp (m/s; default 0.01).
     pub ground_friction_speed: f64,

@@ -128,21 +128,25 @@ impl FixedLength {
             let t = (ea * (chord / l0 - 1.0)).max(lam * l0);
             return (t * d / chord, t * h / chord + 0.5 * lam * l0);
         }
-        // Inextensible: √(L0² − h²) = 2a sinh(d / 2a); solve for a (monotone in a).
+        // Inextensible: √(L0² − h²) = 2a sinh(d / 2a), falling in a from ∞ (a → 0) to d
+        // (a → ∞): bisection in ln a. (Newton from a = d/2 could overshoot to a tiny a,
+        // where sinh overflows: the start was then NaN, near the vertical.)
         let target = (l0 * l0 - h * h).sqrt();
-        let mut a = d / 2.0;
-        for _ in 0..100 {
-            let x = d / (2.0 * a);
-            let f = 2.0 * a * x.sinh() - target;
-            let df = 2.0 * x.sinh() - 2.0 * x * x.cosh();
-            let next = a - f / df;
-            let next = if next <= 0.0 { 0.5 * a } else { next };
-            if (next - a).abs() < 1e-14 * a {
-                a = next;
+        let f = |a: f64| 2.0 * a * (d / (2.0 * a)).sinh() - target;
+        // sinh(x) overflows beyond x ≈ 710: the lower end keeps x at 350.
+        let (mut lo, mut hi) = (d / 700.0, 1e9 * (d + h + l0));
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if f(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi / lo < 1.0 + 1e-13 {
                 break;
             }
-            a = next;
         }
+        let a = (lo * hi).sqrt();
         let mu = d / (2.0 * a);
         let m = (h / (2.0 * a * mu.sinh())).asinh();
         (lam * a, lam * a * (mu + m).sinh())
@@ -602,6 +606,31 @@ mod tests {
                 (dl + pull).abs() < 1e-5 * load.tension.max(1.0),
                 "{pos:?}: dV/dL0 = {dl}, pull {pull}"
             );
+        }
+    }
+
+    /// Near the vertical, with the vertex just below the winch: the cold start's Newton in
+    /// the catenary parameter overshot to a tiny `a` and gave NaN, so no regime solved
+    /// (3 of 32 points of `examples/sweeps/winch_gains.toml` stopped there). Every length
+    /// in a band around that point now solves, and the load is continuous across it.
+    #[test]
+    fn near_the_vertical_every_length_solves() {
+        let lam = 2000.0 * 7.068583470577035e-6 * 9.81;
+        let pos = [3.11115, 1.18482e-2, 72.52238];
+        let mut last: Option<f64> = None;
+        for i in 0..2000 {
+            let l = 72.59 + i as f64 * 1e-4;
+            let c = FixedLength::new(lam, l, 2e5).with_ground(true);
+            let load = c.load(pos).unwrap_or_else(|e| panic!("L = {l}: {e}"));
+            // Taut, the tension falls by EA/L ≈ 2,750 N/m: 0.28 N a step of 0.1 mm.
+            if let Some(prev) = last {
+                assert!(
+                    (load.tension - prev).abs() < 0.4,
+                    "L = {l}: {} after {prev}",
+                    load.tension
+                );
+            }
+            last = Some(load.tension);
         }
     }
 }

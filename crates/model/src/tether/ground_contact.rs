@@ -31,13 +31,25 @@ impl GroundFriction {
         speed: 0.01,
     };
 
-    /// The scenario's default: a jacketed cable on grass or concrete, `μ` = 0.5 both ways
-    /// (0.3–0.4 on grass, 0.5–0.7 on concrete), `v_c` = 1 cm/s.
-    pub const DEFAULT: Self = Self {
-        transverse: 0.5,
-        axial: 0.5,
+    /// A jacketed cable on grass: `μ` = 0.35 both ways, `v_c` = 1 cm/s.
+    pub const GRASS: Self = Self {
+        transverse: 0.35,
+        axial: 0.35,
         speed: 0.01,
     };
+
+    /// A jacketed cable on concrete: `μ` = 0.6 both ways, `v_c` = 1 cm/s.
+    pub const CONCRETE: Self = Self {
+        transverse: 0.6,
+        axial: 0.6,
+        speed: 0.01,
+    };
+
+    /// The scenario's default: frictionless ([`Self::NONE`]), as before friction was
+    /// modelled. Friction is opt-in: with it on, a cable piled at rest at the winch has
+    /// made a full spectrum's frame degenerate (docs/model.md §4.4), and it does not make
+    /// the flight's λ1 converge in N (the pick-up does not).
+    pub const DEFAULT: Self = Self::NONE;
 
     /// Whether the ground pulls anything sideways.
     pub fn is_none(&self) -> bool {

@@ -1008,4 +1008,68 @@ mod tests {
             );
         }
     }
+
+    /// Nodes lying slack on the ground, sliding sideways at 1 m/s, stop as Coulomb's law
+    /// says: decelerating at `μ g`, after `v₀/(μ g)` and `v₀²/(2 μ g)` (the ramp below
+    /// `v_c` adds `v_c²/(2 μ g)`, 1e-5 m); without friction they slide on.
+    #[test]
+    fn nodes_sliding_on_the_ground_stop_at_the_coulomb_distance() {
+        use crate::tether::GroundFriction;
+        let mu = 0.5;
+        let base = LumpedMass {
+            cd_normal: 0.0,
+            cd_tangential: 0.0,
+            friction: GroundFriction {
+                transverse: mu,
+                axial: mu,
+                speed: 0.01,
+            },
+            ..tether(5)
+        };
+        let run = |c: &LumpedMass| {
+            let n = c.nodes;
+            let sink = -c.gravity / GROUND_RATE;
+            // Along x every 2 m (segments of 20 m: all slack), moving in y at 1 m/s.
+            let mut x = vec![0.0; 6 * n];
+            for i in 0..n {
+                x[3 * i] = 2.0 * (i + 1) as f64;
+                x[3 * i + 2] = sink;
+                x[3 * n + 3 * i + 1] = 1.0;
+            }
+            let drone = [2.0 * (n + 1) as f64, 0.0, 0.0];
+            let f = |x: &[f64]| {
+                let mut d = vec![0.0; 6 * n];
+                c.dynamics(drone, [0.0; 3], x, [0.0; 3], &mut d);
+                d
+            };
+            let h = 1e-4;
+            for _ in 0..5000 {
+                let k1 = f(&x);
+                let a = |k: &[f64], s: f64| -> Vec<f64> {
+                    x.iter().zip(k).map(|(x, k)| x + s * k).collect()
+                };
+                let k2 = f(&a(&k1, h / 2.0));
+                let k3 = f(&a(&k2, h / 2.0));
+                let k4 = f(&a(&k3, h));
+                for j in 0..x.len() {
+                    x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                }
+            }
+            (0..n).map(|i| x[3 * i + 1]).collect::<Vec<f64>>()
+        };
+        let want = 1.0 / (2.0 * mu * base.gravity) + 0.01 * 0.01 / (2.0 * mu * base.gravity);
+        for y in run(&base) {
+            assert!(
+                (y - want).abs() < 2e-4 * want,
+                "slid {y} m, Coulomb {want} m"
+            );
+        }
+        let free = LumpedMass {
+            friction: GroundFriction::NONE,
+            ..base
+        };
+        for y in run(&free) {
+            assert!((y - 0.5).abs() < 1e-9, "frictionless: {y} m in 0.5 s");
+        }
+    }
 }
