@@ -98,33 +98,21 @@ fn sitls_keys_and_defaults_and_what_they_refuse() {
     };
     assert_eq!((c.length, c.spring, c.damping), (99.98, 100.0, 10.0));
     // The straight line's keys belong to it alone, and it has no stiffness EA.
-    let text = ScenarioFile::preset("paper-flight")
-        .unwrap()
-        .to_toml()
-        .replace(
-            "model = \"paper-catenary\"",
-            "model = \"fixed-length\"\nlength = 100.0\nstiffness = 2e5\nspring_constant = 100.0",
-        );
-    let e = Scenario::from_toml(&text, "bad.toml").unwrap_err();
+    let refused = |table: &str| {
+        let text = ScenarioFile::preset("paper-flight")
+            .unwrap()
+            .to_toml()
+            .replace("model = \"paper-catenary\"", table);
+        Scenario::from_toml(&text, "bad.toml").unwrap_err()
+    };
+    let e = refused(
+        "model = \"fixed-length\"\nlength = 100.0\nstiffness = 2e5\nspring_constant = 100.0",
+    );
     assert_eq!(e.key, "tether.spring_constant", "{e}");
     assert!(e.message.contains("fixed-length"), "{e}");
-    let text = ScenarioFile::preset("paper-flight")
-        .unwrap()
-        .to_toml()
-        .replace(
-            "model = \"paper-catenary\"",
-            "model = \"straight-line\"\nlength = 100.0\nstiffness = 2e5",
-        );
-    let e = Scenario::from_toml(&text, "bad.toml").unwrap_err();
+    let e = refused("model = \"straight-line\"\nlength = 100.0\nstiffness = 2e5");
     assert_eq!(e.key, "tether.stiffness", "{e}");
-    let text = ScenarioFile::preset("paper-flight")
-        .unwrap()
-        .to_toml()
-        .replace(
-            "model = \"paper-catenary\"",
-            "model = \"straight-line\"\nlength = 100.0\ndamping_constant = -1.0",
-        );
-    let e = Scenario::from_toml(&text, "bad.toml").unwrap_err();
+    let e = refused("model = \"straight-line\"\nlength = 100.0\ndamping_constant = -1.0");
     assert_eq!(e.key, "tether.damping_constant", "{e}");
 }
 

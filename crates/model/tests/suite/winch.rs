@@ -101,6 +101,14 @@ const STIFFER: [(f64, f64, f64, f64); 3] = [
     (1e-6, 300.0, 1e5, 0.003),
 ];
 
+/// The elastic catenary's length (m, EA = 2e5 N) that holds 2 N (the preset's setpoint)
+/// at the winch with the drone at `(3, 0, h)`: the hanging cable's weight more at the drone.
+fn winch_length(h: f64) -> f64 {
+    let lambda = support::cable_weight();
+    let cable = FixedLength::new(lambda, 100.0, 2e5).with_ground(true);
+    length_for_tension(cable, [3.0, 0.0, h], 2.0 + lambda * h)
+}
+
 #[test]
 fn a_stiff_fast_loop_on_the_drones_tension_is_the_constant_tension_winch() {
     // Both at 0.1 ms (the stiffest loop's step), so that the integrator's error is the same.
@@ -200,9 +208,7 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
     // would make the power jump); a milder Coulomb regularisation for the quadrature.
     // A climb of 2 m to a hover at (3, 0, 100) m, from a cable at 2 N (its setpoint) at
     // the winch; no setpoint corners (the controller's feed-forward would jump there).
-    let lambda = support::cable_weight();
-    let cable = FixedLength::new(lambda, 100.0, 2e5).with_ground(true);
-    let l0 = length_for_tension(cable, [3.0, 0.0, 98.0], 2.0 + lambda * 98.0);
+    let l0 = winch_length(98.0);
     let s = winch_flight(|f| {
         airborne(f);
         f.controller.as_mut().unwrap().setpoints = vec![vec![0.0, 3.0, 0.0, 100.0, 0.0]];
@@ -272,9 +278,7 @@ fn the_hover_linearisation_has_the_tension_loops_characteristic_roots() {
     use nalgebra::DMatrix;
     use tetherlyap_numerics::jacobian::jacobian;
     // The preset's hover: 2 N at the winch under 100 m of vertical cable.
-    let lambda = support::cable_weight();
-    let cable = FixedLength::new(lambda, 100.0, 2e5).with_ground(true);
-    let l0 = length_for_tension(cable, [3.0, 0.0, 100.0], 2.0 + lambda * 100.0);
+    let l0 = winch_length(100.0);
     let s = winch_flight(|f| {
         airborne(f);
         f.tether = support::fixed_length(l0, 2e5);
