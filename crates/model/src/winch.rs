@@ -189,7 +189,16 @@ impl Winch {
 
     /// The motor's torque and the friction at `t` (s) for the winch states `s`, the
     /// measured tension `measured` (N); the integral's and filter's rates go to `ds[2..]`.
+    /// A locked drum's motor and friction do nothing, and its loop's states stand still.
     fn terms<T: Scalar>(&self, t: f64, s: &[T], measured: T, ds: &mut [T]) -> WinchTerms<T> {
+        if self.locked {
+            let zero = T::from(0.0);
+            ds[2..self.states()].fill(zero);
+            return WinchTerms {
+                torque: zero,
+                friction: zero,
+            };
+        }
         let r = self.radius;
         let omega = s[1] / r;
         let target = self.setpoint_at(t);
@@ -239,33 +248,23 @@ impl Winch {
         ds: &mut [T],
     ) -> Result<WinchTerms<T>, WinchError> {
         self.check_length(s[0].re())?;
-        if self.locked {
-            ds.iter_mut().for_each(|d| *d = T::from(0.0));
-            let zero = T::from(0.0);
-            return Ok(WinchTerms {
-                torque: zero,
-                friction: zero,
-            });
-        }
         let w = self.terms(t, s, measured, ds);
-        let r = self.radius;
-        ds[0] = s[1];
-        ds[1] = (pull * r - w.torque - w.friction) * (r / self.inertia);
+        if self.locked {
+            ds[0] = T::from(0.0);
+            ds[1] = T::from(0.0);
+        } else {
+            let r = self.radius;
+            ds[0] = s[1];
+            ds[1] = (pull * r - w.torque - w.friction) * (r / self.inertia);
+        }
         Ok(w)
     }
 
     /// The reported quantities at `t` (s) for the winch states `s` (f64), the measured
     /// tension and the pull (N).
     pub fn report(&self, t: f64, s: &[f64], measured: f64, pull: f64) -> WinchState {
-        let mut ds = vec![0.0; self.states()];
-        let w = if self.locked {
-            WinchTerms {
-                torque: 0.0,
-                friction: 0.0,
-            }
-        } else {
-            self.terms(t, s, measured, &mut ds)
-        };
+        // The rates are not reported: a scratch array of the largest state count.
+        let w = self.terms(t, s, measured, &mut [0.0; 4]);
         WinchState {
             length: s[0],
             rate: s[1],

@@ -49,22 +49,29 @@ pub(crate) fn python() -> Option<PathBuf> {
     None
 }
 
+/// Runs the peer script `tests/peers/{script}` with `args` under `py`; its stdout, or a
+/// failure with its stderr.
+pub(crate) fn run_peer(py: &Path, script: &str, args: &[&std::ffi::OsStr]) -> Vec<u8> {
+    let out = Command::new(py)
+        .arg(root().join("crates/flightlog/tests/peers").join(script))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{script}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
 /// The test log's bytes and DFReader's dump of it (`tests/peers/dfreader_dump.py`), or
 /// `None` (skipped, saying why).
 fn test_bin_and_dump() -> Option<(Vec<u8>, String)> {
     let (bytes, py) = (test_bin()?, python()?);
     let bin = root().join("../shared/data/dataflash/test.BIN");
-    let out = Command::new(py)
-        .arg(root().join("crates/flightlog/tests/peers/dfreader_dump.py"))
-        .arg(&bin)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some((bytes, String::from_utf8(out.stdout).unwrap()))
+    let out = run_peer(&py, "dfreader_dump.py", &[bin.as_os_str()]);
+    Some((bytes, String::from_utf8(out).unwrap()))
 }
 
 /// Undoes Python's `unicode_escape`.

@@ -4,8 +4,7 @@
 //! in our frames; corrupted bytes and bad CRCs skipped and counted. Skipped, saying why,
 //! without a Python with pymavlink; under `CI=true` that fails.
 
-use crate::dataflash_pymavlink::{python, root};
-use std::process::Command;
+use crate::dataflash_pymavlink::{python, run_peer};
 use tetherlyap_flightlog::LogFormat;
 use tetherlyap_flightlog::tlog::{TlogFlight, read_flight_bytes};
 
@@ -22,23 +21,17 @@ fn written(mode: &str) -> Option<(Vec<u8>, Rows)> {
     std::fs::create_dir_all(&dir).unwrap();
     let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let path = dir.join(format!("{mode}-{call}.tlog"));
-    let out = Command::new(py)
-        .arg(root().join("crates/flightlog/tests/peers/tlog_write.py"))
-        .arg(&path)
-        .arg(mode)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = run_peer(
+        &py,
+        "tlog_write.py",
+        &[path.as_os_str(), std::ffi::OsStr::new(mode)],
     );
     assert_eq!(
         LogFormat::detect(&path),
         LogFormat::Tlog,
         "told by its content"
     );
-    let lines = String::from_utf8(out.stdout).unwrap();
+    let lines = String::from_utf8(out).unwrap();
     let rows = lines
         .lines()
         .map(|l| {
