@@ -17,9 +17,9 @@ use crate::controller::{CascadePid, Plant, SensorNoise};
 use crate::frames::{body_to_earth, cross, euler_rates, mul, mul_transpose};
 use crate::rotors::{RPM_TO_RAD_S, RotorSet};
 use crate::schedule::RotorSchedule;
-use crate::tether::{Tether, TetherError, TetherLoad};
+use crate::tether::{PaidOut, Tether, TetherError, TetherLoad};
 use crate::vehicle::{Environment, Vehicle};
-use crate::winch::{TensionSensor, Winch, WinchState, drum_pull};
+use crate::winch::{TensionSensor, Winch, WinchState};
 use tetherlyap_numerics::{Flow, RhsError, Scalar};
 
 /// Names of the 12 rigid-body states, in order.
@@ -149,11 +149,9 @@ impl Quadrotor {
         x0.extend(self.tether.initial_states([x0[0], x0[1], x0[2]]));
         if let Some(w) = &self.winch {
             let length = self.tether.unstretched_length().unwrap_or(0.0);
-            let drone = [x0[0], x0[1], x0[2]];
             let (measured, pull) = self
-                .tether
-                .paid_out_load(drone, length)
-                .map_or((0.0, 0.0), |(load, tw)| self.winch_forces(w, &load, tw));
+                .paid_out_at(0.0, &x0, length, 0.0)
+                .map_or((0.0, 0.0), |p| self.winch_forces(w, &p));
             x0.extend(w.initial_states(length, measured, pull));
         }
         x0.extend(std::iter::repeat_n(0.0, self.controller_states()));
@@ -218,7 +216,7 @@ impl Quadrotor {
     /// why the tether cannot be solved there.
     pub fn tether_load(&self, t: f64, x: &[f64]) -> Result<TetherLoad<f64>, TetherError> {
         if self.winch.is_some() {
-            return self.winch_load(x).map(|(load, _)| load);
+            return self.winch_load(t, x).map(|p| p.load);
         }
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let vel = mul(&r1, [x[6], x[7], x[8]]);
@@ -231,22 +229,45 @@ impl Quadrotor {
         )
     }
 
-    /// With a winch: the load on the drone and the tension at the winch (N) at the
-    /// paid-out length in the state `x`.
-    fn winch_load<T: Scalar>(&self, x: &[T]) -> Result<(TetherLoad<T>, T), TetherError> {
-        self.tether
-            .paid_out_load([x[0], x[1], x[2]], x[self.winch_offset()])
+    /// With a winch: what the cable does at `(t, x)` with the paid-out length and its
+    /// rate in the state (f64; the tether's state derivatives are computed and dropped).
+    fn winch_load(&self, t: f64, x: &[f64]) -> Result<PaidOut<f64>, TetherError> {
+        let wo = self.winch_offset();
+        self.paid_out_at(t, x, x[wo], x[wo + 1])
     }
 
-    /// The winch's measured tension and the cable's pull on the drum (N) for the load
-    /// and the tension at the winch `tw` (N).
-    fn winch_forces<T: Scalar>(&self, w: &Winch, load: &TetherLoad<T>, tw: T) -> (T, T) {
+    /// What the cable does at `(t, x)` (the state up to the tether's, at least) with
+    /// `length` (m) paid out at `rate` (m/s).
+    fn paid_out_at(
+        &self,
+        t: f64,
+        x: &[f64],
+        length: f64,
+        rate: f64,
+    ) -> Result<PaidOut<f64>, TetherError> {
+        let r1 = body_to_earth(x[3], x[4], x[5]);
+        let vel = mul(&r1, [x[6], x[7], x[8]]);
+        let (off, n) = (self.tether_offset(), self.tether.states());
+        // Reporting, not the inner loop: a scratch for the node derivatives.
+        let mut scratch = vec![0.0; n];
+        self.tether.paid_out(
+            [x[0], x[1], x[2]],
+            vel,
+            &x[off..off + n],
+            length,
+            rate,
+            self.wind.velocity(t),
+            &mut scratch,
+        )
+    }
+
+    /// The winch's measured tension and the cable's pull on the drum (N).
+    fn winch_forces<T: Scalar>(&self, w: &Winch, p: &PaidOut<T>) -> (T, T) {
         let measured = match w.sensor {
-            TensionSensor::Winch => tw,
-            TensionSensor::Drone => load.tension,
+            TensionSensor::Winch => p.winch_tension,
+            TensionSensor::Drone => p.load.tension,
         };
-        let ea = self.tether.axial_stiffness().unwrap_or(f64::INFINITY);
-        (measured, drum_pull(tw, ea))
+        (measured, p.pull)
     }
 
     /// The winch's reported quantities at `(t, x)` (`None` without a winch), or why the
@@ -255,8 +276,8 @@ impl Quadrotor {
         let Some(w) = &self.winch else {
             return Ok(None);
         };
-        let (load, tw) = self.winch_load(x)?;
-        let (measured, pull) = self.winch_forces(w, &load, tw);
+        let p = self.winch_load(t, x)?;
+        let (measured, pull) = self.winch_forces(w, &p);
         let off = self.winch_offset();
         Ok(Some(w.report(t, &x[off..off + w.states()], measured, pull)))
     }
@@ -314,12 +335,24 @@ impl Flow for Quadrotor {
                 .rhs(pos, dpos, &s[off..off + n], wind, &mut ds[off..off + n])
                 .map_err(RhsError::new)?,
             Some(w) => {
-                let (load, tw) = self.winch_load(s).map_err(RhsError::new)?;
-                let (measured, pull) = self.winch_forces(w, &load, tw);
-                let (off, k) = (self.winch_offset(), w.states());
-                w.rhs(t, &s[off..off + k], measured, pull, &mut ds[off..off + k])
+                let wo = self.winch_offset();
+                let p = self
+                    .tether
+                    .paid_out(
+                        pos,
+                        dpos,
+                        &s[off..off + n],
+                        s[wo],
+                        s[wo + 1],
+                        wind,
+                        &mut ds[off..off + n],
+                    )
                     .map_err(RhsError::new)?;
-                load
+                let (measured, pull) = self.winch_forces(w, &p);
+                let k = w.states();
+                w.rhs(t, &s[wo..wo + k], measured, pull, &mut ds[wo..wo + k])
+                    .map_err(RhsError::new)?;
+                p.load
             }
         };
         let m = veh.mass;

@@ -20,11 +20,16 @@ const DRONE_KINEMATICS: std::ops::Range<usize> = 0..9;
 const BODY_ACCELERATIONS: std::ops::Range<usize> = 6..9;
 
 /// The sparsity of `model`'s Jacobian with a lumped-mass cable (`None` for the other
-/// tethers, whose few states make a dense Jacobian the right one).
+/// tethers, whose few states make a dense Jacobian the right one, and for a cable paid out
+/// by a winch, whose pull on the drum and whose length every node depends on: a dense
+/// row and column that no band holds).
 pub fn of(model: &Quadrotor) -> Option<Sparsity> {
     let Tether::LumpedMass(cable) = &model.tether else {
         return None;
     };
+    if model.winch.is_some() {
+        return None;
+    }
     let nodes = cable.nodes;
     if nodes == 0 {
         return None;

@@ -11,14 +11,18 @@ pub(super) fn build_winch(
     tether: &TetherFile,
     c: &Check<'_>,
 ) -> Result<Winch, ScenarioError> {
-    let TetherFile::FixedLength(cable) = tether else {
-        return Err(c.fail(
-            "winch",
-            format!(
-                "a winch pays out the elastic catenary: needs tether.model = \"fixed-length\", not \"{}\"",
-                tether.model_name()
-            ),
-        ));
+    let length = match tether {
+        TetherFile::FixedLength(cable) => cable.length,
+        TetherFile::LumpedMass(cable) => cable.length,
+        other => {
+            return Err(c.fail(
+                "winch",
+                format!(
+                    "a winch pays out an elastic cable: needs tether.model = \"fixed-length\" or \"lumped-mass\", not \"{}\"",
+                    other.model_name()
+                ),
+            ));
+        }
     };
     let setpoint = match &w.tension {
         WinchSetpoint::Constant(t) => vec![(0.0, c.positive("winch.tension", *t)?)],
@@ -48,7 +52,6 @@ pub(super) fn build_winch(
     };
     let length_min = c.non_negative("winch.length_min", w.length_min)?;
     let length_max = c.positive("winch.length_max", w.length_max)?;
-    let length = cable.length;
     if !(length_min < length && length < length_max) {
         return Err(c.fail(
             "tether.length",

@@ -20,6 +20,7 @@
 //! catenary with ground contact) converges to the elastic catenary like `1/N²`.
 
 use super::ground_contact::{GROUND_RATE, GroundFriction, ground_reaction};
+use super::pay_out::{DrumSums, PaidOut, Rest};
 use super::{FixedLength, TetherError, TetherLoad};
 use tetherlyap_numerics::Scalar;
 
@@ -169,44 +170,79 @@ impl LumpedMass {
         6 * self.nodes
     }
 
-    /// Tension vector of a segment from `a` to `b` (pulling `a` towards `b`), with the
-    /// relative velocity `vb − va` for the damping.
+    /// The rest state with `length` (m) paid out at the rate `rate` (m/s); `paid_out`: a
+    /// winch drives it (the drum's pull is gathered).
+    pub fn rest_at<T: Scalar>(&self, length: T, rate: T, paid_out: bool) -> Rest<T> {
+        let n1 = (self.nodes + 1) as f64;
+        let segment = length / n1;
+        let per_node = self.lambda / self.gravity;
+        Rest {
+            length,
+            segment,
+            segment_rate: rate / n1,
+            spring: T::from(self.stiffness) / segment,
+            mass: segment * per_node,
+            mass_rate: rate * (per_node / n1),
+            paid_out,
+        }
+    }
+
+    /// The rest state of the configured cable: `L0` paid out, standing still.
+    fn rest<T: Scalar>(&self) -> Rest<T> {
+        self.rest_at(T::from(self.length), T::from(0.0), false)
+    }
+
+    /// A segment from `a` to `b` (pulling `a` towards `b`), with the relative velocity
+    /// `vb − va` for the damping: its force vector, tension, spring part and damper part.
     #[inline]
     fn segment_force<T: Scalar>(
         &self,
+        rest: &Rest<T>,
         a: [T; 3],
         b: [T; 3],
         va: [T; 3],
         vb: [T; 3],
-    ) -> ([T; 3], T) {
-        let ls = self.segment();
+    ) -> Segment<T> {
+        let ls = rest.segment;
         let dp = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let l = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2] + 1e-18).sqrt();
         let z = T::from(0.0);
-        let taut = l.re() > ls;
+        let taut = l.re() > ls.re();
         if !taut && !self.slack_damping {
-            return ([z; 3], z);
+            return Segment {
+                force: [z; 3],
+                tension: z,
+                elastic: z,
+                damping: z,
+            };
         }
         let e = [dp[0] / l, dp[1] / l, dp[2] / l];
-        let rate = (vb[0] - va[0]) * e[0] + (vb[1] - va[1]) * e[1] + (vb[2] - va[2]) * e[2];
-        let elastic = if taut { (l - ls) * self.spring() } else { z };
+        // The stretch rate: the length's rate less the rest length's.
+        let rate = (vb[0] - va[0]) * e[0] + (vb[1] - va[1]) * e[1] + (vb[2] - va[2]) * e[2]
+            - rest.segment_rate;
+        let elastic = if taut { (l - ls) * rest.spring } else { z };
         let damping = rate * self.damper();
-        let t = if self.slack_damping {
-            elastic + damping
+        let damping = if self.slack_damping {
+            damping
         } else {
             // Never a push, and a pull at most DAMPER_CAP times the spring's: the tension
             // goes to zero continuously (Lipschitz) as the segment turns slack.
             let cap = elastic * DAMPER_CAP;
-            let d = if damping.re() < -elastic.re() {
+            if damping.re() < -elastic.re() {
                 -elastic
             } else if damping.re() > cap.re() {
                 cap
             } else {
                 damping
-            };
-            elastic + d
+            }
         };
-        ([e[0] * t, e[1] * t, e[2] * t], t)
+        let t = elastic + damping;
+        Segment {
+            force: [e[0] * t, e[1] * t, e[2] * t],
+            tension: t,
+            elastic,
+            damping,
+        }
     }
 
     /// Node derivatives into `dn` (positions then velocities, 6N values) from the node
@@ -220,6 +256,37 @@ impl LumpedMass {
         wind: [f64; 3],
         dn: &mut [T],
     ) -> TetherLoad<T> {
+        self.chain(&self.rest(), drone, drone_vel, nodes, wind, dn)
+            .load
+    }
+
+    /// As [`LumpedMass::dynamics`], with `length` (m) paid out at the rate `rate` (m/s) by
+    /// a winch ([`super::pay_out`]): also the tension at the winch and the pull on the drum.
+    #[allow(clippy::too_many_arguments)]
+    pub fn paid_out<T: Scalar>(
+        &self,
+        drone: [T; 3],
+        drone_vel: [T; 3],
+        nodes: &[T],
+        length: T,
+        rate: T,
+        wind: [f64; 3],
+        dn: &mut [T],
+    ) -> PaidOut<T> {
+        let rest = self.rest_at(length, rate, true);
+        self.chain(&rest, drone, drone_vel, nodes, wind, dn)
+    }
+
+    /// The chain's node derivatives for the rest state `rest`.
+    fn chain<T: Scalar>(
+        &self,
+        rest: &Rest<T>,
+        drone: [T; 3],
+        drone_vel: [T; 3],
+        nodes: &[T],
+        wind: [f64; 3],
+        dn: &mut [T],
+    ) -> PaidOut<T> {
         let n = self.nodes;
         let z = T::from(0.0);
         let pos = |i: usize| -> [T; 3] {
@@ -245,20 +312,33 @@ impl LumpedMass {
                 [nodes[o], nodes[o + 1], nodes[o + 2]]
             }
         };
-        let m = self.node_mass();
-        let half_rho_d_l = 0.5 * self.air_density * self.diameter * self.segment();
+        let m = rest.mass;
+        let half_rho_d_l = rest.segment * (0.5 * self.air_density * self.diameter);
         let (drag_n, drag_t) = (
             half_rho_d_l * self.cd_normal,
             half_rho_d_l * self.cd_tangential * std::f64::consts::PI,
         );
-        let k_ground = m * GROUND_RATE;
-        let c_ground = 2.0 * (k_ground * m).sqrt();
+        // The ground keeps the configured node mass (no term in the drum's pull).
+        let m0 = self.node_mass();
+        let k_ground = m0 * GROUND_RATE;
+        let c_ground = 2.0 * (k_ground * m0).sqrt();
+        let mut drum = DrumSums::new();
         // Segment 1 (winch → node 1) pulls node 1 back.
-        let (mut below, _) = self.segment_force(pos(0), pos(1), vel(0), vel(1));
+        let first = self.segment_force(rest, pos(0), pos(1), vel(0), vel(1));
+        let winch_tension = first.tension;
+        let mut below = first.force;
+        if rest.paid_out {
+            drum.segment(first.elastic, first.damping, self.stiffness);
+        }
         for i in 1..=n {
-            let (above, _) = self.segment_force(pos(i), pos(i + 1), vel(i), vel(i + 1));
+            let seg = self.segment_force(rest, pos(i), pos(i + 1), vel(i), vel(i + 1));
+            let above = seg.force;
             let v = vel(i);
             let p = pos(i);
+            if rest.paid_out {
+                drum.segment(seg.elastic, seg.damping, self.stiffness);
+                drum.node(p[2], v);
+            }
             let rel = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];
             let q = tangent(pos(i - 1), pos(i + 1));
             let drag = node_drag(q, rel, drag_n, drag_t);
@@ -282,7 +362,11 @@ impl LumpedMass {
             for k in 0..3 {
                 let mut f = above[k] - below[k] - drag[k] + contact[k];
                 if k == 2 {
-                    f -= T::from(m * self.gravity);
+                    f -= m * self.gravity;
+                }
+                if rest.paid_out {
+                    // The mass paid out joins the node at rest.
+                    f -= rest.mass_rate * v[k];
                 }
                 dn[o + k] = v[k];
                 dn[3 * n + o + k] = f / m;
@@ -290,7 +374,17 @@ impl LumpedMass {
             below = above;
         }
         // `below` is now the top segment's pull on the last node, towards the drone.
-        self.load_from_top(below, pos(n), drone, drone_vel, wind)
+        let load = self.load_from_top(rest, below, pos(n), drone, drone_vel, wind);
+        let pull = if rest.paid_out {
+            drum.pull(n, self.lambda, self.gravity, drone[2])
+        } else {
+            z
+        };
+        PaidOut {
+            load,
+            winch_tension,
+            pull,
+        }
     }
 
     /// The load on the drone from the top segment's pull `top` on the last node (at
@@ -299,14 +393,14 @@ impl LumpedMass {
     /// taken along the top segment; the winch's half is irrelevant).
     fn load_from_top<T: Scalar>(
         &self,
+        rest: &Rest<T>,
         top: [T; 3],
         last: [T; 3],
         drone: [T; 3],
         drone_vel: [T; 3],
         wind: [f64; 3],
     ) -> TetherLoad<T> {
-        let m = self.node_mass();
-        let half = 0.25 * self.air_density * self.diameter * self.segment();
+        let half = rest.segment * (0.25 * self.air_density * self.diameter);
         let rel = [
             drone_vel[0] - wind[0],
             drone_vel[1] - wind[1],
@@ -321,14 +415,14 @@ impl LumpedMass {
         let force = [
             -top[0] - drag[0],
             -top[1] - drag[1],
-            -top[2] - drag[2] - 0.5 * m * self.gravity,
+            -top[2] - drag[2] - rest.mass * (0.5 * self.gravity),
         ];
         let horizontal = (force[0] * force[0] + force[1] * force[1] + 1e-30).sqrt();
         TetherLoad {
             force,
             tension: (horizontal * horizontal + force[2] * force[2]).sqrt(),
             horizontal,
-            length: T::from(self.length),
+            length: rest.length,
         }
     }
 
@@ -345,8 +439,11 @@ impl LumpedMass {
         let (p, v) = (3 * (n - 1), 3 * n + 3 * (n - 1));
         let last = [nodes[p], nodes[p + 1], nodes[p + 2]];
         let last_vel = [nodes[v], nodes[v + 1], nodes[v + 2]];
-        let (top, _) = self.segment_force(last, drone, last_vel, drone_vel);
-        self.load_from_top(top, last, drone, drone_vel, wind)
+        let rest = self.rest();
+        let top = self
+            .segment_force(&rest, last, drone, last_vel, drone_vel)
+            .force;
+        self.load_from_top(&rest, top, last, drone, drone_vel, wind)
     }
 
     /// Static node positions for the drone at `drone` (E, m) and the drone-end load
@@ -724,6 +821,19 @@ impl StaticScratch {
 /// no solution as the cable is picked up).
 const DAMPER_CAP: f64 = 100.0;
 
+/// A segment's force at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Segment<T> {
+    /// Its pull on its lower end, towards the upper (N).
+    force: [T; 3],
+    /// Its tension, spring plus damper (N).
+    tension: T,
+    /// The spring's part `(EA/l_s) δ` (N).
+    elastic: T,
+    /// The damper's part (N).
+    damping: T,
+}
+
 /// The cable's unit tangent at a node: the direction from its lower to its upper
 /// neighbour (the mean of its two segments' directions, for equal segments).
 #[inline]
@@ -741,7 +851,7 @@ fn tangent<T: Scalar>(lower: [T; 3], upper: [T; 3]) -> [T; 3] {
 /// `drag_n |v_n| v_n`, tangential part `drag_t |v_t| v_t` along the unit tangent `q`
 /// (`drag_n = ½ ρ C_dn D l`, `drag_t = ½ ρ C_dt π D l`).
 #[inline]
-fn node_drag<T: Scalar>(q: [T; 3], rel: [T; 3], drag_n: f64, drag_t: f64) -> [T; 3] {
+fn node_drag<T: Scalar>(q: [T; 3], rel: [T; 3], drag_n: T, drag_t: T) -> [T; 3] {
     let along = rel[0] * q[0] + rel[1] * q[1] + rel[2] * q[2];
     let vt = [q[0] * along, q[1] * along, q[2] * along];
     let vn = [rel[0] - vt[0], rel[1] - vt[1], rel[2] - vt[2]];
@@ -789,19 +899,23 @@ mod tests {
     #[test]
     fn a_slack_segment_pushes_only_with_slack_damping() {
         let lm = tether(4);
+        let force = |c: &LumpedMass, a, b, va, vb| {
+            let s = c.segment_force(&c.rest(), a, b, va, vb);
+            (s.force, s.tension)
+        };
         let ls = lm.segment();
         let c = 2.0 * 0.3 * (lm.stiffness / ls * lm.node_mass()).sqrt();
         // Slack (90 % of the rest length) and closing at 2 m/s along the segment.
         let (a, b) = ([0.0; 3], [0.0, 0.0, 0.9 * ls]);
         let (va, vb) = ([0.0; 3], [0.0, 0.0, -2.0]);
-        let (f, t) = lm.segment_force(a, b, va, vb);
+        let (f, t) = force(&lm, a, b, va, vb);
         assert_eq!((f, t), ([0.0; 3], 0.0));
         // Slack and opening: nothing either. Turning taut while opening, the tension is
         // continuous (the damper's pull is capped at DAMPER_CAP times the spring's), and
         // the full damper acts once the spring is enough.
         let opening = [0.0, 0.0, 2.0];
-        assert_eq!(lm.segment_force(a, b, va, opening).1, 0.0);
-        let at = |r: f64| lm.segment_force(a, [0.0, 0.0, r * ls], va, opening).1;
+        assert_eq!(force(&lm, a, b, va, opening).1, 0.0);
+        let at = |r: f64| force(&lm, a, [0.0, 0.0, r * ls], va, opening).1;
         let k = lm.stiffness / ls;
         assert!(at(1.0 - 1e-12) == 0.0);
         assert!(at(1.0 + 1e-12) <= (1.0 + DAMPER_CAP) * k * 1e-12 * ls * 1.0001);
@@ -813,7 +927,7 @@ mod tests {
             slack_damping: true,
             ..tether(4)
         };
-        let (f, t) = md.segment_force(a, b, va, vb);
+        let (f, t) = force(&md, a, b, va, vb);
         assert!((t - c * -2.0).abs() < 1e-12, "{t} vs {}", -2.0 * c);
         assert!((f[2] - t).abs() < 1e-12 && f[0] == 0.0 && f[1] == 0.0);
         // Stretched 1 % and closing fast: the default clamps at zero, MoorDyn's pushes.
@@ -821,8 +935,8 @@ mod tests {
         let vb = [0.0, 0.0, -50.0];
         let want = lm.stiffness * 0.01 - 50.0 * c;
         assert!(want < 0.0);
-        assert_eq!(lm.segment_force(a, b, va, vb).1, 0.0);
-        assert!((md.segment_force(a, b, va, vb).1 - want).abs() < 1e-9);
+        assert_eq!(force(&lm, a, b, va, vb).1, 0.0);
+        assert!((force(&md, a, b, va, vb).1 - want).abs() < 1e-9);
     }
 
     #[test]

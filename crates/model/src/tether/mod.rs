@@ -14,6 +14,7 @@ mod fixed_length;
 pub mod ground_contact;
 mod lumped_mass;
 mod paper;
+pub mod pay_out;
 mod shape;
 mod straight_line;
 
@@ -22,8 +23,10 @@ pub use fixed_length::FixedLength;
 pub use ground_contact::GroundFriction;
 pub use lumped_mass::{LumpedMass, MIN_WEIGHT_STRAIN, SDIRK2_STEP_SCALE};
 pub use paper::PaperCatenary;
+pub use pay_out::PaidOut;
 pub use straight_line::{SITL_DAMPING, SITL_SPRING, StraightLine};
 
+use crate::winch::drum_pull;
 use tetherlyap_numerics::Scalar;
 
 /// What the tether does to the drone at one instant.
@@ -67,7 +70,9 @@ pub enum TetherError {
         h: f64,
     },
     /// A winch was given a tether model whose length it cannot drive.
-    #[error("a winch cannot drive tether.model = \"{model}\" (only \"fixed-length\")")]
+    #[error(
+        "a winch cannot drive tether.model = \"{model}\" (only \"fixed-length\" and \"lumped-mass\")"
+    )]
     NoWinch {
         /// Model name.
         model: &'static str,
@@ -155,17 +160,36 @@ impl Tether {
         }
     }
 
-    /// The load on the drone at `drone` (E, m) with `length` (m, unstretched) paid out by
-    /// a winch, and the tension at the winch (N); exact derivatives through the length.
-    /// Only the elastic catenary (`fixed-length`) has a length a winch can drive.
+    /// What the cable does with `length` (m, unstretched) paid out by a winch at the rate
+    /// `rate` (m/s): the load on the drone at `drone` (E, m) moving at `drone_vel` (E,
+    /// m/s), the tension at the winch and the cable's pull on the drum, with the
+    /// derivatives of the tether's own states into `dstates` as [`Tether::rhs`]; exact
+    /// derivatives through the length. The elastic catenary (`fixed-length`) and the
+    /// lumped-mass cable have a length a winch can drive.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
-    pub fn paid_out_load<T: Scalar>(
+    pub fn paid_out<T: Scalar>(
         &self,
         drone: [T; 3],
+        drone_vel: [T; 3],
+        states: &[T],
         length: T,
-    ) -> Result<(TetherLoad<T>, T), TetherError> {
+        rate: T,
+        wind: [f64; 3],
+        dstates: &mut [T],
+    ) -> Result<PaidOut<T>, TetherError> {
         match self {
-            Tether::FixedLength(c) => c.load_at_length(drone, length),
+            Tether::FixedLength(c) => {
+                let (load, tw) = c.load_at_length(drone, length)?;
+                Ok(PaidOut {
+                    load,
+                    winch_tension: tw,
+                    pull: drum_pull(tw, c.stiffness),
+                })
+            }
+            Tether::LumpedMass(c) => {
+                Ok(c.paid_out(drone, drone_vel, states, length, rate, wind, dstates))
+            }
             other => Err(TetherError::NoWinch {
                 model: other.name(),
             }),

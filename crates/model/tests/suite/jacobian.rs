@@ -10,9 +10,14 @@ use tetherlyap_numerics::jacobian::{central_differences, jacobian};
 use tetherlyap_numerics::system::VectorFunction;
 
 fn check<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str) {
+    check_with_step(f, t, x, label, 1e-6);
+}
+
+/// The AD Jacobian of `f` at `(t, x)` against central differences of step `h`.
+pub(crate) fn check_with_step<F: VectorFunction>(f: &F, t: f64, x: &[f64], label: &str, h: f64) {
     let n = x.len();
     let jac = jacobian(f, t, x).unwrap();
-    let fd = central_differences(f, t, x, 1e-6).unwrap();
+    let fd = central_differences(f, t, x, h).unwrap();
     for j in 0..n {
         for i in 0..n {
             let (fd, ad) = (fd[i * n + j], jac[i * n + j]);

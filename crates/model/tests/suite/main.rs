@@ -18,3 +18,4 @@ mod rigid_body;
 mod straight_line;
 mod typed_scenario;
 mod winch;
+mod winch_lumped_mass;

@@ -14,14 +14,14 @@ use tetherlyap_model::tether::{FixedLength, Tether};
 use tetherlyap_model::winch::TensionSensor;
 
 /// `paper-flight-winch` changed by `change`, checked and built.
-fn winch_flight(change: impl FnOnce(&mut ScenarioFile)) -> Scenario {
+pub(crate) fn winch_flight(change: impl FnOnce(&mut ScenarioFile)) -> Scenario {
     let mut f = ScenarioFile::preset("paper-flight-winch").unwrap();
     change(&mut f);
     f.build("test").unwrap()
 }
 
 /// Largest difference of the rigid-body states between two runs over the same rows.
-fn largest_difference(a: &Trajectory, b: &Trajectory) -> f64 {
+pub(crate) fn largest_difference(a: &Trajectory, b: &Trajectory) -> f64 {
     assert_eq!(a.t.len(), b.t.len());
     a.states
         .iter()
@@ -30,13 +30,13 @@ fn largest_difference(a: &Trajectory, b: &Trajectory) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn run(s: &Scenario) -> Trajectory {
+pub(crate) fn run(s: &Scenario) -> Trajectory {
     simulate(&s.model, &s.x0, &s.sim, &mut ()).unwrap()
 }
 
 /// A hover at `(3, 0, 100)` m that moves to `(10, 0, 90)` m between 5 and 15 s, in light
 /// turbulence, from rest in the air: 20 s.
-fn airborne(f: &mut ScenarioFile) {
+pub(crate) fn airborne(f: &mut ScenarioFile) {
     let c = f.controller.as_mut().unwrap();
     c.setpoints = vec![
         vec![0.0, 3.0, 0.0, 100.0, 0.0],
@@ -82,7 +82,7 @@ fn a_locked_drum_is_the_fixed_length_cable() {
 
 /// The unstretched length (m) at which the fixed-length cable pulls `tension` (N) at the
 /// drone at `pos`, by bisection.
-fn length_for_tension(c: FixedLength, pos: [f64; 3], tension: f64) -> f64 {
+pub(crate) fn length_for_tension(c: FixedLength, pos: [f64; 3], tension: f64) -> f64 {
     let (mut lo, mut hi) = (90.0, 140.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -103,7 +103,7 @@ const STIFFER: [(f64, f64, f64, f64); 3] = [
 
 /// The elastic catenary's length (m, EA = 2e5 N) that holds 2 N (the preset's setpoint)
 /// at the winch with the drone at `(3, 0, h)`: the hanging cable's weight more at the drone.
-fn winch_length(h: f64) -> f64 {
+pub(crate) fn winch_length(h: f64) -> f64 {
     let lambda = support::cable_weight();
     let cable = FixedLength::new(lambda, 100.0, 2e5).with_ground(true);
     length_for_tension(cable, [3.0, 0.0, h], 2.0 + lambda * h)
@@ -159,24 +159,29 @@ fn a_stiff_fast_loop_on_the_drones_tension_is_the_constant_tension_winch() {
 }
 
 /// The energy of `s`'s model at `(t, x)` (J): the vehicle's kinetic and potential, the
-/// cable's potential (its shape's quadrature) and the drum's kinetic energy; and the power
-/// (W) into it: thrust and rotor torques, the air's drag, the winch motor, and (apart) the
-/// drum's friction loss.
-fn energy_and_power(s: &Scenario, t: f64, x: &[f64]) -> (f64, [f64; 4]) {
+/// cable's energy (the elastic catenary's potential by quadrature of its shape; the
+/// lumped-mass chain's written out in [`crate::winch_lumped_mass::cable_energy`]) and the
+/// drum's kinetic energy; and the power (W) into it: thrust and rotor torques, the air's
+/// drag, the winch motor, and (apart) the drum's friction loss and the cable's dampers'.
+pub(crate) fn energy_and_power(s: &Scenario, t: f64, x: &[f64]) -> (f64, [f64; 5]) {
     let m = &s.model;
     let veh = &m.vehicle;
     let (v, w) = ([x[6], x[7], x[8]], [x[9], x[10], x[11]]);
     let kinetic = 0.5 * veh.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
         + 0.5 * (0..3).map(|k| veh.inertia[k] * w[k] * w[k]).sum::<f64>();
     let potential = veh.mass * m.env.gravity * x[2];
-    let Tether::FixedLength(cable) = &m.tether else {
-        panic!("the elastic catenary")
-    };
     let wo = m.winch_offset();
     let (length, rate) = (x[wo], x[wo + 1]);
-    let cable_energy = FixedLength { length, ..*cable }
-        .potential_energy([x[0], x[1], x[2]])
-        .unwrap();
+    let (cable_energy, dampers) = match &m.tether {
+        Tether::FixedLength(cable) => (
+            FixedLength { length, ..*cable }
+                .potential_energy([x[0], x[1], x[2]])
+                .unwrap(),
+            0.0,
+        ),
+        Tether::LumpedMass(cable) => crate::winch_lumped_mass::cable_energy(m, cable, x),
+        _ => panic!("a cable a winch drives"),
+    };
     let winch = m.winch.as_ref().unwrap();
     let omega = rate / winch.radius;
     let drum = 0.5 * winch.inertia * omega * omega;
@@ -198,8 +203,53 @@ fn energy_and_power(s: &Scenario, t: f64, x: &[f64]) -> (f64, [f64; 4]) {
     let friction = st.friction * omega;
     (
         kinetic + potential + cable_energy + drum,
-        [thrust, aero, motor, friction],
+        [thrust, aero, motor, friction, dampers],
     )
+}
+
+/// The energy balance of a run of `s` sampled every `sim.output_dt`: the change of energy,
+/// the work put in (thrust, air, motor, less the drum's friction and the cable's dampers),
+/// the work done (the sum of the powers' magnitudes) and the motor's work (J), each power
+/// by Simpson's rule.
+pub(crate) struct Balance {
+    pub change: f64,
+    pub input: f64,
+    pub done: f64,
+    pub motor: f64,
+}
+
+pub(crate) fn balance(s: &Scenario, traj: &Trajectory) -> Balance {
+    let rows: Vec<(f64, [f64; 5])> = traj
+        .t
+        .iter()
+        .zip(&traj.states)
+        .map(|(t, x)| energy_and_power(s, *t, x))
+        .collect();
+    let n = rows.len() - 1;
+    assert_eq!(n % 2, 0, "Simpson's rule needs an even number of intervals");
+    let h = s.sim.output_dt;
+    let simpson = |f: &dyn Fn(&[f64; 5]) -> f64| -> f64 {
+        (0..=n)
+            .map(|i| {
+                let c = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                c * f(&rows[i].1)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0
+    };
+    Balance {
+        change: rows[n].0 - rows[0].0,
+        input: simpson(&|p| p[0] + p[1] + p[2] - p[3] - p[4]),
+        done: simpson(&|p| p.iter().map(|v| v.abs()).sum()),
+        motor: simpson(&|p| p[2]).abs(),
+    }
 }
 
 #[test]
@@ -223,36 +273,12 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
         f.sim.output_dt = 1e-3;
     });
     let traj = run(&s);
-    let rows: Vec<(f64, [f64; 4])> = traj
-        .t
-        .iter()
-        .zip(&traj.states)
-        .map(|(t, x)| energy_and_power(&s, *t, x))
-        .collect();
-    let n = rows.len() - 1;
-    assert_eq!(n % 2, 0, "Simpson's rule needs an even number of intervals");
-    let h = s.sim.output_dt;
-    // Simpson's rule on each power and on the sum of their magnitudes.
-    let simpson = |f: &dyn Fn(&[f64; 4]) -> f64| -> f64 {
-        (0..=n)
-            .map(|i| {
-                let c = if i == 0 || i == n {
-                    1.0
-                } else if i % 2 == 1 {
-                    4.0
-                } else {
-                    2.0
-                };
-                c * f(&rows[i].1)
-            })
-            .sum::<f64>()
-            * h
-            / 3.0
-    };
-    let input = simpson(&|p| p[0] + p[1] + p[2] - p[3]);
-    let done = simpson(&|p| p.iter().map(|v| v.abs()).sum());
-    let motor = simpson(&|p| p[2]).abs();
-    let change = rows[n].0 - rows[0].0;
+    let Balance {
+        change,
+        input,
+        done,
+        motor,
+    } = balance(&s, &traj);
     let residual = (change - input).abs();
     eprintln!(
         "ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done, motor {motor} J"
