@@ -1,6 +1,7 @@
-//! Cost of the winch (docs/model.md §4.5): the right-hand side and the RHS + Jacobian by
-//! AD of `paper-flight-winch` (12 body, 4 winch and 3 controller states) against the same
-//! flight on a fixed length, and the spectrum of its hover (20 s, all 19 exponents).
+//! Cost of the winch (docs/model.md §4.5): the right-hand side and the RHS + dense Jacobian
+//! by AD of `paper-flight-winch` (12 body, 4 winch and 3 controller states) against the
+//! same flight on a fixed length, the same two on a 10-node lumped-mass cable (60 more
+//! states), and the spectrum of its hover (20 s, all 19 exponents).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -23,12 +24,30 @@ fn bench(c: &mut Criterion) {
             t.length = 100.06;
         }
     };
+    let chain = |f: &mut ScenarioFile| {
+        hover(f);
+        let tetherlyap_model::scenario::TetherFile::FixedLength(t) = f.tether else {
+            unreachable!("the preset's elastic catenary")
+        };
+        f.tether = tetherlyap_model::scenario::TetherFile::LumpedMass(
+            tetherlyap_model::scenario::LumpedMassFile::new(t.cable, t.length, t.stiffness, 10),
+        );
+        f.sim.integrator = tetherlyap_numerics::FixedStep::Sdirk2;
+    };
     for (name, s) in [
         ("winch", preset(hover)),
         (
             "fixed-length",
             preset(|f| {
                 hover(f);
+                f.winch = None;
+            }),
+        ),
+        ("winch lumped-mass-10", preset(chain)),
+        (
+            "lumped-mass-10",
+            preset(|f| {
+                chain(f);
                 f.winch = None;
             }),
         ),

@@ -10,9 +10,10 @@
 //! F = [T_set] + k_p e + k_i I − k_d ẏ_f         ẏ_f = (y − y_f)/τ_d
 //! τ_m = sat(r F)
 //! ```
-//! with `y` the measured tension (at the winch or at the drone), `P = T_w (1 + T_w/(2EA))`
-//! the cable's pull on the drum (`−∂V/∂L` of the cable's potential energy, `T_w` the
-//! tension at the winch: the pull that makes the energy balance exact), `τ_m` the motor's
+//! with `y` the measured tension (at the winch or at the drone), `P` the cable's pull on
+//! the drum, the generalised force on `L` that makes the energy balance exact (the elastic
+//! catenary's `T_w (1 + T_w/(2EA))`, `−∂V/∂L` with `T_w` the tension at the winch; the
+//! lumped-mass chain's in [`crate::tether::pay_out`]), `τ_m` the motor's
 //! torque (positive reeling in), and the feed-forward `[T_set]` optional. The motor is a
 //! DC machine: `|τ_m| ≤ τ_max`, and while it drives the drum (torque and motion the same
 //! way) `|τ_m| ≤ τ_max (1 − |ω|/ω_max)`, so it cannot drive faster than `ω_max`; braking
