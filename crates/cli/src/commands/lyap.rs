@@ -450,8 +450,13 @@ fn print_table(
             m.value - s.exponents[0]
         );
     }
+    let cut = if s.pieces > 1 {
+        format!(" (intervals cut into up to {} pieces)", s.pieces)
+    } else {
+        String::new()
+    };
     println!(
-        "steps         {} (+{} transient), {} re-orthonormalisations, {:.3} s",
+        "steps         {} (+{} transient), {} re-orthonormalisations{cut}, {:.3} s",
         s.steps, s.transient_steps, s.intervals, wall_s
     );
 }

@@ -44,6 +44,7 @@ fn window_entries<M: SerializeMap>(w: &WindowResult, m: &mut M) -> Result<(), M:
         m.serialize_entry("residual", &s.residual)?;
         m.serialize_entry("kaplan_yorke", &s.kaplan_yorke)?;
         m.serialize_entry("tangents", &s.tangents)?;
+        m.serialize_entry("pieces", &s.pieces)?;
     }
     Ok(())
 }

@@ -46,9 +46,8 @@ impl GroundFriction {
     };
 
     /// The scenario's default: frictionless ([`Self::NONE`]), as before friction was
-    /// modelled. Friction is opt-in: with it on, a cable piled at rest at the winch has
-    /// made a full spectrum's frame degenerate (docs/model.md §4.4), and it does not make
-    /// the flight's λ1 converge in N (the pick-up does not).
+    /// modelled. Friction is opt-in: it does not make the flight's λ1 converge in N (the
+    /// pick-up does not; docs/model.md §4.4).
     pub const DEFAULT: Self = Self::NONE;
 
     /// Whether the ground pulls anything sideways.

@@ -336,3 +336,53 @@ fn a_ten_node_cable_keeps_the_sum_rule_to_1e_4_at_rk4s_fourth_order() {
         "{coarse:e} / {fine:e} = {ratio}"
     );
 }
+
+#[test]
+fn a_frame_spread_past_rounding_is_cut_finer_and_the_spectrum_does_not_depend_on_tau() {
+    // Case 1 with a 10-node cable under ground friction, 40 s: over τ = 0.1 s the frame's
+    // columns spread past 1/ε (the grounded nodes' ramps, μ g / v_c = 490/s, against the
+    // vehicle's slow modes; an R_jj fell to zero 19.5 s into the full flight before
+    // intervals were cut finer). The pieces' ln R_jj add up to the interval's, so the
+    // spectrum at τ = 0.1 s is the one at τ = 0.05 s: the 32 exponents above −1/s to
+    // 1e-8, the stiff tail within its standard errors (it moves by up to 0.2/s between the
+    // two: the grounded nodes' tail is that sensitive to rounding; a 1e-12 nudge of one
+    // state moves it by 1/s and leaves the leading 32 as they are).
+    let spectrum = |tau: f64| {
+        let s = support::paper(|f| {
+            let mut t = support::lumped_mass(120.0, 1e5, 10);
+            if let TetherFile::LumpedMass(l) = &mut t {
+                l.ground_friction = 0.5;
+            }
+            f.tether = t;
+            f.sim.duration = 40.0;
+            f.phase.clear();
+        });
+        let settings = AnalysisSettings {
+            tau,
+            ..AnalysisSettings::default()
+        };
+        analyze(&s, &settings, &mut ())
+            .unwrap()
+            .flight
+            .spectrum
+            .unwrap()
+    };
+    let (coarse, fine) = (spectrum(0.1), spectrum(0.05));
+    assert!(coarse.pieces > 1, "τ = 0.1 s was never cut finer");
+    assert_eq!(coarse.exponents.len(), 72);
+    let leading = coarse.exponents.iter().filter(|&&l| l > -1.0).count();
+    assert_eq!(leading, 32);
+    for j in 0..72 {
+        let (a, b) = (coarse.exponents[j], fine.exponents[j]);
+        let se = coarse.stderr[j].hypot(fine.stderr[j]);
+        assert!(a.is_finite(), "λ{} = {a}", j + 1);
+        let within = if j < leading { 1e-8 } else { 3.0 * se };
+        assert!(
+            (a - b).abs() <= within,
+            "λ{}: {a} at τ = 0.1 s, {b} at 0.05 s (± {se})",
+            j + 1
+        );
+    }
+    let (r1, r2) = (coarse.residual.unwrap(), fine.residual.unwrap());
+    assert!((r1 - r2).abs() < 1e-8 * coarse.sum.abs(), "{r1} vs {r2}");
+}

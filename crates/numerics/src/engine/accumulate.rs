@@ -24,6 +24,7 @@ pub(crate) struct Accumulator {
     stride: u64,
     next_log: u64,
     history: History,
+    pieces: u64,
 }
 
 impl Accumulator {
@@ -40,6 +41,7 @@ impl Accumulator {
             batch_sums: vec![0.0; k * batches],
             batch_time: vec![0.0; batches],
             stride,
+            pieces: 1,
             next_log: 1,
             history: History::default(),
         }
@@ -47,6 +49,16 @@ impl Accumulator {
 
     /// Adds one interval of length `dt` with growth logarithms `ln_r`.
     #[inline]
+    /// Notes that intervals were cut into `pieces` pieces (the most so far is kept).
+    pub(crate) fn cut_into(&mut self, pieces: u64) {
+        self.pieces = self.pieces.max(pieces);
+    }
+
+    /// The most pieces an interval was cut into.
+    pub(crate) fn pieces(&self) -> u64 {
+        self.pieces
+    }
+
     pub(crate) fn add(&mut self, dt: f64, ln_r: &[f64]) {
         let b = ((self.done as u128 * self.batches as u128) / self.intervals as u128) as usize;
         let b = b.min(self.batches - 1);

@@ -1,6 +1,7 @@
 //! The QR (Benettin) executor for continuous flows.
 
 use super::accumulate::{Accumulator, kaplan_yorke, sort_desc};
+use super::refine::{Cut, Frames};
 use super::{Failure, FrameUsed, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::{NumericalError, StateDump};
 use crate::integrate::{
@@ -115,6 +116,8 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     y[n..].copy_from_slice(&cfg.frame(n, k));
     let mut t = t0;
     let mut stepper = integrator.build();
+    let mut cut = Cut::new(integrator);
+    let mut ln_sum = vec![0.0; k];
     let mut discard = 0.0;
     let mut transient_steps = 0;
 
@@ -125,15 +128,24 @@ fn run<S: Flow + ?Sized, A: Augmented>(
         if cfg.align_during_transient {
             for i in 1..=(m as u64) {
                 let t_end = t0 + i as f64 * dtau;
-                transient_steps += stepper.advance(
+                transient_steps += cut.advance(
+                    &mut stepper,
                     &mut tangent,
                     &mut t,
                     &mut y,
                     t_end,
                     &mut discard,
                     cfg.escape_radius,
+                    &mut Frames {
+                        n,
+                        k,
+                        frames: 1,
+                        qr: &mut qr,
+                        r: &mut r,
+                        ln_r: &mut ln_r,
+                        ln_sum: &mut ln_sum,
+                    },
                 )?;
-                reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r)?;
                 stepper.invalidate();
                 throttle.tick(t - t0, obs)?;
             }
@@ -172,25 +184,37 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     for i in 1..=intervals {
         let t_end = start + i as f64 * dtau;
         let mut trace_here = 0.0;
-        match stepper.advance(
+        let advanced = cut.advance(
+            &mut stepper,
             &mut tangent,
             &mut t,
             &mut y,
             t_end,
             &mut trace_here,
             cfg.escape_radius,
-        ) {
+            &mut Frames {
+                n,
+                k,
+                frames: 1,
+                qr: &mut qr,
+                r: &mut r,
+                ln_r: &mut ln_r,
+                ln_sum: &mut ln_sum,
+            },
+        );
+        match advanced {
             Ok(s) => steps += s,
-            Err(e) => return Err(fail(e, acc, trace_integral, steps, t_done, &x_done)),
+            Err(e) => {
+                acc.cut_into(cut.pieces);
+                return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
+            }
         }
         t_done = t;
         x_done.copy_from_slice(&y[..n]);
-        if let Err(e) = reorthonormalise(&mut qr, t, n, &mut y, &mut r, &mut ln_r) {
-            return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
-        }
         stepper.invalidate();
         trace_integral += trace_here;
-        acc.add(dtau, &ln_r);
+        acc.add(dtau, &ln_sum);
+        acc.cut_into(cut.pieces);
         if let Err(e) = throttle.tick(cfg.transient + (t - start), obs) {
             return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
         }
@@ -239,6 +263,7 @@ pub(crate) fn finish(
     let time = acc.elapsed();
     let mean_trace = trace_integral.map(|tr| tr / time);
     let intervals = acc.intervals_done();
+    let pieces = acc.pieces();
     Spectrum {
         kaplan_yorke: kaplan_yorke(&exponents, k == n),
         residual: mean_trace.filter(|_| k == n).map(|m| sum - m),
@@ -255,6 +280,7 @@ pub(crate) fn finish(
         steps,
         transient_steps,
         intervals,
+        pieces,
         history: acc.into_history(),
         final_time: t,
         final_state: x.to_vec(),

@@ -10,6 +10,7 @@ pub(crate) mod accumulate;
 pub(crate) mod flow;
 mod frame;
 pub(crate) mod map;
+mod refine;
 mod two_trajectory;
 mod windows;
 
@@ -203,6 +204,9 @@ pub struct Spectrum {
     pub transient_steps: u64,
     /// Re-orthonormalisations in the accumulation window.
     pub intervals: u64,
+    /// The most pieces an interval was cut into, each re-orthonormalised, because its
+    /// frame spread past rounding over a whole interval (1 when none was; docs/numerics.md).
+    pub pieces: u64,
     /// Running estimates against time (Gram–Schmidt order); not serialised (long: a
     /// caller writes it as a table).
     #[serde(skip_serializing)]

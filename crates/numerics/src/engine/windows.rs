@@ -13,7 +13,8 @@
 //! that a random frame has turned towards the fastest directions when the window begins.
 
 use super::accumulate::Accumulator;
-use super::flow::{Shape, finish, reorthonormalise_frame};
+use super::flow::{Shape, finish};
+use super::refine::{Cut, Frames};
 use super::{InitialFrame, Observer, Spectrum, SpectrumConfig, Throttle};
 use crate::error::NumericalError;
 use crate::integrate::{IntegratorConfig, StateOnly, Stepper, WithTangent};
@@ -297,6 +298,8 @@ pub fn flow_windows<S: Flow + ?Sized>(
     let mut running: Vec<Option<Running>> = (0..windows.len()).map(|_| None).collect();
     let mut done: Vec<Option<(Spectrum, bool)>> = vec![None; windows.len()];
     let mut stepper = integrator.build();
+    let mut cut = Cut::new(integrator);
+    let mut ln_sum: Vec<f64> = Vec::new();
     let mut throttle = Throttle::new(last - t0);
     let mut tangent: Option<WithTangent<S>> = None;
     let mut state = StateOnly::new(sys);
@@ -313,10 +316,27 @@ pub fn flow_windows<S: Flow + ?Sized>(
     for (j, &event) in events.iter().enumerate() {
         if j > 0 {
             let mut trace_here = 0.0;
+            let frames = active.len();
+            ln_sum.resize(frames * k, 0.0);
             let advanced = match tangent.as_mut() {
-                Some(a) => {
-                    stepper.advance(a, &mut t, &mut y, event, &mut trace_here, cfg.escape_radius)
-                }
+                Some(a) => cut.advance(
+                    &mut stepper,
+                    a,
+                    &mut t,
+                    &mut y,
+                    event,
+                    &mut trace_here,
+                    cfg.escape_radius,
+                    &mut Frames {
+                        n,
+                        k,
+                        frames,
+                        qr: &mut qr,
+                        r: &mut r,
+                        ln_r: &mut ln_r,
+                        ln_sum: &mut ln_sum,
+                    },
+                ),
                 None => stepper.advance(
                     &mut state,
                     &mut t,
@@ -330,7 +350,7 @@ pub fn flow_windows<S: Flow + ?Sized>(
                 t_done = t;
                 x_done.copy_from_slice(&y[..n]);
             }
-            let mut outcome = advanced.map(|steps| {
+            let outcome = advanced.map(|steps| {
                 for &g in &active {
                     for &w in &groups[g].windows {
                         if let Some(run) = running[w].as_mut() {
@@ -340,26 +360,22 @@ pub fn flow_windows<S: Flow + ?Sized>(
                     }
                 }
             });
-            for (slot, &g) in active.iter().enumerate() {
-                if outcome.is_err() {
-                    break;
-                }
-                let (x, frames) = y.split_at_mut(n);
-                let q = &mut frames[slot * n * k..(slot + 1) * n * k];
-                outcome = reorthonormalise_frame(&mut qr, t, x, q, &mut r, &mut ln_r);
-                if outcome.is_err() {
-                    break;
-                }
-                for &w in &groups[g].windows {
-                    // Not started (still aligning) or finished: nothing to accumulate.
-                    let Some(mut run) = running[w].take() else {
-                        continue;
-                    };
-                    run.acc.add(plan.interval(w, j), &ln_r);
-                    if bounds[w].1 == j {
-                        done[w] = Some((finish_running(w, run, t, x), true));
-                    } else {
-                        running[w] = Some(run);
+            if outcome.is_ok() {
+                let x = &y[..n];
+                for (slot, &g) in active.iter().enumerate() {
+                    let ln = &ln_sum[slot * k..(slot + 1) * k];
+                    for &w in &groups[g].windows {
+                        // Not started (still aligning) or finished: nothing to accumulate.
+                        let Some(mut run) = running[w].take() else {
+                            continue;
+                        };
+                        run.acc.add(plan.interval(w, j), ln);
+                        run.acc.cut_into(cut.pieces);
+                        if bounds[w].1 == j {
+                            done[w] = Some((finish_running(w, run, t, x), true));
+                        } else {
+                            running[w] = Some(run);
+                        }
                     }
                 }
             }

@@ -12,6 +12,7 @@ mod jacobian_vs_finite_differences;
 mod nolds_agreement;
 mod partial_spectra;
 mod reference_spectra;
+mod refined_intervals;
 #[cfg(feature = "jit")]
 mod rk4_kernel;
 mod sparse_tangents;
