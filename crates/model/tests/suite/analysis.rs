@@ -309,7 +309,7 @@ fn a_ten_node_cable_keeps_the_sum_rule_to_1e_4_at_rk4s_fourth_order() {
     // Issue 15's aim: the full spectrum of Case 1 with a 10-node cable (72 states; the sum
     // is about −2500/s, from the stiff axial modes) with a residual below 1e-4. Over the
     // first 2 s of flight the residual falls sixteenfold per halved step (RK4's order),
-    // to 3.4e-4 at 0.5 ms and 2.1e-5 at 0.25 ms (9 s on one core: the bench
+    // to 3.4e-4 at 0.5 ms and 2.1e-5 at 0.25 ms (1 s on one core: the bench
     // `analyze_lumped_mass_17s`).
     let residual = |dt: f64| {
         let s = support::paper(|f| {
