@@ -89,17 +89,7 @@ fn ad_jacobian_matches_finite_differences_for_the_lumped_mass_tether() {
     // several centimetres, so the load is smooth within the ±1 mm perturbations used here.
     let mut r = Lcg(5);
     for _ in 0..20 {
-        let x: Vec<f64> =
-            s.x0.iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    if i >= 12 {
-                        v + r.uniform(-1e-3, 1e-3)
-                    } else {
-                        *v
-                    }
-                })
-                .collect();
+        let x: Vec<f64> = r.perturb_past_body(&s.x0, 1e-3);
         check(&s.model, 3.0, &x, "lumped-mass");
     }
 }

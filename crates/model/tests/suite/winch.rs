@@ -260,12 +260,7 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
     // the winch; no setpoint corners (the controller's feed-forward would jump there).
     let l0 = winch_length(98.0);
     let s = winch_flight(|f| {
-        airborne(f);
-        f.controller.as_mut().unwrap().setpoints = vec![vec![0.0, 3.0, 0.0, 100.0, 0.0]];
-        f.initial.state[2] = 98.0;
-        f.wind.dryden = None;
-        f.wind.steady = [2.0, -1.0, 0.0];
-        f.sensors = None;
+        climb_in_wind(f);
         f.tether = support::fixed_length(l0, 2e5);
         f.winch.as_mut().unwrap().coulomb_speed = 0.5;
         f.sim.duration = 10.0;
@@ -273,24 +268,41 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
         f.sim.output_dt = 1e-3;
     });
     let traj = run(&s);
-    let Balance {
-        change,
-        input,
-        done,
-        motor,
-    } = balance(&s, &traj);
-    let residual = (change - input).abs();
-    eprintln!(
-        "ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done, motor {motor} J"
-    );
     // 1e-8 of the work done (the issue asks for 1e-6): tight enough that the strain term of
     // the drum's pull, T_w²/(2EA) times the length paid out (2e-5 J here), would show.
-    assert!(
-        residual <= 1e-8 * done,
-        "ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done"
-    );
+    let Balance { done, motor, .. } = assert_balanced(&s, &traj, 1e-8);
     // The drum did real work: the test is not of a winch standing still.
     assert!(motor > 1e-3 * done, "motor work {motor} J of {done} J");
+}
+
+/// Airborne at 98 m, a climb of 2 m to a hover at (3, 0, 100) m in a steady wind of
+/// (2, −1, 0) m/s, no turbulence, no sensor noise.
+pub(crate) fn climb_in_wind(f: &mut ScenarioFile) {
+    airborne(f);
+    f.controller.as_mut().unwrap().setpoints = vec![vec![0.0, 3.0, 0.0, 100.0, 0.0]];
+    f.initial.state[2] = 98.0;
+    f.wind.dryden = None;
+    f.wind.steady = [2.0, -1.0, 0.0];
+    f.sensors = None;
+}
+
+/// The flight's energy [`balance`], its residual `|ΔE − work in|` asserted within
+/// `tolerance` of the work done.
+pub(crate) fn assert_balanced(s: &Scenario, traj: &Trajectory, tolerance: f64) -> Balance {
+    let b = balance(s, traj);
+    let residual = (b.change - b.input).abs();
+    eprintln!(
+        "ΔE = {} J, work in {} J, residual {residual} J of {} J done, motor {} J",
+        b.change, b.input, b.done, b.motor
+    );
+    assert!(
+        residual <= tolerance * b.done,
+        "ΔE = {} J, work in {} J, residual {residual} J of {} J done",
+        b.change,
+        b.input,
+        b.done
+    );
+    b
 }
 
 /// The winch's block of the AD Jacobian at a hover (the drone's states held) has the roots

@@ -7,7 +7,8 @@
 
 use crate::support::{self, Lcg};
 use crate::winch::{
-    Balance, airborne, balance, largest_difference, length_for_tension, run, winch_flight,
+    Balance, airborne, assert_balanced, climb_in_wind, largest_difference, length_for_tension, run,
+    winch_flight,
 };
 
 use tetherlyap_model::frames::body_to_earth;
@@ -264,12 +265,7 @@ fn energy_flight(damping_ratio: f64, dt: f64) -> tetherlyap_model::scenario::Sce
     let catenary = FixedLength::new(lambda, 100.0, 2e4).with_ground(true);
     let l0 = length_for_tension(catenary, [3.0, 0.0, 98.0], 10.0 + lambda * 98.0);
     winch_flight(|f| {
-        airborne(f);
-        f.controller.as_mut().unwrap().setpoints = vec![vec![0.0, 3.0, 0.0, 100.0, 0.0]];
-        f.initial.state[2] = 98.0;
-        f.wind.dryden = None;
-        f.wind.steady = [2.0, -1.0, 0.0];
-        f.sensors = None;
+        climb_in_wind(f);
         lumped(f, l0, 5);
         if let TetherFile::LumpedMass(c) = &mut f.tether {
             (c.cd_normal, c.cd_tangential) = (0.0, 0.0);
@@ -302,22 +298,9 @@ fn the_motors_work_less_the_losses_is_the_change_of_the_chains_and_vehicles_ener
             assert!(l > x[wo] / (n + 1) as f64, "segment {j} slack");
         }
     }
-    let Balance {
-        change,
-        input,
-        done,
-        motor,
-    } = balance(&s, &traj);
-    let residual = (change - input).abs();
-    eprintln!(
-        "ΔE = {change} J, work in {input} J, residual {residual} J of {done} J done, motor {motor} J"
-    );
     // 1e-8 of the work done (the issue asks 1e-6): the mass paid out entering at rest
     // (`ṁ v`) is worth some 0.1 J here, the dampers' share of the pay-out rate more.
-    assert!(
-        residual <= 1e-8 * done,
-        "residual {residual} J of {done} J done"
-    );
+    let Balance { done, motor, .. } = assert_balanced(&s, &traj, 1e-8);
     assert!(motor > 0.1 * done, "motor work {motor} J of {done} J");
     let lengths: Vec<f64> = traj
         .outputs
@@ -341,17 +324,7 @@ fn the_ad_jacobian_through_the_pay_out_matches_finite_differences() {
     let wo = s.model.winch_offset();
     let mut r = Lcg(3);
     for _ in 0..10 {
-        let mut x: Vec<f64> =
-            s.x0.iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    if i >= 12 {
-                        v + r.uniform(-1e-3, 1e-3)
-                    } else {
-                        *v
-                    }
-                })
-                .collect();
+        let mut x: Vec<f64> = r.perturb_past_body(&s.x0, 1e-3);
         x[wo + 1] = r.uniform(-1.0, 1.0);
         for v in &mut x[6..12] {
             *v = r.uniform(-0.5, 0.5);

@@ -118,6 +118,15 @@ fn run<S: Flow + ?Sized, A: Augmented>(
     let mut stepper = integrator.build();
     let mut cut = Cut::new(integrator);
     let mut ln_sum = vec![0.0; k];
+    let mut frames = Frames {
+        n,
+        k,
+        frames: 1,
+        qr: &mut qr,
+        r: &mut r,
+        ln_r: &mut ln_r,
+        ln_sum: &mut ln_sum,
+    };
     let mut discard = 0.0;
     let mut transient_steps = 0;
 
@@ -136,15 +145,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
                     t_end,
                     &mut discard,
                     cfg.escape_radius,
-                    &mut Frames {
-                        n,
-                        k,
-                        frames: 1,
-                        qr: &mut qr,
-                        r: &mut r,
-                        ln_r: &mut ln_r,
-                        ln_sum: &mut ln_sum,
-                    },
+                    &mut frames,
                 )?;
                 stepper.invalidate();
                 throttle.tick(t - t0, obs)?;
@@ -192,15 +193,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
             t_end,
             &mut trace_here,
             cfg.escape_radius,
-            &mut Frames {
-                n,
-                k,
-                frames: 1,
-                qr: &mut qr,
-                r: &mut r,
-                ln_r: &mut ln_r,
-                ln_sum: &mut ln_sum,
-            },
+            &mut frames,
         );
         match advanced {
             Ok(s) => steps += s,
@@ -213,7 +206,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
         x_done.copy_from_slice(&y[..n]);
         stepper.invalidate();
         trace_integral += trace_here;
-        acc.add(dtau, &ln_sum);
+        acc.add(dtau, frames.ln_sum);
         acc.cut_into(cut.pieces);
         if let Err(e) = throttle.tick(cfg.transient + (t - start), obs) {
             return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));

@@ -80,4 +80,19 @@ impl Lcg {
             .wrapping_add(1442695040888963407);
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
+
+    /// `x` with every state from index 12 on (the cable's, the winch's) moved by a
+    /// uniform deviate on `±by`, the rigid body's 12 kept.
+    pub fn perturb_past_body(&mut self, x: &[f64], by: f64) -> Vec<f64> {
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if i >= 12 {
+                    v + self.uniform(-by, by)
+                } else {
+                    *v
+                }
+            })
+            .collect()
+    }
 }
