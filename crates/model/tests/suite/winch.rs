@@ -141,13 +141,7 @@ fn a_stiff_fast_loop_on_the_drones_tension_is_the_constant_tension_winch() {
         });
         let got = run(&s);
         // The drum does turn: the flight pays several metres out.
-        let lengths: Vec<f64> = got
-            .outputs
-            .iter()
-            .map(|o| o.winch.unwrap().length)
-            .collect();
-        let travel = lengths.iter().cloned().fold(f64::MIN, f64::max)
-            - lengths.iter().cloned().fold(f64::MAX, f64::min);
+        let travel = drum_travel(&got);
         assert!(travel > 1.0, "travel {travel} m");
         differences.push(largest_difference(&got, &want));
     }
@@ -273,6 +267,12 @@ fn the_motors_work_less_the_friction_is_the_change_of_energy_plus_the_air_and_th
     let Balance { done, motor, .. } = assert_balanced(&s, &traj, 1e-8);
     // The drum did real work: the test is not of a winch standing still.
     assert!(motor > 1e-3 * done, "motor work {motor} J of {done} J");
+}
+
+/// The drum's travel over a flight: the longest less the shortest length paid out (m).
+pub(crate) fn drum_travel(traj: &Trajectory) -> f64 {
+    let lengths = traj.outputs.iter().map(|o| o.winch.unwrap().length);
+    lengths.clone().fold(f64::MIN, f64::max) - lengths.fold(f64::MAX, f64::min)
 }
 
 /// Airborne at 98 m, a climb of 2 m to a hover at (3, 0, 100) m in a steady wind of

@@ -7,8 +7,8 @@
 
 use crate::support::{self, Lcg};
 use crate::winch::{
-    Balance, airborne, assert_balanced, climb_in_wind, largest_difference, length_for_tension, run,
-    winch_flight,
+    Balance, airborne, assert_balanced, climb_in_wind, drum_travel, largest_difference,
+    length_for_tension, run, winch_flight,
 };
 
 use tetherlyap_model::frames::body_to_earth;
@@ -302,13 +302,7 @@ fn the_motors_work_less_the_losses_is_the_change_of_the_chains_and_vehicles_ener
     // (`ṁ v`) is worth some 0.1 J here, the dampers' share of the pay-out rate more.
     let Balance { done, motor, .. } = assert_balanced(&s, &traj, 1e-8);
     assert!(motor > 0.1 * done, "motor work {motor} J of {done} J");
-    let lengths: Vec<f64> = traj
-        .outputs
-        .iter()
-        .map(|o| o.winch.unwrap().length)
-        .collect();
-    let travel = lengths.iter().cloned().fold(f64::MIN, f64::max)
-        - lengths.iter().cloned().fold(f64::MAX, f64::min);
+    let travel = drum_travel(&traj);
     assert!(travel > 1.0, "the drum moved {travel} m");
 }
 
