@@ -4,7 +4,7 @@
 use super::ClvConfig;
 use crate::Observer;
 use crate::engine::accumulate::Accumulator;
-use crate::engine::flow::reorthonormalise_frame;
+use crate::engine::flow::{ln_diagonal, reorthonormalise_frame};
 use crate::engine::map::MapState;
 use crate::engine::{FrameUsed, InitialFrame, Tangents, Throttle, random_frame};
 use crate::error::NumericalError;
@@ -402,7 +402,7 @@ fn flow_with<S: Flow + ?Sized, A: Augmented>(
             .and_then(|_| {
                 let (xs, q) = y.split_at_mut(n);
                 qr.factor_full(q, &mut rd, &mut rp);
-                check_diagonal(t, xs, &rd, &mut ln_r)
+                ln_diagonal(t, xs, &rd, &mut ln_r)
             });
         if let Err(e) = step {
             return Ok((rec, Some(e)));
@@ -494,7 +494,7 @@ pub(crate) fn map<M: Map + ?Sized>(
         let step = step.and_then(|_| {
             let (xs, q) = ym.split_at_mut(n);
             qr.factor_full(q, &mut rd, &mut rp);
-            check_diagonal(it as f64, xs, &rd, &mut ln_r)
+            ln_diagonal(it as f64, xs, &rd, &mut ln_r)
         });
         if let Err(e) = step {
             return Ok((rec, Some(e)));
@@ -529,20 +529,4 @@ fn check_seed(frame: FrameUsed) -> u64 {
         FrameUsed::Random { seed } => seed.wrapping_add(CHECK_SEED),
         _ => CHECK_SEED,
     }
-}
-
-/// `ln R_jj`, or the error of a degenerate frame.
-fn check_diagonal(t: f64, x: &[f64], rd: &[f64], ln_r: &mut [f64]) -> Result<(), NumericalError> {
-    for (j, (&rj, l)) in rd.iter().zip(ln_r.iter_mut()).enumerate() {
-        if !(rj > 0.0 && rj.is_finite()) {
-            return Err(NumericalError::TangentDegenerate {
-                t,
-                index: j,
-                length: rj,
-                state: crate::error::StateDump(x.to_vec()),
-            });
-        }
-        *l = rj.ln();
-    }
-    Ok(())
 }

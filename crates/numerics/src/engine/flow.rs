@@ -33,8 +33,20 @@ pub(crate) fn reorthonormalise_frame(
     ln_r: &mut [f64],
 ) -> Result<(), NumericalError> {
     qr.factor(q, r);
+    ln_diagonal(t, x, r, ln_r)
+}
+
+/// `ln R_jj` of the diagonal `r` into `ln_r`, or the error of a degenerate frame at `(t, x)`:
+/// an `R_jj` that is zero, subnormal (rounding too: its logarithm would be garbage) or not
+/// finite.
+pub(crate) fn ln_diagonal(
+    t: f64,
+    x: &[f64],
+    r: &[f64],
+    ln_r: &mut [f64],
+) -> Result<(), NumericalError> {
     for (j, (&rj, l)) in r.iter().zip(ln_r.iter_mut()).enumerate() {
-        if !(rj > 0.0 && rj.is_finite()) {
+        if !(rj >= f64::MIN_POSITIVE && rj.is_finite()) {
             return Err(NumericalError::TangentDegenerate {
                 t,
                 index: j,

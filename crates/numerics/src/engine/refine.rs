@@ -166,20 +166,10 @@ fn pieces_run<A: Augmented>(
         for slot in 0..f.frames {
             let q = &mut frames[slot * size..(slot + 1) * size];
             reorthonormalise_frame(f.qr, *t, x, q, f.r, f.ln_r).map_err(Attempt::Failed)?;
+            // A degenerate column (zero, subnormal) is an error from the QR above.
             let (least, most) =
                 f.r.iter()
                     .fold((f64::INFINITY, 0.0_f64), |(a, b), &v| (a.min(v), b.max(v)));
-            if least < f64::MIN_POSITIVE {
-                if finest {
-                    return Err(Attempt::Failed(NumericalError::TangentDegenerate {
-                        t: *t,
-                        index: f.r.iter().position(|&v| v == least).unwrap_or(0),
-                        length: least,
-                        state: crate::error::StateDump(x.to_vec()),
-                    }));
-                }
-                return Err(Attempt::Coarse);
-            }
             if least < SPREAD * most && !finest {
                 return Err(Attempt::Coarse);
             }

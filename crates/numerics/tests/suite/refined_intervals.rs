@@ -4,7 +4,10 @@
 //! integrator's own multipliers, and the same run at a short interval (never cut).
 
 use tetherlyap_numerics::reference_systems::Linear;
-use tetherlyap_numerics::{IntegratorConfig, SpectrumConfig, Window, flow_spectrum, flow_windows};
+use tetherlyap_numerics::{
+    IntegratorConfig, Map, NumericalError, Scalar, SpectrumConfig, Window, flow_spectrum,
+    flow_windows, map_spectrum,
+};
 
 /// RK4's multiplier over one step `h` on `ẋ = a x`: `1 + z + z²/2 + z³/6 + z⁴/24`, `z = h a`.
 fn rk4_multiplier(h: f64, a: f64) -> f64 {
@@ -117,4 +120,60 @@ fn windows_and_an_adaptive_integrator_cut_their_intervals_too() {
             );
         }
     }
+}
+
+/// `x ↦ (x/2, 10⁻¹⁶¹ y)`: over an interval of two iterations the frame's second column
+/// shrinks to 10⁻³²², a subnormal double that keeps two significant bits of it.
+struct Crushing;
+
+impl Map for Crushing {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn next<T: Scalar>(&self, _n: u64, x: &[T], out: &mut [T]) {
+        out[0] = x[0] * 0.5;
+        out[1] = x[1] * 1e-161;
+    }
+}
+
+#[test]
+fn a_subnormal_diagonal_is_a_degenerate_frame_where_intervals_are_not_cut() {
+    // A map's interval is its iterations: it is not cut, and a subnormal R_22 (whose
+    // logarithm would be rounding) stops the run with the time and the column.
+    let c = SpectrumConfig {
+        transient: 0.0,
+        time: 10.0,
+        tau: 2.0,
+        align_during_transient: false,
+        ..Default::default()
+    };
+    let e = map_spectrum(&Crushing, 0, &[1.0, 1.0], &c, &mut ()).unwrap_err();
+    match e.error {
+        NumericalError::TangentDegenerate {
+            t, index, length, ..
+        } => {
+            assert_eq!((t, index), (2.0, 1), "{e}");
+            assert!(length > 0.0 && length < f64::MIN_POSITIVE, "{length:e}");
+        }
+        other => panic!("{other}"),
+    }
+    // One iteration per interval keeps R_22 = 10⁻¹⁶¹, normal: the exponents are exact.
+    let s = map_spectrum(
+        &Crushing,
+        0,
+        &[1.0, 1.0],
+        &SpectrumConfig { tau: 1.0, ..c },
+        &mut (),
+    )
+    .unwrap();
+    assert!(
+        (s.exponents[0] - 0.5f64.ln()).abs() < 1e-12,
+        "{:?}",
+        s.exponents
+    );
+    assert!(
+        (s.exponents[1] - 1e-161f64.ln()).abs() < 1e-9,
+        "{:?}",
+        s.exponents
+    );
 }
