@@ -210,7 +210,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
         match advanced {
             Ok(s) => steps += s,
             Err(e) => {
-                acc.cut_into(cut.pieces);
+                acc.cut_into(cut.last);
                 return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
             }
         }
@@ -219,7 +219,7 @@ fn run<S: Flow + ?Sized, A: Augmented>(
         stepper.invalidate();
         trace_integral += trace_here;
         acc.add(dtau, frames.ln_sum);
-        acc.cut_into(cut.pieces);
+        acc.cut_into(cut.last);
         if let Err(e) = throttle.tick(cfg.transient + (t - start), obs) {
             return Err(fail(e, acc, trace_integral, steps, t_done, &x_done));
         }

@@ -35,8 +35,11 @@ enum Attempt {
 /// How finely the intervals are cut, and the interval's start kept for a retry.
 #[derive(Debug)]
 pub(crate) struct Cut {
-    /// Pieces per interval (1 until a frame degenerates).
-    pub pieces: u64,
+    /// Pieces an interval is cut into from now on (1 until a frame spreads past
+    /// [`SPREAD`]; an interval of fewer steps takes one piece per step).
+    pieces: u64,
+    /// Pieces the last interval advanced took.
+    pub last: u64,
     /// The fixed step, if the integrator has one (pieces are whole steps).
     dt: Option<f64>,
     saved: Vec<f64>,
@@ -63,6 +66,7 @@ impl Cut {
         };
         Self {
             pieces: 1,
+            last: 1,
             dt,
             saved: Vec::new(),
         }
@@ -108,7 +112,7 @@ impl Cut {
                 f,
             ) {
                 Ok(steps) => {
-                    self.pieces = pieces;
+                    self.last = pieces;
                     return Ok(steps);
                 }
                 Err(Attempt::Coarse)

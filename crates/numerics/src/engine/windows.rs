@@ -370,7 +370,7 @@ pub fn flow_windows<S: Flow + ?Sized>(
                             continue;
                         };
                         run.acc.add(plan.interval(w, j), ln);
-                        run.acc.cut_into(cut.pieces);
+                        run.acc.cut_into(cut.last);
                         if bounds[w].1 == j {
                             done[w] = Some((finish_running(w, run, t, x), true));
                         } else {
