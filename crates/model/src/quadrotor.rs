@@ -218,15 +218,17 @@ impl Quadrotor {
         if self.winch.is_some() {
             return self.winch_load(t, x).map(|p| p.load);
         }
+        let (pos, vel, nodes) = self.cable_ends(x);
+        self.tether
+            .load_in_state(pos, vel, nodes, self.wind.velocity(t))
+    }
+
+    /// The drone's position and velocity (E; m, m/s) and the tether's states in `x` (f64).
+    fn cable_ends<'x>(&self, x: &'x [f64]) -> ([f64; 3], [f64; 3], &'x [f64]) {
         let r1 = body_to_earth(x[3], x[4], x[5]);
         let vel = mul(&r1, [x[6], x[7], x[8]]);
         let (off, n) = (self.tether_offset(), self.tether.states());
-        self.tether.load_in_state(
-            [x[0], x[1], x[2]],
-            vel,
-            &x[off..off + n],
-            self.wind.velocity(t),
-        )
+        ([x[0], x[1], x[2]], vel, &x[off..off + n])
     }
 
     /// With a winch: what the cable does at `(t, x)` with the paid-out length and its
@@ -245,15 +247,13 @@ impl Quadrotor {
         length: f64,
         rate: f64,
     ) -> Result<PaidOut<f64>, TetherError> {
-        let r1 = body_to_earth(x[3], x[4], x[5]);
-        let vel = mul(&r1, [x[6], x[7], x[8]]);
-        let (off, n) = (self.tether_offset(), self.tether.states());
+        let (pos, vel, nodes) = self.cable_ends(x);
         // Reporting, not the inner loop: a scratch for the node derivatives.
-        let mut scratch = vec![0.0; n];
+        let mut scratch = vec![0.0; nodes.len()];
         self.tether.paid_out(
-            [x[0], x[1], x[2]],
+            pos,
             vel,
-            &x[off..off + n],
+            nodes,
             length,
             rate,
             self.wind.velocity(t),

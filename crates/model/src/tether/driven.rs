@@ -33,10 +33,13 @@ pub struct DrivenSample {
 }
 
 /// The node states under a driven top end, as a [`Flow`] of the `6N` node variables.
-struct Driven<'a, P: EndPath> {
-    cable: &'a LumpedMass,
-    path: &'a P,
-    wind: [f64; 3],
+pub(super) struct Driven<'a, P: EndPath> {
+    /// The cable.
+    pub cable: &'a LumpedMass,
+    /// Its top end's path.
+    pub path: &'a P,
+    /// Steady wind (m/s, E).
+    pub wind: [f64; 3],
 }
 
 impl<P: EndPath> Flow for Driven<'_, P> {

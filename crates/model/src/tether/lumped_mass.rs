@@ -1129,6 +1129,8 @@ mod tests {
     #[test]
     fn nodes_sliding_on_the_ground_stop_at_the_coulomb_distance() {
         use crate::tether::GroundFriction;
+        use crate::tether::driven::Driven;
+        use tetherlyap_numerics::integrate::{Rk4, StateOnly, Stepper};
         let mu = 0.5;
         let base = LumpedMass {
             cd_normal: 0.0,
@@ -1151,24 +1153,24 @@ mod tests {
                 x[3 * n + 3 * i + 1] = 1.0;
             }
             let drone = [2.0 * (n + 1) as f64, 0.0, 0.0];
-            let f = |x: &[f64]| {
-                let mut d = vec![0.0; 6 * n];
-                c.dynamics(drone, [0.0; 3], x, [0.0; 3], &mut d);
-                d
+            let path = |_t: f64| (drone, [0.0; 3]);
+            let sys = Driven {
+                cable: c,
+                path: &path,
+                wind: [0.0; 3],
             };
-            let h = 1e-4;
-            for _ in 0..5000 {
-                let k1 = f(&x);
-                let a = |k: &[f64], s: f64| -> Vec<f64> {
-                    x.iter().zip(k).map(|(x, k)| x + s * k).collect()
-                };
-                let k2 = f(&a(&k1, h / 2.0));
-                let k3 = f(&a(&k2, h / 2.0));
-                let k4 = f(&a(&k3, h));
-                for j in 0..x.len() {
-                    x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-                }
-            }
+            // 0.5 s by RK4 at 0.1 ms.
+            let (mut t, mut ignored) = (0.0, 0.0);
+            Rk4::new(1e-4)
+                .advance(
+                    &mut StateOnly::new(&sys),
+                    &mut t,
+                    &mut x,
+                    0.5,
+                    &mut ignored,
+                    1e9,
+                )
+                .unwrap();
             (0..n).map(|i| x[3 * i + 1]).collect::<Vec<f64>>()
         };
         let want = 1.0 / (2.0 * mu * base.gravity) + 0.01 * 0.01 / (2.0 * mu * base.gravity);
